@@ -1,0 +1,57 @@
+"""Text report of ``wbr validate``: the model summary and the leg checks."""
+
+from tabulate import tabulate
+
+from wbr_dyn.leg_validation import LegValidationResult, LegValidationTolerances
+from wbr_dyn.robot_model import RobotModel
+
+
+def model_summary(robot: RobotModel) -> str:
+    """Masses, lengths, dimensions and joints read off the Pinocchio model."""
+    params = robot.parameters
+    model = robot.model
+    rows = [
+        ("URDF", str(robot.urdf_path), ""),
+        ("nq / nv", f"{model.nq} / {model.nv}", ""),
+        ("joints", ", ".join(robot.joint_names()), ""),
+        ("link length L", f"{params.link_length:.4f}", "m"),
+        ("wheel radius", f"{params.wheel_radius:.4f}", "m"),
+        ("hip lateral offset", f"{params.hip_lateral_offset:.5f}", "m"),
+        ("wheel lateral offset", f"{params.wheel_lateral_offset:.4f}", "m"),
+        ("head (body) mass m_H", f"{params.head_mass:.4f}", "kg"),
+        ("leg mass (thigh + shank, each)", f"{params.leg_mass:.4f}", "kg"),
+        ("wheel mass (each)", f"{params.wheel_mass:.4f}", "kg"),
+        ("wheel axial inertia", f"{params.wheel_axial_inertia:.5f}", "kg m^2"),
+        ("total mass", f"{params.total_mass:.4f}", "kg"),
+        ("hip range q1", f"[{params.hip_lower:.3f}, {params.hip_upper:.3f}]", "rad"),
+        ("knee range q2", f"[{params.knee_lower:.3f}, {params.knee_upper:.3f}]", "rad"),
+        (
+            "effort limits hip / knee / wheel",
+            f"{params.hip_effort_limit:g} / {params.knee_effort_limit:g} / "
+            f"{params.wheel_effort_limit:g}",
+            "N m",
+        ),
+    ]
+    return tabulate(
+        rows, headers=("model", "value", "unit"), tablefmt="simple", maxcolwidths=[None, 64, None]
+    )
+
+
+def validation_table(
+    results: list[LegValidationResult], tolerances: LegValidationTolerances
+) -> str:
+    """One row per leg and check: max error, tolerance, pass/fail."""
+    rows = [
+        (
+            result.side,
+            name,
+            unit,
+            f"{error:.3e}",
+            f"{tol:.0e}",
+            "pass" if error <= tol else "FAIL",
+        )
+        for result in results
+        for name, unit, error, tol in result.checks(tolerances)
+    ]
+    headers = ("leg", "planar model vs Pinocchio", "unit", "max error", "tolerance", "result")
+    return tabulate(rows, headers=headers, tablefmt="simple")
