@@ -5,6 +5,7 @@ model" and prints the details from C++; this module reads the XML first, so a
 user learns which file, which line, and which joint or frame is wrong.
 """
 
+import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -68,6 +69,8 @@ def read_urdf_structure(path: Path) -> UrdfStructure:
         if found != kind:
             raise UrdfError(f"joint {name} in {path} is of type {found!r}; expected {kind!r}")
 
+    for name, link in links.items():
+        _check_mass(path, name, link)
     pitch_signs = {
         name: _pitch_sign(path, name, joints[name])
         for name in REQUIRED_JOINTS
@@ -101,6 +104,20 @@ def _pitch_sign(path: Path, name: str, joint: ET.Element) -> float:
             "pitch axis '0 1 0' or '0 -1 0'"
         )
     return -1.0 if y > 0.0 else 1.0
+
+
+def _check_mass(path: Path, name: str, link: ET.Element) -> None:
+    """A link's mass must be a finite number >= 0 (0 for a frame)."""
+    mass = link.find("inertial/mass")
+    if mass is None:
+        return
+    text = mass.get("value", "")
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 0.0):
+        raise UrdfError(f"link {name} in {path} has mass {text!r}; allowed: a finite value >= 0")
 
 
 def _wheel_cylinder(path: Path, link: ET.Element) -> tuple[float, float]:

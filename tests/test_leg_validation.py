@@ -1,0 +1,83 @@
+"""The planar model against Pinocchio, and the check's power to fail."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wbr_dyn import load_robot_model
+from wbr_dyn.leg_validation import (
+    LegValidationTolerances,
+    planar_jacobian_from_pinocchio,
+    random_configuration,
+    validate_planar_leg,
+    wheel_in_hip_frame,
+)
+
+TOLERANCES = LegValidationTolerances()
+
+
+def test_planar_model_matches_pinocchio(robot):
+    results = validate_planar_leg(robot, samples=300, seed=1)
+    assert [r.side for r in results] == ["left", "right"]
+    for result in results:
+        assert result.passed(TOLERANCES), result
+        assert result.position_error < 1e-12
+        assert result.jacobian_error < 1e-12
+
+
+def test_configurations_respect_joint_limits(robot):
+    rng = np.random.default_rng(0)
+    model = robot.model
+    for _ in range(100):
+        q = random_configuration(robot, rng)
+        assert np.all(q[7:] >= model.lowerPositionLimit[7:] - 1e-12)
+        assert np.all(q[7:] <= model.upperPositionLimit[7:] + 1e-12)
+        assert np.linalg.norm(q[3:7]) == pytest.approx(1.0)
+
+
+def test_flipped_joint_axes_are_mapped_by_the_sign_convention(modified_urdf):
+    """A URDF with +y pitch axes: URDF angle = -paper angle, and still agrees."""
+    path = modified_urdf(('<axis xyz="0 -1 0"/>', '<axis xyz="0 1 0"/>'))
+    flipped = load_robot_model(path)
+    assert all(leg.hip_sign == leg.knee_sign == -1.0 for leg in flipped.legs.values())
+    assert flipped.parameters.knee_lower == pytest.approx(-2.7)
+    results = validate_planar_leg(flipped, samples=100)
+    assert all(result.passed(TOLERANCES) for result in results)
+
+
+def test_a_tilted_hip_frame_fails_the_check(modified_urdf):
+    """A hip joint mounted at an angle in {O}: the planar model no longer holds."""
+    path = modified_urdf(
+        (
+            '<joint name="left_hip_joint" type="revolute">\n    <parent link="left_hip"/>\n'
+            '    <child link="left_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0 0"/>',
+            '<joint name="left_hip_joint" type="revolute">\n    <parent link="left_hip"/>\n'
+            '    <child link="left_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0.01 0"/>',
+        )
+    )
+    left, right = validate_planar_leg(load_robot_model(path), samples=50)
+    assert not left.passed(TOLERANCES)
+    assert left.position_error > 1e-4
+    assert right.passed(TOLERANCES)
+
+
+def test_jacobian_helper_matches_finite_differences_of_pinocchio(robot):
+    """The projection used by the check, against Pinocchio's kinematics alone."""
+    model, data = robot.model, robot.model.createData()
+    rng = np.random.default_rng(2)
+    q = random_configuration(robot, rng)
+    leg = robot.legs["right"]
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    jacobian = planar_jacobian_from_pinocchio(robot, data, leg)
+    h = 1e-7
+    for column, index in enumerate((leg.hip_v_index, leg.knee_v_index)):
+        dv = np.zeros(model.nv)
+        dv[index] = h * (leg.hip_sign, leg.knee_sign)[column]
+        positions = []
+        for shifted in (pin.integrate(model, q, dv), pin.integrate(model, q, -dv)):
+            pin.framesForwardKinematics(model, data, shifted)
+            positions.append(wheel_in_hip_frame(robot, data, leg)[[0, 2]])
+        np.testing.assert_allclose(
+            jacobian[:, column], (positions[0] - positions[1]) / (2 * h), atol=1e-7
+        )

@@ -1,0 +1,156 @@
+"""The planar leg model against hand-derived cases and finite differences."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wbr_dyn import ParameterError, PlanarLeg, SingularLegError
+
+L = 0.14
+LEG = PlanarLeg(L)
+RNG_SEED = 12
+
+
+def random_states(count: int, seed: int = RNG_SEED) -> np.ndarray:
+    """Rows (q1, q2, dq1, dq2, ddq1, ddq2) with q2 away from 0 and pi."""
+    rng = np.random.default_rng(seed)
+    q1 = rng.uniform(-2.0, 2.0, count)
+    q2 = rng.uniform(0.2, 2.9, count) * rng.choice([-1.0, 1.0], count)
+    rates = rng.uniform(-15.0, 15.0, (count, 2))
+    accelerations = rng.uniform(-200.0, 200.0, (count, 2))
+    return np.column_stack([q1, q2, rates, accelerations])
+
+
+def test_hand_derived_right_angle_knee():
+    # q1 = 0, q2 = pi/2: first link straight down, second link forward.
+    x, z = LEG.wheel_position(0.0, math.pi / 2)
+    assert x == pytest.approx(L, abs=1e-15)
+    assert z == pytest.approx(-L, abs=1e-15)
+    np.testing.assert_allclose(
+        LEG.jacobian_matrix(0.0, math.pi / 2), [[L, 0.0], [L, L]], atol=1e-15
+    )
+    assert LEG.leg_length(math.pi / 2) == pytest.approx(math.sqrt(2) * L, rel=1e-15)
+    assert LEG.leg_angle(0.0, math.pi / 2) == pytest.approx(math.pi / 4)
+
+
+def test_positive_angle_turns_from_minus_z_towards_plus_x():
+    # The paper's convention: counter-clockwise with x right and z up.
+    x, z = LEG.wheel_position(0.1, 0.0)
+    assert x > 0.0 and z < 0.0
+
+
+@pytest.mark.parametrize("state", random_states(50))
+def test_jacobian_matches_finite_differences(state):
+    q1, q2 = state[:2]
+    h = 1e-6
+    columns = []
+    for dq in ((h, 0.0), (0.0, h)):
+        plus = LEG.wheel_position(q1 + dq[0], q2 + dq[1])
+        minus = LEG.wheel_position(q1 - dq[0], q2 - dq[1])
+        columns.append((np.array(plus) - np.array(minus)) / (2 * h))
+    np.testing.assert_allclose(LEG.jacobian_matrix(q1, q2), np.column_stack(columns), atol=1e-9)
+
+
+@pytest.mark.parametrize("state", random_states(50))
+def test_jacobian_derivative_and_acceleration_match_finite_differences(state):
+    q1, q2, dq1, dq2, ddq1, ddq2 = state
+    h = 1e-5
+
+    def at(t):
+        return (
+            q1 + dq1 * t + 0.5 * ddq1 * t * t,
+            q2 + dq2 * t + 0.5 * ddq2 * t * t,
+        )
+
+    # dJ/dt at t = 0 depends on qd alone: the ddq term of q(t) cancels.
+    jdot_fd = (LEG.jacobian_matrix(*at(h)) - LEG.jacobian_matrix(*at(-h))) / (2 * h)
+    np.testing.assert_allclose(
+        np.reshape(LEG.jacobian_derivative(q1, q2, dq1, dq2), (2, 2)), jdot_fd, atol=1e-6
+    )
+    p_plus, p_0, p_minus = (np.array(LEG.wheel_position(*at(t))) for t in (h, 0.0, -h))
+    np.testing.assert_allclose(
+        LEG.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2),
+        (p_plus - 2 * p_0 + p_minus) / h**2,
+        atol=1e-3,
+    )
+    np.testing.assert_allclose(
+        LEG.wheel_velocity(q1, q2, dq1, dq2), (p_plus - p_minus) / (2 * h), atol=1e-6
+    )
+
+
+@pytest.mark.parametrize("state", random_states(50))
+def test_leg_length_and_angle_from_position(state):
+    q1, q2, dq1, dq2 = state[:4]
+    x, z = LEG.wheel_position(q1, q2)
+    assert LEG.leg_length(q2) == pytest.approx(math.hypot(x, z), abs=1e-14)
+    angle = math.atan2(x, -z)
+    assert math.remainder(LEG.leg_angle(q1, q2) - angle, 2 * math.pi) == pytest.approx(0, abs=1e-12)
+    h = 1e-6
+    length_fd = (LEG.leg_length(q2 + h * dq2) - LEG.leg_length(q2 - h * dq2)) / (2 * h)
+    assert LEG.leg_length_rate(q2, dq2) == pytest.approx(length_fd, abs=1e-7)
+    angle_fd = (
+        LEG.leg_angle(q1 + h * dq1, q2 + h * dq2) - LEG.leg_angle(q1 - h * dq1, q2 - h * dq2)
+    ) / (2 * h)
+    assert LEG.leg_angle_rate(dq1, dq2) == pytest.approx(angle_fd, abs=1e-7)
+
+
+@pytest.mark.parametrize("knee_sign", [1, -1])
+def test_inverse_kinematics_round_trip_on_both_branches(knee_sign):
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        q1 = rng.uniform(-2.0, 2.0)
+        q2 = knee_sign * rng.uniform(0.05, 3.1)
+        length, angle = LEG.leg_length(q2), LEG.leg_angle(q1, q2)
+        q1_ik, q2_ik = LEG.inverse_kinematics(length, angle, knee_sign)
+        assert q1_ik == pytest.approx(q1, abs=1e-9)
+        assert q2_ik == pytest.approx(q2, abs=1e-9)
+        # And the IK pose really puts the wheel where asked.
+        x, z = LEG.wheel_position(q1_ik, q2_ik)
+        assert x == pytest.approx(length * math.sin(angle), abs=1e-12)
+        assert z == pytest.approx(-length * math.cos(angle), abs=1e-12)
+
+
+@pytest.mark.parametrize("length", [0.0, -0.1, 2 * L + 1e-9, math.nan, math.inf])
+def test_inverse_kinematics_rejects_unreachable_lengths(length):
+    with pytest.raises(ParameterError, match="leg_length"):
+        LEG.inverse_kinematics(length, 0.0)
+
+
+def test_inverse_kinematics_rejects_bad_branch():
+    with pytest.raises(ParameterError, match="knee_sign"):
+        LEG.inverse_kinematics(0.2, 0.0, knee_sign=0)
+
+
+@pytest.mark.parametrize("state", random_states(30))
+def test_singularity_measure_is_normalised_determinant(state):
+    q1, q2 = state[:2]
+    assert LEG.singularity_measure(q2) == pytest.approx(
+        abs(np.linalg.det(LEG.jacobian_matrix(q1, q2))) / L**2, abs=1e-12
+    )
+
+
+@pytest.mark.parametrize("q2", [0.0, math.pi, -math.pi, 1e-4, math.pi - 1e-4])
+def test_singularity_measure_vanishes_at_straight_and_folded_leg(q2):
+    assert LEG.singularity_measure(q2) < 1e-3
+    with pytest.raises(SingularLegError, match="near singular"):
+        LEG.solve_jacobian_transpose(0.3, q2, 1.0, 1.0)
+
+
+def test_solve_refuses_nan_angle():
+    with pytest.raises(SingularLegError):
+        LEG.solve_jacobian_transpose(0.0, math.nan, 1.0, 1.0)
+
+
+@pytest.mark.parametrize("state", random_states(50))
+def test_jacobian_transpose_solve_recovers_force(state):
+    q1, q2 = state[:2]
+    force = np.random.default_rng(int(abs(q1) * 1e6)).uniform(-300.0, 300.0, 2)
+    tau = LEG.jacobian_matrix(q1, q2).T @ force
+    np.testing.assert_allclose(LEG.solve_jacobian_transpose(q1, q2, *tau), force, atol=1e-9)
+
+
+@pytest.mark.parametrize("length", [0.0, -0.14, math.nan, math.inf])
+def test_bad_link_length_is_rejected(length):
+    with pytest.raises(ParameterError, match="link_length"):
+        PlanarLeg(length)

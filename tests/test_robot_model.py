@@ -1,0 +1,140 @@
+"""The URDF in Pinocchio against DIABLO's published figures."""
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import published_figures as pub
+import pytest
+
+from wbr_dyn.urdf_structure import LEG_SIDES
+
+
+def test_free_flyer_dimensions(robot):
+    assert (robot.model.nq, robot.model.nv) == (15, 12)
+    assert robot.joint_names() == [
+        f"{side}_{part}_joint" for side in LEG_SIDES for part in ("hip", "knee", "wheel")
+    ]
+
+
+def test_parameters_read_off_the_model(robot):
+    params = robot.parameters
+    assert params.link_length == pytest.approx(pub.LINK_LENGTH, abs=1e-12)
+    assert params.wheel_radius == pytest.approx(pub.WHEEL_RADIUS, abs=1e-12)
+    assert params.hip_lateral_offset == pytest.approx(pub.HIP_LATERAL_OFFSET, abs=1e-12)
+    assert params.wheel_lateral_offset == pytest.approx(pub.WHEEL_LATERAL_OFFSET, abs=1e-12)
+    assert params.head_mass == pytest.approx(pub.BODY[0] + 4 * pub.CASTER_MASS, abs=1e-9)
+    legs = pub.HIP_HOUSING[0] + pub.LINK_1[0] + pub.LINK_2[0] + pub.LINK_3[0]
+    assert params.leg_mass == pytest.approx(legs, abs=1e-9)
+    assert params.wheel_mass == pytest.approx(pub.WHEEL_MASS, abs=1e-12)
+    assert params.wheel_axial_inertia == pytest.approx(pub.WHEEL_AXIAL_INERTIA, abs=1e-12)
+    assert params.total_mass == pytest.approx(pub.TOTAL_MASS_WITH_CASTERS, abs=0.1)
+    assert params.gravity == pytest.approx(9.81)
+
+
+def test_actuator_limits_from_published_figures(robot):
+    params = robot.parameters
+    assert params.hip_effort_limit == params.knee_effort_limit == pub.PEAK_TORQUE_HIP_KNEE
+    assert params.wheel_effort_limit == pub.PEAK_TORQUE_WHEEL
+    rpm = 2 * math.pi / 60
+    assert params.hip_velocity_limit == pytest.approx(pub.MAX_SPEED_HIP_KNEE_RPM * rpm, rel=1e-5)
+    assert params.wheel_velocity_limit == pytest.approx(pub.MAX_SPEED_WHEEL_RPM * rpm, rel=1e-5)
+
+
+def test_knee_range_stays_away_from_singularities(robot):
+    params = robot.parameters
+    assert 0.0 < params.knee_lower < params.knee_upper < math.pi
+    leg = robot.planar_leg
+    for q2 in (params.knee_lower, params.knee_upper):
+        assert leg.singularity_measure(q2) > 0.25
+
+
+def _link_inertia(figures):
+    """Published (m, Ixx, Iyy, Izz) with x along the link -> ours, z along the link."""
+    _, ixx, iyy, izz = figures
+    return np.diag([iyy, izz, ixx])
+
+
+def _point_inertia(mass, offset):
+    offset = np.asarray(offset, dtype=float)
+    return mass * (offset @ offset * np.eye(3) - np.outer(offset, offset))
+
+
+def test_thigh_and_shank_inertias_follow_the_documented_lumping(robot):
+    half = np.array([0.0, 0.0, -pub.LINK_LENGTH / 2])
+    housing_mass, link2_mass = pub.HIP_HOUSING[0], pub.LINK_2[0]
+    thigh_mass = housing_mass + link2_mass
+    thigh_com = link2_mass * half / thigh_mass
+    thigh_inertia = (
+        np.diag(pub.HIP_HOUSING[1:])
+        + _point_inertia(housing_mass, -thigh_com)
+        + _link_inertia(pub.LINK_2)
+        + _point_inertia(link2_mass, half - thigh_com)
+    )
+    shank_inertia = _link_inertia(pub.LINK_1) + _link_inertia(pub.LINK_3)
+    for leg in robot.legs.values():
+        thigh = robot.model.inertias[leg.hip_joint_id]
+        shank = robot.model.inertias[leg.knee_joint_id]
+        assert thigh.mass == pytest.approx(thigh_mass, abs=1e-9)
+        np.testing.assert_allclose(thigh.lever, thigh_com, atol=1e-8)
+        np.testing.assert_allclose(thigh.inertia, thigh_inertia, atol=1e-8)
+        assert shank.mass == pytest.approx(pub.LINK_1[0] + pub.LINK_3[0], abs=1e-9)
+        np.testing.assert_allclose(shank.lever, half, atol=1e-12)
+        np.testing.assert_allclose(shank.inertia, shank_inertia, atol=1e-8)
+
+
+def test_body_inertia_as_published(robot):
+    body = robot.model.inertias[1]
+    np.testing.assert_allclose(body.lever, pub.BODY_COM, atol=1e-12)
+    expected = np.diag(pub.BODY[1:])
+    expected[0, 2] = expected[2, 0] = pub.BODY_IXZ
+    np.testing.assert_allclose(body.inertia, expected, atol=1e-12)
+
+
+def _direction(angle):
+    return np.array([math.sin(angle), 0.0, -math.cos(angle)])
+
+
+def test_lumping_displaces_the_com_as_documented(robot):
+    """Serial twins vs the real parallelogram: the CoM shift is the hand-derived one.
+
+    Real link CoMs (mid-length, housing on the hip axis): OB at L/2 d(q1+q2),
+    BC at L d(q1+q2) + L/2 d(q1), DE at c d(q1) + L/2 d(q1+q2) with the crank
+    c. The twins move OB by +L d(q1), DE by +(L - c) d(q1), BC by -L d(q1+q2).
+    """
+    model, data = robot.model, robot.model.createData()
+    length, crank = pub.LINK_LENGTH, pub.CRANK_LENGTH
+    m_ob, m_bc, m_de = pub.LINK_1[0], pub.LINK_2[0], pub.LINK_3[0]
+    total = robot.parameters.total_mass
+    rng = np.random.default_rng(5)
+    worst = 0.0
+    for _ in range(200):
+        q = pin.neutral(model)
+        predicted_shift = np.zeros(3)
+        real_moment = np.zeros(3)
+        for side in LEG_SIDES:
+            q1 = rng.uniform(robot.parameters.hip_lower, robot.parameters.hip_upper)
+            q2 = rng.uniform(robot.parameters.knee_lower, robot.parameters.knee_upper)
+            robot.set_leg_configuration(q, side, q1, q2)
+            d1, d12 = _direction(q1), _direction(q1 + q2)
+            hip = model.frames[robot.legs[side].hip_frame_id].placement.translation
+            wheel = hip + length * (d1 + d12)
+            wheel[1] += (1 if side == "left" else -1) * pub.WHEEL_LATERAL_OFFSET
+            real_moment += (
+                pub.HIP_HOUSING[0] * hip
+                + m_ob * (hip + length / 2 * d12)
+                + m_bc * (hip + length * d12 + length / 2 * d1)
+                + m_de * (hip + crank * d1 + length / 2 * d12)
+                + pub.WHEEL_MASS * wheel
+            )
+            predicted_shift += (m_ob * length + m_de * (length - crank)) * d1 - m_bc * length * d12
+        real_moment += robot.parameters.head_mass * np.array(pub.BODY_COM)
+        com = pin.centerOfMass(model, data, q)
+        real_com = real_moment / total
+        # atol: the URDF writes the lumped CoMs to 1e-8 m.
+        np.testing.assert_allclose(com - real_com, predicted_shift / total, atol=1e-8)
+        worst = max(worst, float(np.linalg.norm(com - real_com)))
+    # The bound stated in urdf/README.md: 2 (m_OB L + m_DE (L - c) + m_BC L) / M.
+    bound = 2 * (m_ob * length + m_de * (length - crank) + m_bc * length) / total
+    assert worst <= bound
+    assert bound == pytest.approx(4.1e-3, abs=0.05e-3)
