@@ -1,0 +1,1 @@
+"""Speed and memory figures of wbr-dyn, written to ``benchmarks/results.json``."""

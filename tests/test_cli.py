@@ -1,0 +1,72 @@
+"""The ``wbr`` command line: exit codes and one-line errors."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from sim.cli import main
+
+TILT = (
+    '<origin xyz="0 0 0" rpy="0 0 0"/>\n    <axis xyz="0 -1 0"/>',
+    '<origin xyz="0 0 0" rpy="0 0.02 0"/>\n    <axis xyz="0 -1 0"/>',
+)
+
+
+def run(*args: str):
+    return CliRunner().invoke(main, list(args))
+
+
+def test_validate_passes_on_the_shipped_urdf():
+    result = run("validate", "--samples", "50")
+    assert result.exit_code == 0, result.output
+    assert "nq / nv" in result.output and "15 / 12" in result.output
+    assert sum(line.rstrip().endswith(" pass") for line in result.output.splitlines()) == 10
+    assert "all checks passed" in result.output
+
+
+def test_validate_fails_when_the_planar_model_does_not_hold(modified_urdf):
+    path = modified_urdf(TILT, count=1)
+    result = run("validate", "--urdf", str(path), "--samples", "20")
+    assert result.exit_code == 1
+    assert "FAIL" in result.output
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (None, "URDF file not found"),
+        ("<robot", "malformed URDF XML"),
+        ('<robot name="x"><link name="body"/></robot>', "lacks joints"),
+    ],
+)
+def test_bad_urdf_exits_2_with_one_line(tmp_path, content, message):
+    path = tmp_path / "robot.urdf"
+    if content is not None:
+        path.write_text(content)
+    result = run("validate", "--urdf", str(path))
+    assert result.exit_code == 2
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.output
+    assert "Traceback" not in result.output
+
+
+def test_bad_samples_is_a_usage_error():
+    result = run("validate", "--samples", "0")
+    assert result.exit_code == 2
+
+
+def test_console_script_reports_bad_input_without_traceback(tmp_path):
+    """The installed ``wbr`` entry point, as a user runs it."""
+    wbr = Path(sys.executable).with_name("wbr")
+    completed = subprocess.run(
+        [str(wbr), "validate", "--urdf", str(tmp_path / "absent.urdf")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert completed.returncode == 2
+    assert completed.stderr.strip() == f"Error: URDF file not found: {tmp_path / 'absent.urdf'}"
+    assert completed.stdout == ""
