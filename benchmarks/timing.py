@@ -14,4 +14,8 @@ def microseconds_per_call(function: Callable[[], object], repeat: int = 7) -> di
     number, _ = timer.autorange()
     number = max(number, 1)
     rounds = [t / number * 1e6 for t in timer.repeat(repeat=repeat, number=number)]
-    return {"median_us": statistics.median(rounds), "best_us": min(rounds), "calls_per_round": number}
+    return {
+        "median_us": statistics.median(rounds),
+        "best_us": min(rounds),
+        "calls_per_round": number,
+    }
