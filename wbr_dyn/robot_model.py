@@ -52,6 +52,7 @@ class RobotModel:
     model: pin.Model
     legs: dict[str, LegIndices]
     imu_frame_id: int
+    wheel_axis: tuple[float, float, float]  # unit axis of the wheel joints
     parameters: RobotParameters
     planar_leg: PlanarLeg
 
@@ -111,6 +112,7 @@ def load_robot_model(urdf_path: Path | str | None = None) -> RobotModel:
         model=model,
         legs=legs,
         imu_frame_id=model.getFrameId("imu"),
+        wheel_axis=structure.wheel_axis,
         parameters=parameters,
         planar_leg=PlanarLeg(parameters.link_length),
     )

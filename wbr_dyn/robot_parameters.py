@@ -48,6 +48,14 @@ class RobotParameters:
         return self.total_mass * self.gravity
 
     @property
+    def supported_mass(self) -> float:
+        """Mass the legs carry above the wheel axles [kg]: all but the wheels.
+
+        The W-SDIP's point mass at the hip (body, hip housings, leg links).
+        """
+        return self.total_mass - 2.0 * self.wheel_mass
+
+    @property
     def max_leg_length(self) -> float:
         """Reach of the straight leg, 2 L [m]."""
         return 2.0 * self.link_length

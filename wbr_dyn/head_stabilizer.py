@@ -1,0 +1,255 @@
+"""The paper's height channel as one controller (Fig. 2).
+
+Per leg and step: contact detection (Table I) -> force estimator (eqs. 5-9)
+-> admittance (eqs. 10-15) -> height controller (eqs. 16-17). With the
+admittance switched off it is DIABLO's baseline height controller, which
+holds the nominal leg length; the estimator and detector still run, so both
+controllers log the same signals.
+
+Off the ground (as detected), the admittance is reset and the height
+controller gets the nominal reference, as the paper prescribes; the
+estimate is not updated. A NaN or infinite sensor value never reaches the
+output: the detector and estimator hold their last state, and the height
+controller its last torques (see their modules). The wheel acceleration a_z of eq. (4) needs the
+joint accelerations, taken as backward differences of the joint velocities
+(the detector's low-pass filters the result).
+
+The controller sees only what DIABLO measures: joint angles, velocities and
+torques, and the head IMU. It returns the leg-length torques; the balance
+controller adds its own hip and wheel torques.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+from .admittance import AdmittanceParameters, DiscreteAdmittance
+from .contact_detection import ContactDetectionParameters, ContactDetector
+from .contact_force_estimator import (
+    ForceEstimatorParameters,
+    LegForceEstimator,
+    analytic_wheel_coupling,
+)
+from .exceptions import ParameterError
+from .height_controller import HeightController, HeightControllerParameters
+from .planar_leg import PlanarLeg
+from .robot_model import RobotModel
+from .validation import require_nonnegative, require_positive
+
+# A step's dt may differ from the admittance's sampling time T by this
+# fraction; eq. (14) is derived for a fixed T.
+SAMPLING_TIME_TOLERANCE = 0.01
+
+
+@dataclass(slots=True)
+class LegSensors:
+    """One leg's encoders and torque sensors, in the paper's convention."""
+
+    hip_angle: float  # q1 [rad]
+    knee_angle: float  # q2 [rad]
+    hip_velocity: float  # [rad/s]
+    knee_velocity: float  # [rad/s]
+    hip_torque: float  # [N m]
+    knee_torque: float  # [N m]
+    wheel_torque: float  # [N m] about the URDF wheel axis
+
+
+@dataclass(slots=True)
+class ImuReading:
+    """The head IMU, as the estimator and detector use it."""
+
+    vertical_specific_force: float  # [m/s^2] accelerometer along world z, +g at rest
+    body_x_axis_z: float = 0.0  # [-] world-z component of the body x axis
+    body_z_axis_z: float = 1.0  # [-] world-z component of the body z axis
+
+
+@dataclass(slots=True)
+class HeadStabilizerObservation:
+    """What the height channel sees at one step."""
+
+    legs: tuple[LegSensors, LegSensors]  # left, right
+    imu: ImuReading
+    leg_length_command: float  # L_d [m], the nominal desired leg length
+    leg_length_command_rate: float = 0.0  # [m/s]
+    leg_length_command_acceleration: float = 0.0  # [m/s^2]
+
+
+@dataclass(slots=True)
+class HeadStabilizerCommand:
+    """Leg-length torques and what produced them, per leg (left, right)."""
+
+    hip_torque: tuple[float, float]  # [N m]
+    knee_torque: tuple[float, float]  # [N m]
+    leg_length_reference: tuple[float, float]  # L'_d [m] given to the height controller
+    contact_force_z: tuple[float, float]  # F_z of eq. (9) [N]
+    support_force_z: tuple[float, float]  # ground support through the leg [N]
+    on_ground: tuple[bool, bool]
+    estimate_valid: tuple[bool, bool]
+    wheel_acceleration_z: tuple[float, float]  # a_z of eq. (4) [m/s^2]
+
+
+@dataclass(frozen=True)
+class HeadStabilizerParameters:
+    """Every parameter of the height channel, in one place."""
+
+    estimator: ForceEstimatorParameters
+    height: HeightControllerParameters
+    admittance: AdmittanceParameters = field(default_factory=AdmittanceParameters)
+    contact: ContactDetectionParameters = field(default_factory=ContactDetectionParameters)
+    admittance_enabled: bool = True  # False: DIABLO's baseline
+    admittance_delay: float = 0.0  # [s] after reset() the admittance waits this long
+
+    def __post_init__(self) -> None:
+        require_nonnegative("admittance_delay", self.admittance_delay)
+
+    @classmethod
+    def for_robot(cls, robot: RobotModel, **overrides: object) -> "HeadStabilizerParameters":
+        """Defaults read off a robot model; keyword arguments replace fields.
+
+        - eq. (9)'s m: the head link's mass m_H (the paper's "mass of the robot
+          head"), 0.77 of the 15.4 kg the legs carry for the shipped robot;
+        - k1, k2: the analytic projection of the wheel motor's reaction;
+        - eq. (16)-(17) masses: half the mass the legs carry, per leg;
+        - torque limits from the URDF; the admittance keeps L' in the
+          leg-length range of the knee limits.
+        """
+        params = robot.parameters
+        k1, k2 = analytic_wheel_coupling(robot)
+        leg = robot.planar_leg
+        per_leg = 0.5 * params.supported_mass
+        defaults: dict[str, object] = {
+            "estimator": ForceEstimatorParameters(mass=params.head_mass, k1=k1, k2=k2),
+            "height": HeightControllerParameters(
+                feedforward_mass=per_leg,
+                gravity_compensation_mass=per_leg,
+                hip_effort_limit=params.hip_effort_limit,
+                knee_effort_limit=params.knee_effort_limit,
+                gravity=params.gravity,
+            ),
+            "admittance": AdmittanceParameters(
+                min_leg_length=leg.leg_length(params.knee_upper),
+                max_leg_length=leg.leg_length(params.knee_lower),
+            ),
+            "contact": ContactDetectionParameters(gravity=params.gravity),
+        }
+        defaults.update(overrides)
+        return cls(**defaults)  # type: ignore[arg-type]
+
+
+class _LegChannel:
+    """Detector, estimator, admittance and height controller of one leg."""
+
+    __slots__ = ("admittance", "detector", "estimator", "height", "previous_velocity")
+
+    def __init__(self, leg: PlanarLeg, params: HeadStabilizerParameters) -> None:
+        self.detector = ContactDetector(params.contact)
+        self.estimator = LegForceEstimator(leg, params.estimator)
+        self.admittance = DiscreteAdmittance(params.admittance)
+        self.height = HeightController(leg, params.height)
+        self.previous_velocity: tuple[float, float] | None = None
+
+    def reset(self) -> None:
+        self.detector.reset()
+        self.estimator.reset()
+        self.admittance.reset()
+        self.height.reset()
+        self.previous_velocity = None
+
+
+class HeadStabilizer:
+    """Contact detection -> estimator -> admittance -> height controller."""
+
+    def __init__(self, leg: PlanarLeg, parameters: HeadStabilizerParameters) -> None:
+        self.leg = leg
+        self.parameters = parameters
+        self._channels = (_LegChannel(leg, parameters), _LegChannel(leg, parameters))
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the initial state: on the ground, no adjustment, clock at 0."""
+        for channel in self._channels:
+            channel.reset()
+        self.time = 0.0  # [s] since reset
+
+    def step(self, observation: HeadStabilizerObservation, dt: float) -> HeadStabilizerCommand:
+        """One control period of ``dt`` [s] (the admittance's T, within 1%)."""
+        period = self.parameters.admittance.sampling_time
+        if not abs(dt - period) <= SAMPLING_TIME_TOLERANCE * period:
+            raise ParameterError(
+                f"dt = {dt!r} s differs from the admittance sampling time T = {period} s; "
+                f"allowed within {SAMPLING_TIME_TOLERANCE:.0%}"
+            )
+        require_positive("dt", dt)
+        command_length = observation.leg_length_command
+        if not math.isfinite(
+            command_length
+            + observation.leg_length_command_rate
+            + observation.leg_length_command_acceleration
+        ):
+            raise ParameterError(
+                f"leg length command must be finite, got {command_length!r} m, "
+                f"{observation.leg_length_command_rate!r} m/s, "
+                f"{observation.leg_length_command_acceleration!r} m/s^2"
+            )
+        self.time += dt
+        params = self.parameters
+        admittance_active = params.admittance_enabled and self.time > params.admittance_delay
+        imu = observation.imu
+        leg = self.leg
+        results = []
+        for channel, sensors in zip(self._channels, observation.legs, strict=True):
+            q1, q2 = sensors.hip_angle, sensors.knee_angle
+            dq1, dq2 = sensors.hip_velocity, sensors.knee_velocity
+            previous = channel.previous_velocity
+            if previous is None:
+                ddq1 = ddq2 = 0.0
+            else:
+                ddq1 = (dq1 - previous[0]) / dt
+                ddq2 = (dq2 - previous[1]) / dt
+            channel.previous_velocity = (dq1, dq2)
+            a_z = leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)[1]
+            on_ground = channel.detector.step(imu.vertical_specific_force, a_z, dt)
+            estimator = channel.estimator
+            admittance = channel.admittance
+            if on_ground:
+                estimator.step(
+                    q1,
+                    q2,
+                    sensors.hip_torque,
+                    sensors.knee_torque,
+                    sensors.wheel_torque,
+                    imu.body_x_axis_z,
+                    imu.body_z_axis_z,
+                    imu.vertical_specific_force,
+                )
+            if on_ground and admittance_active:
+                reference = admittance.step(estimator.contact_force_z, command_length)
+                rate = observation.leg_length_command_rate + admittance.rate
+                acceleration = observation.leg_length_command_acceleration + admittance.acceleration
+            else:
+                admittance.reset()
+                reference = command_length
+                rate = observation.leg_length_command_rate
+                acceleration = observation.leg_length_command_acceleration
+            torques = channel.height.step(q1, q2, dq1, dq2, reference, rate, acceleration)
+            results.append(
+                (
+                    torques,
+                    reference,
+                    estimator.contact_force_z,
+                    estimator.support_force_z,
+                    on_ground,
+                    on_ground and estimator.valid,
+                    a_z if math.isfinite(a_z) else 0.0,
+                )
+            )
+        left, right = results
+        return HeadStabilizerCommand(
+            hip_torque=(left[0][0], right[0][0]),
+            knee_torque=(left[0][1], right[0][1]),
+            leg_length_reference=(left[1], right[1]),
+            contact_force_z=(left[2], right[2]),
+            support_force_z=(left[3], right[3]),
+            on_ground=(left[4], right[4]),
+            estimate_valid=(left[5], right[5]),
+            wheel_acceleration_z=(left[6], right[6]),
+        )
