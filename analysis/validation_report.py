@@ -4,6 +4,7 @@ from tabulate import tabulate
 
 from wbr_dyn.leg_validation import LegValidationResult, LegValidationTolerances
 from wbr_dyn.robot_model import RobotModel
+from wbr_dyn.static_stance import StaticForceComparison
 
 
 def model_summary(robot: RobotModel) -> str:
@@ -55,3 +56,41 @@ def validation_table(
     ]
     headers = ("leg", "planar model vs Pinocchio", "unit", "max error", "tolerance", "result")
     return tabulate(rows, headers=headers, tablefmt="simple")
+
+
+def static_force_table(rows: list[StaticForceComparison]) -> str:
+    """The planar estimate against Pinocchio's static contact force, per stance."""
+    table = [
+        (
+            f"{row.leg_length:.2f}",
+            f"{row.horizontal_push:g}",
+            f"{round(row.wheel_torque, 3) + 0.0:.3f}",
+            f"{row.contact_force_z:.2f}",
+            f"{row.through_leg_force_z:.2f}",
+            f"{row.estimate_z:.2f}",
+            f"{row.error:+.3f}",
+            f"{row.uncoupled_error:+.3f}",
+            f"{row.tolerance:.1f}",
+            "pass" if row.passed else "FAIL",
+        )
+        for row in rows
+    ]
+    headers = (
+        "leg [m]",
+        "push [N]",
+        "tau_wheel [N m]",
+        "contact F_z [N]",
+        "through leg [N]",
+        "estimate [N]",
+        "error [N]",
+        "error k=0 [N]",
+        "tolerance [N]",
+        "result",
+    )
+    return tabulate(
+        table,
+        headers=headers,
+        tablefmt="simple",
+        disable_numparse=True,
+        colalign=("right",) * (len(headers) - 1) + ("left",),
+    )

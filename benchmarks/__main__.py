@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from . import bench_planar_leg
+from . import bench_head_stabilizer, bench_planar_leg
 
-BENCHMARKS = {"planar_leg": bench_planar_leg.run}
+BENCHMARKS = {"head_stabilizer": bench_head_stabilizer.run, "planar_leg": bench_planar_leg.run}
 
 
 def main() -> None:

@@ -23,7 +23,8 @@ def test_validate_passes_on_the_shipped_urdf():
     result = run("validate", "--samples", "50")
     assert result.exit_code == 0, result.output
     assert "nq / nv" in result.output and "15 / 12" in result.output
-    assert sum(line.rstrip().endswith(" pass") for line in result.output.splitlines()) == 10
+    # Five kinematic checks per leg, then ten static stances.
+    assert sum(line.rstrip().endswith(" pass") for line in result.output.splitlines()) == 20
     assert "all checks passed" in result.output
 
 

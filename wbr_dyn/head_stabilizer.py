@@ -206,7 +206,10 @@ class HeadStabilizer:
                 ddq1 = (dq1 - previous[0]) / dt
                 ddq2 = (dq2 - previous[1]) / dt
             channel.previous_velocity = (dq1, dq2)
-            a_z = leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)[1]
+            if math.isfinite(q1 + q2 + dq1 + dq2 + ddq1 + ddq2):
+                a_z = leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)[1]
+            else:
+                a_z = math.nan  # the detector ignores the sample
             on_ground = channel.detector.step(imu.vertical_specific_force, a_z, dt)
             estimator = channel.estimator
             admittance = channel.admittance

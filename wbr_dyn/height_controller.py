@@ -82,6 +82,11 @@ class HeightController:
         acceleration_desired: float = 0.0,
     ) -> tuple[float, float]:
         """(tau_hip, tau_knee) [N m] tracking L_d [m], Ld_d [m/s], Ldd_d [m/s^2]."""
+        # One isfinite on the sum: NaN and inf propagate through addition.
+        if not math.isfinite(
+            q1 + q2 + dq1 + dq2 + length_desired + rate_desired + acceleration_desired
+        ):
+            return self.last_torques
         params = self.parameters
         leg = self._leg
         length = leg.leg_length(q2)
@@ -92,8 +97,6 @@ class HeightController:
             + params.damping * (rate_desired - rate)
             + params.gravity_compensation_mass * params.gravity
         )
-        if not math.isfinite(force + q1):
-            return self.last_torques
         self.leg_force = force  # [N] dF + m_g g, along u
         x, z = leg.wheel_position(q1, q2)
         scale = force / length if length > 0.0 else 0.0

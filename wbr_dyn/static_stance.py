@@ -20,6 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .contact_force_estimator import (
+    ForceEstimatorParameters,
+    LegForceEstimator,
+    analytic_wheel_coupling,
+)
 from .exceptions import ParameterError
 from .robot_model import RobotModel
 from .urdf_structure import LEG_SIDES
@@ -141,3 +146,83 @@ def _solve_forces(
     if not math.isfinite(residual):
         raise ParameterError(f"static stance solve failed at leg_length {leg_length} m")
     return StaticStance(leg_length, leg_angle, q, joint_torques, contact_forces, residual)
+
+
+@dataclass(frozen=True)
+class StaticForceComparison:
+    """The planar estimate (eqs. 5-9) against the full model, one stance, left leg."""
+
+    leg_length: float  # [m]
+    horizontal_push: float  # [N]
+    wheel_torque: float  # [N m]
+    contact_force_z: float  # [N] ground on wheel, full model
+    through_leg_force_z: float  # [N] contact force minus the wheel's weight
+    estimate_z: float  # [N] support through the leg, k1 = k2 analytic
+    estimate_uncoupled_z: float  # [N] the same with k1 = k2 = 0
+    tolerance: float  # [N] the leg links' weight
+
+    @property
+    def error(self) -> float:
+        """Estimate minus the force through the leg [N] (k analytic)."""
+        return self.estimate_z - self.through_leg_force_z
+
+    @property
+    def uncoupled_error(self) -> float:
+        """The same with k1 = k2 = 0 [N]."""
+        return self.estimate_uncoupled_z - self.through_leg_force_z
+
+    @property
+    def passed(self) -> bool:
+        return abs(self.error) <= self.tolerance
+
+
+def compare_static_estimates(
+    robot: RobotModel,
+    leg_lengths: tuple[float, ...] = (0.10, 0.14, 0.18, 0.22, 0.26),
+    pushes: tuple[float, ...] = (0.0, 30.0),
+) -> list[StaticForceComparison]:
+    """Estimate vs full-model contact force on flat ground, per stance.
+
+    The planar, massless leg sees the contact force minus the wheel's weight;
+    what it misses beyond that is the leg links' own weight, which is the
+    tolerance.
+    """
+    params = robot.parameters
+    k_analytic = analytic_wheel_coupling(robot)
+    rows = []
+    for leg_length in leg_lengths:
+        for push in pushes:
+            stance = balanced_stance(robot, leg_length, horizontal_push=push)
+            rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
+            q1, q2 = robot.leg_configuration(stance.q, "left")
+            tau_hip, tau_knee, tau_wheel = stance.joint_torques["left"]
+            estimates = []
+            for k1, k2 in (k_analytic, (0.0, 0.0)):
+                estimator = LegForceEstimator(
+                    robot.planar_leg, ForceEstimatorParameters(mass=params.head_mass, k1=k1, k2=k2)
+                )
+                estimator.step(
+                    q1,
+                    q2,
+                    tau_hip,
+                    tau_knee,
+                    tau_wheel,
+                    rotation[2, 0],
+                    rotation[2, 2],
+                    params.gravity,
+                )
+                estimates.append(estimator.support_force_z)
+            contact = float(stance.contact_forces["left"][2])
+            rows.append(
+                StaticForceComparison(
+                    leg_length=leg_length,
+                    horizontal_push=push,
+                    wheel_torque=tau_wheel,
+                    contact_force_z=contact,
+                    through_leg_force_z=contact - params.wheel_mass * params.gravity,
+                    estimate_z=estimates[0],
+                    estimate_uncoupled_z=estimates[1],
+                    tolerance=params.leg_mass * params.gravity,
+                )
+            )
+    return rows

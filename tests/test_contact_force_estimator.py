@@ -1,0 +1,173 @@
+"""Eqs. (5)-(9): recovery of known forces, k1/k2, signs, singular and bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wbr_dyn import ParameterError, PlanarLeg, load_robot_model
+from wbr_dyn.contact_force_estimator import (
+    ForceEstimatorParameters,
+    LegForceEstimator,
+    analytic_wheel_coupling,
+)
+from wbr_dyn.static_stance import balanced_stance
+
+LEG = PlanarLeg(0.14)
+G = 9.81
+
+
+def estimator(mass=10.0, k1=0.0, k2=0.0, **kwargs):
+    return LegForceEstimator(LEG, ForceEstimatorParameters(mass=mass, k1=k1, k2=k2, **kwargs))
+
+
+def random_cases(count, seed=0):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        q1 = rng.uniform(-2.0, 2.0)
+        q2 = rng.uniform(0.3, 2.7)
+        force = rng.uniform(-300.0, 300.0, 2)
+        yield q1, q2, force
+
+
+@pytest.mark.parametrize(("q1", "q2", "force"), list(random_cases(100)))
+def test_known_force_is_recovered(q1, q2, force):
+    """tau = J^T F for a force F the leg exerts: the estimator returns F to 1e-9."""
+    tau = LEG.jacobian_matrix(q1, q2).T @ force
+    est = estimator()
+    f_z = est.step(q1, q2, tau[0], tau[1], 0.0, 0.0, 1.0, 0.0)
+    assert est.valid
+    assert (est.axle_force_x, est.axle_force_z) == pytest.approx(tuple(force), abs=1e-9)
+    assert f_z == pytest.approx(force[1], abs=1e-9)
+    assert est.support_force_z == pytest.approx(-force[1], abs=1e-9)
+
+
+@pytest.mark.parametrize(("q1", "q2", "force"), list(random_cases(20, seed=1)))
+def test_k1_k2_enter_as_eq_6(q1, q2, force):
+    tau_hip, tau_knee, tau_wheel, k1, k2 = *force, 7.0, 0.37, -1.9
+    with_wheel = estimator(k1=k1, k2=k2)
+    folded_in = estimator()
+    a = with_wheel.step(q1, q2, tau_hip, tau_knee, tau_wheel, 0.0, 1.0, G)
+    b = folded_in.step(
+        q1, q2, tau_hip + k1 * tau_wheel, tau_knee + k2 * tau_wheel, 0.0, 0.0, 1.0, G
+    )
+    assert a == b
+    assert with_wheel.axle_force_x == folded_in.axle_force_x
+
+
+def test_vertical_is_taken_through_the_body_orientation():
+    pitch = 0.3  # the body x axis points down by 0.3 rad: R_zx = -sin, R_zz = cos
+    q1, q2 = -0.7, 1.4
+    force = np.array([12.0, -80.0])
+    tau = LEG.jacobian_matrix(q1, q2).T @ force
+    est = estimator()
+    est.step(q1, q2, *tau, 0.0, -math.sin(pitch), math.cos(pitch), 0.0)
+    vertical = -math.sin(pitch) * force[0] + math.cos(pitch) * force[1]
+    assert est.support_force_z == pytest.approx(-vertical, abs=1e-9)
+
+
+def test_static_load_cancels_when_m_is_the_carried_mass():
+    """Newton for the head: a leg holding m/2 at rest gives F_z = 0."""
+    mass = 15.0
+    q1, q2 = LEG.inverse_kinematics(0.2, 0.05)
+    x, z = LEG.wheel_position(q1, q2)
+    # The leg pushes the axle down with the weight it carries (force along the leg
+    # has no hip torque, so the vertical load needs the small hip torque too).
+    tau = LEG.jacobian_matrix(q1, q2).T @ np.array([0.0, -0.5 * mass * G])
+    est = estimator(mass=mass)
+    assert est.step(q1, q2, *tau, 0.0, 0.0, 1.0, G) == pytest.approx(0.0, abs=1e-9)
+    lighter = estimator(mass=0.77 * mass)
+    assert lighter.step(q1, q2, *tau, 0.0, 0.0, 1.0, G) == pytest.approx(-0.23 * 0.5 * mass * G)
+
+
+@pytest.mark.parametrize("q2", [0.0, 0.01, math.pi, -math.pi + 0.01])
+def test_singular_leg_holds_the_last_valid_estimate(q2):
+    est = estimator()
+    first = est.step(-0.5, 1.2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
+    assert est.valid
+    assert est.step(0.0, q2, 3.0, -10.0, 0.0, 0.0, 1.0, G) == first
+    assert not est.valid
+
+
+@pytest.mark.parametrize("position", range(8))
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_input_holds_the_last_valid_estimate(position, bad):
+    inputs = [-0.5, 1.2, 3.0, -10.0, 1.0, 0.0, 1.0, G]
+    est = estimator(k1=1.0, k2=1.0)
+    first = est.step(*inputs)
+    inputs[position] = bad
+    held = est.step(*inputs)
+    assert held == first and math.isfinite(held)
+    assert not est.valid
+
+
+def test_first_sample_invalid_returns_zero():
+    est = estimator()
+    assert est.step(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, G) == 0.0
+    assert not est.valid
+
+
+def test_output_is_clipped():
+    est = estimator(max_force=100.0)
+    q1, q2 = -0.3, 0.06  # nearly straight: large force from modest torques
+    assert est.step(q1, q2, 0.0, 50.0, 0.0, 0.0, 1.0, 0.0) in (-100.0, 100.0)
+    assert abs(est.support_force_z) == 100.0
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"mass": -1.0},
+        {"mass": 0.0},
+        {"mass": math.nan},
+        {"k1": math.nan},
+        {"min_singularity_measure": 0.0},
+    ],
+)
+def test_bad_parameters_are_rejected(kwargs):
+    with pytest.raises(ParameterError):
+        ForceEstimatorParameters(**{"mass": 10.0, **kwargs})
+
+
+def test_analytic_coupling_follows_the_wheel_axis(robot, modified_urdf):
+    assert analytic_wheel_coupling(robot) == (1.0, 1.0)
+    flipped = load_robot_model(modified_urdf(('<axis xyz="0 1 0"/>', '<axis xyz="0 -1 0"/>')))
+    assert analytic_wheel_coupling(flipped) == (-1.0, -1.0)
+
+
+# Full rigid-body model: the robot balanced on flat ground, solved with Pinocchio.
+LEG_LENGTHS = [0.10, 0.14, 0.18, 0.22, 0.26]
+PUSHES = [0.0, 30.0, -30.0]
+
+
+@pytest.mark.parametrize("leg_length", LEG_LENGTHS)
+@pytest.mark.parametrize("push", PUSHES)
+def test_estimate_against_full_model_static_stance(robot, leg_length, push):
+    """The planar estimate sees the contact force minus the wheel's weight.
+
+    Tolerance: the weight of the leg links (thigh and shank), the most a
+    massless-leg model can miss of a static load. The wheel coupling k1 = k2 = 1
+    must beat k1 = k2 = 0 whenever the wheel carries torque.
+    """
+    params = robot.parameters
+    stance = balanced_stance(robot, leg_length, horizontal_push=push)
+    assert stance.residual < 1e-9
+    total_normal = sum(force[2] for force in stance.contact_forces.values())
+    assert total_normal == pytest.approx(params.total_mass * params.gravity, rel=1e-9)
+    tolerance = params.leg_mass * params.gravity
+    for side, (tau_hip, tau_knee, tau_wheel) in stance.joint_torques.items():
+        q1, q2 = robot.leg_configuration(stance.q, side)
+        truth = stance.contact_forces[side]
+        through_leg = truth[2] - params.wheel_mass * params.gravity
+        errors = {}
+        for k in (0.0, 1.0):
+            est = LegForceEstimator(
+                robot.planar_leg, ForceEstimatorParameters(mass=params.head_mass, k1=k, k2=k)
+            )
+            est.step(q1, q2, tau_hip, tau_knee, tau_wheel, 0.0, 1.0, params.gravity)
+            errors[k] = (est.support_force_z - through_leg, est.axle_force_x + truth[0])
+        assert abs(errors[1.0][0]) < tolerance
+        assert abs(errors[1.0][1]) < tolerance
+        if push:
+            assert abs(tau_wheel) > 0.5
+            assert np.hypot(*errors[1.0]) < np.hypot(*errors[0.0])

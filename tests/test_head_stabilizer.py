@@ -1,0 +1,141 @@
+"""The whole height channel: baseline, admittance, off-ground, bad input."""
+
+import dataclasses
+import math
+
+import pytest
+
+from wbr_dyn import ParameterError
+from wbr_dyn.head_stabilizer import (
+    HeadStabilizer,
+    HeadStabilizerObservation,
+    HeadStabilizerParameters,
+    ImuReading,
+    LegSensors,
+)
+from wbr_dyn.height_controller import HeightController
+
+DT = 0.001
+NOMINAL = 0.2
+
+
+def observation(robot, specific_force=9.81, knee_torque=-8.0, hip_angle_offset=0.0):
+    q1, q2 = robot.planar_leg.inverse_kinematics(0.195, 0.02)
+    sensors = LegSensors(q1 + hip_angle_offset, q2, 0.0, 0.0, -1.2, knee_torque, 0.3)
+    return HeadStabilizerObservation(
+        (sensors, dataclasses.replace(sensors)), ImuReading(specific_force), NOMINAL
+    )
+
+
+def make(robot, **overrides):
+    return HeadStabilizer(robot.planar_leg, HeadStabilizerParameters.for_robot(robot, **overrides))
+
+
+def test_defaults_read_off_the_robot(robot):
+    params = HeadStabilizerParameters.for_robot(robot)
+    assert params.estimator.mass == robot.parameters.head_mass
+    assert (params.estimator.k1, params.estimator.k2) == (1.0, 1.0)
+    assert params.height.gravity_compensation_mass == pytest.approx(
+        robot.parameters.supported_mass / 2
+    )
+    leg = robot.planar_leg
+    assert params.admittance.max_leg_length == pytest.approx(
+        leg.leg_length(robot.parameters.knee_lower)
+    )
+
+
+def test_baseline_holds_the_nominal_reference_and_equals_the_height_controller(robot):
+    baseline = make(robot, admittance_enabled=False)
+    reference = HeightController(robot.planar_leg, HeadStabilizerParameters.for_robot(robot).height)
+    obs = observation(robot)
+    for _ in range(50):
+        command = baseline.step(obs, DT)
+    sensors = obs.legs[0]
+    expected = reference.step(sensors.hip_angle, sensors.knee_angle, 0.0, 0.0, NOMINAL)
+    assert command.leg_length_reference == (NOMINAL, NOMINAL)
+    assert (command.hip_torque[0], command.knee_torque[0]) == expected
+    # The estimator runs for the baseline too, so both log the same signals.
+    assert all(command.estimate_valid) and command.contact_force_z[0] != 0.0
+
+
+def test_admittance_moves_the_reference_by_the_estimated_force(robot):
+    stabilizer = make(robot)
+    for _ in range(3000):
+        command = stabilizer.step(observation(robot), DT)
+    params = stabilizer.parameters.admittance
+    expected = NOMINAL + params.gain * command.contact_force_z[0] / params.stiffness
+    assert command.leg_length_reference[0] == pytest.approx(expected, rel=1e-6)
+
+
+def test_admittance_waits_for_its_delay(robot):
+    stabilizer = make(robot, admittance_delay=0.1)
+    references = [
+        stabilizer.step(observation(robot), DT).leg_length_reference[0] for _ in range(200)
+    ]
+    assert references[:99] == [NOMINAL] * 99
+    assert references[-1] != NOMINAL
+
+
+def test_off_ground_hands_the_nominal_reference_and_resets_the_admittance(robot):
+    stabilizer = make(robot)
+    for _ in range(500):
+        stabilizer.step(observation(robot), DT)
+    assert stabilizer.step(observation(robot), DT).leg_length_reference[0] != NOMINAL
+    falling = observation(robot, specific_force=0.5)  # free fall: zdd < g, a_z = 0
+    commands = [stabilizer.step(falling, DT) for _ in range(100)]
+    assert not any(commands[-1].on_ground)
+    assert commands[-1].leg_length_reference == (NOMINAL, NOMINAL)
+    assert not any(commands[-1].estimate_valid)
+    # Back on the ground the admittance starts again from Delta L = 0: no jump.
+    back = [stabilizer.step(observation(robot), DT) for _ in range(200)]
+    first_on = next(c for c in back if all(c.on_ground))
+    assert abs(first_on.leg_length_reference[0] - NOMINAL) < 1e-5
+
+
+@pytest.mark.parametrize(
+    "field", ["hip_angle", "knee_angle", "knee_velocity", "knee_torque", "wheel_torque"]
+)
+@pytest.mark.parametrize("bad", [math.nan, math.inf])
+def test_non_finite_sensors_never_reach_the_output(robot, field, bad):
+    stabilizer = make(robot)
+    good = [stabilizer.step(observation(robot), DT) for _ in range(20)][-1]
+    obs = observation(robot)
+    setattr(obs.legs[0], field, bad)
+    for _ in range(5):
+        command = stabilizer.step(obs, DT)
+        values = [
+            *command.hip_torque,
+            *command.knee_torque,
+            *command.leg_length_reference,
+            *command.contact_force_z,
+        ]
+        assert all(math.isfinite(v) for v in values)
+    assert abs(command.knee_torque[0] - good.knee_torque[0]) < 5.0
+
+
+def test_non_finite_imu_never_reaches_the_output(robot):
+    stabilizer = make(robot)
+    for _ in range(20):
+        stabilizer.step(observation(robot), DT)
+    command = stabilizer.step(observation(robot, specific_force=math.nan), DT)
+    assert all(math.isfinite(v) for v in (*command.knee_torque, *command.contact_force_z))
+
+
+def test_wrong_dt_is_refused(robot):
+    with pytest.raises(ParameterError, match="sampling time"):
+        make(robot).step(observation(robot), 0.002)
+
+
+def test_non_finite_command_is_refused(robot):
+    obs = observation(robot)
+    obs.leg_length_command = math.nan
+    with pytest.raises(ParameterError, match="leg length command"):
+        make(robot).step(obs, DT)
+
+
+def test_reset_restores_the_initial_behaviour(robot):
+    stabilizer = make(robot)
+    first = [stabilizer.step(observation(robot), DT) for _ in range(30)]
+    stabilizer.reset()
+    again = [stabilizer.step(observation(robot), DT) for _ in range(30)]
+    assert again == first

@@ -1,0 +1,140 @@
+"""The W-SDIP model against scipy, its limits, and the real components."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from wbr_dyn.admittance import AdmittanceParameters
+from wbr_dyn.contact_detection import ContactDetectionParameters
+from wbr_dyn.head_stabilizer import (
+    HeadStabilizer,
+    HeadStabilizerObservation,
+    HeadStabilizerParameters,
+    ImuReading,
+    LegSensors,
+)
+from wbr_dyn.wsdip import WsdipModel, second_order_mode
+
+FREQUENCIES = np.logspace(-1, 2, 40)  # [Hz]
+ADMITTANCE = AdmittanceParameters()
+MODEL = WsdipModel(7.7, 3000.0, 200.0, 7.7, ADMITTANCE, 5.9)
+
+
+def test_state_space_matches_closed_form_transfer_function():
+    numerator, denominator = MODEL.transfer_function()
+    s = 2j * np.pi * FREQUENCIES
+    closed_form = np.polyval(numerator, s) / np.polyval(denominator, s)
+    np.testing.assert_allclose(MODEL.frequency_response(FREQUENCIES), closed_form, rtol=1e-9)
+
+
+# scipy converts each single-input system to a transfer function whose
+# leading numerator coefficients are zero, and warns about it.
+@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
+def test_state_space_matches_scipy_freqresp():
+    """scipy's response of each input column; z_g and zd_g enter as [1, s] Z_g."""
+    a, b, c, d = MODEL.state_space()
+    w = 2 * np.pi * FREQUENCIES
+    _, height = signal.freqresp(signal.StateSpace(a, b[:, [0]], c, d[:, [0]]), w)
+    _, rate = signal.freqresp(signal.StateSpace(a, b[:, [1]], c, d[:, [1]]), w)
+    np.testing.assert_allclose(
+        MODEL.frequency_response(FREQUENCIES), height + 1j * w * rate, rtol=1e-9
+    )
+
+
+def test_baseline_is_a_spring_damper_on_the_terrain():
+    baseline = WsdipModel(7.7, 3000.0, 200.0)
+    _, expected = signal.freqs([200.0, 3000.0], [7.7, 200.0, 3000.0], 2 * np.pi * FREQUENCIES)
+    np.testing.assert_allclose(baseline.frequency_response(FREQUENCIES), expected, rtol=1e-9)
+    omega, zeta = second_order_mode(7.7, 3000.0, 200.0)
+    assert baseline.modes()[0] == pytest.approx((omega, zeta), rel=1e-9)
+
+
+def test_no_acceleration_feedback_gives_the_baseline():
+    """m_e = m: F_z vanishes by Newton's law and the admittance does nothing."""
+    neutral = WsdipModel(7.7, 3000.0, 200.0, 7.7, ADMITTANCE, estimator_mass=7.7)
+    assert neutral.acceleration_feedback == 0.0
+    baseline = WsdipModel(7.7, 3000.0, 200.0)
+    np.testing.assert_allclose(
+        neutral.frequency_response(FREQUENCIES), baseline.frequency_response(FREQUENCIES), rtol=1e-9
+    )
+
+
+def test_unit_gain_at_low_frequency_and_attenuation_at_high():
+    response = np.abs(MODEL.frequency_response(np.array([1e-3, 30.0])))
+    baseline = np.abs(WsdipModel(7.7, 3000.0, 200.0).frequency_response(np.array([30.0])))
+    assert response[0] == pytest.approx(1.0, abs=1e-4)
+    assert response[1] < baseline[0]
+
+
+def test_stiff_height_loop_gives_the_virtual_mass_filter():
+    """With a stiff leg, Z_h/Z_g -> A / (A + c s^2): a virtual suspension mass c."""
+    stiff = WsdipModel(7.7, 1e9, 2e5, 7.7, ADMITTANCE, 5.9)
+    s = 2j * np.pi * FREQUENCIES[:25]
+    a = ADMITTANCE.inertia * s**2 + ADMITTANCE.damping * s + ADMITTANCE.stiffness
+    expected = a / (a + stiff.acceleration_feedback * s**2)
+    np.testing.assert_allclose(stiff.frequency_response(FREQUENCIES[:25]), expected, rtol=1e-3)
+
+
+def _pipeline_parameters(robot):
+    """Defaults, with contact detection that cannot leave the ground.
+
+    The W-SDIP describes the loop on the ground; here the head's 1-3 g swings
+    would trip Table I's bands and reset the admittance.
+    """
+    wide = ContactDetectionParameters(head_acceleration_band=1e3, wheel_acceleration_band=1e3)
+    return HeadStabilizerParameters.for_robot(robot, contact=wide)
+
+
+def _simulate_pipeline(robot, frequency, amplitude=0.005, seconds=6.0, dt=0.001):
+    """A point mass on two vertical massless legs, driven by the real HeadStabilizer.
+
+    Semi-implicit Euler at the control rate; the sensors see the previous
+    step's torques and acceleration, as on a robot. Returns the head's
+    amplitude over the terrain's, over the last two seconds.
+    """
+    stabilizer = HeadStabilizer(robot.planar_leg, _pipeline_parameters(robot))
+    leg = robot.planar_leg
+    mass = robot.parameters.supported_mass
+    gravity = robot.parameters.gravity
+    nominal = 0.2
+    z_head, v_head, acceleration = nominal, 0.0, 0.0
+    torques = [(0.0, 0.0), (0.0, 0.0)]
+    heights = []
+    steps = int(seconds / dt)
+    for k in range(steps):
+        phase = 2 * math.pi * frequency * k * dt
+        z_ground = amplitude * math.sin(phase)
+        v_ground = amplitude * 2 * math.pi * frequency * math.cos(phase)
+        q1, q2 = leg.inverse_kinematics(z_head - z_ground, 0.0)
+        dq2 = (v_head - v_ground) / (-leg.link_length * math.sin(q2 / 2))
+        sensors = tuple(LegSensors(q1, q2, -dq2 / 2, dq2, *torques[i], 0.0) for i in range(2))
+        imu = ImuReading(vertical_specific_force=acceleration + gravity)
+        command = stabilizer.step(HeadStabilizerObservation(sensors, imu, nominal), dt)
+        assert all(command.on_ground)
+        torques = list(zip(command.hip_torque, command.knee_torque, strict=True))
+        # The leg force that these knee torques exert along the vertical leg.
+        leg_force = sum(-tau_knee / (leg.link_length * math.sin(q2 / 2)) for _, tau_knee in torques)
+        acceleration = leg_force / mass - gravity
+        v_head += acceleration * dt
+        z_head += v_head * dt
+        heights.append(z_head)
+    last = np.array(heights[-int(2.0 / dt) :])
+    return (last.max() - last.min()) / 2 / amplitude
+
+
+@pytest.mark.parametrize("frequency", [1.0, 3.0, 8.0])
+def test_real_components_follow_the_wsdip_prediction(robot, frequency):
+    params = _pipeline_parameters(robot)
+    per_leg = 0.5 * robot.parameters.supported_mass
+    model = WsdipModel(
+        per_leg,
+        params.height.stiffness,
+        params.height.damping,
+        params.height.feedforward_mass,
+        params.admittance,
+        0.5 * params.estimator.mass,
+    )
+    predicted = abs(model.frequency_response(np.array([frequency]))[0])
+    assert _simulate_pipeline(robot, frequency) == pytest.approx(predicted, rel=0.02)
