@@ -1,5 +1,6 @@
 """The discrete admittance (eqs. 13-15) against the continuous law (10) in scipy."""
 
+import itertools
 import math
 
 import numpy as np
@@ -121,7 +122,7 @@ def test_saturation_keeps_the_reference_in_range_without_windup():
     # Released, it leaves the limit at once: no integrator wound up behind it.
     released = [admittance.step(0.0, 0.2) for _ in range(5)]
     assert released[0] > 0.15
-    assert all(later >= earlier for earlier, later in zip(released, released[1:], strict=False))
+    assert all(later >= earlier for earlier, later in itertools.pairwise(released))
 
 
 def test_rate_and_acceleration_are_the_backward_differences():

@@ -114,10 +114,10 @@ def test_noisy_lift_is_detected_within_30_ms():
     detector = ContactDetector()
     for _ in range(500):
         assert detector.step(G + rng.normal(0, 1.0), rng.normal(0, 1.0), DT)
-    for step in range(1, 200):
-        if not detector.step(G + 6.0 + rng.normal(0, 1.0), rng.normal(0, 1.0), DT):
-            break
-    assert step * DT <= 0.030
+    steps = 1
+    while detector.step(G + 6.0 + rng.normal(0, 1.0), rng.normal(0, 1.0), DT) and steps < 200:
+        steps += 1
+    assert steps * DT <= 0.030
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])

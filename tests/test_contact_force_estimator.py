@@ -70,9 +70,7 @@ def test_static_load_cancels_when_m_is_the_carried_mass():
     """Newton for the head: a leg holding m/2 at rest gives F_z = 0."""
     mass = 15.0
     q1, q2 = LEG.inverse_kinematics(0.2, 0.05)
-    x, z = LEG.wheel_position(q1, q2)
-    # The leg pushes the axle down with the weight it carries (force along the leg
-    # has no hip torque, so the vertical load needs the small hip torque too).
+    # The leg pushes the axle straight down with the weight it carries.
     tau = LEG.jacobian_matrix(q1, q2).T @ np.array([0.0, -0.5 * mass * G])
     est = estimator(mass=mass)
     assert est.step(q1, q2, *tau, 0.0, 0.0, 1.0, G) == pytest.approx(0.0, abs=1e-9)
