@@ -1,14 +1,20 @@
 """Commands of ``wbr`` that need no simulator."""
 
+import dataclasses
 from pathlib import Path
 
 import click
+import numpy as np
+from tabulate import tabulate
 
+from wbr_dyn.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.leg_validation import LegValidationTolerances, validate_planar_leg
 from wbr_dyn.robot_model import load_robot_model
 from wbr_dyn.static_stance import compare_static_estimates
+from wbr_dyn.wsdip import WsdipModel
 
 from .validation_report import model_summary, static_force_table, validation_table
+from .wsdip_plot import plot_transmissibility
 
 
 @click.command()
@@ -57,3 +63,53 @@ def validate(urdf_path: Path | None, samples: int, seed: int) -> None:
     click.echo("all checks passed" if passed else "some checks FAILED")
     if not passed:
         raise SystemExit(1)
+
+
+@click.command()
+@click.option(
+    "--urdf",
+    "urdf_path",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Robot description (default: the shipped DIABLO URDF).",
+)
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=Path("wsdip_response.png"),
+    show_default=True,
+    help="Where to write the Bode magnitude plot (PNG).",
+)
+def wsdip(urdf_path: Path | None, out: Path) -> None:
+    """The W-SDIP model's terrain-to-head response for the default gains.
+
+    Baseline (height controller alone), the paper's admittance with eq. (9)'s
+    m = the head link's mass, and with m = the mass the legs carry (where
+    Newton's law makes F_z vanish). Prints each model's modes and writes a
+    Bode magnitude plot.
+    """
+    robot = load_robot_model(urdf_path)
+    carried = robot.parameters.supported_mass
+    defaults = HeadStabilizerParameters.for_robot(robot)
+    newton = dataclasses.replace(defaults.estimator, mass=carried)
+    models = {
+        "baseline": WsdipModel.for_stabilizer(
+            dataclasses.replace(defaults, admittance_enabled=False), carried
+        ),
+        f"admittance, m = {defaults.estimator.mass:.2f} kg (head link)": WsdipModel.for_stabilizer(
+            defaults, carried
+        ),
+        f"admittance, m = {carried:.2f} kg (carried mass)": WsdipModel.for_stabilizer(
+            dataclasses.replace(defaults, estimator=newton), carried
+        ),
+    }
+    probe = np.array([0.5, 1.0, 2.0, 5.0, 10.0])
+    rows = []
+    for label, model in models.items():
+        modes = ", ".join(f"{w / (2 * np.pi):.2f} Hz / {z:.2f}" for w, z in model.modes())
+        gains = np.abs(model.frequency_response(probe))
+        rows.append((label, modes, *(f"{g:.3f}" for g in gains)))
+    headers = ("model", "modes (f_n / zeta)", *(f"|H| {f:g} Hz" for f in probe))
+    click.echo(f"per leg: carried mass {carried / 2:.3f} kg")
+    click.echo(tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True))
+    click.echo(f"wrote {plot_transmissibility(models, out)}")

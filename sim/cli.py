@@ -2,7 +2,7 @@
 
 import click
 
-from analysis.cli import validate
+from analysis.cli import validate, wsdip
 from wbr_dyn.exceptions import WbrDynError
 
 
@@ -29,3 +29,4 @@ def main() -> None:
 
 
 main.add_command(validate)
+main.add_command(wsdip)

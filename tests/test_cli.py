@@ -71,3 +71,11 @@ def test_console_script_reports_bad_input_without_traceback(tmp_path):
     assert completed.returncode == 2
     assert completed.stderr.strip() == f"Error: URDF file not found: {tmp_path / 'absent.urdf'}"
     assert completed.stdout == ""
+
+
+def test_wsdip_prints_modes_and_writes_the_plot(tmp_path):
+    out = tmp_path / "figures" / "wsdip.png"
+    result = run("wsdip", "--out", str(out))
+    assert result.exit_code == 0, result.output
+    assert "baseline" in result.output and "carried mass" in result.output
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -24,11 +24,15 @@ frequency (the head follows slow terrain) and falls at high frequency.
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .admittance import AdmittanceParameters
 from .validation import require_finite, require_nonnegative, require_positive
+
+if TYPE_CHECKING:
+    from .head_stabilizer import HeadStabilizerParameters
 
 
 def second_order_mode(mass: float, stiffness: float, damping: float) -> tuple[float, float]:
@@ -55,6 +59,24 @@ class WsdipModel:
         require_nonnegative("leg_damping", self.leg_damping)
         require_nonnegative("feedforward_mass", self.feedforward_mass)
         require_finite("estimator_mass", self.estimator_mass)
+
+    @classmethod
+    def for_stabilizer(
+        cls, parameters: "HeadStabilizerParameters", carried_mass: float
+    ) -> "WsdipModel":
+        """One leg of a robot carrying ``carried_mass`` [kg] with these controller settings.
+
+        The admittance is in the loop when it is enabled in ``parameters``.
+        """
+        height = parameters.height
+        return cls(
+            mass=0.5 * carried_mass,
+            leg_stiffness=height.stiffness,
+            leg_damping=height.damping,
+            feedforward_mass=height.feedforward_mass,
+            admittance=parameters.admittance if parameters.admittance_enabled else None,
+            estimator_mass=0.5 * parameters.estimator.mass,
+        )
 
     @property
     def acceleration_feedback(self) -> float:
@@ -124,5 +146,5 @@ class WsdipModel:
         """
         poles = np.linalg.eigvals(self.state_space()[0])
         kept = [pole for pole in poles if pole.imag >= 0.0]
-        modes = [(abs(pole), -pole.real / abs(pole)) for pole in kept]
+        modes = [(float(abs(pole)), float(-pole.real / abs(pole))) for pole in kept]
         return sorted(modes)
