@@ -63,8 +63,10 @@ def test_admittance_moves_the_reference_by_the_estimated_force(robot):
     for _ in range(3000):
         command = stabilizer.step(observation(robot), DT)
     params = stabilizer.parameters.admittance
-    expected = NOMINAL + params.gain * command.contact_force_z[0] / params.stiffness
-    assert command.leg_length_reference[0] == pytest.approx(expected, rel=1e-6)
+    total = sum(command.contact_force_z)  # one admittance on the pair's F_z
+    expected = NOMINAL + params.gain * total / params.stiffness
+    assert command.leg_length_reference == pytest.approx((expected, expected), rel=1e-6)
+    assert command.length_adjustment == pytest.approx(expected - NOMINAL, rel=1e-6)
 
 
 def test_admittance_waits_for_its_delay(robot):

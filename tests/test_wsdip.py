@@ -19,7 +19,7 @@ from wbr_dyn.wsdip import WsdipModel, second_order_mode
 
 FREQUENCIES = np.logspace(-1, 2, 40)  # [Hz]
 ADMITTANCE = AdmittanceParameters()
-MODEL = WsdipModel(7.7, 3000.0, 200.0, 7.7, ADMITTANCE, 5.9)
+MODEL = WsdipModel(15.4, 6000.0, 400.0, 15.4, ADMITTANCE, 11.9)
 
 
 def test_state_space_matches_closed_form_transfer_function():
@@ -44,18 +44,18 @@ def test_state_space_matches_scipy_freqresp():
 
 
 def test_baseline_is_a_spring_damper_on_the_terrain():
-    baseline = WsdipModel(7.7, 3000.0, 200.0)
-    _, expected = signal.freqs([200.0, 3000.0], [7.7, 200.0, 3000.0], 2 * np.pi * FREQUENCIES)
+    baseline = WsdipModel(15.4, 6000.0, 400.0)
+    _, expected = signal.freqs([400.0, 6000.0], [15.4, 400.0, 6000.0], 2 * np.pi * FREQUENCIES)
     np.testing.assert_allclose(baseline.frequency_response(FREQUENCIES), expected, rtol=1e-9)
-    omega, zeta = second_order_mode(7.7, 3000.0, 200.0)
+    omega, zeta = second_order_mode(15.4, 6000.0, 400.0)
     assert baseline.modes()[0] == pytest.approx((omega, zeta), rel=1e-9)
 
 
 def test_no_acceleration_feedback_gives_the_baseline():
     """m_e = m: F_z vanishes by Newton's law and the admittance does nothing."""
-    neutral = WsdipModel(7.7, 3000.0, 200.0, 7.7, ADMITTANCE, estimator_mass=7.7)
+    neutral = WsdipModel(15.4, 6000.0, 400.0, 15.4, ADMITTANCE, estimator_mass=15.4)
     assert neutral.acceleration_feedback == 0.0
-    baseline = WsdipModel(7.7, 3000.0, 200.0)
+    baseline = WsdipModel(15.4, 6000.0, 400.0)
     np.testing.assert_allclose(
         neutral.frequency_response(FREQUENCIES), baseline.frequency_response(FREQUENCIES), rtol=1e-9
     )
@@ -63,14 +63,14 @@ def test_no_acceleration_feedback_gives_the_baseline():
 
 def test_unit_gain_at_low_frequency_and_attenuation_at_high():
     response = np.abs(MODEL.frequency_response(np.array([1e-3, 30.0])))
-    baseline = np.abs(WsdipModel(7.7, 3000.0, 200.0).frequency_response(np.array([30.0])))
+    baseline = np.abs(WsdipModel(15.4, 6000.0, 400.0).frequency_response(np.array([30.0])))
     assert response[0] == pytest.approx(1.0, abs=1e-4)
     assert response[1] < baseline[0]
 
 
 def test_stiff_height_loop_gives_the_virtual_mass_filter():
     """With a stiff leg, Z_h/Z_g -> A / (A + c s^2): a virtual suspension mass c."""
-    stiff = WsdipModel(7.7, 1e9, 2e5, 7.7, ADMITTANCE, 5.9)
+    stiff = WsdipModel(15.4, 1e9, 2e5, 15.4, ADMITTANCE, 11.9)
     s = 2j * np.pi * FREQUENCIES[:25]
     a = ADMITTANCE.inertia * s**2 + ADMITTANCE.damping * s + ADMITTANCE.stiffness
     expected = a / (a + stiff.acceleration_feedback * s**2)
@@ -127,14 +127,6 @@ def _simulate_pipeline(robot, frequency, amplitude=0.005, seconds=6.0, dt=0.001)
 @pytest.mark.parametrize("frequency", [1.0, 3.0, 8.0])
 def test_real_components_follow_the_wsdip_prediction(robot, frequency):
     params = _pipeline_parameters(robot)
-    per_leg = 0.5 * robot.parameters.supported_mass
-    model = WsdipModel(
-        per_leg,
-        params.height.stiffness,
-        params.height.damping,
-        params.height.feedforward_mass,
-        params.admittance,
-        0.5 * params.estimator.mass,
-    )
+    model = WsdipModel.for_stabilizer(params, robot.parameters.supported_mass)
     predicted = abs(model.frequency_response(np.array([frequency]))[0])
     assert _simulate_pipeline(robot, frequency) == pytest.approx(predicted, rel=0.02)

@@ -35,16 +35,17 @@ from .validation import require_finite, require_interval, require_positive
 class AdmittanceParameters:
     """Gains of eq. (10) and the sampling time of eq. (14).
 
-    Defaults (ours; the paper gives none): static compliance k_ad / K =
-    1 mm/N, natural frequency sqrt(K / M) = 15.8 rad/s (2.5 Hz), damping
-    ratio B / (2 sqrt(K M)) = 0.71. At T = 1 ms the backward-difference step
+    For the whole head (the pair's F_z). Defaults (ours; the paper gives
+    none): static compliance k_ad / K = 0.5 mm/N, natural frequency
+    sqrt(K / M) = 15.8 rad/s (2.5 Hz), damping ratio
+    B / (2 sqrt(K M)) = 0.71. At T = 1 ms the backward-difference step
     response then stays within 0.8% of the continuous one (the error grows
     about as omega T / 2).
     """
 
-    stiffness: float = 1000.0  # K [N/m]
-    damping: float = 90.0  # B [N s/m]
-    inertia: float = 4.0  # M [kg]
+    stiffness: float = 2000.0  # K [N/m]
+    damping: float = 180.0  # B [N s/m]
+    inertia: float = 8.0  # M [kg]
     gain: float = 1.0  # k_ad [-]
     sampling_time: float = 0.001  # T [s]
     min_leg_length: float = 0.08  # [m] L' is kept within these limits

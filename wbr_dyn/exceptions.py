@@ -21,3 +21,11 @@ class ParameterError(WbrDynError, ValueError):
 
 class SingularLegError(WbrDynError, ArithmeticError):
     """The leg Jacobian is too close to singular (straight or folded leg)."""
+
+
+class TerrainError(WbrDynError):
+    """A terrain name or file is unknown or malformed."""
+
+
+class RunLogError(WbrDynError):
+    """A run log is missing, corrupt, foreign, or lacks a channel."""

@@ -1,14 +1,25 @@
 """The paper's height channel as one controller (Fig. 2).
 
-Per leg and step: contact detection (Table I) -> force estimator (eqs. 5-9)
--> admittance (eqs. 10-15) -> height controller (eqs. 16-17). With the
-admittance switched off it is DIABLO's baseline height controller, which
-holds the nominal leg length; the estimator and detector still run, so both
-controllers log the same signals.
+Per step: contact detection (Table I) and force estimation (eqs. 5-9) per
+leg -> one admittance (eqs. 10-15) on the pair's F_z -> the height controller
+(eqs. 16-17) per leg, both legs tracking the nominal length plus the same
+Delta L. With the admittance switched off it is DIABLO's baseline height
+controller, which holds the nominal leg length; the estimator and detector
+still run, so both controllers log the same signals.
 
-Off the ground (as detected), the admittance is reset and the height
-controller gets the nominal reference, as the paper prescribes; the
-estimate is not updated. A NaN or infinite sensor value never reaches the
+**One admittance for the head, not one per leg.** The W-SDIP is one mass on
+the legs, and the head's F_z is the pair's. Per-leg admittances are unstable
+here: eq. (16)'s feedforward m_ff Ldd'_d contains k_ad F_z / M directly, and
+for the difference between the legs (which does not accelerate the head, so
+nothing in F_z cancels it) the leg force feeds back into its own F_z with
+gain one: a loop of gain m_ff k_ad / M per step (1.9 with the defaults),
+which the simulator shows as the legs fighting each other within 20 ms. For
+the common mode the loop gain is m_ff k_ad (1 - m / m_true) / M, well below
+one.
+
+Off the ground (either leg, as detected), the admittance is reset and the
+height controller gets the nominal reference, as the paper prescribes; that
+leg's estimate is not updated. A NaN or infinite sensor value never reaches the
 output: the detector and estimator hold their last state, and the height
 controller its last torques (see their modules). The wheel acceleration a_z of eq. (4) needs the
 joint accelerations, taken as backward differences of the joint velocities
@@ -71,6 +82,7 @@ class HeadStabilizerObservation:
     leg_length_command: float  # L_d [m], the nominal desired leg length
     leg_length_command_rate: float = 0.0  # [m/s]
     leg_length_command_acceleration: float = 0.0  # [m/s^2]
+    leg_length_offset: tuple[float, float] = (0.0, 0.0)  # [m] per leg, e.g. roll levelling
 
 
 @dataclass(slots=True)
@@ -85,6 +97,7 @@ class HeadStabilizerCommand:
     on_ground: tuple[bool, bool]
     estimate_valid: tuple[bool, bool]
     wheel_acceleration_z: tuple[float, float]  # a_z of eq. (4) [m/s^2]
+    length_adjustment: float  # Delta L of eq. (13) [m], common to both legs
 
 
 @dataclass(frozen=True)
@@ -136,21 +149,19 @@ class HeadStabilizerParameters:
 
 
 class _LegChannel:
-    """Detector, estimator, admittance and height controller of one leg."""
+    """Detector, estimator and height controller of one leg."""
 
-    __slots__ = ("admittance", "detector", "estimator", "height", "previous_velocity")
+    __slots__ = ("detector", "estimator", "height", "previous_velocity")
 
     def __init__(self, leg: PlanarLeg, params: HeadStabilizerParameters) -> None:
         self.detector = ContactDetector(params.contact)
         self.estimator = LegForceEstimator(leg, params.estimator)
-        self.admittance = DiscreteAdmittance(params.admittance)
         self.height = HeightController(leg, params.height)
         self.previous_velocity: tuple[float, float] | None = None
 
     def reset(self) -> None:
         self.detector.reset()
         self.estimator.reset()
-        self.admittance.reset()
         self.height.reset()
         self.previous_velocity = None
 
@@ -162,12 +173,14 @@ class HeadStabilizer:
         self.leg = leg
         self.parameters = parameters
         self._channels = (_LegChannel(leg, parameters), _LegChannel(leg, parameters))
+        self.admittance = DiscreteAdmittance(parameters.admittance)
         self.reset()
 
     def reset(self) -> None:
         """Back to the initial state: on the ground, no adjustment, clock at 0."""
         for channel in self._channels:
             channel.reset()
+        self.admittance.reset()
         self.time = 0.0  # [s] since reset
 
     def step(self, observation: HeadStabilizerObservation, dt: float) -> HeadStabilizerCommand:
@@ -182,6 +195,7 @@ class HeadStabilizer:
         command_length = observation.leg_length_command
         if not math.isfinite(
             command_length
+            + sum(observation.leg_length_offset)
             + observation.leg_length_command_rate
             + observation.leg_length_command_acceleration
         ):
@@ -195,7 +209,7 @@ class HeadStabilizer:
         admittance_active = params.admittance_enabled and self.time > params.admittance_delay
         imu = observation.imu
         leg = self.leg
-        results = []
+        sensed = []
         for channel, sensors in zip(self._channels, observation.legs, strict=True):
             q1, q2 = sensors.hip_angle, sensors.knee_angle
             dq1, dq2 = sensors.hip_velocity, sensors.knee_velocity
@@ -212,7 +226,6 @@ class HeadStabilizer:
                 a_z = math.nan  # the detector ignores the sample
             on_ground = channel.detector.step(imu.vertical_specific_force, a_z, dt)
             estimator = channel.estimator
-            admittance = channel.admittance
             if on_ground:
                 estimator.step(
                     q1,
@@ -224,35 +237,46 @@ class HeadStabilizer:
                     imu.body_z_axis_z,
                     imu.vertical_specific_force,
                 )
-            if on_ground and admittance_active:
-                reference = admittance.step(estimator.contact_force_z, command_length)
-                rate = observation.leg_length_command_rate + admittance.rate
-                acceleration = observation.leg_length_command_acceleration + admittance.acceleration
-            else:
-                admittance.reset()
-                reference = command_length
-                rate = observation.leg_length_command_rate
-                acceleration = observation.leg_length_command_acceleration
-            torques = channel.height.step(q1, q2, dq1, dq2, reference, rate, acceleration)
-            results.append(
-                (
-                    torques,
-                    reference,
-                    estimator.contact_force_z,
-                    estimator.support_force_z,
-                    on_ground,
-                    on_ground and estimator.valid,
-                    a_z if math.isfinite(a_z) else 0.0,
-                )
+            sensed.append((on_ground, a_z if math.isfinite(a_z) else 0.0))
+        (left_on, left_az), (right_on, right_az) = sensed
+        left_estimate, right_estimate = (channel.estimator for channel in self._channels)
+        # One admittance for the head: the pair's F_z (each leg's share of m is
+        # m / 2, so the sum is eq. (9) for the whole head), both legs on the ground.
+        admittance = self.admittance
+        total_force = left_estimate.contact_force_z + right_estimate.contact_force_z
+        if left_on and right_on and admittance_active:
+            delta = admittance.step(total_force, command_length) - command_length
+            rate = observation.leg_length_command_rate + admittance.rate
+            acceleration = observation.leg_length_command_acceleration + admittance.acceleration
+        else:
+            admittance.reset()
+            delta = 0.0
+            rate = observation.leg_length_command_rate
+            acceleration = observation.leg_length_command_acceleration
+        results = []
+        for channel, sensors, offset in zip(
+            self._channels, observation.legs, observation.leg_length_offset, strict=True
+        ):
+            reference = command_length + offset + delta
+            torques = channel.height.step(
+                sensors.hip_angle,
+                sensors.knee_angle,
+                sensors.hip_velocity,
+                sensors.knee_velocity,
+                reference,
+                rate,
+                acceleration,
             )
+            results.append((torques, reference))
         left, right = results
         return HeadStabilizerCommand(
             hip_torque=(left[0][0], right[0][0]),
             knee_torque=(left[0][1], right[0][1]),
             leg_length_reference=(left[1], right[1]),
-            contact_force_z=(left[2], right[2]),
-            support_force_z=(left[3], right[3]),
-            on_ground=(left[4], right[4]),
-            estimate_valid=(left[5], right[5]),
-            wheel_acceleration_z=(left[6], right[6]),
+            contact_force_z=(left_estimate.contact_force_z, right_estimate.contact_force_z),
+            support_force_z=(left_estimate.support_force_z, right_estimate.support_force_z),
+            on_ground=(left_on, right_on),
+            estimate_valid=(left_on and left_estimate.valid, right_on and right_estimate.valid),
+            wheel_acceleration_z=(left_az, right_az),
+            length_adjustment=delta,
         )

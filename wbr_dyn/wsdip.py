@@ -1,12 +1,13 @@
 """The wheeled spring-damper inverted pendulum, vertically (Section II-B).
 
-One leg's share of the robot: a point mass m at the hip on a massless leg
-whose length the height controller (eqs. 16-17) holds like a spring kp and
-damper kd, with the wheel following the terrain height z_g rigidly. With the
-admittance (eqs. 10-15) in the loop, the leg's reference moves by Delta L
-driven by the estimated force F_z of eq. (9). For a massless leg F_z is, about
-equilibrium, -(m - m_e) zdd_h with m_e the estimator's mass share: the
-admittance feeds back the head's acceleration with the gain c = k_ad (m - m_e).
+The robot as a point mass m at the hip on massless legs whose length the
+height controller (eqs. 16-17) holds like a spring kp and damper kd (both
+legs together), with the wheels following the terrain height z_g rigidly.
+With the admittance (eqs. 10-15) in the loop, the legs' reference moves by
+Delta L driven by the estimated force F_z of eq. (9). For massless legs F_z
+is, about equilibrium, -(m - m_e) zdd_h with m_e the estimator's mass: the
+admittance feeds back the head's acceleration with the gain
+c = k_ad (m - m_e).
 
 Deviations from equilibrium, state x = [z_h, zd_h, Delta_L, Delta_Ld],
 input u = [z_g, zd_g]:
@@ -46,12 +47,12 @@ def second_order_mode(mass: float, stiffness: float, damping: float) -> tuple[fl
 class WsdipModel:
     """Vertical W-SDIP of one leg, with or without the admittance."""
 
-    mass: float  # m [kg] carried by the leg
-    leg_stiffness: float  # kp [N/m]
+    mass: float  # m [kg] carried by the legs
+    leg_stiffness: float  # kp [N/m] of the legs together
     leg_damping: float  # kd [N s/m]
     feedforward_mass: float = 0.0  # m_ff [kg]
     admittance: AdmittanceParameters | None = None
-    estimator_mass: float = 0.0  # m_e [kg] this leg's share of eq. (9)'s m
+    estimator_mass: float = 0.0  # m_e [kg] of eq. (9)
 
     def __post_init__(self) -> None:
         require_positive("mass", self.mass)
@@ -64,18 +65,19 @@ class WsdipModel:
     def for_stabilizer(
         cls, parameters: "HeadStabilizerParameters", carried_mass: float
     ) -> "WsdipModel":
-        """One leg of a robot carrying ``carried_mass`` [kg] with these controller settings.
+        """The robot carrying ``carried_mass`` [kg] with these controller settings.
 
-        The admittance is in the loop when it is enabled in ``parameters``.
+        Two legs: twice one leg's height gains and feedforward mass. The
+        admittance is in the loop when it is enabled in ``parameters``.
         """
         height = parameters.height
         return cls(
-            mass=0.5 * carried_mass,
-            leg_stiffness=height.stiffness,
-            leg_damping=height.damping,
-            feedforward_mass=height.feedforward_mass,
+            mass=carried_mass,
+            leg_stiffness=2.0 * height.stiffness,
+            leg_damping=2.0 * height.damping,
+            feedforward_mass=2.0 * height.feedforward_mass,
             admittance=parameters.admittance if parameters.admittance_enabled else None,
-            estimator_mass=0.5 * parameters.estimator.mass,
+            estimator_mass=parameters.estimator.mass,
         )
 
     @property

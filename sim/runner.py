@@ -1,0 +1,382 @@
+"""Closed-loop runs: a scenario in, a :class:`~wbr_dyn.run_log.RunLog` out.
+
+A run: the robot starts in its balanced stance at x = 0 (Pinocchio's static
+solution), stands for ``settle_time`` (the admittance waits for it), then
+the speed command ramps up smoothly (a half cosine, peak acceleration
+``acceleration``) and holds until the robot is ``run_out`` past the end of
+the terrain. It ends early as ``fell`` (pitch past ``max_pitch``, or a part
+other than a wheel touching the ground) or ``diverged`` (a non-finite
+state); the log is kept either way. Runs are deterministic for a seed.
+"""
+
+import dataclasses
+import math
+import platform
+import subprocess
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from importlib import metadata as package_metadata
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pybullet as p
+
+from wbr_dyn.diablo_controller import DiabloController, DiabloControllerParameters
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.overrides import apply_overrides
+from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.robot_model import RobotModel, load_robot_model
+from wbr_dyn.run_log import RunLog
+from wbr_dyn.static_stance import balanced_stance
+from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain_file import load_terrain
+from wbr_dyn.validation import require_nonnegative, require_positive
+
+from .sensors import SensorParameters, Sensors
+from .world import World, WorldParameters, create_world
+
+
+@dataclass(frozen=True)
+class ScenarioParameters:
+    """What the run asks of the robot."""
+
+    speed: float = 0.5  # [m/s] commanded forward speed
+    leg_length: float = 0.2  # [m] nominal desired leg length
+    settle_time: float = 1.0  # [s] standing before the drive
+    acceleration: float = 0.5  # [m/s^2] peak of the speed ramp
+    run_out: float = 0.5  # [m] driven past the terrain's end
+    duration: float = 0.0  # [s] 0: until the run-out is reached
+    max_pitch: float = 1.0  # [rad] past it the robot has fallen
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if (
+            not (isinstance(self.speed, float | int) and math.isfinite(self.speed))
+            or not 0.0 <= self.speed <= 1.6
+        ):
+            raise ParameterError(
+                f"speed must be within [0, 1.6] m/s (DIABLO's range), got {self.speed!r}"
+            )
+        require_positive("leg_length", self.leg_length)
+        require_nonnegative("settle_time", self.settle_time)
+        require_positive("acceleration", self.acceleration)
+        require_nonnegative("run_out", self.run_out)
+        require_nonnegative("duration", self.duration)
+        require_positive("max_pitch", self.max_pitch)
+
+    def ramp_time(self) -> float:
+        """[s] of the half-cosine ramp to ``speed``."""
+        return math.pi * self.speed / (2.0 * self.acceleration)
+
+    def speed_command(self, time: float) -> float:
+        """[m/s] at ``time`` [s] from the start."""
+        ramp = self.ramp_time()
+        t = time - self.settle_time
+        if t <= 0.0 or self.speed == 0.0:
+            return 0.0
+        if t >= ramp:
+            return self.speed
+        return 0.5 * self.speed * (1.0 - math.cos(math.pi * t / ramp))
+
+    def duration_for(self, terrain: Terrain) -> float:
+        """[s] the run lasts on ``terrain``."""
+        if self.duration > 0.0:
+            return self.duration
+        if self.speed == 0.0:
+            return self.settle_time + 10.0
+        distance = terrain.length + self.run_out
+        ramp = self.ramp_time()
+        ramp_distance = 0.5 * self.speed * ramp
+        return self.settle_time + ramp + max(distance - ramp_distance, 0.0) / self.speed
+
+
+@dataclass(frozen=True)
+class RunParameters:
+    """Every parameter of a run, in one tree (``--set`` names its fields)."""
+
+    controller: DiabloControllerParameters
+    scenario: ScenarioParameters = field(default_factory=ScenarioParameters)
+    world: WorldParameters = field(default_factory=WorldParameters)
+    sensors: SensorParameters = field(default_factory=SensorParameters)
+
+    @classmethod
+    def defaults(cls, robot: RobotModel, controller: str = "baseline") -> "RunParameters":
+        base = DiabloControllerParameters.for_robot(robot, controller)
+        return cls(controller=base)
+
+
+# Channels of the log, with their width (1 = a plain series).
+CHANNELS = {
+    "time": 1,
+    "speed_command": 1,
+    "head_position": 3,  # world, body frame origin [m]
+    "head_velocity": 3,  # world [m/s]
+    "head_orientation": 4,  # (x, y, z, w)
+    "head_angular_velocity": 3,  # world [rad/s]
+    "pitch": 1,  # [rad] about +y
+    "lean": 1,  # [rad] the WIP's theta, as the controller estimates it
+    "speed": 1,  # [m/s] wheel odometry
+    "leg_length_command": 2,  # [m] nominal + roll offset, per leg
+    "leg_length_reference": 2,  # [m] given to the height controller (admittance-adjusted)
+    "leg_length": 2,  # [m] actual, from the true joint angles
+    "contact_force_estimate": 2,  # F_z of eq. (9) [N]
+    "support_force_estimate": 2,  # ground support through the leg [N]
+    "contact_force_true": 2,  # PyBullet's wheel-ground normal force [N]
+    "contact_estimated": 2,  # 1 on the ground, as detected
+    "contact_true": 2,  # 1 when PyBullet reports wheel-ground contact
+    "joint_positions": 6,  # URDF order and signs, true
+    "joint_velocities": 6,
+    "joint_torques": 6,  # applied [N m]
+    "wheel_position": 6,  # world position of each wheel centre (left xyz, right xyz)
+    "terrain_height": 2,  # under each wheel centre [m]
+}
+
+
+def _git_revision() -> str:
+    try:
+        return subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=5,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def _versions() -> dict[str, str]:
+    versions = {"python": platform.python_version()}
+    for name in ("wbr-dyn", "pin", "pybullet", "numpy"):
+        try:
+            versions[name] = package_metadata.version(name)
+        except package_metadata.PackageNotFoundError:
+            versions[name] = "unknown"
+    return versions
+
+
+class Simulation:
+    """One world, one controller, stepped at the control rate."""
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        terrain: Terrain,
+        params: RunParameters,
+        gui: bool = False,
+    ) -> None:
+        self.robot = robot
+        self.terrain = terrain
+        self.parameters = params
+        self.world: World = create_world(robot.urdf_path, terrain, params.world, gui=gui)
+        controller = dataclasses.replace(
+            params.controller,
+            stabilizer=dataclasses.replace(
+                params.controller.stabilizer,
+                admittance_delay=max(
+                    params.controller.stabilizer.admittance_delay, params.scenario.settle_time
+                ),
+            ),
+        )
+        self.controller = DiabloController(robot, controller)
+        self.sensors = Sensors(params.sensors, params.scenario.seed)
+        bullet = self.world.robot
+        self._client = bullet.client
+        self._body = bullet.body_id
+        self._joints = [bullet.joint_index[name] for name in robot.joint_names()]
+        self._wheels = [bullet.link_index[f"{side}_wheel"] for side in ("left", "right")]
+        self._wheel_centres = [
+            bullet.link_index[f"{side}_wheel_center"] for side in ("left", "right")
+        ]
+        self._inertial_offset = bullet.base_inertial_offset
+        self._previous_velocity: np.ndarray | None = None
+        self._place_robot()
+        self.time = 0.0
+        self.steps = 0
+
+    def _place_robot(self) -> None:
+        robot, scenario = self.robot, self.parameters.scenario
+        stance = balanced_stance(robot, scenario.leg_length)
+        model, data = robot.model, robot.model.createData()
+        pin.framesForwardKinematics(model, data, stance.q)
+        axle_x = np.mean(
+            [data.oMf[leg.wheel_center_frame_id].translation[0] for leg in robot.legs.values()]
+        )
+        position = stance.q[:3] - np.array([axle_x, 0.0, 0.0])
+        self.world.robot.set_base_pose(tuple(position), tuple(stance.q[3:7]))
+        for name, index in zip(robot.joint_names(), self._joints, strict=True):
+            joint = model.joints[model.getJointId(name)]
+            angle = 0.0 if "wheel" in name else float(stance.q[joint.idx_q])
+            p.resetJointState(self._body, index, angle, 0.0, physicsClientId=self._client)
+        p.resetBaseVelocity(self._body, [0, 0, 0], [0, 0, 0], physicsClientId=self._client)
+        self.controller.reset()
+
+    def close(self) -> None:
+        self.world.close()
+
+    def step(self) -> dict[str, object]:
+        """Sense, control, actuate, step the physics; returns this step's record."""
+        client, body = self._client, self._body
+        dt = self.parameters.world.time_step
+        scenario = self.parameters.scenario
+        states = p.getJointStates(body, self._joints, physicsClientId=client)
+        positions = np.array([s[0] for s in states])
+        velocities = np.array([s[1] for s in states])
+        com_position, com_orientation = p.getBasePositionAndOrientation(
+            body, physicsClientId=client
+        )
+        linear, angular = p.getBaseVelocity(body, physicsClientId=client)
+        offset_position, offset_orientation = p.invertTransform(*self._inertial_offset)
+        head_position, head_orientation = p.multiplyTransforms(
+            com_position, com_orientation, offset_position, offset_orientation
+        )
+        rotation = np.array(p.getMatrixFromQuaternion(head_orientation)).reshape(3, 3)
+        angular = np.array(angular)
+        head_velocity = np.array(linear) + np.cross(
+            angular, np.subtract(head_position, com_position)
+        )
+        if self._previous_velocity is None:
+            acceleration = np.zeros(3)
+        else:
+            acceleration = (head_velocity - self._previous_velocity) / dt
+        self._previous_velocity = head_velocity
+        specific_force = rotation.T @ (
+            acceleration + np.array([0.0, 0.0, self.parameters.world.gravity])
+        )
+        applied = getattr(self, "_applied", np.zeros(len(self._joints)))
+        observation = self.sensors.read(
+            positions, velocities, applied, head_orientation, rotation.T @ angular, specific_force
+        )
+        observation.speed_command = scenario.speed_command(self.time)
+        observation.leg_length_command = scenario.leg_length
+        command = self.controller.step(observation, dt)
+        torques = np.array(command.joint_torques)
+        p.setJointMotorControlArray(
+            body, self._joints, p.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=client
+        )
+        self._applied = torques
+        p.stepSimulation(physicsClientId=client)
+        contacts = p.getContactPoints(
+            bodyA=body, bodyB=self.world.ground_id, physicsClientId=client
+        )
+        normal = [0.0, 0.0]
+        touching = [0.0, 0.0]
+        other_contact = False
+        for contact in contacts:
+            link = contact[3]
+            if link in self._wheels:
+                side = self._wheels.index(link)
+                normal[side] += contact[9]
+                touching[side] = 1.0
+            else:
+                other_contact = True
+        wheels = p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
+        wheel_position = np.array([w[4] for w in wheels])
+        leg = self.robot.planar_leg
+        legs = self.robot.legs
+        leg_lengths = [
+            leg.leg_length(legs[side].knee_sign * positions[self._slot(side, "knee")])
+            for side in ("left", "right")
+        ]
+        height = command.height
+        pitch = command.balance.pitch
+        self.time += dt
+        self.steps += 1
+        return {
+            "time": self.time,
+            "speed_command": observation.speed_command,
+            "head_position": head_position,
+            "head_velocity": head_velocity,
+            "head_orientation": head_orientation,
+            "head_angular_velocity": angular,
+            "pitch": pitch,
+            "lean": command.balance.lean,
+            "speed": command.balance.speed,
+            "leg_length_command": [
+                scenario.leg_length + o for o in command.balance.leg_length_offset
+            ],
+            "leg_length_reference": height.leg_length_reference,
+            "leg_length": leg_lengths,
+            "contact_force_estimate": height.contact_force_z,
+            "support_force_estimate": height.support_force_z,
+            "contact_force_true": normal,
+            "contact_estimated": [float(v) for v in height.on_ground],
+            "contact_true": touching,
+            "joint_positions": positions,
+            "joint_velocities": velocities,
+            "joint_torques": torques,
+            "wheel_position": wheel_position.ravel(),
+            "terrain_height": self.terrain.height(wheel_position[:, 0], wheel_position[:, 1]),
+            "_fell": other_contact
+            or abs(math.atan2(-rotation[2, 0], rotation[2, 2])) > scenario.max_pitch,
+            "_finite": bool(np.all(np.isfinite(positions)) and np.all(np.isfinite(head_velocity))),
+        }
+
+    def _slot(self, side: str, part: str) -> int:
+        return self.robot.joint_names().index(f"{side}_{part}_joint")
+
+
+def run(
+    terrain: Terrain | str | Path = "flat",
+    controller: str = "baseline",
+    overrides: dict[str, object] | None = None,
+    robot: RobotModel | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    gui: bool = False,
+) -> RunLog:
+    """Run one scenario; ``overrides`` set parameters by dotted name (``RunParameters``)."""
+    robot = robot or load_robot_model(default_urdf_path())
+    terrain = terrain if isinstance(terrain, Terrain) else load_terrain(terrain)
+    params = apply_overrides(RunParameters.defaults(robot, controller), overrides or {})
+    steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
+    simulation = Simulation(robot, terrain, params, gui=gui)
+    buffers = {name: np.zeros((steps, width)) for name, width in CHANNELS.items()}
+    status = "completed"
+    done = 0
+    try:
+        for k in range(steps):
+            record = simulation.step()
+            for name in CHANNELS:
+                buffers[name][k] = record[name]
+            done = k + 1
+            if not record["_finite"]:
+                status = "diverged"
+                break
+            if record["_fell"]:
+                status = "fell"
+                break
+            if progress is not None and k % 100 == 0:
+                progress(k, steps)
+    finally:
+        simulation.close()
+    channels = {
+        name: (data[:done, 0] if CHANNELS[name] == 1 else data[:done])
+        for name, data in buffers.items()
+    }
+    metadata = {
+        "controller": controller,
+        "terrain": {"kind": terrain.kind, **_plain(dataclasses.asdict(terrain))},
+        "parameters": _plain(dataclasses.asdict(params)),
+        "overrides": {k: str(v) for k, v in (overrides or {}).items()},
+        "seed": params.scenario.seed,
+        "urdf": str(robot.urdf_path),
+        "versions": _versions(),
+        "git_revision": _git_revision(),
+        "channels": {name: width for name, width in CHANNELS.items()},
+    }
+    if progress is not None:
+        progress(steps, steps)
+    return RunLog(channels, metadata, status)
+
+
+def _plain(value: object) -> object:
+    """JSON-friendly copy of a parameter tree."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    return value

@@ -1,0 +1,283 @@
+"""DIABLO's balance: LQR on the wheeled inverted pendulum, plus pitch, yaw, split, roll.
+
+After DIABLO's own controller (the paper's reference [liu2024]):
+
+- **LQR** (wheel torque, both wheels): state [x - x_ref, theta, xd - v_ref,
+  thetad] of ``wheeled_inverted_pendulum``, the gain scheduled over leg length
+  (linear interpolation on a grid of balanced stances). Weights by Bryson's
+  rule: the largest acceptable excursion of each state and of the torque.
+- **Body pitch** (hips, common mode): PD holding the body level, with the
+  body's gravity torque as feedforward. The gains place the body's pitch mode
+  (its inertia about the hip axis, from the model) at ``pitch_bandwidth``.
+- **Split** (hips, differential): PD keeping both hip angles together, its
+  mode (a leg's inertia about the hip at the nominal length) at
+  ``split_bandwidth``.
+- **Yaw** (wheels, differential): PD on heading and yaw rate.
+- **Roll** (leg lengths, differential): a leg-length offset that levels the
+  body, ``roll_gain`` times the geometric correction (track / 2) sin(roll).
+
+A NaN or infinite input holds the last output. Inputs are the robot's own
+sensors: joint encoders (the paper's angle convention for hips and knees,
+the URDF's for wheels), the IMU orientation and gyro. The lean theta is the
+angle of the line from the axle to the
+carried mass's CoM; that CoM's place in the body frame is read off the model
+per leg length, the axle from the planar leg model.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .planar_leg import PlanarLeg
+from .robot_model import RobotModel
+from .validation import require_positive
+from .wheeled_inverted_pendulum import lqr_gain, pendulum_parameters
+
+
+@dataclass(frozen=True)
+class BalanceParameters:
+    """Design choices of the balance controller (ours; DIABLO's gains are not public)."""
+
+    max_position_error: float = 0.2  # [m] Bryson weight of x - x_ref
+    max_lean: float = 0.1  # [rad] Bryson weight of theta
+    max_speed_error: float = 0.3  # [m/s] Bryson weight of xd - v_ref
+    max_lean_rate: float = 1.0  # [rad/s] Bryson weight of thetad
+    max_wheel_torque: float = 20.0  # [N m] Bryson weight of the total wheel torque
+    position_error_limit: float = 0.3  # [m] |x - x_ref| is clipped to this
+    pitch_bandwidth: float = 30.0  # [rad/s]
+    pitch_damping_ratio: float = 0.7  # [-]
+    split_bandwidth: float = 20.0  # [rad/s]
+    split_damping_ratio: float = 0.7  # [-]
+    yaw_gain: float = 5.0  # [N m/rad] differential wheel torque per heading error
+    yaw_rate_gain: float = 1.0  # [N m s/rad]
+    roll_gain: float = 1.0  # [-]
+    schedule_step: float = 0.01  # [m] leg-length grid of the LQR schedule
+
+    def __post_init__(self) -> None:
+        for name, value in vars(self).items():
+            require_positive(name, value)
+
+
+@dataclass(slots=True)
+class BalanceInput:
+    """What the balance controller reads at one step."""
+
+    hip_angles: tuple[float, float]  # q1 [rad], paper convention, (left, right)
+    knee_angles: tuple[float, float]  # q2 [rad]
+    hip_velocities: tuple[float, float]  # [rad/s]
+    knee_velocities: tuple[float, float]  # [rad/s]
+    wheel_angles: tuple[float, float]  # [rad] URDF convention (+ drives forward)
+    wheel_velocities: tuple[float, float]  # [rad/s]
+    orientation: tuple[float, float, float, float]  # body in world, quaternion (x, y, z, w)
+    angular_velocity: tuple[float, float, float]  # [rad/s] gyro, body frame
+    speed_command: float = 0.0  # [m/s]
+    yaw_rate_command: float = 0.0  # [rad/s]
+
+
+@dataclass(slots=True)
+class BalanceOutput:
+    """Torques [N m] and leg-length offsets [m], (left, right)."""
+
+    hip_torque: tuple[float, float]
+    wheel_torque: tuple[float, float]
+    leg_length_offset: tuple[float, float]
+    lean: float  # [rad] theta, for logs
+    pitch: float  # [rad] body pitch about +y
+    speed: float  # [m/s] wheel odometry
+
+
+class GainSchedule:
+    """LQR gains and the carried CoM (body frame) on a uniform leg-length grid."""
+
+    def __init__(self, robot: RobotModel, params: BalanceParameters) -> None:
+        leg = robot.planar_leg
+        shortest = leg.leg_length(robot.parameters.knee_upper)
+        longest = leg.leg_length(robot.parameters.knee_lower)
+        count = max(2, math.ceil((longest - shortest) / params.schedule_step) + 1)
+        self.lengths = np.linspace(shortest, longest, count)
+        weights = np.diag(
+            [
+                params.max_position_error**-2,
+                params.max_lean**-2,
+                params.max_speed_error**-2,
+                params.max_lean_rate**-2,
+            ]
+        )
+        effort = np.array([[params.max_wheel_torque**-2]])
+        gains, coms = [], []
+        for length in self.lengths:
+            pendulum = pendulum_parameters(robot, float(length))
+            a, b = pendulum.linear_model()
+            gains.append(lqr_gain(a, b, weights, effort)[0])
+            coms.append(pendulum.com_in_body)
+        self.gains = np.array(gains)  # (n, 4)
+        self.coms = np.array(coms)  # (n, 2)
+        self._first = float(self.lengths[0])
+        self._step = float(self.lengths[1] - self.lengths[0])
+        self._last_index = len(self.lengths) - 2
+
+    def at(self, leg_length: float) -> tuple[tuple[float, ...], float, float]:
+        """(K, com_x, com_z) interpolated at ``leg_length`` [m], clamped to the grid."""
+        u = (leg_length - self._first) / self._step
+        index = min(max(int(u), 0), self._last_index)
+        fraction = min(max(u - index, 0.0), 1.0)
+        low, high = self.gains[index], self.gains[index + 1]
+        gains = tuple(float(a + fraction * (b - a)) for a, b in zip(low, high, strict=True))
+        com_low, com_high = self.coms[index], self.coms[index + 1]
+        return (
+            gains,
+            float(com_low[0] + fraction * (com_high[0] - com_low[0])),
+            float(com_low[1] + fraction * (com_high[1] - com_low[1])),
+        )
+
+
+class BalanceController:
+    """The balance channels of DIABLO's controller; see the module doc."""
+
+    def __init__(self, robot: RobotModel, params: BalanceParameters | None = None) -> None:
+        self.parameters = params = params or BalanceParameters()
+        self.leg: PlanarLeg = robot.planar_leg
+        self.schedule = GainSchedule(robot, params)
+        model = robot.model
+        body = model.inertias[1]
+        self._body_mass = float(body.mass)
+        self._body_com = (float(body.lever[0]), float(body.lever[2]))
+        self._gravity = robot.parameters.gravity
+        self._wheel_radius = robot.parameters.wheel_radius
+        self._half_track = (
+            robot.parameters.hip_lateral_offset + robot.parameters.wheel_lateral_offset
+        )
+        pitch_inertia = float(
+            body.inertia[1, 1] + body.mass * (body.lever[0] ** 2 + body.lever[2] ** 2)
+        )
+        w, zeta = params.pitch_bandwidth, params.pitch_damping_ratio
+        self.pitch_gains = (0.5 * pitch_inertia * w * w, pitch_inertia * zeta * w)  # per leg
+        leg_inertia = _leg_inertia_about_hip(
+            robot, 0.5 * (self.schedule.lengths[0] + self.schedule.lengths[-1])
+        )
+        w, zeta = params.split_bandwidth, params.split_damping_ratio
+        self.split_gains = (0.5 * leg_inertia * w * w, leg_inertia * zeta * w)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the odometry origin, the references and the last output."""
+        self.last_output = BalanceOutput((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0, 0.0, 0.0)
+        self._x_origin: float | None = None
+        self.position_reference = 0.0  # [m]
+        self.heading_reference: float | None = None  # [rad]
+
+    def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
+        """One control period of ``dt`` [s]."""
+        require_positive("dt", dt)
+        x, y, z, w = sensed.orientation
+        r00 = 1.0 - 2.0 * (y * y + z * z)
+        r10 = 2.0 * (x * y + z * w)
+        r20 = 2.0 * (x * z - y * w)
+        r21 = 2.0 * (y * z + x * w)
+        r22 = 1.0 - 2.0 * (x * x + y * y)
+        pitch = math.atan2(-r20, r22)
+        roll = math.atan2(r21, r22)
+        heading = math.atan2(r10, r00)
+        gyro_x, gyro_y, gyro_z = sensed.angular_velocity
+        pitch_rate = gyro_y
+        yaw_rate = r20 * gyro_x + r21 * gyro_y + r22 * gyro_z
+        values = (
+            pitch
+            + roll
+            + heading
+            + yaw_rate
+            + sum(sensed.hip_angles)
+            + sum(sensed.knee_angles)
+            + sum(sensed.hip_velocities)
+            + sum(sensed.knee_velocities)
+            + sum(sensed.wheel_angles)
+            + sum(sensed.wheel_velocities)
+        )
+        if not math.isfinite(values):
+            return self.last_output  # a bad sample: hold the last command
+        leg = self.leg
+        axle_x = axle_z = axle_vx = axle_vz = 0.0
+        wheel_angle = wheel_rate = 0.0
+        for i in (0, 1):
+            q1, q2 = sensed.hip_angles[i], sensed.knee_angles[i]
+            dq1, dq2 = sensed.hip_velocities[i], sensed.knee_velocities[i]
+            wx, wz = leg.wheel_position(q1, q2)
+            vx, vz = leg.wheel_velocity(q1, q2, dq1, dq2)
+            axle_x += 0.5 * wx
+            axle_z += 0.5 * wz
+            axle_vx += 0.5 * vx
+            axle_vz += 0.5 * vz
+            wheel_angle += 0.5 * (sensed.wheel_angles[i] + pitch - q1 - q2)
+            wheel_rate += 0.5 * (sensed.wheel_velocities[i] + pitch_rate - dq1 - dq2)
+        leg_length = math.hypot(axle_x, axle_z)
+        gains, com_x, com_z = self.schedule.at(leg_length)
+        d_x, d_z = com_x - axle_x, com_z - axle_z
+        lean = pitch + math.atan2(d_x, d_z)
+        lean_rate = pitch_rate + (-axle_vx * d_z + d_x * axle_vz) / (d_x * d_x + d_z * d_z)
+        params = self.parameters
+        position = self._wheel_radius * wheel_angle
+        speed = self._wheel_radius * wheel_rate
+        if self._x_origin is None:
+            self._x_origin = position
+            self.heading_reference = heading
+        self.position_reference += sensed.speed_command * dt
+        error = position - self._x_origin - self.position_reference
+        limit = params.position_error_limit
+        error = min(max(error, -limit), limit)
+        self.position_reference = position - self._x_origin - error
+        k_x, k_lean, k_speed, k_rate = gains
+        total = -(
+            k_x * error
+            + k_lean * lean
+            + k_speed * (speed - sensed.speed_command)
+            + k_rate * lean_rate
+        )
+        self.heading_reference += sensed.yaw_rate_command * dt
+        heading_error = math.remainder(self.heading_reference - heading, math.tau)
+        yaw = params.yaw_gain * heading_error + params.yaw_rate_gain * (
+            sensed.yaw_rate_command - yaw_rate
+        )
+        # Hips: level the body (common mode) and keep the legs together (split).
+        c_x, c_z = self._body_com
+        feedforward = (
+            -0.5 * self._body_mass * self._gravity * (math.cos(pitch) * c_x + math.sin(pitch) * c_z)
+        )
+        kp, kd = self.pitch_gains
+        common = feedforward - kp * pitch - kd * pitch_rate
+        split = sensed.hip_angles[0] - sensed.hip_angles[1]
+        split_rate = sensed.hip_velocities[0] - sensed.hip_velocities[1]
+        ks, ds = self.split_gains
+        differential = -ks * split - ds * split_rate
+        offset = params.roll_gain * self._half_track * math.sin(roll)
+        self.last_output = BalanceOutput(
+            hip_torque=(common + differential, common - differential),
+            wheel_torque=(0.5 * total - 0.5 * yaw, 0.5 * total + 0.5 * yaw),
+            leg_length_offset=(-offset, offset),
+            lean=lean,
+            pitch=pitch,
+            speed=speed,
+        )
+        return self.last_output
+
+
+def _leg_inertia_about_hip(robot: RobotModel, leg_length: float) -> float:
+    """Pitch inertia [kg m^2] of one leg (thigh, shank, wheel) about its hip axis."""
+    model, data = robot.model, robot.model.createData()
+    q = pin.neutral(model)
+    q1, q2 = robot.planar_leg.inverse_kinematics(leg_length, 0.0)
+    robot.set_leg_configuration(q, "left", q1, q2)
+    pin.forwardKinematics(model, data, q)
+    leg = robot.legs["left"]
+    total = pin.Inertia.Zero()
+    for joint in (leg.hip_joint_id, leg.knee_joint_id, leg.wheel_joint_id):
+        total += data.oMi[joint].act(model.inertias[joint])
+    hip = data.oMi[leg.hip_joint_id].translation
+    return _about_axis(total, hip)
+
+
+def _about_axis(inertia: pin.Inertia, point: np.ndarray) -> float:
+    """Inertia about the y axis through ``point`` [kg m^2]."""
+    offset = inertia.lever - point
+    return float(inertia.inertia[1, 1] + inertia.mass * (offset[0] ** 2 + offset[2] ** 2))

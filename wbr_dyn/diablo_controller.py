@@ -1,0 +1,168 @@
+"""The whole controller of the robot: balance plus the height channel.
+
+Baseline (DIABLO's) = :class:`~wbr_dyn.balance_controller.BalanceController`
++ :class:`~wbr_dyn.head_stabilizer.HeadStabilizer` with the admittance off;
+proposed (the paper's) = the same with the admittance on. Both use the same
+balance gains. Observations and torques are in the URDF's joint order and
+signs; the controller converts to the paper's convention inside.
+"""
+
+from dataclasses import dataclass, field
+
+from .balance_controller import BalanceController, BalanceInput, BalanceOutput, BalanceParameters
+from .exceptions import ParameterError
+from .head_stabilizer import (
+    HeadStabilizer,
+    HeadStabilizerCommand,
+    HeadStabilizerObservation,
+    HeadStabilizerParameters,
+    ImuReading,
+    LegSensors,
+)
+from .robot_model import RobotModel
+from .urdf_structure import LEG_SIDES
+
+CONTROLLERS = ("baseline", "admittance")
+
+
+@dataclass(slots=True)
+class RobotObservation:
+    """DIABLO's sensors and the operator's command at one step."""
+
+    joint_positions: tuple[float, ...]  # [rad] URDF order and signs (6)
+    joint_velocities: tuple[float, ...]  # [rad/s]
+    joint_torques: tuple[float, ...]  # [N m] measured
+    orientation: tuple[float, float, float, float]  # IMU: body in world, (x, y, z, w)
+    angular_velocity: tuple[float, float, float]  # [rad/s] gyro, body frame
+    linear_acceleration: tuple[
+        float, float, float
+    ]  # [m/s^2] accelerometer, body frame, +g up at rest
+    speed_command: float = 0.0  # [m/s]
+    yaw_rate_command: float = 0.0  # [rad/s]
+    leg_length_command: float = 0.2  # [m] nominal desired leg length
+
+
+@dataclass(slots=True)
+class RobotCommand:
+    """Joint torques [N m] in URDF order and signs, and what produced them."""
+
+    joint_torques: tuple[float, ...]
+    height: HeadStabilizerCommand
+    balance: BalanceOutput
+
+
+@dataclass(frozen=True)
+class DiabloControllerParameters:
+    """Everything the controller needs, in one tree."""
+
+    stabilizer: HeadStabilizerParameters
+    balance: BalanceParameters = field(default_factory=BalanceParameters)
+
+    @classmethod
+    def for_robot(
+        cls, robot: RobotModel, controller: str = "admittance"
+    ) -> "DiabloControllerParameters":
+        """Defaults for ``controller`` = "baseline" or "admittance"."""
+        if controller not in CONTROLLERS:
+            raise ParameterError(
+                f"unknown controller {controller!r}; allowed: {', '.join(CONTROLLERS)}"
+            )
+        stabilizer = HeadStabilizerParameters.for_robot(
+            robot, admittance_enabled=controller == "admittance"
+        )
+        return cls(stabilizer=stabilizer)
+
+
+class DiabloController:
+    """reset() and step(observation, dt) -> RobotCommand."""
+
+    def __init__(self, robot: RobotModel, parameters: DiabloControllerParameters) -> None:
+        self.parameters = parameters
+        self.balance = BalanceController(robot, parameters.balance)
+        self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer)
+        offset = 6  # joint torques and sensors skip the free flyer's velocity block
+        self._slots = []
+        for side in LEG_SIDES:
+            leg = robot.legs[side]
+            self._slots.append(
+                (
+                    leg.hip_v_index - offset,
+                    leg.knee_v_index - offset,
+                    leg.wheel_v_index - offset,
+                    leg.hip_sign,
+                    leg.knee_sign,
+                )
+            )
+        params = robot.parameters
+        self._limits = (
+            params.hip_effort_limit,
+            params.knee_effort_limit,
+            params.wheel_effort_limit,
+        )
+        self._size = robot.model.nv - offset
+
+    def reset(self) -> None:
+        """Back to the initial state."""
+        self.balance.reset()
+        self.stabilizer.reset()
+
+    def step(self, observation: RobotObservation, dt: float) -> RobotCommand:
+        """One control period of ``dt`` [s]."""
+        positions, velocities, torques = (
+            observation.joint_positions,
+            observation.joint_velocities,
+            observation.joint_torques,
+        )
+        legs = []
+        for hip, knee, wheel, hip_sign, knee_sign in self._slots:
+            legs.append(
+                LegSensors(
+                    hip_sign * positions[hip],
+                    knee_sign * positions[knee],
+                    hip_sign * velocities[hip],
+                    knee_sign * velocities[knee],
+                    hip_sign * torques[hip],
+                    knee_sign * torques[knee],
+                    torques[wheel],
+                )
+            )
+        left, right = legs
+        (_, _, lw, _, _), (_, _, rw, _, _) = self._slots
+        balance = self.balance.step(
+            BalanceInput(
+                hip_angles=(left.hip_angle, right.hip_angle),
+                knee_angles=(left.knee_angle, right.knee_angle),
+                hip_velocities=(left.hip_velocity, right.hip_velocity),
+                knee_velocities=(left.knee_velocity, right.knee_velocity),
+                wheel_angles=(positions[lw], positions[rw]),
+                wheel_velocities=(velocities[lw], velocities[rw]),
+                orientation=observation.orientation,
+                angular_velocity=observation.angular_velocity,
+                speed_command=observation.speed_command,
+                yaw_rate_command=observation.yaw_rate_command,
+            ),
+            dt,
+        )
+        x, y, z, w = observation.orientation
+        r20 = 2.0 * (x * z - y * w)
+        r21 = 2.0 * (y * z + x * w)
+        r22 = 1.0 - 2.0 * (x * x + y * y)
+        a_x, a_y, a_z = observation.linear_acceleration
+        imu = ImuReading(r20 * a_x + r21 * a_y + r22 * a_z, r20, r22)
+        height = self.stabilizer.step(
+            HeadStabilizerObservation(
+                (left, right),
+                imu,
+                observation.leg_length_command,
+                leg_length_offset=balance.leg_length_offset,
+            ),
+            dt,
+        )
+        output = [0.0] * self._size
+        hip_limit, knee_limit, wheel_limit = self._limits
+        for i, (hip, knee, wheel, hip_sign, knee_sign) in enumerate(self._slots):
+            tau_hip = height.hip_torque[i] + balance.hip_torque[i]
+            output[hip] = hip_sign * min(max(tau_hip, -hip_limit), hip_limit)
+            output[knee] = knee_sign * min(max(height.knee_torque[i], -knee_limit), knee_limit)
+            output[wheel] = min(max(balance.wheel_torque[i], -wheel_limit), wheel_limit)
+        return RobotCommand(tuple(output), height, balance)

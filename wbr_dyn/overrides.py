@@ -1,0 +1,123 @@
+"""Setting nested parameters by dotted name: ``stabilizer.admittance.stiffness=800``.
+
+Parameters are trees of frozen dataclasses; an override rebuilds the path to
+the field with :func:`dataclasses.replace`, so every dataclass on the way
+validates its new value. A value given as text (from the command line) is
+parsed to the type of the field's current value; one from a TOML file keeps
+its type, checked against the field's.
+"""
+
+import dataclasses
+import math
+import tomllib
+from pathlib import Path
+
+from .exceptions import ParameterError
+
+
+def field_names(tree: object, prefix: str = "") -> list[str]:
+    """Every settable dotted name in ``tree``."""
+    names = []
+    for item in dataclasses.fields(tree):  # type: ignore[arg-type]
+        value = getattr(tree, item.name)
+        if dataclasses.is_dataclass(value):
+            names.extend(field_names(value, f"{prefix}{item.name}."))
+        else:
+            names.append(f"{prefix}{item.name}")
+    return names
+
+
+def _parse(name: str, text: object, current: object) -> object:
+    if not isinstance(text, str):
+        if isinstance(current, bool) != isinstance(text, bool):
+            raise ParameterError(f"{name} must be {type(current).__name__}, got {text!r}")
+        if isinstance(current, float) and isinstance(text, int):
+            return float(text)
+        if isinstance(current, tuple) and isinstance(text, list):
+            return (
+                tuple(_parse(name, item, current[0]) for item in text) if current else tuple(text)
+            )
+        if type(text) is not type(current) and current is not None:
+            raise ParameterError(f"{name} must be {type(current).__name__}, got {text!r}")
+        return text
+    try:
+        if isinstance(current, bool):
+            lowered = text.strip().lower()
+            if lowered not in ("true", "false", "1", "0", "yes", "no"):
+                raise ValueError(text)
+            return lowered in ("true", "1", "yes")
+        if isinstance(current, int):
+            return int(text)
+        if isinstance(current, float):
+            value = float(text)
+            if not math.isfinite(value):
+                raise ValueError(text)
+            return value
+        if isinstance(current, tuple):
+            parts = [part for part in text.split(",") if part.strip()]
+            return tuple(_parse(name, part, current[0] if current else 0.0) for part in parts)
+    except ValueError:
+        raise ParameterError(f"{name}={text!r}: expected a {type(current).__name__}") from None
+    return text
+
+
+def apply_overrides(tree: object, overrides: dict[str, object]) -> object:
+    """A copy of ``tree`` with the dotted names in ``overrides`` set."""
+    for name, value in overrides.items():
+        tree = _set(tree, name.split("."), value, name)
+    return tree
+
+
+def _set(tree: object, path: list[str], value: object, full_name: str) -> object:
+    if not dataclasses.is_dataclass(tree):
+        raise ParameterError(f"unknown parameter {full_name!r}")
+    names = {item.name for item in dataclasses.fields(tree)}
+    head = path[0]
+    if head not in names:
+        raise ParameterError(
+            f"unknown parameter {full_name!r}; allowed: {', '.join(field_names(tree))}"
+        )
+    current = getattr(tree, head)
+    if len(path) == 1:
+        if dataclasses.is_dataclass(current):
+            raise ParameterError(f"{full_name!r} is a group of parameters; set one of its fields")
+        new = _parse(full_name, value, current)
+    else:
+        new = _set(current, path[1:], value, full_name)
+    try:
+        return dataclasses.replace(tree, **{head: new})
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{full_name}={value!r}: {exc}") from None
+
+
+def parse_assignments(assignments: list[str]) -> dict[str, str]:
+    """``["a.b=1", ...]`` -> ``{"a.b": "1"}``."""
+    result = {}
+    for item in assignments:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise ParameterError(f"--set needs name=value, got {item!r}")
+        result[name.strip()] = value.strip()
+    return result
+
+
+def load_config(path: Path | str) -> dict[str, object]:
+    """A TOML file's tables flattened to dotted names."""
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"config file not found: {path}")
+    try:
+        table = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ParameterError(f"malformed TOML in config file {path}: {exc}") from None
+    flat: dict[str, object] = {}
+
+    def walk(node: dict[str, object], prefix: str) -> None:
+        for key, value in node.items():
+            if isinstance(value, dict):
+                walk(value, f"{prefix}{key}.")
+            else:
+                flat[f"{prefix}{key}"] = value
+
+    walk(table, "")
+    return flat

@@ -1,0 +1,135 @@
+"""The wheeled inverted pendulum of the balance controller, from the full model.
+
+DIABLO's balance model (its reference [liu2024]) is a planar wheeled inverted
+pendulum: the wheels (mass m_w, axial inertia I_w, radius r, both wheels
+together) under a rigid pendulum, everything the legs carry (mass M, CoM at
+distance l from the axle, pitch inertia I_p about its CoM). State
+[x, theta, xd, thetad]: axle position, lean of the axle-to-CoM line from the
+vertical (positive forward, about +y), and rates; input the total wheel
+torque tau about +y, which acts on the wheels and back on the pendulum.
+Linearised about the upright:
+
+    (m_w + I_w / r^2 + M) xdd + M l thetadd = tau / r
+    M l xdd + (M l^2 + I_p) thetadd - M g l theta = -tau
+
+M, l and I_p are read off the Pinocchio model at the balanced stance of each
+leg length (``static_stance``). The body is held level by the hip loop, so
+it translates with the pendulum but does not turn with it: its own rotational
+inertia about its CoM is left out of I_p.
+
+The LQR gain comes from the continuous algebraic Riccati equation, solved by
+the stable invariant subspace of the Hamiltonian matrix (numpy only; the
+tests check it against scipy).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .exceptions import ParameterError
+from .robot_model import RobotModel
+from .static_stance import balanced_stance
+from .validation import require_positive
+
+
+@dataclass(frozen=True)
+class PendulumParameters:
+    """The WIP's physical parameters at one leg length."""
+
+    leg_length: float  # [m]
+    pendulum_mass: float  # M [kg]
+    com_height: float  # l [m] axle to CoM
+    pendulum_inertia: float  # I_p [kg m^2] about the CoM, pitch
+    wheel_mass: float  # m_w [kg] both wheels
+    wheel_inertia: float  # I_w [kg m^2] both wheels, axial
+    wheel_radius: float  # r [m]
+    gravity: float  # [m/s^2]
+    com_in_body: tuple[float, float]  # (x, z) [m] of the pendulum's CoM in the body frame
+
+    def __post_init__(self) -> None:
+        for name in (
+            "pendulum_mass",
+            "com_height",
+            "pendulum_inertia",
+            "wheel_mass",
+            "wheel_radius",
+        ):
+            require_positive(name, getattr(self, name))
+
+    def linear_model(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A, B) of xd = A x + B tau, x = [x, theta, xd, thetad] (module doc)."""
+        m, height, i_p = self.pendulum_mass, self.com_height, self.pendulum_inertia
+        r, g = self.wheel_radius, self.gravity
+        mass_matrix = np.array(
+            [
+                [self.wheel_mass + self.wheel_inertia / r**2 + m, m * height],
+                [m * height, m * height * height + i_p],
+            ]
+        )
+        stiffness = np.array([[0.0, 0.0], [0.0, -m * g * height]])
+        inverse = np.linalg.inv(mass_matrix)
+        a = np.zeros((4, 4))
+        a[0, 2] = a[1, 3] = 1.0
+        a[2:, :2] = -inverse @ stiffness
+        b = np.zeros((4, 1))
+        b[2:, 0] = inverse @ np.array([1.0 / r, -1.0])
+        return a, b
+
+
+def pendulum_parameters(robot: RobotModel, leg_length: float) -> PendulumParameters:
+    """The WIP of ``robot`` balanced at ``leg_length`` [m], from Pinocchio."""
+    model, data = robot.model, robot.model.createData()
+    stance = balanced_stance(robot, leg_length)
+    pin.forwardKinematics(model, data, stance.q)
+    pin.updateFramePlacements(model, data)
+    wheel_joints = {leg.wheel_joint_id for leg in robot.legs.values()}
+    carried = pin.Inertia.Zero()
+    for joint in range(1, model.njoints):
+        if joint not in wheel_joints:
+            carried += data.oMi[joint].act(model.inertias[joint])
+    axle = np.mean(
+        [data.oMf[leg.wheel_center_frame_id].translation for leg in robot.legs.values()], axis=0
+    )
+    com = carried.lever
+    body_rotation = data.oMi[1].rotation @ model.inertias[1].inertia @ data.oMi[1].rotation.T
+    inertia_about_com = carried.inertia[1, 1] - body_rotation[1, 1]
+    body = data.oMf[model.getFrameId("body")]
+    com_in_body = body.actInv(com)
+    params = robot.parameters
+    return PendulumParameters(
+        leg_length=leg_length,
+        pendulum_mass=float(carried.mass),
+        com_height=float(np.linalg.norm((com - axle)[[0, 2]])),
+        pendulum_inertia=float(inertia_about_com),
+        wheel_mass=2.0 * params.wheel_mass,
+        wheel_inertia=2.0 * params.wheel_axial_inertia,
+        wheel_radius=params.wheel_radius,
+        gravity=params.gravity,
+        com_in_body=(float(com_in_body[0]), float(com_in_body[2])),
+    )
+
+
+def solve_care(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """P of A^T P + P A - P B R^-1 B^T P + Q = 0, for (A, B) stabilisable.
+
+    The columns [X1; X2] spanning the stable eigenspace of the Hamiltonian
+    H = [[A, -B R^-1 B^T], [-Q, -A^T]] give P = X2 X1^-1.
+    """
+    n = a.shape[0]
+    r_inverse = np.linalg.inv(r)
+    hamiltonian = np.block([[a, -b @ r_inverse @ b.T], [-q, -a.T]])
+    eigenvalues, eigenvectors = np.linalg.eig(hamiltonian)
+    stable = eigenvectors[:, eigenvalues.real < 0.0]
+    if stable.shape[1] != n:
+        raise ParameterError(
+            "the Riccati equation has no stabilising solution "
+            f"({stable.shape[1]} of {n} stable modes)"
+        )
+    solution = np.real(stable[n:] @ np.linalg.inv(stable[:n]))
+    return 0.5 * (solution + solution.T)
+
+
+def lqr_gain(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """K of u = -K x minimising the integral of x^T Q x + u^T R u."""
+    return np.linalg.solve(r, b.T @ solve_care(a, b, q, r))
