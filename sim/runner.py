@@ -4,8 +4,9 @@ A run: the robot starts in its balanced stance at x = 0 (Pinocchio's static
 solution), stands for ``settle_time`` (the admittance waits for it), then
 the speed command ramps up smoothly (a half cosine, peak acceleration
 ``acceleration``) and holds until the robot is ``run_out`` past the end of
-the terrain. It ends early as ``fell`` (pitch past ``max_pitch``, or a part
-other than a wheel touching the ground) or ``diverged`` (a non-finite
+the terrain. It ends early as ``fell`` (pitch past ``max_pitch``, or a corner
+of the body box below the terrain, checked every ``FALL_CHECK_PERIOD``
+steps) or ``diverged`` (a non-finite
 state); the log is kept either way. Runs are deterministic for a seed.
 """
 
@@ -106,6 +107,9 @@ class RunParameters:
         return cls(controller=base)
 
 
+# The body box is checked against the terrain every this many steps [-].
+FALL_CHECK_PERIOD = 10
+
 # Channels of the log, with their width (1 = a plain series).
 CHANNELS = {
     "time": 1,
@@ -190,7 +194,15 @@ class Simulation:
         self._wheel_centres = [
             bullet.link_index[f"{side}_wheel_center"] for side in ("left", "right")
         ]
-        self._inertial_offset = bullet.base_inertial_offset
+        self._inertial_inverse = p.invertTransform(*bullet.base_inertial_offset)
+        names = robot.joint_names()
+        self._knees = [
+            (names.index(f"{side}_knee_joint"), robot.legs[side].knee_sign)
+            for side in ("left", "right")
+        ]
+        self._gravity = np.array([0.0, 0.0, params.world.gravity])
+        self._applied = np.zeros(len(self._joints))
+        self._corners = self.world.body_corners()
         self._previous_velocity: np.ndarray | None = None
         self._place_robot()
         self.time = 0.0
@@ -228,26 +240,33 @@ class Simulation:
             body, physicsClientId=client
         )
         linear, angular = p.getBaseVelocity(body, physicsClientId=client)
-        offset_position, offset_orientation = p.invertTransform(*self._inertial_offset)
         head_position, head_orientation = p.multiplyTransforms(
-            com_position, com_orientation, offset_position, offset_orientation
+            com_position, com_orientation, *self._inertial_inverse
         )
         rotation = np.array(p.getMatrixFromQuaternion(head_orientation)).reshape(3, 3)
-        angular = np.array(angular)
-        head_velocity = np.array(linear) + np.cross(
-            angular, np.subtract(head_position, com_position)
+        wx, wy, wz = angular
+        rx, ry, rz = (h - c for h, c in zip(head_position, com_position, strict=True))
+        head_velocity = np.array(
+            (
+                linear[0] + wy * rz - wz * ry,
+                linear[1] + wz * rx - wx * rz,
+                linear[2] + wx * ry - wy * rx,
+            )
         )
+        angular = np.array(angular)
         if self._previous_velocity is None:
             acceleration = np.zeros(3)
         else:
             acceleration = (head_velocity - self._previous_velocity) / dt
         self._previous_velocity = head_velocity
-        specific_force = rotation.T @ (
-            acceleration + np.array([0.0, 0.0, self.parameters.world.gravity])
-        )
-        applied = getattr(self, "_applied", np.zeros(len(self._joints)))
+        specific_force = rotation.T @ (acceleration + self._gravity)
         observation = self.sensors.read(
-            positions, velocities, applied, head_orientation, rotation.T @ angular, specific_force
+            positions,
+            velocities,
+            self._applied,
+            head_orientation,
+            rotation.T @ angular,
+            specific_force,
         )
         observation.speed_command = scenario.speed_command(self.time)
         observation.leg_length_command = scenario.leg_length
@@ -263,23 +282,19 @@ class Simulation:
         )
         normal = [0.0, 0.0]
         touching = [0.0, 0.0]
-        other_contact = False
-        for contact in contacts:
-            link = contact[3]
-            if link in self._wheels:
-                side = self._wheels.index(link)
-                normal[side] += contact[9]
-                touching[side] = 1.0
-            else:
-                other_contact = True
+        for contact in contacts:  # only the wheels collide with the ground
+            side = self._wheels.index(contact[3])
+            normal[side] += contact[9]
+            touching[side] = 1.0
+        body_on_ground = False
+        if self.steps % FALL_CHECK_PERIOD == 0:
+            corners = np.asarray(head_position) + self._corners @ rotation.T
+            ground = self.terrain.height(corners[:, 0], corners[:, 1])
+            body_on_ground = bool(np.any(corners[:, 2] < ground))
         wheels = p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
         wheel_position = np.array([w[4] for w in wheels])
         leg = self.robot.planar_leg
-        legs = self.robot.legs
-        leg_lengths = [
-            leg.leg_length(legs[side].knee_sign * positions[self._slot(side, "knee")])
-            for side in ("left", "right")
-        ]
+        leg_lengths = [leg.leg_length(sign * positions[index]) for index, sign in self._knees]
         height = command.height
         pitch = command.balance.pitch
         self.time += dt
@@ -309,13 +324,10 @@ class Simulation:
             "joint_torques": torques,
             "wheel_position": wheel_position.ravel(),
             "terrain_height": self.terrain.height(wheel_position[:, 0], wheel_position[:, 1]),
-            "_fell": other_contact
+            "_fell": body_on_ground
             or abs(math.atan2(-rotation[2, 0], rotation[2, 2])) > scenario.max_pitch,
             "_finite": bool(np.all(np.isfinite(positions)) and np.all(np.isfinite(head_velocity))),
         }
-
-    def _slot(self, side: str, part: str) -> int:
-        return self.robot.joint_names().index(f"{side}_{part}_joint")
 
 
 def run(

@@ -14,6 +14,10 @@ Settings for clean wheel contact, and why:
 - Heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
   bump on the seams between triangles. PyBullet centres a heightfield on the
   midpoint of its lowest and highest point; the body is shifted back.
+- Only the wheels collide with the ground. The body's and legs' boxes near a
+  heightfield overlap hundreds of its triangles, which triples the cost of a
+  step; they touch the ground only in a fall, which the runner detects from
+  the body box's corners against the terrain's height function instead.
 """
 
 import math
@@ -74,6 +78,18 @@ class World:
     robot: PyBulletRobot
     terrain: Terrain
     parameters: WorldParameters
+
+    def body_corners(self) -> np.ndarray:
+        """The 8 corners [m] of the body's collision box in the body link frame."""
+        shape = p.getCollisionShapeData(self.robot.body_id, -1, physicsClientId=self.client)[0]
+        # PyBullet gives the base's shapes in its inertial frame.
+        position, orientation = p.multiplyTransforms(
+            *self.robot.base_inertial_offset, shape[5], shape[6]
+        )
+        rotation = np.array(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        half = np.asarray(shape[3]) / 2.0
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        return np.asarray(position) + (signs * half) @ rotation.T
 
     def close(self) -> None:
         """Disconnect the client."""
@@ -160,6 +176,9 @@ def create_world(
         robot = load_pybullet_robot(
             client, _simulation_urdf(Path(urdf_path), params.wheel_shape, Path(folder))
         )
+    wheels = {robot.link_index["left_wheel"], robot.link_index["right_wheel"]}
+    for link in set(robot.link_index.values()) - wheels:
+        p.setCollisionFilterPair(robot.body_id, ground, link, -1, 0, physicsClientId=client)
     for name in ("left_wheel", "right_wheel"):
         p.changeDynamics(
             robot.body_id,

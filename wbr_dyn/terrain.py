@@ -9,6 +9,7 @@ without PyBullet. The robot starts at x = 0 on flat ground; every feature of
 the parametric kinds begins at ``start`` [m] ahead of it.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -157,13 +158,17 @@ class RuggedTerrain(Terrain):
     def length(self) -> float:
         return self.start + self.extent
 
-    def knots(self) -> tuple[np.ndarray, np.ndarray]:
-        """Knot positions [m] and heights [m]."""
+    @functools.cached_property
+    def _knots(self) -> tuple[np.ndarray, np.ndarray]:
         count = math.floor(self.extent / self.spacing + 1e-9) + 1
         x = self.start + self.spacing * np.arange(count)
         z = np.random.default_rng(self.seed).uniform(0.0, self.bump_height, count)
         z[0] = z[-1] = 0.0
         return x, z
+
+    def knots(self) -> tuple[np.ndarray, np.ndarray]:
+        """Knot positions [m] and heights [m] (computed once)."""
+        return self._knots
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
         knot_x, knot_z = self.knots()
