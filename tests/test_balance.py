@@ -1,0 +1,59 @@
+"""The WIP model and LQR against scipy, and the gain schedule."""
+
+import numpy as np
+import pytest
+from scipy import linalg
+
+from wbr_dyn.balance_controller import BalanceParameters, GainSchedule
+from wbr_dyn.wheeled_inverted_pendulum import (
+    PendulumParameters,
+    lqr_gain,
+    pendulum_parameters,
+    solve_care,
+)
+
+
+def test_riccati_solution_matches_scipy():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        a = rng.normal(size=(4, 4))
+        b = rng.normal(size=(4, 2))
+        q = np.diag(rng.uniform(0.1, 10.0, 4))
+        r = np.diag(rng.uniform(0.1, 10.0, 2))
+        np.testing.assert_allclose(
+            solve_care(a, b, q, r), linalg.solve_continuous_are(a, b, q, r), rtol=1e-7, atol=1e-9
+        )
+
+
+@pytest.mark.parametrize("leg_length", [0.1, 0.2, 0.26])
+def test_pendulum_is_unstable_and_the_lqr_stabilises_it(robot, leg_length):
+    pendulum = pendulum_parameters(robot, leg_length)
+    assert pendulum.pendulum_mass == pytest.approx(robot.parameters.supported_mass)
+    a, b = pendulum.linear_model()
+    assert np.max(np.linalg.eigvals(a).real) > 1.0  # falls over
+    gain = lqr_gain(a, b, np.eye(4), np.eye(1))
+    assert np.max(np.linalg.eigvals(a - b @ gain).real) < 0.0
+
+
+def test_pendulum_height_grows_with_leg_length(robot):
+    heights = [pendulum_parameters(robot, length).com_height for length in (0.1, 0.15, 0.2, 0.25)]
+    assert np.all(np.diff(heights) > 0.04)
+
+
+def test_linear_model_against_a_hand_derived_case():
+    """No wheel inertia, point pendulum: thetadd = (M + m) g theta / (m_w l) for tau = 0."""
+    pendulum = PendulumParameters(0.2, 10.0, 0.3, 1e-12, 2.0, 1e-12, 0.1, 9.81, (0.0, 0.0))
+    a, _ = pendulum.linear_model()
+    assert a[3, 1] == pytest.approx((10.0 + 2.0) * 9.81 / (2.0 * 0.3), rel=1e-6)
+    assert a[2, 1] == pytest.approx(-10.0 * 9.81 / 2.0, rel=1e-6)
+
+
+def test_schedule_interpolates_between_grid_points(robot):
+    schedule = GainSchedule(robot, BalanceParameters())
+    lengths = schedule.lengths
+    middle = 0.5 * (lengths[3] + lengths[4])
+    gains, com_x, com_z = schedule.at(middle)
+    np.testing.assert_allclose(gains, 0.5 * (schedule.gains[3] + schedule.gains[4]), rtol=1e-12)
+    assert com_x == pytest.approx(0.5 * (schedule.coms[3, 0] + schedule.coms[4, 0]))
+    below, _, _ = schedule.at(0.0)
+    np.testing.assert_allclose(below, schedule.gains[0])

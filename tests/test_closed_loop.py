@@ -1,0 +1,105 @@
+"""Closed-loop runs in PyBullet: standing, the paper's terrains, determinism.
+
+The short form (seed 0) runs in CI; ``make test-slow`` runs seeds 0-4.
+"""
+
+import numpy as np
+import pytest
+
+from sim.runner import run
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.terrain_file import load_terrain
+
+PAPER_TERRAINS = ["slope", "rugged", "sine"]
+CONTROLLERS = ["baseline", "admittance"]
+
+
+def _check_crossing(log, terrain):
+    assert log.status == "completed", (terrain, log.status, log.time[-1])
+    x = log["head_position"][:, 0]
+    assert x[-1] > 2.5  # past every paper terrain's features
+    assert np.max(np.abs(log["pitch"])) < 0.2
+    lengths = log["leg_length"]
+    assert lengths.min() > 0.12 and lengths.max() < 0.27
+    assert np.all(np.isfinite(log["joint_torques"]))
+
+
+def test_stands_for_ten_seconds_on_flat_ground():
+    log = run("flat", "admittance", {"scenario.speed": 0.0, "scenario.settle_time": 0.5})
+    assert log.status == "completed"
+    assert log.time[-1] == pytest.approx(10.5, abs=1e-6)
+    position = log["head_position"]
+    assert np.ptp(position[1000:, 0]) < 0.02  # stays in place
+    assert np.ptp(position[1000:, 2]) < 0.02
+    assert np.max(np.abs(log["pitch"])) < 0.05
+    # Standing on both wheels the whole time, as PyBullet sees it.
+    assert log["contact_true"][100:].min() == 1.0
+
+
+@pytest.mark.parametrize("terrain", PAPER_TERRAINS)
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_crosses_the_paper_terrains_seed_0(terrain, controller):
+    _check_crossing(run(terrain, controller, {"scenario.seed": 0}), terrain)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1, 2, 3, 4])
+@pytest.mark.parametrize("terrain", PAPER_TERRAINS)
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_crosses_the_paper_terrains_all_seeds(terrain, controller, seed):
+    _check_crossing(run(terrain, controller, {"scenario.seed": seed}), terrain)
+
+
+def test_reaches_the_commanded_speed():
+    log = run("flat", "baseline", {"scenario.duration": 6.0})
+    settled = log.time > 4.0
+    assert np.mean(log["head_velocity"][settled, 0]) == pytest.approx(0.5, abs=0.03)
+    assert np.mean(log["speed"][settled]) == pytest.approx(0.5, abs=0.03)
+
+
+def test_same_seed_same_run_other_seed_other_noise():
+    overrides = {"scenario.duration": 1.5, "scenario.seed": 7}
+    a = run("rugged", "admittance", overrides)
+    b = run("rugged", "admittance", overrides)
+    c = run("rugged", "admittance", {**overrides, "scenario.seed": 8})
+    for name in a.channels:
+        np.testing.assert_array_equal(a[name], b[name])
+    assert not np.array_equal(a["joint_torques"], c["joint_torques"])
+
+
+def test_a_fall_ends_the_run_and_keeps_the_log():
+    # A broken gyro (3 rad/s of pitch-rate bias) throws the robot over.
+    log = run("flat", "baseline", {"scenario.duration": 5.0, "sensors.gyro_bias": "0,3.0,0"})
+    assert log.status == "fell"
+    assert 0.0 < log.time[-1] < 5.0
+    assert len(log["pitch"]) == len(log)
+
+
+def test_logs_ground_truth_beside_the_estimates():
+    log = run("slope", "admittance", {"scenario.duration": 3.0})
+    weight = 21.283 * 9.81
+    standing = (log.time > 0.5) & (log.time < 1.0)
+    total = log["contact_force_true"][standing].sum(axis=1).mean()
+    assert total == pytest.approx(weight, rel=0.02)
+    wheel = log["wheel_position"][:, :3]
+    np.testing.assert_allclose(
+        log["terrain_height"][:, 0], load_terrain("slope").height(wheel[:, 0])
+    )
+    # The wheel centre rides a wheel radius above the ground, within the tyre's squeeze.
+    clearance = wheel[:, 2] - log["terrain_height"][:, 0]
+    assert np.all(np.abs(clearance[standing] - 0.0935) < 0.003)
+    assert set(log.metadata) >= {"parameters", "seed", "versions", "git_revision", "terrain"}
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        ({"scenario.speed": 3.0}, "speed must be within"),
+        ({"scenario.spede": 0.3}, "unknown parameter 'scenario.spede'"),
+        ({"controller.stabilizer.admittance.stiffness": "-5"}, "stiffness K must be > 0"),
+        ({"world.wheel_shape": "square"}, "wheel_shape"),
+    ],
+)
+def test_bad_parameters_fail_before_the_run(overrides, message):
+    with pytest.raises(ParameterError, match=message):
+        run("flat", "baseline", overrides)

@@ -1,0 +1,152 @@
+"""Terrains: hand-derived heights, files and their errors, PyBullet's ground."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sim.world import create_world, heightfield_error
+from wbr_dyn import default_urdf_path
+from wbr_dyn.exceptions import TerrainError
+from wbr_dyn.terrain import GridTerrain, RuggedTerrain, SineTerrain, SlopeTerrain, StepTerrain
+from wbr_dyn.terrain_file import build_terrain, load_terrain, terrain_names
+
+
+def test_slope_is_ten_degrees_up_one_metre_flat_and_down():
+    slope = SlopeTerrain()
+    rise = slope.ramp_length * math.tan(math.radians(10.0))
+    x = np.array(
+        [
+            0.0,
+            slope.start,
+            slope.start + 0.15,
+            slope.start + 0.3,
+            slope.start + 0.8,
+            slope.start + 1.3,
+        ]
+    )
+    np.testing.assert_allclose(slope.height(x), [0, 0, rise / 2, rise, rise, rise], atol=1e-12)
+    assert slope.height(slope.length + 1.0) == 0.0
+    assert slope.max_slope() == pytest.approx(math.tan(math.radians(10.0)), rel=1e-6)
+
+
+def test_sine_is_one_minus_cosine_with_peak_to_peak_amplitude():
+    sine = SineTerrain(amplitude=0.05, wavelength=0.8, cycles=3)
+    x = sine.start + np.array([0.0, 0.2, 0.4, 0.8, 2.4])
+    np.testing.assert_allclose(sine.height(x), [0.0, 0.025, 0.05, 0.0, 0.0], atol=1e-12)
+    assert np.ptp(sine.height(np.linspace(0, 5, 5001))) == pytest.approx(0.05, rel=1e-6)
+
+
+def test_rugged_is_seeded_and_level_at_its_ends():
+    a, b, c = RuggedTerrain(seed=1), RuggedTerrain(seed=1), RuggedTerrain(seed=2)
+    x = np.linspace(0, 5, 501)
+    np.testing.assert_array_equal(a.height(x), b.height(x))
+    assert not np.array_equal(a.height(x), c.height(x))
+    knots_x, knots_z = a.knots()
+    assert knots_z[0] == knots_z[-1] == 0.0
+    assert 0.0 <= knots_z.min() and knots_z.max() <= a.bump_height
+    np.testing.assert_allclose(np.diff(knots_x), a.spacing)
+
+
+def test_step_and_grid():
+    step = StepTerrain(step_height=0.04)
+    assert step.height(step.start + 0.5) == pytest.approx(0.04)
+    grid = GridTerrain(heights=((0.0, 1.0), (2.0, 3.0)), spacing=(1.0, 1.0), origin=(0.0, 0.0))
+    assert grid.height(0.5, 0.5) == pytest.approx(1.5)  # bilinear: mean of the corners
+    assert grid.height(5.0, 5.0) == pytest.approx(3.0)  # the edge value holds beyond
+    assert grid.height(0.25, 0.0) == pytest.approx(0.25)
+
+
+@pytest.mark.parametrize("name", ["flat", "slope", "rugged", "sine", "step"])
+def test_names_build_the_defaults(name):
+    assert load_terrain(name).kind == name
+
+
+def test_unknown_name_lists_the_allowed():
+    with pytest.raises(TerrainError, match="allowed: flat, rugged, sine, slope, step"):
+        load_terrain("moon")
+    assert terrain_names() == ["flat", "rugged", "sine", "slope", "step"]
+
+
+def test_toml_file(tmp_path):
+    path = tmp_path / "mine.toml"
+    path.write_text('kind = "sine"\namplitude = 0.02\nwavelength = 0.4\ncycles = 2\n')
+    terrain = load_terrain(path)
+    assert isinstance(terrain, SineTerrain) and terrain.amplitude == 0.02 and terrain.cycles == 2
+
+
+def test_csv_profile_and_grid_files(tmp_path):
+    profile = tmp_path / "profile.csv"
+    profile.write_text("x,z\n0,0\n1,0\n1.5,0.03\n2,0\n")
+    terrain = load_terrain(profile)
+    assert terrain.height(1.25) == pytest.approx(0.015)
+    (tmp_path / "heights.csv").write_text("0,0,0\n0,0.02,0\n")
+    (tmp_path / "grid.toml").write_text(
+        'kind = "grid"\nfile = "heights.csv"\nspacing = [0.5, 1.0]\norigin = [1.0, -0.5]\n'
+    )
+    grid = load_terrain(tmp_path / "grid.toml")
+    assert grid.height(1.5, 0.5) == pytest.approx(0.02)
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        ("kind = ", "malformed TOML"),
+        ("amplitude = 1.0", "needs a field 'kind'"),
+        ('kind = "moon"', "unknown terrain kind 'moon'"),
+        ('kind = "sine"\nheight = 0.1', "has no parameter 'height'"),
+        ('kind = "sine"\namplitude = "big"', "'amplitude' .* must be a finite number"),
+        ('kind = "sine"\namplitude = -0.1', "amplitude must be > 0"),
+        ('kind = "sine"\ncycles = 1.5', "'cycles' .* must be an integer"),
+        ('kind = "profile"', "needs a field 'file'"),
+        ('kind = "profile"\nfile = "absent.csv"', "does not exist"),
+        ('kind = "grid"\nfile = "h.csv"\nspacing = 0.1', "'spacing' must be a list of two numbers"),
+    ],
+)
+def test_bad_toml_names_the_file_and_field(tmp_path, content, message):
+    (tmp_path / "h.csv").write_text("0,0\n0,0\n")
+    path = tmp_path / "bad.toml"
+    path.write_text(content)
+    with pytest.raises(TerrainError, match=message) as info:
+        load_terrain(path)
+    assert str(path) in str(info.value) or "absent.csv" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        ("x,z\n0,0\n1,abc\n", "malformed CSV"),
+        ("x,z,w\n0,0,0\n1,0,0\n", "needs two columns"),
+        ("x,z\n0,0\n0,0.1\n", "strictly increasing"),
+        ("x,z\n0,0\n", ">= 2"),
+    ],
+)
+def test_bad_csv_profiles(tmp_path, content, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(content)
+    with pytest.raises(TerrainError, match=message):
+        load_terrain(path)
+
+
+def test_missing_file_and_bad_suffix(tmp_path):
+    with pytest.raises(TerrainError, match="not found"):
+        load_terrain(tmp_path / "absent.toml")
+    with pytest.raises(TerrainError, match="or a .toml or .csv file"):
+        load_terrain(tmp_path / "terrain.json")
+
+
+def test_build_rejects_booleans():
+    with pytest.raises(TerrainError, match="must be a number"):
+        build_terrain("sine", {"amplitude": True})
+
+
+@pytest.mark.parametrize("name", ["slope", "rugged", "sine", "step"])
+def test_pybullet_ground_matches_the_height_function(name):
+    """Ray casts down onto PyBullet's heightfield against the exact heights."""
+    world = create_world(default_urdf_path(), load_terrain(name))
+    try:
+        # Piecewise-linear kinds are exact at the 1 cm grid; the sine is within
+        # its chord error A (pi dx / wavelength)^2 / 2.
+        assert heightfield_error(world) < 3e-5
+    finally:
+        world.close()
