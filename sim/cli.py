@@ -1,9 +1,17 @@
 """The ``wbr`` command line: one group, bad input answered in one line."""
 
+from pathlib import Path
+
 import click
+from tqdm import tqdm
 
 from analysis.cli import validate, wsdip
+from analysis.run_summary import summarize
+from wbr_dyn.diablo_controller import CONTROLLERS
 from wbr_dyn.exceptions import WbrDynError
+from wbr_dyn.overrides import load_config, parse_assignments
+
+from .scenario import prepare_run
 
 
 class BadInputError(click.ClickException):
@@ -30,3 +38,72 @@ def main() -> None:
 
 main.add_command(validate)
 main.add_command(wsdip)
+
+
+@main.command("run")
+@click.option(
+    "--terrain",
+    default="flat",
+    show_default=True,
+    help="flat, slope, rugged, sine, step, or a .toml / .csv terrain file.",
+)
+@click.option("--controller", type=click.Choice(CONTROLLERS), default="baseline", show_default=True)
+@click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
+@click.option("--duration", type=float, default=None, help="[s]; default: until past the terrain.")
+@click.option("--seed", type=int, default=None, help="Sensor-noise seed (default 0).")
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=Path("run.npz"),
+    show_default=True,
+    help="Where to save the run log.",
+)
+@click.option(
+    "--config",
+    "config_path",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="TOML file of parameters (tables follow the dotted names of --set).",
+)
+@click.option(
+    "--set",
+    "assignments",
+    multiple=True,
+    metavar="NAME=VALUE",
+    help="Set a parameter, e.g. controller.stabilizer.admittance.stiffness=1500.",
+)
+@click.option("--gui", is_flag=True, help="Open PyBullet's window (needs a display).")
+def run_command(
+    terrain: str,
+    controller: str,
+    speed: float | None,
+    duration: float | None,
+    seed: int | None,
+    out: Path,
+    config_path: Path | None,
+    assignments: tuple[str, ...],
+    gui: bool,
+) -> None:
+    """Run one closed-loop scenario in PyBullet and save its log."""
+    overrides: dict[str, object] = load_config(config_path) if config_path else {}
+    overrides.update(parse_assignments(list(assignments)))
+    for name, value in (("speed", speed), ("duration", duration), ("seed", seed)):
+        if value is not None:
+            overrides[f"scenario.{name}"] = value
+    robot, resolved, _ = prepare_run(terrain, controller, overrides)  # checks before PyBullet
+    from .runner import run
+
+    with tqdm(total=100, unit="%", desc=f"{controller} on {terrain}", leave=False) as bar:
+
+        def progress(done: int, total: int) -> None:
+            bar.n = int(100 * done / max(total, 1))
+            bar.refresh()
+
+        log = run(resolved, controller, overrides, robot=robot, progress=progress, gui=gui)
+    path = log.save(out)
+    summary = summarize(log)
+    click.echo(f"status: {summary.status} after {summary.duration:.2f} s")
+    click.echo(f"distance: {summary.distance:.2f} m")
+    click.echo(f"head height MAE (world, settled start): {summary.head_height_mae * 1000:.1f} mm")
+    click.echo(f"max |pitch|: {summary.max_pitch:.3f} rad")
+    click.echo(f"log: {path}")

@@ -52,7 +52,7 @@ def test_schedule_interpolates_between_grid_points(robot):
     schedule = GainSchedule(robot, BalanceParameters())
     lengths = schedule.lengths
     middle = 0.5 * (lengths[3] + lengths[4])
-    gains, com_x, com_z = schedule.at(middle)
+    gains, com_x, _ = schedule.at(middle)
     np.testing.assert_allclose(gains, 0.5 * (schedule.gains[3] + schedule.gains[4]), rtol=1e-12)
     assert com_x == pytest.approx(0.5 * (schedule.coms[3, 0] + schedule.coms[4, 0]))
     below, _, _ = schedule.at(0.0)

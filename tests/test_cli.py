@@ -8,6 +8,7 @@ import pytest
 from click.testing import CliRunner
 
 from sim.cli import main
+from wbr_dyn.run_log import RunLog
 
 TILT = (
     '<origin xyz="0 0 0" rpy="0 0 0"/>\n    <axis xyz="0 -1 0"/>',
@@ -79,3 +80,45 @@ def test_wsdip_prints_modes_and_writes_the_plot(tmp_path):
     assert result.exit_code == 0, result.output
     assert "baseline" in result.output and "carried mass" in result.output
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_run_writes_a_log_and_a_summary(tmp_path):
+    out = tmp_path / "runs" / "flat.npz"
+    result = run("run", "--terrain", "flat", "--duration", "1.5", "--out", str(out), "--seed", "3")
+    assert result.exit_code == 0, result.output
+    assert "status: completed" in result.output and "max |pitch|" in result.output
+    log = RunLog.load(out)
+    assert log.metadata["seed"] == 3 and log.time[-1] == pytest.approx(1.5)
+
+
+def test_run_reads_a_config_file_and_set_overrides_it(tmp_path):
+    config = tmp_path / "gains.toml"
+    config.write_text("[scenario]\nspeed = 0.3\nduration = 0.5\n")
+    out = tmp_path / "run.npz"
+    result = run(
+        "run", "--config", str(config), "--set", "scenario.duration=0.4", "--out", str(out)
+    )
+    assert result.exit_code == 0, result.output
+    log = RunLog.load(out)
+    assert log.metadata["parameters"]["scenario"]["speed"] == 0.3
+    assert log.time[-1] == pytest.approx(0.4)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--terrain", "moon"], "unknown terrain 'moon'"),
+        (["--speed", "5"], "speed must be within"),
+        (["--set", "scenario.nope=1"], "unknown parameter"),
+        (["--set", "novalue"], "--set needs name=value"),
+        (["--set", "controller.stabilizer.admittance.damping=abc"], "expected a float"),
+        (["--config", "absent.toml"], "config file not found"),
+    ],
+)
+def test_run_bad_input_exits_2_and_writes_no_log(tmp_path, args, message):
+    out = tmp_path / "run.npz"
+    result = run("run", *args, "--out", str(out))
+    assert result.exit_code == 2, result.output
+    lines = [line for line in result.output.strip().splitlines() if line.strip()]
+    assert len(lines) == 1 and message in lines[0], result.output
+    assert not out.exists()

@@ -66,7 +66,7 @@ def test_unknown_status_is_refused():
 def test_not_an_npz(tmp_path):
     path = tmp_path / "run.npz"
     path.write_text("hello")
-    with pytest.raises(RunLogError, match="corrupt or not an .npz"):
+    with pytest.raises(RunLogError, match=r"corrupt or not an \.npz"):
         RunLog.load(path)
 
 
@@ -103,5 +103,5 @@ def test_missing_file(tmp_path):
 
 
 def test_wrong_suffix(tmp_path):
-    with pytest.raises(RunLogError, match=".npz"):
+    with pytest.raises(RunLogError, match=r"\.npz"):
         sample_log().save(tmp_path / "run.csv")

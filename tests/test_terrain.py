@@ -44,7 +44,7 @@ def test_rugged_is_seeded_and_level_at_its_ends():
     assert not np.array_equal(a.height(x), c.height(x))
     knots_x, knots_z = a.knots()
     assert knots_z[0] == knots_z[-1] == 0.0
-    assert 0.0 <= knots_z.min() and knots_z.max() <= a.bump_height
+    assert knots_z.min() >= 0.0 and knots_z.max() <= a.bump_height
     np.testing.assert_allclose(np.diff(knots_x), a.spacing)
 
 
@@ -131,7 +131,7 @@ def test_bad_csv_profiles(tmp_path, content, message):
 def test_missing_file_and_bad_suffix(tmp_path):
     with pytest.raises(TerrainError, match="not found"):
         load_terrain(tmp_path / "absent.toml")
-    with pytest.raises(TerrainError, match="or a .toml or .csv file"):
+    with pytest.raises(TerrainError, match=r"or a \.toml or \.csv file"):
         load_terrain(tmp_path / "terrain.json")
 
 

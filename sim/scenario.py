@@ -1,0 +1,103 @@
+"""What a run asks of the robot, and every parameter of a run in one tree.
+
+No PyBullet here: the CLI checks a user's parameters before the simulator
+starts.
+"""
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from wbr_dyn.diablo_controller import DiabloControllerParameters
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.overrides import apply_overrides
+from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.robot_model import RobotModel, load_robot_model
+from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain_file import load_terrain
+from wbr_dyn.validation import require_nonnegative, require_positive
+
+from .sensors import SensorParameters
+from .world_parameters import WorldParameters
+
+
+@dataclass(frozen=True)
+class ScenarioParameters:
+    """What the run asks of the robot."""
+
+    speed: float = 0.5  # [m/s] commanded forward speed
+    leg_length: float = 0.2  # [m] nominal desired leg length
+    settle_time: float = 1.0  # [s] standing before the drive
+    acceleration: float = 0.5  # [m/s^2] peak of the speed ramp
+    run_out: float = 0.5  # [m] driven past the terrain's end
+    duration: float = 0.0  # [s] 0: until the run-out is reached
+    max_pitch: float = 1.0  # [rad] past it the robot has fallen
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if (
+            not (isinstance(self.speed, float | int) and math.isfinite(self.speed))
+            or not 0.0 <= self.speed <= 1.6
+        ):
+            raise ParameterError(
+                f"speed must be within [0, 1.6] m/s (DIABLO's range), got {self.speed!r}"
+            )
+        require_positive("leg_length", self.leg_length)
+        require_nonnegative("settle_time", self.settle_time)
+        require_positive("acceleration", self.acceleration)
+        require_nonnegative("run_out", self.run_out)
+        require_nonnegative("duration", self.duration)
+        require_positive("max_pitch", self.max_pitch)
+
+    def ramp_time(self) -> float:
+        """[s] of the half-cosine ramp to ``speed``."""
+        return math.pi * self.speed / (2.0 * self.acceleration)
+
+    def speed_command(self, time: float) -> float:
+        """[m/s] at ``time`` [s] from the start."""
+        ramp = self.ramp_time()
+        t = time - self.settle_time
+        if t <= 0.0 or self.speed == 0.0:
+            return 0.0
+        if t >= ramp:
+            return self.speed
+        return 0.5 * self.speed * (1.0 - math.cos(math.pi * t / ramp))
+
+    def duration_for(self, terrain: Terrain) -> float:
+        """[s] the run lasts on ``terrain``."""
+        if self.duration > 0.0:
+            return self.duration
+        if self.speed == 0.0:
+            return self.settle_time + 10.0
+        distance = terrain.length + self.run_out
+        ramp = self.ramp_time()
+        ramp_distance = 0.5 * self.speed * ramp
+        return self.settle_time + ramp + max(distance - ramp_distance, 0.0) / self.speed
+
+
+@dataclass(frozen=True)
+class RunParameters:
+    """Every parameter of a run, in one tree (``--set`` names its fields)."""
+
+    controller: DiabloControllerParameters
+    scenario: ScenarioParameters = field(default_factory=ScenarioParameters)
+    world: WorldParameters = field(default_factory=WorldParameters)
+    sensors: SensorParameters = field(default_factory=SensorParameters)
+
+    @classmethod
+    def defaults(cls, robot: RobotModel, controller: str = "baseline") -> "RunParameters":
+        base = DiabloControllerParameters.for_robot(robot, controller)
+        return cls(controller=base)
+
+
+def prepare_run(
+    terrain: Terrain | str | Path,
+    controller: str,
+    overrides: dict[str, object] | None = None,
+    robot: RobotModel | None = None,
+) -> tuple[RobotModel, Terrain, RunParameters]:
+    """Resolve and check everything a run needs, before any simulation starts."""
+    robot = robot or load_robot_model(default_urdf_path())
+    terrain = terrain if isinstance(terrain, Terrain) else load_terrain(terrain)
+    params = apply_overrides(RunParameters.defaults(robot, controller), overrides or {})
+    return robot, terrain, params
