@@ -14,6 +14,7 @@ import dataclasses
 import math
 import platform
 import subprocess
+import time
 from collections.abc import Callable
 from importlib import metadata as package_metadata
 from pathlib import Path
@@ -132,6 +133,7 @@ class Simulation:
         self._place_robot()
         self.time = 0.0
         self.steps = 0
+        self.physics_seconds = 0.0  # wall time [s] spent inside stepSimulation
 
     def _place_robot(self) -> None:
         robot, scenario = self.robot, self.parameters.scenario
@@ -201,7 +203,9 @@ class Simulation:
             body, self._joints, p.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=client
         )
         self._applied = torques
+        start = time.perf_counter()
         p.stepSimulation(physicsClientId=client)
+        self.physics_seconds += time.perf_counter() - start
         contacts = p.getContactPoints(
             bodyA=body, bodyB=self.world.ground_id, physicsClientId=client
         )
