@@ -36,8 +36,9 @@ from .world import World, create_world
 # The body box is checked against the terrain every this many steps [-].
 FALL_CHECK_PERIOD = 10
 
-# Channels of the log, with their width (1 = a plain series).
-CHANNELS = {
+# Channels recorded at every step, with their width (1 = a plain series),
+# in the order of a row of ``Simulation.step``.
+RECORDED = {
     "time": 1,
     "speed_command": 1,
     "head_position": 3,  # world, body frame origin [m]
@@ -49,7 +50,6 @@ CHANNELS = {
     "speed": 1,  # [m/s] wheel odometry
     "leg_length_command": 2,  # [m] nominal + roll offset, per leg
     "leg_length_reference": 2,  # [m] given to the height controller (admittance-adjusted)
-    "leg_length": 2,  # [m] actual, from the true joint angles
     "contact_force_estimate": 2,  # F_z of eq. (9) [N]
     "support_force_estimate": 2,  # ground support through the leg [N]
     "contact_force_true": 2,  # PyBullet's wheel-ground normal force [N]
@@ -59,8 +59,42 @@ CHANNELS = {
     "joint_velocities": 6,
     "joint_torques": 6,  # applied [N m]
     "wheel_position": 6,  # world position of each wheel centre (left xyz, right xyz)
-    "terrain_height": 2,  # under each wheel centre [m]
 }
+RECORDED_WIDTH = sum(RECORDED.values())
+# Channels derived after the run from the recorded ones.
+DERIVED = {
+    "leg_length": 2,  # [m] actual, from the true knee angles
+    "terrain_height": 2,  # [m] under each wheel centre
+}
+CHANNELS = {**RECORDED, **DERIVED}
+
+
+def _channels(robot: RobotModel, terrain: Terrain, rows: np.ndarray) -> dict[str, np.ndarray]:
+    """Split the recorded rows into channels and add the derived ones."""
+    channels = {}
+    column = 0
+    for name, width in RECORDED.items():
+        block = rows[:, column : column + width]
+        channels[name] = block[:, 0].copy() if width == 1 else block.copy()
+        column += width
+    names = robot.joint_names()
+    knees = []
+    for side in ("left", "right"):
+        angle = (
+            robot.legs[side].knee_sign
+            * channels["joint_positions"][:, names.index(f"{side}_knee_joint")]
+        )
+        knees.append(2.0 * robot.parameters.link_length * np.abs(np.cos(0.5 * angle)))
+    channels["leg_length"] = np.column_stack(knees) if knees[0].size else np.zeros((0, 2))
+    wheels = channels["wheel_position"]
+    channels["terrain_height"] = (
+        np.column_stack(
+            [terrain.height(wheels[:, 0], wheels[:, 1]), terrain.height(wheels[:, 3], wheels[:, 4])]
+        )
+        if len(wheels)
+        else np.zeros((0, 2))
+    )
+    return channels
 
 
 def _git_revision() -> str:
@@ -126,13 +160,15 @@ class Simulation:
             (names.index(f"{side}_knee_joint"), robot.legs[side].knee_sign)
             for side in ("left", "right")
         ]
-        self._gravity = np.array([0.0, 0.0, params.world.gravity])
-        self._applied = np.zeros(len(self._joints))
+        self._gravity = params.world.gravity
+        self._dt = params.world.time_step
+        self._applied = (0.0,) * len(self._joints)
         self._corners = self.world.body_corners()
-        self._previous_velocity: np.ndarray | None = None
+        self._previous_velocity: tuple[float, float, float] | None = None
         self._place_robot()
         self.time = 0.0
         self.steps = 0
+        self.status = "completed"
         self.physics_seconds = 0.0  # wall time [s] spent inside stepSimulation
 
     def _place_robot(self) -> None:
@@ -155,14 +191,18 @@ class Simulation:
     def close(self) -> None:
         self.world.close()
 
-    def step(self) -> dict[str, object]:
-        """Sense, control, actuate, step the physics; returns this step's record."""
+    def step(self) -> tuple[float, ...] | None:
+        """Sense, control, actuate, step the physics.
+
+        Returns this step's row of the recorded channels (``RECORDED`` order),
+        or None when the run must end (``self.status`` says why).
+        """
         client, body = self._client, self._body
-        dt = self.parameters.world.time_step
+        dt = self._dt
         scenario = self.parameters.scenario
         states = p.getJointStates(body, self._joints, physicsClientId=client)
-        positions = np.array([s[0] for s in states])
-        velocities = np.array([s[1] for s in states])
+        positions = tuple(state[0] for state in states)
+        velocities = tuple(state[1] for state in states)
         com_position, com_orientation = p.getBasePositionAndOrientation(
             body, physicsClientId=client
         )
@@ -170,93 +210,108 @@ class Simulation:
         head_position, head_orientation = p.multiplyTransforms(
             com_position, com_orientation, *self._inertial_inverse
         )
-        rotation = np.array(p.getMatrixFromQuaternion(head_orientation)).reshape(3, 3)
+        r = p.getMatrixFromQuaternion(head_orientation)
         wx, wy, wz = angular
-        rx, ry, rz = (h - c for h, c in zip(head_position, com_position, strict=True))
-        head_velocity = np.array(
-            (
-                linear[0] + wy * rz - wz * ry,
-                linear[1] + wz * rx - wx * rz,
-                linear[2] + wx * ry - wy * rx,
-            )
+        rx = head_position[0] - com_position[0]
+        ry = head_position[1] - com_position[1]
+        rz = head_position[2] - com_position[2]
+        velocity = (
+            linear[0] + wy * rz - wz * ry,
+            linear[1] + wz * rx - wx * rz,
+            linear[2] + wx * ry - wy * rx,
         )
-        angular = np.array(angular)
-        if self._previous_velocity is None:
-            acceleration = np.zeros(3)
+        previous = self._previous_velocity
+        if previous is None:
+            ax = ay = 0.0
+            az = self._gravity
         else:
-            acceleration = (head_velocity - self._previous_velocity) / dt
-        self._previous_velocity = head_velocity
-        specific_force = rotation.T @ (acceleration + self._gravity)
-        observation = self.sensors.read(
-            positions,
-            velocities,
-            self._applied,
-            head_orientation,
-            rotation.T @ angular,
-            specific_force,
+            ax = (velocity[0] - previous[0]) / dt
+            ay = (velocity[1] - previous[1]) / dt
+            az = (velocity[2] - previous[2]) / dt + self._gravity
+        self._previous_velocity = velocity
+        # World vectors into the body frame: R^T v, R row-major.
+        specific_force = (
+            r[0] * ax + r[3] * ay + r[6] * az,
+            r[1] * ax + r[4] * ay + r[7] * az,
+            r[2] * ax + r[5] * ay + r[8] * az,
         )
-        observation.speed_command = scenario.speed_command(self.time)
+        gyro = (
+            r[0] * wx + r[3] * wy + r[6] * wz,
+            r[1] * wx + r[4] * wy + r[7] * wz,
+            r[2] * wx + r[5] * wy + r[8] * wz,
+        )
+        observation = self.sensors.read(
+            positions, velocities, self._applied, head_orientation, gyro, specific_force
+        )
+        speed_command = scenario.speed_command(self.time)
+        observation.speed_command = speed_command
         observation.leg_length_command = scenario.leg_length
         command = self.controller.step(observation, dt)
-        torques = np.array(command.joint_torques)
+        torques = command.joint_torques
         p.setJointMotorControlArray(
-            body, self._joints, p.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=client
+            body, self._joints, p.TORQUE_CONTROL, forces=torques, physicsClientId=client
         )
         self._applied = torques
         start = time.perf_counter()
         p.stepSimulation(physicsClientId=client)
         self.physics_seconds += time.perf_counter() - start
-        contacts = p.getContactPoints(
-            bodyA=body, bodyB=self.world.ground_id, physicsClientId=client
+        left_force = right_force = 0.0
+        left_touch = right_touch = 0.0
+        left_wheel = self._wheels[0]
+        for contact in p.getContactPoints(body, self.world.ground_id, physicsClientId=client):
+            if contact[3] == left_wheel:  # only the wheels collide with the ground
+                left_force += contact[9]
+                left_touch = 1.0
+            else:
+                right_force += contact[9]
+                right_touch = 1.0
+        left_centre, right_centre = (
+            state[4] for state in p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
         )
-        normal = [0.0, 0.0]
-        touching = [0.0, 0.0]
-        for contact in contacts:  # only the wheels collide with the ground
-            side = self._wheels.index(contact[3])
-            normal[side] += contact[9]
-            touching[side] = 1.0
-        body_on_ground = False
-        if self.steps % FALL_CHECK_PERIOD == 0:
-            corners = np.asarray(head_position) + self._corners @ rotation.T
-            ground = self.terrain.height(corners[:, 0], corners[:, 1])
-            body_on_ground = bool(np.any(corners[:, 2] < ground))
-        wheels = p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
-        wheel_position = np.array([w[4] for w in wheels])
-        leg = self.robot.planar_leg
-        leg_lengths = [leg.leg_length(sign * positions[index]) for index, sign in self._knees]
-        height = command.height
-        pitch = command.balance.pitch
         self.time += dt
         self.steps += 1
-        return {
-            "time": self.time,
-            "speed_command": observation.speed_command,
-            "head_position": head_position,
-            "head_velocity": head_velocity,
-            "head_orientation": head_orientation,
-            "head_angular_velocity": angular,
-            "pitch": pitch,
-            "lean": command.balance.lean,
-            "speed": command.balance.speed,
-            "leg_length_command": [
-                scenario.leg_length + o for o in command.balance.leg_length_offset
-            ],
-            "leg_length_reference": height.leg_length_reference,
-            "leg_length": leg_lengths,
-            "contact_force_estimate": height.contact_force_z,
-            "support_force_estimate": height.support_force_z,
-            "contact_force_true": normal,
-            "contact_estimated": [float(v) for v in height.on_ground],
-            "contact_true": touching,
-            "joint_positions": positions,
-            "joint_velocities": velocities,
-            "joint_torques": torques,
-            "wheel_position": wheel_position.ravel(),
-            "terrain_height": self.terrain.height(wheel_position[:, 0], wheel_position[:, 1]),
-            "_fell": body_on_ground
-            or abs(math.atan2(-rotation[2, 0], rotation[2, 2])) > scenario.max_pitch,
-            "_finite": bool(np.all(np.isfinite(positions)) and np.all(np.isfinite(head_velocity))),
-        }
+        if not math.isfinite(sum(positions) + sum(velocity)):
+            self.status = "diverged"
+            return None
+        pitch = math.atan2(-r[6], r[8])
+        if abs(pitch) > scenario.max_pitch or (
+            self.steps % FALL_CHECK_PERIOD == 0 and self._body_below_ground(head_position, r)
+        ):
+            self.status = "fell"
+        height, balance = command.height, command.balance
+        offsets = balance.leg_length_offset
+        return (
+            self.time,
+            speed_command,
+            *head_position,
+            *velocity,
+            *head_orientation,
+            *angular,
+            pitch,
+            balance.lean,
+            balance.speed,
+            scenario.leg_length + offsets[0],
+            scenario.leg_length + offsets[1],
+            *height.leg_length_reference,
+            *height.contact_force_z,
+            *height.support_force_z,
+            left_force,
+            right_force,
+            float(height.on_ground[0]),
+            float(height.on_ground[1]),
+            left_touch,
+            right_touch,
+            *positions,
+            *velocities,
+            *torques,
+            *left_centre,
+            *right_centre,
+        )
+
+    def _body_below_ground(self, position: tuple[float, ...], rotation: tuple[float, ...]) -> bool:
+        matrix = np.asarray(rotation).reshape(3, 3)
+        corners = np.asarray(position) + self._corners @ matrix.T
+        return bool(np.any(corners[:, 2] < self.terrain.height(corners[:, 0], corners[:, 1])))
 
 
 def run(
@@ -271,29 +326,20 @@ def run(
     robot, terrain, params = prepare_run(terrain, controller, overrides, robot)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
     simulation = Simulation(robot, terrain, params, gui=gui)
-    buffers = {name: np.zeros((steps, width)) for name, width in CHANNELS.items()}
-    status = "completed"
-    done = 0
+    rows = []
     try:
         for k in range(steps):
-            record = simulation.step()
-            for name in CHANNELS:
-                buffers[name][k] = record[name]
-            done = k + 1
-            if not record["_finite"]:
-                status = "diverged"
-                break
-            if record["_fell"]:
-                status = "fell"
+            row = simulation.step()
+            if row is not None:
+                rows.append(row)
+            if simulation.status != "completed":
                 break
             if progress is not None and k % 100 == 0:
                 progress(k, steps)
     finally:
         simulation.close()
-    channels = {
-        name: (data[:done, 0] if CHANNELS[name] == 1 else data[:done])
-        for name, data in buffers.items()
-    }
+    channels = _channels(robot, terrain, np.array(rows).reshape(len(rows), RECORDED_WIDTH))
+    status = simulation.status
     metadata = {
         "controller": controller,
         "terrain": {"kind": terrain.kind, **_plain(dataclasses.asdict(terrain))},

@@ -57,43 +57,60 @@ class SensorParameters:
 
 
 class Sensors:
-    """Turns true states into what the controller reads."""
+    """Turns true states into what the controller reads.
+
+    Noise is drawn from a seeded generator in blocks of ``_BLOCK`` steps, the
+    same sequence whatever the block size divides.
+    """
+
+    _BLOCK = 1024
+    _WIDTH = 27  # 6 + 6 + 6 joints, 3 gyro, 3 accelerometer, 3 orientation
 
     def __init__(self, params: SensorParameters, seed: int) -> None:
         self.parameters = params
         self._rng = np.random.default_rng(seed)
         self._queue: deque[RobotObservation] = deque()
+        self._rows: list[list[float]] = []
+        self._next = 0
+
+    def _noise(self) -> list[float]:
+        if self._next == len(self._rows):
+            self._rows = self._rng.standard_normal((self._BLOCK, self._WIDTH)).tolist()
+            self._next = 0
+        row = self._rows[self._next]
+        self._next += 1
+        return row
 
     def read(
         self,
-        joint_positions: np.ndarray,
-        joint_velocities: np.ndarray,
-        joint_torques: np.ndarray,
+        joint_positions: tuple[float, ...],
+        joint_velocities: tuple[float, ...],
+        joint_torques: tuple[float, ...],
         orientation: tuple[float, float, float, float],
-        angular_velocity: np.ndarray,
-        linear_acceleration: np.ndarray,
+        angular_velocity: tuple[float, float, float],
+        linear_acceleration: tuple[float, float, float],
     ) -> RobotObservation:
         """The observation the controller gets now (``delay_steps`` periods old)."""
         params = self.parameters
-        normal = self._rng.standard_normal(24)
-        n = len(joint_positions)
-        positions = joint_positions + params.encoder_noise * normal[:n]
-        velocities = joint_velocities + params.joint_velocity_noise * normal[6 : 6 + n]
-        torques = joint_torques + params.joint_torque_noise * normal[12 : 12 + n]
-        gyro = angular_velocity + np.asarray(params.gyro_bias) + params.gyro_noise * normal[18:21]
-        accel = linear_acceleration + np.asarray(params.accelerometer_bias)
-        accel = accel + params.accelerometer_noise * normal[21:24]
-        noisy_orientation = _perturb(
-            orientation, params.orientation_noise * self._rng.standard_normal(3)
-        )
+        noise = self._noise()
+        s_q, s_v, s_t = params.encoder_noise, params.joint_velocity_noise, params.joint_torque_noise
+        s_g, s_a = params.gyro_noise, params.accelerometer_noise
+        bias_g, bias_a = params.gyro_bias, params.accelerometer_bias
+        s_o = params.orientation_noise
         self._queue.append(
             RobotObservation(
-                tuple(positions.tolist()),
-                tuple(velocities.tolist()),
-                tuple(torques.tolist()),
-                noisy_orientation,
-                tuple(gyro.tolist()),
-                tuple(accel.tolist()),
+                tuple(v + s_q * n for v, n in zip(joint_positions, noise[0:6], strict=True)),
+                tuple(v + s_v * n for v, n in zip(joint_velocities, noise[6:12], strict=True)),
+                tuple(v + s_t * n for v, n in zip(joint_torques, noise[12:18], strict=True)),
+                _perturb(orientation, (s_o * noise[24], s_o * noise[25], s_o * noise[26])),
+                tuple(
+                    v + b + s_g * n
+                    for v, b, n in zip(angular_velocity, bias_g, noise[18:21], strict=True)
+                ),
+                tuple(
+                    v + b + s_a * n
+                    for v, b, n in zip(linear_acceleration, bias_a, noise[21:24], strict=True)
+                ),
             )
         )
         while len(self._queue) > params.delay_steps + 1:
@@ -102,15 +119,15 @@ class Sensors:
 
 
 def _perturb(
-    quaternion: tuple[float, float, float, float], rotation: np.ndarray
-) -> tuple[float, ...]:
+    quaternion: tuple[float, float, float, float], rotation: tuple[float, float, float]
+) -> tuple[float, float, float, float]:
     """``quaternion`` turned by the small rotation vector ``rotation`` [rad] (body frame)."""
-    angle = float(np.linalg.norm(rotation))
+    angle = math.sqrt(rotation[0] ** 2 + rotation[1] ** 2 + rotation[2] ** 2)
     if angle == 0.0:
         return tuple(quaternion)
-    axis = rotation / angle
-    s = math.sin(0.5 * angle)
-    dx, dy, dz, dw = axis[0] * s, axis[1] * s, axis[2] * s, math.cos(0.5 * angle)
+    scale = math.sin(0.5 * angle) / angle
+    dx, dy, dz = rotation[0] * scale, rotation[1] * scale, rotation[2] * scale
+    dw = math.cos(0.5 * angle)
     x, y, z, w = quaternion
     return (
         w * dx + x * dw + y * dz - z * dy,
