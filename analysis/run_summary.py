@@ -6,6 +6,8 @@ import numpy as np
 
 from wbr_dyn.run_log import RunLog
 
+from .references import settled_head_height
+
 
 @dataclass(frozen=True)
 class RunSummary:
@@ -16,21 +18,6 @@ class RunSummary:
     distance: float  # [m] forward travel of the head
     head_height_mae: float  # [m] against the settled initial head height (world frame)
     max_pitch: float  # [rad]
-
-
-def settled_head_height(log: RunLog) -> float:
-    """Mean head height [m] over the last 0.2 s before the drive starts.
-
-    The drive starts when the speed command first leaves zero (the end of the
-    log for a run that never drives).
-    """
-    time = log.time
-    moving = np.flatnonzero(log["speed_command"] > 0.0)
-    start = time[moving[0]] if moving.size else time[-1]
-    window = (time >= start - 0.2) & (time <= start)
-    if not window.any():
-        window = time <= time[0]
-    return float(np.mean(log["head_position"][window, 2]))
 
 
 def summarize(log: RunLog) -> RunSummary:

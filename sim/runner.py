@@ -1,13 +1,15 @@
 """Closed-loop runs: a scenario in, a :class:`~wbr_dyn.run_log.RunLog` out.
 
 A run: the robot starts in its balanced stance at x = 0 (Pinocchio's static
-solution), stands for ``settle_time`` (the admittance waits for it), then
-the speed command ramps up smoothly (a half cosine, peak acceleration
-``acceleration``) and holds until the robot is ``run_out`` past the end of
-the terrain. It ends early as ``fell`` (pitch past ``max_pitch``, or a corner
-of the body box below the terrain, checked every ``FALL_CHECK_PERIOD``
-steps) or ``diverged`` (a non-finite
-state); the log is kept either way. Runs are deterministic for a seed.
+solution), stands for ``settle_time`` while the contacts settle (the
+admittance waits: F_z is large until then), stands ``hold_time`` more with
+the admittance on (so its static adjustment is done before the head height
+is taken as a reference), then the speed command ramps up smoothly (a half
+cosine, peak acceleration ``acceleration``) and holds until the robot is
+``run_out`` past the end of the terrain. It ends early as ``fell`` (pitch
+past ``max_pitch``, or a corner of the body box below the terrain, checked
+every ``FALL_CHECK_PERIOD`` steps) or ``diverged`` (a non-finite state); the
+log is kept either way. Runs are deterministic for a seed.
 """
 
 import dataclasses

@@ -27,7 +27,8 @@ class ScenarioParameters:
 
     speed: float = 0.5  # [m/s] commanded forward speed
     leg_length: float = 0.2  # [m] nominal desired leg length
-    settle_time: float = 1.0  # [s] standing before the drive
+    settle_time: float = 0.5  # [s] standing, admittance off, while the contacts settle
+    hold_time: float = 1.0  # [s] then standing with the admittance on, before the drive
     acceleration: float = 0.5  # [m/s^2] peak of the speed ramp
     run_out: float = 0.5  # [m] driven past the terrain's end
     duration: float = 0.0  # [s] 0: until the run-out is reached
@@ -44,10 +45,16 @@ class ScenarioParameters:
             )
         require_positive("leg_length", self.leg_length)
         require_nonnegative("settle_time", self.settle_time)
+        require_nonnegative("hold_time", self.hold_time)
         require_positive("acceleration", self.acceleration)
         require_nonnegative("run_out", self.run_out)
         require_nonnegative("duration", self.duration)
         require_positive("max_pitch", self.max_pitch)
+
+    @property
+    def drive_time(self) -> float:
+        """[s] from the start to the first non-zero speed command."""
+        return self.settle_time + self.hold_time
 
     def ramp_time(self) -> float:
         """[s] of the half-cosine ramp to ``speed``."""
@@ -56,7 +63,7 @@ class ScenarioParameters:
     def speed_command(self, time: float) -> float:
         """[m/s] at ``time`` [s] from the start."""
         ramp = self.ramp_time()
-        t = time - self.settle_time
+        t = time - self.drive_time
         if t <= 0.0 or self.speed == 0.0:
             return 0.0
         if t >= ramp:
@@ -68,11 +75,11 @@ class ScenarioParameters:
         if self.duration > 0.0:
             return self.duration
         if self.speed == 0.0:
-            return self.settle_time + 10.0
+            return self.drive_time + 10.0
         distance = terrain.length + self.run_out
         ramp = self.ramp_time()
         ramp_distance = 0.5 * self.speed * ramp
-        return self.settle_time + ramp + max(distance - ramp_distance, 0.0) / self.speed
+        return self.drive_time + ramp + max(distance - ramp_distance, 0.0) / self.speed
 
 
 @dataclass(frozen=True)

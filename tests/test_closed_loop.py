@@ -25,7 +25,7 @@ def _check_crossing(log, terrain):
 
 
 def test_stands_for_ten_seconds_on_flat_ground():
-    log = run("flat", "admittance", {"scenario.speed": 0.0, "scenario.settle_time": 0.5})
+    log = run("flat", "admittance", {"scenario.speed": 0.0, "scenario.hold_time": 0.0})
     assert log.status == "completed"
     assert log.time[-1] == pytest.approx(10.5, abs=1e-6)
     position = log["head_position"]
@@ -51,8 +51,8 @@ def test_crosses_the_paper_terrains_all_seeds(terrain, controller, seed):
 
 
 def test_reaches_the_commanded_speed():
-    log = run("flat", "baseline", {"scenario.duration": 6.0})
-    settled = log.time > 4.0
+    log = run("flat", "baseline", {"scenario.duration": 6.5})
+    settled = log.time > 4.5
     assert np.mean(log["head_velocity"][settled, 0]) == pytest.approx(0.5, abs=0.03)
     assert np.mean(log["speed"][settled]) == pytest.approx(0.5, abs=0.03)
 

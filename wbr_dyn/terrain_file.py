@@ -172,3 +172,23 @@ def _grid(path: Path, table: dict[str, object]) -> GridTerrain:
         )
     except ParameterError as exc:
         raise TerrainError(f"terrain grid {path}: {exc}") from None
+
+
+def terrain_from_record(record: dict[str, object]) -> Terrain:
+    """Rebuild a terrain from the ``{"kind": ..., **fields}`` record of a run log."""
+    kinds = {**TERRAIN_KINDS, "sampled": SampledTerrain, "grid": GridTerrain}
+    kind = record.get("kind")
+    if kind not in kinds:
+        raise TerrainError(f"run log names an unknown terrain kind {kind!r}")
+    cls = kinds[kind]
+    names = {field.name for field in dataclasses.fields(cls)}
+    values = {}
+    for name, value in record.items():
+        if name in names:
+            values[name] = tuple(map(tuple, value)) if name == "heights" else value
+            if isinstance(value, list) and name != "heights":
+                values[name] = tuple(value)
+    try:
+        return cls(**values)
+    except (ParameterError, TypeError) as exc:
+        raise TerrainError(f"run log terrain {kind!r} cannot be rebuilt: {exc}") from None

@@ -1,0 +1,111 @@
+"""What the head's height is measured against, from the terrain and the run's start.
+
+The paper reports MAE, RMSE and peak-to-peak of the head's height and
+vertical velocity but never says against what. Three explicit references,
+all from the terrain's exact height function and the run's own start:
+
+- ``world``: the settled initial head height, a constant (the paper speaks of
+  head height "in the world frame"); the velocity reference is zero.
+- ``terrain``: the head of a rigid robot with constant leg length rolling over
+  the terrain: the settled head height plus the rise of the wheel centre's
+  path, the envelope of a wheel of radius r rolling on the profile (not the
+  raw profile), along the robot's own forward position.
+- ``lowpass`` (primary): ``terrain`` through a zero-phase second-order
+  Butterworth low-pass (``DEFAULT_CUTOFF``): follow slow terrain, reject fast.
+
+**The primary reference is ``lowpass``**, chosen on physical grounds before
+looking at results: a robot with finite leg travel cannot keep its head at
+a world-constant height over a terrain that rises by more than its travel
+(the slope's top is 53 mm up and stays there), so a constant reference mostly
+measures the terrain, not the controller; and following the terrain rigidly
+is what the baseline already does. A head stabilizer should follow the
+terrain's slow changes and reject its fast ones. The cutoff, 0.5 Hz (2 m of
+terrain at 0.5 m/s), sits below the leg's own vertical mode (3.1 Hz) and the
+paper's "high-frequency" rugged ground (3.3 knots per second), and above the
+slope's 2.6 s plateau.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.run_log import RunLog
+from wbr_dyn.terrain import Terrain
+
+REFERENCES = ("lowpass", "world", "terrain")
+PRIMARY_REFERENCE = "lowpass"
+DEFAULT_CUTOFF = 0.5  # [Hz]
+_ENVELOPE_SAMPLES = 241  # contact points tried across the wheel's width
+
+
+@dataclass(frozen=True)
+class HeadReference:
+    """Reference height [m] and vertical velocity [m/s] at each sample of a run."""
+
+    name: str
+    height: np.ndarray
+    velocity: np.ndarray
+
+
+def wheel_envelope(terrain: Terrain, x: np.ndarray, radius: float, y: float = 0.0) -> np.ndarray:
+    """Height [m] of the centre of a wheel of ``radius`` resting on the terrain at ``x``.
+
+    z_c(x) = max over |d| <= r of h(x + d) + sqrt(r^2 - d^2), taken over
+    ``_ENVELOPE_SAMPLES`` contact offsets (the error is below r (dd)^2 / 8,
+    2e-6 m for the DIABLO wheel).
+    """
+    offsets = np.linspace(-radius, radius, _ENVELOPE_SAMPLES)
+    rise = np.sqrt(np.maximum(radius**2 - offsets**2, 0.0))
+    x = np.asarray(x, dtype=float)
+    heights = terrain.height(x[:, None] + offsets[None, :], y)
+    return np.max(heights + rise[None, :], axis=1)
+
+
+def drive_start(log: RunLog) -> int:
+    """Index of the first sample with a non-zero speed command (the end if none)."""
+    moving = np.flatnonzero(log["speed_command"] > 0.0)
+    return int(moving[0]) if moving.size else len(log) - 1
+
+
+def settled_head_height(log: RunLog) -> float:
+    """Mean head height [m] over the last 0.2 s before the drive starts."""
+    time = log.time
+    start = drive_start(log)
+    window = (time >= time[start] - 0.2) & (time <= time[start])
+    return float(np.mean(log["head_position"][window, 2]))
+
+
+def axle_position(log: RunLog) -> np.ndarray:
+    """Forward position [m] of the wheel axle's midpoint at each sample."""
+    wheels = log["wheel_position"]
+    return 0.5 * (wheels[:, 0] + wheels[:, 3])
+
+
+def head_reference(
+    log: RunLog,
+    terrain: Terrain,
+    radius: float,
+    name: str = PRIMARY_REFERENCE,
+    cutoff: float = DEFAULT_CUTOFF,
+) -> HeadReference:
+    """One of ``REFERENCES`` for every sample of ``log`` (module doc)."""
+    if name not in REFERENCES:
+        raise ParameterError(f"unknown reference {name!r}; allowed: {', '.join(REFERENCES)}")
+    base = settled_head_height(log)
+    count = len(log)
+    if name == "world":
+        return HeadReference(name, np.full(count, base), np.zeros(count))
+    x = axle_position(log)
+    envelope = wheel_envelope(terrain, x, radius)
+    start = drive_start(log)
+    height = base + envelope - envelope[start]
+    time = log.time
+    if name == "lowpass":
+        if not cutoff > 0.0:
+            raise ParameterError(f"low-pass cutoff must be > 0 Hz, got {cutoff!r}")
+        rate = 1.0 / float(np.median(np.diff(time)))
+        sos = signal.butter(2, cutoff, fs=rate, output="sos")
+        height = signal.sosfiltfilt(sos, height - base) + base
+    return HeadReference(name, height, np.gradient(height, time))
