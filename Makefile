@@ -21,7 +21,7 @@ test-slow: $(STAMP)
 	$(BIN)/python -m pytest -m slow
 
 reproduce: $(STAMP)
-	$(BIN)/wbr validate
+	$(BIN)/wbr reproduce --out results
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks --out benchmarks/results.json

@@ -85,8 +85,7 @@ def run_command(
     gui: bool,
 ) -> None:
     """Run one closed-loop scenario in PyBullet and save its log."""
-    overrides: dict[str, object] = load_config(config_path) if config_path else {}
-    overrides.update(parse_assignments(list(assignments)))
+    overrides = _overrides(config_path, assignments)
     for name, value in (("speed", speed), ("duration", duration), ("seed", seed)):
         if value is not None:
             overrides[f"scenario.{name}"] = value
@@ -107,3 +106,87 @@ def run_command(
     click.echo(f"head height MAE (world, settled start): {summary.head_height_mae * 1000:.1f} mm")
     click.echo(f"max |pitch|: {summary.max_pitch:.3f} rad")
     click.echo(f"log: {path}")
+
+
+def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:
+    overrides: dict[str, object] = load_config(config_path) if config_path else {}
+    overrides.update(parse_assignments(list(assignments)))
+    return overrides
+
+
+_CONFIG = click.option(
+    "--config",
+    "config_path",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="TOML file of parameters.",
+)
+_SET = click.option(
+    "--set", "assignments", multiple=True, metavar="NAME=VALUE", help="Set a parameter."
+)
+_WORKERS = click.option(
+    "--workers", type=click.IntRange(min=1), default=None, help="Parallel runs (default: cores)."
+)
+
+
+@main.command("reproduce")
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=Path("results"),
+    show_default=True,
+    help="Report folder.",
+)
+@click.option(
+    "--sweep/--no-sweep", default=True, show_default=True, help="Also sweep m and k1, k2."
+)
+@_WORKERS
+@_CONFIG
+@_SET
+def reproduce_command(
+    out: Path,
+    sweep: bool,
+    workers: int | None,
+    config_path: Path | None,
+    assignments: tuple[str, ...],
+) -> None:
+    """Experiments 1-3 (slope, rugged, sine at 0.5 m/s), baseline and admittance."""
+    from .reproduce import reproduce
+
+    report, console = reproduce(out, _overrides(config_path, assignments), workers, sweep)
+    click.echo(console)
+    click.echo(f"report: {report}")
+
+
+@main.command("compare")
+@click.option(
+    "--terrain", required=True, help="slope, rugged, sine, step, flat, or a terrain file."
+)
+@click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=Path("results/compare"),
+    show_default=True,
+    help="Report folder.",
+)
+@_WORKERS
+@_CONFIG
+@_SET
+def compare_command(
+    terrain: str,
+    speed: float | None,
+    out: Path,
+    workers: int | None,
+    config_path: Path | None,
+    assignments: tuple[str, ...],
+) -> None:
+    """Baseline against admittance on one terrain, with the report."""
+    from .reproduce import compare
+
+    overrides = _overrides(config_path, assignments)
+    if speed is not None:
+        overrides["scenario.speed"] = speed
+    report, console = compare(terrain, out, overrides, workers)
+    click.echo(console)
+    click.echo(f"report: {report}")
