@@ -262,10 +262,7 @@ def write_report(
         "",
     ]
     for terrain, result in results.items():
-        if terrain not in EXPERIMENTS:
-            title = f"Terrain {terrain}"
-        else:
-            title = EXPERIMENTS[terrain]
+        title = EXPERIMENTS.get(terrain, f"Terrain {terrain}")
         rows = paper_table(result)
         status = ", ".join(
             f"{k.split('/', 1)[1]}: {v}" for k, v in result.statuses.items() if k.count("/") == 1
