@@ -37,7 +37,8 @@ from wbr_dyn.terrain import Terrain
 REFERENCES = ("lowpass", "world", "terrain")
 PRIMARY_REFERENCE = "lowpass"
 DEFAULT_CUTOFF = 0.5  # [Hz]
-_ENVELOPE_SAMPLES = 241  # contact points tried across the wheel's width
+_ENVELOPE_SAMPLES = 1001  # contact points tried across the wheel's width
+_ENVELOPE_GRID = 1e-3  # [m] the envelope is computed on this grid and interpolated
 
 
 @dataclass(frozen=True)
@@ -52,15 +53,23 @@ class HeadReference:
 def wheel_envelope(terrain: Terrain, x: np.ndarray, radius: float, y: float = 0.0) -> np.ndarray:
     """Height [m] of the centre of a wheel of ``radius`` resting on the terrain at ``x``.
 
-    z_c(x) = max over |d| <= r of h(x + d) + sqrt(r^2 - d^2), taken over
-    ``_ENVELOPE_SAMPLES`` contact offsets (the error is below r (dd)^2 / 8,
-    2e-6 m for the DIABLO wheel).
+    z_c(x) = max over |d| <= r of h(x + d) + sqrt(r^2 - d^2), over
+    ``_ENVELOPE_SAMPLES`` contact offsets (spacing dd = 2 r / 1000), on a grid
+    of ``_ENVELOPE_GRID`` in x, interpolated linearly. Errors: below r dd^2 / 8
+    on smooth ground, up to |d| dd / (2 sqrt(r^2 - d^2)) where the wheel rests
+    on a corner at offset d (0.05 mm for the DIABLO wheel on a curb's edge
+    at d = 50 mm), and dx^2 / (8 r) from the interpolation (1.3e-6 m).
     """
+    x = np.asarray(x, dtype=float)
+    grid = np.arange(x.min() - _ENVELOPE_GRID, x.max() + 2 * _ENVELOPE_GRID, _ENVELOPE_GRID)
     offsets = np.linspace(-radius, radius, _ENVELOPE_SAMPLES)
     rise = np.sqrt(np.maximum(radius**2 - offsets**2, 0.0))
-    x = np.asarray(x, dtype=float)
-    heights = terrain.height(x[:, None] + offsets[None, :], y)
-    return np.max(heights + rise[None, :], axis=1)
+    envelope = np.empty(len(grid))
+    for start in range(0, len(grid), 2048):  # bounded memory
+        chunk = grid[start : start + 2048]
+        heights = terrain.height(chunk[:, None] + offsets[None, :], y)
+        envelope[start : start + 2048] = np.max(heights + rise[None, :], axis=1)
+    return np.interp(x, grid, envelope)
 
 
 def drive_start(log: RunLog) -> int:

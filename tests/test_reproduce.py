@@ -1,0 +1,51 @@
+"""The reproduction job, in a short form (one terrain, no sweep)."""
+
+import csv
+
+from click.testing import CliRunner
+
+from sim.cli import main
+from sim.reproduce import reproduce
+
+
+def test_reproduce_writes_the_report_folder(tmp_path):
+    report, console = reproduce(
+        tmp_path, terrains=("rugged",), sweep=False, workers=2, show_progress=False
+    )
+    text = report.read_text()
+    assert "Experiment 2: high-frequency rugged terrain" in text
+    assert "paper baseline" in text and "0.0185" in text  # the paper's own z RMSE beside ours
+    assert "The paper's claims, measured" in text
+    assert (tmp_path / "figures" / "rugged.png").read_bytes()[:4] == b"\x89PNG"
+    assert (tmp_path / "figures" / "rugged_path.png").is_file()
+    assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == [
+        "rugged__admittance.npz",
+        "rugged__baseline.npz",
+    ]
+    with (tmp_path / "metrics.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    # 2 runs x 3 references x 2 quantities x 3 metrics
+    assert len(rows) == 36
+    assert {row["reference"] for row in rows} == {"lowpass", "world", "terrain"}
+    assert "z RMSE" in console
+
+
+def test_compare_on_a_users_terrain_file(tmp_path):
+    terrain = tmp_path / "bumps.toml"
+    terrain.write_text('kind = "step"\nstep_height = 0.02\ntop_length = 0.4\n')
+    out = tmp_path / "report"
+    result = CliRunner().invoke(
+        main, ["compare", "--terrain", str(terrain), "--speed", "0.4", "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    assert "Terrain bumps" in (out / "report.md").read_text()
+    assert (out / "figures" / "bumps.png").is_file()
+
+
+def test_reproduce_refuses_bad_parameters_before_running(tmp_path):
+    result = CliRunner().invoke(
+        main, ["reproduce", "--out", str(tmp_path), "--set", "scenario.speed=-1"]
+    )
+    assert result.exit_code == 2
+    assert "speed must be within" in result.output
+    assert not (tmp_path / "report.md").exists()
