@@ -1,0 +1,33 @@
+"""The notebooks run, in their short form, so they cannot rot."""
+
+import json
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+
+
+@pytest.mark.parametrize("name", ["01_reproduce_paper.ipynb"])
+def test_notebook_is_stored_without_outputs(name):
+    document = json.loads((NOTEBOOKS / name).read_text())
+    for cell in document["cells"]:
+        if cell["cell_type"] == "code":
+            assert cell["outputs"] == [] and cell["execution_count"] is None
+
+
+@pytest.mark.parametrize("name", ["01_reproduce_paper.ipynb"])
+def test_notebook_executes(name, tmp_path, monkeypatch):
+    monkeypatch.setenv("WBR_NOTEBOOK_SHORT", "1")
+    notebook = nbformat.read(NOTEBOOKS / name, as_version=4)
+    NotebookClient(
+        notebook,
+        timeout=600,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(tmp_path)}},
+    ).execute()
+    outputs = [output for cell in notebook.cells for output in cell.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    assert (tmp_path / "results_notebook" / "report.md").is_file()
