@@ -20,7 +20,15 @@ from wbr_dyn.terrain_file import terrain_from_record
 from wbr_dyn.wsdip import WsdipModel
 
 from .figures import plot_experiment, plot_terrain_path
-from .metrics import METRICS, QUANTITIES, WINDOW_MARGIN, HeadMetrics, head_metrics, improvement
+from .metrics import (
+    METRICS,
+    QUANTITIES,
+    WINDOW_MARGIN,
+    HeadMetrics,
+    head_metrics,
+    improvement,
+    measured_window,
+)
 from .paper_tables import EXPERIMENTS, PAPER
 from .references import DEFAULT_CUTOFF, PRIMARY_REFERENCE, REFERENCES
 
@@ -134,6 +142,27 @@ def sweep_rows(results: dict[str, ExperimentResult]) -> list[tuple[str, ...]]:
                     f"{improvement(baseline.v_z['RMSE'], metrics.v_z['RMSE']):+.1f}%",
                 )
             )
+    return rows
+
+
+def contact_rows(logs: dict[str, RunLog]) -> list[tuple[str, ...]]:
+    """How often Table I's rules said "off the ground", against PyBullet's truth."""
+    rows = []
+    for key, log in logs.items():
+        terrain = terrain_from_record(log.metadata["terrain"])
+        mask = measured_window(log, terrain)
+        estimated = log["contact_estimated"][mask].min(axis=1)  # both legs on the ground
+        true = log["contact_true"][mask].min(axis=1)
+        resets = int(np.count_nonzero(np.diff(estimated) < 0))
+        rows.append(
+            (
+                key,
+                f"{100 * np.mean(estimated):.1f}%",
+                f"{100 * np.mean(true):.1f}%",
+                f"{100 * np.mean(estimated == true):.1f}%",
+                str(resets),
+            )
+        )
     return rows
 
 
@@ -329,9 +358,10 @@ def write_report(
             "vs baseline",
         )
         lines += [
-            "## How the result depends on m and on k1, k2",
+            "## How the result depends on m, on k1, k2 and on contact detection",
             "",
-            "`m=r`: eq. (9)'s m set to r times the mass the legs carry; `k=0`: k1 = k2 = 0; `default`: m = the head "
+            "`m=r`: eq. (9)'s m set to r times the mass the legs carry; `k=0`: k1 = k2 = 0; `no-detection`: "
+            "Table I's bands widened so that the robot never counts as off the ground; `default`: m = the head "
             "link's mass, k1 = k2 = the analytic coupling.",
             "",
             tabulate(sweep, headers=sweep_headers, tablefmt="github", disable_numparse=True),
@@ -342,6 +372,24 @@ def write_report(
             tabulate(sweep, headers=sweep_headers, tablefmt="simple", disable_numparse=True),
             "",
         ]
+    contacts = contact_rows(logs)
+    contact_headers = (
+        "run",
+        "detected on ground",
+        "true contact",
+        "agreement",
+        "off-ground events",
+    )
+    lines += [
+        "## Contact detection in the runs",
+        "",
+        "Both legs on the ground, per sample of the measured window. Each detected lift-off resets the admittance "
+        "and hands the height controller the nominal length (the paper's rule), a jump of the leg reference by "
+        "the admittance's Delta L; `no-detection` in the sweep shows what this costs.",
+        "",
+        tabulate(contacts, headers=contact_headers, tablefmt="github", disable_numparse=True),
+        "",
+    ]
     frequencies = (0.25, 0.5, 1.0, 2.0, 3.3, 5.0, 10.0)
     lines += [
         "## Why: the physics",
