@@ -16,15 +16,24 @@ from wbr_dyn.wsdip import WsdipModel
 from .validation_report import model_summary, static_force_table, validation_table
 from .wsdip_plot import plot_transmissibility
 
-
-@click.command()
-@click.option(
+URDF_OPTION = click.option(
     "--urdf",
     "urdf_path",
     type=click.Path(path_type=Path),
     default=None,
     help="Robot description (default: the DIABLO URDF shipped with wbr-dyn).",
 )
+
+
+def out_option(default: Path, help_text: str) -> object:
+    """An ``--out PATH`` option."""
+    return click.option(
+        "--out", type=click.Path(path_type=Path), default=default, show_default=True, help=help_text
+    )
+
+
+@click.command()
+@URDF_OPTION
 @click.option(
     "--samples",
     type=click.IntRange(min=1),
@@ -66,20 +75,8 @@ def validate(urdf_path: Path | None, samples: int, seed: int) -> None:
 
 
 @click.command()
-@click.option(
-    "--urdf",
-    "urdf_path",
-    type=click.Path(path_type=Path),
-    default=None,
-    help="Robot description (default: the shipped DIABLO URDF).",
-)
-@click.option(
-    "--out",
-    type=click.Path(path_type=Path),
-    default=Path("wsdip_response.png"),
-    show_default=True,
-    help="Where to write the Bode magnitude plot (PNG).",
-)
+@URDF_OPTION
+@out_option(Path("wsdip_response.png"), "Where to write the Bode magnitude plot (PNG).")
 def wsdip(urdf_path: Path | None, out: Path) -> None:
     """The W-SDIP model's terrain-to-head response for the default gains.
 

@@ -5,7 +5,7 @@ from pathlib import Path
 import click
 from tqdm import tqdm
 
-from analysis.cli import validate, wsdip
+from analysis.cli import out_option, validate, wsdip
 from analysis.run_summary import summarize
 from wbr_dyn.diablo_controller import CONTROLLERS
 from wbr_dyn.exceptions import WbrDynError
@@ -40,6 +40,31 @@ main.add_command(validate)
 main.add_command(wsdip)
 
 
+def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:
+    overrides: dict[str, object] = load_config(config_path) if config_path else {}
+    overrides.update(parse_assignments(list(assignments)))
+    return overrides
+
+
+_CONFIG = click.option(
+    "--config",
+    "config_path",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="TOML file of parameters (tables follow the dotted names of --set).",
+)
+_SET = click.option(
+    "--set",
+    "assignments",
+    multiple=True,
+    metavar="NAME=VALUE",
+    help="Set a parameter, e.g. controller.stabilizer.admittance.stiffness=1500.",
+)
+_WORKERS = click.option(
+    "--workers", type=click.IntRange(min=1), default=None, help="Parallel runs (default: cores)."
+)
+
+
 @main.command("run")
 @click.option(
     "--terrain",
@@ -51,27 +76,9 @@ main.add_command(wsdip)
 @click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
 @click.option("--duration", type=float, default=None, help="[s]; default: until past the terrain.")
 @click.option("--seed", type=int, default=None, help="Sensor-noise seed (default 0).")
-@click.option(
-    "--out",
-    type=click.Path(path_type=Path),
-    default=Path("run.npz"),
-    show_default=True,
-    help="Where to save the run log.",
-)
-@click.option(
-    "--config",
-    "config_path",
-    type=click.Path(path_type=Path),
-    default=None,
-    help="TOML file of parameters (tables follow the dotted names of --set).",
-)
-@click.option(
-    "--set",
-    "assignments",
-    multiple=True,
-    metavar="NAME=VALUE",
-    help="Set a parameter, e.g. controller.stabilizer.admittance.stiffness=1500.",
-)
+@out_option(Path("run.npz"), "Where to save the run log.")
+@_CONFIG
+@_SET
 @click.option("--gui", is_flag=True, help="Open PyBullet's window (needs a display).")
 def run_command(
     terrain: str,
@@ -108,35 +115,8 @@ def run_command(
     click.echo(f"log: {path}")
 
 
-def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:
-    overrides: dict[str, object] = load_config(config_path) if config_path else {}
-    overrides.update(parse_assignments(list(assignments)))
-    return overrides
-
-
-_CONFIG = click.option(
-    "--config",
-    "config_path",
-    type=click.Path(path_type=Path),
-    default=None,
-    help="TOML file of parameters.",
-)
-_SET = click.option(
-    "--set", "assignments", multiple=True, metavar="NAME=VALUE", help="Set a parameter."
-)
-_WORKERS = click.option(
-    "--workers", type=click.IntRange(min=1), default=None, help="Parallel runs (default: cores)."
-)
-
-
 @main.command("reproduce")
-@click.option(
-    "--out",
-    type=click.Path(path_type=Path),
-    default=Path("results"),
-    show_default=True,
-    help="Report folder.",
-)
+@out_option(Path("results"), "Report folder.")
 @click.option(
     "--sweep/--no-sweep", default=True, show_default=True, help="Also sweep m and k1, k2."
 )
@@ -163,13 +143,7 @@ def reproduce_command(
     "--terrain", required=True, help="slope, rugged, sine, step, flat, or a terrain file."
 )
 @click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
-@click.option(
-    "--out",
-    type=click.Path(path_type=Path),
-    default=Path("results/compare"),
-    show_default=True,
-    help="Report folder.",
-)
+@out_option(Path("results/compare"), "Report folder.")
 @_WORKERS
 @_CONFIG
 @_SET
