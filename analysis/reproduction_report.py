@@ -102,6 +102,26 @@ PAPER_HEADERS = (
 )
 
 
+def reference_rows(result: ExperimentResult) -> list[tuple[str, ...]]:
+    """Improvement of the admittance over the baseline for every metric and reference."""
+    rows = []
+    for quantity in QUANTITIES:
+        for metric in METRICS:
+            cells = []
+            for reference in REFERENCES:
+                baseline = result.metrics[f"{result.terrain}/baseline"][reference].value(
+                    quantity, metric
+                )
+                proposed = result.metrics[f"{result.terrain}/admittance"][reference].value(
+                    quantity, metric
+                )
+                cells.append(
+                    f"{baseline:.4f} -> {proposed:.4f} ({improvement(baseline, proposed):+.1f}%)"
+                )
+            rows.append((f"{quantity} {metric}", *cells))
+    return rows
+
+
 def claim_rows(results: dict[str, ExperimentResult]) -> list[tuple[str, ...]]:
     """Does the measurement meet the paper's claims, per terrain and reference?"""
     rows = []
@@ -324,6 +344,15 @@ def write_report(
             f"Runs: {status}.",
             "",
             tabulate(rows, headers=PAPER_HEADERS, tablefmt="github", disable_numparse=True),
+            "",
+            "All three references (baseline -> proposed, improvement):",
+            "",
+            tabulate(
+                reference_rows(result),
+                headers=("metric", *REFERENCES),
+                tablefmt="github",
+                disable_numparse=True,
+            ),
             "",
             f"![{terrain}](figures/{figure.name})",
             "",
