@@ -72,6 +72,23 @@ def wheel_envelope(terrain: Terrain, x: np.ndarray, radius: float, y: float = 0.
     return np.interp(x, grid, envelope)
 
 
+def wheel_contact(terrain: Terrain, x: np.ndarray, radius: float, y: float = 0.0) -> np.ndarray:
+    """Forward offset [m] of the ground contact from the wheel centre at each ``x``.
+
+    The contact offset d maximising h(x + d) + sqrt(r^2 - d^2), the point the
+    resting wheel touches (same sampling as :func:`wheel_envelope`).
+    """
+    x = np.asarray(x, dtype=float)
+    offsets = np.linspace(-radius, radius, _ENVELOPE_SAMPLES)
+    rise = np.sqrt(np.maximum(radius**2 - offsets**2, 0.0))
+    result = np.empty(len(x))
+    for start in range(0, len(x), 2048):
+        chunk = x[start : start + 2048]
+        heights = terrain.height(chunk[:, None] + offsets[None, :], y)
+        result[start : start + 2048] = offsets[np.argmax(heights + rise[None, :], axis=1)]
+    return result
+
+
 def drive_start(log: RunLog) -> int:
     """Index of the first sample with a non-zero speed command (the end if none)."""
     moving = np.flatnonzero(log["speed_command"] > 0.0)

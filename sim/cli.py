@@ -164,3 +164,41 @@ def compare_command(
     report, console = compare(terrain, out, overrides, workers)
     click.echo(console)
     click.echo(f"report: {report}")
+
+
+@main.command("tune-k")
+@click.argument("logs", nargs=-1, type=click.Path(path_type=Path))
+@click.option(
+    "--truth",
+    type=click.Choice(("pinocchio", "pybullet")),
+    default="pinocchio",
+    show_default=True,
+    help="Full rigid-body dynamics, or PyBullet's contact force (both through the leg).",
+)
+@click.option(
+    "--ridge",
+    type=click.FloatRange(min=0.0),
+    default=0.0,
+    show_default=True,
+    help="Pull toward (1, 1).",
+)
+@out_option(Path("k_gains.toml"), "Where to write the fitted gains (a --config file).")
+@click.option(
+    "--report",
+    type=click.Path(path_type=Path),
+    default=Path("results/k_tuning"),
+    show_default=True,
+    help="Folder for the figures.",
+)
+@_WORKERS
+def tune_k_command(
+    logs: tuple[Path, ...], truth: str, ridge: float, out: Path, report: Path, workers: int | None
+) -> None:
+    """Fit k1, k2 of eq. (6) on run logs (default: record the paper's terrains at two speeds)."""
+    from wbr_dyn.run_log import RunLog
+
+    from .tune_k import record_runs, tune_k
+
+    runs = {str(path): RunLog.load(path) for path in logs} if logs else record_runs(workers)
+    _, text = tune_k(runs, truth, out, report, ridge)
+    click.echo(text)

@@ -61,6 +61,7 @@ RECORDED = {
     "joint_velocities": 6,
     "joint_torques": 6,  # applied [N m]
     "wheel_position": 6,  # world position of each wheel centre (left xyz, right xyz)
+    "contact_force_vector_true": 6,  # PyBullet's ground-on-wheel force, world (left, right)
 }
 RECORDED_WIDTH = sum(RECORDED.values())
 # Channels derived after the run from the recorded ones.
@@ -257,16 +258,19 @@ class Simulation:
         start = time.perf_counter()
         p.stepSimulation(physicsClientId=client)
         self.physics_seconds += time.perf_counter() - start
-        left_force = right_force = 0.0
-        left_touch = right_touch = 0.0
+        normal = [0.0, 0.0]
+        touch = [0.0, 0.0]
+        vector = [0.0] * 6  # ground on wheel, world frame, left xyz then right xyz
         left_wheel = self._wheels[0]
         for contact in p.getContactPoints(body, self.world.ground_id, physicsClientId=client):
-            if contact[3] == left_wheel:  # only the wheels collide with the ground
-                left_force += contact[9]
-                left_touch = 1.0
-            else:
-                right_force += contact[9]
-                right_touch = 1.0
+            side = 0 if contact[3] == left_wheel else 1  # only the wheels touch the ground
+            n, f1, f2 = contact[9], contact[10], contact[12]
+            normal[side] += n
+            touch[side] = 1.0
+            for axis in range(3):
+                vector[3 * side + axis] += (
+                    n * contact[7][axis] + f1 * contact[11][axis] + f2 * contact[13][axis]
+                )
         left_centre, right_centre = (
             state[4] for state in p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
         )
@@ -297,17 +301,16 @@ class Simulation:
             *height.leg_length_reference,
             *height.contact_force_z,
             *height.support_force_z,
-            left_force,
-            right_force,
+            *normal,
             float(height.on_ground[0]),
             float(height.on_ground[1]),
-            left_touch,
-            right_touch,
+            *touch,
             *positions,
             *velocities,
             *torques,
             *left_centre,
             *right_centre,
+            *vector,
         )
 
     def _body_below_ground(self, position: tuple[float, ...], rotation: tuple[float, ...]) -> bool:
