@@ -80,41 +80,36 @@ def tune_k(
         "vs PyBullet contact, k=0",
         "vs PyBullet contact, fitted",
     )
-    first = next(iter(signals.values()))
     pairs = []
-    for label, a, b in (
-        (
-            "estimate (fitted) vs Pinocchio through leg",
-            first.estimate(*fit.k),
-            first.pinocchio_through_leg,
-        ),
-        (
-            "estimate (fitted) vs PyBullet through leg",
-            first.estimate(*fit.k),
-            first.pybullet_through_leg,
-        ),
-        (
-            "estimate + wheel weight vs PyBullet (low-passed)",
-            first.estimate(*fit.k) + first.wheel_weight,
-            first.pybullet_filtered,
-        ),
-        ("Pinocchio vs PyBullet (low-passed)", first.pinocchio, first.pybullet_filtered),
-        ("Pinocchio vs PyBullet (raw)", first.pinocchio, first.pybullet),
-    ):
-        stats = compare(a, b, first.time)
-        pairs.append(
+    for name, run_signals in signals.items():
+        estimate = run_signals.estimate(*fit.k)
+        contact = estimate + run_signals.wheel_weight
+        for label, a, b in (
+            ("estimate vs Pinocchio through leg", estimate, run_signals.pinocchio_through_leg),
+            ("estimate vs PyBullet through leg", estimate, run_signals.pybullet_through_leg),
+            ("estimate + m_w g vs PyBullet low-passed", contact, run_signals.pybullet_filtered),
+            ("estimate + m_w g vs PyBullet raw", contact, run_signals.pybullet),
             (
-                label,
-                f"{stats.rmse:.2f}",
-                f"{stats.bias:+.2f}",
-                f"{stats.correlation:.3f}",
-                f"{1000 * stats.lag:+.0f}",
+                "Pinocchio vs PyBullet low-passed",
+                run_signals.pinocchio,
+                run_signals.pybullet_filtered,
+            ),
+        ):
+            stats = compare(a, b, run_signals.time)
+            pairs.append(
+                (
+                    name,
+                    label,
+                    f"{stats.rmse:.2f}",
+                    f"{stats.bias:+.2f}",
+                    f"{stats.correlation:.3f}",
+                    f"{1000 * stats.lag:+.0f}",
+                )
             )
-        )
     report.mkdir(parents=True, exist_ok=True)
     write_gains(fit, gains_path)
     plot_landscape(signals, fit, report / "k_landscape.png")
-    plot_signals(first, fit, report / "k_signals.png", next(iter(signals)))
+    plot_signals(next(iter(signals.values())), fit, report / "k_signals.png", next(iter(signals)))
     text = "\n".join(
         [
             f"k1 = {fit.k[0]:.3f} +/- {fit.jackknife_error[0]:.3f}, "
@@ -126,10 +121,13 @@ def tune_k(
             f"weight against PyBullet's low-passed contact force (weight {weight:.1f} N):",
             tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True),
             "",
-            f"Signals of {next(iter(signals))}, pooled over both wheels:",
+            "Each pair, fitted k, both wheels pooled. Down the rows the truth moves from "
+            "PyBullet's raw contact force (its step-to-step noise) to the low-passed one, "
+            "to the force through the leg (minus the wheel's weight and inertia): the "
+            "RMSE left is what the massless-leg model itself misses.",
             tabulate(
                 pairs,
-                headers=("pair", "RMSE [N]", "bias [N]", "correlation", "lag [ms]"),
+                headers=("run", "pair", "RMSE [N]", "bias [N]", "correlation", "lag [ms]"),
                 tablefmt="simple",
                 disable_numparse=True,
             ),

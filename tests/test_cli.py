@@ -122,3 +122,32 @@ def test_run_bad_input_exits_2_and_writes_no_log(tmp_path, args, message):
     lines = [line for line in result.output.strip().splitlines() if line.strip()]
     assert len(lines) == 1 and message in lines[0], result.output
     assert not out.exists()
+
+
+def test_tune_k_on_given_logs_writes_gains_and_figures(tmp_path):
+    logs = []
+    for terrain in ("slope", "rugged"):
+        out = tmp_path / f"{terrain}.npz"
+        result = run("run", "--terrain", terrain, "--duration", "3.0", "--out", str(out))
+        assert result.exit_code == 0, result.output
+        logs.append(str(out))
+    gains = tmp_path / "k.toml"
+    report = tmp_path / "k_report"
+    result = run("tune-k", *logs, "--out", str(gains), "--report", str(report))
+    assert result.exit_code == 0, result.output
+    assert "k1 = " in result.output and "held out" in result.output
+    assert "[controller.stabilizer.estimator]" in gains.read_text()
+    assert (report / "k_landscape.png").is_file() and (report / "k_signals.png").is_file()
+    # The gains file is a config the runner accepts.
+    result = run(
+        "run", "--config", str(gains), "--duration", "0.3", "--out", str(tmp_path / "r.npz")
+    )
+    assert result.exit_code == 0, result.output
+
+
+def test_tune_k_refuses_a_foreign_log(tmp_path):
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"not a zip")
+    result = run("tune-k", str(bad))
+    assert result.exit_code == 2
+    assert "corrupt or not an .npz" in result.output

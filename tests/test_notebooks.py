@@ -8,9 +8,10 @@ import pytest
 from nbclient import NotebookClient
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+NAMES = ["01_reproduce_paper.ipynb", "02_force_model_and_k_tuning.ipynb"]
 
 
-@pytest.mark.parametrize("name", ["01_reproduce_paper.ipynb"])
+@pytest.mark.parametrize("name", NAMES)
 def test_notebook_is_stored_without_outputs(name):
     document = json.loads((NOTEBOOKS / name).read_text())
     for cell in document["cells"]:
@@ -18,7 +19,7 @@ def test_notebook_is_stored_without_outputs(name):
             assert cell["outputs"] == [] and cell["execution_count"] is None
 
 
-@pytest.mark.parametrize("name", ["01_reproduce_paper.ipynb"])
+@pytest.mark.parametrize("name", NAMES)
 def test_notebook_executes(name, tmp_path, monkeypatch):
     monkeypatch.setenv("WBR_NOTEBOOK_SHORT", "1")
     notebook = nbformat.read(NOTEBOOKS / name, as_version=4)
@@ -30,4 +31,4 @@ def test_notebook_executes(name, tmp_path, monkeypatch):
     ).execute()
     outputs = [output for cell in notebook.cells for output in cell.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]
-    assert (tmp_path / "results_notebook" / "report.md").is_file()
+    assert any(o.get("output_type") == "display_data" for o in outputs)  # its figures

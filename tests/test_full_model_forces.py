@@ -1,0 +1,172 @@
+"""Full-model contact forces against Pinocchio's own dynamics, and the k fit."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from analysis.full_model_comparison import ForceSignals, compare, estimate_terms
+from analysis.k_tuning import fit_k, write_gains
+from wbr_dyn.contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
+from wbr_dyn.full_model_forces import ContactForceSolver
+from wbr_dyn.overrides import apply_overrides, load_config
+from wbr_dyn.run_log import RunLog
+from wbr_dyn.static_stance import balanced_stance
+
+
+def _contact_points(robot, q):
+    model, data = robot.model, robot.model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    points = np.array(
+        [data.oMf[leg.wheel_center_frame_id].translation for leg in robot.legs.values()]
+    )
+    points[:, 2] -= robot.parameters.wheel_radius
+    return points
+
+
+@pytest.mark.parametrize("leg_length", [0.12, 0.2, 0.26])
+def test_static_stance_forces_are_recovered(robot, leg_length):
+    stance = balanced_stance(robot, leg_length)
+    torques = np.zeros(robot.model.nv - 6)
+    for side, leg in robot.legs.items():
+        hip, knee, wheel = stance.joint_torques[side]
+        torques[leg.hip_v_index - 6] = leg.hip_sign * hip
+        torques[leg.knee_v_index - 6] = leg.knee_sign * knee
+        torques[leg.wheel_v_index - 6] = wheel
+    solution = ContactForceSolver(robot).solve(
+        stance.q,
+        np.zeros(robot.model.nv),
+        np.zeros(robot.model.nv),
+        torques,
+        _contact_points(robot, stance.q),
+    )
+    np.testing.assert_allclose(
+        solution.forces, np.array(list(stance.contact_forces.values())), atol=1e-8
+    )
+    assert solution.residual < 1e-8
+
+
+def test_forces_behind_a_forward_dynamics_step_are_recovered(robot):
+    """Apply known contact forces through Pinocchio's ABA; the solver gets them back."""
+    model, data = robot.model, robot.model.createData()
+    rng = np.random.default_rng(0)
+    stance = balanced_stance(robot, 0.18)
+    q = stance.q
+    v = rng.normal(0.0, 0.5, model.nv)
+    tau = np.concatenate([np.zeros(6), rng.normal(0.0, 5.0, model.nv - 6)])
+    points = _contact_points(robot, q)
+    forces = np.array([[12.0, 3.0, 110.0], [-8.0, 3.0, 95.0]])  # no squeeze across y
+    pin.framesForwardKinematics(model, data, q)
+    external = pin.StdVec_Force()
+    for _ in range(model.njoints):
+        external.append(pin.Force.Zero())
+    for side, point, force in zip(("left", "right"), points, forces, strict=True):
+        joint = robot.legs[side].wheel_joint_id
+        placement = data.oMi[joint]
+        local_point = placement.actInv(point)
+        local_force = placement.rotation.T @ force
+        external[joint] = pin.Force(local_force, np.cross(local_point, local_force))
+    a = pin.aba(model, data, q, v, tau, external)
+    solution = ContactForceSolver(robot).solve(q, v, a, tau[6:], points)
+    np.testing.assert_allclose(solution.forces, forces, atol=1e-6)
+
+
+def test_estimate_terms_match_the_estimator(robot):
+    """The vectorised estimate of the analysis against the 1 kHz estimator itself."""
+    rng = np.random.default_rng(2)
+    count = 50
+    names = robot.joint_names()
+    positions = np.zeros((count, 6))
+    torques = rng.normal(0.0, 8.0, (count, 6))
+    for side in ("left", "right"):
+        positions[:, names.index(f"{side}_hip_joint")] = rng.uniform(-1.0, 1.0, count)
+        positions[:, names.index(f"{side}_knee_joint")] = rng.uniform(0.5, 2.5, count)
+    pitch = rng.uniform(-0.3, 0.3, count)
+    orientation = np.column_stack(
+        [np.zeros(count), np.sin(pitch / 2), np.zeros(count), np.cos(pitch / 2)]
+    )
+    log = RunLog(
+        {
+            "time": np.arange(count) * 1e-3,
+            "joint_positions": positions,
+            "joint_torques": torques,
+            "head_orientation": orientation,
+        }
+    )
+    terms = estimate_terms(log, robot)
+    k1, k2 = 0.7, 1.3
+    estimator = LegForceEstimator(
+        robot.planar_leg, ForceEstimatorParameters(mass=10.0, k1=k1, k2=k2)
+    )
+    for n in range(count):
+        hip, knee, wheel = (names.index(f"left_{p}_joint") for p in ("hip", "knee", "wheel"))
+        estimator.step(
+            positions[n, hip],
+            positions[n, knee],
+            torques[n, hip],
+            torques[n, knee],
+            torques[n, wheel],
+            -np.sin(pitch[n]),
+            np.cos(pitch[n]),
+            9.81,
+        )
+        expected = terms[n, 0, 0] + k1 * terms[n, 0, 1] + k2 * terms[n, 0, 2]
+        assert expected == pytest.approx(estimator.support_force_z, abs=1e-9)
+
+
+def _synthetic(k1, k2, seed, noise=0.0):
+    rng = np.random.default_rng(seed)
+    count = 2000
+    terms = rng.normal(0.0, 10.0, (count, 2, 3))
+    truth = (
+        terms[:, :, 0]
+        + k1 * terms[:, :, 1]
+        + k2 * terms[:, :, 2]
+        + noise * rng.normal(size=(count, 2))
+    )
+    zeros = np.zeros((count, 2))
+    return ForceSignals(
+        np.linspace(1.0, 3.0, count),
+        truth,
+        truth,
+        zeros,
+        zeros,
+        truth,
+        terms,
+        np.zeros(count),
+        28.9,
+    )
+
+
+def test_fit_recovers_known_gains():
+    runs = {f"run{i}": _synthetic(0.8, 1.2, i) for i in range(3)}
+    fit = fit_k(runs, "pinocchio")
+    assert fit.k == pytest.approx((0.8, 1.2), abs=1e-9)
+    for k1, k2, held_out in fit.cross_validated.values():
+        assert (k1, k2) == pytest.approx((0.8, 1.2), abs=1e-9) and held_out < 1e-9
+
+
+def test_fit_uncertainty_and_ridge():
+    runs = {f"run{i}": _synthetic(0.8, 1.2, i, noise=5.0) for i in range(4)}
+    fit = fit_k(runs, "pinocchio")
+    assert abs(fit.k[0] - 0.8) < 5 * fit.jackknife_error[0] + 0.05
+    strong = fit_k(runs, "pinocchio", ridge=1e12)
+    assert strong.k == pytest.approx((1.0, 1.0), abs=1e-3)  # pulled onto the analytic prior
+
+
+def test_gains_file_is_a_config_the_runner_accepts(tmp_path, robot):
+    from sim.scenario import RunParameters
+
+    fit = fit_k({"a": _synthetic(0.9, 1.1, 0), "b": _synthetic(0.9, 1.1, 1)}, "pinocchio")
+    path = write_gains(fit, tmp_path / "k.toml")
+    params = apply_overrides(RunParameters.defaults(robot, "admittance"), load_config(path))
+    assert params.controller.stabilizer.estimator.k1 == pytest.approx(0.9)
+    assert params.controller.stabilizer.estimator.k2 == pytest.approx(1.1)
+
+
+def test_compare_finds_a_known_lag():
+    time = np.arange(0, 2.0, 0.001)
+    base = np.sin(2 * np.pi * 3 * time)
+    delayed = np.sin(2 * np.pi * 3 * (time - 0.01))
+    stats = compare(np.column_stack([delayed, delayed]), np.column_stack([base, base]), time)
+    assert stats.lag == pytest.approx(0.01, abs=1e-3)
+    assert stats.bias == pytest.approx(0.0, abs=1e-3)
