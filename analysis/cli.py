@@ -10,9 +10,11 @@ from tabulate import tabulate
 from wbr_dyn.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.leg_validation import LegValidationTolerances, validate_planar_leg
 from wbr_dyn.robot_model import load_robot_model
+from wbr_dyn.run_log import RunLog
 from wbr_dyn.static_stance import compare_static_estimates
 from wbr_dyn.wsdip import WsdipModel
 
+from .replay import ReplayOptions, serve, write_html
 from .validation_report import model_summary, static_force_table, validation_table
 from .wsdip_plot import plot_transmissibility
 
@@ -110,3 +112,44 @@ def wsdip(urdf_path: Path | None, out: Path) -> None:
     click.echo(f"per leg: carried mass {carried / 2:.3f} kg")
     click.echo(tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True))
     click.echo(f"wrote {plot_transmissibility(models, out)}")
+
+
+@click.command()
+@click.argument("log_path", metavar="RUN.npz", type=click.Path(path_type=Path))
+@click.option(
+    "--html",
+    "html_path",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Write a self-contained offline HTML animation instead of serving it.",
+)
+@click.option(
+    "--compare",
+    "compare_path",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="A second run drawn beside the first, tinted.",
+)
+@click.option("--speed", type=float, default=1.0, show_default=True, help="Playback speed.")
+@click.option("--start", type=float, default=0.0, show_default=True, help="[s] of the run.")
+@click.option("--end", type=float, default=None, help="[s] of the run (default: its end).")
+@click.option("--serve-for", type=float, default=None, hidden=True, help="Stop serving after S s.")
+def replay(
+    log_path: Path,
+    html_path: Path | None,
+    compare_path: Path | None,
+    speed: float,
+    start: float,
+    end: float | None,
+    serve_for: float | None,
+) -> None:
+    """Replay a run in meshcat: a viewer on loopback, or an offline HTML file."""
+    logs = {str(log_path): RunLog.load(log_path)}
+    if compare_path is not None:
+        logs[str(compare_path)] = RunLog.load(compare_path)
+    options = ReplayOptions(speed=speed, start=start, end=end if end is not None else float("inf"))
+    robot = load_robot_model(logs[str(log_path)].metadata.get("urdf") or None)
+    if html_path is not None:
+        click.echo(f"wrote {write_html(robot, logs, html_path, options)}")
+    else:
+        serve(robot, logs, options, announce=click.echo, duration=serve_for)

@@ -31,6 +31,7 @@ from .metrics import (
 )
 from .paper_tables import EXPERIMENTS, PAPER
 from .references import DEFAULT_CUTOFF, PRIMARY_REFERENCE, REFERENCES
+from .replay import ReplayOptions, write_html
 
 # The paper's claim (abstract, Section IV): position MAE and RMSE at least
 # 49% better and P2P at least 35% better than the baseline, on every terrain.
@@ -331,6 +332,12 @@ def write_report(
             out / "figures" / f"{terrain}.png",
             title,
         )
+        animation = write_html(
+            robot,
+            {"baseline": sample, "admittance": logs[f"{terrain}/admittance"]},
+            out / "replays" / f"{terrain}.html",
+            ReplayOptions(),
+        )
         path_figure = plot_terrain_path(
             sample,
             terrain_object,
@@ -357,6 +364,8 @@ def write_report(
             f"![{terrain}](figures/{figure.name})",
             "",
             f"![{terrain} path](figures/{path_figure.name})",
+            "",
+            f"3-D replay, baseline and (tinted) admittance: [replays/{animation.name}](replays/{animation.name})",
             "",
         ]
     claims = claim_rows(results)

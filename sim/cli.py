@@ -5,7 +5,7 @@ from pathlib import Path
 import click
 from tqdm import tqdm
 
-from analysis.cli import out_option, validate, wsdip
+from analysis.cli import out_option, replay, validate, wsdip
 from analysis.run_summary import summarize
 from wbr_dyn.diablo_controller import CONTROLLERS
 from wbr_dyn.exceptions import WbrDynError
@@ -38,6 +38,7 @@ def main() -> None:
 
 main.add_command(validate)
 main.add_command(wsdip)
+main.add_command(replay)
 
 
 def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:

@@ -8,7 +8,11 @@ import pytest
 from nbclient import NotebookClient
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
-NAMES = ["01_reproduce_paper.ipynb", "02_force_model_and_k_tuning.ipynb"]
+NAMES = [
+    "01_reproduce_paper.ipynb",
+    "02_force_model_and_k_tuning.ipynb",
+    "03_replay.ipynb",
+]
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -31,4 +35,4 @@ def test_notebook_executes(name, tmp_path, monkeypatch):
     ).execute()
     outputs = [output for cell in notebook.cells for output in cell.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]
-    assert any(o.get("output_type") == "display_data" for o in outputs)  # its figures
+    assert any(o.get("output_type") == "display_data" for o in outputs)  # figures or the replay

@@ -18,6 +18,8 @@ def test_reproduce_writes_the_report_folder(tmp_path):
     assert "The paper's claims, measured" in text
     assert (tmp_path / "figures" / "rugged.png").read_bytes()[:4] == b"\x89PNG"
     assert (tmp_path / "figures" / "rugged_path.png").is_file()
+    assert (tmp_path / "replays" / "rugged.html").stat().st_size > 100_000
+    assert "replays/rugged.html" in text
     assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == [
         "rugged__admittance.npz",
         "rugged__baseline.npz",

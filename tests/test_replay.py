@@ -1,0 +1,162 @@
+"""Replays: the HTML scene, bad logs, the live server, and a real browser."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from matplotlib import image
+
+from analysis.replay import ReplayOptions, serve, write_html
+from sim.cli import main
+from sim.runner import run
+from wbr_dyn.exceptions import ParameterError, RunLogError
+from wbr_dyn.run_log import RunLog
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("runs")
+    paths = {}
+    for controller in ("baseline", "admittance"):
+        log = run("slope", controller, {"scenario.duration": 3.0})
+        paths[controller] = log.save(folder / f"{controller}.npz")
+    return paths
+
+
+def test_html_is_self_contained(robot, logs, tmp_path):
+    out = write_html(
+        robot, {"a": RunLog.load(logs["baseline"])}, tmp_path / "replay.html", ReplayOptions()
+    )
+    text = out.read_text()
+    assert "<script" in text and "http://" not in text.split("<script", 1)[1][:2000]
+    assert out.stat().st_size > 100_000  # the viewer's JavaScript is inside
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_cli_html_with_compare_and_range(logs, tmp_path):
+    out = tmp_path / "both.html"
+    result = CliRunner().invoke(
+        main,
+        [
+            "replay",
+            str(logs["baseline"]),
+            "--compare",
+            str(logs["admittance"]),
+            "--html",
+            str(out),
+            "--start",
+            "0.5",
+            "--end",
+            "2.5",
+            "--speed",
+            "0.5",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    single = tmp_path / "single.html"
+    CliRunner().invoke(
+        main,
+        [
+            "replay",
+            str(logs["baseline"]),
+            "--html",
+            str(single),
+            "--start",
+            "0.5",
+            "--end",
+            "2.5",
+            "--speed",
+            "0.5",
+        ],
+    )
+    # The second, tinted robot and its animation make the scene larger.
+    assert out.stat().st_size > single.stat().st_size + 20_000
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [(b"not a zip", "corrupt or not an .npz"), (None, "not found")],
+)
+def test_bad_logs_are_refused(tmp_path, content, message):
+    path = tmp_path / "bad.npz"
+    if content is not None:
+        path.write_bytes(content)
+    result = CliRunner().invoke(main, ["replay", str(path), "--html", str(tmp_path / "x.html")])
+    assert result.exit_code == 2 and message in result.output
+    assert not (tmp_path / "x.html").exists()
+
+
+def test_foreign_log_without_replay_channels(tmp_path, robot):
+    log = RunLog({"time": np.arange(3) * 0.1}, {"terrain": {"kind": "flat"}})
+    with pytest.raises(RunLogError, match="cannot be replayed"):
+        write_html(robot, {"x": log}, tmp_path / "x.html", ReplayOptions())
+
+
+def test_bad_options():
+    with pytest.raises(ParameterError, match="speed"):
+        ReplayOptions(speed=0.0)
+    with pytest.raises(ParameterError, match="time range"):
+        ReplayOptions(start=2.0, end=1.0)
+
+
+def test_a_fallen_run_replays_up_to_the_fall(robot, tmp_path):
+    fallen = run("flat", "baseline", {"scenario.duration": 3.0, "sensors.gyro_bias": "0,3.0,0"})
+    assert fallen.status == "fell"
+    out = write_html(robot, {"fell": fallen}, tmp_path / "fell.html", ReplayOptions())
+    assert out.is_file()
+
+
+def test_live_server_starts_and_stops(robot, logs):
+    messages = []
+    serve(
+        robot,
+        {"a": RunLog.load(logs["baseline"])},
+        ReplayOptions(),
+        announce=messages.append,
+        duration=0.5,
+    )
+    assert messages[0].startswith("meshcat replay at http://127.0.0.1:")
+    leftover = subprocess.run(["pgrep", "-f", "meshcat-server"], capture_output=True, text=True)
+    assert leftover.stdout.strip() == ""
+
+
+@pytest.mark.skipif(
+    CHROMIUM is None, reason="no Chromium installed (make install-browser installs Debian's)"
+)
+def test_chromium_draws_the_robot_and_the_terrain(robot, logs, tmp_path):
+    html = write_html(
+        robot, {"a": RunLog.load(logs["baseline"])}, tmp_path / "replay.html", ReplayOptions()
+    )
+    shot = tmp_path / "shot.png"
+    subprocess.run(
+        [
+            CHROMIUM,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-unsafe-swiftshader",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--virtual-time-budget=3000",
+            "--window-size=800,600",
+            f"--screenshot={shot}",
+            Path(html).as_uri(),
+        ],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )
+    pixels = image.imread(shot)[:, :, :3]
+    red, green, blue = pixels[..., 0], pixels[..., 1], pixels[..., 2]
+    terrain = (red - blue > 0.12) & (red > green)  # the brown ground and the robot's parts
+    white = (red > 0.85) & (green > 0.85) & (blue > 0.8)  # the body
+    assert terrain.mean() > 0.003, "no terrain drawn"
+    assert white.sum() > 50, "no robot body drawn"
