@@ -1,7 +1,9 @@
 """Replays: the HTML scene, bad logs, the live server, and a real browser."""
 
 import shutil
+import signal
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -160,3 +162,25 @@ def test_chromium_draws_the_robot_and_the_terrain(robot, logs, tmp_path):
     white = (red > 0.85) & (green > 0.85) & (blue > 0.8)  # the body
     assert terrain.mean() > 0.003, "no terrain drawn"
     assert white.sum() > 50, "no robot body drawn"
+
+
+def test_ctrl_c_stops_the_live_viewer_and_its_server(logs):
+    """The installed command, interrupted as a user would."""
+    wbr = Path(sys.executable).with_name("wbr")
+    process = subprocess.Popen(
+        [str(wbr), "replay", str(logs["baseline"])],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        line = process.stdout.readline()
+        assert "meshcat replay at http://127.0.0.1:" in line
+        process.send_signal(signal.SIGINT)
+        assert process.wait(timeout=30) == 0
+        assert "stopped" in process.stdout.read()
+    finally:
+        if process.poll() is None:
+            process.kill()
+    leftover = subprocess.run(["pgrep", "-f", "meshcat-server"], capture_output=True, text=True)
+    assert leftover.stdout.strip() == ""
