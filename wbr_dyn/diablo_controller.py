@@ -20,9 +20,10 @@ from .head_stabilizer import (
     LegSensors,
 )
 from .robot_model import RobotModel
+from .skyhook import SkyhookParameters, SkyhookStabilizer
 from .urdf_structure import LEG_SIDES
 
-CONTROLLERS = ("baseline", "admittance")
+CONTROLLERS = ("baseline", "admittance", "skyhook")
 
 
 @dataclass(slots=True)
@@ -57,12 +58,20 @@ class DiabloControllerParameters:
 
     stabilizer: HeadStabilizerParameters
     balance: BalanceParameters = field(default_factory=BalanceParameters)
+    skyhook: SkyhookParameters = field(default_factory=SkyhookParameters)
+    height_channel: str = "paper"  # "paper" (HeadStabilizer) or "skyhook"
+
+    def __post_init__(self) -> None:
+        if self.height_channel not in ("paper", "skyhook"):
+            raise ParameterError(
+                f"height_channel must be 'paper' or 'skyhook', got {self.height_channel!r}"
+            )
 
     @classmethod
     def for_robot(
         cls, robot: RobotModel, controller: str = "admittance"
     ) -> "DiabloControllerParameters":
-        """Defaults for ``controller`` = "baseline" or "admittance"."""
+        """Defaults for a controller of ``CONTROLLERS``."""
         if controller not in CONTROLLERS:
             raise ParameterError(
                 f"unknown controller {controller!r}; allowed: {', '.join(CONTROLLERS)}"
@@ -70,7 +79,8 @@ class DiabloControllerParameters:
         stabilizer = HeadStabilizerParameters.for_robot(
             robot, admittance_enabled=controller == "admittance"
         )
-        return cls(stabilizer=stabilizer)
+        channel = "skyhook" if controller == "skyhook" else "paper"
+        return cls(stabilizer=stabilizer, height_channel=channel)
 
 
 class DiabloController:
@@ -79,7 +89,18 @@ class DiabloController:
     def __init__(self, robot: RobotModel, parameters: DiabloControllerParameters) -> None:
         self.parameters = parameters
         self.balance = BalanceController(robot, parameters.balance)
-        self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer)
+        if parameters.height_channel == "skyhook":
+            paper = parameters.stabilizer
+            self.stabilizer = SkyhookStabilizer(
+                robot.planar_leg,
+                parameters.skyhook,
+                paper.height,
+                paper.estimator,
+                paper.contact,
+                start_delay=paper.admittance_delay,
+            )
+        else:
+            self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer)
         offset = 6  # joint torques and sensors skip the free flyer's velocity block
         self._slots = []
         for side in LEG_SIDES:

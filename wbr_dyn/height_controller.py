@@ -80,11 +80,16 @@ class HeightController:
         length_desired: float,
         rate_desired: float = 0.0,
         acceleration_desired: float = 0.0,
+        extra_force: float = 0.0,
     ) -> tuple[float, float]:
-        """(tau_hip, tau_knee) [N m] tracking L_d [m], Ld_d [m/s], Ldd_d [m/s^2]."""
+        """(tau_hip, tau_knee) [N m] tracking L_d [m], Ld_d [m/s], Ldd_d [m/s^2].
+
+        ``extra_force`` [N] is added to dF along the leg (a suspension law's
+        own term, e.g. a skyhook's).
+        """
         # One isfinite on the sum: NaN and inf propagate through addition.
         if not math.isfinite(
-            q1 + q2 + dq1 + dq2 + length_desired + rate_desired + acceleration_desired
+            q1 + q2 + dq1 + dq2 + length_desired + rate_desired + acceleration_desired + extra_force
         ):
             return self.last_torques
         params = self.parameters
@@ -96,6 +101,7 @@ class HeightController:
             + params.stiffness * (length_desired - length)
             + params.damping * (rate_desired - rate)
             + params.gravity_compensation_mass * params.gravity
+            + extra_force
         )
         self.leg_force = force  # [N] dF + m_g g, along u
         x, z = leg.wheel_position(q1, q2)
