@@ -203,3 +203,50 @@ def tune_k_command(
     runs = {str(path): RunLog.load(path) for path in logs} if logs else record_runs(workers)
     _, text = tune_k(runs, truth, out, report, ridge)
     click.echo(text)
+
+
+def _floats(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(part) for part in text.split(",") if part.strip())
+    except ValueError:
+        raise click.BadParameter(f"expected numbers separated by commas, got {text!r}") from None
+    if not values or any(not value > 0.0 for value in values):
+        raise click.BadParameter(f"expected positive numbers, got {text!r}")
+    return values
+
+
+@main.command("transmissibility")
+@click.option("--controllers", default="baseline,admittance,skyhook", show_default=True)
+@click.option("--frequencies", default="0.5,1,2,3,5", show_default=True, help="[Hz]")
+@click.option("--speed", type=float, default=0.5, show_default=True, help="[m/s]")
+@click.option(
+    "--amplitude",
+    type=float,
+    default=0.02,
+    show_default=True,
+    help="Peak to peak [m]; capped so the peak slope stays below 0.2.",
+)
+@out_option(Path("results/transmissibility"), "Folder for the plot.")
+@_WORKERS
+def transmissibility_command(
+    controllers: str,
+    frequencies: str,
+    speed: float,
+    amplitude: float,
+    out: Path,
+    workers: int | None,
+) -> None:
+    """Head/terrain amplitude per frequency for each controller, over the models' prediction."""
+    from .transmissibility import transmissibility
+
+    names = tuple(name.strip() for name in controllers.split(",") if name.strip())
+    unknown = [name for name in names if name not in CONTROLLERS]
+    if unknown or not names:
+        raise BadInputError(f"unknown controllers {unknown}; allowed: {', '.join(CONTROLLERS)}")
+    for name in names:
+        prepare_run("flat", name, {"scenario.speed": speed})
+    if not amplitude > 0.0:
+        raise BadInputError(f"amplitude must be > 0 m, got {amplitude!r}")
+    figure, text = transmissibility(names, _floats(frequencies), speed, amplitude, out, workers)
+    click.echo(text)
+    click.echo(f"plot: {figure}")

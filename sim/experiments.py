@@ -18,6 +18,7 @@ from tqdm import tqdm
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
 from wbr_dyn.run_log import RunLog
+from wbr_dyn.terrain import Terrain
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
@@ -27,7 +28,7 @@ SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head lin
 class Experiment:
     """One run: a terrain, a controller, parameter overrides, and a label."""
 
-    terrain: str
+    terrain: "str | Terrain"  # a name or file, or a terrain itself
     controller: str
     overrides: dict[str, object] = field(default_factory=dict)
     variant: str = ""  # empty for the paper's own runs
@@ -35,7 +36,8 @@ class Experiment:
     @property
     def key(self) -> str:
         suffix = f"/{self.variant}" if self.variant else ""
-        return f"{self.terrain}/{self.controller}{suffix}"
+        name = self.terrain.kind if isinstance(self.terrain, Terrain) else self.terrain
+        return f"{name}/{self.controller}{suffix}"
 
 
 def paper_experiments(

@@ -216,3 +216,27 @@ class SkyhookStabilizer:
             wheel_acceleration_z=(accelerations[0], accelerations[1]),
             length_adjustment=0.0,
         )
+
+
+def skyhook_response(
+    parameters: SkyhookParameters, carried_mass: float, frequencies: "list[float]"
+) -> list[complex]:
+    """Terrain-to-head response of the law above for a point mass on rigid tyres.
+
+    Both legs together, with the complementary velocity estimate
+    (v_head - LP(v_ground)) and the integral:
+    (k + k_i / s + c_p s + c_sky s LP) / (m s^2 + (c_p + c_sky) s + k + k_i / s).
+    """
+    omega = 2.0 * math.pi * parameters.spring_frequency
+    spring = carried_mass * omega * omega
+    sky = 2.0 * parameters.sky_damping_ratio * carried_mass * omega
+    integral = spring / parameters.integral_time
+    damping = 2.0 * parameters.passive_damping
+    out = []
+    for frequency in frequencies:
+        s = 2j * math.pi * frequency
+        low = 1.0 / (parameters.velocity_time_constant * s + 1.0)
+        numerator = spring + integral / s + damping * s + sky * s * low
+        denominator = carried_mass * s * s + (damping + sky) * s + spring + integral / s
+        out.append(numerator / denominator)
+    return out

@@ -1,0 +1,81 @@
+"""Terrain-to-head amplitude ratio measured in runs, beside the models' prediction.
+
+A run over a sinusoidal terrain of wavelength lambda at speed v excites the
+suspension at f = v / lambda. The ratio is the head height's amplitude at f
+over that of the wheel's path (the wheel's envelope of the terrain, not the
+raw profile, which a 93.5 mm wheel cannot follow at short wavelengths), each
+the magnitude of a least-squares sinusoid at f fitted in the space domain
+over the terrain's inner cycles.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from wbr_dyn.run_log import RunLog
+from wbr_dyn.terrain import SineTerrain
+
+from .references import axle_position, wheel_envelope
+
+
+@dataclass(frozen=True)
+class TransmissibilityPoint:
+    """One run's measured ratio."""
+
+    controller: str
+    frequency: float  # [Hz]
+    ratio: float  # [-] head amplitude / wheel-path amplitude
+    status: str
+
+
+def _amplitude(x: np.ndarray, values: np.ndarray, wavelength: float) -> float:
+    phase = 2.0 * np.pi * x / wavelength
+    basis = np.column_stack([np.sin(phase), np.cos(phase), np.ones_like(x), x])
+    coefficients, *_ = np.linalg.lstsq(basis, values, rcond=None)
+    return float(np.hypot(coefficients[0], coefficients[1]))
+
+
+def measured_ratio(log: RunLog, terrain: SineTerrain, radius: float) -> float:
+    """Head amplitude over wheel-path amplitude at the terrain's wavelength."""
+    x = axle_position(log)
+    inside = (x > terrain.start + terrain.wavelength) & (x < terrain.length - terrain.wavelength)
+    if inside.sum() < 10:
+        return float("nan")
+    head = _amplitude(x[inside], log["head_position"][inside, 2], terrain.wavelength)
+    path = _amplitude(x[inside], wheel_envelope(terrain, x[inside], radius), terrain.wavelength)
+    return head / path
+
+
+def plot_transmissibility(
+    points: list[TransmissibilityPoint],
+    models: dict[str, tuple[np.ndarray, np.ndarray]],
+    path: Path,
+    title: str,
+) -> Path:
+    """Model lines (|H| against f) and simulation markers, per controller."""
+    figure = Figure(figsize=(7.5, 4.5), layout="constrained")
+    axes = figure.subplots()
+    colours = {"baseline": "tab:blue", "admittance": "tab:orange", "skyhook": "tab:green"}
+    for controller, (frequencies, gains) in models.items():
+        axes.loglog(frequencies, gains, color=colours.get(controller), label=f"{controller}: model")
+    for controller in dict.fromkeys(point.controller for point in points):
+        mine = [p for p in points if p.controller == controller and np.isfinite(p.ratio)]
+        axes.loglog(
+            [p.frequency for p in mine],
+            [p.ratio for p in mine],
+            "o",
+            color=colours.get(controller),
+            label=f"{controller}: PyBullet",
+        )
+    axes.axhline(1.0, color="0.6", linewidth=0.8, linestyle="--")
+    axes.set_xlabel("excitation frequency v / wavelength [Hz]")
+    axes.set_ylabel("head / wheel-path amplitude [-]")
+    axes.set_title(title)
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=7)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    return path

@@ -1,0 +1,97 @@
+"""``wbr transmissibility``: sinusoidal terrains over a range of frequencies."""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+from tabulate import tabulate
+
+from analysis.transmissibility import TransmissibilityPoint, measured_ratio, plot_transmissibility
+from wbr_dyn.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.robot_model import load_robot_model
+from wbr_dyn.skyhook import SkyhookParameters, skyhook_response
+from wbr_dyn.terrain import SineTerrain
+from wbr_dyn.wsdip import WsdipModel
+
+from .experiments import Experiment, run_experiments
+
+CYCLES_SECONDS = 6.0  # [s] of terrain per frequency (at least 4 cycles)
+MAX_SLOPE = 0.2  # [-] short wavelengths get a smaller amplitude, so the terrain stays drivable
+
+
+def _terrain(frequency: float, speed: float, amplitude: float) -> SineTerrain:
+    """A sine at f = speed / wavelength; its peak slope pi A / lambda capped at MAX_SLOPE."""
+    wavelength = speed / frequency
+    cycles = max(4, int(np.ceil(CYCLES_SECONDS * frequency)))
+    capped = min(amplitude, MAX_SLOPE * wavelength / np.pi)
+    return SineTerrain(amplitude=capped, wavelength=wavelength, cycles=cycles)
+
+
+def transmissibility(
+    controllers: tuple[str, ...],
+    frequencies: tuple[float, ...],
+    speed: float,
+    amplitude: float,
+    out: Path,
+    workers: int | None = None,
+    show_progress: bool = True,
+) -> tuple[Path, str]:
+    """Run every controller over every frequency; the Bode plot and a table."""
+    robot = load_robot_model(default_urdf_path())
+    terrains = {f: _terrain(f, speed, amplitude) for f in frequencies}
+    experiments = [
+        Experiment(terrains[f], controller, {"scenario.speed": speed}, f"f={f:g}")
+        for f in frequencies
+        for controller in controllers
+    ]
+    logs = run_experiments(experiments, workers, show_progress)
+    radius = robot.parameters.wheel_radius
+    points = []
+    for experiment in experiments:
+        log = logs[experiment.key]
+        frequency = float(experiment.variant.split("=")[1])
+        ratio = measured_ratio(log, terrains[frequency], radius)
+        points.append(TransmissibilityPoint(experiment.controller, frequency, ratio, log.status))
+    carried = robot.parameters.supported_mass
+    defaults = HeadStabilizerParameters.for_robot(robot)
+    grid = np.logspace(np.log10(min(frequencies) / 2), np.log10(max(frequencies) * 2), 200)
+    models = {}
+    for controller in controllers:
+        if controller == "skyhook":
+            models[controller] = (
+                grid,
+                np.abs(skyhook_response(SkyhookParameters(), carried, list(grid))),
+            )
+        else:
+            enabled = dataclasses.replace(defaults, admittance_enabled=controller == "admittance")
+            models[controller] = (
+                grid,
+                np.abs(WsdipModel.for_stabilizer(enabled, carried).frequency_response(grid)),
+            )
+    figure = plot_transmissibility(
+        points,
+        models,
+        out / "transmissibility.png",
+        f"terrain to head at {speed:g} m/s, {1000 * amplitude:g} mm p2p",
+    )
+    rows = []
+    for point in points:
+        model_frequencies, gains = models[point.controller]
+        predicted = float(np.interp(point.frequency, model_frequencies, gains))
+        rows.append(
+            (
+                point.controller,
+                f"{point.frequency:g}",
+                point.status,
+                f"{point.ratio:.3f}",
+                f"{predicted:.3f}",
+            )
+        )
+    text = tabulate(
+        rows,
+        headers=("controller", "f [Hz]", "status", "PyBullet", "model"),
+        tablefmt="simple",
+        disable_numparse=True,
+    )
+    return figure, text
