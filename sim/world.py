@@ -34,8 +34,6 @@ from wbr_dyn.terrain import FlatTerrain, Terrain
 from .pybullet_robot import PyBulletRobot, load_pybullet_robot
 from .world_parameters import WorldParameters
 
-_CYLINDER = '<geometry><cylinder radius="{radius}" length="{width}"/></geometry>'
-
 
 @dataclass(frozen=True)
 class World:
