@@ -45,6 +45,11 @@ class Terrain:
         """Where the feature ends [m]; flat ground beyond."""
         return self.start
 
+    @property
+    def varies_across_y(self) -> bool:
+        """False for the profiles: the same height under both wheels."""
+        return False
+
     def max_slope(self) -> float:
         """Largest |dh/dx| [-], sampled at 1 mm."""
         x = np.arange(0.0, self.length + 1.0, 1e-3)
@@ -272,6 +277,10 @@ class GridTerrain(Terrain):
     @property
     def length(self) -> float:
         return self.origin[0] + (len(self.heights[0]) - 1) * self.spacing[0]
+
+    @property
+    def varies_across_y(self) -> bool:
+        return True
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
         grid = np.asarray(self.heights, dtype=float)
