@@ -117,19 +117,22 @@ class GainSchedule:
         self._first = float(self.lengths[0])
         self._step = float(self.lengths[1] - self.lengths[0])
         self._last_index = len(self.lengths) - 2
+        # Plain floats for the per-step interpolation.
+        self._rows = [
+            tuple(map(float, (*g, *c))) for g, c in zip(self.gains, self.coms, strict=True)
+        ]
 
     def at(self, leg_length: float) -> tuple[tuple[float, ...], float, float]:
         """(K, com_x, com_z) interpolated at ``leg_length`` [m], clamped to the grid."""
         u = (leg_length - self._first) / self._step
         index = min(max(int(u), 0), self._last_index)
-        fraction = min(max(u - index, 0.0), 1.0)
-        low, high = self.gains[index], self.gains[index + 1]
-        gains = tuple(float(a + fraction * (b - a)) for a, b in zip(low, high, strict=True))
-        com_low, com_high = self.coms[index], self.coms[index + 1]
+        f = min(max(u - index, 0.0), 1.0)
+        a0, a1, a2, a3, ax, az = self._rows[index]
+        b0, b1, b2, b3, bx, bz = self._rows[index + 1]
         return (
-            gains,
-            float(com_low[0] + fraction * (com_high[0] - com_low[0])),
-            float(com_low[1] + fraction * (com_high[1] - com_low[1])),
+            (a0 + f * (b0 - a0), a1 + f * (b1 - a1), a2 + f * (b2 - a2), a3 + f * (b3 - a3)),
+            ax + f * (bx - ax),
+            az + f * (bz - az),
         )
 
 
