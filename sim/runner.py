@@ -31,7 +31,7 @@ from wbr_dyn.run_log import RunLog
 from wbr_dyn.static_stance import balanced_stance
 from wbr_dyn.terrain import Terrain
 
-from .scenario import RunParameters, prepare_run
+from .scenario import RunParameters, ScenarioParameters, prepare_run
 from .sensors import Sensors
 from .world import World, create_world
 
@@ -167,6 +167,8 @@ class Simulation:
         self._dt = params.world.time_step
         self._applied = (0.0,) * len(self._joints)
         self._corners = self.world.body_corners()
+        self._hand: int | None = None  # the lifting hand's constraint
+        self._hand_origin = (0.0, 0.0, 0.0)
         self._previous_velocity: tuple[float, float, float] | None = None
         self._place_robot()
         self.time = 0.0
@@ -182,7 +184,7 @@ class Simulation:
         axle_x = np.mean(
             [data.oMf[leg.wheel_center_frame_id].translation[0] for leg in robot.legs.values()]
         )
-        position = stance.q[:3] - np.array([axle_x, 0.0, 0.0])
+        position = stance.q[:3] - np.array([axle_x, 0.0, -scenario.drop_height])
         self.world.robot.set_base_pose(tuple(position), tuple(stance.q[3:7]))
         for name, index in zip(robot.joint_names(), self._joints, strict=True):
             joint = model.joints[model.getJointId(name)]
@@ -255,6 +257,7 @@ class Simulation:
             body, self._joints, p.TORQUE_CONTROL, forces=torques, physicsClientId=client
         )
         self._applied = torques
+        self._disturb(scenario, com_position)
         start = time.perf_counter()
         p.stepSimulation(physicsClientId=client)
         self.physics_seconds += time.perf_counter() - start
@@ -312,6 +315,38 @@ class Simulation:
             *right_centre,
             *vector,
         )
+
+    def _disturb(self, scenario: ScenarioParameters, com_position: tuple[float, ...]) -> None:
+        """Apply the scenario's push and the lifting hand for the coming step."""
+        client, body = self._client, self._body
+        push = scenario.push_at(self.time)
+        if push is not None:
+            p.applyExternalForce(
+                body, -1, push, com_position, p.WORLD_FRAME, physicsClientId=client
+            )
+        height = scenario.lift_at(self.time)
+        if height is None:
+            if self._hand is not None:
+                p.removeConstraint(self._hand, physicsClientId=client)
+                self._hand = None
+            return
+        if self._hand is None:
+            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=client)
+            self._hand_origin = position
+            self._hand = p.createConstraint(
+                body,
+                -1,
+                -1,
+                -1,
+                p.JOINT_FIXED,
+                (0, 0, 0),
+                (0, 0, 0),
+                position,
+                childFrameOrientation=orientation,
+                physicsClientId=client,
+            )
+        x, y, z = self._hand_origin
+        p.changeConstraint(self._hand, (x, y, z + height), maxForce=2000.0, physicsClientId=client)
 
     def _body_below_ground(self, position: tuple[float, ...], rotation: tuple[float, ...]) -> bool:
         matrix = np.asarray(rotation).reshape(3, 3)

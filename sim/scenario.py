@@ -34,6 +34,17 @@ class ScenarioParameters:
     duration: float = 0.0  # [s] 0: until the run-out is reached
     max_pitch: float = 1.0  # [rad] past it the robot has fallen
     seed: int = 0
+    # Disturbances (fault scenarios): a push on the body's CoM, in the world frame,
+    push_force: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [N]
+    push_start: float = 0.0  # [s]
+    push_duration: float = 0.0  # [s]
+    # a hand that lifts the body by lift_height and sets it down again,
+    lift_height: float = 0.0  # [m] 0: no lift
+    lift_start: float = 2.0  # [s]
+    lift_rise_time: float = 0.5  # [s] up, and again down
+    lift_hold_time: float = 1.0  # [s] held up
+    # and a start this high above the ground (a drop).
+    drop_height: float = 0.0  # [m]
 
     def __post_init__(self) -> None:
         if (
@@ -50,6 +61,45 @@ class ScenarioParameters:
         require_nonnegative("run_out", self.run_out)
         require_nonnegative("duration", self.duration)
         require_positive("max_pitch", self.max_pitch)
+        if len(self.push_force) != 3 or not all(math.isfinite(f) for f in self.push_force):
+            raise ParameterError(
+                f"push_force needs three finite values [N], got {self.push_force!r}"
+            )
+        for name in (
+            "push_start",
+            "push_duration",
+            "lift_height",
+            "lift_start",
+            "lift_hold_time",
+            "drop_height",
+        ):
+            require_nonnegative(name, getattr(self, name))
+        require_positive("lift_rise_time", self.lift_rise_time)
+
+    def push_at(self, time: float) -> tuple[float, float, float] | None:
+        """The push [N] acting at ``time`` [s], or None."""
+        if (
+            self.push_duration > 0.0
+            and self.push_start <= time < self.push_start + self.push_duration
+        ):
+            return self.push_force
+        return None
+
+    def lift_at(self, time: float) -> float | None:
+        """How high [m] the hand holds the body at ``time`` [s], or None when it lets go."""
+        if self.lift_height <= 0.0:
+            return None
+        t = time - self.lift_start
+        rise, hold = self.lift_rise_time, self.lift_hold_time
+        if t < 0.0 or t > 2.0 * rise + hold:
+            return None
+        if t < rise:
+            fraction = t / rise
+        elif t < rise + hold:
+            fraction = 1.0
+        else:
+            fraction = (2.0 * rise + hold - t) / rise
+        return self.lift_height * 0.5 * (1.0 - math.cos(math.pi * fraction))
 
     @property
     def drive_time(self) -> float:
