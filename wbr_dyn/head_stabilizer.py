@@ -41,6 +41,7 @@ from .contact_force_estimator import (
     analytic_wheel_coupling,
 )
 from .exceptions import ParameterError
+from .force_contact_detection import ForceContactDetector, ForceContactParameters
 from .height_controller import HeightController, HeightControllerParameters
 from .planar_leg import PlanarLeg
 from .robot_model import RobotModel
@@ -108,11 +109,18 @@ class HeadStabilizerParameters:
     height: HeightControllerParameters
     admittance: AdmittanceParameters = field(default_factory=AdmittanceParameters)
     contact: ContactDetectionParameters = field(default_factory=ContactDetectionParameters)
+    # "table-i" (the paper's rules) or "force" (the estimated support force with hysteresis)
+    contact_method: str = "table-i"
+    force_contact: ForceContactParameters = field(default_factory=ForceContactParameters)
     admittance_enabled: bool = True  # False: DIABLO's baseline
     admittance_delay: float = 0.0  # [s] after reset() the admittance waits this long
 
     def __post_init__(self) -> None:
         require_nonnegative("admittance_delay", self.admittance_delay)
+        if self.contact_method not in ("table-i", "force"):
+            raise ParameterError(
+                f"contact_method must be 'table-i' or 'force', got {self.contact_method!r}"
+            )
 
     @classmethod
     def for_robot(cls, robot: RobotModel, **overrides: object) -> "HeadStabilizerParameters":
@@ -151,16 +159,21 @@ class HeadStabilizerParameters:
 class _LegChannel:
     """Detector, estimator and height controller of one leg."""
 
-    __slots__ = ("detector", "estimator", "height", "previous_velocity")
+    __slots__ = ("detector", "estimator", "force_detector", "height", "previous_velocity")
 
     def __init__(self, leg: PlanarLeg, params: HeadStabilizerParameters) -> None:
         self.detector = ContactDetector(params.contact)
+        self.force_detector = (
+            ForceContactDetector(params.force_contact) if params.contact_method == "force" else None
+        )
         self.estimator = LegForceEstimator(leg, params.estimator)
         self.height = HeightController(leg, params.height)
         self.previous_velocity: tuple[float, float] | None = None
 
     def reset(self) -> None:
         self.detector.reset()
+        if self.force_detector is not None:
+            self.force_detector.reset()
         self.estimator.reset()
         self.height.reset()
         self.previous_velocity = None
@@ -226,7 +239,20 @@ class HeadStabilizer:
                 a_z = math.nan  # the detector ignores the sample
             on_ground = channel.detector.step(imu.vertical_specific_force, a_z, dt)
             estimator = channel.estimator
-            if on_ground:
+            if channel.force_detector is not None:
+                # The force detector needs the estimate in the air too.
+                estimator.step(
+                    q1,
+                    q2,
+                    sensors.hip_torque,
+                    sensors.knee_torque,
+                    sensors.wheel_torque,
+                    imu.body_x_axis_z,
+                    imu.body_z_axis_z,
+                    imu.vertical_specific_force,
+                )
+                on_ground = channel.force_detector.step(estimator.support_force_z, dt)
+            elif on_ground:
                 estimator.step(
                     q1,
                     q2,

@@ -1,0 +1,58 @@
+"""The force-based contact detector: hysteresis, timing, and the paper terrains."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sim.runner import run
+from wbr_dyn import ParameterError
+from wbr_dyn.force_contact_detection import ForceContactDetector, ForceContactParameters
+
+DT = 0.001
+RAW = ForceContactParameters(filter_cutoff=0.0, off_confirm_time=0.005, on_confirm_time=0.01)
+
+
+def test_lift_off_after_the_confirm_time_and_hysteresis_on_the_way_back():
+    detector = ForceContactDetector(RAW)
+    assert all(detector.step(75.0, DT) for _ in range(10))
+    states = [detector.step(-29.0, DT) for _ in range(7)]
+    assert states[:4] == [True] * 4 and states[4:] == [False] * 3  # 5 ms to confirm
+    # Between the thresholds nothing changes.
+    assert not any(detector.step(25.0, DT) for _ in range(50))
+    back = [detector.step(60.0, DT) for _ in range(12)]
+    assert back[:9] == [False] * 9 and back[9:] == [True] * 3
+
+
+def test_short_dips_do_not_count():
+    detector = ForceContactDetector(RAW)
+    for _ in range(30):
+        for _ in range(3):
+            assert detector.step(0.0, DT)
+        for _ in range(3):
+            assert detector.step(80.0, DT)
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf])
+def test_non_finite_samples_are_ignored(bad):
+    detector = ForceContactDetector(RAW)
+    assert detector.step(bad, DT)
+    for _ in range(10):
+        detector.step(-30.0, DT)
+    assert not detector.step(bad, DT)
+
+
+def test_thresholds_must_leave_a_gap():
+    with pytest.raises(ParameterError, match="hysteresis"):
+        ForceContactParameters(off_force=40.0, on_force=30.0)
+
+
+@pytest.mark.parametrize("terrain", ["slope", "rugged"])
+def test_no_false_lift_off_on_the_paper_terrains(terrain):
+    """Where Table I reports 12-18% false lift-offs, the force detector reports none."""
+    force = run(terrain, "admittance", {"controller.stabilizer.contact_method": "force"})
+    table = run(terrain, "admittance", {})
+    assert force.status == table.status == "completed"
+    assert force["contact_true"].min() == 1.0  # PyBullet: always in contact
+    assert force["contact_estimated"].min() == 1.0
+    assert np.mean(table["contact_estimated"].min(axis=1)) < 0.95
