@@ -4,8 +4,9 @@ The paper's evaluation is six runs: Experiments 1-3 (``slope``, ``rugged``,
 ``sine`` at 0.5 m/s, constant desired leg length) for the baseline and the
 admittance. The sweep adds the admittance with other values of the open
 quantities: eq. (9)'s m as a fraction of the mass the legs carry, the wheel
-coupling k1 = k2 = 0, and contact detection that never leaves the ground
-(bands of 1000 m/s^2), to see what Table I's gating costs.
+coupling k1 = k2 = 0, contact detection that never leaves the ground
+(bands of 1000 m/s^2), to see what Table I's gating costs, and the
+force-based detector instead of Table I.
 """
 
 import os
@@ -72,6 +73,8 @@ def sweep_experiments(
             "controller.stabilizer.contact.wheel_acceleration_band": 1e3,
         }
         experiments.append(Experiment(terrain, "admittance", {**base, **never_off}, "no-detection"))
+        force = {"controller.stabilizer.contact_method": "force"}
+        experiments.append(Experiment(terrain, "admittance", {**base, **force}, "force-detection"))
     return experiments
 
 
