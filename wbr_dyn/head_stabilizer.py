@@ -239,8 +239,8 @@ class HeadStabilizer:
                 a_z = math.nan  # the detector ignores the sample
             on_ground = channel.detector.step(imu.vertical_specific_force, a_z, dt)
             estimator = channel.estimator
-            if channel.force_detector is not None:
-                # The force detector needs the estimate in the air too.
+            force_detector = channel.force_detector
+            if on_ground or force_detector is not None:  # the force detector needs it in the air
                 estimator.step(
                     q1,
                     q2,
@@ -251,18 +251,8 @@ class HeadStabilizer:
                     imu.body_z_axis_z,
                     imu.vertical_specific_force,
                 )
-                on_ground = channel.force_detector.step(estimator.support_force_z, dt)
-            elif on_ground:
-                estimator.step(
-                    q1,
-                    q2,
-                    sensors.hip_torque,
-                    sensors.knee_torque,
-                    sensors.wheel_torque,
-                    imu.body_x_axis_z,
-                    imu.body_z_axis_z,
-                    imu.vertical_specific_force,
-                )
+            if force_detector is not None:
+                on_ground = force_detector.step(estimator.support_force_z, dt)
             sensed.append((on_ground, a_z if math.isfinite(a_z) else 0.0))
         (left_on, left_az), (right_on, right_az) = sensed
         left_estimate, right_estimate = (channel.estimator for channel in self._channels)
