@@ -80,6 +80,12 @@ _WORKERS = click.option(
 @out_option(Path("run.npz"), "Where to save the run log.")
 @_CONFIG
 @_SET
+@click.option(
+    "--scenario",
+    "scenario_name",
+    default=None,
+    help="A fault scenario (wbr faults lists them); sets the terrain and its overrides.",
+)
 @click.option("--gui", is_flag=True, help="Open PyBullet's window (needs a display).")
 def run_command(
     terrain: str,
@@ -90,14 +96,23 @@ def run_command(
     out: Path,
     config_path: Path | None,
     assignments: tuple[str, ...],
+    scenario_name: str | None,
     gui: bool,
 ) -> None:
     """Run one closed-loop scenario in PyBullet and save its log."""
-    overrides = _overrides(config_path, assignments)
+    overrides: dict[str, object] = {}
+    chosen: object = terrain
+    if scenario_name is not None:
+        from .fault_scenarios import scenario
+
+        entry = scenario(scenario_name)
+        overrides.update(entry.overrides)
+        chosen = entry.terrain
+    overrides.update(_overrides(config_path, assignments))
     for name, value in (("speed", speed), ("duration", duration), ("seed", seed)):
         if value is not None:
             overrides[f"scenario.{name}"] = value
-    robot, resolved, _ = prepare_run(terrain, controller, overrides)  # checks before PyBullet
+    robot, resolved, _ = prepare_run(chosen, controller, overrides)  # checks before PyBullet
     from .runner import run
 
     with tqdm(total=100, unit="%", desc=f"{controller} on {terrain}", leave=False) as bar:
@@ -250,3 +265,18 @@ def transmissibility_command(
     figure, text = transmissibility(names, _floats(frequencies), speed, amplitude, out, workers)
     click.echo(text)
     click.echo(f"plot: {figure}")
+
+
+@main.command("faults")
+@click.option(
+    "--controller", type=click.Choice(CONTROLLERS), default="admittance", show_default=True
+)
+@out_option(Path("results/faults"), "Report folder.")
+@_WORKERS
+def faults_command(controller: str, out: Path, workers: int | None) -> None:
+    """Run the fault catalogue with both contact detectors; survival and detection."""
+    from .faults import faults
+
+    report, table = faults(controller, out, workers)
+    click.echo(table)
+    click.echo(f"report: {report}")

@@ -1,0 +1,75 @@
+"""``wbr faults``: the fault catalogue, each scenario with both contact detectors."""
+
+from pathlib import Path
+
+import numpy as np
+from tabulate import tabulate
+
+from analysis.contact_metrics import contact_metrics
+
+from .experiments import Experiment, run_experiments
+from .fault_scenarios import fault_scenarios
+
+DETECTORS = ("table-i", "force")
+
+
+def faults(
+    controller: str, out: Path, workers: int | None = None, show_progress: bool = True
+) -> tuple[Path, str]:
+    """Run the catalogue; a table of survival and detection per scenario and detector."""
+    catalogue = fault_scenarios()
+    experiments = [
+        Experiment(
+            entry.terrain,
+            controller,
+            {**entry.overrides, "controller.stabilizer.contact_method": detector},
+            f"{name}/{detector}",
+        )
+        for name, entry in catalogue.items()
+        for detector in DETECTORS
+    ]
+    logs = run_experiments(experiments, workers, show_progress)
+    rows = []
+    out.mkdir(parents=True, exist_ok=True)
+    for experiment in experiments:
+        log = logs[experiment.key]
+        name, detector = experiment.variant.split("/")
+        metrics = contact_metrics(log)
+        survived = log.status == "completed" and bool(np.all(np.isfinite(log["joint_torques"])))
+        log.save(out / "logs" / f"{name}__{detector}.npz")
+        rows.append(
+            (
+                name,
+                detector,
+                log.status,
+                "yes" if survived else "NO",
+                f"{np.max(np.abs(log['pitch'])):.3f}",
+                f"{100 * metrics.accuracy:.1f}%",
+                "-" if np.isnan(metrics.precision) else f"{100 * metrics.precision:.0f}%",
+                "-" if np.isnan(metrics.recall) else f"{100 * metrics.recall:.0f}%",
+                "-" if np.isnan(metrics.latency) else f"{1000 * metrics.latency:.0f}",
+                str(metrics.false_off),
+            )
+        )
+    headers = (
+        "scenario",
+        "detector",
+        "status",
+        "survived",
+        "max |pitch| [rad]",
+        "accuracy",
+        "off precision",
+        "off recall",
+        "latency [ms]",
+        "false off [samples]",
+    )
+    table = tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True)
+    descriptions = "\n".join(f"- {name}: {entry.description}" for name, entry in catalogue.items())
+    report = out / "faults.md"
+    report.write_text(
+        f"# Fault scenarios ({controller})\n\n{descriptions}\n\n"
+        + tabulate(rows, headers=headers, tablefmt="github", disable_numparse=True)
+        + "\n",
+        encoding="utf-8",
+    )
+    return report, table

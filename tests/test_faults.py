@@ -1,0 +1,76 @@
+"""Fault scenarios: the catalogue, contact metrics, and wbr faults / run --scenario."""
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from analysis.contact_metrics import contact_metrics
+from sim.cli import main
+from sim.fault_scenarios import curb_under_one_wheel, fault_scenarios
+from sim.scenario import RunParameters
+from wbr_dyn.overrides import apply_overrides
+from wbr_dyn.run_log import RunLog
+
+
+def _log(truth, detected):
+    truth, detected = np.asarray(truth, float), np.asarray(detected, float)
+    return RunLog(
+        {
+            "time": np.arange(len(truth)) * 0.001,
+            "contact_true": truth,
+            "contact_estimated": detected,
+        }
+    )
+
+
+def test_contact_metrics_of_a_hand_made_case():
+    # Left leg lifts at sample 3 and is detected 2 samples later; one false off on the right.
+    truth = [[1, 1], [1, 1], [1, 1], [0, 1], [0, 1], [0, 1], [0, 1], [1, 1]]
+    detected = [[1, 1], [1, 1], [1, 0], [1, 1], [1, 1], [0, 1], [0, 1], [0, 1]]
+    metrics = contact_metrics(_log(truth, detected))
+    assert metrics.lift_offs == 1
+    assert metrics.latency == pytest.approx(0.002)
+    assert metrics.false_off == 2  # the right leg at sample 2, the left at sample 7
+    assert metrics.recall == pytest.approx(2 / 4)
+    assert metrics.precision == pytest.approx(2 / 4)
+    assert metrics.accuracy == pytest.approx(12 / 16)
+
+
+def test_the_curb_is_under_the_left_wheel_only():
+    curb = curb_under_one_wheel(0.03)
+    assert curb.height(1.5, 0.24) == pytest.approx(0.03)
+    assert curb.height(1.5, -0.24) == pytest.approx(0.0)
+    assert curb.varies_across_y
+
+
+def test_every_scenario_has_a_description_and_valid_overrides(robot):
+    for name, entry in fault_scenarios().items():
+        assert entry.description, name
+        apply_overrides(RunParameters.defaults(robot, "admittance"), entry.overrides)
+
+
+def test_run_a_scenario_and_refuse_an_unknown_one(tmp_path):
+    runner = CliRunner()
+    out = tmp_path / "push.npz"
+    result = runner.invoke(
+        main, ["run", "--scenario", "push-forward", "--duration", "2.5", "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    assert RunLog.load(out).metadata["parameters"]["scenario"]["push_force"] == [50.0, 0.0, 0.0]
+    result = runner.invoke(main, ["run", "--scenario", "meteor", "--out", str(tmp_path / "x.npz")])
+    assert result.exit_code == 2 and "unknown scenario 'meteor'" in result.output
+    assert not (tmp_path / "x.npz").exists()
+
+
+def test_faults_table(tmp_path):
+    result = CliRunner().invoke(main, ["faults", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    report = (tmp_path / "faults.md").read_text()
+    for name in fault_scenarios():
+        assert name in report
+    assert len(list((tmp_path / "logs").glob("*.npz"))) == 2 * len(fault_scenarios())
+    # Measured, not assumed: the force detector never cries lift-off on the
+    # rugged-ground scenarios, where Table I does thousands of times.
+    rows = [line.split("|") for line in report.splitlines() if line.startswith("| imu-bias")]
+    false_off = {row[2].strip(): int(row[10].strip()) for row in rows}
+    assert false_off["force"] == 0 and false_off["table-i"] > 100
