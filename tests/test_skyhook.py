@@ -35,9 +35,7 @@ def _simulated(robot, params, frequency, amplitude=0.01, seconds=14.0, dt=0.001)
     """Point mass on two vertical massless legs, driven by the real SkyhookStabilizer."""
     wide = ContactDetectionParameters(head_acceleration_band=1e3, wheel_acceleration_band=1e3)
     base = HeadStabilizerParameters.for_robot(robot, contact=wide)
-    stabilizer = SkyhookStabilizer(
-        robot.planar_leg, params, base.height, base.estimator, base.contact
-    )
+    stabilizer = SkyhookStabilizer(robot.planar_leg, params, base)
     leg, mass, gravity = robot.planar_leg, robot.parameters.supported_mass, robot.parameters.gravity
     z, v, acceleration = 0.2, 0.0, 0.0
     torques = [(0.0, 0.0), (0.0, 0.0)]

@@ -90,14 +90,8 @@ class DiabloController:
         self.parameters = parameters
         self.balance = BalanceController(robot, parameters.balance)
         if parameters.height_channel == "skyhook":
-            paper = parameters.stabilizer
             self.stabilizer = SkyhookStabilizer(
-                robot.planar_leg,
-                parameters.skyhook,
-                paper.height,
-                paper.estimator,
-                paper.contact,
-                start_delay=paper.admittance_delay,
+                robot.planar_leg, parameters.skyhook, parameters.stabilizer
             )
         else:
             self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer)

@@ -156,18 +156,22 @@ class HeadStabilizerParameters:
         return cls(**defaults)  # type: ignore[arg-type]
 
 
-class _LegChannel:
-    """Detector, estimator and height controller of one leg."""
+class LegSensing:
+    """One leg's contact detection and force estimation, as both stabilizers use them.
 
-    __slots__ = ("detector", "estimator", "force_detector", "height", "previous_velocity")
+    The joint accelerations of eq. (4) are backward differences of the joint
+    velocities; a non-finite sample gives a_z = NaN, which the detector ignores.
+    """
 
-    def __init__(self, leg: PlanarLeg, params: HeadStabilizerParameters) -> None:
+    __slots__ = ("_leg", "detector", "estimator", "force_detector", "previous_velocity")
+
+    def __init__(self, leg: PlanarLeg, params: "HeadStabilizerParameters") -> None:
+        self._leg = leg
         self.detector = ContactDetector(params.contact)
         self.force_detector = (
             ForceContactDetector(params.force_contact) if params.contact_method == "force" else None
         )
         self.estimator = LegForceEstimator(leg, params.estimator)
-        self.height = HeightController(leg, params.height)
         self.previous_velocity: tuple[float, float] | None = None
 
     def reset(self) -> None:
@@ -175,8 +179,39 @@ class _LegChannel:
         if self.force_detector is not None:
             self.force_detector.reset()
         self.estimator.reset()
-        self.height.reset()
         self.previous_velocity = None
+
+    def sense(self, sensors: LegSensors, imu: ImuReading, dt: float) -> tuple[bool, float]:
+        """(on the ground, a_z [m/s^2], 0 when unknown) for one sample."""
+        q1, q2 = sensors.hip_angle, sensors.knee_angle
+        dq1, dq2 = sensors.hip_velocity, sensors.knee_velocity
+        previous = self.previous_velocity
+        if previous is None:
+            ddq1 = ddq2 = 0.0
+        else:
+            ddq1 = (dq1 - previous[0]) / dt
+            ddq2 = (dq2 - previous[1]) / dt
+        self.previous_velocity = (dq1, dq2)
+        if math.isfinite(q1 + q2 + dq1 + dq2 + ddq1 + ddq2):
+            a_z = self._leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)[1]
+        else:
+            a_z = math.nan
+        on_ground = self.detector.step(imu.vertical_specific_force, a_z, dt)
+        force_detector = self.force_detector
+        if on_ground or force_detector is not None:  # the force detector needs it in the air
+            self.estimator.step(
+                q1,
+                q2,
+                sensors.hip_torque,
+                sensors.knee_torque,
+                sensors.wheel_torque,
+                imu.body_x_axis_z,
+                imu.body_z_axis_z,
+                imu.vertical_specific_force,
+            )
+        if force_detector is not None:
+            on_ground = force_detector.step(self.estimator.support_force_z, dt)
+        return on_ground, (a_z if math.isfinite(a_z) else 0.0)
 
 
 class HeadStabilizer:
@@ -185,14 +220,18 @@ class HeadStabilizer:
     def __init__(self, leg: PlanarLeg, parameters: HeadStabilizerParameters) -> None:
         self.leg = leg
         self.parameters = parameters
-        self._channels = (_LegChannel(leg, parameters), _LegChannel(leg, parameters))
+        self._sensing = (LegSensing(leg, parameters), LegSensing(leg, parameters))
+        self._heights = (
+            HeightController(leg, parameters.height),
+            HeightController(leg, parameters.height),
+        )
         self.admittance = DiscreteAdmittance(parameters.admittance)
         self.reset()
 
     def reset(self) -> None:
         """Back to the initial state: on the ground, no adjustment, clock at 0."""
-        for channel in self._channels:
-            channel.reset()
+        for part in (*self._sensing, *self._heights):
+            part.reset()
         self.admittance.reset()
         self.time = 0.0  # [s] since reset
 
@@ -221,41 +260,12 @@ class HeadStabilizer:
         params = self.parameters
         admittance_active = params.admittance_enabled and self.time > params.admittance_delay
         imu = observation.imu
-        leg = self.leg
-        sensed = []
-        for channel, sensors in zip(self._channels, observation.legs, strict=True):
-            q1, q2 = sensors.hip_angle, sensors.knee_angle
-            dq1, dq2 = sensors.hip_velocity, sensors.knee_velocity
-            previous = channel.previous_velocity
-            if previous is None:
-                ddq1 = ddq2 = 0.0
-            else:
-                ddq1 = (dq1 - previous[0]) / dt
-                ddq2 = (dq2 - previous[1]) / dt
-            channel.previous_velocity = (dq1, dq2)
-            if math.isfinite(q1 + q2 + dq1 + dq2 + ddq1 + ddq2):
-                a_z = leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)[1]
-            else:
-                a_z = math.nan  # the detector ignores the sample
-            on_ground = channel.detector.step(imu.vertical_specific_force, a_z, dt)
-            estimator = channel.estimator
-            force_detector = channel.force_detector
-            if on_ground or force_detector is not None:  # the force detector needs it in the air
-                estimator.step(
-                    q1,
-                    q2,
-                    sensors.hip_torque,
-                    sensors.knee_torque,
-                    sensors.wheel_torque,
-                    imu.body_x_axis_z,
-                    imu.body_z_axis_z,
-                    imu.vertical_specific_force,
-                )
-            if force_detector is not None:
-                on_ground = force_detector.step(estimator.support_force_z, dt)
-            sensed.append((on_ground, a_z if math.isfinite(a_z) else 0.0))
+        sensed = [
+            sensing.sense(sensors, imu, dt)
+            for sensing, sensors in zip(self._sensing, observation.legs, strict=True)
+        ]
         (left_on, left_az), (right_on, right_az) = sensed
-        left_estimate, right_estimate = (channel.estimator for channel in self._channels)
+        left_estimate, right_estimate = (sensing.estimator for sensing in self._sensing)
         # One admittance for the head: the pair's F_z (each leg's share of m is
         # m / 2, so the sum is eq. (9) for the whole head), both legs on the ground.
         admittance = self.admittance
@@ -270,11 +280,11 @@ class HeadStabilizer:
             rate = observation.leg_length_command_rate
             acceleration = observation.leg_length_command_acceleration
         results = []
-        for channel, sensors, offset in zip(
-            self._channels, observation.legs, observation.leg_length_offset, strict=True
+        for height, sensors, offset in zip(
+            self._heights, observation.legs, observation.leg_length_offset, strict=True
         ):
             reference = command_length + offset + delta
-            torques = channel.height.step(
+            torques = height.step(
                 sensors.hip_angle,
                 sensors.knee_angle,
                 sensors.hip_velocity,

@@ -45,9 +45,12 @@ still run, so the logs carry the same signals.
 import math
 from dataclasses import dataclass
 
-from .contact_detection import ContactDetectionParameters, ContactDetector
-from .contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
-from .head_stabilizer import HeadStabilizerCommand, HeadStabilizerObservation
+from .head_stabilizer import (
+    HeadStabilizerCommand,
+    HeadStabilizerObservation,
+    HeadStabilizerParameters,
+    LegSensing,
+)
 from .height_controller import HeightController, HeightControllerParameters
 from .planar_leg import PlanarLeg
 from .validation import require_nonnegative, require_positive
@@ -77,16 +80,13 @@ class SkyhookStabilizer:
     """reset() and step(observation, dt) -> HeadStabilizerCommand, like HeadStabilizer."""
 
     def __init__(
-        self,
-        leg: PlanarLeg,
-        parameters: SkyhookParameters,
-        height: HeightControllerParameters,
-        estimator: ForceEstimatorParameters,
-        contact: ContactDetectionParameters,
-        start_delay: float = 0.0,
+        self, leg: PlanarLeg, parameters: SkyhookParameters, paper: HeadStabilizerParameters
     ) -> None:
+        """``paper``: the paper's stabilizer parameters, for the height gains, mass,
+        limits, sensing, and the start delay (its ``admittance_delay``)."""
+        height = paper.height
         self.parameters = parameters
-        self.start_delay = start_delay  # [s] stiff (DIABLO's) legs until then
+        self.start_delay = paper.admittance_delay  # [s] stiff (DIABLO's) legs until then
         self.leg = leg
         mass = height.gravity_compensation_mass  # carried per leg
         omega = 2.0 * math.pi * parameters.spring_frequency
@@ -105,18 +105,16 @@ class SkyhookStabilizer:
         self._stiffness_difference = height.stiffness - self.spring  # [N/m] differential mode
         self._damping_difference = height.damping - parameters.passive_damping
         self._legs = [HeightController(leg, suspension) for _ in range(2)]
-        self._estimators = [LegForceEstimator(leg, estimator) for _ in range(2)]
-        self._detectors = [ContactDetector(contact) for _ in range(2)]
+        self._sensing = [LegSensing(leg, paper) for _ in range(2)]
         self.reset()
 
     def reset(self) -> None:
         """Head at rest, filters empty."""
-        for part in (*self._legs, *self._estimators, *self._detectors):
+        for part in (*self._legs, *self._sensing):
             part.reset()
         self.head_velocity = 0.0  # [m/s] the complementary estimate
         self._high = 0.0  # [m/s] leaky integral of s_z - g
         self._low = 0.0  # [m/s] low-passed vertical leg rate
-        self._previous: list[tuple[float, float] | None] = [None, None]
         self._integral = 0.0  # [N] k_i times the integrated common length error
         self.time = 0.0  # [s] since reset
 
@@ -143,35 +141,16 @@ class SkyhookStabilizer:
         torques, references, on_ground, accelerations = [], [], [], []
         sensed = []
         for i, sensors in enumerate(observation.legs):
-            q1, q2 = sensors.hip_angle, sensors.knee_angle
-            dq1, dq2 = sensors.hip_velocity, sensors.knee_velocity
-            previous = self._previous[i]
-            ddq1 = 0.0 if previous is None else (dq1 - previous[0]) / dt
-            ddq2 = 0.0 if previous is None else (dq2 - previous[1]) / dt
-            self._previous[i] = (dq1, dq2)
-            finite = math.isfinite(q1 + q2 + dq1 + dq2 + ddq1 + ddq2)
-            a_z = (
-                self.leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)[1] if finite else math.nan
-            )
-            on = self._detectors[i].step(specific, a_z, dt)
-            if on:
-                self._estimators[i].step(
-                    q1,
-                    q2,
-                    sensors.hip_torque,
-                    sensors.knee_torque,
-                    sensors.wheel_torque,
-                    imu.body_x_axis_z,
-                    imu.body_z_axis_z,
-                    specific,
-                )
+            on, a_z = self._sensing[i].sense(sensors, imu, dt)
+            q2, dq2 = sensors.knee_angle, sensors.knee_velocity
+            finite = math.isfinite(sensors.hip_angle + q2 + sensors.hip_velocity + dq2)
             reference = observation.leg_length_command + observation.leg_length_offset[i]
             error = reference - self.leg.leg_length(q2) if finite else 0.0
             rate = self.leg.leg_length_rate(q2, dq2) if finite else 0.0
             sensed.append((error, rate))
             references.append(reference)
             on_ground.append(on)
-            accelerations.append(a_z if math.isfinite(a_z) else 0.0)
+            accelerations.append(a_z)
         common_error = 0.5 * (sensed[0][0] + sensed[1][0])
         common_rate = 0.5 * (sensed[0][1] + sensed[1][1])
         params = self.parameters
@@ -204,7 +183,7 @@ class SkyhookStabilizer:
                     force,
                 )
             )
-        left, right = self._estimators
+        left, right = (sensing.estimator for sensing in self._sensing)
         return HeadStabilizerCommand(
             hip_torque=(torques[0][0], torques[1][0]),
             knee_torque=(torques[0][1], torques[1][1]),
