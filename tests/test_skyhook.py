@@ -2,17 +2,14 @@
 
 import math
 
-import numpy as np
 import pytest
+from point_mass import head_gain
 
 from sim.runner import run
 from wbr_dyn import ParameterError
 from wbr_dyn.contact_detection import ContactDetectionParameters
 from wbr_dyn.head_stabilizer import (
-    HeadStabilizerObservation,
     HeadStabilizerParameters,
-    ImuReading,
-    LegSensors,
 )
 from wbr_dyn.skyhook import SkyhookParameters, SkyhookStabilizer
 
@@ -31,33 +28,13 @@ def _predicted(params, mass, spring, sky, frequency):
     return abs(numerator / denominator)
 
 
-def _simulated(robot, params, frequency, amplitude=0.01, seconds=14.0, dt=0.001):
-    """Point mass on two vertical massless legs, driven by the real SkyhookStabilizer."""
+def _simulated(robot, params, frequency):
+    """The real SkyhookStabilizer on the point-mass bench; (stabilizer, head gain)."""
     wide = ContactDetectionParameters(head_acceleration_band=1e3, wheel_acceleration_band=1e3)
-    base = HeadStabilizerParameters.for_robot(robot, contact=wide)
-    stabilizer = SkyhookStabilizer(robot.planar_leg, params, base)
-    leg, mass, gravity = robot.planar_leg, robot.parameters.supported_mass, robot.parameters.gravity
-    z, v, acceleration = 0.2, 0.0, 0.0
-    torques = [(0.0, 0.0), (0.0, 0.0)]
-    heights = []
-    for k in range(int(seconds / dt)):
-        phase = 2 * math.pi * frequency * k * dt
-        z_ground = amplitude * math.sin(phase)
-        v_ground = amplitude * 2 * math.pi * frequency * math.cos(phase)
-        q1, q2 = leg.inverse_kinematics(z - z_ground, 0.0)
-        dq2 = (v - v_ground) / (-leg.link_length * math.sin(q2 / 2))
-        sensors = tuple(LegSensors(q1, q2, -dq2 / 2, dq2, *torques[i], 0.0) for i in range(2))
-        command = stabilizer.step(
-            HeadStabilizerObservation(sensors, ImuReading(acceleration + gravity), 0.2), dt
-        )
-        torques = list(zip(command.hip_torque, command.knee_torque, strict=True))
-        force = sum(-tau / (leg.link_length * math.sin(q2 / 2)) for _, tau in torques)
-        acceleration = force / mass - gravity
-        v += acceleration * dt
-        z += v * dt
-        heights.append(z)
-    last = np.array(heights[-int(4.0 / dt) :])
-    return stabilizer, (last.max() - last.min()) / 2 / amplitude
+    stabilizer = SkyhookStabilizer(
+        robot.planar_leg, params, HeadStabilizerParameters.for_robot(robot, contact=wide)
+    )
+    return stabilizer, head_gain(stabilizer, robot, frequency)
 
 
 @pytest.mark.parametrize("frequency", [0.5, 1.5, 4.0])

@@ -1,19 +1,15 @@
 """The W-SDIP model against scipy, its limits, and the real components."""
 
-import math
-
 import numpy as np
 import pytest
+from point_mass import head_gain
 from scipy import signal
 
 from wbr_dyn.admittance import AdmittanceParameters
 from wbr_dyn.contact_detection import ContactDetectionParameters
 from wbr_dyn.head_stabilizer import (
     HeadStabilizer,
-    HeadStabilizerObservation,
     HeadStabilizerParameters,
-    ImuReading,
-    LegSensors,
 )
 from wbr_dyn.wsdip import WsdipModel, second_order_mode
 
@@ -87,46 +83,11 @@ def _pipeline_parameters(robot):
     return HeadStabilizerParameters.for_robot(robot, contact=wide)
 
 
-def _simulate_pipeline(robot, frequency, amplitude=0.005, seconds=6.0, dt=0.001):
-    """A point mass on two vertical massless legs, driven by the real HeadStabilizer.
-
-    Semi-implicit Euler at the control rate; the sensors see the previous
-    step's torques and acceleration, as on a robot. Returns the head's
-    amplitude over the terrain's, over the last two seconds.
-    """
-    stabilizer = HeadStabilizer(robot.planar_leg, _pipeline_parameters(robot))
-    leg = robot.planar_leg
-    mass = robot.parameters.supported_mass
-    gravity = robot.parameters.gravity
-    nominal = 0.2
-    z_head, v_head, acceleration = nominal, 0.0, 0.0
-    torques = [(0.0, 0.0), (0.0, 0.0)]
-    heights = []
-    steps = int(seconds / dt)
-    for k in range(steps):
-        phase = 2 * math.pi * frequency * k * dt
-        z_ground = amplitude * math.sin(phase)
-        v_ground = amplitude * 2 * math.pi * frequency * math.cos(phase)
-        q1, q2 = leg.inverse_kinematics(z_head - z_ground, 0.0)
-        dq2 = (v_head - v_ground) / (-leg.link_length * math.sin(q2 / 2))
-        sensors = tuple(LegSensors(q1, q2, -dq2 / 2, dq2, *torques[i], 0.0) for i in range(2))
-        imu = ImuReading(vertical_specific_force=acceleration + gravity)
-        command = stabilizer.step(HeadStabilizerObservation(sensors, imu, nominal), dt)
-        assert all(command.on_ground)
-        torques = list(zip(command.hip_torque, command.knee_torque, strict=True))
-        # The leg force that these knee torques exert along the vertical leg.
-        leg_force = sum(-tau_knee / (leg.link_length * math.sin(q2 / 2)) for _, tau_knee in torques)
-        acceleration = leg_force / mass - gravity
-        v_head += acceleration * dt
-        z_head += v_head * dt
-        heights.append(z_head)
-    last = np.array(heights[-int(2.0 / dt) :])
-    return (last.max() - last.min()) / 2 / amplitude
-
-
 @pytest.mark.parametrize("frequency", [1.0, 3.0, 8.0])
 def test_real_components_follow_the_wsdip_prediction(robot, frequency):
     params = _pipeline_parameters(robot)
     model = WsdipModel.for_stabilizer(params, robot.parameters.supported_mass)
     predicted = abs(model.frequency_response(np.array([frequency]))[0])
-    assert _simulate_pipeline(robot, frequency) == pytest.approx(predicted, rel=0.02)
+    stabilizer = HeadStabilizer(robot.planar_leg, params)
+    gain = head_gain(stabilizer, robot, frequency, amplitude=0.005, seconds=6.0, settle=2.0)
+    assert gain == pytest.approx(predicted, rel=0.02)
