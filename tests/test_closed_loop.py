@@ -75,9 +75,9 @@ def test_a_fall_ends_the_run_and_keeps_the_log():
     assert len(log["pitch"]) == len(log)
 
 
-def test_logs_ground_truth_beside_the_estimates():
+def test_logs_ground_truth_beside_the_estimates(robot):
     log = run("slope", "admittance", {"scenario.duration": 3.0})
-    weight = 21.283 * 9.81
+    weight = robot.parameters.weight
     standing = (log.time > 0.5) & (log.time < 1.0)
     total = log["contact_force_true"][standing].sum(axis=1).mean()
     assert total == pytest.approx(weight, rel=0.02)

@@ -45,7 +45,7 @@ from .force_contact_detection import ForceContactDetector, ForceContactParameter
 from .height_controller import HeightController, HeightControllerParameters
 from .planar_leg import PlanarLeg
 from .robot_model import RobotModel
-from .validation import require_nonnegative, require_positive
+from .validation import require_nonnegative
 
 # A step's dt may differ from the admittance's sampling time T by this
 # fraction; eq. (14) is derived for a fixed T.
@@ -243,7 +243,6 @@ class HeadStabilizer:
                 f"dt = {dt!r} s differs from the admittance sampling time T = {period} s; "
                 f"allowed within {SAMPLING_TIME_TOLERANCE:.0%}"
             )
-        require_positive("dt", dt)
         command_length = observation.leg_length_command
         if not math.isfinite(
             command_length
