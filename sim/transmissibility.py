@@ -1,16 +1,15 @@
 """``wbr transmissibility``: sinusoidal terrains over a range of frequencies."""
 
-import dataclasses
 from pathlib import Path
 
 import numpy as np
 from tabulate import tabulate
 
 from analysis.transmissibility import TransmissibilityPoint, measured_ratio, plot_transmissibility
-from wbr_dyn.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.diablo_controller import DiabloControllerParameters
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
-from wbr_dyn.skyhook import SkyhookParameters, skyhook_response
+from wbr_dyn.suspension import suspension_response
 from wbr_dyn.terrain import SineTerrain
 from wbr_dyn.wsdip import WsdipModel
 
@@ -54,21 +53,16 @@ def transmissibility(
         ratio = measured_ratio(log, terrains[frequency], radius)
         points.append(TransmissibilityPoint(experiment.controller, frequency, ratio, log.status))
     carried = robot.parameters.supported_mass
-    defaults = HeadStabilizerParameters.for_robot(robot)
     grid = np.logspace(np.log10(min(frequencies) / 2), np.log10(max(frequencies) * 2), 200)
     models = {}
     for controller in controllers:
-        if controller == "skyhook":
-            models[controller] = (
-                grid,
-                np.abs(skyhook_response(SkyhookParameters(), carried, list(grid))),
-            )
-        else:
-            enabled = dataclasses.replace(defaults, admittance_enabled=controller == "admittance")
-            models[controller] = (
-                grid,
-                np.abs(WsdipModel.for_stabilizer(enabled, carried).frequency_response(grid)),
-            )
+        params = DiabloControllerParameters.for_robot(robot, controller)
+        if params.height_channel == "paper":
+            model = WsdipModel.for_stabilizer(params.stabilizer, carried)
+            models[controller] = (grid, np.abs(model.frequency_response(grid)))
+        else:  # PyBullet's wheels are rigid
+            law = params.suspension_law(robot)
+            models[controller] = (grid, np.abs(suspension_response(law, carried, grid)))
     figure = plot_transmissibility(
         points,
         models,

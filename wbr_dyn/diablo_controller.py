@@ -2,9 +2,11 @@
 
 Baseline (DIABLO's) = :class:`~wbr_dyn.balance_controller.BalanceController`
 + :class:`~wbr_dyn.head_stabilizer.HeadStabilizer` with the admittance off;
-proposed (the paper's) = the same with the admittance on. Both use the same
-balance gains. Observations and torques are in the URDF's joint order and
-signs; the controller converts to the paper's convention inside.
+proposed (the paper's) = the same with the admittance on; ``skyhook`` and
+``lqr-suspension`` replace the height channel with an active suspension
+(:mod:`~wbr_dyn.suspension`). All use the same balance gains. Observations
+and torques are in the URDF's joint order and signs; the controller converts
+to the paper's convention inside.
 """
 
 from dataclasses import dataclass, field
@@ -19,11 +21,14 @@ from .head_stabilizer import (
     ImuReading,
     LegSensors,
 )
+from .lqr_suspension import LqrSuspensionParameters
 from .robot_model import RobotModel
-from .skyhook import SkyhookParameters, SkyhookStabilizer
+from .skyhook import SkyhookParameters
+from .suspension import SuspensionLaw, SuspensionStabilizer
 from .urdf_structure import LEG_SIDES
 
-CONTROLLERS = ("baseline", "admittance", "skyhook")
+CONTROLLERS = ("baseline", "admittance", "skyhook", "lqr-suspension")
+HEIGHT_CHANNELS = ("paper", "skyhook", "lqr-suspension")
 
 
 @dataclass(slots=True)
@@ -59,12 +64,15 @@ class DiabloControllerParameters:
     stabilizer: HeadStabilizerParameters
     balance: BalanceParameters = field(default_factory=BalanceParameters)
     skyhook: SkyhookParameters = field(default_factory=SkyhookParameters)
-    height_channel: str = "paper"  # "paper" (HeadStabilizer) or "skyhook"
+    lqr_suspension: LqrSuspensionParameters = field(default_factory=LqrSuspensionParameters)
+    # "paper" (HeadStabilizer) or a suspension law: "skyhook", "lqr-suspension"
+    height_channel: str = "paper"
 
     def __post_init__(self) -> None:
-        if self.height_channel not in ("paper", "skyhook"):
+        if self.height_channel not in HEIGHT_CHANNELS:
             raise ParameterError(
-                f"height_channel must be 'paper' or 'skyhook', got {self.height_channel!r}"
+                f"height_channel must be one of {', '.join(HEIGHT_CHANNELS)}, "
+                f"got {self.height_channel!r}"
             )
 
     @classmethod
@@ -79,8 +87,16 @@ class DiabloControllerParameters:
         stabilizer = HeadStabilizerParameters.for_robot(
             robot, admittance_enabled=controller == "admittance"
         )
-        channel = "skyhook" if controller == "skyhook" else "paper"
+        channel = controller if controller in HEIGHT_CHANNELS else "paper"
         return cls(stabilizer=stabilizer, height_channel=channel)
+
+    def suspension_law(self, robot: RobotModel) -> SuspensionLaw:
+        """The leg-force law of a suspension height channel (ParameterError for "paper")."""
+        if self.height_channel == "skyhook":
+            return self.skyhook.law(robot.parameters.supported_mass)
+        if self.height_channel == "lqr-suspension":
+            return self.lqr_suspension.law(robot.parameters)
+        raise ParameterError("the paper's height channel has no suspension law")
 
 
 class DiabloController:
@@ -89,12 +105,13 @@ class DiabloController:
     def __init__(self, robot: RobotModel, parameters: DiabloControllerParameters) -> None:
         self.parameters = parameters
         self.balance = BalanceController(robot, parameters.balance)
-        if parameters.height_channel == "skyhook":
-            self.stabilizer = SkyhookStabilizer(
-                robot.planar_leg, parameters.skyhook, parameters.stabilizer
-            )
-        else:
+        channel = parameters.height_channel
+        self.stabilizer: HeadStabilizer | SuspensionStabilizer
+        if channel == "paper":
             self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer)
+        else:
+            law = parameters.suspension_law(robot)
+            self.stabilizer = SuspensionStabilizer(robot.planar_leg, law, parameters.stabilizer)
         offset = 6  # joint torques and sensors skip the free flyer's velocity block
         self._slots = []
         for side in LEG_SIDES:

@@ -1,0 +1,150 @@
+"""The suspension laws (skyhook, LQR) against their transfer functions, and in PyBullet."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from point_mass import head_gain
+from scipy import linalg, signal
+
+from sim.runner import run
+from wbr_dyn import ParameterError
+from wbr_dyn.contact_detection import ContactDetectionParameters
+from wbr_dyn.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.lqr_suspension import LqrSuspensionParameters
+from wbr_dyn.quarter_car import (
+    QuarterCarModel,
+    SuspensionWeights,
+    closed_loop,
+    head_response,
+    suspension_gain,
+)
+from wbr_dyn.skyhook import SkyhookParameters
+from wbr_dyn.suspension import SuspensionLaw, SuspensionStabilizer, suspension_response
+
+
+def _simulated(robot, law, frequency):
+    """The real SuspensionStabilizer on the point-mass bench: head gain."""
+    wide = ContactDetectionParameters(head_acceleration_band=1e3, wheel_acceleration_band=1e3)
+    stabilizer = SuspensionStabilizer(
+        robot.planar_leg, law, HeadStabilizerParameters.for_robot(robot, contact=wide)
+    )
+    return head_gain(stabilizer, robot, frequency)
+
+
+def _hand_skyhook(params, mass, frequency):
+    """Z_h / Z_g of the skyhook's gains, derived by hand for rigid tyres.
+
+    F = k (z_g - z) + k_i (z_g - z) / s + c_p s (z_g - z) - c_sky (s z - s LP z_g).
+    """
+    s = 2j * math.pi * frequency
+    omega = 2 * math.pi * params.spring_frequency
+    k, c_sky = mass * omega**2, 2 * params.sky_damping_ratio * mass * omega
+    k_i, c_p = k / params.integral_time, params.passive_damping
+    low = 1.0 / (params.velocity_time_constant * s + 1.0)
+    numerator = k + k_i / s + c_p * s + c_sky * s * low
+    denominator = mass * s * s + (c_p + c_sky) * s + k + k_i / s
+    return abs(numerator / denominator)
+
+
+@pytest.mark.parametrize("frequency", [0.5, 1.5, 4.0])
+def test_skyhook_on_the_point_mass_follows_the_hand_derived_response(robot, frequency):
+    params = SkyhookParameters()
+    mass = robot.parameters.supported_mass
+    simulated = _simulated(robot, params.law(mass), frequency)
+    assert simulated == pytest.approx(_hand_skyhook(params, mass, frequency), rel=0.05)
+    model = abs(suspension_response(params.law(mass), mass, [frequency])[0])
+    assert model == pytest.approx(_hand_skyhook(params, mass, frequency), rel=1e-12)
+
+
+@pytest.mark.parametrize("frequency", [0.3, 1.0, 3.0])
+def test_lqr_law_on_the_point_mass_follows_its_response(robot, frequency):
+    law = LqrSuspensionParameters().law(robot.parameters)
+    mass = robot.parameters.supported_mass
+    simulated = _simulated(robot, law, frequency)
+    assert simulated == pytest.approx(abs(suspension_response(law, mass, [frequency])[0]), rel=0.05)
+
+
+def test_skyhook_attenuates_fast_terrain_more_than_the_spring_alone(robot):
+    mass = robot.parameters.supported_mass
+    passive = _simulated(robot, SkyhookParameters(sky_damping_ratio=0.0).law(mass), 4.0)
+    sky = _simulated(robot, SkyhookParameters().law(mass), 4.0)
+    assert sky < 0.7 * passive
+
+
+def test_lqr_gain_solves_scipys_riccati_equation():
+    model = QuarterCarModel(15.0, 6.0, 6.0e4)
+    weights = SuspensionWeights()
+    a, b, _ = model.state_space()
+    q = np.diag([weights.travel_integral**-2, weights.travel**-2, weights.head_velocity**-2])
+    q = linalg.block_diag(q, np.diag([weights.tyre_deflection**-2, 0.0]))
+    r = np.array([[weights.force**-2 + (15.0 * weights.head_acceleration) ** -2]])
+    expected = np.linalg.solve(r, b.T @ linalg.solve_continuous_are(a, b, q, r))
+    np.testing.assert_allclose(suspension_gain(model, weights), expected, rtol=1e-8)
+
+
+# scipy goes through a transfer function whose numerator it finds badly
+# conditioned; the comparison at 1e-9 shows the result is not.
+@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
+def test_quarter_car_response_matches_scipy_and_the_suspension_law():
+    model = QuarterCarModel(15.0, 6.0, 6.0e4)
+    gain = suspension_gain(model, SuspensionWeights())
+    gain[0, 3] = 0.0  # no tyre term, as implemented
+    a_cl, e = closed_loop(model, gain)
+    c = np.array([[0.0, 1.0, 0.0, 1.0, 0.0]])  # z_s - z_g = d + e
+    frequencies = np.array([0.1, 0.5, 2.0, 8.0])
+    # Terrain height in: w = s z_g, so z_s / z_g = 1 + s G(s).
+    _, response = signal.freqresp(signal.StateSpace(a_cl, e, c, [[0.0]]), 2 * np.pi * frequencies)
+    expected = 1.0 + 2j * np.pi * frequencies * response
+    np.testing.assert_allclose(head_response(model, gain, frequencies), expected, rtol=1e-9)
+    k_i, k_d, k_vs, _, k_vu = gain[0]
+    # A perfect velocity estimate: the complementary filter's tau far beyond 1 / f.
+    law = SuspensionLaw(k_d, k_i, -k_vu, k_vs + k_vu, velocity_time_constant=1e12)
+    two_mass = suspension_response(law, 15.0, frequencies, 6.0, 6.0e4)
+    np.testing.assert_allclose(two_mass, expected, rtol=1e-6)
+
+
+def test_stiff_tyres_tend_to_the_rigid_response():
+    law = SkyhookParameters().law(15.0)
+    rigid = suspension_response(law, 15.0, [0.5, 2.0])
+    stiff = suspension_response(law, 15.0, [0.5, 2.0], 6.0, 1e9)
+    np.testing.assert_allclose(stiff, rigid, rtol=1e-5)
+
+
+def test_lqr_attenuates_fast_terrain_and_follows_slow(robot):
+    params = LqrSuspensionParameters()
+    model = params.model(robot.parameters)
+    gains = np.abs(head_response(model, params.gain(robot.parameters), [0.02, 3.0]))
+    assert gains[0] == pytest.approx(1.0, abs=0.02)
+    assert gains[1] < 0.5
+
+
+def test_bad_parameters(robot):
+    with pytest.raises(ParameterError):
+        SkyhookParameters(spring_frequency=0.0)
+    with pytest.raises(ParameterError):
+        SkyhookParameters(velocity_time_constant=-1.0)
+    with pytest.raises(ParameterError):
+        SuspensionWeights(travel=-0.01)
+    with pytest.raises(ParameterError):
+        LqrSuspensionParameters(tyre_stiffness=0.0)
+    with pytest.raises(ParameterError):
+        QuarterCarModel(15.0, float("nan"), 6e4)
+
+
+def test_lqr_refuses_weights_that_do_not_make_a_suspension(robot):
+    # Tyre deflection weighed far above the head's velocity: the LQR's wheel damping
+    # exceeds its head damping, so c_sky = K_vs + K_vu < 0; the law says so.
+    weights = SuspensionWeights(head_velocity=1e3, tyre_deflection=1e-4)
+    params = dataclasses.replace(LqrSuspensionParameters(), weights=weights)
+    with pytest.raises(ParameterError, match="LQR"):
+        params.law(robot.parameters)
+
+
+@pytest.mark.parametrize("controller", ["skyhook", "lqr-suspension"])
+def test_crosses_the_rugged_terrain(robot, controller):
+    log = run("rugged", controller, {"scenario.seed": 0})
+    assert log.status == "completed"
+    assert log["head_position"][-1, 0] > 2.5
+    assert log["leg_length"].min() > 0.12 and log["leg_length"].max() < 0.277
