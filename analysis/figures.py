@@ -11,7 +11,12 @@ from wbr_dyn.terrain import Terrain
 from .metrics import measured_window
 from .references import PRIMARY_REFERENCE, axle_position, head_reference, wheel_envelope
 
-COLOURS = {"baseline": "tab:blue", "admittance": "tab:orange"}
+COLOURS = {
+    "baseline": "tab:blue",
+    "admittance": "tab:orange",
+    "skyhook": "tab:green",
+    "lqr-suspension": "tab:red",
+}
 
 
 def _save(figure: Figure, path: Path) -> Path:
@@ -66,6 +71,39 @@ def plot_experiment(
     for axes in (z_axes, v_axes, f_axes):
         axes.grid(True, alpha=0.3)
         axes.legend(fontsize=7, loc="best")
+    return _save(figure, path)
+
+
+def plot_controllers(
+    logs: dict[str, RunLog], terrain: Terrain, radius: float, path: Path, title: str
+) -> Path:
+    """Head z, head v_z and the mean leg length of every controller on one terrain.
+
+    One reference (dashed, the primary, from the first run's path: the runs'
+    paths differ by millimetres).
+    """
+    figure = Figure(figsize=(8.0, 8.0), layout="constrained")
+    z_axes, v_axes, leg_axes = figure.subplots(3, 1, sharex=True)
+    first = next(iter(logs.values()))
+    mask = measured_window(first, terrain)
+    reference = head_reference(first, terrain, radius, PRIMARY_REFERENCE)
+    z_axes.plot(first.time[mask], reference.height[mask], "k--", linewidth=0.9, label="reference")
+    v_axes.plot(first.time[mask], reference.velocity[mask], "k--", linewidth=0.9)
+    for label, log in logs.items():
+        colour = COLOURS.get(label)
+        mask = measured_window(log, terrain)
+        time = log.time[mask]
+        z_axes.plot(time, log["head_position"][mask, 2], color=colour, label=label)
+        v_axes.plot(time, log["head_velocity"][mask, 2], color=colour, linewidth=0.9)
+        leg_axes.plot(time, log["leg_length"][mask].mean(axis=1), color=colour)
+    z_axes.set_ylabel("head height z [m]")
+    v_axes.set_ylabel("head v_z [m/s]")
+    leg_axes.set_ylabel("mean leg length [m]")
+    leg_axes.set_xlabel("time [s]")
+    z_axes.set_title(title)
+    z_axes.legend(fontsize=7, loc="best")
+    for axes in (z_axes, v_axes, leg_axes):
+        axes.grid(True, alpha=0.3)
     return _save(figure, path)
 
 

@@ -19,6 +19,7 @@ from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain_file import terrain_from_record
 from wbr_dyn.wsdip import WsdipModel
 
+from .controller_comparison import suspension_section
 from .figures import plot_experiment, plot_terrain_path
 from .metrics import (
     METRICS,
@@ -368,6 +369,11 @@ def write_report(
             f"3-D replay, baseline and (tinted) admittance: [replays/{animation.name}](replays/{animation.name})",
             "",
         ]
+    terrains = {
+        terrain: terrain_from_record(logs[f"{terrain}/baseline"].metadata["terrain"])
+        for terrain in results
+    }
+    beyond, beyond_console = suspension_section(results, logs, terrains, radius, out / "figures")
     claims = claim_rows(results)
     claim_headers = ("terrain", "reference", "z MAE", "z RMSE", "z P2P", "claim")
     lines += [
@@ -384,6 +390,8 @@ def write_report(
         tabulate(claims, headers=claim_headers, tablefmt="simple", disable_numparse=True),
         "",
     ]
+    lines += beyond
+    console += beyond_console
     sweep = sweep_rows(results)
     if any(row[1] != "default" for row in sweep):
         sweep_headers = (

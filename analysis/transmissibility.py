@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain import SineTerrain
 
+from .figures import COLOURS
 from .references import axle_position, wheel_envelope
 
 
@@ -57,16 +58,15 @@ def plot_transmissibility(
     """Model lines (|H| against f) and simulation markers, per controller."""
     figure = Figure(figsize=(7.5, 4.5), layout="constrained")
     axes = figure.subplots()
-    colours = {"baseline": "tab:blue", "admittance": "tab:orange", "skyhook": "tab:green"}
     for controller, (frequencies, gains) in models.items():
-        axes.loglog(frequencies, gains, color=colours.get(controller), label=f"{controller}: model")
+        axes.loglog(frequencies, gains, color=COLOURS.get(controller), label=f"{controller}: model")
     for controller in dict.fromkeys(point.controller for point in points):
         mine = [p for p in points if p.controller == controller and np.isfinite(p.ratio)]
         axes.loglog(
             [p.frequency for p in mine],
             [p.ratio for p in mine],
             "o",
-            color=colours.get(controller),
+            color=COLOURS.get(controller),
             label=f"{controller}: PyBullet",
         )
     axes.axhline(1.0, color="0.6", linewidth=0.8, linestyle="--")

@@ -6,7 +6,8 @@ admittance. The sweep adds the admittance with other values of the open
 quantities: eq. (9)'s m as a fraction of the mass the legs carry, the wheel
 coupling k1 = k2 = 0, contact detection that never leaves the ground
 (bands of 1000 m/s^2), to see what Table I's gating costs, and the
-force-based detector instead of Table I.
+force-based detector instead of Table I. The suspensions beyond the paper
+(``SUSPENSIONS``) run on the same terrains.
 """
 
 import os
@@ -22,6 +23,7 @@ from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain import Terrain
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
+SUSPENSIONS = ("skyhook", "lqr-suspension")  # the controllers beyond the paper
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
 
 
@@ -49,6 +51,17 @@ def paper_experiments(
         Experiment(terrain, controller, dict(overrides or {}))
         for terrain in terrains
         for controller in ("baseline", "admittance")
+    ]
+
+
+def suspension_experiments(
+    overrides: dict[str, object] | None = None, terrains: tuple[str, ...] = PAPER_TERRAINS
+) -> list[Experiment]:
+    """Each of ``SUSPENSIONS`` on each terrain."""
+    return [
+        Experiment(terrain, controller, dict(overrides or {}))
+        for terrain in terrains
+        for controller in SUSPENSIONS
     ]
 
 

@@ -7,7 +7,14 @@ from analysis.reproduction_report import write_report
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
 
-from .experiments import Experiment, paper_experiments, run_experiments, sweep_experiments
+from .experiments import (
+    SUSPENSIONS,
+    Experiment,
+    paper_experiments,
+    run_experiments,
+    suspension_experiments,
+    sweep_experiments,
+)
 from .scenario import prepare_run
 
 
@@ -19,12 +26,13 @@ def reproduce(
     terrains: tuple[str, ...] | None = None,
     show_progress: bool = True,
 ) -> tuple[Path, str]:
-    """Experiments 1-3 for both controllers (and the sweep); the report in ``out``."""
+    """Experiments 1-3 for every controller (and the sweep); the report in ``out``."""
     start = time.perf_counter()
     selected = terrains or ("slope", "rugged", "sine")
     for terrain in selected:
         prepare_run(terrain, "admittance", overrides)  # bad input fails before any run
     experiments = paper_experiments(overrides, selected)
+    experiments += suspension_experiments(overrides, selected)
     if sweep:
         experiments += sweep_experiments(overrides, selected)
     logs = run_experiments(experiments, workers, show_progress)
@@ -39,11 +47,12 @@ def compare(
     workers: int | None = None,
     show_progress: bool = True,
 ) -> tuple[Path, str]:
-    """Baseline against admittance on one terrain (a name or a user's file)."""
+    """Every controller on one terrain (a name or a user's file)."""
     start = time.perf_counter()
     prepare_run(terrain, "admittance", overrides)
     experiments = [
-        Experiment(terrain, c, dict(overrides or {})) for c in ("baseline", "admittance")
+        Experiment(terrain, c, dict(overrides or {}))
+        for c in ("baseline", "admittance", *SUSPENSIONS)
     ]
     logs = run_experiments(experiments, workers, show_progress)
     renamed = {f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}": log for key, log in logs.items()}

@@ -11,7 +11,7 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain_file import load_terrain
 
 PAPER_TERRAINS = ["slope", "rugged", "sine"]
-CONTROLLERS = ["baseline", "admittance"]
+CONTROLLERS = ["baseline", "admittance", "skyhook", "lqr-suspension"]
 
 
 def _check_crossing(log, terrain):

@@ -23,11 +23,17 @@ def test_reproduce_writes_the_report_folder(tmp_path):
     assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == [
         "rugged__admittance.npz",
         "rugged__baseline.npz",
+        "rugged__lqr-suspension.npz",
+        "rugged__skyhook.npz",
     ]
+    assert "Beyond the paper: active suspensions" in text
+    assert "| metric   | unit   | baseline   | admittance" in text and "lqr-suspension" in text
+    assert (tmp_path / "figures" / "rugged_controllers.png").read_bytes()[:4] == b"\x89PNG"
+    assert "What any causal controller can reach" in text
     with (tmp_path / "metrics.csv").open() as handle:
         rows = list(csv.DictReader(handle))
-    # 2 runs x 3 references x 2 quantities x 3 metrics
-    assert len(rows) == 36
+    # 4 runs x 3 references x 2 quantities x 3 metrics
+    assert len(rows) == 72
     assert {row["reference"] for row in rows} == {"lowpass", "world", "terrain"}
     assert "z RMSE" in console
 

@@ -1,4 +1,7 @@
-"""The suspension laws (skyhook, LQR) against their transfer functions, and in PyBullet."""
+"""The suspension laws (skyhook, LQR) against their transfer functions.
+
+Their PyBullet runs are in ``test_closed_loop``.
+"""
 
 import dataclasses
 import math
@@ -8,7 +11,6 @@ import pytest
 from point_mass import head_gain
 from scipy import linalg, signal
 
-from sim.runner import run
 from wbr_dyn import ParameterError
 from wbr_dyn.contact_detection import ContactDetectionParameters
 from wbr_dyn.head_stabilizer import HeadStabilizerParameters
@@ -140,11 +142,3 @@ def test_lqr_refuses_weights_that_do_not_make_a_suspension(robot):
     params = dataclasses.replace(LqrSuspensionParameters(), weights=weights)
     with pytest.raises(ParameterError, match="LQR"):
         params.law(robot.parameters)
-
-
-@pytest.mark.parametrize("controller", ["skyhook", "lqr-suspension"])
-def test_crosses_the_rugged_terrain(robot, controller):
-    log = run("rugged", controller, {"scenario.seed": 0})
-    assert log.status == "completed"
-    assert log["head_position"][-1, 0] > 2.5
-    assert log["leg_length"].min() > 0.12 and log["leg_length"].max() < 0.277
