@@ -28,6 +28,9 @@ class WbrGroup(click.Group):
             return super().invoke(ctx)
         except WbrDynError as exc:
             raise BadInputError(str(exc)) from None
+        except click.UsageError as exc:  # a bad option of a command: one line, no usage text
+            name = exc.ctx.command_path if exc.ctx is not None else ctx.command_path
+            raise BadInputError(f"{name}: {exc.format_message()}") from None
 
 
 @click.group(cls=WbrGroup)
@@ -129,6 +132,8 @@ def run_command(
     click.echo(f"head height MAE (world, settled start): {summary.head_height_mae * 1000:.1f} mm")
     click.echo(f"max |pitch|: {summary.max_pitch:.3f} rad")
     click.echo(f"log: {path}")
+    if log.status == "interrupted":
+        raise SystemExit(130)  # the shell's code for Ctrl-C, after the log is saved
 
 
 @main.command("reproduce")

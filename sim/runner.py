@@ -362,7 +362,11 @@ def run(
     progress: Callable[[int, int], None] | None = None,
     gui: bool = False,
 ) -> RunLog:
-    """Run one scenario; ``overrides`` set parameters by dotted name (``RunParameters``)."""
+    """Run one scenario; ``overrides`` set parameters by dotted name (``RunParameters``).
+
+    Ctrl-C ends the run early with status ``interrupted``; its log holds every
+    step run so far.
+    """
     robot, terrain, params = prepare_run(terrain, controller, overrides, robot)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
     simulation = Simulation(robot, terrain, params, gui=gui)
@@ -376,6 +380,8 @@ def run(
                 break
             if progress is not None and k % 100 == 0:
                 progress(k, steps)
+    except KeyboardInterrupt:  # Ctrl-C: keep what was run, say so in the status
+        simulation.status = "interrupted"
     finally:
         simulation.close()
     channels = _channels(robot, terrain, np.array(rows).reshape(len(rows), RECORDED_WIDTH))

@@ -1,4 +1,4 @@
-"""The ``wbr`` command line: exit codes and one-line errors."""
+"""The ``wbr`` command line: exit codes and output (bad input: ``test_bad_input``)."""
 
 import subprocess
 import sys
@@ -34,25 +34,6 @@ def test_validate_fails_when_the_planar_model_does_not_hold(modified_urdf):
     result = run("validate", "--urdf", str(path), "--samples", "20")
     assert result.exit_code == 1
     assert "FAIL" in result.output
-
-
-@pytest.mark.parametrize(
-    ("content", "message"),
-    [
-        (None, "URDF file not found"),
-        ("<robot", "malformed URDF XML"),
-        ('<robot name="x"><link name="body"/></robot>', "lacks joints"),
-    ],
-)
-def test_bad_urdf_exits_2_with_one_line(tmp_path, content, message):
-    path = tmp_path / "robot.urdf"
-    if content is not None:
-        path.write_text(content)
-    result = run("validate", "--urdf", str(path))
-    assert result.exit_code == 2
-    lines = result.output.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], result.output
-    assert "Traceback" not in result.output
 
 
 def test_bad_samples_is_a_usage_error():
@@ -102,26 +83,6 @@ def test_run_reads_a_config_file_and_set_overrides_it(tmp_path):
     log = RunLog.load(out)
     assert log.metadata["parameters"]["scenario"]["speed"] == 0.3
     assert log.time[-1] == pytest.approx(0.4)
-
-
-@pytest.mark.parametrize(
-    ("args", "message"),
-    [
-        (["--terrain", "moon"], "unknown terrain 'moon'"),
-        (["--speed", "5"], "speed must be within"),
-        (["--set", "scenario.nope=1"], "unknown parameter"),
-        (["--set", "novalue"], "--set needs name=value"),
-        (["--set", "controller.stabilizer.admittance.damping=abc"], "expected a float"),
-        (["--config", "absent.toml"], "config file not found"),
-    ],
-)
-def test_run_bad_input_exits_2_and_writes_no_log(tmp_path, args, message):
-    out = tmp_path / "run.npz"
-    result = run("run", *args, "--out", str(out))
-    assert result.exit_code == 2, result.output
-    lines = [line for line in result.output.strip().splitlines() if line.strip()]
-    assert len(lines) == 1 and message in lines[0], result.output
-    assert not out.exists()
 
 
 def test_tune_k_on_given_logs_writes_gains_and_figures(tmp_path):

@@ -22,7 +22,7 @@ from .exceptions import RunLogError
 
 SCHEMA = "wbr-dyn/run-log"
 SCHEMA_VERSION = 1
-STATUSES = ("completed", "fell", "diverged")
+STATUSES = ("completed", "fell", "diverged", "interrupted")
 _METADATA_KEY = "__metadata__"
 
 

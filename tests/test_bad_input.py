@@ -1,0 +1,139 @@
+"""Every kind of bad input, as a user meets it: exit code 2, one line, no log left behind.
+
+The library's own exceptions are tested beside each module; this file checks
+the command line answers each kind the same way, and that NaN sensor values
+at run time take the documented fallback (the controller holds its last
+finite torques) instead of reaching the motors.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from sim.cli import main
+from sim.runner import Simulation, run
+from sim.scenario import prepare_run
+
+GOOD_URDF_FREE = '<robot name="x"><link name="body"/></robot>'
+
+
+def _write(tmp_path, name, content):
+    path = tmp_path / name
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    else:
+        path.write_text(content)
+    return str(path)
+
+
+def _foreign_npz(tmp_path):
+    path = tmp_path / "foreign.npz"
+    np.savez(path, weights=np.zeros(3))
+    return str(path)
+
+
+# kind -> (command line with {files} filled in, part of the expected message)
+CASES = {
+    "missing URDF": (["validate", "--urdf", "{tmp}/absent.urdf"], "URDF file not found"),
+    "malformed URDF": (["validate", "--urdf", "{bad_xml}"], "malformed URDF XML"),
+    "URDF without the expected joints": (["validate", "--urdf", "{no_joints}"], "lacks joints"),
+    "negative parameter": (
+        ["run", "--set", "controller.stabilizer.admittance.stiffness=-1"],
+        "must be > 0",
+    ),
+    "zero parameter": (["run", "--set", "controller.stabilizer.height.stiffness=0"], "must be > 0"),
+    "NaN parameter": (["run", "--set", "controller.stabilizer.height.damping=nan"], "expected a"),
+    "NaN parameter in a config file": (["run", "--config", "{nan_toml}"], "damping"),
+    "unknown terrain": (["run", "--terrain", "moon"], "unknown terrain 'moon'"),
+    "unknown scenario": (["run", "--scenario", "moonwalk"], "moonwalk"),
+    "unknown controller": (["run", "--controller", "magic"], "Invalid value for '--controller'"),
+    "unknown parameter": (["run", "--set", "scenario.nope=1"], "unknown parameter"),
+    "malformed --set": (["run", "--set", "novalue"], "--set needs name=value"),
+    "missing config file": (["run", "--config", "{tmp}/absent.toml"], "config file not found"),
+    "malformed terrain file (field)": (["run", "--terrain", "{bad_field}"], "angle"),
+    "malformed terrain file (TOML)": (["run", "--terrain", "{bad_toml}"], "bad.toml"),
+    "malformed terrain file (CSV)": (["run", "--terrain", "{bad_csv}"], "bad.csv"),
+    "out-of-range speed": (["run", "--speed", "5"], "speed must be within"),
+    "negative duration": (["run", "--duration", "-1"], "duration"),
+    "corrupt log": (["replay", "--html", "{tmp}/out.html", "{corrupt}"], "corrupt or not an .npz"),
+    "foreign log": (["replay", "--html", "{tmp}/out.html", "{foreign}"], "not a wbr-dyn run log"),
+}
+
+
+@pytest.fixture
+def files(tmp_path):
+    return {
+        "tmp": str(tmp_path),
+        "bad_xml": _write(tmp_path, "bad.urdf", "<robot"),
+        "no_joints": _write(tmp_path, "joints.urdf", GOOD_URDF_FREE),
+        "nan_toml": _write(tmp_path, "nan.toml", "[controller.stabilizer.height]\ndamping = nan\n"),
+        "bad_field": _write(tmp_path, "field.toml", 'kind = "slope"\nangle = "steep"\n'),
+        "bad_toml": _write(tmp_path, "bad.toml", 'kind = "slope\n'),
+        "bad_csv": _write(tmp_path, "bad.csv", "x,z\n0,0\n1,high\n"),
+        "corrupt": _write(tmp_path, "corrupt.npz", b"PK\x03\x04 truncated"),
+        "foreign": _foreign_npz(tmp_path),
+    }
+
+
+@pytest.mark.parametrize("kind", list(CASES))
+def test_bad_input_exits_2_with_one_line_and_no_log(kind, files, tmp_path):
+    args, message = CASES[kind]
+    args = [arg.format(**files) for arg in args]
+    log = tmp_path / "run.npz"
+    if args[0] == "run":
+        args += ["--out", str(log)]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2, (kind, result.output)
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1, (kind, result.output)
+    assert message in lines[0], (kind, lines[0])
+    assert "Traceback" not in result.output
+    assert not log.exists() and not list(tmp_path.glob("*.tmp*"))
+
+
+def test_nan_sensor_values_never_reach_the_motors():
+    """Encoders and IMU read NaN for 50 ms mid-run: the controller holds its torques."""
+    robot, terrain, params = prepare_run("flat", "lqr-suspension", {"scenario.duration": 3.0})
+    simulation = Simulation(robot, terrain, params)
+    read = simulation.sensors.read
+
+    def faulty(positions, velocities, torques, orientation, gyro, acceleration):
+        if 2000 <= simulation.steps < 2050:
+            nan3 = (math.nan,) * 3
+            positions, velocities = (math.nan,) * 6, (math.nan,) * 6
+            orientation, gyro, acceleration = (math.nan,) * 4, nan3, nan3
+        return read(positions, velocities, torques, orientation, gyro, acceleration)
+
+    simulation.sensors.read = faulty
+    applied = []
+    for _ in range(3000):
+        row = simulation.step()
+        assert row is not None, simulation.status
+        applied.append(simulation._applied)
+    simulation.close()
+    torques = np.array(applied)
+    assert np.all(np.isfinite(torques))
+    # Held, not zeroed: the torques during the fault equal the last ones before it.
+    np.testing.assert_array_equal(torques[2001:2049], np.repeat(torques[2000:2001], 48, axis=0))
+
+
+def test_ctrl_c_keeps_the_run_so_far(tmp_path, monkeypatch):
+    calls = {"n": 0}
+    step = Simulation.step
+
+    def interrupted(self):
+        calls["n"] += 1
+        if calls["n"] == 700:
+            raise KeyboardInterrupt
+        return step(self)
+
+    monkeypatch.setattr(Simulation, "step", interrupted)
+    log = run("flat", "baseline", {"scenario.duration": 2.0})
+    assert log.status == "interrupted" and len(log) == 699
+    out = tmp_path / "run.npz"
+    calls["n"] = 0
+    result = CliRunner().invoke(main, ["run", "--duration", "2", "--out", str(out)])
+    assert result.exit_code == 130
+    assert "status: interrupted" in result.output and out.is_file()
