@@ -11,7 +11,7 @@ import numpy as np
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
-from wbr_dyn.terrain import GridTerrain, Terrain
+from wbr_dyn.terrain import GridTerrain, StepTerrain, Terrain
 
 STAND = {"scenario.speed": 0.0}
 
@@ -52,6 +52,18 @@ def fault_scenarios() -> dict[str, FaultScenario]:
                 "scenario.lift_height": 0.15,
                 "scenario.lift_start": 2.0,
                 "scenario.duration": 5.5,
+            },
+        ),
+        "platform": FaultScenario(
+            "a hand lifts the body 15 cm, carries it 1 m forward, sets it on a 5 cm platform",
+            StepTerrain(start=0.5, step_height=0.05, top_length=2.0),
+            {
+                **STAND,
+                "scenario.lift_height": 0.15,
+                "scenario.lift_start": 2.0,
+                "scenario.lift_forward": 1.0,
+                "scenario.lift_set_down_height": 0.05,
+                "scenario.duration": 6.0,
             },
         ),
         "dropped": FaultScenario(

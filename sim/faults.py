@@ -1,4 +1,9 @@
-"""``wbr faults``: the fault catalogue, each scenario with both contact detectors."""
+"""``wbr faults``: the fault catalogue and the paper's terrains, with both contact detectors.
+
+The paper's terrains (driving at 0.5 m/s, no fault) are there to count false
+lift-offs while driving normally. A figure per run of the force detector
+goes to ``figures/``, every log to ``logs/``.
+"""
 
 from pathlib import Path
 
@@ -6,9 +11,12 @@ import numpy as np
 from tabulate import tabulate
 
 from analysis.contact_metrics import contact_metrics
+from analysis.fault_figures import plot_fault_run
+from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.robot_model import load_robot_model
 
-from .experiments import Experiment, run_experiments
-from .fault_scenarios import fault_scenarios
+from .experiments import PAPER_TERRAINS, Experiment, run_experiments
+from .fault_scenarios import FaultScenario, fault_scenarios
 
 DETECTORS = ("table-i", "force")
 
@@ -18,6 +26,10 @@ def faults(
 ) -> tuple[Path, str]:
     """Run the catalogue; a table of survival and detection per scenario and detector."""
     catalogue = fault_scenarios()
+    for terrain in PAPER_TERRAINS:
+        catalogue[f"drive-{terrain}"] = FaultScenario(f"the paper's {terrain}, no fault", terrain)
+    robot = load_robot_model(default_urdf_path())
+    wheels = tuple(robot.legs[side].wheel_v_index - 6 for side in ("left", "right"))
     experiments = [
         Experiment(
             entry.terrain,
@@ -37,6 +49,8 @@ def faults(
         metrics = contact_metrics(log)
         survived = log.status == "completed" and bool(np.all(np.isfinite(log["joint_torques"])))
         log.save(out / "logs" / f"{name}__{detector}.npz")
+        if detector == "force":
+            plot_fault_run(log, out / "figures" / f"{name}.png", f"{name}, {controller}", wheels)
         rows.append(
             (
                 name,
@@ -66,10 +80,11 @@ def faults(
     table = tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True)
     descriptions = "\n".join(f"- {name}: {entry.description}" for name, entry in catalogue.items())
     report = out / "faults.md"
+    figures = "\n".join(f"![{name}](figures/{name}.png)" for name in catalogue)
     report.write_text(
         f"# Fault scenarios ({controller})\n\n{descriptions}\n\n"
         + tabulate(rows, headers=headers, tablefmt="github", disable_numparse=True)
-        + "\n",
+        + f"\n\nThe force detector's runs:\n\n{figures}\n",
         encoding="utf-8",
     )
     return report, table

@@ -62,6 +62,8 @@ RECORDED = {
     "joint_torques": 6,  # applied [N m]
     "wheel_position": 6,  # world position of each wheel centre (left xyz, right xyz)
     "contact_force_vector_true": 6,  # PyBullet's ground-on-wheel force, world (left, right)
+    "normal_force_estimate": 2,  # [N] ground on wheel, from the leg and the wheel's inertia
+    "airborne": 1,  # 1 while the controller's airborne mode is on
 }
 RECORDED_WIDTH = sum(RECORDED.values())
 # Channels derived after the run from the recorded ones.
@@ -314,6 +316,8 @@ class Simulation:
             *left_centre,
             *right_centre,
             *vector,
+            *height.normal_force_z,
+            float(command.airborne),
         )
 
     def _disturb(self, scenario: ScenarioParameters, com_position: tuple[float, ...]) -> None:
@@ -324,8 +328,8 @@ class Simulation:
             p.applyExternalForce(
                 body, -1, push, com_position, p.WORLD_FRAME, physicsClientId=client
             )
-        height = scenario.lift_at(self.time)
-        if height is None:
+        held = scenario.lift_at(self.time)
+        if held is None:
             if self._hand is not None:
                 p.removeConstraint(self._hand, physicsClientId=client)
                 self._hand = None
@@ -346,7 +350,10 @@ class Simulation:
                 physicsClientId=client,
             )
         x, y, z = self._hand_origin
-        p.changeConstraint(self._hand, (x, y, z + height), maxForce=2000.0, physicsClientId=client)
+        forward, up = held
+        p.changeConstraint(
+            self._hand, (x + forward, y, z + up), maxForce=2000.0, physicsClientId=client
+        )
 
     def _body_below_ground(self, position: tuple[float, ...], rotation: tuple[float, ...]) -> bool:
         matrix = np.asarray(rotation).reshape(3, 3)

@@ -38,11 +38,14 @@ class ScenarioParameters:
     push_force: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [N]
     push_start: float = 0.0  # [s]
     push_duration: float = 0.0  # [s]
-    # a hand that lifts the body by lift_height and sets it down again,
+    # a hand that lifts the body by lift_height, carries it lift_forward while
+    # holding it, and sets it down at lift_set_down_height (a platform's),
     lift_height: float = 0.0  # [m] 0: no lift
     lift_start: float = 2.0  # [s]
     lift_rise_time: float = 0.5  # [s] up, and again down
     lift_hold_time: float = 1.0  # [s] held up
+    lift_forward: float = 0.0  # [m] carried forward during the hold
+    lift_set_down_height: float = 0.0  # [m] above the start, where the hand lets go
     # and a start this high above the ground (a drop).
     drop_height: float = 0.0  # [m]
 
@@ -71,10 +74,17 @@ class ScenarioParameters:
             "lift_height",
             "lift_start",
             "lift_hold_time",
+            "lift_forward",
+            "lift_set_down_height",
             "drop_height",
         ):
             require_nonnegative(name, getattr(self, name))
         require_positive("lift_rise_time", self.lift_rise_time)
+        if self.lift_set_down_height > self.lift_height:
+            raise ParameterError(
+                f"lift_set_down_height ({self.lift_set_down_height} m) must not exceed "
+                f"lift_height ({self.lift_height} m)"
+            )
 
     def push_at(self, time: float) -> tuple[float, float, float] | None:
         """The push [N] acting at ``time`` [s], or None."""
@@ -85,8 +95,13 @@ class ScenarioParameters:
             return self.push_force
         return None
 
-    def lift_at(self, time: float) -> float | None:
-        """How high [m] the hand holds the body at ``time`` [s], or None when it lets go."""
+    def lift_at(self, time: float) -> tuple[float, float] | None:
+        """Where the hand holds the body at ``time`` [s], or None when it lets go.
+
+        (forward, up) [m] from where it took hold, each a half-cosine between
+        its waypoints: up by lift_height, forward by lift_forward while
+        holding, down to lift_set_down_height.
+        """
         if self.lift_height <= 0.0:
             return None
         t = time - self.lift_start
@@ -94,12 +109,12 @@ class ScenarioParameters:
         if t < 0.0 or t > 2.0 * rise + hold:
             return None
         if t < rise:
-            fraction = t / rise
-        elif t < rise + hold:
-            fraction = 1.0
-        else:
-            fraction = (2.0 * rise + hold - t) / rise
-        return self.lift_height * 0.5 * (1.0 - math.cos(math.pi * fraction))
+            return 0.0, self.lift_height * _smooth(t / rise)
+        if t < rise + hold:
+            return self.lift_forward * _smooth((t - rise) / hold), self.lift_height
+        lowered = _smooth((t - rise - hold) / rise)
+        height = self.lift_height + (self.lift_set_down_height - self.lift_height) * lowered
+        return self.lift_forward, height
 
     @property
     def drive_time(self) -> float:
@@ -158,3 +173,8 @@ def prepare_run(
     terrain = terrain if isinstance(terrain, Terrain) else load_terrain(terrain)
     params = apply_overrides(RunParameters.defaults(robot, controller), overrides or {})
     return robot, terrain, params
+
+
+def _smooth(fraction: float) -> float:
+    """A half-cosine from 0 to 1 over ``fraction`` in [0, 1]."""
+    return 0.5 * (1.0 - math.cos(math.pi * fraction))

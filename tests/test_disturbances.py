@@ -15,11 +15,29 @@ def test_lift_profile_is_smooth_up_hold_down():
         lift_height=0.1, lift_start=1.0, lift_rise_time=0.5, lift_hold_time=1.0
     )
     assert scenario.lift_at(0.9) is None
-    assert scenario.lift_at(1.0) == pytest.approx(0.0)
-    assert scenario.lift_at(1.25) == pytest.approx(0.05)
-    assert scenario.lift_at(2.0) == pytest.approx(0.1)
-    assert scenario.lift_at(2.75) == pytest.approx(0.05)
+    assert scenario.lift_at(1.0) == pytest.approx((0.0, 0.0))
+    assert scenario.lift_at(1.25) == pytest.approx((0.0, 0.05))
+    assert scenario.lift_at(2.0) == pytest.approx((0.0, 0.1))
+    assert scenario.lift_at(2.75) == pytest.approx((0.0, 0.05))
     assert scenario.lift_at(3.1) is None
+
+
+def test_the_hand_carries_forward_and_sets_down_on_a_platform():
+    scenario = ScenarioParameters(
+        lift_height=0.1,
+        lift_start=1.0,
+        lift_rise_time=0.5,
+        lift_hold_time=1.0,
+        lift_forward=0.8,
+        lift_set_down_height=0.04,
+    )
+    assert scenario.lift_at(1.5) == pytest.approx((0.0, 0.1))
+    assert scenario.lift_at(2.0) == pytest.approx((0.4, 0.1))  # half-way, half the hold
+    assert scenario.lift_at(2.5) == pytest.approx((0.8, 0.1))
+    assert scenario.lift_at(2.75) == pytest.approx((0.8, 0.07))
+    assert scenario.lift_at(3.0) == pytest.approx((0.8, 0.04))
+    with pytest.raises(ParameterError, match="set_down"):
+        ScenarioParameters(lift_height=0.1, lift_set_down_height=0.2)
 
 
 def test_push_window():

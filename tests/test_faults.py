@@ -66,11 +66,22 @@ def test_faults_table(tmp_path):
     result = CliRunner().invoke(main, ["faults", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output
     report = (tmp_path / "faults.md").read_text()
-    for name in fault_scenarios():
+    names = [*fault_scenarios(), "drive-slope", "drive-rugged", "drive-sine"]
+    for name in names:
         assert name in report
-    assert len(list((tmp_path / "logs").glob("*.npz"))) == 2 * len(fault_scenarios())
-    # Measured, not assumed: the force detector never cries lift-off on the
-    # rugged-ground scenarios, where Table I does thousands of times.
-    rows = [line.split("|") for line in report.splitlines() if line.startswith("| imu-bias")]
-    false_off = {row[2].strip(): int(row[10].strip()) for row in rows}
-    assert false_off["force"] == 0 and false_off["table-i"] > 100
+        assert (tmp_path / "figures" / f"{name}.png").is_file()
+    assert len(list((tmp_path / "logs").glob("*.npz"))) == 2 * len(names)
+    rows = [line.split("|") for line in report.splitlines() if line.startswith("| ")][1:]
+    table = {(row[1].strip(), row[2].strip()): row for row in rows}
+    # Measured, not assumed: every scenario survives; the force detector meets the
+    # targets (>= 98% accuracy, no false lift-off driving the paper's terrains,
+    # lift-off found within 20 ms), where Table I cries lift-off thousands of times.
+    for name in names:
+        force = table[(name, "force")]
+        assert force[4].strip() == "yes", name
+        assert float(force[6].strip().rstrip("%")) >= 98.0, name
+    for terrain in ("slope", "rugged"):
+        assert int(table[(f"drive-{terrain}", "force")][10]) == 0
+        assert int(table[(f"drive-{terrain}", "table-i")][10]) > 100
+    for name in ("picked-up", "platform"):
+        assert float(table[(name, "force")][9]) <= 20.0

@@ -11,6 +11,7 @@ to the paper's convention inside.
 
 from dataclasses import dataclass, field
 
+from .airborne import AirborneMonitor, AirborneParameters, hanging_torques
 from .balance_controller import BalanceController, BalanceInput, BalanceOutput, BalanceParameters
 from .exceptions import ParameterError
 from .head_stabilizer import (
@@ -55,6 +56,7 @@ class RobotCommand:
     joint_torques: tuple[float, ...]
     height: HeadStabilizerCommand
     balance: BalanceOutput
+    airborne: bool = False  # the airborne mode was on this step
 
 
 @dataclass(frozen=True)
@@ -65,6 +67,7 @@ class DiabloControllerParameters:
     balance: BalanceParameters = field(default_factory=BalanceParameters)
     skyhook: SkyhookParameters = field(default_factory=SkyhookParameters)
     lqr_suspension: LqrSuspensionParameters = field(default_factory=LqrSuspensionParameters)
+    airborne: AirborneParameters = field(default_factory=AirborneParameters)
     # "paper" (HeadStabilizer) or a suspension law: "skyhook", "lqr-suspension"
     height_channel: str = "paper"
 
@@ -132,11 +135,13 @@ class DiabloController:
             params.wheel_effort_limit,
         )
         self._size = robot.model.nv - offset
+        self.airborne = AirborneMonitor(parameters.airborne)
 
     def reset(self) -> None:
         """Back to the initial state."""
         self.balance.reset()
         self.stabilizer.reset()
+        self.airborne.reset()
 
     def step(self, observation: RobotObservation, dt: float) -> RobotCommand:
         """One control period of ``dt`` [s]."""
@@ -175,6 +180,15 @@ class DiabloController:
             ),
             dt,
         )
+        airborne = self.airborne.airborne  # the verdict of the last step
+        if airborne:
+            balance = hanging_torques(
+                self.parameters.airborne,
+                (left, right),
+                (velocities[lw], velocities[rw]),
+                self.balance.split_gains,
+                balance,
+            )
         x, y, z, w = observation.orientation
         r20 = 2.0 * (x * z - y * w)
         r21 = 2.0 * (y * z + x * w)
@@ -187,9 +201,12 @@ class DiabloController:
                 imu,
                 observation.leg_length_command,
                 leg_length_offset=balance.leg_length_offset,
+                airborne=airborne,
             ),
             dt,
         )
+        if self.airborne.update(height.force_on_ground) == "touchdown":
+            self.balance.reset()
         output = [0.0] * self._size
         hip_limit, knee_limit, wheel_limit = self._limits
         for i, (hip, knee, wheel, hip_sign, knee_sign) in enumerate(self._slots):
@@ -197,4 +214,4 @@ class DiabloController:
             output[hip] = hip_sign * min(max(tau_hip, -hip_limit), hip_limit)
             output[knee] = knee_sign * min(max(height.knee_torque[i], -knee_limit), knee_limit)
             output[wheel] = min(max(balance.wheel_torque[i], -wheel_limit), wheel_limit)
-        return RobotCommand(tuple(output), height, balance)
+        return RobotCommand(tuple(output), height, balance, airborne)

@@ -1,13 +1,12 @@
-"""Contact detection from the estimated support force, with hysteresis.
+"""Contact detection from the estimated normal force on the wheel, with hysteresis.
 
-An alternative to Table I's acceleration rules. The planar estimator's
-support force through the leg (``contact_force_estimator``) is about the
-carried weight per leg while the wheel is on the ground, and turns negative
-when it hangs in the air (the leg then holds the wheel up: about -m_w g).
-The force is low-passed, and the decision switches to "off the ground" when
-it stays below ``off_force`` for ``off_confirm_time``, back "on" when it
-stays above ``on_force`` for ``on_confirm_time``. The gap between the two
-thresholds is the hysteresis. A NaN or infinite sample is ignored.
+An alternative to Table I's acceleration rules. The ground's normal force
+on the wheel, estimated from the leg and the wheel's Newton equation
+(``leg_sensing``), is the wheel's share of the weight on the ground and zero
+in the air. It is low-passed, and the decision switches to "off the ground"
+when it stays below ``off_force`` for ``off_confirm_time``, back "on" when
+it stays above ``on_force`` for ``on_confirm_time``. The gap between the
+two thresholds is the hysteresis. A NaN or infinite sample is ignored.
 """
 
 import math
@@ -22,13 +21,15 @@ from .validation import require_finite, require_nonnegative
 class ForceContactParameters:
     """Thresholds and timing of the force-based detector (per leg)."""
 
-    off_force: float = 15.0  # [N] below it (filtered) the wheel counts as lifting off
-    on_force: float = 35.0  # [N] above it the wheel counts as touching down
+    off_force: float = 25.0  # [N] below it (filtered) the wheel counts as lifting off
+    on_force: float = 50.0  # [N] above it the wheel counts as touching down
     filter_cutoff: float = 30.0  # [Hz] first-order low-pass on the support force
     off_confirm_time: float = 0.005  # [s]
     on_confirm_time: float = 0.01  # [s]
+    wheel_mass: float = 0.0  # [kg] m_w of the normal force (the robot's, from for_robot)
 
     def __post_init__(self) -> None:
+        require_nonnegative("wheel_mass", self.wheel_mass)
         require_finite("off_force", self.off_force)
         require_finite("on_force", self.on_force)
         if not self.off_force < self.on_force:
@@ -42,7 +43,7 @@ class ForceContactParameters:
 
 
 class ForceContactDetector:
-    """step(support_force, dt) -> on the ground, for one leg."""
+    """step(normal_force, dt) -> on the ground, for one leg."""
 
     __slots__ = ("_filter", "_pending", "on_ground", "parameters")
 
@@ -57,11 +58,11 @@ class ForceContactDetector:
         self._pending = 0.0
         self.on_ground = True
 
-    def step(self, support_force: float, dt: float) -> bool:
-        """Update with one support force [N] sample ``dt`` [s] after the last."""
-        if not math.isfinite(support_force):
+    def step(self, normal_force: float, dt: float) -> bool:
+        """Update with one normal force [N] sample ``dt`` [s] after the last."""
+        if not math.isfinite(normal_force):
             return self.on_ground
-        force = self._filter.update(support_force, dt)
+        force = self._filter.update(normal_force, dt)
         params = self.parameters
         if self.on_ground:
             wants_change, confirm = force < params.off_force, params.off_confirm_time

@@ -17,13 +17,15 @@ which the simulator shows as the legs fighting each other within 20 ms. For
 the common mode the loop gain is m_ff k_ad (1 - m / m_true) / M, well below
 one.
 
-Off the ground (either leg, as detected), the admittance is reset and the
-height controller gets the nominal reference, as the paper prescribes; that
-leg's estimate is not updated. A NaN or infinite sensor value never reaches the
-output: the detector and estimator hold their last state, and the height
-controller its last torques (see their modules). The wheel acceleration a_z of eq. (4) needs the
-joint accelerations, taken as backward differences of the joint velocities
-(the detector's low-pass filters the result).
+Off the ground (either leg, as detected, or the whole robot, as the caller
+says with ``airborne``), the admittance is reset and the height controller
+gets the nominal reference, as the paper prescribes; airborne, the legs hold
+the wheels' weight instead of carrying the body's. A NaN or infinite
+sensor value never reaches the output: the detector and estimator hold their
+last state, and the height controller its last torques (see their modules).
+The wheel acceleration a_z of eq. (4) needs the joint accelerations, taken
+as backward differences of the joint velocities (the detector's low-pass
+filters the result).
 
 The controller sees only what DIABLO measures: joint angles, velocities and
 torques, and the head IMU. It returns the leg-length torques; the balance
@@ -34,15 +36,12 @@ import math
 from dataclasses import dataclass, field
 
 from .admittance import AdmittanceParameters, DiscreteAdmittance
-from .contact_detection import ContactDetectionParameters, ContactDetector
-from .contact_force_estimator import (
-    ForceEstimatorParameters,
-    LegForceEstimator,
-    analytic_wheel_coupling,
-)
+from .contact_detection import ContactDetectionParameters
+from .contact_force_estimator import ForceEstimatorParameters, analytic_wheel_coupling
 from .exceptions import ParameterError
-from .force_contact_detection import ForceContactDetector, ForceContactParameters
+from .force_contact_detection import ForceContactParameters
 from .height_controller import HeightController, HeightControllerParameters
+from .leg_sensing import LegSensing
 from .planar_leg import PlanarLeg
 from .robot_model import RobotModel
 from .validation import require_nonnegative
@@ -84,6 +83,7 @@ class HeadStabilizerObservation:
     leg_length_command_rate: float = 0.0  # [m/s]
     leg_length_command_acceleration: float = 0.0  # [m/s^2]
     leg_length_offset: tuple[float, float] = (0.0, 0.0)  # [m] per leg, e.g. roll levelling
+    airborne: bool = False  # the robot is off the ground (the caller's verdict): legs nominal
 
 
 @dataclass(slots=True)
@@ -98,6 +98,8 @@ class HeadStabilizerCommand:
     on_ground: tuple[bool, bool]
     estimate_valid: tuple[bool, bool]
     wheel_acceleration_z: tuple[float, float]  # a_z of eq. (4) [m/s^2]
+    force_on_ground: tuple[bool, bool]  # the force detector's verdict, whatever gates
+    normal_force_z: tuple[float, float]  # [N] ground on wheel, estimated (leg_sensing)
     length_adjustment: float  # Delta L of eq. (13) [m], common to both legs
 
 
@@ -151,67 +153,10 @@ class HeadStabilizerParameters:
                 max_leg_length=leg.leg_length(params.knee_lower),
             ),
             "contact": ContactDetectionParameters(gravity=params.gravity),
+            "force_contact": ForceContactParameters(wheel_mass=params.wheel_mass),
         }
         defaults.update(overrides)
         return cls(**defaults)  # type: ignore[arg-type]
-
-
-class LegSensing:
-    """One leg's contact detection and force estimation, as both stabilizers use them.
-
-    The joint accelerations of eq. (4) are backward differences of the joint
-    velocities; a non-finite sample gives a_z = NaN, which the detector ignores.
-    """
-
-    __slots__ = ("_leg", "detector", "estimator", "force_detector", "previous_velocity")
-
-    def __init__(self, leg: PlanarLeg, params: "HeadStabilizerParameters") -> None:
-        self._leg = leg
-        self.detector = ContactDetector(params.contact)
-        self.force_detector = (
-            ForceContactDetector(params.force_contact) if params.contact_method == "force" else None
-        )
-        self.estimator = LegForceEstimator(leg, params.estimator)
-        self.previous_velocity: tuple[float, float] | None = None
-
-    def reset(self) -> None:
-        self.detector.reset()
-        if self.force_detector is not None:
-            self.force_detector.reset()
-        self.estimator.reset()
-        self.previous_velocity = None
-
-    def sense(self, sensors: LegSensors, imu: ImuReading, dt: float) -> tuple[bool, float]:
-        """(on the ground, a_z [m/s^2], 0 when unknown) for one sample."""
-        q1, q2 = sensors.hip_angle, sensors.knee_angle
-        dq1, dq2 = sensors.hip_velocity, sensors.knee_velocity
-        previous = self.previous_velocity
-        if previous is None:
-            ddq1 = ddq2 = 0.0
-        else:
-            ddq1 = (dq1 - previous[0]) / dt
-            ddq2 = (dq2 - previous[1]) / dt
-        self.previous_velocity = (dq1, dq2)
-        if math.isfinite(q1 + q2 + dq1 + dq2 + ddq1 + ddq2):
-            a_z = self._leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)[1]
-        else:
-            a_z = math.nan
-        on_ground = self.detector.step(imu.vertical_specific_force, a_z, dt)
-        force_detector = self.force_detector
-        if on_ground or force_detector is not None:  # the force detector needs it in the air
-            self.estimator.step(
-                q1,
-                q2,
-                sensors.hip_torque,
-                sensors.knee_torque,
-                sensors.wheel_torque,
-                imu.body_x_axis_z,
-                imu.body_z_axis_z,
-                imu.vertical_specific_force,
-            )
-        if force_detector is not None:
-            on_ground = force_detector.step(self.estimator.support_force_z, dt)
-        return on_ground, (a_z if math.isfinite(a_z) else 0.0)
 
 
 class HeadStabilizer:
@@ -226,6 +171,12 @@ class HeadStabilizer:
             HeightController(leg, parameters.height),
         )
         self.admittance = DiscreteAdmittance(parameters.admittance)
+        height = parameters.height
+        # [N] per leg in the air: hold the wheel up instead of carrying the body
+        self._hanging_force = (
+            -(height.gravity_compensation_mass + parameters.force_contact.wheel_mass)
+            * height.gravity
+        )
         self.reset()
 
     def reset(self) -> None:
@@ -264,7 +215,10 @@ class HeadStabilizer:
             for sensing, sensors in zip(self._sensing, observation.legs, strict=True)
         ]
         (left_on, left_az), (right_on, right_az) = sensed
+        if observation.airborne:
+            left_on = right_on = False
         left_estimate, right_estimate = (sensing.estimator for sensing in self._sensing)
+        left_estimate_on, right_estimate_on = (s.force_on_ground for s in self._sensing)
         # One admittance for the head: the pair's F_z (each leg's share of m is
         # m / 2, so the sum is eq. (9) for the whole head), both legs on the ground.
         admittance = self.admittance
@@ -278,6 +232,7 @@ class HeadStabilizer:
             delta = 0.0
             rate = observation.leg_length_command_rate
             acceleration = observation.leg_length_command_acceleration
+        hanging = self._hanging_force if observation.airborne else 0.0
         results = []
         for height, sensors, offset in zip(
             self._heights, observation.legs, observation.leg_length_offset, strict=True
@@ -291,6 +246,7 @@ class HeadStabilizer:
                 reference,
                 rate,
                 acceleration,
+                hanging,
             )
             results.append((torques, reference))
         left, right = results
@@ -304,4 +260,6 @@ class HeadStabilizer:
             estimate_valid=(left_on and left_estimate.valid, right_on and right_estimate.valid),
             wheel_acceleration_z=(left_az, right_az),
             length_adjustment=delta,
+            force_on_ground=(left_estimate_on, right_estimate_on),
+            normal_force_z=(self._sensing[0].normal_force_z, self._sensing[1].normal_force_z),
         )

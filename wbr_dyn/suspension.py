@@ -20,10 +20,10 @@ integral is clamped to +/- ``integral_force_limit`` (anti-windup).
 ratio (Karnopp's skyhook), :mod:`~wbr_dyn.lqr_suspension` from an LQR on the
 two-mass W-SDIP. Until ``start_delay`` (the run's settling) the legs keep
 DIABLO's stiff gains and the integral takes over their static correction at
-the switch. Same sensors, torque limits and controller interface as the
-paper's stabilizer; no knowledge of the terrain. The paper's estimator and
-detector still run, so the logs carry the same signals.
-"""
+the switch; so do they while the robot is airborne. Same sensors, torque
+limits and controller interface as the paper's stabilizer; no knowledge of
+the terrain. The paper's estimator and detector still run, so the logs carry
+the same signals."""
 
 import math
 from dataclasses import dataclass
@@ -34,10 +34,10 @@ from .head_stabilizer import (
     HeadStabilizerCommand,
     HeadStabilizerObservation,
     HeadStabilizerParameters,
-    LegSensing,
 )
 from .head_velocity_filter import HeadVelocityFilter
 from .height_controller import HeightController, HeightControllerParameters
+from .leg_sensing import LegSensing
 from .planar_leg import PlanarLeg
 from .validation import require_nonnegative, require_positive
 
@@ -123,6 +123,10 @@ class SuspensionStabilizer:
         self._legs = [HeightController(leg, suspension) for _ in range(2)]
         self._sensing = [LegSensing(leg, paper) for _ in range(2)]
         self._velocity = HeadVelocityFilter(leg, law.velocity_time_constant, height.gravity)
+        # [N] per leg in the air: hold the wheel up instead of carrying the body
+        self._hanging_force = (
+            -(height.gravity_compensation_mass + paper.force_contact.wheel_mass) * height.gravity
+        )
         self.reset()
 
     @property
@@ -159,15 +163,18 @@ class SuspensionStabilizer:
         common_rate = 0.5 * (sensed[0][1] + sensed[1][1])
         limit = 0.5 * law.integral_force_limit
         self.time += dt
-        if self.time <= self.start_delay:
-            # Settling: the stiff height controller's gains for the common mode too,
-            # and the integral tracks its static correction, so that the switch to
-            # the soft suspension is bumpless.
+        if observation.airborne:
+            self._velocity.reset()  # no ground to measure the head against
+        if self.time <= self.start_delay or observation.airborne:
+            # Settling, or in the air: the stiff height controller's gains for the
+            # common mode too, and the integral tracks its static correction, so
+            # that the switch to the soft suspension is bumpless.
             sky_force = -self._damping_difference * common_rate
             self._integral = min(max(self._stiffness_difference * common_error, -limit), limit)
         else:
             gain = 0.5 * law.integral
             self._integral = min(max(self._integral + gain * common_error * dt, -limit), limit)
+        hanging = self._hanging_force if observation.airborne else 0.0
         torques = []
         for i, sensors in enumerate(observation.legs):
             error, rate = sensed[i]
@@ -183,7 +190,7 @@ class SuspensionStabilizer:
                     references[i],
                     0.0,
                     0.0,
-                    sky_force + self._integral + differential,
+                    sky_force + self._integral + differential + hanging,
                 )
             )
         left, right = (sensing.estimator for sensing in self._sensing)
@@ -197,4 +204,6 @@ class SuspensionStabilizer:
             estimate_valid=(on_ground[0] and left.valid, on_ground[1] and right.valid),
             wheel_acceleration_z=(accelerations[0], accelerations[1]),
             length_adjustment=0.0,
+            force_on_ground=(self._sensing[0].force_on_ground, self._sensing[1].force_on_ground),
+            normal_force_z=(self._sensing[0].normal_force_z, self._sensing[1].normal_force_z),
         )

@@ -1,0 +1,107 @@
+"""The wheel's normal force estimate (leg + wheel inertia) and the airborne mode."""
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from sim.fault_scenarios import scenario
+from sim.runner import run
+from wbr_dyn.airborne import AirborneMonitor, AirborneParameters, hanging_torques
+from wbr_dyn.balance_controller import BalanceOutput
+from wbr_dyn.head_stabilizer import HeadStabilizerParameters, ImuReading, LegSensors
+from wbr_dyn.leg_sensing import LegSensing
+from wbr_dyn.static_stance import balanced_stance
+
+DT = 0.001
+
+
+@pytest.mark.parametrize("leg_length", [0.14, 0.2, 0.26])
+def test_standing_the_estimate_is_pinocchios_contact_force(robot, leg_length):
+    """Static stance from the full model: N = contact force within the leg links' weight."""
+    stance = balanced_stance(robot, leg_length)
+    rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
+    q1, q2 = robot.leg_configuration(stance.q, "left")
+    hip, knee, wheel = stance.joint_torques["left"]
+    sensing = LegSensing(robot.planar_leg, HeadStabilizerParameters.for_robot(robot))
+    imu = ImuReading(robot.parameters.gravity, rotation[2, 0], rotation[2, 2])
+    for _ in range(3):
+        sensing.sense(LegSensors(q1, q2, 0.0, 0.0, hip, knee, wheel), imu, DT)
+    contact = stance.contact_forces["left"][2]
+    tolerance = robot.parameters.leg_mass * robot.parameters.gravity
+    assert sensing.normal_force_z == pytest.approx(contact, abs=tolerance)
+    assert sensing.force_on_ground
+
+
+def test_in_the_air_the_estimate_is_zero_whatever_the_leg_does(robot):
+    """A massless leg swinging a point-mass wheel under a hanging body (hand-derived).
+
+    The leg's force on the axle is f = m_w (a_w - g) (world vertical: the body is
+    held still, s_z = g); the joint torques are J^T f; N must read 0.
+    """
+    leg, params = robot.planar_leg, robot.parameters
+    m_w, g = params.wheel_mass, params.gravity
+    sensing = LegSensing(leg, HeadStabilizerParameters.for_robot(robot))
+    imu = ImuReading(g, 0.0, 1.0)
+    normals = []
+    for k in range(400):
+        t = k * DT
+        # knee swinging at 3 Hz, hip following: the wheel accelerates in both axes
+        q1 = -0.7 + 0.1 * math.sin(2 * math.pi * 3 * t)
+        q2 = 1.4 + 0.2 * math.sin(2 * math.pi * 3 * t)
+        dq1 = 0.1 * 2 * math.pi * 3 * math.cos(2 * math.pi * 3 * t)
+        dq2 = 0.2 * 2 * math.pi * 3 * math.cos(2 * math.pi * 3 * t)
+        ddq1 = -0.1 * (2 * math.pi * 3) ** 2 * math.sin(2 * math.pi * 3 * t)
+        ddq2 = -0.2 * (2 * math.pi * 3) ** 2 * math.sin(2 * math.pi * 3 * t)
+        a_x, a_z = leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2)
+        f_x, f_z = m_w * a_x, m_w * (a_z + g)  # leg on axle: accelerates it, holds it up
+        j11, j12, j21, j22 = leg.jacobian(q1, q2)
+        hip, knee = j11 * f_x + j21 * f_z, j12 * f_x + j22 * f_z
+        sensing.sense(LegSensors(q1, q2, dq1, dq2, hip, knee, 0.0), imu, DT)
+        normals.append(sensing.normal_force_z)
+    # Backward differences lag the true acceleration by half a step: O(m_w a dt w).
+    assert np.max(np.abs(normals[5:])) < 2.0
+    assert not sensing.force_on_ground
+
+
+def test_airborne_enters_with_both_wheels_off_and_leaves_at_the_first_touchdown():
+    monitor = AirborneMonitor(AirborneParameters())
+    assert monitor.update((False, True)) == "" and not monitor.airborne  # one wheel: a curb
+    assert monitor.update((False, False)) == "lift-off" and monitor.airborne
+    assert monitor.update((False, False)) == ""
+    assert monitor.update((True, False)) == "touchdown" and not monitor.airborne
+    off = AirborneMonitor(AirborneParameters(enabled=False))
+    assert off.update((False, False)) == "" and not off.airborne
+
+
+def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips():
+    last = BalanceOutput((1.0, 1.0), (5.0, 5.0), (0.01, -0.01), 0.1, 0.2, 0.3)
+    under = LegSensors(-0.7, 1.4, 0.0, 0.0, 0.0, 0.0, 0.0)  # q1 = -q2 / 2: straight below
+    forward = LegSensors(-0.6, 1.4, 0.0, 0.0, 0.0, 0.0, 0.0)
+    out = hanging_torques(AirborneParameters(wheel_damping=0.5), (under, forward), (10.0, -4.0),
+                          (30.0, 2.0), last)  # fmt: skip
+    assert out.wheel_torque == pytest.approx((-5.0, 2.0))
+    assert out.hip_torque[0] == pytest.approx(0.0)
+    assert out.hip_torque[1] == pytest.approx(-30.0 * 0.1)
+    assert out.leg_length_offset == (0.0, 0.0)
+
+
+@pytest.mark.parametrize("name", ["picked-up", "platform", "dropped"])
+def test_lifted_set_down_or_dropped_the_robot_lands_on_still_wheels(robot, name):
+    entry = scenario(name)
+    log = run(entry.terrain, "admittance", entry.overrides)
+    assert log.status == "completed"
+    airborne = np.ravel(log["airborne"]) > 0.5
+    truly_off = log["contact_true"].max(axis=1) < 0.5
+    assert np.mean(airborne[truly_off]) > 0.9  # the mode covers the flight
+    wheels = [robot.legs[side].wheel_v_index - 6 for side in ("left", "right")]
+    assert np.max(np.abs(log["joint_velocities"][truly_off][:, wheels])) < 10.0  # no runaway
+    # No jump of the leg reference at touchdown: nominal in the air, and the
+    # admittance restarts from rest. (At lift-off it drops its Delta L: the paper's reset.)
+    touchdowns = np.flatnonzero(airborne[:-1] & ~airborne[1:]) + 1
+    assert touchdowns.size >= 1
+    steps = np.abs(np.diff(log["leg_length_reference"], axis=0))
+    for k in touchdowns:
+        assert np.max(steps[k - 5 : k + 20]) < 1e-3
+    assert np.max(np.abs(log["pitch"])) < 0.1
