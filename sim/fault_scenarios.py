@@ -97,9 +97,16 @@ def fault_scenarios() -> dict[str, FaultScenario]:
             "a 3 cm curb under the left wheel only, at 0.5 m/s", curb_under_one_wheel()
         ),
         "imu-bias": FaultScenario(
-            "accelerometer bias 0.3 m/s^2 up, gyro bias 0.01 rad/s in pitch, rugged ground",
+            "accelerometer bias 0.3 m/s^2 up, gyro bias 0.01 rad/s in pitch, 10x IMU noise, "
+            "rugged ground",
             "rugged",
-            {"sensors.accelerometer_bias": "0,0,0.3", "sensors.gyro_bias": "0,0.01,0"},
+            {
+                "sensors.accelerometer_bias": "0,0,0.3",
+                "sensors.gyro_bias": "0,0.01,0",
+                "sensors.accelerometer_noise": 0.5,
+                "sensors.gyro_noise": 0.02,
+                "sensors.orientation_noise": 0.01,
+            },
         ),
         "sensor-noise": FaultScenario(
             "10x encoder, joint-velocity and joint-torque noise, rugged ground",

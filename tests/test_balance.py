@@ -1,10 +1,12 @@
 """The WIP model and LQR against scipy, and the gain schedule."""
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from scipy import linalg
 
-from wbr_dyn.balance_controller import BalanceParameters, GainSchedule
+from wbr_dyn.balance_controller import BalanceController, BalanceParameters, GainSchedule
+from wbr_dyn.static_stance import balanced_stance
 from wbr_dyn.wheeled_inverted_pendulum import (
     PendulumParameters,
     lqr_gain,
@@ -57,3 +59,28 @@ def test_schedule_interpolates_between_grid_points(robot):
     assert com_x == pytest.approx(0.5 * (schedule.coms[3, 0] + schedule.coms[4, 0]))
     below, _, _ = schedule.at(0.0)
     np.testing.assert_allclose(below, schedule.gains[0])
+
+
+def test_yaw_gains_place_the_yaw_mode_of_the_model(robot):
+    """Yaw inertia summed link by link (not Pinocchio's centroidal routine), then
+    (b / r) Y = I_eff psi'' closed with the gains has its mode at the bandwidth."""
+    controller = BalanceController(robot)
+    middle = 0.5 * (controller.schedule.lengths[0] + controller.schedule.lengths[-1])
+    model, data = robot.model, robot.model.createData()
+    q = balanced_stance(robot, middle).q
+    pin.forwardKinematics(model, data, q)
+    com = pin.centerOfMass(model, data, q)
+    yaw_inertia = 0.0
+    for joint in range(1, model.njoints):
+        inertia = data.oMi[joint].act(model.inertias[joint])
+        offset = inertia.lever - com
+        yaw_inertia += inertia.inertia[2, 2] + inertia.mass * (offset[0] ** 2 + offset[1] ** 2)
+    params = robot.parameters
+    half_track = params.hip_lateral_offset + params.wheel_lateral_offset
+    ratio = params.wheel_radius / half_track
+    effective = yaw_inertia + 2 * params.wheel_axial_inertia / ratio**2
+    k_yaw, k_rate = controller.yaw_gains
+    # psi'' = (1 / ratio) (k_yaw e - k_rate psi') / I_eff
+    stiffness, damping = k_yaw / (ratio * effective), k_rate / (ratio * effective)
+    assert np.sqrt(stiffness) == pytest.approx(BalanceParameters().yaw_bandwidth, rel=1e-6)
+    assert damping / (2 * np.sqrt(stiffness)) == pytest.approx(0.7, rel=1e-6)

@@ -7,6 +7,7 @@ from click.testing import CliRunner
 from analysis.contact_metrics import contact_metrics
 from sim.cli import main
 from sim.fault_scenarios import curb_under_one_wheel, fault_scenarios
+from sim.runner import run
 from sim.scenario import RunParameters
 from wbr_dyn.overrides import apply_overrides
 from wbr_dyn.run_log import RunLog
@@ -85,3 +86,14 @@ def test_faults_table(tmp_path):
         assert int(table[(f"drive-{terrain}", "table-i")][10]) > 100
     for name in ("picked-up", "platform"):
         assert float(table[(name, "force")][9]) <= 20.0
+
+
+def test_a_curb_under_one_wheel_does_not_turn_the_robot_off_course():
+    """The stalled wheel yaws the robot; the model-derived yaw loop holds the heading."""
+    entry = fault_scenarios()["curb-one-wheel"]
+    log = run(entry.terrain, "baseline", entry.overrides)
+    assert log.status == "completed"
+    x, y, z, w = log["head_orientation"].T
+    yaw = np.arctan2(2 * (x * y + z * w), 1 - 2 * (y * y + z * z))
+    assert np.max(np.abs(yaw)) < 0.3
+    assert abs(log["head_position"][-1, 1]) < 0.2  # stays on its line (the curb is 0.55 m wide)

@@ -96,7 +96,16 @@ def test_lifted_set_down_or_dropped_the_robot_lands_on_still_wheels(robot, name)
     truly_off = log["contact_true"].max(axis=1) < 0.5
     assert np.mean(airborne[truly_off]) > 0.9  # the mode covers the flight
     wheels = [robot.legs[side].wheel_v_index - 6 for side in ("left", "right")]
-    assert np.max(np.abs(log["joint_velocities"][truly_off][:, wheels])) < 10.0  # no runaway
+    # No runaway (unbraked, they spin up to their 100 rad/s limit): the brake
+    # takes the spin the lift-off left to below 2 rad/s within 0.3 s.
+    speeds = np.abs(log["joint_velocities"][:, wheels]).max(axis=1)
+    assert np.max(speeds[truly_off]) < 20.0
+    off = np.flatnonzero(truly_off)
+    segments = np.split(off, np.flatnonzero(np.diff(off) > 1) + 1)
+    flight = max(segments, key=len)  # the lift or the fall, not the bounces of the landing
+    settled = flight[log.time[flight] > log.time[flight[0]] + 0.3]
+    if settled.size:
+        assert np.max(speeds[settled]) < 2.0
     # No jump of the leg reference at touchdown: nominal in the air, and the
     # admittance restarts from rest. (At lift-off it drops its Delta L: the paper's reset.)
     touchdowns = np.flatnonzero(airborne[:-1] & ~airborne[1:]) + 1

@@ -12,7 +12,14 @@ After DIABLO's own controller (the paper's reference [liu2024]):
 - **Split** (hips, differential): PD keeping both hip angles together, its
   mode (a leg's inertia about the hip at the nominal length) at
   ``split_bandwidth``.
-- **Yaw** (wheels, differential): PD on heading and yaw rate.
+- **Yaw** (wheels, differential): PD on heading and yaw rate, its mode at
+  ``yaw_bandwidth``. A differential torque Y (+Y/2 right, -Y/2 left) turns
+  the robot through the ground forces, (b / r) Y = I_eff psi'', with b the
+  half track, r the wheel radius and I_eff = I_z + 2 J (b / r)^2 the
+  robot's centroidal yaw inertia plus its wheels' spin inertia J (from the
+  model at the nominal stance): k_psi = (r / b) I_eff w^2, k_r = (r / b)
+  I_eff 2 zeta w. Strong enough that a curb under one wheel, which stalls
+  it, does not turn the robot off its course.
 - **Roll** (leg lengths, differential): a leg-length offset that levels the
   body, ``roll_gain`` times the geometric correction (track / 2) sin(roll).
 
@@ -32,6 +39,7 @@ import pinocchio as pin
 
 from .planar_leg import PlanarLeg
 from .robot_model import RobotModel
+from .static_stance import balanced_stance
 from .validation import require_positive
 from .wheeled_inverted_pendulum import lqr_gain, pendulum_parameters
 
@@ -50,8 +58,8 @@ class BalanceParameters:
     pitch_damping_ratio: float = 0.7  # [-]
     split_bandwidth: float = 20.0  # [rad/s]
     split_damping_ratio: float = 0.7  # [-]
-    yaw_gain: float = 5.0  # [N m/rad] differential wheel torque per heading error
-    yaw_rate_gain: float = 1.0  # [N m s/rad]
+    yaw_bandwidth: float = 8.0  # [rad/s]
+    yaw_damping_ratio: float = 0.7  # [-]
     roll_gain: float = 1.0  # [-]
     schedule_step: float = 0.01  # [m] leg-length grid of the LQR schedule
 
@@ -157,11 +165,16 @@ class BalanceController:
         )
         w, zeta = params.pitch_bandwidth, params.pitch_damping_ratio
         self.pitch_gains = (0.5 * pitch_inertia * w * w, pitch_inertia * zeta * w)  # per leg
-        leg_inertia = _leg_inertia_about_hip(
-            robot, 0.5 * (self.schedule.lengths[0] + self.schedule.lengths[-1])
-        )
+        middle = 0.5 * (self.schedule.lengths[0] + self.schedule.lengths[-1])  # [m]
+        leg_inertia = _leg_inertia_about_hip(robot, middle)
         w, zeta = params.split_bandwidth, params.split_damping_ratio
         self.split_gains = (0.5 * leg_inertia * w * w, leg_inertia * zeta * w)
+        ratio = self._wheel_radius / self._half_track
+        yaw_inertia = (
+            _yaw_inertia(robot, middle) + 2.0 * robot.parameters.wheel_axial_inertia / ratio**2
+        )
+        w, zeta = params.yaw_bandwidth, params.yaw_damping_ratio
+        self.yaw_gains = (ratio * yaw_inertia * w * w, ratio * yaw_inertia * 2.0 * zeta * w)
         self.reset()
 
     def reset(self) -> None:
@@ -239,9 +252,8 @@ class BalanceController:
         )
         self.heading_reference += sensed.yaw_rate_command * dt
         heading_error = math.remainder(self.heading_reference - heading, math.tau)
-        yaw = params.yaw_gain * heading_error + params.yaw_rate_gain * (
-            sensed.yaw_rate_command - yaw_rate
-        )
+        k_yaw, k_yaw_rate = self.yaw_gains
+        yaw = k_yaw * heading_error + k_yaw_rate * (sensed.yaw_rate_command - yaw_rate)
         # Hips: level the body (common mode) and keep the legs together (split).
         c_x, c_z = self._body_com
         feedforward = (
@@ -263,6 +275,14 @@ class BalanceController:
             speed=speed,
         )
         return self.last_output
+
+
+def _yaw_inertia(robot: RobotModel, leg_length: float) -> float:
+    """Centroidal yaw inertia [kg m^2] of the whole robot, standing balanced."""
+    stance = balanced_stance(robot, leg_length)
+    data = robot.model.createData()
+    pin.ccrba(robot.model, data, stance.q, np.zeros(robot.model.nv))
+    return float(data.Ig.inertia[2, 2])
 
 
 def _leg_inertia_about_hip(robot: RobotModel, leg_length: float) -> float:
