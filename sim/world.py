@@ -11,13 +11,26 @@ Settings for clean wheel contact, and why:
   ``tyre_damping``): PyBullet's default rigid contact makes the normal force
   jump between zero and hundreds of newtons from step to step.
 - Rolling and spinning friction zero: a rolling wheel loses nothing.
-- Heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
+- A terrain that varies only along x (every paper terrain) is built from
+  boxes (``ground_shape = "boxes"``): its profile sampled every
+  ``heightfield_spacing``, collinear samples merged, one box per straight
+  piece with its top face on the piece. Their union is the profile exactly
+  (the end face of one box lies inside its neighbour at every kink, so no
+  edge sticks out) and a sphere against a box is an analytic test: a step
+  costs about a third of the heightfield's, whose wheel overlaps some 40
+  triangles and their internal-edge corrections. PyBullet takes at most 16
+  shapes per compound, so the boxes go 16 to a link of one fixed body. A
+  smooth profile has a piece per sample (the sine: 400) and many boxes cost
+  more than the heightfield, so past ``max_boxes`` pieces it is a heightfield.
+- Otherwise (a height grid, or ``ground_shape = "heightfield"``)
+  heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
   bump on the seams between triangles. PyBullet centres a heightfield on the
   midpoint of its lowest and highest point; the body is shifted back.
-- Only the wheels collide with the ground. The body's and legs' boxes near a
-  heightfield overlap hundreds of its triangles, which triples the cost of a
-  step; they touch the ground only in a fall, which the runner detects from
-  the body box's corners against the terrain's height function instead.
+- Only the wheels collide with the ground (the other links' collision mask
+  is empty). The body's and legs' boxes near a heightfield overlap hundreds
+  of its triangles, which triples the cost of a step; they touch the ground
+  only in a fall, which the runner detects from the body box's corners
+  against the terrain's height function instead.
 """
 
 import math
@@ -44,6 +57,7 @@ class World:
     robot: PyBulletRobot
     terrain: Terrain
     parameters: WorldParameters
+    ground_shape: str = "plane"  # what the ground was built of: "plane", "boxes", "heightfield"
 
     def body_corners(self) -> np.ndarray:
         """The 8 corners [m] of the body's collision box in the body link frame."""
@@ -89,12 +103,21 @@ def _simulation_urdf(urdf_path: Path, shape: str, folder: Path) -> Path:
     return path
 
 
-def _ground(client: int, terrain: Terrain, params: WorldParameters) -> int:
+_COMPOUND_LIMIT = 16  # PyBullet's most shapes in one compound
+_BOX_THICKNESS = 0.1  # [m] below the surface
+
+
+def _ground(client: int, terrain: Terrain, params: WorldParameters) -> tuple[int, str]:
+    """The ground body and what it is built of."""
     if isinstance(terrain, FlatTerrain):
         shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
-        return p.createMultiBody(0, shape, physicsClientId=client)
+        return p.createMultiBody(0, shape, physicsClientId=client), "plane"
     dx = params.heightfield_spacing
     x = np.arange(-1.0, terrain.length + 3.0 + dx, dx)
+    if params.ground_shape == "boxes" and not terrain.varies_across_y:
+        pieces = profile_pieces(x, np.asarray(terrain.height(x, 0.0), dtype=float))
+        if len(pieces[0]) - 1 <= params.max_boxes:
+            return _box_ground(client, *pieces, params), "boxes"
     # A profile is exact with three rows across y (and 35% cheaper to collide
     # with than a fine grid); a height grid gets 5 cm rows.
     dy = 0.05 if terrain.varies_across_y else params.heightfield_width / 2
@@ -112,7 +135,59 @@ def _ground(client: int, terrain: Terrain, params: WorldParameters) -> int:
         physicsClientId=client,
     )
     centre = (0.5 * (x[0] + x[-1]), 0.5 * (y[0] + y[-1]), offset)
-    return p.createMultiBody(0, shape, basePosition=centre, physicsClientId=client)
+    body = p.createMultiBody(0, shape, basePosition=centre, physicsClientId=client)
+    return body, "heightfield"
+
+
+def profile_pieces(x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The corners (x, z) of the profile's straight pieces: collinear samples merged."""
+    slopes = np.diff(z) / np.diff(x)
+    corners = np.flatnonzero(np.abs(np.diff(slopes)) > 1e-9) + 1
+    keep = np.concatenate([[0], corners, [len(x) - 1]])
+    return x[keep], z[keep]
+
+
+def _box_ground(client: int, xs: np.ndarray, zs: np.ndarray, params: WorldParameters) -> int:
+    """One fixed body of boxes whose top faces are the pieces between corners (xs, zs)."""
+    half_width, half_thickness = 0.5 * params.heightfield_width, 0.5 * _BOX_THICKNESS
+    boxes = []
+    for x0, z0, x1, z1 in zip(xs[:-1], zs[:-1], xs[1:], zs[1:], strict=True):
+        angle = math.atan2(z1 - z0, x1 - x0)
+        centre = (
+            0.5 * (x0 + x1) + math.sin(angle) * half_thickness,
+            0.0,
+            0.5 * (z0 + z1) - math.cos(angle) * half_thickness,
+        )
+        extents = (0.5 * math.hypot(x1 - x0, z1 - z0), half_width, half_thickness)
+        boxes.append((extents, centre, p.getQuaternionFromEuler((0.0, -angle, 0.0))))
+    shapes = []
+    for start in range(0, len(boxes), _COMPOUND_LIMIT):
+        chunk = boxes[start : start + _COMPOUND_LIMIT]
+        shapes.append(
+            p.createCollisionShapeArray(
+                [p.GEOM_BOX] * len(chunk),
+                halfExtents=[box[0] for box in chunk],
+                collisionFramePositions=[box[1] for box in chunk],
+                collisionFrameOrientations=[box[2] for box in chunk],
+                physicsClientId=client,
+            )
+        )
+    links = len(shapes) - 1
+    return p.createMultiBody(
+        0,
+        shapes[0],
+        linkMasses=[0.0] * links,
+        linkCollisionShapeIndices=shapes[1:],
+        linkVisualShapeIndices=[-1] * links,
+        linkPositions=[(0.0, 0.0, 0.0)] * links,
+        linkOrientations=[(0.0, 0.0, 0.0, 1.0)] * links,
+        linkInertialFramePositions=[(0.0, 0.0, 0.0)] * links,
+        linkInertialFrameOrientations=[(0.0, 0.0, 0.0, 1.0)] * links,
+        linkParentIndices=[0] * links,
+        linkJointTypes=[p.JOINT_FIXED] * links,
+        linkJointAxis=[(0.0, 0.0, 1.0)] * links,
+        physicsClientId=client,
+    )
 
 
 def create_world(
@@ -131,22 +206,23 @@ def create_world(
     p.setPhysicsEngineParameter(
         numSolverIterations=params.solver_iterations, physicsClientId=client
     )
-    ground = _ground(client, terrain, params)
-    p.changeDynamics(
-        ground,
-        -1,
-        lateralFriction=params.friction,
-        rollingFriction=0.0,
-        spinningFriction=0.0,
-        physicsClientId=client,
-    )
+    ground, ground_shape = _ground(client, terrain, params)
+    for link in range(-1, p.getNumJoints(ground, physicsClientId=client)):
+        p.changeDynamics(
+            ground,
+            link,
+            lateralFriction=params.friction,
+            rollingFriction=0.0,
+            spinningFriction=0.0,
+            physicsClientId=client,
+        )
     with tempfile.TemporaryDirectory() as folder:
         robot = load_pybullet_robot(
             client, _simulation_urdf(Path(urdf_path), params.wheel_shape, Path(folder))
         )
     wheels = {robot.link_index["left_wheel"], robot.link_index["right_wheel"]}
     for link in set(robot.link_index.values()) - wheels:
-        p.setCollisionFilterPair(robot.body_id, ground, link, -1, 0, physicsClientId=client)
+        p.setCollisionFilterGroupMask(robot.body_id, link, 0, 0, physicsClientId=client)
     for name in ("left_wheel", "right_wheel"):
         p.changeDynamics(
             robot.body_id,
@@ -158,15 +234,34 @@ def create_world(
             contactDamping=params.tyre_damping,
             physicsClientId=client,
         )
-    return World(client, ground, robot, terrain, params)
+    return World(client, ground, robot, terrain, params, ground_shape)
 
 
-def heightfield_error(world: World, samples: int = 200) -> float:
-    """Largest |ray-cast ground height - terrain height| [m] along the path."""
-    length = world.terrain.length + 1.0
-    xs = np.linspace(0.0, length, samples)
-    starts = [(x, 0.0, 1.0) for x in xs]
-    ends = [(x, 0.0, -1.0) for x in xs]
-    hits = p.rayTestBatch(starts, ends, physicsClientId=world.client)
-    measured = np.array([hit[3][2] if hit[0] == world.ground_id else math.nan for hit in hits])
-    return float(np.nanmax(np.abs(measured - world.terrain.height(xs))))
+def ground_error(world: World, samples: int = 200, probe_radius: float = 0.02) -> float:
+    """Largest |z - h(x)| [m] over ground points PyBullet's collision finds along the path.
+
+    A probe sphere above each sample: the point of the ground closest to it,
+    from the same collision algorithms the wheels meet (ray casts against
+    boxes are only as precise as the collision margin, about 1 mm), lies on
+    the surface, so its height must be the terrain's at its own x.
+    """
+    client = world.client
+    shape = p.createCollisionShape(p.GEOM_SPHERE, radius=probe_radius, physicsClientId=client)
+    probe = p.createMultiBody(0, shape, physicsClientId=client)
+    xs = np.linspace(0.0, world.terrain.length + 1.0, samples)
+    errors = []
+    try:
+        for x in xs:
+            centre = (float(x), 0.0, float(world.terrain.height(x)) + 2.0 * probe_radius)
+            p.resetBasePositionAndOrientation(probe, centre, (0, 0, 0, 1), physicsClientId=client)
+            points = p.getClosestPoints(
+                probe, world.ground_id, 4.0 * probe_radius, physicsClientId=client
+            )
+            if not points:
+                return math.inf
+            nearest = min(points, key=lambda point: point[8])
+            on_ground = nearest[6]
+            errors.append(abs(on_ground[2] - float(world.terrain.height(on_ground[0]))))
+    finally:
+        p.removeBody(probe, physicsClientId=client)
+    return float(max(errors))

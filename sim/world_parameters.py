@@ -16,7 +16,9 @@ class WorldParameters:
     tyre_stiffness: float = 1.0e5  # [N/m] wheel contact stiffness
     tyre_damping: float = 2.0e3  # [N s/m] wheel contact damping
     friction: float = 1.0  # [-] lateral friction, wheels and ground
-    heightfield_spacing: float = 0.01  # [m] along x
+    ground_shape: str = "boxes"  # "boxes" or "heightfield", for terrains varying along x only
+    max_boxes: int = 64  # a profile with more straight pieces is a heightfield
+    heightfield_spacing: float = 0.01  # [m] along x (the sampling of the box profile too)
     heightfield_width: float = 1.2  # [m] across y, centred on the path
     solver_iterations: int = 50
 
@@ -27,6 +29,12 @@ class WorldParameters:
             raise ParameterError(
                 f"wheel_shape must be 'sphere' or 'cylinder', got {self.wheel_shape!r}"
             )
+        if self.ground_shape not in ("boxes", "heightfield"):
+            raise ParameterError(
+                f"ground_shape must be 'boxes' or 'heightfield', got {self.ground_shape!r}"
+            )
+        if not isinstance(self.max_boxes, int) or self.max_boxes < 1:
+            raise ParameterError(f"max_boxes must be an integer >= 1, got {self.max_boxes!r}")
         require_positive("tyre_stiffness", self.tyre_stiffness)
         require_nonnegative("tyre_damping", self.tyre_damping)
         require_positive("friction", self.friction)

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from sim.world import create_world, heightfield_error
+from sim.world import create_world, ground_error, profile_pieces
+from sim.world_parameters import WorldParameters
 from wbr_dyn import default_urdf_path
 from wbr_dyn.exceptions import TerrainError
 from wbr_dyn.terrain import GridTerrain, RuggedTerrain, SineTerrain, SlopeTerrain, StepTerrain
@@ -140,13 +141,29 @@ def test_build_rejects_booleans():
         build_terrain("sine", {"amplitude": True})
 
 
+@pytest.mark.parametrize("shape", ["boxes", "heightfield"])
 @pytest.mark.parametrize("name", ["slope", "rugged", "sine", "step"])
-def test_pybullet_ground_matches_the_height_function(name):
-    """Ray casts down onto PyBullet's heightfield against the exact heights."""
-    world = create_world(default_urdf_path(), load_terrain(name))
+def test_pybullet_ground_matches_the_height_function(name, shape):
+    """Ray casts down onto PyBullet's ground against the exact heights."""
+    params = WorldParameters(ground_shape=shape)
+    world = create_world(default_urdf_path(), load_terrain(name), params)
     try:
-        # Piecewise-linear kinds are exact at the 1 cm grid; the sine is within
-        # its chord error A (pi dx / wavelength)^2 / 2.
-        assert heightfield_error(world) < 3e-5
+        # Piecewise-linear kinds are exact at the heightfield's 1 cm grid and as
+        # boxes, but for Bullet's rounding of box edges by its collision margin
+        # (77 um at the step's 72 degree edge); the sine is within its chord
+        # error A (pi dx / wavelength)^2 / 2.
+        assert ground_error(world) < (1e-4 if world.ground_shape == "boxes" else 3e-5)
+        # The straight-piece terrains are boxes (links of 16), the sine (400 pieces)
+        # falls back to a heightfield.
+        boxes = shape == "boxes" and name != "sine"
+        assert world.ground_shape == ("boxes" if boxes else "heightfield")
     finally:
         world.close()
+
+
+def test_profile_pieces_merge_collinear_samples():
+    x = np.arange(0.0, 1.01, 0.1)
+    z = np.where(x < 0.5, 0.0, x - 0.5)  # flat, then a 45 degree ramp
+    corners_x, corners_z = profile_pieces(x, z)
+    np.testing.assert_allclose(corners_x, [0.0, 0.5, 1.0])
+    np.testing.assert_allclose(corners_z, [0.0, 0.0, 0.5])
