@@ -28,9 +28,11 @@ def run() -> dict[str, object]:
             simulation.step()
         wall = time.perf_counter() - start
         physics = simulation.physics_seconds
+        shape = simulation.world.ground_shape
         simulation.close()
         closed = steps / wall
         results[name] = {
+            "ground_shape": shape,
             "steps": steps,
             "closed_loop_steps_per_second": closed,
             "real_time_factor": closed * params.world.time_step,

@@ -207,9 +207,10 @@ class Simulation:
         client, body = self._client, self._body
         dt = self._dt
         scenario = self.parameters.scenario
-        states = p.getJointStates(body, self._joints, physicsClientId=client)
-        positions = tuple(state[0] for state in states)
-        velocities = tuple(state[1] for state in states)
+        fields = tuple(
+            zip(*p.getJointStates(body, self._joints, physicsClientId=client), strict=True)
+        )
+        positions, velocities = fields[0], fields[1]
         com_position, com_orientation = p.getBasePositionAndOrientation(
             body, physicsClientId=client
         )

@@ -97,19 +97,25 @@ class Sensors:
         s_g, s_a = params.gyro_noise, params.accelerometer_noise
         bias_g, bias_a = params.gyro_bias, params.accelerometer_bias
         s_o = params.orientation_noise
+        # List comprehensions over fixed-width rows: the hot path of every step
+        # (a generator per tuple costs twice as much).
         self._queue.append(
             RobotObservation(
-                tuple(v + s_q * n for v, n in zip(joint_positions, noise[0:6], strict=True)),
-                tuple(v + s_v * n for v, n in zip(joint_velocities, noise[6:12], strict=True)),
-                tuple(v + s_t * n for v, n in zip(joint_torques, noise[12:18], strict=True)),
+                tuple([v + s_q * n for v, n in zip(joint_positions, noise[0:6], strict=True)]),
+                tuple([v + s_v * n for v, n in zip(joint_velocities, noise[6:12], strict=True)]),
+                tuple([v + s_t * n for v, n in zip(joint_torques, noise[12:18], strict=True)]),
                 _perturb(orientation, (s_o * noise[24], s_o * noise[25], s_o * noise[26])),
                 tuple(
-                    v + b + s_g * n
-                    for v, b, n in zip(angular_velocity, bias_g, noise[18:21], strict=True)
+                    [
+                        v + b + s_g * n
+                        for v, b, n in zip(angular_velocity, bias_g, noise[18:21], strict=True)
+                    ]
                 ),
                 tuple(
-                    v + b + s_a * n
-                    for v, b, n in zip(linear_acceleration, bias_a, noise[21:24], strict=True)
+                    [
+                        v + b + s_a * n
+                        for v, b, n in zip(linear_acceleration, bias_a, noise[21:24], strict=True)
+                    ]
                 ),
             )
         )
