@@ -408,7 +408,8 @@ def write_report(
             "",
             "`m=r`: eq. (9)'s m set to r times the mass the legs carry; `k=0`: k1 = k2 = 0; `no-detection`: "
             "Table I's bands widened so that the robot never counts as off the ground; `force-detection`: the "
-            "estimated support force with hysteresis instead of Table I; `default`: m = the head "
+            "estimated normal force with hysteresis instead of Table I; "
+            "`default`: m = the head "
             "link's mass, k1 = k2 = the analytic coupling.",
             "",
             tabulate(sweep, headers=sweep_headers, tablefmt="github", disable_numparse=True),

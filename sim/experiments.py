@@ -5,7 +5,7 @@ The paper's evaluation is six runs: Experiments 1-3 (``slope``, ``rugged``,
 admittance. The sweep adds the admittance with other values of the open
 quantities: eq. (9)'s m as a fraction of the mass the legs carry, the wheel
 coupling k1 = k2 = 0, contact detection that never leaves the ground
-(bands of 1000 m/s^2), to see what Table I's gating costs, and the
+(bands of 1000 m/s^2), to see what Table I's gating costs, the
 force-based detector instead of Table I. The suspensions beyond the paper
 (``SUSPENSIONS``) run on the same terrains.
 """

@@ -172,6 +172,8 @@ class Simulation:
         self._hand: int | None = None  # the lifting hand's constraint
         self._hand_origin = (0.0, 0.0, 0.0)
         self._previous_velocity: tuple[float, float, float] | None = None
+        self._oracle = params.controller.stabilizer.force_source == "oracle"
+        self._normal = (0.0, 0.0)  # [N] the last step's true wheel normal forces
         self._place_robot()
         self.time = 0.0
         self.steps = 0
@@ -254,6 +256,8 @@ class Simulation:
         speed_command = scenario.speed_command(self.time)
         observation.speed_command = speed_command
         observation.leg_length_command = scenario.leg_length
+        if self._oracle:  # an experiment: the controller is handed the truth
+            observation.true_normal_force = self._normal
         command = self.controller.step(observation, dt)
         torques = command.joint_torques
         p.setJointMotorControlArray(
@@ -277,6 +281,7 @@ class Simulation:
                 vector[3 * side + axis] += (
                     n * contact[7][axis] + f1 * contact[11][axis] + f2 * contact[13][axis]
                 )
+        self._normal = (normal[0], normal[1])
         left_centre, right_centre = (
             state[4] for state in p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
         )

@@ -141,3 +141,25 @@ def test_reset_restores_the_initial_behaviour(robot):
     stabilizer.reset()
     again = [stabilizer.step(observation(robot), DT) for _ in range(30)]
     assert again == first
+
+
+def test_oracle_force_drives_the_admittance_with_eq_9_at_the_ground(robot):
+    """Hand-derived: per leg F = -(N - m_w g) + m s_z / 2; steady state L = L0 + k F / K."""
+    stabilizer = make(robot, force_source="oracle")
+    obs = observation(robot)
+    obs.true_normal_force = (90.0, 110.0)
+    for _ in range(3000):
+        command = stabilizer.step(obs, DT)
+    params = robot.parameters
+    head = 0.5 * params.head_mass * 9.81
+    force = sum(params.wheel_mass * params.gravity - n + head for n in (90.0, 110.0))
+    admittance = stabilizer.parameters.admittance
+    expected = NOMINAL + admittance.gain * force / admittance.stiffness
+    assert command.leg_length_reference[0] == pytest.approx(expected, rel=1e-6)
+
+
+def test_oracle_without_the_truth_and_unknown_sources_are_refused(robot):
+    with pytest.raises(ParameterError, match="true normal forces"):
+        make(robot, force_source="oracle").step(observation(robot), DT)
+    with pytest.raises(ParameterError, match="force_source"):
+        make(robot, force_source="magic")

@@ -47,6 +47,7 @@ class RobotObservation:
     speed_command: float = 0.0  # [m/s]
     yaw_rate_command: float = 0.0  # [rad/s]
     leg_length_command: float = 0.2  # [m] nominal desired leg length
+    true_normal_force: tuple[float, float] | None = None  # [N] simulator only, for "oracle"
 
 
 @dataclass(slots=True)
@@ -202,6 +203,7 @@ class DiabloController:
                 observation.leg_length_command,
                 leg_length_offset=balance.leg_length_offset,
                 airborne=airborne,
+                true_normal_force=observation.true_normal_force,
             ),
             dt,
         )

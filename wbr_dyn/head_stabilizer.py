@@ -46,6 +46,9 @@ from .planar_leg import PlanarLeg
 from .robot_model import RobotModel
 from .validation import require_nonnegative
 
+# What drives the admittance (``HeadStabilizerParameters.force_source``).
+FORCE_SOURCES = ("estimate", "ground", "oracle")
+
 # A step's dt may differ from the admittance's sampling time T by this
 # fraction; eq. (14) is derived for a fixed T.
 SAMPLING_TIME_TOLERANCE = 0.01
@@ -84,6 +87,7 @@ class HeadStabilizerObservation:
     leg_length_command_acceleration: float = 0.0  # [m/s^2]
     leg_length_offset: tuple[float, float] = (0.0, 0.0)  # [m] per leg, e.g. roll levelling
     airborne: bool = False  # the robot is off the ground (the caller's verdict): legs nominal
+    true_normal_force: tuple[float, float] | None = None  # [N] simulator only (force_source)
 
 
 @dataclass(slots=True)
@@ -116,9 +120,18 @@ class HeadStabilizerParameters:
     force_contact: ForceContactParameters = field(default_factory=ForceContactParameters)
     admittance_enabled: bool = True  # False: DIABLO's baseline
     admittance_delay: float = 0.0  # [s] after reset() the admittance waits this long
+    # What drives the admittance: "estimate" (eqs. 5-9, the paper's), "ground"
+    # (the normal force at the ground, the wheel's inertia included, from the
+    # same sensors: leg_sensing) or "oracle" (the simulator's true normal force;
+    # an experiment, impossible on a robot).
+    force_source: str = "estimate"
 
     def __post_init__(self) -> None:
         require_nonnegative("admittance_delay", self.admittance_delay)
+        if self.force_source not in FORCE_SOURCES:
+            raise ParameterError(
+                f"force_source must be one of {', '.join(FORCE_SOURCES)}, got {self.force_source!r}"
+            )
         if self.contact_method not in ("table-i", "force"):
             raise ParameterError(
                 f"contact_method must be 'table-i' or 'force', got {self.contact_method!r}"
@@ -186,6 +199,32 @@ class HeadStabilizer:
         self.admittance.reset()
         self.time = 0.0  # [s] since reset
 
+    @staticmethod
+    def _true_forces(observation: HeadStabilizerObservation) -> tuple[float, float]:
+        forces = observation.true_normal_force
+        if forces is None:
+            raise ParameterError(
+                "force_source 'oracle' needs the simulator's true normal forces "
+                "(true_normal_force); allowed on a robot: 'estimate', 'ground'"
+            )
+        return forces
+
+    def _ground_force(
+        self, forces: tuple[float, float], observation: HeadStabilizerObservation
+    ) -> float:
+        """Eq. (9) for the pair from the normal forces N at the ground.
+
+        Per leg -(N - m_w g) + m s_z / 2.
+
+        N - m_w g is the support through the leg plus the wheel's inertial
+        force m_w a_w, which eqs. (5)-(8) leave out: driven by the terrain, it
+        is what the admittance can react to when m is the carried mass.
+        """
+        params = self.parameters
+        wheel_weight = params.force_contact.wheel_mass * params.height.gravity
+        head = 0.5 * params.estimator.mass * observation.imu.vertical_specific_force
+        return sum(wheel_weight - force + head for force in forces)
+
     def step(self, observation: HeadStabilizerObservation, dt: float) -> HeadStabilizerCommand:
         """One control period of ``dt`` [s] (the admittance's T, within 1%)."""
         period = self.parameters.admittance.sampling_time
@@ -223,6 +262,11 @@ class HeadStabilizer:
         # m / 2, so the sum is eq. (9) for the whole head), both legs on the ground.
         admittance = self.admittance
         total_force = left_estimate.contact_force_z + right_estimate.contact_force_z
+        if params.force_source == "oracle":
+            total_force = self._ground_force(self._true_forces(observation), observation)
+        elif params.force_source == "ground":
+            forces = (self._sensing[0].normal_force_z, self._sensing[1].normal_force_z)
+            total_force = self._ground_force(forces, observation)
         if left_on and right_on and admittance_active:
             delta = admittance.step(total_force, command_length) - command_length
             rate = observation.leg_length_command_rate + admittance.rate
