@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 from tabulate import tabulate
 
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain import Terrain
 
@@ -108,38 +109,87 @@ EFFORT_HEADERS = ("run", "leg length [mm]", "travel [mm]", "peak knee [N m]", "R
 
 
 def baseline_bounds(
-    logs: dict[str, RunLog], terrains: dict[str, Terrain], radius: float
+    logs: dict[str, RunLog],
+    terrains: dict[str, Terrain],
+    radius: float,
+    quantity: str = "z",
+    memory: float = DEFAULT_MEMORY,
 ) -> list[CausalBound]:
-    """The causal bound on the primary reference, from each terrain's baseline run."""
+    """The causal bound on the primary reference, from each terrain's baseline run.
+
+    ``quantity`` "z" bounds the head's height, "v_z" its vertical velocity
+    (the same filters act on the derivatives; the fit weighs their errors).
+    """
     runs = []
     for terrain_name, terrain in terrains.items():
         log = logs.get(f"{terrain_name}/baseline")
         if log is None:
             continue
-        rigid = head_reference(log, terrain, radius, "terrain").height
-        reference = head_reference(log, terrain, radius, PRIMARY_REFERENCE).height
-        runs.append(
-            BoundSignals(terrain_name, log.time, rigid, reference, measured_window(log, terrain))
-        )
-    return causal_bounds(runs) if runs else []
+        signals = []
+        for name in ("terrain", PRIMARY_REFERENCE):
+            reference = head_reference(log, terrain, radius, name)
+            signals.append(reference.height if quantity == "z" else reference.velocity)
+        window = measured_window(log, terrain)
+        runs.append(BoundSignals(terrain_name, log.time, *signals, window))
+    return causal_bounds(runs, memory=memory) if runs else []
 
 
-def bound_rows(bounds: list[CausalBound]) -> list[tuple[str, ...]]:
-    """Baseline z RMSE and what the best causal filters reach."""
+def bound_rows(bounds: dict[str, list[CausalBound]]) -> list[tuple[str, ...]]:
+    """Per terrain and quantity: the rigid head's RMSE and what the best causal filters reach."""
+    rows = []
+    for quantity, unit in QUANTITIES.items():
+        for bound in bounds.get(quantity, []):
+            rows.append(
+                (
+                    bound.name,
+                    f"{quantity} RMSE [{unit}]",
+                    f"{bound.baseline_rmse:.4f}",
+                    f"{bound.joint_rmse:.4f} ({bound.joint_improvement:+.0f}%)",
+                    f"{bound.own_rmse:.4f} ({bound.own_improvement:+.0f}%)",
+                )
+            )
+    return rows
+
+
+MEMORIES = (0.5, 1.0, 2.0, 4.0)  # [s] the bound's sensitivity to the filter's memory
+
+
+def memory_rows(
+    logs: dict[str, RunLog], terrains: dict[str, Terrain], radius: float
+) -> list[tuple[str, ...]]:
+    """The one-for-all z bound [%] per terrain for each memory of ``MEMORIES``."""
+    columns = [_bounds_or_none(logs, terrains, radius, "z", memory) for memory in MEMORIES]
+    names = [name for name in terrains if f"{name}/baseline" in logs]
     return [
         (
-            bound.name,
-            f"{bound.baseline_rmse:.4f}",
-            f"{bound.joint_rmse:.4f} ({bound.joint_improvement:+.0f}%)",
-            f"{bound.own_rmse:.4f} ({bound.own_improvement:+.0f}%)",
+            name,
+            *(
+                "-" if column is None else f"{column[row].joint_improvement:+.0f}%"
+                for column in columns
+            ),
         )
-        for bound in bounds
+        for row, name in enumerate(names)
     ]
+
+
+def _bounds_or_none(
+    logs: dict[str, RunLog],
+    terrains: dict[str, Terrain],
+    radius: float,
+    quantity: str,
+    memory: float = DEFAULT_MEMORY,
+) -> list[CausalBound] | None:
+    """The bounds, or None where a run's window is shorter than the filter's memory."""
+    try:
+        return baseline_bounds(logs, terrains, radius, quantity, memory)
+    except ParameterError:
+        return None
 
 
 BOUND_HEADERS = (
     "terrain",
-    "rigid head z RMSE [m]",
+    "metric",
+    "rigid head",
     "best causal filter, one for all",
     "best causal filter, one per terrain",
 )
@@ -215,21 +265,37 @@ def suspension_section(
         "",
     ]
     console += ["Targets (primary reference):", _table(targets, TARGET_HEADERS, "simple"), ""]
-    bounds = baseline_bounds(logs, terrains, radius)
-    if bounds:
+    found = {quantity: _bounds_or_none(logs, terrains, radius, quantity) for quantity in QUANTITIES}
+    bounds = {quantity: result for quantity, result in found.items() if result}
+    if "z" not in bounds:
+        lines += [
+            f"(No causal bound: a run's measured window is shorter than the {DEFAULT_MEMORY:g} s "
+            "of memory the bound's filter uses.)",
+            "",
+        ]
+    else:
         lines += [
             "### What any causal controller can reach",
             "",
             "The primary reference is a zero-phase low-pass: at every instant it already leans towards "
             "terrain the wheels have not reached. A controller without preview makes, at best, the head's "
             "height a causal filter of the wheels' path. The best such filter (least squares over the runs, "
-            f"{DEFAULT_MEMORY:g} s of memory, perfect actuation; `analysis/causal_bound.py`) bounds the z RMSE "
-            "any causal linear controller can reach here, whatever the robot's dynamics:",
+            f"{DEFAULT_MEMORY:g} s of memory, perfect actuation; `analysis/causal_bound.py`) bounds the RMSE "
+            "any causal linear controller can reach here, whatever the robot's dynamics (fitted for z and "
+            "for v_z separately):",
             "",
             _table(bound_rows(bounds), BOUND_HEADERS),
             "",
-            "Where the bound for one gain set is below 49%, the z target is out of reach on that terrain for "
-            "every controller without terrain preview, and a controller's loss on z there is part physics, "
+            "The z bound for one gain set against the filter's memory (a longer memory lets it use the "
+            "sine's periodicity):",
+            "",
+            _table(
+                memory_rows(logs, terrains, radius),
+                ("terrain", *(f"{memory:g} s" for memory in MEMORIES)),
+            ),
+            "",
+            "Where the bound for one gain set is below a target (49% for z, 25% for v_z), the target is out "
+            "of reach on that terrain for every linear controller without terrain preview, and a controller's loss on z there is part physics, "
             "not only design. The filter fitted per terrain knows which terrain it is on: not a controller.",
             "",
         ]
