@@ -144,8 +144,8 @@ class Simulation:
             params.controller,
             stabilizer=dataclasses.replace(
                 params.controller.stabilizer,
-                admittance_delay=max(
-                    params.controller.stabilizer.admittance_delay, params.scenario.settle_time
+                start_delay=max(
+                    params.controller.stabilizer.start_delay, params.scenario.settle_time
                 ),
             ),
         )

@@ -70,7 +70,7 @@ def test_admittance_moves_the_reference_by_the_estimated_force(robot):
 
 
 def test_admittance_waits_for_its_delay(robot):
-    stabilizer = make(robot, admittance_delay=0.1)
+    stabilizer = make(robot, start_delay=0.1)
     references = [
         stabilizer.step(observation(robot), DT).leg_length_reference[0] for _ in range(200)
     ]

@@ -119,7 +119,9 @@ class HeadStabilizerParameters:
     contact_method: str = "table-i"
     force_contact: ForceContactParameters = field(default_factory=ForceContactParameters)
     admittance_enabled: bool = True  # False: DIABLO's baseline
-    admittance_delay: float = 0.0  # [s] after reset() the admittance waits this long
+    # [s] after reset() the admittance, or a suspension (stiff legs until then), waits
+    # this long; the runner sets it to the settling time
+    start_delay: float = 0.0
     # What drives the admittance: "estimate" (eqs. 5-9, the paper's), "ground"
     # (the normal force at the ground, the wheel's inertia included, from the
     # same sensors: leg_sensing) or "oracle" (the simulator's true normal force;
@@ -127,7 +129,7 @@ class HeadStabilizerParameters:
     force_source: str = "estimate"
 
     def __post_init__(self) -> None:
-        require_nonnegative("admittance_delay", self.admittance_delay)
+        require_nonnegative("start_delay", self.start_delay)
         if self.force_source not in FORCE_SOURCES:
             raise ParameterError(
                 f"force_source must be one of {', '.join(FORCE_SOURCES)}, got {self.force_source!r}"
@@ -247,7 +249,7 @@ class HeadStabilizer:
             )
         self.time += dt
         params = self.parameters
-        admittance_active = params.admittance_enabled and self.time > params.admittance_delay
+        admittance_active = params.admittance_enabled and self.time > params.start_delay
         imu = observation.imu
         sensed = [
             sensing.sense(sensors, imu, dt)

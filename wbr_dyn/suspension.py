@@ -103,10 +103,10 @@ class SuspensionStabilizer:
 
     def __init__(self, leg: PlanarLeg, law: SuspensionLaw, paper: HeadStabilizerParameters) -> None:
         """``paper``: the paper's stabilizer parameters, for the height gains, mass,
-        limits, sensing, and the start delay (its ``admittance_delay``)."""
+        limits, sensing, and the start delay (its ``start_delay``)."""
         height = paper.height
         self.law = law
-        self.start_delay = paper.admittance_delay  # [s] stiff (DIABLO's) legs until then
+        self.start_delay = paper.start_delay  # [s] stiff (DIABLO's) legs until then
         self.leg = leg
         spring, damping = 0.5 * law.spring, 0.5 * law.passive_damping  # per leg
         suspension = HeightControllerParameters(
