@@ -12,6 +12,7 @@ NAMES = [
     "01_reproduce_paper.ipynb",
     "02_force_model_and_k_tuning.ipynb",
     "03_replay.ipynb",
+    "04_suspensions_and_faults.ipynb",
 ]
 
 
