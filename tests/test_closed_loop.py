@@ -68,8 +68,11 @@ def test_same_seed_same_run_other_seed_other_noise():
 
 
 def test_a_fall_ends_the_run_and_keeps_the_log():
-    # A broken gyro (3 rad/s of pitch-rate bias) throws the robot over.
-    log = run("flat", "baseline", {"scenario.duration": 5.0, "sensors.gyro_bias": "0,3.0,0"})
+    # A 400 N shove sideways for 0.3 s throws the robot over.
+    shove = {"scenario.push_force": "0,400,0", "scenario.push_start": 1.0}
+    log = run(
+        "flat", "baseline", {"scenario.duration": 5.0, "scenario.push_duration": 0.3, **shove}
+    )
     assert log.status == "fell"
     assert 0.0 < log.time[-1] < 5.0
     assert len(log["pitch"]) == len(log)

@@ -163,3 +163,15 @@ def test_oracle_without_the_truth_and_unknown_sources_are_refused(robot):
         make(robot, force_source="oracle").step(observation(robot), DT)
     with pytest.raises(ParameterError, match="force_source"):
         make(robot, force_source="magic")
+
+
+def test_after_an_airborne_spell_the_admittance_waits_the_touchdown_hold(robot):
+    stabilizer = make(robot, touchdown_hold=0.3)
+    obs = observation(robot)
+    obs.airborne = True
+    for _ in range(100):
+        assert stabilizer.step(obs, DT).leg_length_reference[0] == NOMINAL
+    obs.airborne = False
+    references = [stabilizer.step(obs, DT).leg_length_reference[0] for _ in range(400)]
+    assert references[:299] == [NOMINAL] * 299  # held nominal for 0.3 s on the ground
+    assert references[-1] != NOMINAL

@@ -107,7 +107,10 @@ def test_bad_options():
 
 
 def test_a_fallen_run_replays_up_to_the_fall(robot, tmp_path):
-    fallen = run("flat", "baseline", {"scenario.duration": 3.0, "sensors.gyro_bias": "0,3.0,0"})
+    shove = {"scenario.push_force": "0,400,0", "scenario.push_start": 1.0}
+    fallen = run(
+        "flat", "baseline", {"scenario.duration": 3.0, "scenario.push_duration": 0.3, **shove}
+    )
     assert fallen.status == "fell"
     out = write_html(robot, {"fell": fallen}, tmp_path / "fell.html", ReplayOptions())
     assert out.is_file()

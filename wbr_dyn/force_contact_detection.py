@@ -7,6 +7,12 @@ in the air. It is low-passed, and the decision switches to "off the ground"
 when it stays below ``off_force`` for ``off_confirm_time``, back "on" when
 it stays above ``on_force`` for ``on_confirm_time``. The gap between the
 two thresholds is the hysteresis. A NaN or infinite sample is ignored.
+
+The defaults follow the wheel's contact: a wheel that touches down bounces
+on its tyre (m_w = 2.95 kg on 1e5 N/m: 29 Hz, contacts of 10-20 ms), so the
+filter passes 80 Hz and a verdict needs only 2-3 ms to stand; while
+driving the paper's terrains the estimated force never drops below 77 N,
+three times the lift-off threshold, so the fast filter cries no lift-off.
 """
 
 import math
@@ -23,9 +29,9 @@ class ForceContactParameters:
 
     off_force: float = 25.0  # [N] below it (filtered) the wheel counts as lifting off
     on_force: float = 50.0  # [N] above it the wheel counts as touching down
-    filter_cutoff: float = 30.0  # [Hz] first-order low-pass on the support force
-    off_confirm_time: float = 0.005  # [s]
-    on_confirm_time: float = 0.01  # [s]
+    filter_cutoff: float = 80.0  # [Hz] first-order low-pass on the normal force
+    off_confirm_time: float = 0.003  # [s]
+    on_confirm_time: float = 0.002  # [s]
     wheel_mass: float = 0.0  # [kg] m_w of the normal force (the robot's, from for_robot)
 
     def __post_init__(self) -> None:

@@ -122,6 +122,9 @@ class HeadStabilizerParameters:
     # [s] after reset() the admittance, or a suspension (stiff legs until then), waits
     # this long; the runner sets it to the settling time
     start_delay: float = 0.0
+    # [s] after an airborne spell the admittance waits this long on the ground, so
+    # the landing's bounces (not terrain) neither drive nor reset it
+    touchdown_hold: float = 0.3
     # What drives the admittance: "estimate" (eqs. 5-9, the paper's), "ground"
     # (the normal force at the ground, the wheel's inertia included, from the
     # same sensors: leg_sensing) or "oracle" (the simulator's true normal force;
@@ -130,6 +133,7 @@ class HeadStabilizerParameters:
 
     def __post_init__(self) -> None:
         require_nonnegative("start_delay", self.start_delay)
+        require_nonnegative("touchdown_hold", self.touchdown_hold)
         if self.force_source not in FORCE_SOURCES:
             raise ParameterError(
                 f"force_source must be one of {', '.join(FORCE_SOURCES)}, got {self.force_source!r}"
@@ -200,6 +204,7 @@ class HeadStabilizer:
             part.reset()
         self.admittance.reset()
         self.time = 0.0  # [s] since reset
+        self.since_touchdown = math.inf  # [s] on the ground since the last airborne spell
 
     @staticmethod
     def _true_forces(observation: HeadStabilizerObservation) -> tuple[float, float]:
@@ -249,7 +254,15 @@ class HeadStabilizer:
             )
         self.time += dt
         params = self.parameters
-        admittance_active = params.admittance_enabled and self.time > params.start_delay
+        if observation.airborne:
+            self.since_touchdown = 0.0
+        else:
+            self.since_touchdown += dt
+        admittance_active = (
+            params.admittance_enabled
+            and self.time > params.start_delay
+            and self.since_touchdown > params.touchdown_hold
+        )
         imu = observation.imu
         sensed = [
             sensing.sense(sensors, imu, dt)
