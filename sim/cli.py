@@ -118,7 +118,9 @@ def run_command(
     robot, resolved, _ = prepare_run(chosen, controller, overrides)  # checks before PyBullet
     from .runner import run
 
-    with tqdm(total=100, unit="%", desc=f"{controller} on {terrain}", leave=False) as bar:
+    with tqdm(
+        total=100, unit="%", desc=f"{controller} on {scenario_name or terrain}", leave=False
+    ) as bar:
 
         def progress(done: int, total: int) -> None:
             bar.n = int(100 * done / max(total, 1))
