@@ -33,9 +33,7 @@ from .validation import require_nonnegative, require_positive
 class LqrSuspensionParameters:
     """Design of the LQR suspension (ours; see the module doc)."""
 
-    weights: SuspensionWeights = field(
-        default_factory=lambda: SuspensionWeights(head_velocity=0.05, travel_integral=0.05)
-    )
+    weights: SuspensionWeights = field(default_factory=SuspensionWeights)
     tyre_stiffness: float = 6.0e4  # [N/m] both wheels (PyBullet's are stiffer)
     integral_force_limit: float = 120.0  # [N] both legs, anti-windup
     velocity_time_constant: float = 2.0  # [s] tau of the head velocity filter

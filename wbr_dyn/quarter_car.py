@@ -71,9 +71,9 @@ class SuspensionWeights:
     """Largest acceptable values of the cost's terms (Bryson's rule; ours)."""
 
     head_acceleration: float = 1.0  # a_max [m/s^2]
-    head_velocity: float = 0.03  # v_max [m/s]
+    head_velocity: float = 0.05  # v_max [m/s]
     travel: float = 0.02  # d_max [m] of leg length
-    travel_integral: float = 0.02  # i_max [m s]
+    travel_integral: float = 0.05  # i_max [m s]
     tyre_deflection: float = 0.002  # e_max [m]
     force: float = 100.0  # u_max [N], both legs
 
