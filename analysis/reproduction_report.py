@@ -286,9 +286,9 @@ def write_report(
     params = robot.parameters
     radius = params.wheel_radius
     wheel_weight = 2.0 * params.wheel_mass * params.gravity
-    results = evaluate(logs, radius)
-    for key, log in logs.items():
+    for key, log in logs.items():  # first, so that no run is lost if the report fails
         log.save(out / "logs" / (key.replace("/", "__").replace("=", "") + ".npz"))
+    results = evaluate(logs, radius)
     write_csv(results, out / "metrics.csv")
     console = []
     lines = ["# wbr-dyn: reproduction of the paper's evaluation", ""]

@@ -2,10 +2,14 @@
 
 import csv
 
+import pytest
 from click.testing import CliRunner
 
+from analysis.reproduction_report import write_report
 from sim.cli import main
 from sim.reproduce import reproduce
+from sim.runner import run
+from wbr_dyn.exceptions import RunLogError
 
 
 def test_reproduce_writes_the_report_folder(tmp_path):
@@ -57,3 +61,10 @@ def test_reproduce_refuses_bad_parameters_before_running(tmp_path):
     assert result.exit_code == 2
     assert "speed must be within" in result.output
     assert not (tmp_path / "report.md").exists()
+
+
+def test_a_report_that_cannot_be_made_keeps_the_logs(tmp_path, robot):
+    short = run("slope", "baseline", {"scenario.duration": 0.5})  # never reaches the slope
+    with pytest.raises(RunLogError, match="never reached the terrain"):
+        write_report({"slope/baseline": short}, robot, tmp_path)
+    assert (tmp_path / "logs" / "slope__baseline.npz").is_file()
