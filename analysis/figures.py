@@ -9,7 +9,13 @@ from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain import Terrain
 
 from .metrics import measured_window
-from .references import PRIMARY_REFERENCE, axle_position, head_reference, wheel_envelope
+from .references import (
+    PRIMARY_REFERENCE,
+    axle_position,
+    head_reference,
+    settled_head_height,
+    wheel_envelope,
+)
 
 COLOURS = {
     "baseline": "tab:blue",
@@ -80,7 +86,9 @@ def plot_controllers(
     """Head z, head v_z and the mean leg length of every controller on one terrain.
 
     One reference (dashed, the primary, from the first run's path: the runs'
-    paths differ by millimetres).
+    paths differ by millimetres). Each run is measured against its own
+    settled height, so each head height is drawn shifted by the difference
+    of its settled height from the first run's (the admittance settles lower).
     """
     figure = Figure(figsize=(8.0, 8.0), layout="constrained")
     z_axes, v_axes, leg_axes = figure.subplots(3, 1, sharex=True)
@@ -89,14 +97,16 @@ def plot_controllers(
     reference = head_reference(first, terrain, radius, PRIMARY_REFERENCE)
     z_axes.plot(first.time[mask], reference.height[mask], "k--", linewidth=0.9, label="reference")
     v_axes.plot(first.time[mask], reference.velocity[mask], "k--", linewidth=0.9)
+    settled = settled_head_height(first)
     for label, log in logs.items():
         colour = COLOURS.get(label)
         mask = measured_window(log, terrain)
         time = log.time[mask]
-        z_axes.plot(time, log["head_position"][mask, 2], color=colour, label=label)
+        shift = settled - settled_head_height(log)
+        z_axes.plot(time, log["head_position"][mask, 2] + shift, color=colour, label=label)
         v_axes.plot(time, log["head_velocity"][mask, 2], color=colour, linewidth=0.9)
         leg_axes.plot(time, log["leg_length"][mask].mean(axis=1), color=colour)
-    z_axes.set_ylabel("head height z [m]")
+    z_axes.set_ylabel("head z [m], settled aligned")
     v_axes.set_ylabel("head v_z [m/s]")
     leg_axes.set_ylabel("mean leg length [m]")
     leg_axes.set_xlabel("time [s]")
