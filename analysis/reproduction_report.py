@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 from tabulate import tabulate
 
+from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
@@ -46,6 +47,34 @@ class ExperimentResult:
     terrain: str
     metrics: dict[str, dict[str, HeadMetrics]]  # run key -> reference -> metrics
     statuses: dict[str, str]
+
+
+def split_measurable(
+    logs: dict[str, RunLog],
+) -> tuple[dict[str, RunLog], dict[str, RunLog]]:
+    """(runs that can be measured, runs that cannot).
+
+    A run is measurable when it reached its terrain (the measured window is
+    not empty); a terrain is reported when its baseline and admittance runs
+    both are, and its other runs go with them.
+    """
+    reached, skipped = {}, {}
+    for key, log in logs.items():
+        try:
+            measured_window(log, terrain_from_record(log.metadata["terrain"]))
+        except RunLogError:
+            skipped[key] = log
+        else:
+            reached[key] = log
+    complete = {
+        key.split("/")[0]
+        for key in reached
+        if f"{key.split('/')[0]}/baseline" in reached
+        and f"{key.split('/')[0]}/admittance" in reached
+    }
+    measured = {key: log for key, log in reached.items() if key.split("/")[0] in complete}
+    skipped.update({key: log for key, log in reached.items() if key not in measured})
+    return measured, skipped
 
 
 def evaluate(logs: dict[str, RunLog], radius: float) -> dict[str, ExperimentResult]:
@@ -288,11 +317,21 @@ def write_report(
     wheel_weight = 2.0 * params.wheel_mass * params.gravity
     for key, log in logs.items():  # first, so that no run is lost if the report fails
         log.save(out / "logs" / (key.replace("/", "__").replace("=", "") + ".npz"))
+    every_run = logs
+    logs, skipped = split_measurable(logs)
+    if not logs:
+        raise RunLogError(
+            "no terrain has a baseline and an admittance run that reached it: "
+            + ", ".join(
+                f"{key} ({log.status} at {log.time[-1]:.2f} s)" for key, log in skipped.items()
+            )
+            + f"; the logs are in {out / 'logs'}"
+        )
     results = evaluate(logs, radius)
     write_csv(results, out / "metrics.csv")
     console = []
     lines = ["# wbr-dyn: reproduction of the paper's evaluation", ""]
-    first = next(iter(logs.values()))
+    first = next(iter(every_run.values()))
     speed = first.metadata["parameters"]["scenario"]["speed"]
     lines += [
         f"Robot: `{robot.urdf_path.name}`, {params.total_mass:.2f} kg. Speed {speed:g} m/s, constant desired leg length "
@@ -392,6 +431,25 @@ def write_report(
     ]
     lines += beyond
     console += beyond_console
+    if skipped:
+        lines += [
+            "## Runs not measured",
+            "",
+            "These runs never reached their terrain's measured window, or their terrain lacks a "
+            "measured baseline or admittance run; their logs are in `logs/`.",
+            "",
+            tabulate(
+                [
+                    (key, log.status, f"{log.time[-1]:.2f}" if len(log) else "-")
+                    for key, log in skipped.items()
+                ],
+                headers=("run", "status", "ended at [s]"),
+                tablefmt="github",
+                disable_numparse=True,
+            ),
+            "",
+        ]
+        console += [f"Not measured: {', '.join(skipped)}", ""]
     sweep = sweep_rows(results)
     if any(row[1] != "default" for row in sweep):
         sweep_headers = (

@@ -65,6 +65,19 @@ def test_reproduce_refuses_bad_parameters_before_running(tmp_path):
 
 def test_a_report_that_cannot_be_made_keeps_the_logs(tmp_path, robot):
     short = run("slope", "baseline", {"scenario.duration": 0.5})  # never reaches the slope
-    with pytest.raises(RunLogError, match="never reached the terrain"):
+    with pytest.raises(RunLogError, match="no terrain has a baseline and an admittance run"):
         write_report({"slope/baseline": short}, robot, tmp_path)
     assert (tmp_path / "logs" / "slope__baseline.npz").is_file()
+
+
+def test_a_run_that_never_reached_its_terrain_is_listed_not_measured(tmp_path, robot):
+    logs = {
+        "slope/baseline": run("slope", "baseline"),
+        "slope/admittance": run("slope", "admittance"),
+        "slope/skyhook": run("slope", "skyhook", {"scenario.duration": 0.5}),
+    }
+    report, _ = write_report(logs, robot, tmp_path)
+    text = report.read_text()
+    assert "## Runs not measured" in text and "| slope/skyhook" in text
+    assert "Experiment 1: single slope" in text
+    assert (tmp_path / "logs" / "slope__skyhook.npz").is_file()
