@@ -3,12 +3,15 @@
 import math
 
 import numpy as np
+import pybullet as p
 import pytest
 
+from analysis.references import wheel_envelope
 from sim.world import create_world, ground_error, profile_pieces
 from sim.world_parameters import WorldParameters
 from wbr_dyn import default_urdf_path
 from wbr_dyn.exceptions import TerrainError
+from wbr_dyn.robot_model import load_robot_model
 from wbr_dyn.terrain import GridTerrain, RuggedTerrain, SineTerrain, SlopeTerrain, StepTerrain
 from wbr_dyn.terrain_file import build_terrain, load_terrain, terrain_names
 
@@ -167,3 +170,35 @@ def test_profile_pieces_merge_collinear_samples():
     corners_x, corners_z = profile_pieces(x, z)
     np.testing.assert_allclose(corners_x, [0.0, 0.5, 1.0])
     np.testing.assert_allclose(corners_z, [0.0, 0.0, 0.5])
+
+
+@pytest.mark.parametrize("name", ["slope", "rugged", "step"])
+def test_a_wheel_on_the_envelope_just_touches_pybullets_ground(name):
+    """The references' wheel envelope against PyBullet's collision, kinks included.
+
+    A sphere of the wheel's radius centred on the envelope touches the boxes
+    everywhere, resting on corners as well as on faces, within 0.5 mm: Bullet
+    rounds convex corners by its collision margin (measured: 0.2 mm on the
+    rugged ground's peaks, 0.34 mm on the curb's 72 degree edge); 1 mm lower
+    it penetrates.
+    """
+    terrain = load_terrain(name)
+    radius = load_robot_model().parameters.wheel_radius
+    world = create_world(default_urdf_path(), terrain)
+    client = world.client
+    try:
+        shape = p.createCollisionShape(p.GEOM_SPHERE, radius=radius, physicsClientId=client)
+        wheel = p.createMultiBody(0, shape, physicsClientId=client)
+        xs = np.linspace(terrain.start - 0.2, terrain.length + 0.2, 120)
+
+        def distance(x: float, z: float) -> float:
+            centre = (x, 0.24, z)
+            p.resetBasePositionAndOrientation(wheel, centre, (0, 0, 0, 1), physicsClientId=client)
+            points = p.getClosestPoints(wheel, world.ground_id, 0.01, physicsClientId=client)
+            return min(point[8] for point in points)
+
+        for x, z in zip(xs, wheel_envelope(terrain, xs, radius), strict=True):
+            assert distance(float(x), float(z)) == pytest.approx(0.0, abs=5e-4), x
+            assert distance(float(x), float(z) - 1e-3) < -1e-4, x
+    finally:
+        world.close()
