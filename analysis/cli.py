@@ -5,7 +5,6 @@ from pathlib import Path
 
 import click
 import numpy as np
-from tabulate import tabulate
 
 from wbr_dyn.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.leg_validation import LegValidationTolerances, validate_planar_leg
@@ -15,6 +14,7 @@ from wbr_dyn.static_stance import compare_static_estimates
 from wbr_dyn.wsdip import WsdipModel
 
 from .replay import ReplayOptions, serve, write_html
+from .tables import table
 from .validation_report import model_summary, static_force_table, validation_table
 from .wsdip_plot import plot_transmissibility
 
@@ -110,7 +110,7 @@ def wsdip(urdf_path: Path | None, out: Path) -> None:
         rows.append((label, modes, *(f"{g:.3f}" for g in gains)))
     headers = ("model", "modes (f_n / zeta)", *(f"|H| {f:g} Hz" for f in probe))
     click.echo(f"per leg: carried mass {carried / 2:.3f} kg")
-    click.echo(tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True))
+    click.echo(table(rows, headers, "simple"))
     click.echo(f"wrote {plot_transmissibility(models, out)}")
 
 

@@ -10,7 +10,6 @@ target any causal linear controller can reach on these terrains.
 from pathlib import Path
 
 import numpy as np
-from tabulate import tabulate
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.run_log import RunLog
@@ -20,6 +19,7 @@ from .causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_boun
 from .figures import plot_controllers
 from .metrics import METRICS, QUANTITIES, improvement, measured_window
 from .references import PRIMARY_REFERENCE, head_reference
+from .tables import table
 
 # (quantity, against, threshold [%]): z and v_z RMSE against the baseline, z RMSE
 # against the paper's admittance.
@@ -195,10 +195,6 @@ BOUND_HEADERS = (
 )
 
 
-def _table(rows: list[tuple[str, ...]], headers: tuple[str, ...], style: str = "github") -> str:
-    return tabulate(rows, headers=headers, tablefmt=style, disable_numparse=True)
-
-
 def suspension_section(
     results: dict,
     logs: dict[str, RunLog],
@@ -243,28 +239,28 @@ def suspension_section(
             "",
             f"Primary reference (`{PRIMARY_REFERENCE}`):",
             "",
-            _table(primary, headers),
+            table(primary, headers),
             "",
             "`world` reference:",
             "",
-            _table(controller_rows(result, "world"), headers),
+            table(controller_rows(result, "world"), headers),
             "",
             f"![{terrain}, every controller](figures/{figure.name})",
             "",
         ]
-        console += [f"{terrain}, every controller:", _table(primary, headers, "simple"), ""]
+        console += [f"{terrain}, every controller:", table(primary, headers, "simple"), ""]
     targets = target_rows(results)
     lines += [
         "### Targets",
         "",
-        _table(targets, TARGET_HEADERS),
+        table(targets, TARGET_HEADERS),
         "",
         "What the runs ask of the legs (measured window):",
         "",
-        _table(effort_rows(logs, terrains), EFFORT_HEADERS),
+        table(effort_rows(logs, terrains), EFFORT_HEADERS),
         "",
     ]
-    console += ["Targets (primary reference):", _table(targets, TARGET_HEADERS, "simple"), ""]
+    console += ["Targets (primary reference):", table(targets, TARGET_HEADERS, "simple"), ""]
     found = {quantity: _bounds_or_none(logs, terrains, radius, quantity) for quantity in QUANTITIES}
     bounds = {quantity: result for quantity, result in found.items() if result}
     if "z" not in bounds:
@@ -284,12 +280,12 @@ def suspension_section(
             "any causal linear controller can reach here, whatever the robot's dynamics (fitted for z and "
             "for v_z separately):",
             "",
-            _table(bound_rows(bounds), BOUND_HEADERS),
+            table(bound_rows(bounds), BOUND_HEADERS),
             "",
             "The z bound for one gain set against the filter's memory (a longer memory lets it use the "
             "sine's periodicity):",
             "",
-            _table(
+            table(
                 memory_rows(logs, terrains, radius),
                 ("terrain", *(f"{memory:g} s" for memory in MEMORIES)),
             ),
@@ -301,7 +297,7 @@ def suspension_section(
         ]
         console += [
             "Causal bound (z RMSE):",
-            _table(bound_rows(bounds), BOUND_HEADERS, "simple"),
+            table(bound_rows(bounds), BOUND_HEADERS, "simple"),
             "",
         ]
     return lines, console

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from tabulate import tabulate
 
 from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.head_stabilizer import HeadStabilizerParameters
@@ -34,6 +33,7 @@ from .metrics import (
 from .paper_tables import EXPERIMENTS, PAPER
 from .references import DEFAULT_CUTOFF, PRIMARY_REFERENCE, REFERENCES
 from .replay import ReplayOptions, write_html
+from .tables import table
 
 # The paper's claim (abstract, Section IV): position MAE and RMSE at least
 # 49% better and P2P at least 35% better than the baseline, on every terrain.
@@ -348,7 +348,7 @@ def write_report(
         "",
         "One gain set for all three terrains:",
         "",
-        tabulate(_gains(first), headers=("parameter", "value"), tablefmt="github"),
+        table(_gains(first), ("parameter", "value")),
         "",
     ]
     for terrain, result in results.items():
@@ -359,7 +359,7 @@ def write_report(
         )
         console += [
             title,
-            tabulate(rows, headers=PAPER_HEADERS, tablefmt="simple", disable_numparse=True),
+            table(rows, PAPER_HEADERS, "simple"),
             "",
         ]
         sample = logs[f"{terrain}/baseline"]
@@ -390,15 +390,13 @@ def write_report(
             "",
             f"Runs: {status}.",
             "",
-            tabulate(rows, headers=PAPER_HEADERS, tablefmt="github", disable_numparse=True),
+            table(rows, PAPER_HEADERS),
             "",
             "All three references (baseline -> proposed, improvement):",
             "",
-            tabulate(
+            table(
                 reference_rows(result),
-                headers=("metric", *REFERENCES),
-                tablefmt="github",
-                disable_numparse=True,
+                ("metric", *REFERENCES),
             ),
             "",
             f"![{terrain}](figures/{figure.name})",
@@ -421,12 +419,12 @@ def write_report(
         "The paper claims position MAE and RMSE at least 49% and P2P at least 35% better than the baseline on all "
         "three terrains.",
         "",
-        tabulate(claims, headers=claim_headers, tablefmt="github", disable_numparse=True),
+        table(claims, claim_headers),
         "",
     ]
     console += [
         "Paper's claims (z MAE/RMSE >= 49%, P2P >= 35%):",
-        tabulate(claims, headers=claim_headers, tablefmt="simple", disable_numparse=True),
+        table(claims, claim_headers, "simple"),
         "",
     ]
     lines += beyond
@@ -438,14 +436,12 @@ def write_report(
             "These runs never reached their terrain's measured window, or their terrain lacks a "
             "measured baseline or admittance run; their logs are in `logs/`.",
             "",
-            tabulate(
+            table(
                 [
                     (key, log.status, f"{log.time[-1]:.2f}" if len(log) else "-")
                     for key, log in skipped.items()
                 ],
-                headers=("run", "status", "ended at [s]"),
-                tablefmt="github",
-                disable_numparse=True,
+                ("run", "status", "ended at [s]"),
             ),
             "",
         ]
@@ -470,12 +466,12 @@ def write_report(
             "`default`: m = the head "
             "link's mass, k1 = k2 = the analytic coupling.",
             "",
-            tabulate(sweep, headers=sweep_headers, tablefmt="github", disable_numparse=True),
+            table(sweep, sweep_headers),
             "",
         ]
         console += [
             "Sweep (primary reference):",
-            tabulate(sweep, headers=sweep_headers, tablefmt="simple", disable_numparse=True),
+            table(sweep, sweep_headers, "simple"),
             "",
         ]
     contacts = contact_rows(logs)
@@ -493,7 +489,7 @@ def write_report(
         "and hands the height controller the nominal length (the paper's rule), a jump of the leg reference by "
         "the admittance's Delta L; `no-detection` in the sweep shows what this costs.",
         "",
-        tabulate(contacts, headers=contact_headers, tablefmt="github", disable_numparse=True),
+        table(contacts, contact_headers),
         "",
     ]
     frequencies = (0.25, 0.5, 1.0, 2.0, 3.3, 5.0, 10.0)
@@ -509,11 +505,9 @@ def write_report(
         "terrain slightly more and fast terrain less. At 0.5 m/s the sine's 1 m wavelength excites 0.5 Hz and the "
         "rugged ground's knots 3.3 Hz.",
         "",
-        tabulate(
+        table(
             wsdip_rows(robot, frequencies),
-            headers=("model", *(f"{f:g} Hz" for f in frequencies)),
-            tablefmt="github",
-            disable_numparse=True,
+            ("model", *(f"{f:g} Hz" for f in frequencies)),
         ),
         "",
         "Differences from the paper's numbers also come from what the paper leaves open: its terrains' sizes, "

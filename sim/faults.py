@@ -8,10 +8,10 @@ goes to ``figures/``, every log to ``logs/``.
 from pathlib import Path
 
 import numpy as np
-from tabulate import tabulate
 
 from analysis.contact_metrics import contact_metrics
 from analysis.fault_figures import plot_fault_run
+from analysis.tables import table
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
 
@@ -77,14 +77,14 @@ def faults(
         "latency [ms]",
         "false off [samples]",
     )
-    table = tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True)
+    text = table(rows, headers, "simple")
     descriptions = "\n".join(f"- {name}: {entry.description}" for name, entry in catalogue.items())
     report = out / "faults.md"
     figures = "\n".join(f"![{name}](figures/{name}.png)" for name in catalogue)
     report.write_text(
         f"# Fault scenarios ({controller})\n\n{descriptions}\n\n"
-        + tabulate(rows, headers=headers, tablefmt="github", disable_numparse=True)
+        + table(rows, headers)
         + f"\n\nThe force detector's runs:\n\n{figures}\n",
         encoding="utf-8",
     )
-    return report, table
+    return report, text

@@ -3,8 +3,8 @@
 from pathlib import Path
 
 import numpy as np
-from tabulate import tabulate
 
+from analysis.tables import table
 from analysis.transmissibility import TransmissibilityPoint, measured_ratio, plot_transmissibility
 from wbr_dyn.diablo_controller import DiabloControllerParameters
 from wbr_dyn.paths import default_urdf_path
@@ -82,10 +82,5 @@ def transmissibility(
                 f"{predicted:.3f}",
             )
         )
-    text = tabulate(
-        rows,
-        headers=("controller", "f [Hz]", "status", "PyBullet", "model"),
-        tablefmt="simple",
-        disable_numparse=True,
-    )
+    text = table(rows, ("controller", "f [Hz]", "status", "PyBullet", "model"), "simple")
     return figure, text

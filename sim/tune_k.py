@@ -2,8 +2,6 @@
 
 from pathlib import Path
 
-from tabulate import tabulate
-
 from analysis.full_model_comparison import compare, force_signals
 from analysis.k_tuning import (
     KFit,
@@ -14,6 +12,7 @@ from analysis.k_tuning import (
     rmse,
     write_gains,
 )
+from analysis.tables import table
 from wbr_dyn.contact_force_estimator import analytic_wheel_coupling
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
@@ -119,17 +118,14 @@ def tune_k(
             "",
             f"F_z RMSE through the leg against the {truth} truth, and estimate + wheel "
             f"weight against PyBullet's low-passed contact force (weight {weight:.1f} N):",
-            tabulate(rows, headers=headers, tablefmt="simple", disable_numparse=True),
+            table(rows, headers, "simple"),
             "",
             "Each pair, fitted k, both wheels pooled. Down the rows the truth moves from "
             "PyBullet's raw contact force (its step-to-step noise) to the low-passed one, "
             "to the force through the leg (minus the wheel's weight and inertia): the "
             "RMSE left is what the massless-leg model itself misses.",
-            tabulate(
-                pairs,
-                headers=("run", "pair", "RMSE [N]", "bias [N]", "correlation", "lag [ms]"),
-                tablefmt="simple",
-                disable_numparse=True,
+            table(
+                pairs, ("run", "pair", "RMSE [N]", "bias [N]", "correlation", "lag [ms]"), "simple"
             ),
             "",
             f"gains: {gains_path}",

@@ -23,7 +23,12 @@ from wbr_dyn.quarter_car import (
     suspension_gain,
 )
 from wbr_dyn.skyhook import SkyhookParameters
-from wbr_dyn.suspension import SuspensionLaw, SuspensionStabilizer, suspension_response
+from wbr_dyn.suspension import (
+    SuspensionLaw,
+    SuspensionSettings,
+    SuspensionStabilizer,
+    suspension_response,
+)
 
 
 def _simulated(robot, law, frequency):
@@ -44,7 +49,7 @@ def _hand_skyhook(params, mass, frequency):
     omega = 2 * math.pi * params.spring_frequency
     k, c_sky = mass * omega**2, 2 * params.sky_damping_ratio * mass * omega
     k_i, c_p = k / params.integral_time, params.passive_damping
-    low = 1.0 / (params.velocity_time_constant * s + 1.0)
+    low = 1.0 / (params.settings.velocity_time_constant * s + 1.0)
     numerator = k + k_i / s + c_p * s + c_sky * s * low
     denominator = mass * s * s + (c_p + c_sky) * s + k + k_i / s
     return abs(numerator / denominator)
@@ -102,7 +107,9 @@ def test_quarter_car_response_matches_scipy_and_the_suspension_law():
     np.testing.assert_allclose(head_response(model, gain, frequencies), expected, rtol=1e-9)
     k_i, k_d, k_vs, _, k_vu = gain[0]
     # A perfect velocity estimate: the complementary filter's tau far beyond 1 / f.
-    law = SuspensionLaw(k_d, k_i, -k_vu, k_vs + k_vu, velocity_time_constant=1e12)
+    law = SuspensionLaw(
+        k_d, k_i, -k_vu, k_vs + k_vu, SuspensionSettings(velocity_time_constant=1e12)
+    )
     two_mass = suspension_response(law, 15.0, frequencies, 6.0, 6.0e4)
     np.testing.assert_allclose(two_mass, expected, rtol=1e-6)
 
@@ -126,7 +133,7 @@ def test_bad_parameters(robot):
     with pytest.raises(ParameterError):
         SkyhookParameters(spring_frequency=0.0)
     with pytest.raises(ParameterError):
-        SkyhookParameters(velocity_time_constant=-1.0)
+        SuspensionSettings(velocity_time_constant=-1.0)
     with pytest.raises(ParameterError):
         SuspensionWeights(travel=-0.01)
     with pytest.raises(ParameterError):

@@ -143,6 +143,13 @@ class HeadStabilizerParameters:
                 f"contact_method must be 'table-i' or 'force', got {self.contact_method!r}"
             )
 
+    @property
+    def hanging_force(self) -> float:
+        """[N] per leg along the leg in the air: hold the wheel up instead of carrying
+        the body, -(m_g + m_w) g (the gravity compensation taken back)."""
+        height = self.height
+        return -(height.gravity_compensation_mass + self.force_contact.wheel_mass) * height.gravity
+
     @classmethod
     def for_robot(cls, robot: RobotModel, **overrides: object) -> "HeadStabilizerParameters":
         """Defaults read off a robot model; keyword arguments replace fields.
@@ -190,12 +197,7 @@ class HeadStabilizer:
             HeightController(leg, parameters.height),
         )
         self.admittance = DiscreteAdmittance(parameters.admittance)
-        height = parameters.height
-        # [N] per leg in the air: hold the wheel up instead of carrying the body
-        self._hanging_force = (
-            -(height.gravity_compensation_mass + parameters.force_contact.wheel_mass)
-            * height.gravity
-        )
+        self._hanging_force = parameters.hanging_force
         self.reset()
 
     def reset(self) -> None:

@@ -25,8 +25,8 @@ import numpy as np
 from .exceptions import ParameterError
 from .quarter_car import QuarterCarModel, SuspensionWeights, closed_loop, suspension_gain
 from .robot_parameters import RobotParameters
-from .suspension import SuspensionLaw
-from .validation import require_nonnegative, require_positive
+from .suspension import SuspensionLaw, SuspensionSettings
+from .validation import require_positive
 
 
 @dataclass(frozen=True)
@@ -35,13 +35,10 @@ class LqrSuspensionParameters:
 
     weights: SuspensionWeights = field(default_factory=SuspensionWeights)
     tyre_stiffness: float = 6.0e4  # [N/m] both wheels (PyBullet's are stiffer)
-    integral_force_limit: float = 120.0  # [N] both legs, anti-windup
-    velocity_time_constant: float = 2.0  # [s] tau of the head velocity filter
+    settings: SuspensionSettings = field(default_factory=SuspensionSettings)
 
     def __post_init__(self) -> None:
         require_positive("tyre_stiffness", self.tyre_stiffness)
-        require_nonnegative("integral_force_limit", self.integral_force_limit)
-        require_positive("velocity_time_constant", self.velocity_time_constant)
 
     def model(self, robot: RobotParameters) -> QuarterCarModel:
         """The quarter car of ``robot``."""
@@ -71,8 +68,7 @@ class LqrSuspensionParameters:
                 integral=float(k_i),
                 passive_damping=float(-k_vu),
                 sky_damping=float(k_vs + k_vu),
-                integral_force_limit=self.integral_force_limit,
-                velocity_time_constant=self.velocity_time_constant,
+                settings=self.settings,
             )
         except ParameterError as error:
             raise ParameterError(

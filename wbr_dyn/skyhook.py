@@ -15,9 +15,9 @@ rides over faster terrain; the integral brings a resonance near
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from .suspension import SuspensionLaw
+from .suspension import SuspensionLaw, SuspensionSettings
 from .validation import require_nonnegative, require_positive
 
 
@@ -27,18 +27,15 @@ class SkyhookParameters:
 
     spring_frequency: float = 1.0  # [Hz] f_s of the soft leg spring
     integral_time: float = 0.5  # [s] T_i of the leg-length integral
-    integral_force_limit: float = 120.0  # [N] both legs, anti-windup
     sky_damping_ratio: float = 1.0  # [-] zeta_sky of the skyhook damper
     passive_damping: float = 30.0  # [N s/m] c_p, both legs
-    velocity_time_constant: float = 2.0  # [s] tau of the head velocity filter
+    settings: SuspensionSettings = field(default_factory=SuspensionSettings)
 
     def __post_init__(self) -> None:
         require_positive("spring_frequency", self.spring_frequency)
         require_positive("integral_time", self.integral_time)
-        require_nonnegative("integral_force_limit", self.integral_force_limit)
         require_nonnegative("sky_damping_ratio", self.sky_damping_ratio)
         require_nonnegative("passive_damping", self.passive_damping)
-        require_positive("velocity_time_constant", self.velocity_time_constant)
 
     def law(self, carried_mass: float) -> SuspensionLaw:
         """The gains for a robot whose legs carry ``carried_mass`` [kg]."""
@@ -50,6 +47,5 @@ class SkyhookParameters:
             integral=spring / self.integral_time,
             passive_damping=self.passive_damping,
             sky_damping=2.0 * self.sky_damping_ratio * carried_mass * omega,
-            integral_force_limit=self.integral_force_limit,
-            velocity_time_constant=self.velocity_time_constant,
+            settings=self.settings,
         )

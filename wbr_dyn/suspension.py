@@ -14,7 +14,8 @@ skyhook damper c_sky on the head's absolute vertical velocity, estimated by
 :class:`~wbr_dyn.head_velocity_filter.HeadVelocityFilter`. Each leg carries
 half. The difference of the legs (the body's roll) keeps the height
 controller's stiff gains, or the soft legs let the body roll over. The
-integral is clamped to +/- ``integral_force_limit`` (anti-windup).
+integral is clamped to +/- ``integral_force_limit`` (anti-windup; both in
+:class:`SuspensionSettings`, which the skyhook and the LQR share).
 
 :mod:`~wbr_dyn.skyhook` picks the gains from a spring frequency and damping
 ratio (Karnopp's skyhook), :mod:`~wbr_dyn.lqr_suspension` from an LQR on the
@@ -26,7 +27,7 @@ the terrain. The paper's estimator and detector still run, so the logs carry
 the same signals."""
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -43,23 +44,32 @@ from .validation import require_nonnegative, require_positive
 
 
 @dataclass(frozen=True)
+class SuspensionSettings:
+    """What every suspension law has besides its gains (ours)."""
+
+    integral_force_limit: float = 120.0  # [N] both legs, anti-windup
+    velocity_time_constant: float = 2.0  # [s] tau of the head velocity filter
+
+    def __post_init__(self) -> None:
+        require_nonnegative("integral_force_limit", self.integral_force_limit)
+        require_positive("velocity_time_constant", self.velocity_time_constant)
+
+
+@dataclass(frozen=True)
 class SuspensionLaw:
-    """Gains of the module's law, both legs together."""
+    """Gains of the module's law, both legs together, and its settings."""
 
     spring: float  # k [N/m]
     integral: float  # k_i [N/(m s)]
     passive_damping: float  # c_p [N s/m]
     sky_damping: float  # c_sky [N s/m]
-    integral_force_limit: float = 120.0  # [N] both legs, anti-windup
-    velocity_time_constant: float = 2.0  # [s] tau of the head velocity filter
+    settings: SuspensionSettings = field(default_factory=SuspensionSettings)
 
     def __post_init__(self) -> None:
         require_positive("spring", self.spring)
         require_nonnegative("integral", self.integral)
         require_nonnegative("passive_damping", self.passive_damping)
         require_nonnegative("sky_damping", self.sky_damping)
-        require_nonnegative("integral_force_limit", self.integral_force_limit)
-        require_positive("velocity_time_constant", self.velocity_time_constant)
 
 
 def suspension_response(
@@ -84,7 +94,7 @@ def suspension_response(
         s = 2j * math.pi * float(frequency)
         p = law.spring + law.integral / s + law.passive_damping * s
         q = law.sky_damping * s
-        low = 1.0 / (law.velocity_time_constant * s + 1.0)
+        low = 1.0 / (law.settings.velocity_time_constant * s + 1.0)
         if math.isinf(tyre_stiffness):
             out.append((p + q * low) / (sprung_mass * s * s + p + q))
             continue
@@ -122,11 +132,10 @@ class SuspensionStabilizer:
         self._damping_difference = height.damping - damping  # [N s/m] per leg
         self._legs = [HeightController(leg, suspension) for _ in range(2)]
         self._sensing = [LegSensing(leg, paper) for _ in range(2)]
-        self._velocity = HeadVelocityFilter(leg, law.velocity_time_constant, height.gravity)
-        # [N] per leg in the air: hold the wheel up instead of carrying the body
-        self._hanging_force = (
-            -(height.gravity_compensation_mass + paper.force_contact.wheel_mass) * height.gravity
+        self._velocity = HeadVelocityFilter(
+            leg, law.settings.velocity_time_constant, height.gravity
         )
+        self._hanging_force = paper.hanging_force  # [N] per leg, in the air
         self.reset()
 
     @property
@@ -161,7 +170,7 @@ class SuspensionStabilizer:
             accelerations.append(a_z)
         common_error = 0.5 * (sensed[0][0] + sensed[1][0])
         common_rate = 0.5 * (sensed[0][1] + sensed[1][1])
-        limit = 0.5 * law.integral_force_limit
+        limit = 0.5 * law.settings.integral_force_limit
         self.time += dt
         if observation.airborne:
             self._velocity.reset()  # no ground to measure the head against
