@@ -104,8 +104,10 @@ def test_lifted_set_down_or_dropped_the_robot_lands_on_still_wheels(robot, name)
     segments = np.split(off, np.flatnonzero(np.diff(off) > 1) + 1)
     flight = max(segments, key=len)  # the lift or the fall, not the bounces of the landing
     settled = flight[log.time[flight] > log.time[flight[0]] + 0.3]
-    if settled.size:
-        assert np.max(speeds[settled]) < 2.0
+    if name == "dropped":  # a 10 cm fall lasts 0.14 s: nothing to settle
+        assert settled.size == 0
+    else:
+        assert settled.size > 0 and np.max(speeds[settled]) < 2.0
     # No jump of the leg reference at touchdown: nominal in the air, and the
     # admittance restarts from rest. (At lift-off it drops its Delta L: the paper's reset.)
     touchdowns = np.flatnonzero(airborne[:-1] & ~airborne[1:]) + 1

@@ -42,40 +42,17 @@ def test_html_is_self_contained(robot, logs, tmp_path):
 
 def test_cli_html_with_compare_and_range(logs, tmp_path):
     out = tmp_path / "both.html"
+    window = ["--start", "0.5", "--end", "2.5", "--speed", "0.5"]
+    compare = ["--compare", str(logs["admittance"])]
     result = CliRunner().invoke(
-        main,
-        [
-            "replay",
-            str(logs["baseline"]),
-            "--compare",
-            str(logs["admittance"]),
-            "--html",
-            str(out),
-            "--start",
-            "0.5",
-            "--end",
-            "2.5",
-            "--speed",
-            "0.5",
-        ],
+        main, ["replay", str(logs["baseline"]), *compare, "--html", str(out), *window]
     )
     assert result.exit_code == 0, result.output
     single = tmp_path / "single.html"
-    CliRunner().invoke(
-        main,
-        [
-            "replay",
-            str(logs["baseline"]),
-            "--html",
-            str(single),
-            "--start",
-            "0.5",
-            "--end",
-            "2.5",
-            "--speed",
-            "0.5",
-        ],
+    result = CliRunner().invoke(
+        main, ["replay", str(logs["baseline"]), "--html", str(single), *window]
     )
+    assert result.exit_code == 0, result.output
     # The second, tinted robot and its animation make the scene larger.
     assert out.stat().st_size > single.stat().st_size + 20_000
 
