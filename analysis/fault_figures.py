@@ -7,6 +7,8 @@ from matplotlib.figure import Figure
 
 from wbr_dyn.run_log import RunLog
 
+from .figures import save_figure
+
 
 def plot_fault_run(log: RunLog, path: Path, title: str, wheel_columns: tuple[int, int]) -> Path:
     """The left leg's forces and verdicts against PyBullet's truth, both wheels' speeds.
@@ -44,7 +46,4 @@ def plot_fault_run(log: RunLog, path: Path, title: str, wheel_columns: tuple[int
         axes.grid(True, alpha=0.3)
     for axes in (force_axes, flag_axes, wheel_axes):
         axes.legend(fontsize=7, loc="upper right")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=100)
-    return path
+    return save_figure(figure, path, dpi=100)

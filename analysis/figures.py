@@ -25,10 +25,11 @@ COLOURS = {
 }
 
 
-def _save(figure: Figure, path: Path) -> Path:
+def save_figure(figure: Figure, path: Path, dpi: int = 110) -> Path:
+    """Write ``figure`` to ``path`` (its folder made if missing); the path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
+    figure.savefig(path, dpi=dpi)
     return path
 
 
@@ -77,7 +78,7 @@ def plot_experiment(
     for axes in (z_axes, v_axes, f_axes):
         axes.grid(True, alpha=0.3)
         axes.legend(fontsize=7, loc="best")
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def plot_controllers(
@@ -114,7 +115,7 @@ def plot_controllers(
     z_axes.legend(fontsize=7, loc="best")
     for axes in (z_axes, v_axes, leg_axes):
         axes.grid(True, alpha=0.3)
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def plot_terrain_path(log: RunLog, terrain: Terrain, radius: float, path: Path, title: str) -> Path:
@@ -140,4 +141,4 @@ def plot_terrain_path(log: RunLog, terrain: Terrain, radius: float, path: Path, 
     axes.set_aspect("equal", adjustable="datalim")
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize=7, loc="upper right")
-    return _save(figure, path)
+    return save_figure(figure, path)

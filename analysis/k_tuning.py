@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 
 from wbr_dyn.exceptions import ParameterError
 
+from .figures import save_figure
 from .full_model_comparison import ForceSignals
 
 TRUTHS = ("pinocchio", "pybullet")
@@ -155,10 +156,7 @@ def plot_landscape(runs: dict[str, ForceSignals], fit: KFit, path: Path, span: f
     axes.set_ylabel("k2 [-]")
     axes.set_title(f"k1, k2 against the {fit.truth} truth")
     axes.legend(fontsize=8)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    return path
+    return save_figure(figure, path)
 
 
 def plot_signals(signals: ForceSignals, fit: KFit, path: Path, title: str) -> Path:
@@ -210,7 +208,4 @@ def plot_signals(signals: ForceSignals, fit: KFit, path: Path, title: str) -> Pa
     bottom.set_xlabel(f"estimate - {fit.truth} truth through the leg [N]")
     bottom.set_ylabel("samples")
     bottom.legend(fontsize=8)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    return path
+    return save_figure(figure, path)

@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain import SineTerrain
 
-from .figures import COLOURS
+from .figures import COLOURS, save_figure
 from .references import axle_position, wheel_envelope
 
 
@@ -75,7 +75,4 @@ def plot_transmissibility(
     axes.set_title(title)
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=7)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    return path
+    return save_figure(figure, path)

@@ -7,6 +7,8 @@ from matplotlib.figure import Figure
 
 from wbr_dyn.wsdip import WsdipModel
 
+from .figures import save_figure
+
 
 def plot_transmissibility(
     models: dict[str, WsdipModel],
@@ -28,7 +30,4 @@ def plot_transmissibility(
     axes.set_title(title)
     axes.grid(True, which="both", alpha=0.3)
     axes.legend()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=120)
-    return path
+    return save_figure(figure, path, dpi=120)
