@@ -29,7 +29,7 @@ def faults(
     for terrain in PAPER_TERRAINS:
         catalogue[f"drive-{terrain}"] = FaultScenario(f"the paper's {terrain}, no fault", terrain)
     robot = load_robot_model(default_urdf_path())
-    wheels = tuple(robot.legs[side].wheel_v_index - 6 for side in ("left", "right"))
+    wheels = robot.wheel_columns()
     experiments = [
         Experiment(
             entry.terrain,

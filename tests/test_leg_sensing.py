@@ -95,7 +95,7 @@ def test_lifted_set_down_or_dropped_the_robot_lands_on_still_wheels(robot, name)
     airborne = np.ravel(log["airborne"]) > 0.5
     truly_off = log["contact_true"].max(axis=1) < 0.5
     assert np.mean(airborne[truly_off]) > 0.9  # the mode covers the flight
-    wheels = [robot.legs[side].wheel_v_index - 6 for side in ("left", "right")]
+    wheels = list(robot.wheel_columns())
     # No runaway (unbraked, they spin up to their 100 rad/s limit): the brake
     # takes the spin the lift-off left to below 2 rad/s within 0.3 s.
     speeds = np.abs(log["joint_velocities"][:, wheels]).max(axis=1)

@@ -138,3 +138,11 @@ def test_lumping_displaces_the_com_as_documented(robot):
     bound = 2 * (m_ob * length + m_de * (length - crank) + m_bc * length) / total
     assert worst <= bound
     assert bound == pytest.approx(4.1e-3, abs=0.05e-3)
+
+
+def test_wheel_columns_name_the_wheel_joints(robot):
+    names = robot.joint_names()
+    left, right = robot.wheel_columns()
+    assert names[left] == "left_wheel_joint" and names[right] == "right_wheel_joint"
+    # The same columns as Pinocchio's velocity indices past the free flyer's six.
+    assert (left, right) == tuple(robot.legs[side].wheel_v_index - 6 for side in ("left", "right"))

@@ -88,6 +88,11 @@ class RobotModel:
         """Names of the actuated joints, in Pinocchio's order."""
         return list(self.model.names[2:])
 
+    def wheel_columns(self) -> tuple[int, int]:
+        """(left, right) wheels' columns in the actuated joints (logs' joint channels)."""
+        names = self.joint_names()
+        return names.index("left_wheel_joint"), names.index("right_wheel_joint")
+
 
 def load_robot_model(urdf_path: Path | str | None = None) -> RobotModel:
     """Load a DIABLO-class URDF into Pinocchio with a free-flyer root.
