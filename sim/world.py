@@ -17,11 +17,15 @@ Settings for clean wheel contact, and why:
   piece with its top face on the piece. Their union is the profile exactly
   (the end face of one box lies inside its neighbour at every kink, so no
   edge sticks out) and a sphere against a box is an analytic test: a step
-  costs about a third of the heightfield's, whose wheel overlaps some 40
-  triangles and their internal-edge corrections. PyBullet takes at most 16
-  shapes per compound, so the boxes go 16 to a link of one fixed body. A
-  smooth profile has a piece per sample (the sine: 400) and many boxes cost
-  more than the heightfield, so past ``max_boxes`` pieces it is a heightfield.
+  costs about a third of the heightfield's on the slope and rugged ground.
+  On a heightfield each wheel keeps a full four-point contact manifold
+  (two of the points a few millimetres apart from the surface, still in the
+  solver); on boxes a wheel mostly has one point. A smooth profile has a
+  piece per sample (the sine: 400, 25 links), still cheaper than the
+  heightfield (sine, measured interleaved in one process: 39 against 50 us
+  a step). PyBullet takes at most 16 shapes per compound, so the boxes go
+  16 to a link of one fixed body; past ``max_boxes`` pieces the ground is a
+  heightfield.
 - Otherwise (a height grid, or ``ground_shape = "heightfield"``)
   heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
   bump on the seams between triangles. PyBullet centres a heightfield on the

@@ -17,7 +17,7 @@ class WorldParameters:
     tyre_damping: float = 2.0e3  # [N s/m] wheel contact damping
     friction: float = 1.0  # [-] lateral friction, wheels and ground
     ground_shape: str = "boxes"  # "boxes" or "heightfield", for terrains varying along x only
-    max_boxes: int = 64  # a profile with more straight pieces is a heightfield
+    max_boxes: int = 1024  # a profile with more straight pieces is a heightfield
     heightfield_spacing: float = 0.01  # [m] along x (the sampling of the box profile too)
     heightfield_width: float = 1.2  # [m] across y, centred on the path
     solver_iterations: int = 50

@@ -154,12 +154,10 @@ def test_pybullet_ground_matches_the_height_function(name, shape):
         # Piecewise-linear kinds are exact at the heightfield's 1 cm grid and as
         # boxes, but for Bullet's rounding of box edges by its collision margin
         # (77 um at the step's 72 degree edge); the sine is within its chord
-        # error A (pi dx / wavelength)^2 / 2.
+        # error A (pi dx / wavelength)^2 / 2 = 15 um either way.
         assert ground_error(world) < (1e-4 if world.ground_shape == "boxes" else 3e-5)
-        # The straight-piece terrains are boxes (links of 16), the sine (400 pieces)
-        # falls back to a heightfield.
-        boxes = shape == "boxes" and name != "sine"
-        assert world.ground_shape == ("boxes" if boxes else "heightfield")
+        # Every paper terrain fits in the default max_boxes (the sine: 400 pieces).
+        assert world.ground_shape == shape
     finally:
         world.close()
 
@@ -172,7 +170,17 @@ def test_profile_pieces_merge_collinear_samples():
     np.testing.assert_allclose(corners_z, [0.0, 0.0, 0.5])
 
 
-@pytest.mark.parametrize("name", ["slope", "rugged", "step"])
+def test_a_profile_past_max_boxes_is_a_heightfield():
+    params = WorldParameters(max_boxes=64)  # the sine has 400 pieces
+    world = create_world(default_urdf_path(), load_terrain("sine"), params)
+    try:
+        assert world.ground_shape == "heightfield"
+        assert ground_error(world) < 3e-5
+    finally:
+        world.close()
+
+
+@pytest.mark.parametrize("name", ["slope", "rugged", "sine", "step"])
 def test_a_wheel_on_the_envelope_just_touches_pybullets_ground(name):
     """The references' wheel envelope against PyBullet's collision, kinks included.
 
