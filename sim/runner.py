@@ -169,6 +169,8 @@ class Simulation:
         self._dt = params.world.time_step
         self._applied = (0.0,) * len(self._joints)
         self._corners = self.world.body_corners()
+        self._corner_list = [tuple(map(float, corner)) for corner in self._corners]
+        self._ground_top = _highest_ground(terrain, params.world.heightfield_width)
         self._hand: int | None = None  # the lifting hand's constraint
         self._hand_origin = (0.0, 0.0, 0.0)
         self._previous_velocity: tuple[float, float, float] | None = None
@@ -362,9 +364,31 @@ class Simulation:
         )
 
     def _body_below_ground(self, position: tuple[float, ...], rotation: tuple[float, ...]) -> bool:
+        """A corner of the body box below the terrain.
+
+        The corners' heights in plain floats first: while the lowest is above
+        the highest ground anywhere (nearly always), the terrain is not asked.
+        """
+        z, r6, r7, r8 = position[2], rotation[6], rotation[7], rotation[8]
+        lowest = min(z + r6 * cx + r7 * cy + r8 * cz for cx, cy, cz in self._corner_list)
+        if lowest > self._ground_top:
+            return False
         matrix = np.asarray(rotation).reshape(3, 3)
         corners = np.asarray(position) + self._corners @ matrix.T
         return bool(np.any(corners[:, 2] < self.terrain.height(corners[:, 0], corners[:, 1])))
+
+
+def _highest_ground(terrain: Terrain, width: float) -> float:
+    """An upper bound [m] of the terrain's height over the world's ground.
+
+    Sampled every 1 cm along x and across the ground's width, plus 1 cm: a
+    piecewise-linear profile peaks at a knot, so the samples miss at most a
+    slope times 5 mm.
+    """
+    x = np.arange(-1.0, terrain.length + 3.0, 0.01)
+    y = np.arange(-0.5 * width, 0.5 * width + 0.005, 0.01)
+    grid_x, grid_y = np.meshgrid(x, y)
+    return max(float(np.max(terrain.height(grid_x, grid_y))), 0.0) + 0.01
 
 
 def run(

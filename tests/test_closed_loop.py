@@ -3,10 +3,14 @@
 The short form (seed 0) runs in CI; ``make test-slow`` runs seeds 0-4.
 """
 
+import math
+
 import numpy as np
+import pinocchio as pin
 import pytest
 
-from sim.runner import run
+from sim.runner import Simulation, run
+from sim.scenario import prepare_run
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain_file import load_terrain
 
@@ -106,3 +110,25 @@ def test_logs_ground_truth_beside_the_estimates(robot):
 def test_bad_parameters_fail_before_the_run(overrides, message):
     with pytest.raises(ParameterError, match=message):
         run("flat", "baseline", overrides)
+
+
+def test_body_below_ground_against_the_terrain_at_every_corner():
+    """The cheap corner check agrees with the corners of the box against h(x, y)."""
+    robot, terrain, params = prepare_run("slope", "baseline", {})
+    simulation = Simulation(robot, terrain, params)
+    try:
+        top = terrain.ramp_length * math.tan(terrain.angle)  # the slope's plateau
+        assert simulation._ground_top == pytest.approx(top + 0.01, abs=1e-9)
+        rng = np.random.default_rng(3)
+        corners = simulation._corners
+        verdicts = []
+        for _ in range(300):
+            rotation = pin.exp3(rng.normal(0.0, 0.6, 3))
+            position = (rng.uniform(0.0, 3.0), rng.uniform(-0.2, 0.2), rng.uniform(-0.1, 0.4))
+            world = np.asarray(position) + corners @ rotation.T
+            expected = bool(np.any(world[:, 2] < terrain.height(world[:, 0], world[:, 1])))
+            assert simulation._body_below_ground(position, tuple(rotation.ravel())) == expected
+            verdicts.append(expected)
+        assert 30 < sum(verdicts) < 270  # both answers are checked
+    finally:
+        simulation.close()
