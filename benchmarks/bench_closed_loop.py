@@ -10,14 +10,45 @@ real time, and a ratio of at least 0.75.
 A second, instrumented pass of each run splits the overhead: the
 controller's step and the sensor model, each timed around its call (the
 timers add well under a microsecond), and the rest (PyBullet queries,
-contacts, the log row).
+contacts, the log row). Half-way through it, on the terrain, the PyBullet
+calls no closed loop can do without (joint states, base pose and velocity
+for the IMU, the torque command, the contacts for the ground truth) are
+timed on their own, repeated in place: ``api_floor_us``. The best ratio any
+controller could reach in this stack, with a control step that cost
+nothing, is ``physics / (physics + api_floor)``: ``best_possible_ratio``.
 """
 
 import time
+import timeit
 from collections.abc import Callable
+
+import pybullet as p
 
 from sim.runner import Simulation
 from sim.scenario import prepare_run
+
+_FLOOR_REPEATS = 2000
+
+
+def _api_floor(simulation: Simulation) -> float:
+    """[us] of one step's indispensable PyBullet calls, in the current scene."""
+    bullet = simulation.world.robot
+    client, body = bullet.client, bullet.body_id
+    joints = [bullet.joint_index[name] for name in simulation.robot.joint_names()]
+    torques = [0.0] * len(joints)
+
+    def calls() -> None:
+        p.getJointStates(body, joints, physicsClientId=client)
+        p.getBasePositionAndOrientation(body, physicsClientId=client)
+        p.getBaseVelocity(body, physicsClientId=client)
+        p.setJointMotorControlArray(
+            body, joints, p.TORQUE_CONTROL, forces=torques, physicsClientId=client
+        )
+        p.getContactPoints(body, physicsClientId=client)
+
+    best = min(timeit.repeat(calls, number=_FLOOR_REPEATS, repeat=3))
+    # The commands are overwritten by the next step's; nothing was stepped.
+    return best / _FLOOR_REPEATS * 1e6
 
 TERRAINS = ("flat", "slope", "rugged", "sine")
 
@@ -33,25 +64,32 @@ def _timed(function: Callable, totals: dict[str, float], key: str) -> Callable:
 
 
 def _breakdown(name: str, overrides: dict[str, object]) -> dict[str, float]:
-    """[us per step] of the controller, the sensors and the rest, in a timed pass."""
+    """[us per step] of the controller, the sensors, the rest and the API floor."""
     robot, terrain, params = prepare_run(name, "admittance", overrides)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
     simulation = Simulation(robot, terrain, params)
     totals = {"controller": 0.0, "sensors": 0.0}
     simulation.controller.step = _timed(simulation.controller.step, totals, "controller")
     simulation.sensors.read = _timed(simulation.sensors.read, totals, "sensors")
-    start = time.perf_counter()
-    for _ in range(steps):
+    wall = 0.0
+    floor = 0.0
+    for k in range(steps):
+        start = time.perf_counter()
         simulation.step()
-    wall = time.perf_counter() - start
+        wall += time.perf_counter() - start
+        if k == steps // 2:
+            floor = _api_floor(simulation)
     physics = simulation.physics_seconds
     simulation.close()
     rest = wall - physics - totals["controller"] - totals["sensors"]
+    physics_us = physics / steps * 1e6
     return {
-        "physics_us": physics / steps * 1e6,
+        "physics_us": physics_us,
         "controller_us": totals["controller"] / steps * 1e6,
         "sensors_us": totals["sensors"] / steps * 1e6,
         "rest_us": rest / steps * 1e6,
+        "api_floor_us": floor,
+        "best_possible_ratio": physics_us / (physics_us + floor),
     }
 
 

@@ -156,6 +156,7 @@ class Simulation:
         self._body = bullet.body_id
         self._joints = [bullet.joint_index[name] for name in robot.joint_names()]
         self._wheels = [bullet.link_index[f"{side}_wheel"] for side in ("left", "right")]
+        self._grounds = frozenset(self.world.ground_ids)
         self._wheel_centres = [
             bullet.link_index[f"{side}_wheel_center"] for side in ("left", "right")
         ]
@@ -273,8 +274,10 @@ class Simulation:
         normal = [0.0, 0.0]
         touch = [0.0, 0.0]
         vector = [0.0] * 6  # ground on wheel, world frame, left xyz then right xyz
-        left_wheel = self._wheels[0]
-        for contact in p.getContactPoints(body, self.world.ground_id, physicsClientId=client):
+        left_wheel, grounds = self._wheels[0], self._grounds
+        for contact in p.getContactPoints(body, physicsClientId=client):
+            if contact[2] not in grounds:
+                continue
             side = 0 if contact[3] == left_wheel else 1  # only the wheels touch the ground
             n, f1, f2 = contact[9], contact[10], contact[12]
             normal[side] += n

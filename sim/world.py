@@ -13,19 +13,23 @@ Settings for clean wheel contact, and why:
 - Rolling and spinning friction zero: a rolling wheel loses nothing.
 - A terrain that varies only along x (every paper terrain) is built from
   boxes (``ground_shape = "boxes"``): its profile sampled every
-  ``heightfield_spacing``, collinear samples merged, one box per straight
-  piece with its top face on the piece. Their union is the profile exactly
-  (the end face of one box lies inside its neighbour at every kink, so no
-  edge sticks out) and a sphere against a box is an analytic test: a step
-  costs about a third of the heightfield's on the slope and rugged ground.
-  On a heightfield each wheel keeps a full four-point contact manifold
-  (two of the points a few millimetres apart from the surface, still in the
-  solver); on boxes a wheel mostly has one point. A smooth profile has a
-  piece per sample (the sine: 400, 25 links), still cheaper than the
-  heightfield (sine, measured interleaved in one process: 39 against 50 us
-  a step). PyBullet takes at most 16 shapes per compound, so the boxes go
-  16 to a link of one fixed body; past ``max_boxes`` pieces the ground is a
-  heightfield.
+  ``heightfield_spacing``, samples merged into straight pieces while none is
+  more than ``box_tolerance`` (50 um) off (collinear samples always merge, a
+  kink is always a corner), one box per piece with its top face on the
+  piece. Their union is the polyline exactly (the end face of one box lies
+  inside its neighbour at every kink, so no edge sticks out) and a sphere
+  against a box is an analytic test. On a heightfield each wheel keeps a
+  full four-point contact manifold (two of the points a few millimetres off
+  the surface, still in the solver); on boxes a wheel mostly has one point,
+  and the normal force is half as noisy (sine, standard deviation 10 against
+  20 N). Measured, full runs interleaved in one process: a physics step
+  costs 18-23 us against 55 on the slope and rugged ground; on the sine
+  (234 pieces at 50 um, 394 at 0) 43 us against 62 for either, with the
+  head's z and v_z RMSE within 1% of both. PyBullet takes at most 16
+  shapes per compound, so the boxes go 16 to a fixed body (bodies, not
+  links of one body: a multibody's links have their transforms updated
+  every step: rugged 21 against 25 us); past ``max_boxes`` pieces the
+  ground is a heightfield.
 - Otherwise (a height grid, or ``ground_shape = "heightfield"``)
   heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
   bump on the seams between triangles. PyBullet centres a heightfield on the
@@ -57,7 +61,7 @@ class World:
     """A connected PyBullet client with its ground and robot."""
 
     client: int
-    ground_id: int
+    ground_ids: tuple[int, ...]  # the bodies the ground is built of
     robot: PyBulletRobot
     terrain: Terrain
     parameters: WorldParameters
@@ -111,15 +115,18 @@ _COMPOUND_LIMIT = 16  # PyBullet's most shapes in one compound
 _BOX_THICKNESS = 0.1  # [m] below the surface
 
 
-def _ground(client: int, terrain: Terrain, params: WorldParameters) -> tuple[int, str]:
-    """The ground body and what it is built of."""
+def _ground(
+    client: int, terrain: Terrain, params: WorldParameters
+) -> tuple[tuple[int, ...], str]:
+    """The ground's bodies and what they are built of."""
     if isinstance(terrain, FlatTerrain):
         shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
-        return p.createMultiBody(0, shape, physicsClientId=client), "plane"
+        return (p.createMultiBody(0, shape, physicsClientId=client),), "plane"
     dx = params.heightfield_spacing
     x = np.arange(-1.0, terrain.length + 3.0 + dx, dx)
     if params.ground_shape == "boxes" and not terrain.varies_across_y:
-        pieces = profile_pieces(x, np.asarray(terrain.height(x, 0.0), dtype=float))
+        heights = np.asarray(terrain.height(x, 0.0), dtype=float)
+        pieces = profile_pieces(x, heights, params.box_tolerance)
         if len(pieces[0]) - 1 <= params.max_boxes:
             return _box_ground(client, *pieces, params), "boxes"
     # A profile is exact with three rows across y (and 35% cheaper to collide
@@ -140,19 +147,43 @@ def _ground(client: int, terrain: Terrain, params: WorldParameters) -> tuple[int
     )
     centre = (0.5 * (x[0] + x[-1]), 0.5 * (y[0] + y[-1]), offset)
     body = p.createMultiBody(0, shape, basePosition=centre, physicsClientId=client)
-    return body, "heightfield"
+    return (body,), "heightfield"
 
 
-def profile_pieces(x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The corners (x, z) of the profile's straight pieces: collinear samples merged."""
-    slopes = np.diff(z) / np.diff(x)
-    corners = np.flatnonzero(np.abs(np.diff(slopes)) > 1e-9) + 1
-    keep = np.concatenate([[0], corners, [len(x) - 1]])
+def profile_pieces(
+    x: np.ndarray, z: np.ndarray, tolerance: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """The corners (x, z) of straight pieces through samples (x, z), none off by more than
+    ``tolerance`` [m].
+
+    Greedy: each piece runs from its first sample as far as every sample in
+    between stays within ``tolerance`` of the chord (vertically), plus 1e-9 m
+    of rounding, so collinear samples always merge and a kink deeper than the
+    tolerance is always a corner.
+    """
+    limit = tolerance + 1e-9
+    keep = [0]
+    start, last = 0, len(x) - 1
+    while start < last:
+        end = start + 1
+        while end < last:
+            candidate = end + 1
+            span = slice(start + 1, candidate)
+            chord = z[start] + (z[candidate] - z[start]) * (x[span] - x[start]) / (
+                x[candidate] - x[start]
+            )
+            if np.max(np.abs(z[span] - chord)) > limit:
+                break
+            end = candidate
+        keep.append(end)
+        start = end
     return x[keep], z[keep]
 
 
-def _box_ground(client: int, xs: np.ndarray, zs: np.ndarray, params: WorldParameters) -> int:
-    """One fixed body of boxes whose top faces are the pieces between corners (xs, zs)."""
+def _box_ground(
+    client: int, xs: np.ndarray, zs: np.ndarray, params: WorldParameters
+) -> tuple[int, ...]:
+    """Fixed bodies of boxes whose top faces are the pieces between corners (xs, zs)."""
     half_width, half_thickness = 0.5 * params.heightfield_width, 0.5 * _BOX_THICKNESS
     boxes = []
     for x0, z0, x1, z1 in zip(xs[:-1], zs[:-1], xs[1:], zs[1:], strict=True):
@@ -164,34 +195,18 @@ def _box_ground(client: int, xs: np.ndarray, zs: np.ndarray, params: WorldParame
         )
         extents = (0.5 * math.hypot(x1 - x0, z1 - z0), half_width, half_thickness)
         boxes.append((extents, centre, p.getQuaternionFromEuler((0.0, -angle, 0.0))))
-    shapes = []
+    bodies = []
     for start in range(0, len(boxes), _COMPOUND_LIMIT):
         chunk = boxes[start : start + _COMPOUND_LIMIT]
-        shapes.append(
-            p.createCollisionShapeArray(
-                [p.GEOM_BOX] * len(chunk),
-                halfExtents=[box[0] for box in chunk],
-                collisionFramePositions=[box[1] for box in chunk],
-                collisionFrameOrientations=[box[2] for box in chunk],
-                physicsClientId=client,
-            )
+        shape = p.createCollisionShapeArray(
+            [p.GEOM_BOX] * len(chunk),
+            halfExtents=[box[0] for box in chunk],
+            collisionFramePositions=[box[1] for box in chunk],
+            collisionFrameOrientations=[box[2] for box in chunk],
+            physicsClientId=client,
         )
-    links = len(shapes) - 1
-    return p.createMultiBody(
-        0,
-        shapes[0],
-        linkMasses=[0.0] * links,
-        linkCollisionShapeIndices=shapes[1:],
-        linkVisualShapeIndices=[-1] * links,
-        linkPositions=[(0.0, 0.0, 0.0)] * links,
-        linkOrientations=[(0.0, 0.0, 0.0, 1.0)] * links,
-        linkInertialFramePositions=[(0.0, 0.0, 0.0)] * links,
-        linkInertialFrameOrientations=[(0.0, 0.0, 0.0, 1.0)] * links,
-        linkParentIndices=[0] * links,
-        linkJointTypes=[p.JOINT_FIXED] * links,
-        linkJointAxis=[(0.0, 0.0, 1.0)] * links,
-        physicsClientId=client,
-    )
+        bodies.append(p.createMultiBody(0, shape, physicsClientId=client))
+    return tuple(bodies)
 
 
 def create_world(
@@ -210,11 +225,11 @@ def create_world(
     p.setPhysicsEngineParameter(
         numSolverIterations=params.solver_iterations, physicsClientId=client
     )
-    ground, ground_shape = _ground(client, terrain, params)
-    for link in range(-1, p.getNumJoints(ground, physicsClientId=client)):
+    grounds, ground_shape = _ground(client, terrain, params)
+    for ground in grounds:
         p.changeDynamics(
             ground,
-            link,
+            -1,
             lateralFriction=params.friction,
             rollingFriction=0.0,
             spinningFriction=0.0,
@@ -238,7 +253,7 @@ def create_world(
             contactDamping=params.tyre_damping,
             physicsClientId=client,
         )
-    return World(client, ground, robot, terrain, params, ground_shape)
+    return World(client, grounds, robot, terrain, params, ground_shape)
 
 
 def ground_error(world: World, samples: int = 200, probe_radius: float = 0.02) -> float:
@@ -258,9 +273,13 @@ def ground_error(world: World, samples: int = 200, probe_radius: float = 0.02) -
         for x in xs:
             centre = (float(x), 0.0, float(world.terrain.height(x)) + 2.0 * probe_radius)
             p.resetBasePositionAndOrientation(probe, centre, (0, 0, 0, 1), physicsClientId=client)
-            points = p.getClosestPoints(
-                probe, world.ground_id, 4.0 * probe_radius, physicsClientId=client
-            )
+            points = [
+                point
+                for ground in world.ground_ids
+                for point in p.getClosestPoints(
+                    probe, ground, 4.0 * probe_radius, physicsClientId=client
+                )
+            ]
             if not points:
                 return math.inf
             nearest = min(points, key=lambda point: point[8])

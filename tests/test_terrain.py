@@ -154,7 +154,8 @@ def test_pybullet_ground_matches_the_height_function(name, shape):
         # Piecewise-linear kinds are exact at the heightfield's 1 cm grid and as
         # boxes, but for Bullet's rounding of box edges by its collision margin
         # (77 um at the step's 72 degree edge); the sine is within its chord
-        # error A (pi dx / wavelength)^2 / 2 = 15 um either way.
+        # error A (pi dx / wavelength)^2 / 2 = 15 um on the heightfield, and
+        # within box_tolerance (50 um) as boxes.
         assert ground_error(world) < (1e-4 if world.ground_shape == "boxes" else 3e-5)
         # Every paper terrain fits in the default max_boxes (the sine: 400 pieces).
         assert world.ground_shape == shape
@@ -180,6 +181,15 @@ def test_a_profile_past_max_boxes_is_a_heightfield():
         world.close()
 
 
+def test_profile_pieces_stay_within_the_tolerance_and_keep_deep_kinks():
+    x = np.arange(0.0, 2.0001, 0.01)
+    z = 0.03 * np.sin(2.0 * np.pi * x) + np.where(x > 1.505, 0.002, 0.0)  # a 2 mm step
+    corners_x, corners_z = profile_pieces(x, z, 1e-4)
+    assert np.max(np.abs(np.interp(x, corners_x, corners_z) - z)) <= 1e-4 + 1e-9
+    assert 20 < len(corners_x) < 100  # merged, and not into one piece
+    assert 1.50 in np.round(corners_x, 6) and 1.51 in np.round(corners_x, 6)
+
+
 @pytest.mark.parametrize("name", ["slope", "rugged", "sine", "step"])
 def test_a_wheel_on_the_envelope_just_touches_pybullets_ground(name):
     """The references' wheel envelope against PyBullet's collision, kinks included.
@@ -202,8 +212,11 @@ def test_a_wheel_on_the_envelope_just_touches_pybullets_ground(name):
         def distance(x: float, z: float) -> float:
             centre = (x, 0.24, z)
             p.resetBasePositionAndOrientation(wheel, centre, (0, 0, 0, 1), physicsClientId=client)
-            points = p.getClosestPoints(wheel, world.ground_id, 0.01, physicsClientId=client)
-            return min(point[8] for point in points)
+            return min(
+                point[8]
+                for ground in world.ground_ids
+                for point in p.getClosestPoints(wheel, ground, 0.01, physicsClientId=client)
+            )
 
         for x, z in zip(xs, wheel_envelope(terrain, xs, radius), strict=True):
             assert distance(float(x), float(z)) == pytest.approx(0.0, abs=5e-4), x
