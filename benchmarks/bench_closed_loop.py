@@ -50,6 +50,7 @@ def _api_floor(simulation: Simulation) -> float:
     # The commands are overwritten by the next step's; nothing was stepped.
     return best / _FLOOR_REPEATS * 1e6
 
+
 TERRAINS = ("flat", "slope", "rugged", "sine")
 
 

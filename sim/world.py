@@ -115,9 +115,7 @@ _COMPOUND_LIMIT = 16  # PyBullet's most shapes in one compound
 _BOX_THICKNESS = 0.1  # [m] below the surface
 
 
-def _ground(
-    client: int, terrain: Terrain, params: WorldParameters
-) -> tuple[tuple[int, ...], str]:
+def _ground(client: int, terrain: Terrain, params: WorldParameters) -> tuple[tuple[int, ...], str]:
     """The ground's bodies and what they are built of."""
     if isinstance(terrain, FlatTerrain):
         shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
