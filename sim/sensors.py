@@ -72,10 +72,23 @@ class Sensors:
         self._queue: deque[RobotObservation] = deque()
         self._rows: list[list[float]] = []
         self._next = 0
+        # Each row of standard normals becomes bias + sigma * n, per channel.
+        self._scale = np.array(
+            [params.encoder_noise] * 6
+            + [params.joint_velocity_noise] * 6
+            + [params.joint_torque_noise] * 6
+            + [params.gyro_noise] * 3
+            + [params.accelerometer_noise] * 3
+            + [params.orientation_noise] * 3
+        )
+        self._bias = np.array(
+            [0.0] * 18 + list(params.gyro_bias) + list(params.accelerometer_bias) + [0.0] * 3
+        )
 
     def _noise(self) -> list[float]:
         if self._next == len(self._rows):
-            self._rows = self._rng.standard_normal((self._BLOCK, self._WIDTH)).tolist()
+            normals = self._rng.standard_normal((self._BLOCK, self._WIDTH))
+            self._rows = (self._bias + self._scale * normals).tolist()
             self._next = 0
         row = self._rows[self._next]
         self._next += 1
@@ -91,37 +104,36 @@ class Sensors:
         linear_acceleration: tuple[float, float, float],
     ) -> RobotObservation:
         """The observation the controller gets now (``delay_steps`` periods old)."""
-        params = self.parameters
         noise = self._noise()
-        s_q, s_v, s_t = params.encoder_noise, params.joint_velocity_noise, params.joint_torque_noise
-        s_g, s_a = params.gyro_noise, params.accelerometer_noise
-        bias_g, bias_a = params.gyro_bias, params.accelerometer_bias
-        s_o = params.orientation_noise
-        # List comprehensions over fixed-width rows: the hot path of every step
-        # (a generator per tuple costs twice as much).
+        # One list comprehension over the 24 channels: the hot path of every step.
+        noisy = [
+            value + n
+            for value, n in zip(
+                (
+                    *joint_positions,
+                    *joint_velocities,
+                    *joint_torques,
+                    *angular_velocity,
+                    *linear_acceleration,
+                ),
+                noise[:24],
+                strict=True,
+            )
+        ]
         self._queue.append(
             RobotObservation(
-                tuple([v + s_q * n for v, n in zip(joint_positions, noise[0:6], strict=True)]),
-                tuple([v + s_v * n for v, n in zip(joint_velocities, noise[6:12], strict=True)]),
-                tuple([v + s_t * n for v, n in zip(joint_torques, noise[12:18], strict=True)]),
-                _perturb(orientation, (s_o * noise[24], s_o * noise[25], s_o * noise[26])),
-                tuple(
-                    [
-                        v + b + s_g * n
-                        for v, b, n in zip(angular_velocity, bias_g, noise[18:21], strict=True)
-                    ]
-                ),
-                tuple(
-                    [
-                        v + b + s_a * n
-                        for v, b, n in zip(linear_acceleration, bias_a, noise[21:24], strict=True)
-                    ]
-                ),
+                tuple(noisy[0:6]),
+                tuple(noisy[6:12]),
+                tuple(noisy[12:18]),
+                _perturb(orientation, (noise[24], noise[25], noise[26])),
+                tuple(noisy[18:21]),
+                tuple(noisy[21:24]),
             )
         )
-        while len(self._queue) > params.delay_steps + 1:
-            self._queue.popleft()
-        return self._queue[0]
+        queue = self._queue
+        while len(queue) > self.parameters.delay_steps + 1:
+            queue.popleft()
+        return queue[0]
 
 
 def _perturb(

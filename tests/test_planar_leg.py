@@ -52,6 +52,14 @@ def test_jacobian_matches_finite_differences(state):
     np.testing.assert_allclose(LEG.jacobian_matrix(q1, q2), np.column_stack(columns), atol=1e-9)
 
 
+@pytest.mark.parametrize("state", random_states(20))
+def test_jacobian_first_column_is_the_wheel_position_turned(state):
+    q1, q2 = state[:2]
+    x, z = LEG.wheel_position(q1, q2)
+    j11, _, j21, _ = LEG.jacobian(q1, q2)
+    assert (j11, j21) == pytest.approx((-z, x), abs=1e-15)
+
+
 @pytest.mark.parametrize("state", random_states(50))
 def test_jacobian_derivative_and_acceleration_match_finite_differences(state):
     q1, q2, dq1, dq2, ddq1, ddq2 = state

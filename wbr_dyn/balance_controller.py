@@ -219,12 +219,11 @@ class BalanceController:
         for i in (0, 1):
             q1, q2 = sensed.hip_angles[i], sensed.knee_angles[i]
             dq1, dq2 = sensed.hip_velocities[i], sensed.knee_velocities[i]
-            wx, wz = leg.wheel_position(q1, q2)
-            vx, vz = leg.wheel_velocity(q1, q2, dq1, dq2)
-            axle_x += 0.5 * wx
-            axle_z += 0.5 * wz
-            axle_vx += 0.5 * vx
-            axle_vz += 0.5 * vz
+            j11, j12, j21, j22 = leg.jacobian(q1, q2)  # (x, z) = (j21, -j11)
+            axle_x += 0.5 * j21
+            axle_z -= 0.5 * j11
+            axle_vx += 0.5 * (j11 * dq1 + j12 * dq2)
+            axle_vz += 0.5 * (j21 * dq1 + j22 * dq2)
             wheel_angle += 0.5 * (sensed.wheel_angles[i] + pitch - q1 - q2)
             wheel_rate += 0.5 * (sensed.wheel_velocities[i] + pitch_rate - dq1 - dq2)
         leg_length = math.hypot(axle_x, axle_z)

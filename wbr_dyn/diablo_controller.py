@@ -151,21 +151,25 @@ class DiabloController:
             observation.joint_velocities,
             observation.joint_torques,
         )
-        legs = []
-        for hip, knee, wheel, hip_sign, knee_sign in self._slots:
-            legs.append(
-                LegSensors(
-                    hip_sign * positions[hip],
-                    knee_sign * positions[knee],
-                    hip_sign * velocities[hip],
-                    knee_sign * velocities[knee],
-                    hip_sign * torques[hip],
-                    knee_sign * torques[knee],
-                    torques[wheel],
-                )
-            )
-        left, right = legs
-        (_, _, lw, _, _), (_, _, rw, _, _) = self._slots
+        (lh, lk, lw, lh_sign, lk_sign), (rh, rk, rw, rh_sign, rk_sign) = self._slots
+        left = LegSensors(
+            lh_sign * positions[lh],
+            lk_sign * positions[lk],
+            lh_sign * velocities[lh],
+            lk_sign * velocities[lk],
+            lh_sign * torques[lh],
+            lk_sign * torques[lk],
+            torques[lw],
+        )
+        right = LegSensors(
+            rh_sign * positions[rh],
+            rk_sign * positions[rk],
+            rh_sign * velocities[rh],
+            rk_sign * velocities[rk],
+            rh_sign * torques[rh],
+            rk_sign * torques[rk],
+            torques[rw],
+        )
         balance = self.balance.step(
             BalanceInput(
                 hip_angles=(left.hip_angle, right.hip_angle),
@@ -209,11 +213,19 @@ class DiabloController:
         )
         if self.airborne.update(height.force_on_ground) == "touchdown":
             self.balance.reset()
-        output = [0.0] * self._size
         hip_limit, knee_limit, wheel_limit = self._limits
-        for i, (hip, knee, wheel, hip_sign, knee_sign) in enumerate(self._slots):
-            tau_hip = height.hip_torque[i] + balance.hip_torque[i]
-            output[hip] = hip_sign * min(max(tau_hip, -hip_limit), hip_limit)
-            output[knee] = knee_sign * min(max(height.knee_torque[i], -knee_limit), knee_limit)
-            output[wheel] = min(max(balance.wheel_torque[i], -wheel_limit), wheel_limit)
+        hip_torque, knee_torque, wheel_torque = (
+            height.hip_torque,
+            height.knee_torque,
+            balance.wheel_torque,
+        )
+        output = [0.0] * self._size
+        tau = hip_torque[0] + balance.hip_torque[0]
+        output[lh] = lh_sign * min(max(tau, -hip_limit), hip_limit)
+        tau = hip_torque[1] + balance.hip_torque[1]
+        output[rh] = rh_sign * min(max(tau, -hip_limit), hip_limit)
+        output[lk] = lk_sign * min(max(knee_torque[0], -knee_limit), knee_limit)
+        output[rk] = rk_sign * min(max(knee_torque[1], -knee_limit), knee_limit)
+        output[lw] = min(max(wheel_torque[0], -wheel_limit), wheel_limit)
+        output[rw] = min(max(wheel_torque[1], -wheel_limit), wheel_limit)
         return RobotCommand(tuple(output), height, balance, airborne)

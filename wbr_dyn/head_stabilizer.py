@@ -266,23 +266,23 @@ class HeadStabilizer:
             and self.since_touchdown > params.touchdown_hold
         )
         imu = observation.imu
-        sensed = [
-            sensing.sense(sensors, imu, dt)
-            for sensing, sensors in zip(self._sensing, observation.legs, strict=True)
-        ]
-        (left_on, left_az), (right_on, right_az) = sensed
+        left_sensors, right_sensors = observation.legs
+        left_sensing, right_sensing = self._sensing
+        left_on, left_az = left_sensing.sense(left_sensors, imu, dt)
+        right_on, right_az = right_sensing.sense(right_sensors, imu, dt)
         if observation.airborne:
             left_on = right_on = False
-        left_estimate, right_estimate = (sensing.estimator for sensing in self._sensing)
-        left_estimate_on, right_estimate_on = (s.force_on_ground for s in self._sensing)
+        left_estimate, right_estimate = left_sensing.estimator, right_sensing.estimator
         # One admittance for the head: the pair's F_z (each leg's share of m is
         # m / 2, so the sum is eq. (9) for the whole head), both legs on the ground.
         admittance = self.admittance
-        total_force = left_estimate.contact_force_z + right_estimate.contact_force_z
-        if params.force_source == "oracle":
+        source = params.force_source
+        if source == "estimate":
+            total_force = left_estimate.contact_force_z + right_estimate.contact_force_z
+        elif source == "oracle":
             total_force = self._ground_force(self._true_forces(observation), observation)
-        elif params.force_source == "ground":
-            forces = (self._sensing[0].normal_force_z, self._sensing[1].normal_force_z)
+        else:
+            forces = (left_sensing.normal_force_z, right_sensing.normal_force_z)
             total_force = self._ground_force(forces, observation)
         if left_on and right_on and admittance_active:
             delta = admittance.step(total_force, command_length) - command_length
@@ -294,33 +294,40 @@ class HeadStabilizer:
             rate = observation.leg_length_command_rate
             acceleration = observation.leg_length_command_acceleration
         hanging = self._hanging_force if observation.airborne else 0.0
-        results = []
-        for height, sensors, offset in zip(
-            self._heights, observation.legs, observation.leg_length_offset, strict=True
-        ):
-            reference = command_length + offset + delta
-            torques = height.step(
-                sensors.hip_angle,
-                sensors.knee_angle,
-                sensors.hip_velocity,
-                sensors.knee_velocity,
-                reference,
-                rate,
-                acceleration,
-                hanging,
-            )
-            results.append((torques, reference))
-        left, right = results
+        left_offset, right_offset = observation.leg_length_offset
+        left_reference = command_length + left_offset + delta
+        right_reference = command_length + right_offset + delta
+        left_height, right_height = self._heights
+        left_hip, left_knee = left_height.step(
+            left_sensors.hip_angle,
+            left_sensors.knee_angle,
+            left_sensors.hip_velocity,
+            left_sensors.knee_velocity,
+            left_reference,
+            rate,
+            acceleration,
+            hanging,
+        )
+        right_hip, right_knee = right_height.step(
+            right_sensors.hip_angle,
+            right_sensors.knee_angle,
+            right_sensors.hip_velocity,
+            right_sensors.knee_velocity,
+            right_reference,
+            rate,
+            acceleration,
+            hanging,
+        )
         return HeadStabilizerCommand(
-            hip_torque=(left[0][0], right[0][0]),
-            knee_torque=(left[0][1], right[0][1]),
-            leg_length_reference=(left[1], right[1]),
+            hip_torque=(left_hip, right_hip),
+            knee_torque=(left_knee, right_knee),
+            leg_length_reference=(left_reference, right_reference),
             contact_force_z=(left_estimate.contact_force_z, right_estimate.contact_force_z),
             support_force_z=(left_estimate.support_force_z, right_estimate.support_force_z),
             on_ground=(left_on, right_on),
             estimate_valid=(left_on and left_estimate.valid, right_on and right_estimate.valid),
             wheel_acceleration_z=(left_az, right_az),
             length_adjustment=delta,
-            force_on_ground=(left_estimate_on, right_estimate_on),
-            normal_force_z=(self._sensing[0].normal_force_z, self._sensing[1].normal_force_z),
+            force_on_ground=(left_sensing.force_on_ground, right_sensing.force_on_ground),
+            normal_force_z=(left_sensing.normal_force_z, right_sensing.normal_force_z),
         )

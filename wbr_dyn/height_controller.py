@@ -93,9 +93,13 @@ class HeightController:
         ):
             return self.last_torques
         params = self.parameters
-        leg = self._leg
-        length = leg.leg_length(q2)
-        rate = leg.leg_length_rate(q2, dq2)
+        # One Jacobian gives the wheel's position too, (x, z) = (j21, -j11), so
+        # |OC| = hypot(x, z) and d|OC|/dt = (x j12 + z j22) dq2 / |OC| (the q1
+        # column is perpendicular to OC).
+        j11, j12, j21, j22 = self._leg.jacobian(q1, q2)
+        x, z = j21, -j11
+        length = math.hypot(x, z)
+        rate = (x * j12 + z * j22) * dq2 / length if length > 0.0 else 0.0
         force = (
             params.feedforward_mass * acceleration_desired
             + params.stiffness * (length_desired - length)
@@ -104,10 +108,8 @@ class HeightController:
             + extra_force
         )
         self.leg_force = force  # [N] dF + m_g g, along u
-        x, z = leg.wheel_position(q1, q2)
         scale = force / length if length > 0.0 else 0.0
         f_x, f_z = x * scale, z * scale
-        j11, j12, j21, j22 = leg.jacobian(q1, q2)
         hip_limit, knee_limit = params.hip_effort_limit, params.knee_effort_limit
         tau_hip = j11 * f_x + j21 * f_z
         tau_knee = j12 * f_x + j22 * f_z

@@ -57,6 +57,9 @@ class PlanarLeg:
         [xd, zd] = J [q1d, q2d] with
         J = L [[cos q1 + cos(q1+q2), cos(q1+q2)],
                [sin q1 + sin(q1+q2), sin(q1+q2)]].
+
+        Its first column is the wheel position turned by 90 degrees (turning
+        the whole leg about O): (j11, j21) = (-z, x), so one call gives both.
         """
         length = self.link_length
         c1, s1 = math.cos(q1), math.sin(q1)
@@ -75,16 +78,7 @@ class PlanarLeg:
         Jd = L [[-s1 dq1 - s12 dq12, -s12 dq12],
                 [ c1 dq1 + c12 dq12,  c12 dq12]],  dq12 = dq1 + dq2.
         """
-        length = self.link_length
-        c1, s1 = math.cos(q1), math.sin(q1)
-        c12, s12 = math.cos(q1 + q2), math.sin(q1 + q2)
-        dq12 = dq1 + dq2
-        return (
-            -length * (s1 * dq1 + s12 * dq12),
-            -length * s12 * dq12,
-            length * (c1 * dq1 + c12 * dq12),
-            length * c12 * dq12,
-        )
+        return _jacobian_derivative(self.jacobian(q1, q2), dq1, dq2)
 
     def wheel_velocity(self, q1: float, q2: float, dq1: float, dq2: float) -> tuple[float, float]:
         """Wheel-centre velocity (xd, zd) in {O} [m/s]: v = J(q) qd."""
@@ -98,8 +92,9 @@ class PlanarLeg:
 
         a = Jd(q, qd) qd + J(q) qdd.
         """
-        j11, j12, j21, j22 = self.jacobian(q1, q2)
-        d11, d12, d21, d22 = self.jacobian_derivative(q1, q2, dq1, dq2)
+        jacobian = self.jacobian(q1, q2)
+        j11, j12, j21, j22 = jacobian
+        d11, d12, d21, d22 = _jacobian_derivative(jacobian, dq1, dq2)
         return (
             d11 * dq1 + d12 * dq2 + j11 * ddq1 + j12 * ddq2,
             d21 * dq1 + d22 * dq2 + j21 * ddq1 + j22 * ddq2,
@@ -181,3 +176,17 @@ class PlanarLeg:
         j11, j12, j21, j22 = self.jacobian(q1, q2)
         det = j11 * j22 - j12 * j21
         return ((j22 * tau1 - j21 * tau2) / det, (j11 * tau2 - j12 * tau1) / det)
+
+
+def _jacobian_derivative(
+    jacobian: tuple[float, float, float, float], dq1: float, dq2: float
+) -> tuple[float, float, float, float]:
+    """Jd from J's entries: L c12 = j12, L s12 = j22, L c1 = j11 - j12, L s1 = j21 - j22."""
+    j11, j12, j21, j22 = jacobian
+    dq12 = dq1 + dq2
+    return (
+        -(j21 - j22) * dq1 - j22 * dq12,
+        -j22 * dq12,
+        (j11 - j12) * dq1 + j12 * dq12,
+        j12 * dq12,
+    )
