@@ -1,7 +1,8 @@
 """Closed-loop speed per terrain, against the same scene's bare physics.
 
 Each paper terrain (and flat ground) is run in full with the admittance
-controller. ``bare_steps_per_second`` counts only the time inside
+controller, ``PASSES`` times; the figures are the fastest pass's, with the
+median pass's real-time factor beside. ``bare_steps_per_second`` counts only the time inside
 ``stepSimulation`` during that run (the same scene, the same contacts), so
 ``ratio_to_bare`` is the share of the step the physics takes: 1 - ratio is
 the overhead of sensing, control and logging. Targets (issue): at least 10x
@@ -52,6 +53,7 @@ def _api_floor(simulation: Simulation) -> float:
 
 
 TERRAINS = ("flat", "slope", "rugged", "sine")
+PASSES = 3  # timed full runs per terrain
 
 
 def _timed(function: Callable, totals: dict[str, float], key: str) -> Callable:
@@ -94,26 +96,49 @@ def _breakdown(name: str, overrides: dict[str, object]) -> dict[str, float]:
     }
 
 
+def _timed_pass(name: str, overrides: dict[str, object]) -> dict[str, object]:
+    """One full run, timed around each step, with the physics inside it."""
+    robot, terrain, params = prepare_run(name, "admittance", overrides)
+    steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
+    simulation = Simulation(robot, terrain, params)
+    start = time.perf_counter()
+    for _ in range(steps):
+        simulation.step()
+    wall = time.perf_counter() - start
+    physics = simulation.physics_seconds
+    shape = simulation.world.ground_shape
+    simulation.close()
+    return {
+        "ground_shape": shape,
+        "steps": steps,
+        "wall": wall,
+        "physics": physics,
+        "time_step": params.world.time_step,
+    }
+
+
 def run() -> dict[str, object]:
+    """Per terrain: the best and the median of ``PASSES`` full runs, and a breakdown.
+
+    The machine's speed drifts (runs an hour apart differ by 40%): the best
+    pass is what the code can do, the median what a user sees.
+    """
     results: dict[str, object] = {}
     for name in TERRAINS:
         overrides = {"scenario.duration": 8.0} if name == "flat" else {}
-        robot, terrain, params = prepare_run(name, "admittance", overrides)
-        steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
-        simulation = Simulation(robot, terrain, params)
-        start = time.perf_counter()
-        for _ in range(steps):
-            simulation.step()
-        wall = time.perf_counter() - start
-        physics = simulation.physics_seconds
-        shape = simulation.world.ground_shape
-        simulation.close()
+        passes = sorted(
+            (_timed_pass(name, overrides) for _ in range(PASSES)), key=lambda run: run["wall"]
+        )
+        best, median = passes[0], passes[len(passes) // 2]
+        steps, wall, physics = best["steps"], best["wall"], best["physics"]
         closed = steps / wall
         results[name] = {
-            "ground_shape": shape,
+            "ground_shape": best["ground_shape"],
             "steps": steps,
+            "passes": PASSES,
             "closed_loop_steps_per_second": closed,
-            "real_time_factor": closed * params.world.time_step,
+            "real_time_factor": closed * best["time_step"],
+            "median_real_time_factor": steps / median["wall"] * best["time_step"],
             "bare_steps_per_second": steps / physics,
             "ratio_to_bare": physics / wall,
             "overhead_us_per_step": (wall - physics) / steps * 1e6,

@@ -280,12 +280,13 @@ class Simulation:
                 continue
             side = 0 if contact[3] == left_wheel else 1  # only the wheels touch the ground
             n, f1, f2 = contact[9], contact[10], contact[12]
+            (nx, ny, nz), (sx, sy, sz), (tx, ty, tz) = contact[7], contact[11], contact[13]
             normal[side] += n
             touch[side] = 1.0
-            for axis in range(3):
-                vector[3 * side + axis] += (
-                    n * contact[7][axis] + f1 * contact[11][axis] + f2 * contact[13][axis]
-                )
+            base = 3 * side
+            vector[base] += n * nx + f1 * sx + f2 * tx
+            vector[base + 1] += n * ny + f1 * sy + f2 * ty
+            vector[base + 2] += n * nz + f1 * sz + f2 * tz
         self._normal = (normal[0], normal[1])
         left_centre, right_centre = (
             state[4] for state in p.getLinkStates(body, self._wheel_centres, physicsClientId=client)

@@ -14,22 +14,25 @@ Settings for clean wheel contact, and why:
 - A terrain that varies only along x (every paper terrain) is built from
   boxes (``ground_shape = "boxes"``): its profile sampled every
   ``heightfield_spacing``, samples merged into straight pieces while none is
-  more than ``box_tolerance`` (50 um) off (collinear samples always merge, a
-  kink is always a corner), one box per piece with its top face on the
-  piece. Their union is the polyline exactly (the end face of one box lies
-  inside its neighbour at every kink, so no edge sticks out) and a sphere
-  against a box is an analytic test. On a heightfield each wheel keeps a
-  full four-point contact manifold (two of the points a few millimetres off
-  the surface, still in the solver); on boxes a wheel mostly has one point,
-  and the normal force is half as noisy (sine, standard deviation 10 against
-  20 N). Measured, full runs interleaved in one process: a physics step
-  costs 18-23 us against 55 on the slope and rugged ground; on the sine
-  (234 pieces at 50 um, 394 at 0) 43 us against 62 for either, with the
-  head's z and v_z RMSE within 1% of both. PyBullet takes at most 16
-  shapes per compound, so the boxes go 16 to a fixed body (bodies, not
-  links of one body: a multibody's links have their transforms updated
-  every step: rugged 21 against 25 us); past ``max_boxes`` pieces the
-  ground is a heightfield.
+  more than ``box_tolerance`` off (collinear samples always merge, a kink
+  deeper than the tolerance is always a corner), one box per piece with its
+  top face on the piece. Their union is the polyline exactly (the end face
+  of one box lies inside its neighbour at every kink, so no edge sticks
+  out) and a sphere against a box is an analytic test. On a heightfield
+  each wheel keeps a full four-point contact manifold (two of the points a
+  few millimetres off the surface, still in the solver); on boxes a wheel
+  mostly has one point, and the normal force is half as noisy (sine,
+  standard deviation 10 against 20 N). The default tolerance, 0.1 mm, is
+  the size of Bullet's own rounding of box corners by its collision margin
+  (0.08-0.34 mm); it leaves the straight-piece terrains exact. Measured,
+  full runs interleaved in one process: a physics step costs 18-23 us
+  against 55 on the slope and rugged ground; on the sine 29-32 us (138
+  pieces) against 39-40 at 50 um (234), about 62 at 0 (394) and 63 on the
+  heightfield, with the head's z and v_z RMSE within 0.7% of the exact
+  polyline's. PyBullet takes at most 16 shapes per compound, so the boxes
+  go 16 to a fixed body (bodies, not links of one body: a multibody's
+  links have their transforms updated every step: rugged 21 against 25 us);
+  past ``max_boxes`` pieces the ground is a heightfield.
 - Otherwise (a height grid, or ``ground_shape = "heightfield"``)
   heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
   bump on the seams between triangles. PyBullet centres a heightfield on the

@@ -19,7 +19,7 @@ class WorldParameters:
     ground_shape: str = "boxes"  # "boxes" or "heightfield", for terrains varying along x only
     max_boxes: int = 1024  # a profile with more straight pieces is a heightfield
     heightfield_spacing: float = 0.01  # [m] along x (the sampling of the box profile too)
-    box_tolerance: float = 5e-5  # [m] largest height error of the box pieces off the samples
+    box_tolerance: float = 1e-4  # [m] largest height error of the box pieces off the samples
     heightfield_width: float = 1.2  # [m] across y, centred on the path
     solver_iterations: int = 50
 

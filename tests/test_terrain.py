@@ -155,8 +155,12 @@ def test_pybullet_ground_matches_the_height_function(name, shape):
         # boxes, but for Bullet's rounding of box edges by its collision margin
         # (77 um at the step's 72 degree edge); the sine is within its chord
         # error A (pi dx / wavelength)^2 / 2 = 15 um on the heightfield, and
-        # within box_tolerance (50 um) as boxes.
-        assert ground_error(world) < (1e-4 if world.ground_shape == "boxes" else 3e-5)
+        # as boxes within box_tolerance (100 um) of the samples plus that chord.
+        if name == "sine":
+            bound = params.box_tolerance + 3e-5 if shape == "boxes" else 3e-5
+        else:
+            bound = 1e-4 if shape == "boxes" else 3e-5
+        assert ground_error(world) < bound
         # Every paper terrain fits in the default max_boxes (the sine: 400 pieces).
         assert world.ground_shape == shape
     finally:
