@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .exceptions import ParameterError
 from .planar_leg import PlanarLeg
 from .robot_model import RobotModel
 from .static_stance import balanced_stance
@@ -186,7 +187,8 @@ class BalanceController:
 
     def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
         """One control period of ``dt`` [s]."""
-        require_positive("dt", dt)
+        if not dt > 0.0:
+            raise ParameterError(f"dt must be > 0 s, got {dt!r}")
         x, y, z, w = sensed.orientation
         r00 = 1.0 - 2.0 * (y * y + z * z)
         r10 = 2.0 * (x * y + z * w)
@@ -199,33 +201,46 @@ class BalanceController:
         gyro_x, gyro_y, gyro_z = sensed.angular_velocity
         pitch_rate = gyro_y
         yaw_rate = r20 * gyro_x + r21 * gyro_y + r22 * gyro_z
-        values = (
+        left_q1, right_q1 = sensed.hip_angles
+        left_q2, right_q2 = sensed.knee_angles
+        left_dq1, right_dq1 = sensed.hip_velocities
+        left_dq2, right_dq2 = sensed.knee_velocities
+        left_wheel, right_wheel = sensed.wheel_angles
+        left_spin, right_spin = sensed.wheel_velocities
+        # One isfinite on the sum: NaN and inf propagate through addition.
+        if not math.isfinite(
             pitch
             + roll
             + heading
             + yaw_rate
-            + sum(sensed.hip_angles)
-            + sum(sensed.knee_angles)
-            + sum(sensed.hip_velocities)
-            + sum(sensed.knee_velocities)
-            + sum(sensed.wheel_angles)
-            + sum(sensed.wheel_velocities)
-        )
-        if not math.isfinite(values):
+            + left_q1
+            + right_q1
+            + left_q2
+            + right_q2
+            + left_dq1
+            + right_dq1
+            + left_dq2
+            + right_dq2
+            + left_wheel
+            + right_wheel
+            + left_spin
+            + right_spin
+        ):
             return self.last_output  # a bad sample: hold the last command
+        # The axle midpoint in {O}: each wheel at (x, z) = (j21, -j11) of its leg.
         leg = self.leg
-        axle_x = axle_z = axle_vx = axle_vz = 0.0
-        wheel_angle = wheel_rate = 0.0
-        for i in (0, 1):
-            q1, q2 = sensed.hip_angles[i], sensed.knee_angles[i]
-            dq1, dq2 = sensed.hip_velocities[i], sensed.knee_velocities[i]
-            j11, j12, j21, j22 = leg.jacobian(q1, q2)  # (x, z) = (j21, -j11)
-            axle_x += 0.5 * j21
-            axle_z -= 0.5 * j11
-            axle_vx += 0.5 * (j11 * dq1 + j12 * dq2)
-            axle_vz += 0.5 * (j21 * dq1 + j22 * dq2)
-            wheel_angle += 0.5 * (sensed.wheel_angles[i] + pitch - q1 - q2)
-            wheel_rate += 0.5 * (sensed.wheel_velocities[i] + pitch_rate - dq1 - dq2)
+        a11, a12, a21, a22 = leg.jacobian(left_q1, left_q2)
+        b11, b12, b21, b22 = leg.jacobian(right_q1, right_q2)
+        axle_x = 0.5 * (a21 + b21)
+        axle_z = -0.5 * (a11 + b11)
+        axle_vx = 0.5 * (a11 * left_dq1 + a12 * left_dq2 + b11 * right_dq1 + b12 * right_dq2)
+        axle_vz = 0.5 * (a21 * left_dq1 + a22 * left_dq2 + b21 * right_dq1 + b22 * right_dq2)
+        wheel_angle = 0.5 * (
+            left_wheel + right_wheel + 2.0 * pitch - left_q1 - left_q2 - right_q1 - right_q2
+        )
+        wheel_rate = 0.5 * (
+            left_spin + right_spin + 2.0 * pitch_rate - left_dq1 - left_dq2 - right_dq1 - right_dq2
+        )
         leg_length = math.hypot(axle_x, axle_z)
         gains, com_x, com_z = self.schedule.at(leg_length)
         d_x, d_z = com_x - axle_x, com_z - axle_z
@@ -260,8 +275,8 @@ class BalanceController:
         )
         kp, kd = self.pitch_gains
         common = feedforward - kp * pitch - kd * pitch_rate
-        split = sensed.hip_angles[0] - sensed.hip_angles[1]
-        split_rate = sensed.hip_velocities[0] - sensed.hip_velocities[1]
+        split = left_q1 - right_q1
+        split_rate = left_dq1 - right_dq1
         ks, ds = self.split_gains
         differential = -ks * split - ds * split_rate
         offset = params.roll_gain * self._half_track * math.sin(roll)

@@ -43,6 +43,7 @@ held (zero before the first). F_z and the support force are clipped to
 import math
 from dataclasses import dataclass
 
+from .exceptions import SingularLegError
 from .planar_leg import DEFAULT_MIN_SINGULARITY_MEASURE, PlanarLeg
 from .robot_model import RobotModel
 from .validation import require_finite, require_positive
@@ -127,10 +128,14 @@ class LegForceEstimator:
         tau2 = tau_knee + self._k2 * tau_wheel
         # One isfinite on the sum: NaN and inf propagate through addition.
         total = q1 + q2 + tau1 + tau2 + body_x_axis_z + body_z_axis_z + specific_force_z
-        if not math.isfinite(total) or abs(math.sin(q2)) < self._min_measure:
+        if not math.isfinite(total):
             self.valid = False
             return self.contact_force_z
-        f_x, f_z = self._leg.solve_jacobian_transpose(q1, q2, tau1, tau2, self._min_measure)
+        try:
+            f_x, f_z = self._leg.solve_jacobian_transpose(q1, q2, tau1, tau2, self._min_measure)
+        except SingularLegError:  # straight or folded leg: hold the last estimate
+            self.valid = False
+            return self.contact_force_z
         limit = self._max_force
         vertical = body_x_axis_z * f_x + body_z_axis_z * f_z
         self.axle_force_x = f_x
