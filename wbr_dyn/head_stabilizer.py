@@ -234,6 +234,35 @@ class HeadStabilizer:
         head = 0.5 * params.estimator.mass * observation.imu.vertical_specific_force
         return sum(wheel_weight - force + head for force in forces)
 
+    def _adjustment(
+        self, observation: HeadStabilizerObservation, on_ground: bool, active: bool
+    ) -> tuple[float, float, float]:
+        """(Delta L [m], its rate [m/s] and acceleration [m/s^2]) of eqs. (13)-(15).
+
+        One admittance for the head, driven by the pair's F_z (each leg's share
+        of m is m / 2, so the sum is eq. (9) for the whole head), while both legs
+        are on the ground (``on_ground``) and the stabilizer is ``active``.
+        """
+        params = self.parameters
+        admittance = self.admittance
+        if not (on_ground and active and params.admittance_enabled):
+            admittance.reset()
+            return 0.0, 0.0, 0.0
+        left_sensing, right_sensing = self._sensing
+        source = params.force_source
+        if source == "estimate":
+            total_force = (
+                left_sensing.estimator.contact_force_z + right_sensing.estimator.contact_force_z
+            )
+        elif source == "oracle":
+            total_force = self._ground_force(self._true_forces(observation), observation)
+        else:
+            forces = (left_sensing.normal_force_z, right_sensing.normal_force_z)
+            total_force = self._ground_force(forces, observation)
+        command_length = observation.leg_length_command
+        delta = admittance.step(total_force, command_length) - command_length
+        return delta, admittance.rate, admittance.acceleration
+
     def step(self, observation: HeadStabilizerObservation, dt: float) -> HeadStabilizerCommand:
         """One control period of ``dt`` [s] (the admittance's T, within 1%)."""
         period = self.parameters.admittance.sampling_time
@@ -260,11 +289,7 @@ class HeadStabilizer:
             self.since_touchdown = 0.0
         else:
             self.since_touchdown += dt
-        admittance_active = (
-            params.admittance_enabled
-            and self.time > params.start_delay
-            and self.since_touchdown > params.touchdown_hold
-        )
+        active = self.time > params.start_delay and self.since_touchdown > params.touchdown_hold
         imu = observation.imu
         left_sensors, right_sensors = observation.legs
         left_sensing, right_sensing = self._sensing
@@ -273,26 +298,9 @@ class HeadStabilizer:
         if observation.airborne:
             left_on = right_on = False
         left_estimate, right_estimate = left_sensing.estimator, right_sensing.estimator
-        # One admittance for the head: the pair's F_z (each leg's share of m is
-        # m / 2, so the sum is eq. (9) for the whole head), both legs on the ground.
-        admittance = self.admittance
-        source = params.force_source
-        if source == "estimate":
-            total_force = left_estimate.contact_force_z + right_estimate.contact_force_z
-        elif source == "oracle":
-            total_force = self._ground_force(self._true_forces(observation), observation)
-        else:
-            forces = (left_sensing.normal_force_z, right_sensing.normal_force_z)
-            total_force = self._ground_force(forces, observation)
-        if left_on and right_on and admittance_active:
-            delta = admittance.step(total_force, command_length) - command_length
-            rate = observation.leg_length_command_rate + admittance.rate
-            acceleration = observation.leg_length_command_acceleration + admittance.acceleration
-        else:
-            admittance.reset()
-            delta = 0.0
-            rate = observation.leg_length_command_rate
-            acceleration = observation.leg_length_command_acceleration
+        delta, rate, acceleration = self._adjustment(observation, left_on and right_on, active)
+        rate += observation.leg_length_command_rate
+        acceleration += observation.leg_length_command_acceleration
         hanging = self._hanging_force if observation.airborne else 0.0
         left_offset, right_offset = observation.leg_length_offset
         left_reference = command_length + left_offset + delta
