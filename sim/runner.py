@@ -157,6 +157,7 @@ class Simulation:
         self._joints = [bullet.joint_index[name] for name in robot.joint_names()]
         self._wheels = [bullet.link_index[f"{side}_wheel"] for side in ("left", "right")]
         self._grounds = frozenset(self.world.ground_ids)
+        self._friction_sign = self.world.friction_sign
         self._wheel_centres = [
             bullet.link_index[f"{side}_wheel_center"] for side in ("left", "right")
         ]
@@ -274,12 +275,13 @@ class Simulation:
         normal = [0.0, 0.0]
         touch = [0.0, 0.0]
         vector = [0.0] * 6  # ground on wheel, world frame, left xyz then right xyz
-        left_wheel, grounds = self._wheels[0], self._grounds
+        left_wheel, grounds, friction_sign = self._wheels[0], self._grounds, self._friction_sign
         for contact in p.getContactPoints(body, physicsClientId=client):
             if contact[2] not in grounds:
                 continue
             side = 0 if contact[3] == left_wheel else 1  # only the wheels touch the ground
-            n, f1, f2 = contact[9], contact[10], contact[12]
+            n = contact[9]
+            f1, f2 = friction_sign * contact[10], friction_sign * contact[12]
             (nx, ny, nz), (sx, sy, sz), (tx, ty, tz) = contact[7], contact[11], contact[13]
             normal[side] += n
             touch[side] = 1.0

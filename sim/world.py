@@ -70,6 +70,21 @@ class World:
     parameters: WorldParameters
     ground_shape: str = "plane"  # what the ground was built of: "plane", "boxes", "heightfield"
 
+    @property
+    def friction_sign(self) -> float:
+        """+1 or -1: the sign that makes getContactPoints' friction forces act on the robot.
+
+        PyBullet reports the friction of a contact with a compound shape (our
+        box ground) with the opposite sign to a plane's or a heightfield's,
+        for either wheel shape, whichever body is asked first. Measured by
+        the robot's momentum balance over a drive on the slope (sum of
+        contact forces = dp/dt + m g): as reported, boxes give a mean force
+        of (-5.9, 0, 206.9) N against (1.4, 0, 208.8) N needed; with the sign
+        flipped they match to 0.03 N, as the plane and heightfield do as
+        reported (``tests/test_closed_loop.py``).
+        """
+        return -1.0 if self.ground_shape == "boxes" else 1.0
+
     def body_corners(self) -> np.ndarray:
         """The 8 corners [m] of the body's collision box in the body link frame."""
         shape = p.getCollisionShapeData(self.robot.body_id, -1, physicsClientId=self.client)[0]
