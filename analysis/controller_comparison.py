@@ -217,9 +217,11 @@ def suspension_section(
     lines = [
         "## Beyond the paper: active suspensions",
         "",
-        "`skyhook` and `lqr-suspension` (see `wbr_dyn/suspension.py`) replace the height channel; the same "
-        "sensors, balance controller and torque limits, no knowledge of the terrain. A column per controller, "
-        "the improvement over the baseline in brackets.",
+        "`skyhook`, `lqr-suspension` and `hybrid-suspension` (see `wbr_dyn/suspension.py`) replace the "
+        "height channel; the same sensors, balance controller and torque limits, no knowledge of the "
+        "terrain. `hybrid-suspension`'s gains were chosen on the ideal model against these three terrains "
+        "(`SkyhookParameters.hybrid`): fitted to them. A column per controller, the improvement over the "
+        "baseline in brackets.",
         "",
     ]
     console = []

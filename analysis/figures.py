@@ -22,6 +22,7 @@ COLOURS = {
     "admittance": "tab:orange",
     "skyhook": "tab:green",
     "lqr-suspension": "tab:red",
+    "hybrid-suspension": "tab:brown",
 }
 
 

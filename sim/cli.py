@@ -238,9 +238,7 @@ def _floats(text: str) -> tuple[float, ...]:
 
 
 @main.command("transmissibility")
-@click.option(
-    "--controllers", default="baseline,admittance,skyhook,lqr-suspension", show_default=True
-)
+@click.option("--controllers", default=",".join(CONTROLLERS), show_default=True)
 @click.option("--frequencies", default="0.5,1,2,3,5", show_default=True, help="[Hz]")
 @click.option("--speed", type=float, default=0.5, show_default=True, help="[m/s]")
 @click.option(

@@ -23,7 +23,7 @@ from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain import Terrain
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
-SUSPENSIONS = ("skyhook", "lqr-suspension")  # the controllers beyond the paper
+SUSPENSIONS = ("skyhook", "lqr-suspension", "hybrid-suspension")  # beyond the paper
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
 
 

@@ -16,7 +16,7 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain_file import load_terrain
 
 PAPER_TERRAINS = ["slope", "rugged", "sine"]
-CONTROLLERS = ["baseline", "admittance", "skyhook", "lqr-suspension"]
+CONTROLLERS = ["baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension"]
 
 
 def _check_crossing(log, terrain):

@@ -27,6 +27,7 @@ def test_reproduce_writes_the_report_folder(tmp_path):
     assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == [
         "rugged__admittance.npz",
         "rugged__baseline.npz",
+        "rugged__hybrid-suspension.npz",
         "rugged__lqr-suspension.npz",
         "rugged__skyhook.npz",
     ]
@@ -36,8 +37,8 @@ def test_reproduce_writes_the_report_folder(tmp_path):
     assert "What any causal controller can reach" in text
     with (tmp_path / "metrics.csv").open() as handle:
         rows = list(csv.DictReader(handle))
-    # 4 runs x 3 references x 2 quantities x 3 metrics
-    assert len(rows) == 72
+    # 5 runs x 3 references x 2 quantities x 3 metrics
+    assert len(rows) == 90
     assert {row["reference"] for row in rows} == {"lowpass", "world", "terrain"}
     assert "z RMSE" in console
 

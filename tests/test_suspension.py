@@ -55,9 +55,9 @@ def _hand_skyhook(params, mass, frequency):
     return abs(numerator / denominator)
 
 
+@pytest.mark.parametrize("params", [SkyhookParameters(), SkyhookParameters.hybrid()])
 @pytest.mark.parametrize("frequency", [0.5, 1.5, 4.0])
-def test_skyhook_on_the_point_mass_follows_the_hand_derived_response(robot, frequency):
-    params = SkyhookParameters()
+def test_skyhook_on_the_point_mass_follows_the_hand_derived_response(robot, frequency, params):
     mass = robot.parameters.supported_mass
     simulated = _simulated(robot, params.law(mass), frequency)
     assert simulated == pytest.approx(_hand_skyhook(params, mass, frequency), rel=0.05)
@@ -71,6 +71,19 @@ def test_lqr_law_on_the_point_mass_follows_its_response(robot, frequency):
     mass = robot.parameters.supported_mass
     simulated = _simulated(robot, law, frequency)
     assert simulated == pytest.approx(abs(suspension_response(law, mass, [frequency])[0]), rel=0.05)
+
+
+def test_hybrid_gains_follow_most_of_the_terrain_with_little_lag(robot):
+    """The figures of ``skyhook``'s doc, from the hand-derived response."""
+    params, mass = SkyhookParameters.hybrid(), robot.parameters.supported_mass
+    law = params.law(mass)
+    assert law.passive_damping / (law.passive_damping + law.sky_damping) == pytest.approx(
+        0.67, abs=0.01
+    )
+    for frequency, gain in ((0.5, 0.79), (1.0, 0.71), (2.0, 0.64), (5.0, 0.46)):
+        assert _hand_skyhook(params, mass, frequency) == pytest.approx(gain, abs=0.006)
+    lag = -np.degrees(np.angle(suspension_response(law, mass, [0.5, 5.0])))
+    assert 15.0 < lag[0] < 25.0 and 45.0 < lag[1] < 55.0
 
 
 def test_skyhook_attenuates_fast_terrain_more_than_the_spring_alone(robot):

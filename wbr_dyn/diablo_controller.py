@@ -4,7 +4,9 @@ Baseline (DIABLO's) = :class:`~wbr_dyn.balance_controller.BalanceController`
 + :class:`~wbr_dyn.head_stabilizer.HeadStabilizer` with the admittance off;
 proposed (the paper's) = the same with the admittance on; ``skyhook`` and
 ``lqr-suspension`` replace the height channel with an active suspension
-(:mod:`~wbr_dyn.suspension`). All use the same balance gains. Observations
+(:mod:`~wbr_dyn.suspension`); ``hybrid-suspension`` is the skyhook's law
+with passive and skyhook damping mixed (:meth:`SkyhookParameters.hybrid`).
+All use the same balance gains. Observations
 and torques are in the URDF's joint order and signs; the controller converts
 to the paper's convention inside.
 """
@@ -28,7 +30,7 @@ from .skyhook import SkyhookParameters
 from .suspension import SuspensionLaw, SuspensionStabilizer
 from .urdf_structure import LEG_SIDES
 
-CONTROLLERS = ("baseline", "admittance", "skyhook", "lqr-suspension")
+CONTROLLERS = ("baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension")
 HEIGHT_CHANNELS = ("paper", "skyhook", "lqr-suspension")
 
 
@@ -91,6 +93,10 @@ class DiabloControllerParameters:
         stabilizer = HeadStabilizerParameters.for_robot(
             robot, admittance_enabled=controller == "admittance"
         )
+        if controller == "hybrid-suspension":  # the skyhook's law with the hybrid gains
+            return cls(
+                stabilizer=stabilizer, skyhook=SkyhookParameters.hybrid(), height_channel="skyhook"
+            )
         channel = controller if controller in HEIGHT_CHANNELS else "paper"
         return cls(stabilizer=stabilizer, height_channel=channel)
 
