@@ -13,6 +13,7 @@ from scipy import linalg, signal
 
 from wbr_dyn import ParameterError
 from wbr_dyn.contact_detection import ContactDetectionParameters
+from wbr_dyn.contact_force_estimator import wheel_reaction_along_leg
 from wbr_dyn.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.lqr_suspension import LqrSuspensionParameters
 from wbr_dyn.quarter_car import (
@@ -84,6 +85,17 @@ def test_hybrid_gains_follow_most_of_the_terrain_with_little_lag(robot):
         assert _hand_skyhook(params, mass, frequency) == pytest.approx(gain, abs=0.006)
     lag = -np.degrees(np.angle(suspension_response(law, mass, [0.5, 5.0])))
     assert 15.0 < lag[0] < 25.0 and 45.0 < lag[1] < 55.0
+
+
+def test_wheel_reaction_along_the_leg_by_hand(robot):
+    """q1 = 0, q2 = pi/2: J^T f = (k tau, k tau) gives f = (0, k tau / L), and along
+    u = (1, -1) / sqrt(2) that is -k tau / (sqrt(2) L)."""
+    leg = robot.planar_leg
+    length = leg.link_length
+    along = wheel_reaction_along_leg(leg, 0.0, math.pi / 2, 2.0, 1.5, 1.5)
+    assert along == pytest.approx(-1.5 * 2.0 / (math.sqrt(2.0) * length), rel=1e-12)
+    assert wheel_reaction_along_leg(leg, 0.0, 0.0, 2.0, 1.0, 1.0) == 0.0  # straight leg
+    assert wheel_reaction_along_leg(leg, 0.0, 1.0, math.nan, 1.0, 1.0) == 0.0
 
 
 def test_skyhook_attenuates_fast_terrain_more_than_the_spring_alone(robot):

@@ -44,6 +44,16 @@ def test_baseline_follows_the_wsdip_model_at_low_frequencies(tmp_path):
         )
 
 
+@pytest.mark.parametrize("controller", ["hybrid-suspension", "lqr-suspension"])
+def test_suspensions_follow_their_model_in_pybullet(tmp_path, controller):
+    """The whole robot against the law's two-mass response: the wheel motor's
+    reaction along the legs taken out (without it: 0.43 and 0.22 at 2 Hz)."""
+    _, text = transmissibility((controller,), (0.5, 2.0), 0.5, 0.02, tmp_path, show_progress=False)
+    for _, frequency, status, measured, model in (line.split() for line in text.splitlines()[2:]):
+        assert status == "completed"
+        assert float(measured) == pytest.approx(float(model), abs=0.06), (frequency, measured)
+
+
 def test_cli_rejects_bad_input(tmp_path):
     runner = CliRunner()
     result = runner.invoke(

@@ -78,6 +78,29 @@ def analytic_wheel_coupling(robot: RobotModel) -> tuple[float, float]:
     return (axis_y, axis_y)
 
 
+def wheel_reaction_along_leg(
+    leg: PlanarLeg, q1: float, q2: float, tau_wheel: float, k1: float, k2: float
+) -> float:
+    """[N] The force along the leg that the wheel motor's reaction adds at the axle.
+
+    By eqs. (6)-(8) the axle feels f = (J^T)^-1 (tau + (k1, k2) tau_wheel):
+    a leg commanding joint torques J^T f_cmd gets f_cmd plus
+    (J^T)^-1 (k1, k2) tau_wheel. This returns that extra force's component
+    along u = OC / |OC| (hip to wheel, positive pushing the wheel down), the
+    part that changes the leg's length force; 0 for a singular or folded leg
+    or a non-finite input.
+    """
+    if not math.isfinite(q1 + q2 + tau_wheel):
+        return 0.0
+    try:
+        f_x, f_z = leg.solve_jacobian_transpose(q1, q2, k1 * tau_wheel, k2 * tau_wheel)
+    except SingularLegError:
+        return 0.0
+    x, z = leg.wheel_position(q1, q2)
+    length = math.hypot(x, z)
+    return (x * f_x + z * f_z) / length if length > 0.0 else 0.0
+
+
 class LegForceEstimator:
     """Eqs. (6)-(9) for one leg, in plain floats."""
 

@@ -17,6 +17,17 @@ controller's stiff gains, or the soft legs let the body roll over. The
 integral is clamped to +/- ``integral_force_limit`` (anti-windup; both in
 :class:`SuspensionSettings`, which the skyhook and the LQR share).
 
+The wheel motor's reaction acts on the shank and adds a force along each
+leg at the axle, (J^T)^-1 (k1, k2) tau_wheel projected on the leg (eq. 6's
+coupling, :func:`~wbr_dyn.contact_force_estimator.wheel_reaction_along_leg`):
+DIABLO's stiff legs shrug it off, a soft suspension's legs do not, and the
+balance loop's wheel torque then drives the head. Each leg takes it out
+(``wheel_reaction_compensation``) from the measured wheel torque and the
+estimator's k1, k2. Measured (``wbr transmissibility``, 0.5 and 2 Hz):
+without it the hybrid's head followed 0.50 and 0.43 of the terrain against
+the model's 0.79 and 0.64, with it 0.81 and 0.64; the LQR's 0.76 and 0.22
+became 0.88 and 0.30 (model 0.84, 0.30).
+
 :mod:`~wbr_dyn.skyhook` picks the gains from a spring frequency and damping
 ratio (Karnopp's skyhook), :mod:`~wbr_dyn.lqr_suspension` from an LQR on the
 two-mass W-SDIP. Until ``start_delay`` (the run's settling) the legs keep
@@ -31,6 +42,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .contact_force_estimator import wheel_reaction_along_leg
 from .head_stabilizer import (
     HeadStabilizerCommand,
     HeadStabilizerObservation,
@@ -49,6 +61,9 @@ class SuspensionSettings:
 
     integral_force_limit: float = 120.0  # [N] both legs, anti-windup
     velocity_time_constant: float = 2.0  # [s] tau of the head velocity filter
+    # Take out the force along each leg that the wheel motor's reaction adds
+    # (eq. 6's coupling, with the estimator's k1, k2): a soft leg feels it
+    wheel_reaction_compensation: bool = True
 
     def __post_init__(self) -> None:
         require_nonnegative("integral_force_limit", self.integral_force_limit)
@@ -136,6 +151,11 @@ class SuspensionStabilizer:
             leg, law.settings.velocity_time_constant, height.gravity
         )
         self._hanging_force = paper.hanging_force  # [N] per leg, in the air
+        self._coupling = (
+            (paper.estimator.k1, paper.estimator.k2)
+            if law.settings.wheel_reaction_compensation
+            else None
+        )
         self.reset()
 
     @property
@@ -185,11 +205,16 @@ class SuspensionStabilizer:
             self._integral = min(max(self._integral + gain * common_error * dt, -limit), limit)
         hanging = self._hanging_force if observation.airborne else 0.0
         torques = []
+        coupling = self._coupling
         for i, sensors in enumerate(observation.legs):
             error, rate = sensed[i]
             differential = self._stiffness_difference * (
                 error - common_error
             ) - self._damping_difference * (rate - common_rate)
+            if coupling is not None:
+                differential -= wheel_reaction_along_leg(
+                    self.leg, sensors.hip_angle, sensors.knee_angle, sensors.wheel_torque, *coupling
+                )
             torques.append(
                 self._legs[i].step(
                     sensors.hip_angle,
