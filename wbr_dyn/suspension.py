@@ -21,12 +21,15 @@ The wheel motor's reaction acts on the shank and adds a force along each
 leg at the axle, (J^T)^-1 (k1, k2) tau_wheel projected on the leg (eq. 6's
 coupling, :func:`~wbr_dyn.contact_force_estimator.wheel_reaction_along_leg`):
 DIABLO's stiff legs shrug it off, a soft suspension's legs do not, and the
-balance loop's wheel torque then drives the head. Each leg takes it out
-(``wheel_reaction_compensation``) from the measured wheel torque and the
-estimator's k1, k2. Measured (``wbr transmissibility``, 0.5 and 2 Hz):
-without it the hybrid's head followed 0.50 and 0.43 of the terrain against
-the model's 0.79 and 0.64, with it 0.81 and 0.64; the LQR's 0.76 and 0.22
-became 0.88 and 0.30 (model 0.84, 0.30).
+balance loop's wheel torque then drives the head. The legs take out its
+common mode (``wheel_reaction_compensation``), from the measured wheel
+torques and the estimator's k1, k2; the difference (yaw's opposite wheel
+torques) meets the stiff roll gains. (Taken out leg by leg, it let the
+hybrid suspension fall at the curb under one wheel: the stalled wheel's
+torque, compensated on one leg, drove that leg to its joint limit.)
+Measured (``wbr transmissibility``, 0.5 and 2 Hz): without it the
+hybrid's head followed 0.50 and 0.43 of the terrain against the model's
+0.79 and 0.64; the LQR's 0.76 and 0.22 against 0.84 and 0.30.
 
 :mod:`~wbr_dyn.skyhook` picks the gains from a spring frequency and damping
 ratio (Karnopp's skyhook), :mod:`~wbr_dyn.lqr_suspension` from an LQR on the
@@ -205,16 +208,21 @@ class SuspensionStabilizer:
             self._integral = min(max(self._integral + gain * common_error * dt, -limit), limit)
         hanging = self._hanging_force if observation.airborne else 0.0
         torques = []
-        coupling = self._coupling
+        reaction = 0.0  # [N] per leg, the common mode of the wheels' reaction
+        if self._coupling is not None:
+            reaction = 0.5 * sum(
+                wheel_reaction_along_leg(
+                    self.leg, s.hip_angle, s.knee_angle, s.wheel_torque, *self._coupling
+                )
+                for s in observation.legs
+            )
         for i, sensors in enumerate(observation.legs):
             error, rate = sensed[i]
-            differential = self._stiffness_difference * (
-                error - common_error
-            ) - self._damping_difference * (rate - common_rate)
-            if coupling is not None:
-                differential -= wheel_reaction_along_leg(
-                    self.leg, sensors.hip_angle, sensors.knee_angle, sensors.wheel_torque, *coupling
-                )
+            differential = (
+                self._stiffness_difference * (error - common_error)
+                - self._damping_difference * (rate - common_rate)
+                - reaction
+            )
             torques.append(
                 self._legs[i].step(
                     sensors.hip_angle,
