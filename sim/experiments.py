@@ -7,7 +7,7 @@ quantities: eq. (9)'s m as a fraction of the mass the legs carry, the wheel
 coupling k1 = k2 = 0, contact detection that never leaves the ground
 (bands of 1000 m/s^2), to see what Table I's gating costs, the
 force-based detector instead of Table I. The suspensions beyond the paper
-(``SUSPENSIONS``) run on the same terrains.
+(the rest of ``CONTROLLERS``) run on the same terrains.
 """
 
 import os
@@ -17,13 +17,13 @@ from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
+from wbr_dyn.diablo_controller import CONTROLLERS
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain import Terrain
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
-SUSPENSIONS = ("skyhook", "lqr-suspension", "hybrid-suspension")  # beyond the paper
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
 
 
@@ -43,25 +43,16 @@ class Experiment:
         return f"{name}/{self.controller}{suffix}"
 
 
-def paper_experiments(
-    overrides: dict[str, object] | None = None, terrains: tuple[str, ...] = PAPER_TERRAINS
+def controller_experiments(
+    overrides: dict[str, object] | None = None,
+    terrains: tuple[str, ...] = PAPER_TERRAINS,
+    controllers: tuple[str, ...] = CONTROLLERS,
 ) -> list[Experiment]:
-    """Baseline and admittance on each terrain."""
+    """Each controller on each terrain (by default every controller on the paper's)."""
     return [
         Experiment(terrain, controller, dict(overrides or {}))
         for terrain in terrains
-        for controller in ("baseline", "admittance")
-    ]
-
-
-def suspension_experiments(
-    overrides: dict[str, object] | None = None, terrains: tuple[str, ...] = PAPER_TERRAINS
-) -> list[Experiment]:
-    """Each of ``SUSPENSIONS`` on each terrain."""
-    return [
-        Experiment(terrain, controller, dict(overrides or {}))
-        for terrain in terrains
-        for controller in SUSPENSIONS
+        for controller in controllers
     ]
 
 

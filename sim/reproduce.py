@@ -8,11 +8,9 @@ from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.robot_model import load_robot_model
 
 from .experiments import (
-    SUSPENSIONS,
-    Experiment,
-    paper_experiments,
+    PAPER_TERRAINS,
+    controller_experiments,
     run_experiments,
-    suspension_experiments,
     sweep_experiments,
 )
 from .scenario import prepare_run
@@ -28,11 +26,10 @@ def reproduce(
 ) -> tuple[Path, str]:
     """Experiments 1-3 for every controller (and the sweep); the report in ``out``."""
     start = time.perf_counter()
-    selected = terrains or ("slope", "rugged", "sine")
+    selected = terrains or PAPER_TERRAINS
     for terrain in selected:
         prepare_run(terrain, "admittance", overrides)  # bad input fails before any run
-    experiments = paper_experiments(overrides, selected)
-    experiments += suspension_experiments(overrides, selected)
+    experiments = controller_experiments(overrides, selected)
     if sweep:
         experiments += sweep_experiments(overrides, selected)
     logs = run_experiments(experiments, workers, show_progress)
@@ -50,10 +47,7 @@ def compare(
     """Every controller on one terrain (a name or a user's file)."""
     start = time.perf_counter()
     prepare_run(terrain, "admittance", overrides)
-    experiments = [
-        Experiment(terrain, c, dict(overrides or {}))
-        for c in ("baseline", "admittance", *SUSPENSIONS)
-    ]
+    experiments = controller_experiments(overrides, (terrain,))
     logs = run_experiments(experiments, workers, show_progress)
     renamed = {f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}": log for key, log in logs.items()}
     robot = load_robot_model(default_urdf_path())
