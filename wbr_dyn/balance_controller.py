@@ -37,7 +37,6 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .exceptions import ParameterError
 from .planar_leg import PlanarLeg
 from .robot_model import RobotModel
 from .static_stance import balanced_stance
@@ -187,8 +186,7 @@ class BalanceController:
 
     def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
         """One control period of ``dt`` [s]."""
-        if not dt > 0.0:
-            raise ParameterError(f"dt must be > 0 s, got {dt!r}")
+        require_positive("dt", dt)
         x, y, z, w = sensed.orientation
         r00 = 1.0 - 2.0 * (y * y + z * z)
         r10 = 2.0 * (x * y + z * w)

@@ -64,8 +64,8 @@ class SuspensionSettings:
 
     integral_force_limit: float = 120.0  # [N] both legs, anti-windup
     velocity_time_constant: float = 2.0  # [s] tau of the head velocity filter
-    # Take out the force along each leg that the wheel motor's reaction adds
-    # (eq. 6's coupling, with the estimator's k1, k2): a soft leg feels it
+    # Take out the common mode of the force along the legs that the wheel
+    # motors' reaction adds (eq. 6's coupling, the estimator's k1, k2)
     wheel_reaction_compensation: bool = True
 
     def __post_init__(self) -> None:
@@ -218,11 +218,9 @@ class SuspensionStabilizer:
             )
         for i, sensors in enumerate(observation.legs):
             error, rate = sensed[i]
-            differential = (
-                self._stiffness_difference * (error - common_error)
-                - self._damping_difference * (rate - common_rate)
-                - reaction
-            )
+            differential = self._stiffness_difference * (
+                error - common_error
+            ) - self._damping_difference * (rate - common_rate)
             torques.append(
                 self._legs[i].step(
                     sensors.hip_angle,
@@ -232,7 +230,7 @@ class SuspensionStabilizer:
                     references[i],
                     0.0,
                     0.0,
-                    sky_force + self._integral + differential + hanging,
+                    sky_force + self._integral + differential + hanging - reaction,
                 )
             )
         left, right = (sensing.estimator for sensing in self._sensing)
