@@ -14,9 +14,8 @@ Settings for clean wheel contact, and why:
 - A terrain that varies only along x (every paper terrain) is built from
   boxes (``ground_shape = "boxes"``): its profile sampled every
   ``heightfield_spacing``, samples merged into straight pieces while none is
-  more than ``box_tolerance`` off (collinear samples always merge, a kink
-  deeper than the tolerance is always a corner), one box per piece with its
-  top face on the piece. Their union is the polyline exactly (the end face
+  more than ``box_tolerance`` off (collinear samples always merge), one box
+  per piece with its top face on the piece. Their union is the polyline exactly (the end face
   of one box lies inside its neighbour at every kink, so no edge sticks
   out) and a sphere against a box is an analytic test. On a heightfield
   each wheel keeps a full four-point contact manifold (two of the points a
@@ -74,9 +73,10 @@ class World:
     def friction_sign(self) -> float:
         """+1 or -1: the sign that makes getContactPoints' friction forces act on the robot.
 
-        PyBullet reports the friction of a contact with a compound shape (our
-        box ground) with the opposite sign to a plane's or a heightfield's,
-        for either wheel shape, whichever body is asked first. Measured by
+        PyBullet reports the friction of a contact with our box ground (bodies
+        of compound box shapes) with the opposite sign to a plane's or a
+        heightfield's, for either wheel shape, whichever body is asked first
+        (we have not traced which part of Bullet does it). Measured by
         the robot's momentum balance over a drive on the slope (sum of
         contact forces = dp/dt + m g): as reported, boxes give a mean force
         of (-5.9, 0, 206.9) N against (1.4, 0, 208.8) N needed; with the sign
@@ -174,8 +174,9 @@ def profile_pieces(
 
     Greedy: each piece runs from its first sample as far as every sample in
     between stays within ``tolerance`` of the chord (vertically), plus 1e-9 m
-    of rounding, so collinear samples always merge and a kink deeper than the
-    tolerance is always a corner.
+    of rounding. Every sample is within the tolerance of the pieces, and
+    collinear samples always merge, so a polyline's own knots are kept
+    exactly at zero tolerance.
     """
     limit = tolerance + 1e-9
     keep = [0]
