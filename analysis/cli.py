@@ -6,12 +6,12 @@ from pathlib import Path
 import click
 import numpy as np
 
-from wbr_dyn.head_stabilizer import HeadStabilizerParameters
-from wbr_dyn.leg_validation import LegValidationTolerances, validate_planar_leg
-from wbr_dyn.robot_model import load_robot_model
+from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.model.leg_validation import LegValidationTolerances, validate_planar_leg
+from wbr_dyn.model.robot_model import load_robot_model
+from wbr_dyn.model.static_stance import compare_static_estimates
+from wbr_dyn.model.wsdip import WsdipModel
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.static_stance import compare_static_estimates
-from wbr_dyn.wsdip import WsdipModel
 
 from .replay import ReplayOptions, serve, write_html
 from .tables import table
@@ -27,11 +27,10 @@ URDF_OPTION = click.option(
 )
 
 
-def out_option(default: Path, help_text: str) -> object:
-    """An ``--out PATH`` option."""
-    return click.option(
-        "--out", type=click.Path(path_type=Path), default=default, show_default=True, help=help_text
-    )
+def out_option(default: Path, help_text: str, folder: bool = False) -> object:
+    """An ``--out PATH`` option: a file, or a ``folder`` (an existing file is refused)."""
+    kind = click.Path(path_type=Path, file_okay=not folder, dir_okay=folder)
+    return click.option("--out", type=kind, default=default, show_default=True, help=help_text)
 
 
 @click.command()

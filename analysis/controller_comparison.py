@@ -13,7 +13,7 @@ import numpy as np
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain.kinds import Terrain
 
 from .causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_bounds
 from .figures import plot_controllers
@@ -217,7 +217,7 @@ def suspension_section(
     lines = [
         "## Beyond the paper: active suspensions",
         "",
-        "`skyhook`, `lqr-suspension` and `hybrid-suspension` (see `wbr_dyn/suspension.py`) replace the "
+        "`skyhook`, `lqr-suspension` and `hybrid-suspension` (see `wbr_dyn/control/suspension.py`) replace the "
         "height channel; the same sensors, balance controller and torque limits, no knowledge of the "
         "terrain. `hybrid-suspension`'s gains were chosen on the ideal model against these three terrains "
         "(`SkyhookParameters.hybrid`): fitted to them. A column per controller, the improvement over the "

@@ -6,7 +6,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain.kinds import Terrain
 
 from .metrics import measured_window
 from .references import (

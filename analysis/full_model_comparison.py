@@ -6,7 +6,7 @@ Signals, per wheel and sample, all vertical (world z) components in [N]:
   recomputed from the logged (true) joint angles and applied torques, with
   given k1, k2 (linear in them: ``estimate_terms``);
 - ``pinocchio``: the contact force that full rigid-body dynamics demands
-  (``wbr_dyn.full_model_forces``), with accelerations from the logged
+  (``wbr_dyn.model.full_model_forces``), with accelerations from the logged
   velocities: a zero-phase low-pass (``ACCELERATION_CUTOFF``) then central
   differences;
 - ``pybullet``: PyBullet's ground-on-wheel force (normal plus friction),
@@ -23,11 +23,11 @@ import numpy as np
 import pinocchio as pin
 from scipy import signal
 
-from wbr_dyn.full_model_forces import ContactForceSolver
-from wbr_dyn.robot_model import RobotModel
+from wbr_dyn.model.full_model_forces import ContactForceSolver
+from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.model.urdf_structure import LEG_SIDES
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import Terrain
-from wbr_dyn.urdf_structure import LEG_SIDES
+from wbr_dyn.terrain.kinds import Terrain
 
 from .references import wheel_contact
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain.kinds import Terrain
 
 from .references import PRIMARY_REFERENCE, axle_position, head_reference
 

@@ -32,7 +32,7 @@ from scipy import signal
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain.kinds import Terrain
 
 REFERENCES = ("lowpass", "world", "terrain")
 PRIMARY_REFERENCE = "lowpass"

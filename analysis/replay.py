@@ -24,10 +24,10 @@ import pinocchio as pin
 from meshcat.animation import Animation
 
 from wbr_dyn.exceptions import ParameterError, RunLogError
-from wbr_dyn.robot_model import RobotModel
+from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import Terrain
-from wbr_dyn.terrain_file import terrain_from_record
+from wbr_dyn.terrain.files import terrain_from_record
+from wbr_dyn.terrain.kinds import Terrain
 
 from .full_model_comparison import configurations
 

@@ -7,17 +7,18 @@ explanation); the only fixed numbers are the paper's own, in
 
 import csv
 import dataclasses
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.exceptions import RunLogError
-from wbr_dyn.head_stabilizer import HeadStabilizerParameters
-from wbr_dyn.robot_model import RobotModel
+from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.model.wsdip import WsdipModel
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain_file import terrain_from_record
-from wbr_dyn.wsdip import WsdipModel
+from wbr_dyn.terrain.files import terrain_from_record
 
 from .controller_comparison import suspension_section
 from .figures import plot_experiment, plot_terrain_path
@@ -303,7 +304,7 @@ def write_report(
     logs: dict[str, RunLog],
     robot: RobotModel,
     out: Path,
-    wall_time: float | None = None,
+    started: float | None = None,
 ) -> tuple[Path, str]:
     """Write ``report.md``, ``metrics.csv``, figures and logs to ``out``.
 
@@ -337,7 +338,11 @@ def write_report(
         f"Robot: `{robot.urdf_path.name}`, {params.total_mass:.2f} kg. Speed {speed:g} m/s, constant desired leg length "
         f"{first.metadata['parameters']['scenario']['leg_length']:g} m. PyBullet at 1 kHz, sensor noise seed "
         f"{first.metadata['seed']}."
-        + (f" Wall time of the whole job: {wall_time:.1f} s." if wall_time else ""),
+        + (
+            f" Wall time of the whole job: {time.perf_counter() - started:.1f} s."
+            if started
+            else ""
+        ),
         "",
         f"**Primary reference: `{PRIMARY_REFERENCE}`** - the head of a rigid robot rolling over the terrain (the wheel's "
         f"envelope), low-passed at {DEFAULT_CUTOFF:g} Hz with zero phase: the head should follow slow terrain and reject "

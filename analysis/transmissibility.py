@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import SineTerrain
+from wbr_dyn.terrain.kinds import SineTerrain
 
 from .figures import COLOURS, save_figure
 from .references import axle_position, wheel_envelope

@@ -2,9 +2,9 @@
 
 from tabulate import tabulate
 
-from wbr_dyn.leg_validation import LegValidationResult, LegValidationTolerances
-from wbr_dyn.robot_model import RobotModel
-from wbr_dyn.static_stance import StaticForceComparison
+from wbr_dyn.model.leg_validation import LegValidationResult, LegValidationTolerances
+from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.model.static_stance import StaticForceComparison
 
 
 def model_summary(robot: RobotModel) -> str:

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from wbr_dyn.wsdip import WsdipModel
+from wbr_dyn.model.wsdip import WsdipModel
 
 from .figures import save_figure
 

@@ -53,6 +53,7 @@ def _api_floor(simulation: Simulation) -> float:
 
 
 TERRAINS = ("flat", "slope", "rugged", "sine")
+CONTROLLER = "admittance"  # the full stack: estimator, detector, admittance, balance
 PASSES = 3  # timed full runs per terrain
 
 
@@ -68,9 +69,9 @@ def _timed(function: Callable, totals: dict[str, float], key: str) -> Callable:
 
 def _breakdown(name: str, overrides: dict[str, object]) -> dict[str, float]:
     """[us per step] of the controller, the sensors, the rest and the API floor."""
-    robot, terrain, params = prepare_run(name, "admittance", overrides)
+    robot, terrain, params = prepare_run(name, CONTROLLER, overrides)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
-    simulation = Simulation(robot, terrain, params)
+    simulation = Simulation(robot, terrain, params, CONTROLLER)
     totals = {"controller": 0.0, "sensors": 0.0}
     simulation.controller.step = _timed(simulation.controller.step, totals, "controller")
     simulation.sensors.read = _timed(simulation.sensors.read, totals, "sensors")
@@ -98,9 +99,9 @@ def _breakdown(name: str, overrides: dict[str, object]) -> dict[str, float]:
 
 def _timed_pass(name: str, overrides: dict[str, object]) -> dict[str, object]:
     """One full run, timed around each step, with the physics inside it."""
-    robot, terrain, params = prepare_run(name, "admittance", overrides)
+    robot, terrain, params = prepare_run(name, CONTROLLER, overrides)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
-    simulation = Simulation(robot, terrain, params)
+    simulation = Simulation(robot, terrain, params, CONTROLLER)
     start = time.perf_counter()
     for _ in range(steps):
         simulation.step()

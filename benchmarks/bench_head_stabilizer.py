@@ -9,13 +9,12 @@ import statistics
 import time
 
 from wbr_dyn import load_robot_model
-from wbr_dyn.head_stabilizer import (
+from wbr_dyn.control.head_stabilizer import (
     HeadStabilizer,
     HeadStabilizerObservation,
     HeadStabilizerParameters,
-    ImuReading,
-    LegSensors,
 )
+from wbr_dyn.estimation.readings import ImuReading, LegSensors
 
 STEPS = 50_000
 DT = 0.001

@@ -7,7 +7,8 @@ from tqdm import tqdm
 
 from analysis.cli import out_option, replay, validate, wsdip
 from analysis.run_summary import summarize
-from wbr_dyn.diablo_controller import CONTROLLERS
+from analysis.tables import table
+from wbr_dyn.control.registry import controller_names, controller_spec, load_plugin
 from wbr_dyn.exceptions import WbrDynError
 from wbr_dyn.overrides import load_config, parse_assignments
 
@@ -35,8 +36,19 @@ class WbrGroup(click.Group):
 
 @click.group(cls=WbrGroup)
 @click.version_option(package_name="wbr-dyn")
-def main() -> None:
+@click.option(
+    "--plugin",
+    "plugins",
+    multiple=True,
+    envvar="WBR_PLUGINS",
+    metavar="FILE.py|MODULE",
+    help="Import a Python file or module that registers controllers (repeatable; "
+    "also from $WBR_PLUGINS, separated by spaces).",
+)
+def main(plugins: tuple[str, ...]) -> None:
     """wbr-dyn: head stabilization for wheeled bipedal robots."""
+    for plugin in plugins:
+        load_plugin(plugin)
 
 
 main.add_command(validate)
@@ -48,6 +60,20 @@ def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[s
     overrides: dict[str, object] = load_config(config_path) if config_path else {}
     overrides.update(parse_assignments(list(assignments)))
     return overrides
+
+
+def _controllers(text: str | None) -> tuple[str, ...] | None:
+    """Comma-separated controller names, each checked against the registry."""
+    if text is None:
+        return None
+    names = tuple(name.strip() for name in text.split(",") if name.strip())
+    if not names:
+        raise BadInputError(
+            f"no controller named in {text!r}; allowed: {', '.join(controller_names())}"
+        )
+    for name in names:
+        controller_spec(name)  # an unknown name: a ParameterError listing the allowed ones
+    return names
 
 
 _CONFIG = click.option(
@@ -67,6 +93,21 @@ _SET = click.option(
 _WORKERS = click.option(
     "--workers", type=click.IntRange(min=1), default=None, help="Parallel runs (default: cores)."
 )
+_CONTROLLERS = click.option(
+    "--controllers",
+    "controller_list",
+    default=None,
+    metavar="NAME,...",
+    help="Controllers to run, comma-separated (default: every registered one; "
+    "`wbr controllers` lists them).",
+)
+
+
+@main.command("controllers")
+def controllers_command() -> None:
+    """List the registered controllers (shipped, installed and plugins)."""
+    rows = [(name, controller_spec(name).description) for name in controller_names()]
+    click.echo(table(rows, ("controller", "what it is"), "simple"))
 
 
 @main.command("run")
@@ -76,11 +117,16 @@ _WORKERS = click.option(
     show_default=True,
     help="flat, slope, rugged, sine, step, or a .toml / .csv terrain file.",
 )
-@click.option("--controller", type=click.Choice(CONTROLLERS), default="baseline", show_default=True)
+@click.option(
+    "--controller",
+    default="baseline",
+    show_default=True,
+    help="A registered controller (`wbr controllers` lists them).",
+)
 @click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
 @click.option("--duration", type=float, default=None, help="[s]; default: until past the terrain.")
-@click.option("--seed", type=int, default=None, help="Sensor-noise seed (default 0).")
-@out_option(Path("run.npz"), "Where to save the run log.")
+@click.option("--seed", type=int, default=None, help="Sensor-noise seed, >= 0 (default 0).")
+@out_option(Path("run.npz"), "Where to save the run log (.npz).")
 @_CONFIG
 @_SET
 @click.option(
@@ -103,6 +149,8 @@ def run_command(
     gui: bool,
 ) -> None:
     """Run one closed-loop scenario in PyBullet and save its log."""
+    if out.suffix != ".npz":
+        raise BadInputError(f"--out must name a .npz file (a run log), got {str(out)!r}")
     overrides: dict[str, object] = {}
     chosen: object = terrain
     if scenario_name is not None:
@@ -139,24 +187,32 @@ def run_command(
 
 
 @main.command("reproduce")
-@out_option(Path("results"), "Report folder.")
+@out_option(Path("results"), "Report folder.", folder=True)
 @click.option(
     "--sweep/--no-sweep", default=True, show_default=True, help="Also sweep m and k1, k2."
 )
+@_CONTROLLERS
 @_WORKERS
 @_CONFIG
 @_SET
 def reproduce_command(
     out: Path,
     sweep: bool,
+    controller_list: str | None,
     workers: int | None,
     config_path: Path | None,
     assignments: tuple[str, ...],
 ) -> None:
-    """Experiments 1-3 (slope, rugged, sine at 0.5 m/s), baseline and admittance."""
+    """Experiments 1-3 (slope, rugged, sine at 0.5 m/s) for every controller, the report."""
     from .reproduce import reproduce
 
-    report, console = reproduce(out, _overrides(config_path, assignments), workers, sweep)
+    report, console = reproduce(
+        out,
+        _overrides(config_path, assignments),
+        workers,
+        sweep,
+        controllers=_controllers(controller_list),
+    )
     click.echo(console)
     click.echo(f"report: {report}")
 
@@ -166,7 +222,8 @@ def reproduce_command(
     "--terrain", required=True, help="slope, rugged, sine, step, flat, or a terrain file."
 )
 @click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
-@out_option(Path("results/compare"), "Report folder.")
+@out_option(Path("results/compare"), "Report folder.", folder=True)
+@_CONTROLLERS
 @_WORKERS
 @_CONFIG
 @_SET
@@ -174,17 +231,20 @@ def compare_command(
     terrain: str,
     speed: float | None,
     out: Path,
+    controller_list: str | None,
     workers: int | None,
     config_path: Path | None,
     assignments: tuple[str, ...],
 ) -> None:
-    """Baseline against admittance on one terrain, with the report."""
+    """Every controller on one terrain, with the report."""
     from .reproduce import compare
 
     overrides = _overrides(config_path, assignments)
     if speed is not None:
         overrides["scenario.speed"] = speed
-    report, console = compare(terrain, out, overrides, workers)
+    report, console = compare(
+        terrain, out, overrides, workers, controllers=_controllers(controller_list)
+    )
     click.echo(console)
     click.echo(f"report: {report}")
 
@@ -208,10 +268,10 @@ def compare_command(
 @out_option(Path("k_gains.toml"), "Where to write the fitted gains (a --config file).")
 @click.option(
     "--report",
-    type=click.Path(path_type=Path),
+    type=click.Path(path_type=Path, file_okay=False),
     default=Path("results/k_tuning"),
     show_default=True,
-    help="Folder for the figures.",
+    help="Folder for the figures and the fit's summary (k_fit.json).",
 )
 @_WORKERS
 def tune_k_command(
@@ -238,7 +298,7 @@ def _floats(text: str) -> tuple[float, ...]:
 
 
 @main.command("transmissibility")
-@click.option("--controllers", default=",".join(CONTROLLERS), show_default=True)
+@_CONTROLLERS
 @click.option("--frequencies", default="0.5,1,2,3,5", show_default=True, help="[Hz]")
 @click.option("--speed", type=float, default=0.5, show_default=True, help="[m/s]")
 @click.option(
@@ -248,10 +308,10 @@ def _floats(text: str) -> tuple[float, ...]:
     show_default=True,
     help="Peak to peak [m]; capped so the peak slope stays below 0.2.",
 )
-@out_option(Path("results/transmissibility"), "Folder for the plot.")
+@out_option(Path("results/transmissibility"), "Folder for the plot and the table.", folder=True)
 @_WORKERS
 def transmissibility_command(
-    controllers: str,
+    controller_list: str | None,
     frequencies: str,
     speed: float,
     amplitude: float,
@@ -261,10 +321,7 @@ def transmissibility_command(
     """Head/terrain amplitude per frequency for each controller, over the models' prediction."""
     from .transmissibility import transmissibility
 
-    names = tuple(name.strip() for name in controllers.split(",") if name.strip())
-    unknown = [name for name in names if name not in CONTROLLERS]
-    if unknown or not names:
-        raise BadInputError(f"unknown controllers {unknown}; allowed: {', '.join(CONTROLLERS)}")
+    names = _controllers(controller_list) or controller_names()
     for name in names:
         prepare_run("flat", name, {"scenario.speed": speed})
     if not amplitude > 0.0:
@@ -276,14 +333,18 @@ def transmissibility_command(
 
 @main.command("faults")
 @click.option(
-    "--controller", type=click.Choice(CONTROLLERS), default="admittance", show_default=True
+    "--controller",
+    default="admittance",
+    show_default=True,
+    help="A registered controller (`wbr controllers` lists them).",
 )
-@out_option(Path("results/faults"), "Report folder.")
+@out_option(Path("results/faults"), "Report folder.", folder=True)
 @_WORKERS
 def faults_command(controller: str, out: Path, workers: int | None) -> None:
     """Run the fault catalogue with both contact detectors; survival and detection."""
     from .faults import faults
 
-    report, table = faults(controller, out, workers)
-    click.echo(table)
+    controller_spec(controller)
+    report, table_text = faults(controller, out, workers)
+    click.echo(table_text)
     click.echo(f"report: {report}")

@@ -6,8 +6,8 @@ admittance. The sweep adds the admittance with other values of the open
 quantities: eq. (9)'s m as a fraction of the mass the legs carry, the wheel
 coupling k1 = k2 = 0, contact detection that never leaves the ground
 (bands of 1000 m/s^2), to see what Table I's gating costs, the
-force-based detector instead of Table I. The suspensions beyond the paper
-(the rest of ``CONTROLLERS``) run on the same terrains.
+force-based detector instead of Table I. Every other registered controller
+(the suspensions beyond the paper, and a user's) runs on the same terrains.
 """
 
 import os
@@ -17,11 +17,11 @@ from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
-from wbr_dyn.diablo_controller import CONTROLLERS
+from wbr_dyn.control.registry import controller_names, load_plugin, loaded_plugins
+from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.paths import default_urdf_path
-from wbr_dyn.robot_model import load_robot_model
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain.kinds import Terrain
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
@@ -46,9 +46,10 @@ class Experiment:
 def controller_experiments(
     overrides: dict[str, object] | None = None,
     terrains: tuple[str, ...] = PAPER_TERRAINS,
-    controllers: tuple[str, ...] = CONTROLLERS,
+    controllers: tuple[str, ...] | None = None,
 ) -> list[Experiment]:
-    """Each controller on each terrain (by default every controller on the paper's)."""
+    """Each controller (default: every registered one) on each terrain."""
+    controllers = controllers or controller_names()
     return [
         Experiment(terrain, controller, dict(overrides or {}))
         for terrain in terrains
@@ -88,6 +89,12 @@ def _run_one(experiment: Experiment) -> tuple[str, RunLog]:
     return experiment.key, run(experiment.terrain, experiment.controller, experiment.overrides)
 
 
+def _load_plugins(plugins: tuple[str, ...]) -> None:
+    """In a worker process: register the controllers the parent's plugins register."""
+    for plugin in plugins:
+        load_plugin(plugin)
+
+
 def run_experiments(
     experiments: list[Experiment],
     workers: int | None = None,
@@ -104,7 +111,9 @@ def run_experiments(
                 logs[key] = log
                 bar.update()
         else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
+            with ProcessPoolExecutor(
+                max_workers=workers, initializer=_load_plugins, initargs=(loaded_plugins(),)
+            ) as pool:
                 futures = [pool.submit(runner, experiment) for experiment in experiments]
                 for future in as_completed(futures):
                     key, log = future.result()

@@ -9,9 +9,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.paths import default_urdf_path
-from wbr_dyn.robot_model import load_robot_model
-from wbr_dyn.terrain import GridTerrain, StepTerrain, Terrain
+from wbr_dyn.terrain.kinds import GridTerrain, StepTerrain, Terrain
 
 STAND = {"scenario.speed": 0.0}
 

@@ -12,8 +12,8 @@ import numpy as np
 from analysis.contact_metrics import contact_metrics
 from analysis.fault_figures import plot_fault_run
 from analysis.tables import table
+from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.paths import default_urdf_path
-from wbr_dyn.robot_model import load_robot_model
 
 from .experiments import PAPER_TERRAINS, Experiment, run_experiments
 from .fault_scenarios import FaultScenario, fault_scenarios

@@ -1,15 +1,26 @@
 """Closed-loop runs: a scenario in, a :class:`~wbr_dyn.run_log.RunLog` out.
 
 A run: the robot starts in its balanced stance at x = 0 (Pinocchio's static
-solution), stands for ``settle_time`` while the contacts settle (the
-admittance waits: F_z is large until then), stands ``hold_time`` more with
-the admittance on (so its static adjustment is done before the head height
-is taken as a reference), then the speed command ramps up smoothly (a half
-cosine, peak acceleration ``acceleration``) and holds until the robot is
-``run_out`` past the end of the terrain. It ends early as ``fell`` (pitch
-past ``max_pitch``, or a corner of the body box below the terrain, checked
-every ``FALL_CHECK_PERIOD`` steps) or ``diverged`` (a non-finite state); the
-log is kept either way. Runs are deterministic for a seed.
+solution), stands for ``stand_time`` (the shipped stabilizers switch on
+after their ``start_delay``, so their static adjustment is done before the
+head height is taken as a reference), then the speed command ramps up
+smoothly (a half cosine, peak acceleration ``acceleration``) and holds
+until the robot should be ``run_out`` past the end of the terrain.
+
+Its status: ``completed`` when it ran its whole duration and, if it drove,
+its wheel axle passed the terrain's end; ``stopped-short`` when it drove
+but the axle never got there (too slow, too short a duration, or terrain
+the wheels cannot climb); ``fell`` (pitch past ``max_pitch``, or a corner
+of the body box below the terrain, checked every ``FALL_CHECK_PERIOD``
+steps) or ``diverged`` (a non-finite state) end it early; ``interrupted``
+by Ctrl-C. The log is kept whatever the status. Runs are deterministic for
+a seed.
+
+The log's channels: the simulator's truth (``TRUTH``, the ground-truth side
+that never reaches the controller), then the channels the controller
+declares (its ``log_channels``), then those derived after the run
+(``DERIVED``). The rows are kept in one flat float64 buffer, whose size a
+run cannot exceed (``log.max_bytes``, checked before the first step).
 """
 
 import dataclasses
@@ -17,6 +28,7 @@ import math
 import platform
 import subprocess
 import time
+from array import array
 from collections.abc import Callable
 from importlib import metadata as package_metadata
 from pathlib import Path
@@ -25,11 +37,12 @@ import numpy as np
 import pinocchio as pin
 import pybullet as p
 
-from wbr_dyn.diablo_controller import DiabloController
-from wbr_dyn.robot_model import RobotModel
+from wbr_dyn.control.registry import make_controller
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.model.static_stance import balanced_stance
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.static_stance import balanced_stance
-from wbr_dyn.terrain import Terrain
+from wbr_dyn.terrain.kinds import Terrain
 
 from .scenario import RunParameters, ScenarioParameters, prepare_run
 from .sensors import Sensors
@@ -38,47 +51,64 @@ from .world import World, create_world
 # The body box is checked against the terrain every this many steps [-].
 FALL_CHECK_PERIOD = 10
 
-# Channels recorded at every step, with their width (1 = a plain series),
-# in the order of a row of ``Simulation.step``.
-RECORDED = {
-    "time": 1,
-    "speed_command": 1,
+# The simulator's truth, recorded at every step, with its width (1 = a plain
+# series; "joints" = one column per actuated joint), in the order of a row.
+TRUTH = {
+    "time": 1,  # [s]
+    "speed_command": 1,  # [m/s] the operator's
     "head_position": 3,  # world, body frame origin [m]
     "head_velocity": 3,  # world [m/s]
     "head_orientation": 4,  # (x, y, z, w)
     "head_angular_velocity": 3,  # world [rad/s]
     "pitch": 1,  # [rad] about +y
-    "lean": 1,  # [rad] the WIP's theta, as the controller estimates it
-    "speed": 1,  # [m/s] wheel odometry
-    "leg_length_command": 2,  # [m] nominal + roll offset, per leg
-    "leg_length_reference": 2,  # [m] given to the height controller (admittance-adjusted)
-    "contact_force_estimate": 2,  # F_z of eq. (9) [N]
-    "support_force_estimate": 2,  # ground support through the leg [N]
     "contact_force_true": 2,  # PyBullet's wheel-ground normal force [N]
-    "contact_estimated": 2,  # 1 on the ground, as detected
     "contact_true": 2,  # 1 when PyBullet reports wheel-ground contact
-    "joint_positions": 6,  # URDF order and signs, true
-    "joint_velocities": 6,
-    "joint_torques": 6,  # applied [N m]
+    "joint_positions": "joints",  # [rad] model order and signs, true
+    "joint_velocities": "joints",  # [rad/s]
+    "joint_torques": "joints",  # applied [N m]
     "wheel_position": 6,  # world position of each wheel centre (left xyz, right xyz)
     "contact_force_vector_true": 6,  # PyBullet's ground-on-wheel force, world (left, right)
-    "normal_force_estimate": 2,  # [N] ground on wheel, from the leg and the wheel's inertia
-    "airborne": 1,  # 1 while the controller's airborne mode is on
 }
-RECORDED_WIDTH = sum(RECORDED.values())
 # Channels derived after the run from the recorded ones.
 DERIVED = {
     "leg_length": 2,  # [m] actual, from the true knee angles
     "terrain_height": 2,  # [m] under each wheel centre
 }
-CHANNELS = {**RECORDED, **DERIVED}
 
 
-def _channels(robot: RobotModel, terrain: Terrain, rows: np.ndarray) -> dict[str, np.ndarray]:
+def truth_widths(joints: int) -> dict[str, int]:
+    """``TRUTH`` with the joint channels' width resolved."""
+    return {name: joints if width == "joints" else width for name, width in TRUTH.items()}
+
+
+def log_widths(joints: int, controller_channels: dict[str, int]) -> dict[str, int]:
+    """Every recorded channel's width, in row order: truth, then the controller's.
+
+    A controller channel with a truth channel's name, or a width that is not a
+    positive integer, is refused.
+    """
+    widths = truth_widths(joints)
+    for name, width in controller_channels.items():
+        if name in widths or name in DERIVED:
+            raise ParameterError(
+                f"the controller declares log channel {name!r}, which the runner records "
+                f"itself; allowed: any name but {', '.join([*widths, *DERIVED])}"
+            )
+        if not isinstance(width, int) or isinstance(width, bool) or width < 1:
+            raise ParameterError(
+                f"log channel {name!r} must have an integer width >= 1, got {width!r}"
+            )
+        widths[name] = width
+    return widths
+
+
+def _channels(
+    robot: RobotModel, terrain: Terrain, rows: np.ndarray, widths: dict[str, int]
+) -> dict[str, np.ndarray]:
     """Split the recorded rows into channels and add the derived ones."""
     channels = {}
     column = 0
-    for name, width in RECORDED.items():
+    for name, width in widths.items():
         block = rows[:, column : column + width]
         channels[name] = block[:, 0].copy() if width == 1 else block.copy()
         column += width
@@ -134,23 +164,22 @@ class Simulation:
         robot: RobotModel,
         terrain: Terrain,
         params: RunParameters,
+        controller: str,
         gui: bool = False,
     ) -> None:
+        """``controller``: a registered controller's name, built with ``params.controller``."""
         self.robot = robot
         self.terrain = terrain
         self.parameters = params
-        self.world: World = create_world(robot.urdf_path, terrain, params.world, gui=gui)
-        controller = dataclasses.replace(
-            params.controller,
-            stabilizer=dataclasses.replace(
-                params.controller.stabilizer,
-                start_delay=max(
-                    params.controller.stabilizer.start_delay, params.scenario.settle_time
-                ),
-            ),
+        self.controller_name = controller
+        self.controller = make_controller(controller, robot, params.controller)
+        self.widths = log_widths(len(robot.joint_names()), dict(self.controller.log_channels))
+        self.row_width = sum(self.widths.values())
+        self._controller_width = self.row_width - sum(
+            truth_widths(len(robot.joint_names())).values()
         )
-        self.controller = DiabloController(robot, controller)
-        self.sensors = Sensors(params.sensors, params.scenario.seed)
+        self.world: World = create_world(robot.urdf_path, terrain, params.world, gui=gui)
+        self.sensors = Sensors(params.sensors, params.scenario.seed, len(robot.joint_names()))
         bullet = self.world.robot
         self._client = bullet.client
         self._body = bullet.body_id
@@ -162,11 +191,6 @@ class Simulation:
             bullet.link_index[f"{side}_wheel_center"] for side in ("left", "right")
         ]
         self._inertial_inverse = p.invertTransform(*bullet.base_inertial_offset)
-        names = robot.joint_names()
-        self._knees = [
-            (names.index(f"{side}_knee_joint"), robot.legs[side].knee_sign)
-            for side in ("left", "right")
-        ]
         self._gravity = params.world.gravity
         self._dt = params.world.time_step
         self._applied = (0.0,) * len(self._joints)
@@ -176,13 +200,20 @@ class Simulation:
         self._hand: int | None = None  # the lifting hand's constraint
         self._hand_origin = (0.0, 0.0, 0.0)
         self._previous_velocity: tuple[float, float, float] | None = None
-        self._oracle = params.controller.stabilizer.force_source == "oracle"
-        self._normal = (0.0, 0.0)  # [N] the last step's true wheel normal forces
         self._place_robot()
         self.time = 0.0
         self.steps = 0
         self.status = "completed"
         self.physics_seconds = 0.0  # wall time [s] spent inside stepSimulation
+
+    def columns(self, channel: str) -> slice:
+        """Where ``channel`` sits in a row that :meth:`step` returns."""
+        start = 0
+        for name, width in self.widths.items():
+            if name == channel:
+                return slice(start, start + width)
+            start += width
+        raise ParameterError(f"no recorded channel {channel!r}; recorded: {', '.join(self.widths)}")
 
     def _place_robot(self) -> None:
         robot, scenario = self.robot, self.parameters.scenario
@@ -207,8 +238,8 @@ class Simulation:
     def step(self) -> tuple[float, ...] | None:
         """Sense, control, actuate, step the physics.
 
-        Returns this step's row of the recorded channels (``RECORDED`` order),
-        or None when the run must end (``self.status`` says why).
+        Returns this step's row of the recorded channels (``self.widths``'
+        order), or None when the run must end (``self.status`` says why).
         """
         client, body = self._client, self._body
         dt = self._dt
@@ -254,14 +285,17 @@ class Simulation:
             r[1] * wx + r[4] * wy + r[7] * wz,
             r[2] * wx + r[5] * wy + r[8] * wz,
         )
-        observation = self.sensors.read(
-            positions, velocities, self._applied, head_orientation, gyro, specific_force
-        )
         speed_command = scenario.speed_command(self.time)
-        observation.speed_command = speed_command
-        observation.leg_length_command = scenario.leg_length
-        if self._oracle:  # an experiment: the controller is handed the truth
-            observation.true_normal_force = self._normal
+        observation = self.sensors.read(
+            positions,
+            velocities,
+            self._applied,
+            head_orientation,
+            gyro,
+            specific_force,
+            speed_command,
+            scenario.leg_length,
+        )
         command = self.controller.step(observation, dt)
         torques = command.joint_torques
         p.setJointMotorControlArray(
@@ -289,7 +323,6 @@ class Simulation:
             vector[base] += n * nx + f1 * sx + f2 * tx
             vector[base + 1] += n * ny + f1 * sy + f2 * ty
             vector[base + 2] += n * nz + f1 * sz + f2 * tz
-        self._normal = (normal[0], normal[1])
         left_centre, right_centre = (
             state[4] for state in p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
         )
@@ -303,8 +336,13 @@ class Simulation:
             self.steps % FALL_CHECK_PERIOD == 0 and self._body_below_ground(head_position, r)
         ):
             self.status = "fell"
-        height, balance = command.height, command.balance
-        offsets = balance.leg_length_offset
+        log = command.log
+        if len(log) != self._controller_width or len(torques) != len(positions):
+            raise ParameterError(
+                f"controller {self.controller_name!r} returned {len(torques)} joint torques "
+                f"and {len(log)} log values; the robot has {len(positions)} joints and its "
+                f"log_channels declare {self._controller_width} values"
+            )
         return (
             self.time,
             speed_command,
@@ -313,16 +351,7 @@ class Simulation:
             *head_orientation,
             *angular,
             pitch,
-            balance.lean,
-            balance.speed,
-            scenario.leg_length + offsets[0],
-            scenario.leg_length + offsets[1],
-            *height.leg_length_reference,
-            *height.contact_force_z,
-            *height.support_force_z,
             *normal,
-            float(height.on_ground[0]),
-            float(height.on_ground[1]),
             *touch,
             *positions,
             *velocities,
@@ -330,8 +359,7 @@ class Simulation:
             *left_centre,
             *right_centre,
             *vector,
-            *height.normal_force_z,
-            float(command.airborne),
+            *log,
         )
 
     def _disturb(self, scenario: ScenarioParameters, com_position: tuple[float, ...]) -> None:
@@ -397,6 +425,32 @@ def _highest_ground(terrain: Terrain, width: float) -> float:
     return max(float(np.max(terrain.height(grid_x, grid_y))), 0.0) + 0.01
 
 
+def crossed(log_axle_x: float, terrain: Terrain) -> bool:
+    """The wheel axle at ``log_axle_x`` [m] is past the terrain's last feature."""
+    return log_axle_x > terrain.length
+
+
+def log_bytes(params: RunParameters, terrain: Terrain, row_width: int) -> int:
+    """[B] the log of a run of ``params`` on ``terrain`` will hold."""
+    steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
+    return steps * row_width * 8
+
+
+def check_log_size(params: RunParameters, terrain: Terrain, row_width: int) -> None:
+    """A :class:`ParameterError` for a run whose log would exceed ``log.max_bytes``."""
+    needed = log_bytes(params, terrain, row_width)
+    limit = params.log.max_bytes
+    if needed > limit:
+        rate = 1.0 / params.world.time_step
+        longest = limit / (row_width * 8 * rate)
+        duration = params.scenario.duration_for(terrain)
+        raise ParameterError(
+            f"a run of {duration:g} s logs {needed / 2**20:.0f} MiB ({row_width} values a step "
+            f"at {rate:g} Hz); the log holds at most log.max_bytes = {limit / 2**20:.0f} MiB, "
+            f"about {longest:.0f} s: shorten the run or raise log.max_bytes"
+        )
+
+
 def run(
     terrain: Terrain | str | Path = "flat",
     controller: str = "baseline",
@@ -412,13 +466,15 @@ def run(
     """
     robot, terrain, params = prepare_run(terrain, controller, overrides, robot)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
-    simulation = Simulation(robot, terrain, params, gui=gui)
-    rows = []
+    simulation = Simulation(robot, terrain, params, controller, gui=gui)
+    width = simulation.row_width
+    rows = array("d")
     try:
+        check_log_size(params, terrain, width)
         for k in range(steps):
             row = simulation.step()
             if row is not None:
-                rows.append(row)
+                rows.extend(row)
             if simulation.status != "completed":
                 break
             if progress is not None and k % 100 == 0:
@@ -427,18 +483,28 @@ def run(
         simulation.status = "interrupted"
     finally:
         simulation.close()
-    channels = _channels(robot, terrain, np.array(rows).reshape(len(rows), RECORDED_WIDTH))
+    recorded = np.frombuffer(rows, dtype=np.float64).reshape(-1, width)
+    channels = _channels(robot, terrain, recorded, simulation.widths)
     status = simulation.status
+    if status == "completed" and params.scenario.speed > 0.0 and len(recorded):
+        wheels = channels["wheel_position"][-1]
+        if not crossed(0.5 * (wheels[0] + wheels[3]), terrain):
+            status = "stopped-short"
     metadata = {
         "controller": controller,
+        "controller_channels": dict(simulation.controller.log_channels),
         "terrain": {"kind": terrain.kind, **_plain(dataclasses.asdict(terrain))},
         "parameters": _plain(dataclasses.asdict(params)),
         "overrides": {k: str(v) for k, v in (overrides or {}).items()},
         "seed": params.scenario.seed,
         "urdf": str(robot.urdf_path),
+        "simulator": {"engine": "pybullet", "time_step": params.world.time_step},
         "versions": _versions(),
         "git_revision": _git_revision(),
-        "channels": {name: width for name, width in CHANNELS.items()},
+        "channels": {
+            **simulation.widths,
+            **DERIVED,
+        },
     }
     if progress is not None:
         progress(steps, steps)

@@ -7,14 +7,15 @@ starts.
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from wbr_dyn.diablo_controller import DiabloControllerParameters
+from wbr_dyn.control.registry import default_parameters
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.robot_model import RobotModel, load_robot_model
 from wbr_dyn.overrides import apply_overrides
 from wbr_dyn.paths import default_urdf_path
-from wbr_dyn.robot_model import RobotModel, load_robot_model
-from wbr_dyn.terrain import Terrain
-from wbr_dyn.terrain_file import load_terrain
+from wbr_dyn.terrain.files import load_terrain
+from wbr_dyn.terrain.kinds import Terrain
 from wbr_dyn.validation import require_nonnegative, require_positive
 
 from .sensors import SensorParameters
@@ -27,8 +28,9 @@ class ScenarioParameters:
 
     speed: float = 0.5  # [m/s] commanded forward speed
     leg_length: float = 0.2  # [m] nominal desired leg length
-    settle_time: float = 0.5  # [s] standing, admittance off, while the contacts settle
-    hold_time: float = 1.0  # [s] then standing with the admittance on, before the drive
+    # [s] standing before the drive starts; the shipped stabilizers switch on after
+    # their own start_delay (0.5 s), so they settle before the drive
+    stand_time: float = 1.5
     acceleration: float = 0.5  # [m/s^2] peak of the speed ramp
     run_out: float = 0.5  # [m] driven past the terrain's end
     duration: float = 0.0  # [s] 0: until the run-out is reached
@@ -58,8 +60,9 @@ class ScenarioParameters:
                 f"speed must be within [0, 1.6] m/s (DIABLO's range), got {self.speed!r}"
             )
         require_positive("leg_length", self.leg_length)
-        require_nonnegative("settle_time", self.settle_time)
-        require_nonnegative("hold_time", self.hold_time)
+        require_nonnegative("stand_time", self.stand_time)
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
+            raise ParameterError(f"seed must be an integer >= 0, got {self.seed!r}")
         require_positive("acceleration", self.acceleration)
         require_nonnegative("run_out", self.run_out)
         require_nonnegative("duration", self.duration)
@@ -119,7 +122,7 @@ class ScenarioParameters:
     @property
     def drive_time(self) -> float:
         """[s] from the start to the first non-zero speed command."""
-        return self.settle_time + self.hold_time
+        return self.stand_time
 
     def ramp_time(self) -> float:
         """[s] of the half-cosine ramp to ``speed``."""
@@ -148,18 +151,36 @@ class ScenarioParameters:
 
 
 @dataclass(frozen=True)
-class RunParameters:
-    """Every parameter of a run, in one tree (``--set`` names its fields)."""
+class LogParameters:
+    """What the run log may hold."""
 
-    controller: DiabloControllerParameters
+    # [B] largest log a run may write; the runner refuses a longer run up front
+    # (samples x channels x 8 bytes is known before it starts)
+    max_bytes: int = 2**30
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.max_bytes, int) or self.max_bytes < 1:
+            raise ParameterError(f"max_bytes must be an integer >= 1, got {self.max_bytes!r}")
+
+
+@dataclass(frozen=True)
+class RunParameters:
+    """Every parameter of a run, in one tree (``--set`` names its fields).
+
+    ``controller`` is the chosen controller's own tree (its registry entry's
+    default parameters), so ``controller.*`` names depend on the controller.
+    """
+
+    controller: Any
     scenario: ScenarioParameters = field(default_factory=ScenarioParameters)
     world: WorldParameters = field(default_factory=WorldParameters)
     sensors: SensorParameters = field(default_factory=SensorParameters)
+    log: LogParameters = field(default_factory=LogParameters)
 
     @classmethod
     def defaults(cls, robot: RobotModel, controller: str = "baseline") -> "RunParameters":
-        base = DiabloControllerParameters.for_robot(robot, controller)
-        return cls(controller=base)
+        """The defaults of a run of the registered controller ``controller``."""
+        return cls(controller=default_parameters(controller, robot))
 
 
 def prepare_run(

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wbr_dyn.diablo_controller import RobotObservation
+from wbr_dyn.control.controller import Observation
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.validation import require_finite, require_nonnegative
 
@@ -64,30 +64,37 @@ class Sensors:
     """
 
     _BLOCK = 1024
-    _WIDTH = 27  # 6 + 6 + 6 joints, 3 gyro, 3 accelerometer, 3 orientation
 
-    def __init__(self, params: SensorParameters, seed: int) -> None:
+    def __init__(self, params: SensorParameters, seed: int, joints: int = 6) -> None:
+        """``joints``: how many actuated joints the robot has."""
         self.parameters = params
         self._rng = np.random.default_rng(seed)
-        self._queue: deque[RobotObservation] = deque()
+        self._queue: deque[Observation] = deque()
         self._rows: list[list[float]] = []
         self._next = 0
-        # Each row of standard normals becomes bias + sigma * n, per channel.
+        self._joints = joints
+        # Per step: encoders, joint velocities and torques, gyro, accelerometer,
+        # and a small rotation of the orientation. Each row of standard normals
+        # becomes bias + sigma * n, per channel.
         self._scale = np.array(
-            [params.encoder_noise] * 6
-            + [params.joint_velocity_noise] * 6
-            + [params.joint_torque_noise] * 6
+            [params.encoder_noise] * joints
+            + [params.joint_velocity_noise] * joints
+            + [params.joint_torque_noise] * joints
             + [params.gyro_noise] * 3
             + [params.accelerometer_noise] * 3
             + [params.orientation_noise] * 3
         )
         self._bias = np.array(
-            [0.0] * 18 + list(params.gyro_bias) + list(params.accelerometer_bias) + [0.0] * 3
+            [0.0] * (3 * joints)
+            + list(params.gyro_bias)
+            + list(params.accelerometer_bias)
+            + [0.0] * 3
         )
+        self._width = len(self._scale)
 
     def _noise(self) -> list[float]:
         if self._next == len(self._rows):
-            normals = self._rng.standard_normal((self._BLOCK, self._WIDTH))
+            normals = self._rng.standard_normal((self._BLOCK, self._width))
             self._rows = (self._bias + self._scale * normals).tolist()
             self._next = 0
         row = self._rows[self._next]
@@ -102,13 +109,18 @@ class Sensors:
         orientation: tuple[float, float, float, float],
         angular_velocity: tuple[float, float, float],
         linear_acceleration: tuple[float, float, float],
-    ) -> RobotObservation:
-        """The observation the controller gets now (``delay_steps`` periods old)."""
+        speed_command: float = 0.0,
+        leg_length_command: float = 0.2,
+    ) -> Observation:
+        """The observation the controller gets now: the sensors ``delay_steps``
+        periods old, the operator's commands (speed [m/s], leg length [m]) current."""
         noise = self._noise()
-        # One list comprehension over the 24 channels: the hot path of every step.
+        n = self._joints
+        sensed = 3 * n + 6
+        # One list comprehension over the noisy channels: the hot path of every step.
         noisy = [
-            value + n
-            for value, n in zip(
+            value + e
+            for value, e in zip(
                 (
                     *joint_positions,
                     *joint_velocities,
@@ -116,24 +128,27 @@ class Sensors:
                     *angular_velocity,
                     *linear_acceleration,
                 ),
-                noise[:24],
+                noise[:sensed],
                 strict=True,
             )
         ]
-        self._queue.append(
-            RobotObservation(
-                tuple(noisy[0:6]),
-                tuple(noisy[6:12]),
-                tuple(noisy[12:18]),
-                _perturb(orientation, (noise[24], noise[25], noise[26])),
-                tuple(noisy[18:21]),
-                tuple(noisy[21:24]),
+        queue = self._queue
+        queue.append(
+            Observation(
+                tuple(noisy[0:n]),
+                tuple(noisy[n : 2 * n]),
+                tuple(noisy[2 * n : 3 * n]),
+                _perturb(orientation, (noise[sensed], noise[sensed + 1], noise[sensed + 2])),
+                tuple(noisy[3 * n : 3 * n + 3]),
+                tuple(noisy[3 * n + 3 : sensed]),
             )
         )
-        queue = self._queue
         while len(queue) > self.parameters.delay_steps + 1:
             queue.popleft()
-        return queue[0]
+        observation = queue[0]
+        observation.speed_command = speed_command
+        observation.leg_length_command = leg_length_command
+        return observation
 
 
 def _perturb(

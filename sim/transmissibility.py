@@ -6,12 +6,13 @@ import numpy as np
 
 from analysis.tables import table
 from analysis.transmissibility import TransmissibilityPoint, measured_ratio, plot_transmissibility
-from wbr_dyn.diablo_controller import DiabloControllerParameters
+from wbr_dyn.control.diablo_controller import DiabloControllerParameters
+from wbr_dyn.control.registry import default_parameters
+from wbr_dyn.control.suspension import suspension_response
+from wbr_dyn.model.robot_model import load_robot_model
+from wbr_dyn.model.wsdip import WsdipModel
 from wbr_dyn.paths import default_urdf_path
-from wbr_dyn.robot_model import load_robot_model
-from wbr_dyn.suspension import suspension_response
-from wbr_dyn.terrain import SineTerrain
-from wbr_dyn.wsdip import WsdipModel
+from wbr_dyn.terrain.kinds import SineTerrain
 
 from .experiments import Experiment, run_experiments
 
@@ -56,7 +57,9 @@ def transmissibility(
     grid = np.logspace(np.log10(min(frequencies) / 2), np.log10(max(frequencies) * 2), 200)
     models = {}
     for controller in controllers:
-        params = DiabloControllerParameters.for_robot(robot, controller)
+        params = default_parameters(controller, robot)
+        if not isinstance(params, DiabloControllerParameters):
+            continue  # a controller of its own: no model to draw
         if params.height_channel == "paper":
             model = WsdipModel.for_stabilizer(params.stabilizer, carried)
             models[controller] = (grid, np.abs(model.frequency_response(grid)))
@@ -71,15 +74,18 @@ def transmissibility(
     )
     rows = []
     for point in points:
-        model_frequencies, gains = models[point.controller]
-        predicted = float(np.interp(point.frequency, model_frequencies, gains))
+        if point.controller in models:
+            model_frequencies, gains = models[point.controller]
+            predicted = f"{float(np.interp(point.frequency, model_frequencies, gains)):.3f}"
+        else:
+            predicted = "-"
         rows.append(
             (
                 point.controller,
                 f"{point.frequency:g}",
                 point.status,
                 f"{point.ratio:.3f}",
-                f"{predicted:.3f}",
+                predicted,
             )
         )
     text = table(rows, ("controller", "f [Hz]", "status", "PyBullet", "model"), "simple")

@@ -13,11 +13,11 @@ from analysis.k_tuning import (
     write_gains,
 )
 from analysis.tables import table
-from wbr_dyn.contact_force_estimator import analytic_wheel_coupling
+from wbr_dyn.estimation.contact_force_estimator import analytic_wheel_coupling
+from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.paths import default_urdf_path
-from wbr_dyn.robot_model import load_robot_model
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain_file import terrain_from_record
+from wbr_dyn.terrain.files import terrain_from_record
 
 from .experiments import PAPER_TERRAINS, Experiment, run_experiments
 

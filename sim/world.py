@@ -52,7 +52,7 @@ import numpy as np
 import pybullet as p
 
 from wbr_dyn.exceptions import ParameterError
-from wbr_dyn.terrain import FlatTerrain, Terrain
+from wbr_dyn.terrain.kinds import FlatTerrain, Terrain
 
 from .pybullet_robot import PyBulletRobot, load_pybullet_robot
 from .world_parameters import WorldParameters

@@ -10,7 +10,8 @@ import math
 
 import numpy as np
 
-from wbr_dyn.head_stabilizer import HeadStabilizerObservation, ImuReading, LegSensors
+from wbr_dyn.control.head_stabilizer import HeadStabilizerObservation
+from wbr_dyn.estimation.readings import ImuReading, LegSensors
 
 
 def head_gain(stabilizer, robot, frequency, amplitude=0.01, seconds=14.0, settle=4.0, dt=0.001):

@@ -8,7 +8,7 @@ import pytest
 from scipy import signal
 
 from wbr_dyn import ParameterError
-from wbr_dyn.admittance import AdmittanceParameters, DiscreteAdmittance
+from wbr_dyn.control.admittance import AdmittanceParameters, DiscreteAdmittance
 
 WIDE = {"min_leg_length": 0.01, "max_leg_length": 10.0}
 NOMINAL = 1.0

@@ -48,7 +48,10 @@ CASES = {
     "NaN parameter in a config file": (["run", "--config", "{nan_toml}"], "damping"),
     "unknown terrain": (["run", "--terrain", "moon"], "unknown terrain 'moon'"),
     "unknown scenario": (["run", "--scenario", "moonwalk"], "moonwalk"),
-    "unknown controller": (["run", "--controller", "magic"], "Invalid value for '--controller'"),
+    "unknown controller": (
+        ["run", "--controller", "magic"],
+        "unknown controller 'magic'; allowed: baseline",
+    ),
     "unknown parameter": (["run", "--set", "scenario.nope=1"], "unknown parameter"),
     "malformed --set": (["run", "--set", "novalue"], "--set needs name=value"),
     "missing config file": (["run", "--config", "{tmp}/absent.toml"], "config file not found"),
@@ -96,15 +99,15 @@ def test_bad_input_exits_2_with_one_line_and_no_log(kind, files, tmp_path):
 def test_nan_sensor_values_never_reach_the_motors():
     """Encoders and IMU read NaN for 50 ms mid-run: the controller holds its torques."""
     robot, terrain, params = prepare_run("flat", "lqr-suspension", {"scenario.duration": 3.0})
-    simulation = Simulation(robot, terrain, params)
+    simulation = Simulation(robot, terrain, params, "lqr-suspension")
     read = simulation.sensors.read
 
-    def faulty(positions, velocities, torques, orientation, gyro, acceleration):
+    def faulty(positions, velocities, torques, orientation, gyro, acceleration, *commands):
         if 2000 <= simulation.steps < 2050:
             nan3 = (math.nan,) * 3
             positions, velocities = (math.nan,) * 6, (math.nan,) * 6
             orientation, gyro, acceleration = (math.nan,) * 4, nan3, nan3
-        return read(positions, velocities, torques, orientation, gyro, acceleration)
+        return read(positions, velocities, torques, orientation, gyro, acceleration, *commands)
 
     simulation.sensors.read = faulty
     applied = []

@@ -3,28 +3,29 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from scipy import linalg
 
-from wbr_dyn.balance_controller import BalanceController, BalanceParameters, GainSchedule
-from wbr_dyn.static_stance import balanced_stance
-from wbr_dyn.wheeled_inverted_pendulum import (
-    PendulumParameters,
-    lqr_gain,
-    pendulum_parameters,
-    solve_care,
-)
+from wbr_dyn.control.balance_controller import BalanceController, BalanceParameters, GainSchedule
+from wbr_dyn.control.lqr import lqr_gain
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.static_stance import balanced_stance
+from wbr_dyn.model.wheeled_inverted_pendulum import PendulumParameters, pendulum_parameters
 
 
-def test_riccati_solution_matches_scipy():
-    rng = np.random.default_rng(0)
-    for _ in range(20):
-        a = rng.normal(size=(4, 4))
-        b = rng.normal(size=(4, 2))
-        q = np.diag(rng.uniform(0.1, 10.0, 4))
-        r = np.diag(rng.uniform(0.1, 10.0, 2))
-        np.testing.assert_allclose(
-            solve_care(a, b, q, r), linalg.solve_continuous_are(a, b, q, r), rtol=1e-7, atol=1e-9
-        )
+@pytest.mark.parametrize(("a", "b", "q", "r"), [(2.0, 0.5, 3.0, 0.1), (-1.0, 2.0, 1.0, 4.0)])
+def test_lqr_gain_of_a_scalar_system_by_hand(a, b, q, r):
+    """x' = a x + b u: the Riccati equation 2 a P - P^2 b^2 / r + q = 0 gives
+    P = r (a + sqrt(a^2 + b^2 q / r)) / b^2 and K = b P / r."""
+    p = r * (a + np.sqrt(a * a + b * b * q / r)) / (b * b)
+    gain = lqr_gain(np.array([[a]]), np.array([[b]]), np.array([[q]]), np.array([[r]]))
+    assert gain[0, 0] == pytest.approx(b * p / r, rel=1e-10)
+
+
+def test_lqr_gain_refuses_an_unstabilisable_system():
+    """An unstable mode the input cannot reach: no stabilising solution."""
+    a = np.diag([1.0, -1.0])
+    b = np.array([[0.0], [1.0]])
+    with pytest.raises(ParameterError, match="no stabilising solution"):
+        lqr_gain(a, b, np.eye(2), np.eye(1))
 
 
 @pytest.mark.parametrize("leg_length", [0.1, 0.2, 0.26])

@@ -65,7 +65,19 @@ def test_wsdip_prints_modes_and_writes_the_plot(tmp_path):
 
 def test_run_writes_a_log_and_a_summary(tmp_path):
     out = tmp_path / "runs" / "flat.npz"
-    result = run("run", "--terrain", "flat", "--duration", "1.5", "--out", str(out), "--seed", "3")
+    result = run(
+        "run",
+        "--terrain",
+        "flat",
+        "--speed",
+        "0",
+        "--duration",
+        "1.5",
+        "--out",
+        str(out),
+        "--seed",
+        "3",
+    )
     assert result.exit_code == 0, result.output
     assert "status: completed" in result.output and "max |pitch|" in result.output
     log = RunLog.load(out)

@@ -13,16 +13,17 @@ import pytest
 from sim.runner import Simulation, run
 from sim.scenario import prepare_run
 from wbr_dyn.exceptions import ParameterError
-from wbr_dyn.terrain_file import load_terrain
+from wbr_dyn.terrain.files import load_terrain
 
 PAPER_TERRAINS = ["slope", "rugged", "sine"]
 CONTROLLERS = ["baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension"]
 
 
-def _check_crossing(log, terrain):
-    assert log.status == "completed", (terrain, log.status, log.time[-1])
-    x = log["head_position"][:, 0]
-    assert x[-1] > 2.5  # past every paper terrain's features
+def _check_crossing(log, name):
+    """The run crossed terrain ``name``: completed, and its wheel axle past the terrain's end."""
+    assert log.status == "completed", (name, log.status, log.time[-1])
+    wheels = log["wheel_position"][-1]
+    assert 0.5 * (wheels[0] + wheels[3]) > load_terrain(name).length, (name, wheels)
     assert np.max(np.abs(log["pitch"])) < 0.2
     lengths = log["leg_length"]
     assert lengths.min() > 0.12 and lengths.max() < 0.27
@@ -30,7 +31,7 @@ def _check_crossing(log, terrain):
 
 
 def test_stands_for_ten_seconds_on_flat_ground():
-    log = run("flat", "admittance", {"scenario.speed": 0.0, "scenario.hold_time": 0.0})
+    log = run("flat", "admittance", {"scenario.speed": 0.0, "scenario.stand_time": 0.5})
     assert log.status == "completed"
     assert log.time[-1] == pytest.approx(10.5, abs=1e-6)
     position = log["head_position"]
@@ -53,6 +54,25 @@ def test_crosses_the_paper_terrains_seed_0(terrain, controller):
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_crosses_the_paper_terrains_all_seeds(terrain, controller, seed):
     _check_crossing(run(terrain, controller, {"scenario.seed": seed}), terrain)
+
+
+def test_a_run_that_stops_short_of_the_terrains_end_is_not_a_crossing():
+    """0.1 m/s for the sine's 5 m takes 50 s; in 12 s the axle gets about 1 m."""
+    log = run("sine", "baseline", {"scenario.speed": 0.1, "scenario.duration": 12.0})
+    assert log.status == "stopped-short"
+    with pytest.raises(AssertionError, match="stopped-short"):
+        _check_crossing(log, "sine")
+
+
+def test_terrain_the_wheels_cannot_climb_stops_the_run_short(tmp_path):
+    """Rugged ground of 0.5 m bumps, five times the wheel's radius: the robot pushes
+    against the first bump until its time is up, and the run says so."""
+    path = tmp_path / "wall.toml"
+    path.write_text('kind = "rugged"\nbump_height = 0.5\n')
+    log = run(load_terrain(path), "baseline")
+    assert log.status == "stopped-short"
+    wheels = log["wheel_position"][-1]
+    assert 0.5 * (wheels[0] + wheels[3]) < load_terrain(path).length
 
 
 def test_reaches_the_commanded_speed():
@@ -116,7 +136,7 @@ def test_bad_parameters_fail_before_the_run(overrides, message):
 def test_body_below_ground_against_the_terrain_at_every_corner():
     """The cheap corner check agrees with the corners of the box against h(x, y)."""
     robot, terrain, params = prepare_run("slope", "baseline", {})
-    simulation = Simulation(robot, terrain, params)
+    simulation = Simulation(robot, terrain, params, "baseline")
     try:
         top = terrain.ramp_length * math.tan(terrain.angle)  # the slope's plateau
         assert simulation._ground_top == pytest.approx(top + 0.01, abs=1e-9)
@@ -156,16 +176,17 @@ def test_logged_contact_forces_balance_the_robots_momentum(robot, name, shape):
     if shape != "plane":  # flat ground is always a plane
         overrides["world.ground_shape"] = shape
     robot_model, terrain, params = prepare_run(name, "baseline", overrides)
-    simulation = Simulation(robot_model, terrain, params)
+    simulation = Simulation(robot_model, terrain, params, "baseline")
     try:
         assert simulation.world.ground_shape == shape
         rows, start = [], None
+        forces = simulation.columns("contact_force_vector_true")
         for step in range(6000):
             row = simulation.step()
             if step == 1500:  # standing still, then the drive over the ramp
                 start = _momentum(simulation)
             if step > 1500:
-                rows.append(row[-9:-3])  # contact_force_vector_true
+                rows.append(row[forces])
         elapsed = len(rows) * params.world.time_step
         needed = (_momentum(simulation) - start) / elapsed
         needed[2] += robot.parameters.weight

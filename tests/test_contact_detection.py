@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wbr_dyn import ParameterError
-from wbr_dyn.contact_detection import (
+from wbr_dyn.estimation.contact_detection import (
     ABOVE,
     BELOW,
     EQUAL,

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from wbr_dyn import ParameterError, PlanarLeg, load_robot_model
-from wbr_dyn.contact_force_estimator import (
+from wbr_dyn.estimation.contact_force_estimator import (
     ForceEstimatorParameters,
     LegForceEstimator,
     analytic_wheel_coupling,
 )
-from wbr_dyn.static_stance import balanced_stance
+from wbr_dyn.model.static_stance import balanced_stance
 
 LEG = PlanarLeg(0.14)
 G = 9.81

@@ -7,7 +7,7 @@ import pytest
 
 from sim.runner import run
 from wbr_dyn import ParameterError
-from wbr_dyn.force_contact_detection import ForceContactDetector, ForceContactParameters
+from wbr_dyn.estimation.force_contact_detection import ForceContactDetector, ForceContactParameters
 
 DT = 0.001
 RAW = ForceContactParameters(filter_cutoff=0.0, off_confirm_time=0.005, on_confirm_time=0.01)

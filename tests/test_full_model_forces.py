@@ -6,11 +6,11 @@ import pytest
 
 from analysis.full_model_comparison import ForceSignals, compare, estimate_terms
 from analysis.k_tuning import fit_k, write_gains
-from wbr_dyn.contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
-from wbr_dyn.full_model_forces import ContactForceSolver
+from wbr_dyn.estimation.contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
+from wbr_dyn.model.full_model_forces import ContactForceSolver
+from wbr_dyn.model.static_stance import balanced_stance
 from wbr_dyn.overrides import apply_overrides, load_config
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.static_stance import balanced_stance
 
 
 def _contact_points(robot, q):

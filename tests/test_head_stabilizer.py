@@ -6,14 +6,14 @@ import math
 import pytest
 
 from wbr_dyn import ParameterError
-from wbr_dyn.head_stabilizer import (
+from wbr_dyn.control.head_stabilizer import (
     HeadStabilizer,
     HeadStabilizerObservation,
     HeadStabilizerParameters,
     ImuReading,
     LegSensors,
 )
-from wbr_dyn.height_controller import HeightController
+from wbr_dyn.control.height_controller import HeightController
 
 DT = 0.001
 NOMINAL = 0.2
@@ -143,26 +143,30 @@ def test_reset_restores_the_initial_behaviour(robot):
     assert again == first
 
 
-def test_oracle_force_drives_the_admittance_with_eq_9_at_the_ground(robot):
-    """Hand-derived: per leg F = -(N - m_w g) + m s_z / 2; steady state L = L0 + k F / K."""
-    stabilizer = make(robot, force_source="oracle")
-    obs = observation(robot)
-    obs.true_normal_force = (90.0, 110.0)
-    for _ in range(3000):
-        command = stabilizer.step(obs, DT)
+@pytest.mark.parametrize("specific_force", [9.81, 10.81])
+def test_ground_force_source_adds_the_wheels_inertia_to_eq_9(robot, specific_force):
+    """Hand-derived, legs still: N = P + m_w s_z per wheel, so the ground source's
+    F = sum(m_w g - N + m s_z / 2) exceeds eq. (9)'s sum(-P + m s_z / 2) by
+    2 m_w (g - s_z), and the steady leg reference by k_ad 2 m_w (g - s_z) / K."""
+    obs = observation(robot, specific_force=specific_force)
+    references = {}
+    for source in ("estimate", "ground"):
+        stabilizer = make(robot, force_source=source)
+        for _ in range(4000):
+            command = stabilizer.step(obs, DT)
+        assert all(command.on_ground)
+        references[source] = command.leg_length_reference[0]
     params = robot.parameters
-    head = 0.5 * params.head_mass * 9.81
-    force = sum(params.wheel_mass * params.gravity - n + head for n in (90.0, 110.0))
-    admittance = stabilizer.parameters.admittance
-    expected = NOMINAL + admittance.gain * force / admittance.stiffness
-    assert command.leg_length_reference[0] == pytest.approx(expected, rel=1e-6)
+    admittance = HeadStabilizerParameters.for_robot(robot).admittance
+    extra = 2.0 * params.wheel_mass * (params.gravity - specific_force)
+    assert references["ground"] - references["estimate"] == pytest.approx(
+        admittance.gain * extra / admittance.stiffness, abs=1e-9
+    )
 
 
-def test_oracle_without_the_truth_and_unknown_sources_are_refused(robot):
-    with pytest.raises(ParameterError, match="true normal forces"):
-        make(robot, force_source="oracle").step(observation(robot), DT)
-    with pytest.raises(ParameterError, match="force_source"):
-        make(robot, force_source="magic")
+def test_unknown_force_sources_are_refused(robot):
+    with pytest.raises(ParameterError, match="force_source must be one of estimate, ground"):
+        make(robot, force_source="oracle")
 
 
 def test_after_an_airborne_spell_the_admittance_waits_the_touchdown_hold(robot):

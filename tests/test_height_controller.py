@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wbr_dyn import ParameterError, PlanarLeg
-from wbr_dyn.height_controller import HeightController, HeightControllerParameters
+from wbr_dyn.control.height_controller import HeightController, HeightControllerParameters
 
 LEG = PlanarLeg(0.14)
 G = 9.81

@@ -1,4 +1,6 @@
-"""The package layering: wbr_dyn imports neither sim nor analysis; analysis never PyBullet."""
+"""The package layering: wbr_dyn imports neither sim nor analysis (nor a simulator or a
+plotting library); analysis never imports a simulator; the library's layers point one way
+(terrain and model below estimation, estimation below control)."""
 
 import subprocess
 import sys
@@ -8,19 +10,32 @@ import pytest
 CHECK = """
 import sys
 import {module}
-bad = sorted(name for name in sys.modules if name.split('.')[0] in {forbidden!r})
+forbidden = {forbidden!r}
+bad = sorted(
+    name for name in sys.modules
+    if any(name == f or name.startswith(f + '.') for f in forbidden)
+)
 print(','.join(bad))
 """
+LIBRARY_FORBIDDEN = ("sim", "analysis", "pybullet", "mujoco", "matplotlib", "meshcat")
 
 
 @pytest.mark.parametrize(
     ("module", "forbidden"),
     [
-        ("wbr_dyn", ("sim", "analysis", "pybullet")),
-        ("wbr_dyn.head_stabilizer", ("sim", "analysis", "pybullet", "scipy")),
-        ("wbr_dyn.diablo_controller", ("sim", "analysis", "pybullet", "scipy")),
-        ("analysis.reproduction_report", ("pybullet", "sim")),
-        ("analysis.cli", ("pybullet", "sim")),
+        ("wbr_dyn", LIBRARY_FORBIDDEN),
+        ("wbr_dyn.control.registry", LIBRARY_FORBIDDEN),
+        ("wbr_dyn.control.shipped_controllers", LIBRARY_FORBIDDEN),
+        (
+            "wbr_dyn.model.robot_model",
+            (*LIBRARY_FORBIDDEN, "wbr_dyn.control", "wbr_dyn.estimation"),
+        ),
+        ("wbr_dyn.model.wsdip", (*LIBRARY_FORBIDDEN, "wbr_dyn.control", "wbr_dyn.estimation")),
+        ("wbr_dyn.terrain.files", (*LIBRARY_FORBIDDEN, "wbr_dyn.control", "wbr_dyn.model")),
+        ("wbr_dyn.estimation.leg_sensing", (*LIBRARY_FORBIDDEN, "wbr_dyn.control")),
+        ("wbr_dyn.estimation.head_velocity_filter", (*LIBRARY_FORBIDDEN, "wbr_dyn.control")),
+        ("analysis.reproduction_report", ("pybullet", "mujoco", "sim")),
+        ("analysis.cli", ("pybullet", "mujoco", "sim")),
     ],
 )
 def test_imports_point_one_way(module, forbidden):

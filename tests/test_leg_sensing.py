@@ -8,11 +8,11 @@ import pytest
 
 from sim.fault_scenarios import scenario
 from sim.runner import run
-from wbr_dyn.airborne import AirborneMonitor, AirborneParameters, hanging_torques
-from wbr_dyn.balance_controller import BalanceOutput
-from wbr_dyn.head_stabilizer import HeadStabilizerParameters, ImuReading, LegSensors
-from wbr_dyn.leg_sensing import LegSensing
-from wbr_dyn.static_stance import balanced_stance
+from wbr_dyn.control.airborne import AirborneMonitor, AirborneParameters, hanging_torques
+from wbr_dyn.control.balance_controller import BalanceOutput
+from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.estimation.readings import ImuReading, LegSensors
+from wbr_dyn.model.static_stance import balanced_stance
 
 DT = 0.001
 
@@ -24,7 +24,7 @@ def test_standing_the_estimate_is_pinocchios_contact_force(robot, leg_length):
     rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
     q1, q2 = robot.leg_configuration(stance.q, "left")
     hip, knee, wheel = stance.joint_torques["left"]
-    sensing = LegSensing(robot.planar_leg, HeadStabilizerParameters.for_robot(robot))
+    sensing = HeadStabilizerParameters.for_robot(robot).leg_sensing(robot.planar_leg)
     imu = ImuReading(robot.parameters.gravity, rotation[2, 0], rotation[2, 2])
     for _ in range(3):
         sensing.sense(LegSensors(q1, q2, 0.0, 0.0, hip, knee, wheel), imu, DT)
@@ -42,7 +42,7 @@ def test_in_the_air_the_estimate_is_zero_whatever_the_leg_does(robot):
     """
     leg, params = robot.planar_leg, robot.parameters
     m_w, g = params.wheel_mass, params.gravity
-    sensing = LegSensing(leg, HeadStabilizerParameters.for_robot(robot))
+    sensing = HeadStabilizerParameters.for_robot(robot).leg_sensing(leg)
     imu = ImuReading(g, 0.0, 1.0)
     normals = []
     for k in range(400):

@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 
 from wbr_dyn import load_robot_model
-from wbr_dyn.leg_validation import (
+from wbr_dyn.model.leg_validation import (
     LegValidationTolerances,
     planar_jacobian_from_pinocchio,
     random_configuration,

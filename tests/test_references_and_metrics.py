@@ -8,7 +8,7 @@ import pytest
 from analysis.metrics import error_metrics, head_metrics, improvement, measured_window
 from analysis.references import head_reference, wheel_envelope
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import FlatTerrain, SlopeTerrain, StepTerrain
+from wbr_dyn.terrain.kinds import FlatTerrain, SlopeTerrain, StepTerrain
 
 R = 0.0935
 

@@ -7,7 +7,7 @@ import pinocchio as pin
 import published_figures as pub
 import pytest
 
-from wbr_dyn.urdf_structure import LEG_SIDES
+from wbr_dyn.model.urdf_structure import LEG_SIDES
 
 
 def test_free_flyer_dimensions(robot):

@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from wbr_dyn.static_stance import balanced_stance
+from wbr_dyn.model.static_stance import balanced_stance
 
 
 @pytest.mark.parametrize("leg_length", [0.12, 0.2, 0.25])

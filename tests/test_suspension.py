@@ -9,34 +9,36 @@ import math
 import numpy as np
 import pytest
 from point_mass import head_gain
-from scipy import linalg, signal
+from scipy import linalg
 
 from wbr_dyn import ParameterError
-from wbr_dyn.contact_detection import ContactDetectionParameters
-from wbr_dyn.contact_force_estimator import wheel_reaction_along_leg
-from wbr_dyn.head_stabilizer import HeadStabilizerParameters
-from wbr_dyn.lqr_suspension import LqrSuspensionParameters
-from wbr_dyn.quarter_car import (
+from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.control.lqr_suspension import LqrSuspensionParameters
+from wbr_dyn.control.quarter_car import (
     QuarterCarModel,
     SuspensionWeights,
     closed_loop,
     head_response,
     suspension_gain,
 )
-from wbr_dyn.skyhook import SkyhookParameters
-from wbr_dyn.suspension import (
+from wbr_dyn.control.skyhook import SkyhookParameters
+from wbr_dyn.control.suspension import (
     SuspensionLaw,
     SuspensionSettings,
     SuspensionStabilizer,
     suspension_response,
 )
+from wbr_dyn.estimation.contact_detection import ContactDetectionParameters
+from wbr_dyn.estimation.contact_force_estimator import wheel_reaction_along_leg
 
 
 def _simulated(robot, law, frequency):
     """The real SuspensionStabilizer on the point-mass bench: head gain."""
     wide = ContactDetectionParameters(head_acceleration_band=1e3, wheel_acceleration_band=1e3)
     stabilizer = SuspensionStabilizer(
-        robot.planar_leg, law, HeadStabilizerParameters.for_robot(robot, contact=wide)
+        robot.planar_leg,
+        law,
+        HeadStabilizerParameters.for_robot(robot, contact=wide, start_delay=0.0),
     )
     return head_gain(stabilizer, robot, frequency)
 
@@ -116,20 +118,20 @@ def test_lqr_gain_solves_scipys_riccati_equation():
     np.testing.assert_allclose(suspension_gain(model, weights), expected, rtol=1e-8)
 
 
-# scipy goes through a transfer function whose numerator it finds badly
-# conditioned; the comparison at 1e-9 shows the result is not.
-@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
-def test_quarter_car_response_matches_scipy_and_the_suspension_law():
+def test_quarter_car_response_matches_a_direct_solve_and_the_suspension_law():
     model = QuarterCarModel(15.0, 6.0, 6.0e4)
     gain = suspension_gain(model, SuspensionWeights())
     gain[0, 3] = 0.0  # no tyre term, as implemented
     a_cl, e = closed_loop(model, gain)
-    c = np.array([[0.0, 1.0, 0.0, 1.0, 0.0]])  # z_s - z_g = d + e
-    frequencies = np.array([0.1, 0.5, 2.0, 8.0])
-    # Terrain height in: w = s z_g, so z_s / z_g = 1 + s G(s).
-    _, response = signal.freqresp(signal.StateSpace(a_cl, e, c, [[0.0]]), 2 * np.pi * frequencies)
-    expected = 1.0 + 2j * np.pi * frequencies * response
+    c = np.array([0.0, 1.0, 0.0, 1.0, 0.0])  # z_s - z_g = d + e
+    frequencies = np.array([0.1, 0.5, 2.0, 8.0, 30.0, 100.0])
+    # Terrain height in: w = s z_g, so z_s / z_g = 1 + s c (sI - A)^-1 E.
+    expected = [
+        1.0 + s * c @ np.linalg.solve(s * np.eye(5) - a_cl, e[:, 0])
+        for s in 2j * np.pi * frequencies
+    ]
     np.testing.assert_allclose(head_response(model, gain, frequencies), expected, rtol=1e-9)
+    frequencies, expected = frequencies[:4], expected[:4]
     k_i, k_d, k_vs, _, k_vu = gain[0]
     # A perfect velocity estimate: the complementary filter's tau far beyond 1 / f.
     law = SuspensionLaw(

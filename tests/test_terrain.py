@@ -11,9 +11,9 @@ from sim.world import create_world, ground_error, profile_pieces
 from sim.world_parameters import WorldParameters
 from wbr_dyn import default_urdf_path
 from wbr_dyn.exceptions import TerrainError
-from wbr_dyn.robot_model import load_robot_model
-from wbr_dyn.terrain import GridTerrain, RuggedTerrain, SineTerrain, SlopeTerrain, StepTerrain
-from wbr_dyn.terrain_file import build_terrain, load_terrain, terrain_names
+from wbr_dyn.model.robot_model import load_robot_model
+from wbr_dyn.terrain.files import build_terrain, load_terrain, terrain_names
+from wbr_dyn.terrain.kinds import GridTerrain, RuggedTerrain, SineTerrain, SlopeTerrain, StepTerrain
 
 
 def test_slope_is_ten_degrees_up_one_metre_flat_and_down():

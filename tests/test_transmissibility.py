@@ -9,7 +9,7 @@ from analysis.transmissibility import measured_ratio
 from sim.cli import main
 from sim.transmissibility import transmissibility
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain import SineTerrain
+from wbr_dyn.terrain.kinds import SineTerrain
 
 
 def test_ratio_of_a_known_head_motion():
@@ -59,7 +59,7 @@ def test_cli_rejects_bad_input(tmp_path):
     result = runner.invoke(
         main, ["transmissibility", "--controllers", "magic", "--out", str(tmp_path)]
     )
-    assert result.exit_code == 2 and "unknown controllers" in result.output
+    assert result.exit_code == 2 and "unknown controller 'magic'" in result.output
     result = runner.invoke(
         main, ["transmissibility", "--frequencies", "1,-2", "--out", str(tmp_path)]
     )

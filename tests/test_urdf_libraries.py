@@ -8,7 +8,7 @@ import yourdfpy
 
 from sim.pybullet_robot import load_pybullet_robot
 from wbr_dyn import UrdfError, default_urdf_path
-from wbr_dyn.leg_validation import random_configuration
+from wbr_dyn.model.leg_validation import random_configuration
 
 FRAMES = ("imu", "left_hip", "right_hip", "left_wheel_center", "right_wheel_center")
 

@@ -5,31 +5,25 @@ import pytest
 from point_mass import head_gain
 from scipy import signal
 
-from wbr_dyn.admittance import AdmittanceParameters
-from wbr_dyn.contact_detection import ContactDetectionParameters
-from wbr_dyn.head_stabilizer import (
+from wbr_dyn.control.admittance import AdmittanceParameters
+from wbr_dyn.control.head_stabilizer import (
     HeadStabilizer,
     HeadStabilizerParameters,
 )
-from wbr_dyn.wsdip import WsdipModel, second_order_mode
+from wbr_dyn.estimation.contact_detection import ContactDetectionParameters
+from wbr_dyn.model.wsdip import WsdipModel, second_order_mode
 
 FREQUENCIES = np.logspace(-1, 2, 40)  # [Hz]
 ADMITTANCE = AdmittanceParameters()
 MODEL = WsdipModel(15.4, 6000.0, 400.0, 15.4, ADMITTANCE, 11.9)
 
 
-def test_state_space_matches_closed_form_transfer_function():
-    numerator, denominator = MODEL.transfer_function()
-    s = 2j * np.pi * FREQUENCIES
-    closed_form = np.polyval(numerator, s) / np.polyval(denominator, s)
-    np.testing.assert_allclose(MODEL.frequency_response(FREQUENCIES), closed_form, rtol=1e-9)
-
-
 # scipy converts each single-input system to a transfer function whose
 # leading numerator coefficients are zero, and warns about it.
 @pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
-def test_state_space_matches_scipy_freqresp():
-    """scipy's response of each input column; z_g and zd_g enter as [1, s] Z_g."""
+def test_transfer_function_matches_the_state_space_in_scipy():
+    """The closed-form Z_h / Z_g against scipy's response of the state space, one
+    input column at a time: z_g and zd_g enter as [1, s] Z_g."""
     a, b, c, d = MODEL.state_space()
     w = 2 * np.pi * FREQUENCIES
     _, height = signal.freqresp(signal.StateSpace(a, b[:, [0]], c, d[:, [0]]), w)
@@ -80,7 +74,7 @@ def _pipeline_parameters(robot):
     would trip Table I's bands and reset the admittance.
     """
     wide = ContactDetectionParameters(head_acceleration_band=1e3, wheel_acceleration_band=1e3)
-    return HeadStabilizerParameters.for_robot(robot, contact=wide)
+    return HeadStabilizerParameters.for_robot(robot, contact=wide, start_delay=0.0)
 
 
 @pytest.mark.parametrize("frequency", [1.0, 3.0, 8.0])

@@ -22,7 +22,10 @@ from .exceptions import RunLogError
 
 SCHEMA = "wbr-dyn/run-log"
 SCHEMA_VERSION = 1
-STATUSES = ("completed", "fell", "diverged", "interrupted")
+# completed: ran its whole duration (and, if it drove, crossed its terrain);
+# stopped-short: it drove but never got past the terrain's end; fell, diverged:
+# ended early; interrupted: stopped by the user (Ctrl-C).
+STATUSES = ("completed", "stopped-short", "fell", "diverged", "interrupted")
 _METADATA_KEY = "__metadata__"
 
 

@@ -1,0 +1,2 @@
+"""Controllers: the one interface (:mod:`.controller`), the registry by name
+(:mod:`.registry`), the paper's height channel, DIABLO's balance, the suspensions."""

@@ -1,0 +1,89 @@
+"""What the controller does while the robot is off the ground.
+
+Lifted, set down or dropped, a balance controller that keeps balancing
+spins the wheels up (the lean it sees does not respond to wheel torque) and
+the robot lands on spinning wheels. While airborne:
+
+- **wheels**: a brake, tau = -c_w omega per wheel (``wheel_damping``), so the
+  wheel speed decays instead of running away;
+- **hips**: each leg held under its hip, the wheel straight below the hip
+  in the body frame (q1 = -q2 / 2 for equal links), with the balance
+  controller's split gains;
+- **height channel**: the nominal leg length, admittance reset (the paper's
+  rule), suspensions on their stiff gains; the legs hold the wheels' weight
+  instead of carrying the body's (no gravity compensation), so they hang at
+  the nominal length and do not kick the wheels down at lift-off;
+- **touchdown**: the balance controller restarts from the state it lands in
+  (odometry origin and heading reset), so there is no jump of its references.
+
+Airborne is entered when the force detector of ``leg_sensing`` says both
+wheels are off the ground, and left as soon as either touches down again.
+"""
+
+from dataclasses import dataclass
+
+from ..estimation.readings import LegSensors
+from ..validation import require_nonnegative
+from .balance_controller import BalanceOutput
+
+
+@dataclass(frozen=True)
+class AirborneParameters:
+    """The airborne mode's switch and brake."""
+
+    enabled: bool = True
+    wheel_damping: float = 0.3  # [N m s/rad] per wheel
+
+    def __post_init__(self) -> None:
+        require_nonnegative("wheel_damping", self.wheel_damping)
+
+
+class AirborneMonitor:
+    """update(force_on_ground) -> "lift-off", "touchdown" or "" for one step."""
+
+    __slots__ = ("airborne", "enabled")
+
+    def __init__(self, parameters: AirborneParameters) -> None:
+        self.enabled = parameters.enabled
+        self.reset()
+
+    def reset(self) -> None:
+        """On the ground."""
+        self.airborne = False
+
+    def update(self, force_on_ground: tuple[bool, bool]) -> str:
+        """The event this step's verdicts cause."""
+        if not self.enabled:
+            return ""
+        left, right = force_on_ground
+        if not self.airborne and not left and not right:
+            self.airborne = True
+            return "lift-off"
+        if self.airborne and (left or right):
+            self.airborne = False
+            return "touchdown"
+        return ""
+
+
+def hanging_torques(
+    parameters: AirborneParameters,
+    legs: tuple[LegSensors, LegSensors],
+    wheel_velocities: tuple[float, float],
+    split_gains: tuple[float, float],
+    last: BalanceOutput,
+) -> BalanceOutput:
+    """The balance channels' torques while airborne (module doc), per leg."""
+    stiffness, damping = split_gains
+    hips = tuple(
+        -stiffness * (leg.hip_angle + 0.5 * leg.knee_angle) - damping * leg.hip_velocity
+        for leg in legs
+    )
+    brake = parameters.wheel_damping
+    return BalanceOutput(
+        hip_torque=(hips[0], hips[1]),
+        wheel_torque=(-brake * wheel_velocities[0], -brake * wheel_velocities[1]),
+        leg_length_offset=(0.0, 0.0),
+        lean=last.lean,
+        pitch=last.pitch,
+        speed=last.speed,
+    )

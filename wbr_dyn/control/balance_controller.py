@@ -1,0 +1,315 @@
+"""DIABLO's balance: LQR on the wheeled inverted pendulum, plus pitch, yaw, split, roll.
+
+After DIABLO's own controller (the paper's reference [liu2024]):
+
+- **LQR** (wheel torque, both wheels): state [x - x_ref, theta, xd - v_ref,
+  thetad] of ``wheeled_inverted_pendulum``, the gain scheduled over leg length
+  (linear interpolation on a grid of balanced stances). Weights by Bryson's
+  rule: the largest acceptable excursion of each state and of the torque.
+- **Body pitch** (hips, common mode): PD holding the body level, with the
+  body's gravity torque as feedforward. The gains place the body's pitch mode
+  (its inertia about the hip axis, from the model) at ``pitch_bandwidth``.
+- **Split** (hips, differential): PD keeping both hip angles together, its
+  mode (a leg's inertia about the hip at the nominal length) at
+  ``split_bandwidth``.
+- **Yaw** (wheels, differential): PD on heading and yaw rate, its mode at
+  ``yaw_bandwidth``. A differential torque Y (+Y/2 right, -Y/2 left) turns
+  the robot through the ground forces, (b / r) Y = I_eff psi'', with b the
+  half track, r the wheel radius and I_eff = I_z + 2 J (b / r)^2 the
+  robot's centroidal yaw inertia plus its wheels' spin inertia J (from the
+  model at the nominal stance): k_psi = (r / b) I_eff w^2, k_r = (r / b)
+  I_eff 2 zeta w. Strong enough that a curb under one wheel, which stalls
+  it, does not turn the robot off its course.
+- **Roll** (leg lengths, differential): a leg-length offset that levels the
+  body, ``roll_gain`` times the geometric correction (track / 2) sin(roll).
+
+A NaN or infinite input holds the last output. Inputs are the robot's own
+sensors: joint encoders (the paper's angle convention for hips and knees,
+the URDF's for wheels), the IMU orientation and gyro. The lean theta is the
+angle of the line from the axle to the
+carried mass's CoM; that CoM's place in the body frame is read off the model
+per leg length, the axle from the planar leg model.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..model.orientation import Rotation
+from ..model.planar_leg import PlanarLeg
+from ..model.robot_model import RobotModel
+from ..model.static_stance import balanced_stance
+from ..model.wheeled_inverted_pendulum import pendulum_parameters
+from ..validation import require_positive
+from .lqr import lqr_gain
+
+
+@dataclass(frozen=True)
+class BalanceParameters:
+    """Design choices of the balance controller (ours; DIABLO's gains are not public)."""
+
+    max_position_error: float = 0.2  # [m] Bryson weight of x - x_ref
+    max_lean: float = 0.1  # [rad] Bryson weight of theta
+    max_speed_error: float = 0.3  # [m/s] Bryson weight of xd - v_ref
+    max_lean_rate: float = 1.0  # [rad/s] Bryson weight of thetad
+    max_wheel_torque: float = 20.0  # [N m] Bryson weight of the total wheel torque
+    position_error_limit: float = 0.3  # [m] |x - x_ref| is clipped to this
+    pitch_bandwidth: float = 30.0  # [rad/s]
+    pitch_damping_ratio: float = 0.7  # [-]
+    split_bandwidth: float = 20.0  # [rad/s]
+    split_damping_ratio: float = 0.7  # [-]
+    yaw_bandwidth: float = 8.0  # [rad/s]
+    yaw_damping_ratio: float = 0.7  # [-]
+    roll_gain: float = 1.0  # [-]
+    schedule_step: float = 0.01  # [m] leg-length grid of the LQR schedule
+
+    def __post_init__(self) -> None:
+        for name, value in vars(self).items():
+            require_positive(name, value)
+
+
+@dataclass(slots=True)
+class BalanceInput:
+    """What the balance controller reads at one step."""
+
+    hip_angles: tuple[float, float]  # q1 [rad], paper convention, (left, right)
+    knee_angles: tuple[float, float]  # q2 [rad]
+    hip_velocities: tuple[float, float]  # [rad/s]
+    knee_velocities: tuple[float, float]  # [rad/s]
+    wheel_angles: tuple[float, float]  # [rad] URDF convention (+ drives forward)
+    wheel_velocities: tuple[float, float]  # [rad/s]
+    rotation: Rotation  # body to world, row-major (from the IMU's orientation)
+    angular_velocity: tuple[float, float, float]  # [rad/s] gyro, body frame
+    speed_command: float = 0.0  # [m/s]
+    yaw_rate_command: float = 0.0  # [rad/s]
+
+
+@dataclass(slots=True)
+class BalanceOutput:
+    """Torques [N m] and leg-length offsets [m], (left, right)."""
+
+    hip_torque: tuple[float, float]
+    wheel_torque: tuple[float, float]
+    leg_length_offset: tuple[float, float]
+    lean: float  # [rad] theta, for logs
+    pitch: float  # [rad] body pitch about +y
+    speed: float  # [m/s] wheel odometry
+
+
+class GainSchedule:
+    """LQR gains and the carried CoM (body frame) on a uniform leg-length grid."""
+
+    def __init__(self, robot: RobotModel, params: BalanceParameters) -> None:
+        leg = robot.planar_leg
+        shortest = leg.leg_length(robot.parameters.knee_upper)
+        longest = leg.leg_length(robot.parameters.knee_lower)
+        count = max(2, math.ceil((longest - shortest) / params.schedule_step) + 1)
+        self.lengths = np.linspace(shortest, longest, count)
+        weights = np.diag(
+            [
+                params.max_position_error**-2,
+                params.max_lean**-2,
+                params.max_speed_error**-2,
+                params.max_lean_rate**-2,
+            ]
+        )
+        effort = np.array([[params.max_wheel_torque**-2]])
+        gains, coms = [], []
+        for length in self.lengths:
+            pendulum = pendulum_parameters(robot, float(length))
+            a, b = pendulum.linear_model()
+            gains.append(lqr_gain(a, b, weights, effort)[0])
+            coms.append(pendulum.com_in_body)
+        self.gains = np.array(gains)  # (n, 4)
+        self.coms = np.array(coms)  # (n, 2)
+        self._first = float(self.lengths[0])
+        self._step = float(self.lengths[1] - self.lengths[0])
+        self._last_index = len(self.lengths) - 2
+        # Plain floats for the per-step interpolation.
+        self._rows = [
+            tuple(map(float, (*g, *c))) for g, c in zip(self.gains, self.coms, strict=True)
+        ]
+
+    def at(self, leg_length: float) -> tuple[tuple[float, ...], float, float]:
+        """(K, com_x, com_z) interpolated at ``leg_length`` [m], clamped to the grid."""
+        u = (leg_length - self._first) / self._step
+        index = min(max(int(u), 0), self._last_index)
+        f = min(max(u - index, 0.0), 1.0)
+        a0, a1, a2, a3, ax, az = self._rows[index]
+        b0, b1, b2, b3, bx, bz = self._rows[index + 1]
+        return (
+            (a0 + f * (b0 - a0), a1 + f * (b1 - a1), a2 + f * (b2 - a2), a3 + f * (b3 - a3)),
+            ax + f * (bx - ax),
+            az + f * (bz - az),
+        )
+
+
+class BalanceController:
+    """The balance channels of DIABLO's controller; see the module doc."""
+
+    def __init__(self, robot: RobotModel, params: BalanceParameters | None = None) -> None:
+        self.parameters = params = params or BalanceParameters()
+        self.leg: PlanarLeg = robot.planar_leg
+        self.schedule = GainSchedule(robot, params)
+        model = robot.model
+        body = model.inertias[1]
+        self._body_mass = float(body.mass)
+        self._body_com = (float(body.lever[0]), float(body.lever[2]))
+        self._gravity = robot.parameters.gravity
+        self._wheel_radius = robot.parameters.wheel_radius
+        self._half_track = (
+            robot.parameters.hip_lateral_offset + robot.parameters.wheel_lateral_offset
+        )
+        pitch_inertia = float(
+            body.inertia[1, 1] + body.mass * (body.lever[0] ** 2 + body.lever[2] ** 2)
+        )
+        w, zeta = params.pitch_bandwidth, params.pitch_damping_ratio
+        self.pitch_gains = (0.5 * pitch_inertia * w * w, pitch_inertia * zeta * w)  # per leg
+        middle = 0.5 * (self.schedule.lengths[0] + self.schedule.lengths[-1])  # [m]
+        leg_inertia = _leg_inertia_about_hip(robot, middle)
+        w, zeta = params.split_bandwidth, params.split_damping_ratio
+        self.split_gains = (0.5 * leg_inertia * w * w, leg_inertia * zeta * w)
+        ratio = self._wheel_radius / self._half_track
+        yaw_inertia = (
+            _yaw_inertia(robot, middle) + 2.0 * robot.parameters.wheel_axial_inertia / ratio**2
+        )
+        w, zeta = params.yaw_bandwidth, params.yaw_damping_ratio
+        self.yaw_gains = (ratio * yaw_inertia * w * w, ratio * yaw_inertia * 2.0 * zeta * w)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the odometry origin, the references and the last output."""
+        self.last_output = BalanceOutput((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0, 0.0, 0.0)
+        self._x_origin: float | None = None
+        self.position_reference = 0.0  # [m]
+        self.heading_reference: float | None = None  # [rad]
+
+    def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
+        """One control period of ``dt`` [s]."""
+        require_positive("dt", dt)
+        r00, _, _, r10, _, _, r20, r21, r22 = sensed.rotation
+        pitch = math.atan2(-r20, r22)
+        roll = math.atan2(r21, r22)
+        heading = math.atan2(r10, r00)
+        gyro_x, gyro_y, gyro_z = sensed.angular_velocity
+        pitch_rate = gyro_y
+        yaw_rate = r20 * gyro_x + r21 * gyro_y + r22 * gyro_z
+        left_q1, right_q1 = sensed.hip_angles
+        left_q2, right_q2 = sensed.knee_angles
+        left_dq1, right_dq1 = sensed.hip_velocities
+        left_dq2, right_dq2 = sensed.knee_velocities
+        left_wheel, right_wheel = sensed.wheel_angles
+        left_spin, right_spin = sensed.wheel_velocities
+        # One isfinite on the sum: NaN and inf propagate through addition.
+        if not math.isfinite(
+            pitch
+            + roll
+            + heading
+            + yaw_rate
+            + left_q1
+            + right_q1
+            + left_q2
+            + right_q2
+            + left_dq1
+            + right_dq1
+            + left_dq2
+            + right_dq2
+            + left_wheel
+            + right_wheel
+            + left_spin
+            + right_spin
+        ):
+            return self.last_output  # a bad sample: hold the last command
+        # The axle midpoint in {O}: each wheel at (x, z) = (j21, -j11) of its leg.
+        leg = self.leg
+        a11, a12, a21, a22 = leg.jacobian(left_q1, left_q2)
+        b11, b12, b21, b22 = leg.jacobian(right_q1, right_q2)
+        axle_x = 0.5 * (a21 + b21)
+        axle_z = -0.5 * (a11 + b11)
+        axle_vx = 0.5 * (a11 * left_dq1 + a12 * left_dq2 + b11 * right_dq1 + b12 * right_dq2)
+        axle_vz = 0.5 * (a21 * left_dq1 + a22 * left_dq2 + b21 * right_dq1 + b22 * right_dq2)
+        wheel_angle = 0.5 * (
+            left_wheel + right_wheel + 2.0 * pitch - left_q1 - left_q2 - right_q1 - right_q2
+        )
+        wheel_rate = 0.5 * (
+            left_spin + right_spin + 2.0 * pitch_rate - left_dq1 - left_dq2 - right_dq1 - right_dq2
+        )
+        leg_length = math.hypot(axle_x, axle_z)
+        gains, com_x, com_z = self.schedule.at(leg_length)
+        d_x, d_z = com_x - axle_x, com_z - axle_z
+        lean = pitch + math.atan2(d_x, d_z)
+        lean_rate = pitch_rate + (-axle_vx * d_z + d_x * axle_vz) / (d_x * d_x + d_z * d_z)
+        params = self.parameters
+        position = self._wheel_radius * wheel_angle
+        speed = self._wheel_radius * wheel_rate
+        if self._x_origin is None:
+            self._x_origin = position
+            self.heading_reference = heading
+        self.position_reference += sensed.speed_command * dt
+        error = position - self._x_origin - self.position_reference
+        limit = params.position_error_limit
+        error = min(max(error, -limit), limit)
+        self.position_reference = position - self._x_origin - error
+        k_x, k_lean, k_speed, k_rate = gains
+        total = -(
+            k_x * error
+            + k_lean * lean
+            + k_speed * (speed - sensed.speed_command)
+            + k_rate * lean_rate
+        )
+        self.heading_reference += sensed.yaw_rate_command * dt
+        heading_error = math.remainder(self.heading_reference - heading, math.tau)
+        k_yaw, k_yaw_rate = self.yaw_gains
+        yaw = k_yaw * heading_error + k_yaw_rate * (sensed.yaw_rate_command - yaw_rate)
+        # Hips: level the body (common mode) and keep the legs together (split).
+        c_x, c_z = self._body_com
+        feedforward = (
+            -0.5 * self._body_mass * self._gravity * (math.cos(pitch) * c_x + math.sin(pitch) * c_z)
+        )
+        kp, kd = self.pitch_gains
+        common = feedforward - kp * pitch - kd * pitch_rate
+        split = left_q1 - right_q1
+        split_rate = left_dq1 - right_dq1
+        ks, ds = self.split_gains
+        differential = -ks * split - ds * split_rate
+        offset = params.roll_gain * self._half_track * math.sin(roll)
+        self.last_output = BalanceOutput(
+            hip_torque=(common + differential, common - differential),
+            wheel_torque=(0.5 * total - 0.5 * yaw, 0.5 * total + 0.5 * yaw),
+            leg_length_offset=(-offset, offset),
+            lean=lean,
+            pitch=pitch,
+            speed=speed,
+        )
+        return self.last_output
+
+
+def _yaw_inertia(robot: RobotModel, leg_length: float) -> float:
+    """Centroidal yaw inertia [kg m^2] of the whole robot, standing balanced."""
+    stance = balanced_stance(robot, leg_length)
+    data = robot.model.createData()
+    pin.ccrba(robot.model, data, stance.q, np.zeros(robot.model.nv))
+    return float(data.Ig.inertia[2, 2])
+
+
+def _leg_inertia_about_hip(robot: RobotModel, leg_length: float) -> float:
+    """Pitch inertia [kg m^2] of one leg (thigh, shank, wheel) about its hip axis."""
+    model, data = robot.model, robot.model.createData()
+    q = pin.neutral(model)
+    q1, q2 = robot.planar_leg.inverse_kinematics(leg_length, 0.0)
+    robot.set_leg_configuration(q, "left", q1, q2)
+    pin.forwardKinematics(model, data, q)
+    leg = robot.legs["left"]
+    total = pin.Inertia.Zero()
+    for joint in (leg.hip_joint_id, leg.knee_joint_id, leg.wheel_joint_id):
+        total += data.oMi[joint].act(model.inertias[joint])
+    hip = data.oMi[leg.hip_joint_id].translation
+    return _about_axis(total, hip)
+
+
+def _about_axis(inertia: pin.Inertia, point: np.ndarray) -> float:
+    """Inertia about the y axis through ``point`` [kg m^2]."""
+    offset = inertia.lever - point
+    return float(inertia.inertia[1, 1] + inertia.mass * (offset[0] ** 2 + offset[2] ** 2))

@@ -1,0 +1,233 @@
+"""DIABLO's whole controller: balance plus a height channel, as one :class:`Controller`.
+
+Baseline (DIABLO's) = :class:`~wbr_dyn.control.balance_controller.BalanceController`
++ :class:`~wbr_dyn.control.head_stabilizer.HeadStabilizer` with the admittance
+off; the paper's method = the same with the admittance on; the active
+suspensions replace the height channel with a leg-force law
+(:mod:`~wbr_dyn.control.suspension`). All share the balance gains and the
+airborne mode. :mod:`~wbr_dyn.control.shipped_controllers` registers each
+combination under its name. Observations and torques are in the model's
+joint order and signs; the controller converts to the paper's convention
+inside.
+"""
+
+from dataclasses import dataclass, field
+
+from ..estimation.readings import ImuReading, LegSensors
+from ..exceptions import ParameterError
+from ..model.orientation import rotation_from_quaternion
+from ..model.robot_model import RobotModel
+from ..model.urdf_structure import LEG_SIDES
+from .airborne import AirborneMonitor, AirborneParameters, hanging_torques
+from .balance_controller import BalanceController, BalanceInput, BalanceParameters
+from .controller import Command, Observation
+from .head_stabilizer import (
+    HeadStabilizer,
+    HeadStabilizerObservation,
+    HeadStabilizerParameters,
+)
+from .lqr_suspension import LqrSuspensionParameters
+from .skyhook import SkyhookParameters
+from .suspension import SuspensionLaw, SuspensionStabilizer
+
+HEIGHT_CHANNELS = ("paper", "skyhook", "lqr-suspension")
+
+# What the controller reports each step (Command.log), name -> width.
+LOG_CHANNELS = {
+    "lean": 1,  # [rad] the WIP's theta, as the controller estimates it
+    "speed": 1,  # [m/s] wheel odometry
+    "leg_length_command": 2,  # [m] nominal + roll offset, per leg
+    "leg_length_reference": 2,  # [m] given to the height controller (admittance-adjusted)
+    "contact_force_estimate": 2,  # F_z of eq. (9) [N]
+    "support_force_estimate": 2,  # ground support through the leg [N]
+    "contact_estimated": 2,  # 1 on the ground, as the height channel's detector says
+    "normal_force_estimate": 2,  # [N] ground on wheel, from the leg and the wheel's inertia
+    "airborne": 1,  # 1 while the airborne mode is on
+}
+
+
+@dataclass(frozen=True)
+class DiabloControllerParameters:
+    """Everything the controller needs, in one tree."""
+
+    stabilizer: HeadStabilizerParameters
+    balance: BalanceParameters = field(default_factory=BalanceParameters)
+    skyhook: SkyhookParameters = field(default_factory=SkyhookParameters)
+    lqr_suspension: LqrSuspensionParameters = field(default_factory=LqrSuspensionParameters)
+    airborne: AirborneParameters = field(default_factory=AirborneParameters)
+    # "paper" (HeadStabilizer) or a suspension law: "skyhook", "lqr-suspension"
+    height_channel: str = "paper"
+
+    def __post_init__(self) -> None:
+        if self.height_channel not in HEIGHT_CHANNELS:
+            raise ParameterError(
+                f"height_channel must be one of {', '.join(HEIGHT_CHANNELS)}, "
+                f"got {self.height_channel!r}"
+            )
+
+    @classmethod
+    def for_robot(
+        cls,
+        robot: RobotModel,
+        height_channel: str = "paper",
+        admittance_enabled: bool = False,
+        **fields: object,
+    ) -> "DiabloControllerParameters":
+        """Defaults read off ``robot``; keyword arguments replace fields."""
+        stabilizer = HeadStabilizerParameters.for_robot(
+            robot, admittance_enabled=admittance_enabled
+        )
+        return cls(stabilizer=stabilizer, height_channel=height_channel, **fields)  # type: ignore[arg-type]
+
+    def suspension_law(self, robot: RobotModel) -> SuspensionLaw:
+        """The leg-force law of a suspension height channel (ParameterError for "paper")."""
+        if self.height_channel == "skyhook":
+            return self.skyhook.law(robot.parameters.supported_mass)
+        if self.height_channel == "lqr-suspension":
+            return self.lqr_suspension.law(robot.parameters)
+        raise ParameterError("the paper's height channel has no suspension law")
+
+
+class DiabloController:
+    """reset() and step(observation, dt) -> Command (``LOG_CHANNELS`` in its log)."""
+
+    log_channels = LOG_CHANNELS
+
+    def __init__(self, robot: RobotModel, parameters: DiabloControllerParameters) -> None:
+        self.parameters = parameters
+        self.balance = BalanceController(robot, parameters.balance)
+        channel = parameters.height_channel
+        self.stabilizer: HeadStabilizer | SuspensionStabilizer
+        if channel == "paper":
+            self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer)
+        else:
+            law = parameters.suspension_law(robot)
+            self.stabilizer = SuspensionStabilizer(robot.planar_leg, law, parameters.stabilizer)
+        offset = 6  # joint torques and sensors skip the free flyer's velocity block
+        self._slots = []
+        for side in LEG_SIDES:
+            leg = robot.legs[side]
+            self._slots.append(
+                (
+                    leg.hip_v_index - offset,
+                    leg.knee_v_index - offset,
+                    leg.wheel_v_index - offset,
+                    leg.hip_sign,
+                    leg.knee_sign,
+                )
+            )
+        params = robot.parameters
+        self._limits = (
+            params.hip_effort_limit,
+            params.knee_effort_limit,
+            params.wheel_effort_limit,
+        )
+        self._size = robot.model.nv - offset
+        self.airborne = AirborneMonitor(parameters.airborne)
+
+    def reset(self) -> None:
+        """Back to the initial state."""
+        self.balance.reset()
+        self.stabilizer.reset()
+        self.airborne.reset()
+
+    def step(self, observation: Observation, dt: float) -> Command:
+        """One control period of ``dt`` [s]."""
+        positions, velocities, torques = (
+            observation.joint_positions,
+            observation.joint_velocities,
+            observation.joint_torques,
+        )
+        (lh, lk, lw, lh_sign, lk_sign), (rh, rk, rw, rh_sign, rk_sign) = self._slots
+        left = LegSensors(
+            lh_sign * positions[lh],
+            lk_sign * positions[lk],
+            lh_sign * velocities[lh],
+            lk_sign * velocities[lk],
+            lh_sign * torques[lh],
+            lk_sign * torques[lk],
+            torques[lw],
+        )
+        right = LegSensors(
+            rh_sign * positions[rh],
+            rk_sign * positions[rk],
+            rh_sign * velocities[rh],
+            rk_sign * velocities[rk],
+            rh_sign * torques[rh],
+            rk_sign * torques[rk],
+            torques[rw],
+        )
+        rotation = rotation_from_quaternion(observation.orientation)
+        balance = self.balance.step(
+            BalanceInput(
+                hip_angles=(left.hip_angle, right.hip_angle),
+                knee_angles=(left.knee_angle, right.knee_angle),
+                hip_velocities=(left.hip_velocity, right.hip_velocity),
+                knee_velocities=(left.knee_velocity, right.knee_velocity),
+                wheel_angles=(positions[lw], positions[rw]),
+                wheel_velocities=(velocities[lw], velocities[rw]),
+                rotation=rotation,
+                angular_velocity=observation.angular_velocity,
+                speed_command=observation.speed_command,
+                yaw_rate_command=observation.yaw_rate_command,
+            ),
+            dt,
+        )
+        airborne = self.airborne.airborne  # the verdict of the last step
+        if airborne:
+            balance = hanging_torques(
+                self.parameters.airborne,
+                (left, right),
+                (velocities[lw], velocities[rw]),
+                self.balance.split_gains,
+                balance,
+            )
+        r20, r21, r22 = rotation[6], rotation[7], rotation[8]
+        a_x, a_y, a_z = observation.linear_acceleration
+        imu = ImuReading(r20 * a_x + r21 * a_y + r22 * a_z, r20, r22)
+        nominal = observation.leg_length_command
+        offsets = balance.leg_length_offset
+        height = self.stabilizer.step(
+            HeadStabilizerObservation(
+                (left, right),
+                imu,
+                nominal,
+                leg_length_offset=offsets,
+                airborne=airborne,
+            ),
+            dt,
+        )
+        if self.airborne.update(height.force_on_ground) == "touchdown":
+            self.balance.reset()
+        hip_limit, knee_limit, wheel_limit = self._limits
+        hip_torque, knee_torque, wheel_torque = (
+            height.hip_torque,
+            height.knee_torque,
+            balance.wheel_torque,
+        )
+        output = [0.0] * self._size
+        tau = hip_torque[0] + balance.hip_torque[0]
+        output[lh] = lh_sign * min(max(tau, -hip_limit), hip_limit)
+        tau = hip_torque[1] + balance.hip_torque[1]
+        output[rh] = rh_sign * min(max(tau, -hip_limit), hip_limit)
+        output[lk] = lk_sign * min(max(knee_torque[0], -knee_limit), knee_limit)
+        output[rk] = rk_sign * min(max(knee_torque[1], -knee_limit), knee_limit)
+        output[lw] = min(max(wheel_torque[0], -wheel_limit), wheel_limit)
+        output[rw] = min(max(wheel_torque[1], -wheel_limit), wheel_limit)
+        on_left, on_right = height.on_ground
+        return Command(
+            tuple(output),
+            (
+                balance.lean,
+                balance.speed,
+                nominal + offsets[0],
+                nominal + offsets[1],
+                *height.leg_length_reference,
+                *height.contact_force_z,
+                *height.support_force_z,
+                1.0 if on_left else 0.0,
+                1.0 if on_right else 0.0,
+                *height.normal_force_z,
+                1.0 if airborne else 0.0,
+            ),
+        )

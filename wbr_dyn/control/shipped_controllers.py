@@ -1,0 +1,52 @@
+"""The controllers wbr-dyn ships, registered by name.
+
+- ``baseline``: DIABLO's own: balance plus the height controller holding
+  the nominal leg length (the paper's baseline);
+- ``admittance``: the paper's method, the admittance on the estimated
+  contact force in front of the height controller;
+- ``skyhook``: Karnopp's skyhook suspension;
+- ``lqr-suspension``: the LQR of the two-mass W-SDIP as a suspension;
+- ``hybrid-suspension``: the skyhook's law with passive and skyhook damping
+  mixed (:meth:`~wbr_dyn.control.skyhook.SkyhookParameters.hybrid`).
+
+All five are :class:`~wbr_dyn.control.diablo_controller.DiabloController`
+with the same balance; their parameters are one
+:class:`~wbr_dyn.control.diablo_controller.DiabloControllerParameters` tree.
+"""
+
+from .diablo_controller import DiabloController, DiabloControllerParameters
+from .registry import register_controller
+from .skyhook import SkyhookParameters
+
+register_controller(
+    "baseline",
+    DiabloController,
+    lambda robot: DiabloControllerParameters.for_robot(robot),
+    "DIABLO's balance and height controller, nominal leg length (the paper's baseline)",
+)
+register_controller(
+    "admittance",
+    DiabloController,
+    lambda robot: DiabloControllerParameters.for_robot(robot, admittance_enabled=True),
+    "the paper's method: admittance on the estimated contact force (eqs. 5-17)",
+)
+register_controller(
+    "skyhook",
+    DiabloController,
+    lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="skyhook"),
+    "Karnopp's skyhook suspension on the legs",
+)
+register_controller(
+    "lqr-suspension",
+    DiabloController,
+    lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="lqr-suspension"),
+    "LQR of the two-mass W-SDIP as a leg suspension",
+)
+register_controller(
+    "hybrid-suspension",
+    DiabloController,
+    lambda robot: DiabloControllerParameters.for_robot(
+        robot, height_channel="skyhook", skyhook=SkyhookParameters.hybrid()
+    ),
+    "the skyhook's law with passive and skyhook damping mixed",
+)

@@ -1,0 +1,1 @@
+"""Terrains as exact height functions (:mod:`.kinds`) and terrain files (:mod:`.files`)."""
