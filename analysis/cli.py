@@ -130,6 +130,7 @@ def wsdip(urdf_path: Path | None, out: Path) -> None:
     help="A second run drawn beside the first, tinted.",
 )
 @click.option("--speed", type=float, default=1.0, show_default=True, help="Playback speed.")
+@click.option("--follow", is_flag=True, help="The camera follows the robot.")
 @click.option("--start", type=float, default=0.0, show_default=True, help="[s] of the run.")
 @click.option("--end", type=float, default=None, help="[s] of the run (default: its end).")
 @click.option("--serve-for", type=float, default=None, hidden=True, help="Stop serving after S s.")
@@ -138,6 +139,7 @@ def replay(
     html_path: Path | None,
     compare_path: Path | None,
     speed: float,
+    follow: bool,
     start: float,
     end: float | None,
     serve_for: float | None,
@@ -146,7 +148,9 @@ def replay(
     logs = {str(log_path): RunLog.load(log_path)}
     if compare_path is not None:
         logs[str(compare_path)] = RunLog.load(compare_path)
-    options = ReplayOptions(speed=speed, start=start, end=end if end is not None else float("inf"))
+    options = ReplayOptions(
+        speed=speed, start=start, end=end if end is not None else float("inf"), follow=follow
+    )
     robot = load_robot_model(logs[str(log_path)].metadata.get("urdf") or None)
     if html_path is not None:
         click.echo(f"wrote {write_html(robot, logs, html_path, options)}")

@@ -66,11 +66,16 @@ def plot_experiment(
         )
         v_axes.plot(time, log["head_velocity"][mask, 2], color=colour, label=label)
         true = log["contact_force_true"][mask].sum(axis=1)
-        estimate = log["support_force_estimate"][mask].sum(axis=1) + wheel_weight
         f_axes.plot(time, true, color=colour, alpha=0.35, linewidth=0.7, label=f"{label}: PyBullet")
-        f_axes.plot(
-            time, estimate, color=colour, linewidth=1.2, label=f"{label}: estimate + wheel weight"
-        )
+        if "support_force_estimate" in log.channels:  # a controller that estimates it
+            estimate = log["support_force_estimate"][mask].sum(axis=1) + wheel_weight
+            f_axes.plot(
+                time,
+                estimate,
+                color=colour,
+                linewidth=1.2,
+                label=f"{label}: estimate + wheel weight",
+            )
     z_axes.set_ylabel("head height z [m]")
     v_axes.set_ylabel("head vertical velocity v_z [m/s]")
     f_axes.set_ylabel("total contact force [N]")

@@ -3,11 +3,20 @@
 The scene: the robot drawn from its URDF's visual shapes (Pinocchio's
 geometry model, boxes and cylinders), the terrain as a mesh of its exact
 height function, the head's path, and at each wheel two vertical arrows,
-the estimated (support through the leg plus the wheel's weight, blue) and
-PyBullet's contact force (green), 1 m per ``FORCE_SCALE`` newtons. A second
+the estimated (support through the leg plus the wheel's weight, blue; when
+the controller logs ``support_force_estimate``) and the simulator's contact
+force (green), 1 m per ``FORCE_SCALE`` newtons. A second
 log (``compare``) draws a second, tinted robot beside the first. The
 animation comes with meshcat's own controls. A log of a run that fell
 replays up to the fall.
+
+The camera opens on the robot: aimed a little ahead of it at half its head
+height, from the side and slightly behind (``CAMERA_OFFSET``), so the robot
+and the terrain it is about to drive over fill the view. meshcat's orbit
+controls always aim at the world's origin, so the scene is shifted to put
+the aim there (meshcat's grid and axes, which stay behind, are hidden). With
+``follow`` the shift moves with the first robot's head, so the camera rides
+along; the mouse still orbits and zooms about the aim.
 """
 
 import contextlib
@@ -32,6 +41,8 @@ from wbr_dyn.terrain.kinds import Terrain
 from .full_model_comparison import configurations
 
 FORCE_SCALE = 1000.0  # [N] per metre of arrow
+CAMERA_OFFSET = (-0.45, -1.1, 0.35)  # [m] camera from its aim, world frame (behind, right, up)
+CAMERA_LEAD = 0.4  # [m] the aim is this far ahead of the robot's head, along x
 REQUIRED_CHANNELS = (
     "head_position",
     "head_orientation",
@@ -41,7 +52,6 @@ REQUIRED_CHANNELS = (
     "head_angular_velocity",
     "wheel_position",
     "contact_force_true",
-    "support_force_estimate",
 )
 _Y_TO_Z = pin.rpy.rpyToMatrix(math.pi / 2, 0.0, 0.0)  # three.js cylinders run along y
 
@@ -54,6 +64,7 @@ class ReplayOptions:
     start: float = 0.0  # [s] of the log
     end: float = math.inf  # [s]
     fps: int = 30  # frames per second of the animation
+    follow: bool = False  # the camera's aim moves with the robot
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.speed) and self.speed > 0.0):
@@ -102,7 +113,7 @@ def _colour(rgba: np.ndarray, tint: bool) -> tuple[int, float]:
 
 def _terrain_mesh(terrain: Terrain, x_range: tuple[float, float]) -> mg.TriangularMeshGeometry:
     x = np.arange(x_range[0], x_range[1], 0.01)
-    y = np.linspace(-0.4, 0.4, 9)
+    y = np.linspace(-0.6, 0.6, 13)
     grid_x, grid_y = np.meshgrid(x, y)
     z = terrain.height(grid_x, grid_y)
     vertices = np.column_stack([grid_x.ravel(), grid_y.ravel(), z.ravel()])
@@ -140,7 +151,7 @@ class ReplayScene:
         animation = Animation(default_framerate=options.fps)
         for index, log in enumerate(self.logs.values()):
             prefix = "robot" if index == 0 else f"compare_{index}"
-            self._draw_robot(vis, prefix, tint=index > 0)
+            self._draw_robot(vis, prefix, index > 0, "support_force_estimate" in log.channels)
             path = log["head_position"]
             vis[f"{prefix}_path"].set_object(
                 mg.Line(
@@ -150,14 +161,18 @@ class ReplayScene:
             )
             self._animate(animation, vis, prefix, log, options)
         vis.set_animation(animation, play=True, repetitions=1)
-        # A side view of the path: meshcat's camera lives in three.js axes (y up).
-        centre = 0.5 * (x.min() + x.max())
-        vis["/Cameras/default"].set_transform(
-            pin.SE3(np.eye(3), np.array([centre, 0.0, 0.0])).homogeneous
-        )
-        vis["/Cameras/default/rotated/<object>"].set_property("position", [0.0, 1.2, 3.5])
+        start = int(np.clip(np.searchsorted(first.time, options.start), 0, len(first) - 1))
+        vis.set_transform(_scene_shift(first["head_position"][start]))
+        for helper in ("/Grid", "/Axes"):
+            vis[helper].set_property("visible", False)
+        # The camera sits in three.js axes (y up): world (x, y, z) is (x, z, -y).
+        dx, dy, dz = CAMERA_OFFSET
+        vis["/Cameras/default/rotated/<object>"].set_property("position", [dx, dz, -dy])
 
-    def _draw_robot(self, vis: meshcat.Visualizer, prefix: str, tint: bool) -> None:
+    def _draw_robot(
+        self, vis: meshcat.Visualizer, prefix: str, tint: bool, estimated: bool
+    ) -> None:
+        """The robot's shapes, and its force arrows (the estimate's when it has one)."""
         for obj in self.visual.geometryObjects:
             geometry, _ = _geometry(obj)
             colour, opacity = _colour(obj.meshColor, tint)
@@ -166,7 +181,10 @@ class ReplayScene:
             )
             vis[f"{prefix}/{obj.name}"].set_object(geometry, material)
         for side in ("left", "right"):
-            for kind, colour in (("estimate", 0x1F5FD0), ("true", 0x20A040)):
+            kinds = (
+                (("estimate", 0x1F5FD0), ("true", 0x20A040)) if estimated else (("true", 0x20A040),)
+            )
+            for kind, colour in kinds:
                 arrow = vis[f"{prefix}_forces/{side}_{kind}"]
                 arrow["shaft"].set_object(
                     mg.Cylinder(1.0, 0.006), mg.MeshLambertMaterial(color=colour)
@@ -197,6 +215,8 @@ class ReplayScene:
         extras = [_geometry(obj)[1] for obj in self.visual.geometryObjects]
         wheel_weight = self.robot.parameters.wheel_mass * self.robot.parameters.gravity
         wheels = log["wheel_position"].reshape(-1, 2, 3)
+        estimated = "support_force_estimate" in log.channels
+        follow = options.follow and prefix == "robot"  # the first robot leads the camera
         rotate = np.eye(4)
         rotate[:3, :3] = _Y_TO_Z
         for frame, sample in enumerate(indices):
@@ -207,19 +227,31 @@ class ReplayScene:
                     self.visual.geometryObjects, geometry_data.oMg, extras, strict=True
                 ):
                     scene[f"{prefix}/{obj.name}"].set_transform(placement.homogeneous @ extra)
+                if follow:
+                    scene.set_transform(_scene_shift(log["head_position"][sample]))
                 for i, side in enumerate(("left", "right")):
-                    forces = {
-                        "estimate": log["support_force_estimate"][sample, i] + wheel_weight,
-                        "true": log["contact_force_true"][sample, i],
-                    }
-                    for j, (kind, force) in enumerate(forces.items()):
+                    forces = {"true": log["contact_force_true"][sample, i]}
+                    if estimated:
+                        forces["estimate"] = log["support_force_estimate"][sample, i] + wheel_weight
+                    for kind, force in forces.items():
                         pose = rotate.copy()
-                        pose[:3, 3] = wheels[sample, i] + np.array([0.0, 0.02 * (2 * j - 1), 0.0])
+                        side_step = 0.02 if kind == "true" else -0.02  # [m] beside each other
+                        pose[:3, 3] = wheels[sample, i] + np.array([0.0, side_step, 0.0])
                         arrow = scene[f"{prefix}_forces/{side}_{kind}"]
                         arrow.set_transform(pose)
                         arrow.set_property(
                             "scale", "vector3", [1.0, max(force, 0.0) / FORCE_SCALE, 1.0]
                         )
+
+
+def _scene_shift(head: np.ndarray) -> np.ndarray:
+    """The transform that brings the camera's aim to the world's origin.
+
+    The aim: ``CAMERA_LEAD`` [m] ahead of the head, on its path, at half its height.
+    """
+    shift = np.eye(4)
+    shift[:3, 3] = (-float(head[0]) - CAMERA_LEAD, -float(head[1]), -0.5 * float(head[2]))
+    return shift
 
 
 def _quiet_visualizer() -> meshcat.Visualizer:

@@ -1,5 +1,6 @@
 """Replays: the HTML scene, bad logs, the live server, and a real browser."""
 
+import re
 import shutil
 import signal
 import subprocess
@@ -31,12 +32,18 @@ def logs(tmp_path_factory):
 
 
 def test_html_is_self_contained(robot, logs, tmp_path):
+    """Nothing in the whole file is fetched from elsewhere: no remote src or href, only
+    data: URLs in styles, and the only web address is XHTML's namespace name."""
     out = write_html(
         robot, {"a": RunLog.load(logs["baseline"])}, tmp_path / "replay.html", ReplayOptions()
     )
     text = out.read_text()
-    assert "<script" in text and "http://" not in text.split("<script", 1)[1][:2000]
-    assert out.stat().st_size > 100_000  # the viewer's JavaScript is inside
+    assert "<script" in text and out.stat().st_size > 100_000  # the viewer's JavaScript
+    assert re.findall(r"https?://[^\s\"')]*", text) == ["http://www.w3.org/1999/xhtml"] * len(
+        re.findall(r"https?://", text)
+    )
+    assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", text)
+    assert all(url.startswith("data:") for url in re.findall(r"url\(\s*['\"]?([^)'\"]*)", text))
     assert not list(tmp_path.glob(".*.tmp"))
 
 
@@ -107,14 +114,8 @@ def test_live_server_starts_and_stops(robot, logs):
     assert leftover.stdout.strip() == ""
 
 
-@pytest.mark.skipif(
-    CHROMIUM is None, reason="no Chromium installed (make install-browser installs Debian's)"
-)
-def test_chromium_draws_the_robot_and_the_terrain(robot, logs, tmp_path):
-    html = write_html(
-        robot, {"a": RunLog.load(logs["baseline"])}, tmp_path / "replay.html", ReplayOptions()
-    )
-    shot = tmp_path / "shot.png"
+def _screenshot(html, path, profile, milliseconds):
+    """Headless Chromium's picture of ``html`` after ``milliseconds`` of page time."""
     subprocess.run(
         [
             CHROMIUM,
@@ -126,22 +127,58 @@ def test_chromium_draws_the_robot_and_the_terrain(robot, logs, tmp_path):
             "--disable-component-update",
             "--disable-sync",
             "--no-first-run",
-            f"--user-data-dir={tmp_path / 'profile'}",
-            "--virtual-time-budget=3000",
+            f"--user-data-dir={profile}",
+            f"--virtual-time-budget={milliseconds}",
             "--window-size=800,600",
-            f"--screenshot={shot}",
+            f"--screenshot={path}",
             Path(html).as_uri(),
         ],
         capture_output=True,
         timeout=120,
         check=True,
     )
-    pixels = image.imread(shot)[:, :, :3]
+    pixels = image.imread(path)[:, :, :3]
     red, green, blue = pixels[..., 0], pixels[..., 1], pixels[..., 2]
     terrain = (red - blue > 0.12) & (red > green)  # the brown ground and the robot's parts
-    white = (red > 0.85) & (green > 0.85) & (blue > 0.8)  # the body
-    assert terrain.mean() > 0.003, "no terrain drawn"
-    assert white.sum() > 50, "no robot body drawn"
+    body = (red > 0.85) & (green > 0.85) & (blue > 0.8)  # the white body
+    return terrain, body
+
+
+chromium = pytest.mark.skipif(
+    CHROMIUM is None, reason="no Chromium installed (make install-browser installs Debian's)"
+)
+
+
+@chromium
+def test_chromium_opens_on_the_robot_and_the_terrain(robot, logs, tmp_path):
+    """The first view frames the robot: its body a visible share of the picture, in
+    the middle half across, and the terrain around it."""
+    html = write_html(
+        robot, {"a": RunLog.load(logs["baseline"])}, tmp_path / "replay.html", ReplayOptions()
+    )
+    terrain, body = _screenshot(html, tmp_path / "shot.png", tmp_path / "profile", 300)
+    assert terrain.mean() > 0.1, "too little terrain in view"
+    assert body.mean() > 0.01, f"the body covers {body.mean():.2%} of the picture"
+    columns = np.flatnonzero(body.any(axis=0)) / body.shape[1]
+    assert 0.25 < columns.mean() < 0.75, "the body is not in the middle of the view"
+
+
+@chromium
+def test_chromium_camera_follows_the_robot_when_asked(robot, tmp_path):
+    """6 s into a drive at 0.5 m/s the robot is 2 m on: leaving the still camera's
+    view at its edge, whole in the middle of the following one."""
+    log = run("flat", "baseline", {"scenario.duration": 9.0, "scenario.stand_time": 0.5})
+    seen = {}
+    for follow in (False, True):
+        html = write_html(
+            robot, {"a": log}, tmp_path / f"{follow}.html", ReplayOptions(follow=follow)
+        )
+        _, body = _screenshot(html, tmp_path / f"{follow}.png", tmp_path / "profile", 6500)
+        seen[follow] = body
+    assert seen[True].mean() > 0.01, "the following camera lost the robot"
+    columns = np.flatnonzero(seen[True].any(axis=0)) / seen[True].shape[1]
+    assert 0.25 < columns.mean() < 0.75, "the following camera does not centre the robot"
+    assert seen[False].mean() < 0.3 * seen[True].mean(), "the still camera kept the robot"
 
 
 def test_ctrl_c_stops_the_live_viewer_and_its_server(logs):

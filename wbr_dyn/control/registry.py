@@ -63,6 +63,7 @@ def register_controller(
     Registering a name again replaces its entry, so a plugin reloaded in a
     worker process is harmless.
     """
+    _discover()  # the shipped controllers first, whoever registers first
     if not isinstance(name, str) or not name or any(c.isspace() or c in ",/" for c in name):
         raise ParameterError(
             f"controller name must be a non-empty word without spaces, ',' or '/', got {name!r}"
@@ -79,7 +80,7 @@ def _discover() -> None:
     global _discovered
     if _discovered:
         return
-    _discovered = True
+    _discovered = True  # before the imports: they register, which comes back here
     from . import shipped_controllers  # noqa: F401 (registers on import)
 
     for entry in metadata.entry_points(group=ENTRY_POINT_GROUP):
