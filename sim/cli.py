@@ -163,11 +163,16 @@ def run_command(
     for name, value in (("speed", speed), ("duration", duration), ("seed", seed)):
         if value is not None:
             overrides[f"scenario.{name}"] = value
-    robot, resolved, _ = prepare_run(chosen, controller, overrides)  # checks before PyBullet
-    from .runner import run
+    robot, resolved, params = prepare_run(chosen, controller, overrides)
+    from .runner import check_run, run
 
+    check_run(robot, resolved, params, controller)  # before PyBullet starts
     with tqdm(
-        total=100, unit="%", desc=f"{controller} on {scenario_name or terrain}", leave=False
+        total=100,
+        unit="%",
+        desc=f"{controller} on {scenario_name or terrain}",
+        leave=False,
+        delay=1.0,  # nothing on screen before the first second: errors stay one line
     ) as bar:
 
         def progress(done: int, total: int) -> None:

@@ -297,7 +297,13 @@ class Simulation:
             scenario.leg_length,
         )
         command = self.controller.step(observation, dt)
-        torques = command.joint_torques
+        torques, log = command.joint_torques, command.log
+        if len(log) != self._controller_width or len(torques) != len(positions):
+            raise ParameterError(
+                f"controller {self.controller_name!r} returned {len(torques)} joint torques "
+                f"and {len(log)} log values; the robot has {len(positions)} joints and its "
+                f"log_channels declare {self._controller_width} values"
+            )
         p.setJointMotorControlArray(
             body, self._joints, p.TORQUE_CONTROL, forces=torques, physicsClientId=client
         )
@@ -336,13 +342,6 @@ class Simulation:
             self.steps % FALL_CHECK_PERIOD == 0 and self._body_below_ground(head_position, r)
         ):
             self.status = "fell"
-        log = command.log
-        if len(log) != self._controller_width or len(torques) != len(positions):
-            raise ParameterError(
-                f"controller {self.controller_name!r} returned {len(torques)} joint torques "
-                f"and {len(log)} log values; the robot has {len(positions)} joints and its "
-                f"log_channels declare {self._controller_width} values"
-            )
         return (
             self.time,
             speed_command,
@@ -449,6 +448,14 @@ def check_log_size(params: RunParameters, terrain: Terrain, row_width: int) -> N
             f"at {rate:g} Hz); the log holds at most log.max_bytes = {limit / 2**20:.0f} MiB, "
             f"about {longest:.0f} s: shorten the run or raise log.max_bytes"
         )
+
+
+def check_run(robot: RobotModel, terrain: Terrain, params: RunParameters, controller: str) -> None:
+    """What can be known before PyBullet starts: the controller builds, its log
+    channels are valid, and the log fits ``log.max_bytes``."""
+    built = make_controller(controller, robot, params.controller)
+    widths = log_widths(len(robot.joint_names()), dict(built.log_channels))
+    check_log_size(params, terrain, sum(widths.values()))
 
 
 def run(

@@ -60,6 +60,13 @@ CASES = {
     "malformed terrain file (CSV)": (["run", "--terrain", "{bad_csv}"], "bad.csv"),
     "out-of-range speed": (["run", "--speed", "5"], "speed must be within"),
     "negative duration": (["run", "--duration", "-1"], "duration"),
+    "negative seed": (["run", "--seed", "-5"], "seed must be an integer >= 0, got -5"),
+    "a log the memory cannot hold": (["run", "--duration", "100000"], "the log holds at most"),
+    "report folder that is a file": (
+        ["reproduce", "--no-sweep", "--out", "{existing}"],
+        "is a file",
+    ),
+    "run log that is not .npz": (["run", "--out", "{tmp}/run.txt"], "must name a .npz file"),
     "corrupt log": (["replay", "--html", "{tmp}/out.html", "{corrupt}"], "corrupt or not an .npz"),
     "foreign log": (["replay", "--html", "{tmp}/out.html", "{foreign}"], "not a wbr-dyn run log"),
 }
@@ -77,6 +84,7 @@ def files(tmp_path):
         "bad_csv": _write(tmp_path, "bad.csv", "x,z\n0,0\n1,high\n"),
         "corrupt": _write(tmp_path, "corrupt.npz", b"PK\x03\x04 truncated"),
         "foreign": _foreign_npz(tmp_path),
+        "existing": _write(tmp_path, "results.md", "# an existing file\n"),
     }
 
 
@@ -85,7 +93,7 @@ def test_bad_input_exits_2_with_one_line_and_no_log(kind, files, tmp_path):
     args, message = CASES[kind]
     args = [arg.format(**files) for arg in args]
     log = tmp_path / "run.npz"
-    if args[0] == "run":
+    if args[0] == "run" and "--out" not in args:
         args += ["--out", str(log)]
     result = CliRunner().invoke(main, args)
     assert result.exit_code == 2, (kind, result.output)
