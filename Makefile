@@ -3,8 +3,12 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
+# Where `make results` writes (logs, figures and replays stay here; the summaries
+# are copied into docs/results/).
+RESULTS := results/docs
+SHIPPED := baseline admittance skyhook lqr-suspension hybrid-suspension
 
-.PHONY: install install-browser test test-slow reproduce bench lint format clean
+.PHONY: install install-browser test test-slow reproduce results docs docs-check bench lint format clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -14,7 +18,7 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-# Debian's Chromium for the browser test of the replay (needs root and apt).
+# Debian's Chromium for the browser tests of the replay (needs root and apt).
 install-browser:
 	command -v chromium >/dev/null || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium)
 
@@ -26,6 +30,24 @@ test-slow: $(STAMP)
 
 reproduce: $(STAMP)
 	$(BIN)/wbr reproduce --out results
+
+# Every command whose summaries the docs show, then the copy into docs/results/.
+results: $(STAMP)
+	$(BIN)/wbr validate --out $(RESULTS)/validation.json
+	$(BIN)/wbr reproduce --out $(RESULTS)/reproduce
+	$(BIN)/wbr transmissibility --out $(RESULTS)/transmissibility
+	for controller in $(SHIPPED); do \
+		$(BIN)/wbr faults --controller $$controller --out $(RESULTS)/faults/$$controller || exit 1; \
+	done
+	$(BIN)/wbr tune-k --out $(RESULTS)/k_gains.toml --report $(RESULTS)/k_tuning
+	$(BIN)/python -m analysis.docs collect $(RESULTS)
+
+# The generated tables of README.md and docs/ from docs/results/ and benchmarks/results.json.
+docs: $(STAMP)
+	$(BIN)/python -m analysis.docs build
+
+docs-check: $(STAMP)
+	$(BIN)/python -m analysis.docs check
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks --out benchmarks/results.json

@@ -1,6 +1,7 @@
 """Commands of ``wbr`` that need no simulator."""
 
 import dataclasses
+import json
 from pathlib import Path
 
 import click
@@ -15,7 +16,15 @@ from wbr_dyn.run_log import RunLog
 
 from .replay import ReplayOptions, serve, write_html
 from .tables import table
-from .validation_report import model_summary, static_force_table, validation_table
+from .validation_report import (
+    KINEMATICS_HEADERS,
+    STATIC_HEADERS,
+    kinematics_rows,
+    model_summary,
+    passed,
+    static_rows,
+    validation_document,
+)
 from .wsdip_plot import plot_transmissibility
 
 URDF_OPTION = click.option(
@@ -42,8 +51,14 @@ def out_option(default: Path, help_text: str, folder: bool = False) -> object:
     show_default=True,
     help="Random configurations per leg.",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Random seed.")
-def validate(urdf_path: Path | None, samples: int, seed: int) -> None:
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path, dir_okay=False),
+    default=None,
+    help="Also write every figure checked to this JSON file.",
+)
+def validate(urdf_path: Path | None, samples: int, seed: int, out: Path | None) -> None:
     """Check the 2-DoF planar leg model against the full Pinocchio model.
 
     Kinematics on random configurations (eqs. 1-4), then the force estimate of
@@ -54,24 +69,26 @@ def validate(urdf_path: Path | None, samples: int, seed: int) -> None:
     robot = load_robot_model(urdf_path)
     tolerances = LegValidationTolerances()
     results = validate_planar_leg(robot, samples=samples, seed=seed, tolerances=tolerances)
+    stances = compare_static_estimates(robot)
+    document = validation_document(robot, results, tolerances, stances, samples, seed)
     click.echo(model_summary(robot))
     click.echo()
     click.echo(f"Kinematics: {samples} random configurations per leg, seed {seed}")
-    click.echo(validation_table(results, tolerances))
-    stances = compare_static_estimates(robot)
+    click.echo(table(kinematics_rows(document), KINEMATICS_HEADERS, "simple"))
     click.echo()
     click.echo(
         "Contact force, left wheel, robot balanced on flat ground (full model: Pinocchio).\n"
         "The planar leg sees the contact force minus the wheel's weight ('through leg');\n"
         "k1 = k2 take the analytic wheel coupling, 'k=0' leaves it out."
     )
-    click.echo(static_force_table(stances))
-    passed = all(result.passed(tolerances) for result in results) and all(
-        row.passed for row in stances
-    )
+    click.echo(table(static_rows(document), STATIC_HEADERS, "simple"))
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
+    ok = passed(document)
     click.echo()
-    click.echo("all checks passed" if passed else "some checks FAILED")
-    if not passed:
+    click.echo("all checks passed" if ok else "some checks FAILED")
+    if not ok:
         raise SystemExit(1)
 
 

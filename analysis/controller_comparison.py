@@ -1,39 +1,50 @@
 """Every controller beside the baseline: a column each, the targets, the causal bound.
 
-The controllers beyond the paper are held to targets of their own, on each
-paper terrain: z RMSE at least 49% and v_z RMSE at least 25% better than the
-baseline, and z RMSE at least 25% below the paper's admittance, on the
-primary reference. :mod:`analysis.causal_bound` says how much of the z
-target any causal linear controller can reach on these terrains.
+The controllers beyond the paper are held to targets of their own
+(``TARGETS``), on each terrain, on the primary reference.
+:mod:`analysis.causal_bound` says how much of them any causal linear
+controller can reach. The tables take the result files' contents
+(:mod:`.reproduction_results`).
 """
 
-from pathlib import Path
-
-import numpy as np
-
-from wbr_dyn.exceptions import ParameterError
-from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain.kinds import Terrain
-
-from .causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_bounds
-from .figures import plot_controllers
-from .metrics import METRICS, QUANTITIES, improvement, measured_window
-from .references import PRIMARY_REFERENCE, head_reference
+from .causal_bound import DEFAULT_MEMORY
+from .metrics import METRICS, QUANTITIES, improvement
+from .references import PRIMARY_REFERENCE
+from .reproduction_results import MEMORIES, BoundRecord, ExperimentResult, Reproduction, RunRecord
 from .tables import table
 
 # (quantity, against, threshold [%]): z and v_z RMSE against the baseline, z RMSE
 # against the paper's admittance.
 TARGETS = (("z", "baseline", 49.0), ("v_z", "baseline", 25.0), ("z", "admittance", 25.0))
+PAPER_CONTROLLERS = ("baseline", "admittance")
+
+TARGET_HEADERS = (
+    "terrain",
+    "controller",
+    "status",
+    *(f"{quantity} RMSE vs {against}" for quantity, against, _ in TARGETS),
+    "targets",
+)
+EFFORT_HEADERS = ("run", "leg length [mm]", "travel [mm]", "peak knee [N m]", "RMS knee [N m]")
+BOUND_HEADERS = (
+    "terrain",
+    "metric",
+    "rigid head",
+    "best causal filter, one for all",
+    "best causal filter, one per terrain",
+)
 
 
-def controllers_of(metrics: dict[str, dict], terrain: str) -> list[str]:
+def controllers_of(result: ExperimentResult) -> list[str]:
     """Controller names of a terrain's default runs (no sweep variants), in run order."""
-    return [key.split("/")[1] for key in metrics if key.count("/") == 1 and key.startswith(terrain)]
+    return [key.split("/")[1] for key in result.metrics if key.count("/") == 1]
 
 
-def controller_rows(result, reference: str = PRIMARY_REFERENCE) -> list[tuple[str, ...]]:
+def controller_rows(
+    result: ExperimentResult, reference: str = PRIMARY_REFERENCE
+) -> list[tuple[str, ...]]:
     """Metric rows, a column per controller: value (improvement over the baseline)."""
-    names = controllers_of(result.metrics, result.terrain)
+    names = controllers_of(result)
     baseline = result.metrics[f"{result.terrain}/baseline"][reference]
     rows = []
     for quantity, unit in QUANTITIES.items():
@@ -51,15 +62,27 @@ def controller_rows(result, reference: str = PRIMARY_REFERENCE) -> list[tuple[st
     return rows
 
 
-def target_rows(results: dict, reference: str = PRIMARY_REFERENCE) -> list[tuple[str, ...]]:
-    """Each controller beyond the paper against the module's targets, per terrain."""
+def target_sentence() -> str:
+    """The targets, from ``TARGETS``."""
+    parts = [
+        f"{quantity} RMSE at least {threshold:g}% below the {against}'s"
+        for quantity, against, threshold in TARGETS
+    ]
+    return (
+        "Targets of the controllers beyond the paper, on each terrain (primary reference): "
+        + "; ".join(parts)
+        + "."
+    )
+
+
+def target_rows(
+    results: dict[str, ExperimentResult], reference: str = PRIMARY_REFERENCE
+) -> list[tuple[str, ...]]:
+    """Each controller beyond the paper against ``TARGETS``, per terrain."""
     rows = []
     for terrain, result in results.items():
-        names = controllers_of(result.metrics, terrain)
-        if "baseline" not in names or "admittance" not in names:
-            continue
-        for name in names:
-            if name in ("baseline", "admittance"):
+        for name in controllers_of(result):
+            if name in PAPER_CONTROLLERS:
                 continue
             ours = result.metrics[f"{terrain}/{name}"][reference]
             cells, met = [], True
@@ -73,168 +96,88 @@ def target_rows(results: dict, reference: str = PRIMARY_REFERENCE) -> list[tuple
     return rows
 
 
-TARGET_HEADERS = (
-    "terrain",
-    "controller",
-    "status",
-    "z RMSE vs baseline",
-    "v_z RMSE vs baseline",
-    "z RMSE vs admittance",
-    "targets",
-)
-
-
-def effort_rows(logs: dict[str, RunLog], terrains: dict[str, Terrain]) -> list[tuple[str, ...]]:
-    """What each run asks of the legs in the measured window: travel and knee torque."""
-    rows = []
-    for key, log in logs.items():
-        if key.count("/") != 1:
-            continue
-        mask = measured_window(log, terrains[key.split("/")[0]])
-        length = log["leg_length"][mask]
-        knees = np.abs(log["joint_torques"][mask][:, [1, 4]])
-        rows.append(
-            (
-                key,
-                f"{1000 * length.min():.0f} - {1000 * length.max():.0f}",
-                f"{1000 * np.ptp(length.mean(axis=1)):.0f}",
-                f"{knees.max():.1f}",
-                f"{np.sqrt(np.mean(knees**2)):.1f}",
-            )
-        )
-    return rows
-
-
-EFFORT_HEADERS = ("run", "leg length [mm]", "travel [mm]", "peak knee [N m]", "RMS knee [N m]")
-
-
-def baseline_bounds(
-    logs: dict[str, RunLog],
-    terrains: dict[str, Terrain],
-    radius: float,
-    quantity: str = "z",
-    memory: float = DEFAULT_MEMORY,
-) -> list[CausalBound]:
-    """The causal bound on the primary reference, from each terrain's baseline run.
-
-    ``quantity`` "z" bounds the head's height, "v_z" its vertical velocity
-    (the same filters act on the derivatives; the fit weighs their errors).
-    """
-    runs = []
-    for terrain_name, terrain in terrains.items():
-        log = logs.get(f"{terrain_name}/baseline")
-        if log is None:
-            continue
-        signals = []
-        for name in ("terrain", PRIMARY_REFERENCE):
-            reference = head_reference(log, terrain, radius, name)
-            signals.append(reference.height if quantity == "z" else reference.velocity)
-        window = measured_window(log, terrain)
-        runs.append(BoundSignals(terrain_name, log.time, *signals, window))
-    return causal_bounds(runs, memory=memory) if runs else []
-
-
-def bound_rows(bounds: dict[str, list[CausalBound]]) -> list[tuple[str, ...]]:
-    """Per terrain and quantity: the rigid head's RMSE and what the best causal filters reach."""
-    rows = []
-    for quantity, unit in QUANTITIES.items():
-        for bound in bounds.get(quantity, []):
-            rows.append(
-                (
-                    bound.name,
-                    f"{quantity} RMSE [{unit}]",
-                    f"{bound.baseline_rmse:.4f}",
-                    f"{bound.joint_rmse:.4f} ({bound.joint_improvement:+.0f}%)",
-                    f"{bound.own_rmse:.4f} ({bound.own_improvement:+.0f}%)",
-                )
-            )
-    return rows
-
-
-MEMORIES = (0.5, 1.0, 2.0, 4.0)  # [s] the bound's sensitivity to the filter's memory
-
-
-def memory_rows(
-    logs: dict[str, RunLog], terrains: dict[str, Terrain], radius: float
-) -> list[tuple[str, ...]]:
-    """The one-for-all z bound [%] per terrain for each memory of ``MEMORIES``."""
-    columns = [_bounds_or_none(logs, terrains, radius, "z", memory) for memory in MEMORIES]
-    names = [name for name in terrains if f"{name}/baseline" in logs]
+def effort_rows(runs: list[RunRecord]) -> list[tuple[str, ...]]:
+    """What each measured run asks of the legs in the measured window: travel and knee torque."""
     return [
         (
-            name,
-            *(
-                "-" if column is None else f"{column[row].joint_improvement:+.0f}%"
-                for column in columns
-            ),
+            run.key,
+            f"{1000 * run.leg_length_min:.0f} - {1000 * run.leg_length_max:.0f}",
+            f"{1000 * run.travel:.0f}",
+            f"{run.peak_knee_torque:.1f}",
+            f"{run.rms_knee_torque:.1f}",
         )
-        for row, name in enumerate(names)
+        for run in runs
+        if run.measured and not run.variant
     ]
 
 
-def _bounds_or_none(
-    logs: dict[str, RunLog],
-    terrains: dict[str, Terrain],
-    radius: float,
-    quantity: str,
-    memory: float = DEFAULT_MEMORY,
-) -> list[CausalBound] | None:
-    """The bounds, or None where a run's window is shorter than the filter's memory."""
-    try:
-        return baseline_bounds(logs, terrains, radius, quantity, memory)
-    except ParameterError:
-        return None
+def bound_rows(bounds: list[BoundRecord], memory: float = DEFAULT_MEMORY) -> list[tuple[str, ...]]:
+    """Per terrain and quantity: the rigid head's RMSE and what the best causal filters reach."""
+    return [
+        (
+            bound.name,
+            f"{quantity} RMSE [{unit}]",
+            f"{bound.baseline_rmse:.4f}",
+            f"{bound.joint_rmse:.4f} ({bound.joint_improvement:+.0f}%)",
+            f"{bound.own_rmse:.4f} ({bound.own_improvement:+.0f}%)",
+        )
+        for quantity, unit in QUANTITIES.items()
+        for bound in bounds
+        if bound.quantity == quantity and bound.memory == memory
+    ]
 
 
-BOUND_HEADERS = (
-    "terrain",
-    "metric",
-    "rigid head",
-    "best causal filter, one for all",
-    "best causal filter, one per terrain",
+def memory_rows(bounds: list[BoundRecord]) -> tuple[list[tuple[str, ...]], tuple[str, ...]]:
+    """(rows, headers): the one-for-all z bound [%] per terrain for each memory."""
+    found = {(b.name, b.memory): b for b in bounds if b.quantity == "z"}
+    terrains = list(dict.fromkeys(b.name for b in bounds))
+    rows = [
+        (
+            name,
+            *(
+                f"{found[name, memory].joint_improvement:+.0f}%" if (name, memory) in found else "-"
+                for memory in MEMORIES
+            ),
+        )
+        for name in terrains
+    ]
+    return rows, ("terrain", *(f"{memory:g} s" for memory in MEMORIES))
+
+
+BOUND_TEXT = (
+    "The primary reference is a zero-phase low-pass: at every instant it already leans towards "
+    "terrain the wheels have not reached. A controller without preview makes, at best, the "
+    "head's height a causal filter of the wheels' path. The best such filter (least squares over "
+    "the runs, {memory:g} s of memory, perfect actuation; `analysis/causal_bound.py`) bounds the "
+    "RMSE any causal linear controller can reach here, whatever the robot's dynamics (fitted for "
+    "z and for v_z separately):"
 )
 
 
-def suspension_section(
-    results: dict,
-    logs: dict[str, RunLog],
-    terrains: dict[str, Terrain],
-    radius: float,
-    figures: Path,
-) -> tuple[list[str], list[str]]:
+def suspension_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
     """The report's section on the controllers beyond the paper: (Markdown, console) lines.
 
     Empty when the runs hold only the baseline and the admittance.
     """
+    results = reproduction.experiments
     beyond = {
         name
         for result in results.values()
-        for name in controllers_of(result.metrics, result.terrain)
-        if name not in ("baseline", "admittance")
+        for name in controllers_of(result)
+        if name not in PAPER_CONTROLLERS
     }
     if not beyond:
         return [], []
     lines = [
-        "## Beyond the paper: active suspensions",
+        "## Beyond the paper: every other controller",
         "",
-        "`skyhook`, `lqr-suspension` and `hybrid-suspension` (see `wbr_dyn/control/suspension.py`) replace the "
-        "height channel; the same sensors, balance controller and torque limits, no knowledge of the "
-        "terrain. `hybrid-suspension`'s gains were chosen on the ideal model against these three terrains "
-        "(`SkyhookParameters.hybrid`): fitted to them. A column per controller, the improvement over the "
-        "baseline in brackets.",
+        "The same sensors, balance controller and torque limits, no knowledge of the terrain. "
+        "A column per controller, the improvement over the baseline in brackets.",
         "",
     ]
     console = []
     for terrain, result in results.items():
-        names = controllers_of(result.metrics, terrain)
-        headers = ("metric", "unit", *names)
-        figure = plot_controllers(
-            {name: logs[f"{terrain}/{name}"] for name in names},
-            terrains[terrain],
-            radius,
-            figures / f"{terrain}_controllers.png",
-            f"{terrain}: every controller",
-        )
+        headers = ("metric", "unit", *controllers_of(result))
         primary = controller_rows(result)
         lines += [
             f"### {terrain}",
@@ -247,7 +190,7 @@ def suspension_section(
             "",
             table(controller_rows(result, "world"), headers),
             "",
-            f"![{terrain}, every controller](figures/{figure.name})",
+            f"![{terrain}, every controller](figures/{terrain}_controllers.png)",
             "",
         ]
         console += [f"{terrain}, every controller:", table(primary, headers, "simple"), ""]
@@ -255,51 +198,42 @@ def suspension_section(
     lines += [
         "### Targets",
         "",
+        target_sentence(),
+        "",
         table(targets, TARGET_HEADERS),
         "",
         "What the runs ask of the legs (measured window):",
         "",
-        table(effort_rows(logs, terrains), EFFORT_HEADERS),
+        table(effort_rows(reproduction.runs), EFFORT_HEADERS),
         "",
     ]
     console += ["Targets (primary reference):", table(targets, TARGET_HEADERS, "simple"), ""]
-    found = {quantity: _bounds_or_none(logs, terrains, radius, quantity) for quantity in QUANTITIES}
-    bounds = {quantity: result for quantity, result in found.items() if result}
-    if "z" not in bounds:
+    bounds = bound_rows(reproduction.bounds)
+    if not bounds:
         lines += [
             f"(No causal bound: a run's measured window is shorter than the {DEFAULT_MEMORY:g} s "
             "of memory the bound's filter uses.)",
             "",
         ]
-    else:
-        lines += [
-            "### What any causal controller can reach",
-            "",
-            "The primary reference is a zero-phase low-pass: at every instant it already leans towards "
-            "terrain the wheels have not reached. A controller without preview makes, at best, the head's "
-            "height a causal filter of the wheels' path. The best such filter (least squares over the runs, "
-            f"{DEFAULT_MEMORY:g} s of memory, perfect actuation; `analysis/causal_bound.py`) bounds the RMSE "
-            "any causal linear controller can reach here, whatever the robot's dynamics (fitted for z and "
-            "for v_z separately):",
-            "",
-            table(bound_rows(bounds), BOUND_HEADERS),
-            "",
-            "The z bound for one gain set against the filter's memory (a longer memory lets it use the "
-            "sine's periodicity):",
-            "",
-            table(
-                memory_rows(logs, terrains, radius),
-                ("terrain", *(f"{memory:g} s" for memory in MEMORIES)),
-            ),
-            "",
-            "Where the bound for one gain set is below a target (49% for z, 25% for v_z), the target is out "
-            "of reach on that terrain for every linear controller without terrain preview, and a controller's loss on z there is part physics, "
-            "not only design. The filter fitted per terrain knows which terrain it is on: not a controller.",
-            "",
-        ]
-        console += [
-            "Causal bound (z RMSE):",
-            table(bound_rows(bounds), BOUND_HEADERS, "simple"),
-            "",
-        ]
+        return lines, console
+    memory, memory_headers = memory_rows(reproduction.bounds)
+    lines += [
+        "### What any causal controller can reach",
+        "",
+        BOUND_TEXT.format(memory=DEFAULT_MEMORY),
+        "",
+        table(bounds, BOUND_HEADERS),
+        "",
+        "The z bound for one gain set against the filter's memory (a longer memory lets it use "
+        "periodic terrain's repetition):",
+        "",
+        table(memory, memory_headers),
+        "",
+        "Where the bound for one gain set is below a target, the target is out of reach on that "
+        "terrain for every linear controller without terrain preview, and a controller's loss "
+        "there is part physics, not only design. The filter fitted per terrain knows which "
+        "terrain it is on: not a controller.",
+        "",
+    ]
+    console += ["Causal bound:", table(bounds, BOUND_HEADERS, "simple"), ""]
     return lines, console

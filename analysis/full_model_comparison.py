@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 from scipy import signal
+from scipy.spatial.transform import Rotation
 
 from wbr_dyn.model.full_model_forces import ContactForceSolver
 from wbr_dyn.model.robot_model import RobotModel
@@ -47,15 +48,7 @@ def _rate(log: RunLog) -> float:
 
 def _rotations(log: RunLog) -> np.ndarray:
     """(n, 3, 3) body-to-world rotations from the logged quaternions (x, y, z, w)."""
-    x, y, z, w = log["head_orientation"].T
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
+    return Rotation.from_quat(log["head_orientation"]).as_matrix()
 
 
 def estimate_terms(log: RunLog, robot: RobotModel) -> np.ndarray:

@@ -39,3 +39,7 @@ PAPER = {
         ("v_z", "P2P"): (0.3861, 0.3311, 14.2),
     },
 }
+
+# The paper's claim (abstract, Section IV): position MAE and RMSE at least 49%
+# better and P2P at least 35% better than the baseline, on every terrain.
+CLAIMS = {("z", "MAE"): 49.0, ("z", "RMSE"): 49.0, ("z", "P2P"): 35.0}  # [%]

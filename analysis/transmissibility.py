@@ -19,6 +19,7 @@ from wbr_dyn.terrain.kinds import SineTerrain
 
 from .figures import COLOURS, save_figure
 from .references import axle_position, wheel_envelope
+from .result_files import read_records, write_records
 
 
 @dataclass(frozen=True)
@@ -29,6 +30,46 @@ class TransmissibilityPoint:
     frequency: float  # [Hz]
     ratio: float  # [-] head amplitude / wheel-path amplitude
     status: str
+
+
+@dataclass(frozen=True)
+class TransmissibilityRecord:
+    """One controller at one frequency, as ``transmissibility.csv`` holds it."""
+
+    controller: str
+    frequency: float  # [Hz]
+    speed: float  # [m/s]
+    amplitude: float  # [m] peak to peak of the run's sine
+    status: str
+    measured: float  # [-] head / wheel-path amplitude in the simulator
+    model: float  # [-] the controller's model (NaN: it has none)
+
+
+TRANSMISSIBILITY_HEADERS = ("controller", "f [Hz]", "status", "simulated", "model")
+
+
+def transmissibility_rows(records: list[TransmissibilityRecord]) -> list[tuple[str, ...]]:
+    """Measured ratio beside the model's, a row per controller and frequency."""
+    return [
+        (
+            r.controller,
+            f"{r.frequency:g}",
+            r.status,
+            f"{r.measured:.3f}",
+            "-" if r.model != r.model else f"{r.model:.3f}",
+        )
+        for r in records
+    ]
+
+
+def write_transmissibility(records: list[TransmissibilityRecord], path: Path) -> Path:
+    """``records`` as CSV (floats at full precision)."""
+    return write_records(path, records, TransmissibilityRecord)
+
+
+def read_transmissibility(path: Path) -> list[TransmissibilityRecord]:
+    """What :func:`write_transmissibility` wrote."""
+    return read_records(path, TransmissibilityRecord)
 
 
 def _amplitude(x: np.ndarray, values: np.ndarray, wavelength: float) -> float:

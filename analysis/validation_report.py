@@ -1,5 +1,7 @@
 """Text report of ``wbr validate``: the model summary and the leg checks."""
 
+from dataclasses import fields
+
 from tabulate import tabulate
 
 from wbr_dyn.model.leg_validation import LegValidationResult, LegValidationTolerances
@@ -38,59 +40,99 @@ def model_summary(robot: RobotModel) -> str:
     )
 
 
-def validation_table(
-    results: list[LegValidationResult], tolerances: LegValidationTolerances
-) -> str:
+def validation_document(
+    robot: RobotModel,
+    results: list[LegValidationResult],
+    tolerances: LegValidationTolerances,
+    stances: list[StaticForceComparison],
+    samples: int,
+    seed: int,
+) -> dict[str, object]:
+    """Everything ``wbr validate`` checked, as plain data (its ``--out`` JSON file)."""
+    params = robot.parameters
+    return {
+        "urdf": robot.urdf_path.name,
+        "nq": robot.model.nq,
+        "nv": robot.model.nv,
+        "joints": robot.joint_names(),
+        "parameters": {item.name: getattr(params, item.name) for item in fields(params)},
+        "samples": samples,
+        "seed": seed,
+        "kinematics": [
+            {"leg": result.side, "check": name, "unit": unit, "error": error, "tolerance": tol}
+            for result in results
+            for name, unit, error, tol in result.checks(tolerances)
+        ],
+        "static": [
+            {
+                **{item.name: getattr(row, item.name) for item in fields(row)},
+                "error": row.error,
+                "uncoupled_error": row.uncoupled_error,
+            }
+            for row in stances
+        ],
+    }
+
+
+def passed(document: dict) -> bool:
+    """Every kinematic error and every static estimate within its tolerance (NaN fails)."""
+    kinematics = all(row["error"] <= row["tolerance"] for row in document["kinematics"])
+    return kinematics and all(abs(row["error"]) <= row["tolerance"] for row in document["static"])
+
+
+KINEMATICS_HEADERS = (
+    "leg",
+    "planar model vs Pinocchio",
+    "unit",
+    "max error",
+    "tolerance",
+    "result",
+)
+
+
+def kinematics_rows(document: dict) -> list[tuple[str, ...]]:
     """One row per leg and check: max error, tolerance, pass/fail."""
-    rows = [
+    return [
         (
-            result.side,
-            name,
-            unit,
-            f"{error:.3e}",
-            f"{tol:.0e}",
-            "pass" if error <= tol else "FAIL",
+            row["leg"],
+            row["check"],
+            row["unit"],
+            f"{row['error']:.3e}",
+            f"{row['tolerance']:.0e}",
+            "pass" if row["error"] <= row["tolerance"] else "FAIL",
         )
-        for result in results
-        for name, unit, error, tol in result.checks(tolerances)
+        for row in document["kinematics"]
     ]
-    headers = ("leg", "planar model vs Pinocchio", "unit", "max error", "tolerance", "result")
-    return tabulate(rows, headers=headers, tablefmt="simple")
 
 
-def static_force_table(rows: list[StaticForceComparison]) -> str:
+STATIC_HEADERS = (
+    "leg [m]",
+    "push [N]",
+    "tau_wheel [N m]",
+    "contact F_z [N]",
+    "through leg [N]",
+    "estimate [N]",
+    "error [N]",
+    "error k=0 [N]",
+    "tolerance [N]",
+    "result",
+)
+
+
+def static_rows(document: dict) -> list[tuple[str, ...]]:
     """The planar estimate against Pinocchio's static contact force, per stance."""
-    table = [
+    return [
         (
-            f"{row.leg_length:.2f}",
-            f"{row.horizontal_push:g}",
-            f"{round(row.wheel_torque, 3) + 0.0:.3f}",
-            f"{row.contact_force_z:.2f}",
-            f"{row.through_leg_force_z:.2f}",
-            f"{row.estimate_z:.2f}",
-            f"{row.error:+.3f}",
-            f"{row.uncoupled_error:+.3f}",
-            f"{row.tolerance:.1f}",
-            "pass" if row.passed else "FAIL",
+            f"{row['leg_length']:.2f}",
+            f"{row['horizontal_push']:g}",
+            f"{round(row['wheel_torque'], 3) + 0.0:.3f}",
+            f"{row['contact_force_z']:.2f}",
+            f"{row['through_leg_force_z']:.2f}",
+            f"{row['estimate_z']:.2f}",
+            f"{row['error']:+.3f}",
+            f"{row['uncoupled_error']:+.3f}",
+            f"{row['tolerance']:.1f}",
+            "pass" if abs(row["error"]) <= row["tolerance"] else "FAIL",
         )
-        for row in rows
+        for row in document["static"]
     ]
-    headers = (
-        "leg [m]",
-        "push [N]",
-        "tau_wheel [N m]",
-        "contact F_z [N]",
-        "through leg [N]",
-        "estimate [N]",
-        "error [N]",
-        "error k=0 [N]",
-        "tolerance [N]",
-        "result",
-    )
-    return tabulate(
-        table,
-        headers=headers,
-        tablefmt="simple",
-        disable_numparse=True,
-        colalign=("right",) * (len(headers) - 1) + ("left",),
-    )

@@ -11,13 +11,20 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from . import bench_closed_loop, bench_head_stabilizer, bench_planar_leg, bench_reproduce
+from . import (
+    bench_closed_loop,
+    bench_head_stabilizer,
+    bench_planar_leg,
+    bench_reproduce,
+    bench_setup,
+)
 
 BENCHMARKS = {
     "closed_loop": bench_closed_loop.run,
     "head_stabilizer": bench_head_stabilizer.run,
     "planar_leg": bench_planar_leg.run,
     "reproduce": bench_reproduce.run,
+    "setup": bench_setup.run,
 }
 
 

@@ -64,4 +64,4 @@ def compare(
     logs = run_experiments(experiments, workers, show_progress)
     renamed = {f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}": log for key, log in logs.items()}
     robot = load_robot_model(default_urdf_path())
-    return write_report(renamed, robot, out, started=STARTED)
+    return write_report(renamed, robot, out, started=STARTED, command="compare")

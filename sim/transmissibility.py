@@ -1,11 +1,24 @@
-"""``wbr transmissibility``: sinusoidal terrains over a range of frequencies."""
+"""``wbr transmissibility``: sinusoidal terrains over a range of frequencies.
 
+Writes the Bode plot and ``transmissibility.csv`` (a row per controller and
+frequency: measured ratio, model, status) to the output folder.
+"""
+
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 from analysis.tables import table
-from analysis.transmissibility import TransmissibilityPoint, measured_ratio, plot_transmissibility
+from analysis.transmissibility import (
+    TRANSMISSIBILITY_HEADERS,
+    TransmissibilityPoint,
+    TransmissibilityRecord,
+    measured_ratio,
+    plot_transmissibility,
+    transmissibility_rows,
+    write_transmissibility,
+)
 from wbr_dyn.control.diablo_controller import DiabloControllerParameters
 from wbr_dyn.control.registry import default_parameters
 from wbr_dyn.control.suspension import suspension_response
@@ -55,38 +68,39 @@ def transmissibility(
         points.append(TransmissibilityPoint(experiment.controller, frequency, ratio, log.status))
     carried = robot.parameters.supported_mass
     grid = np.logspace(np.log10(min(frequencies) / 2), np.log10(max(frequencies) * 2), 200)
-    models = {}
+    responses = {}
     for controller in controllers:
         params = default_parameters(controller, robot)
         if not isinstance(params, DiabloControllerParameters):
             continue  # a controller of its own: no model to draw
         if params.height_channel == "paper":
             model = WsdipModel.for_stabilizer(params.stabilizer, carried)
-            models[controller] = (grid, np.abs(model.frequency_response(grid)))
+            responses[controller] = model.frequency_response
         else:  # PyBullet's wheels are rigid
             law = params.suspension_law(robot)
-            models[controller] = (grid, np.abs(suspension_response(law, carried, grid)))
+            responses[controller] = partial(suspension_response, law, carried)
+    models = {name: (grid, np.abs(response(grid))) for name, response in responses.items()}
     figure = plot_transmissibility(
         points,
         models,
         out / "transmissibility.png",
         f"terrain to head at {speed:g} m/s, {1000 * amplitude:g} mm p2p",
     )
-    rows = []
-    for point in points:
-        if point.controller in models:
-            model_frequencies, gains = models[point.controller]
-            predicted = f"{float(np.interp(point.frequency, model_frequencies, gains)):.3f}"
-        else:
-            predicted = "-"
-        rows.append(
+    records = [
+        TransmissibilityRecord(
+            point.controller,
+            point.frequency,
+            speed,
+            terrains[point.frequency].amplitude,
+            point.status,
+            point.ratio,
             (
-                point.controller,
-                f"{point.frequency:g}",
-                point.status,
-                f"{point.ratio:.3f}",
-                predicted,
-            )
+                float(np.abs(responses[point.controller](np.array([point.frequency]))[0]))
+                if point.controller in responses
+                else float("nan")
+            ),
         )
-    text = table(rows, ("controller", "f [Hz]", "status", "PyBullet", "model"), "simple")
-    return figure, text
+        for point in points
+    ]
+    write_transmissibility(records, out / "transmissibility.csv")
+    return figure, table(transmissibility_rows(records), TRANSMISSIBILITY_HEADERS, "simple")

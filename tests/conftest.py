@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from wbr_dyn import RobotModel, default_urdf_path, load_robot_model
+from wbr_dyn import RobotModel, controller_names, default_urdf_path, load_robot_model
+from wbr_dyn.control import registry
 
 
 @pytest.fixture(scope="session")
@@ -32,3 +33,15 @@ def modified_urdf(tmp_path: Path) -> Callable[..., Path]:
         return path
 
     return make
+
+
+@pytest.fixture(autouse=True)
+def registered_controllers():
+    """Each test starts with the shipped controllers only: plugins a test loads are
+    taken out after it."""
+    controller_names()  # the shipped ones registered
+    shipped, plugins = dict(registry._REGISTRY), list(registry._PLUGINS)
+    yield
+    registry._REGISTRY.clear()
+    registry._REGISTRY.update(shipped)
+    registry._PLUGINS[:] = plugins

@@ -1,7 +1,12 @@
-"""DIABLO's published figures (shared/reference/diablo.md), the test reference.
+"""DIABLO's published figures, the test reference.
 
-These are inputs the URDF was written from; tests compare the URDF and the
-Pinocchio model against them, so they are kept apart from the library.
+As ``../shared/reference/diablo.md`` (beside the checkout, not part of it) lists
+them from DIABLO's public simulation description (DDTRobot's ``diablo-sim-env``:
+its URDF, Webots world and controller code) and its SDK documentation.
+``test_published_figures_match_the_reference_file`` checks these against that
+file when it is there. They are the inputs the URDF was written from; tests
+compare the URDF and the Pinocchio model against them, so they are kept apart
+from the library.
 """
 
 LINK_LENGTH = 0.14  # [m]

@@ -78,13 +78,17 @@ def test_sine_response_matches_scipy_lsim():
 
 
 def test_stable_for_any_positive_gains():
-    """Jury's test on A0 z^2 + A1 z + A2, over eight decades of every gain.
+    """Eq. (15)'s characteristic polynomial A0 z^2 + A1 z + A2, over eight decades of
+    every gain: Jury's conditions by hand, and its roots inside the unit circle.
 
     Stable iff A0 + A1 + A2 > 0, A0 - A1 + A2 > 0 and A0 > |A2|. For eq. (15)
     these are K T^2, 4 M + 2 B T + K T^2 and B T + K T^2, all positive; the
-    test checks the computed coefficients have them (to rounding of A0).
+    test checks the computed coefficients have them (to rounding of A0), and
+    numpy's roots of the computed polynomial where they are well conditioned (the
+    slowest root is 1 - O(K T^2 / A0)).
     """
     rng = np.random.default_rng(3)
+    rooted = 0
     for _ in range(2000):
         k, b, m = 10 ** rng.uniform(-2, 6, 3)
         t = 10 ** rng.uniform(-5, 0)
@@ -95,7 +99,10 @@ def test_stable_for_any_positive_gains():
         assert a0 + a1 + a2 == pytest.approx(k * t * t, abs=4 * rounding)
         assert a0 - a1 + a2 == pytest.approx(4 * m + 2 * b * t + k * t * t, rel=1e-12)
         assert a0 - a2 == pytest.approx(b * t + k * t * t, abs=2 * rounding, rel=1e-9)
-        assert a2 > 0 and k * t * t > 0 and b * t + k * t * t > 0
+        if k * t * t > 1e-6 * a0:
+            assert np.max(np.abs(np.roots([a0, a1, a2]))) < 1.0
+            rooted += 1
+    assert rooted > 200
 
 
 def test_impulse_response_decays():
@@ -146,17 +153,17 @@ def test_reset_forgets_the_past():
 
 
 @pytest.mark.parametrize(
-    "kwargs",
+    ("kwargs", "message"),
     [
-        {"stiffness": 0.0},
-        {"damping": -1.0},
-        {"inertia": math.nan},
-        {"sampling_time": 0.0},
-        {"gain": math.inf},
-        {"min_leg_length": 0.3, "max_leg_length": 0.2},
-        {"min_leg_length": -0.1},
+        ({"stiffness": 0.0}, "stiffness K must be > 0, got 0.0"),
+        ({"damping": -1.0}, "damping B must be > 0, got -1.0"),
+        ({"inertia": math.nan}, "inertia M must be a finite number, got nan"),
+        ({"sampling_time": 0.0}, "sampling_time T must be > 0, got 0.0"),
+        ({"gain": math.inf}, "gain k_ad must be a finite number, got inf"),
+        ({"min_leg_length": 0.3, "max_leg_length": 0.2}, r"lower < upper, got \[0.3, 0.2\]"),
+        ({"min_leg_length": -0.1}, "min_leg_length must be > 0, got -0.1"),
     ],
 )
-def test_bad_parameters_are_rejected(kwargs):
-    with pytest.raises(ParameterError):
+def test_bad_parameters_are_rejected(kwargs, message):
+    with pytest.raises(ParameterError, match=message):
         AdmittanceParameters(**kwargs)

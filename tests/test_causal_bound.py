@@ -53,7 +53,7 @@ def test_bad_input():
         causal_bounds([_signals("short", np.arange(700.0), np.ones(700))], memory=5.0)
     with pytest.raises(ParameterError, match="already meets"):
         causal_bounds([_signals("same", np.arange(700.0), np.arange(700.0))], memory=0.1)
-    with pytest.raises(ParameterError):
+    with pytest.raises(ParameterError, match="at least one run"):
         causal_bounds([])
-    with pytest.raises(ParameterError):
+    with pytest.raises(ParameterError, match=r"memory and rate must be > 0, got -1.0 s"):
         causal_bounds([_signals("x", wheel, wheel)], memory=-1.0)

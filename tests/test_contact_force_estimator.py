@@ -113,17 +113,17 @@ def test_output_is_clipped():
 
 
 @pytest.mark.parametrize(
-    "kwargs",
+    ("kwargs", "message"),
     [
-        {"mass": -1.0},
-        {"mass": 0.0},
-        {"mass": math.nan},
-        {"k1": math.nan},
-        {"min_singularity_measure": 0.0},
+        ({"mass": -1.0}, "mass must be > 0, got -1.0"),
+        ({"mass": 0.0}, "mass must be > 0, got 0.0"),
+        ({"mass": math.nan}, "mass must be a finite number, got nan"),
+        ({"k1": math.nan}, "k1 must be a finite number, got nan"),
+        ({"min_singularity_measure": 0.0}, "min_singularity_measure must be > 0, got 0.0"),
     ],
 )
-def test_bad_parameters_are_rejected(kwargs):
-    with pytest.raises(ParameterError):
+def test_bad_parameters_are_rejected(kwargs, message):
+    with pytest.raises(ParameterError, match=message):
         ForceEstimatorParameters(**{"mass": 10.0, **kwargs})
 
 

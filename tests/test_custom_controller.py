@@ -131,3 +131,19 @@ def test_leg_length_columns_are_measured_not_declared(tmp_path):
     )
     log = RunLog.load(out)
     assert np.all(np.isfinite(log["leg_length"]))
+
+
+def test_a_plugin_controller_runs_in_the_worker_processes_of_compare(tmp_path):
+    """``compare`` runs its controllers in parallel processes: the plugin is loaded there
+    too, and the report puts its column beside the baseline's and the admittance's."""
+    terrain = tmp_path / "hump.toml"
+    terrain.write_text('kind = "sine"\namplitude = 0.02\ncycles = 1\n')
+    out = tmp_path / "report"
+    result = wbr(
+        "--plugin", EXAMPLE, "compare", "--terrain", terrain, "--controllers",
+        "crouching-baseline", "--workers", "2", "--out", out,
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    text = (out / "report.md").read_text()
+    assert "| baseline " in text and "crouching-baseline" in text
+    assert (out / "logs" / "hump__crouching-baseline.npz").is_file()

@@ -5,6 +5,7 @@ import pytest
 from click.testing import CliRunner
 
 from analysis.contact_metrics import contact_metrics
+from analysis.fault_results import read_fault_records
 from sim.cli import main
 from sim.fault_scenarios import curb_under_one_wheel, fault_scenarios
 from sim.runner import run
@@ -72,20 +73,20 @@ def test_faults_table(tmp_path):
         assert name in report
         assert (tmp_path / "figures" / f"{name}.png").is_file()
     assert len(list((tmp_path / "logs").glob("*.npz"))) == 2 * len(names)
-    rows = [line.split("|") for line in report.splitlines() if line.startswith("| ")][1:]
-    table = {(row[1].strip(), row[2].strip()): row for row in rows}
+    records = {(r.scenario, r.detector): r for r in read_fault_records(tmp_path / "faults.csv")}
+    assert set(records) == {(name, d) for name in names for d in ("table-i", "force")}
     # Measured, not assumed: every scenario survives; the force detector meets the
     # targets (>= 98% accuracy, no false lift-off driving the paper's terrains,
-    # lift-off found within 20 ms), where Table I cries lift-off thousands of times.
+    # lift-off found within 20 ms), where Table I cries lift-off hundreds of times.
     for name in names:
-        force = table[(name, "force")]
-        assert force[4].strip() == "yes", name
-        assert float(force[6].strip().rstrip("%")) >= 98.0, name
+        force = records[name, "force"]
+        assert force.survived and force.controller == "admittance", name
+        assert force.accuracy >= 0.98, name
     for terrain in ("slope", "rugged"):
-        assert int(table[(f"drive-{terrain}", "force")][10]) == 0
-        assert int(table[(f"drive-{terrain}", "table-i")][10]) > 100
+        assert records[f"drive-{terrain}", "force"].false_off == 0
+        assert records[f"drive-{terrain}", "table-i"].false_off > 100
     for name in ("picked-up", "platform"):
-        assert float(table[(name, "force")][9]) <= 20.0
+        assert records[name, "force"].latency <= 0.020
 
 
 def test_a_curb_under_one_wheel_does_not_turn_the_robot_off_course():

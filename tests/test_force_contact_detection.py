@@ -47,13 +47,35 @@ def test_thresholds_must_leave_a_gap():
         ForceContactParameters(off_force=40.0, on_force=30.0)
 
 
+SHIPPED = ("baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension")
+# CI's short form: each paper terrain once, with a different controller each.
+SHORT = (("slope", "admittance"), ("rugged", "lqr-suspension"), ("sine", "hybrid-suspension"))
+EVERY = tuple((t, c) for t in ("slope", "rugged", "sine") for c in SHIPPED if (t, c) not in SHORT)
+
+
+def _force_detector_never_lifts_off(terrain, controller):
+    force = run(terrain, controller, {"controller.stabilizer.contact_method": "force"})
+    assert force.status == "completed"
+    assert force["contact_true"].min() == 1.0  # the simulator: always in contact
+    assert force["contact_estimated"].min() == 1.0  # the detector: never a lift-off
+
+
+@pytest.mark.parametrize(("terrain", "controller"), SHORT)
+def test_force_detector_finds_no_lift_off_driving_the_paper_terrains(terrain, controller):
+    _force_detector_never_lifts_off(terrain, controller)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("terrain", "controller"), EVERY)
+def test_force_detector_finds_no_lift_off_driving_the_paper_terrains_all(terrain, controller):
+    _force_detector_never_lifts_off(terrain, controller)
+
+
 @pytest.mark.parametrize("terrain", ["slope", "rugged"])
-def test_no_false_lift_off_on_the_paper_terrains(terrain):
-    """Where Table I reports false lift-offs (a few % of the samples), the force detector none."""
-    force = run(terrain, "admittance", {"controller.stabilizer.contact_method": "force"})
+def test_table_i_reports_false_lift_offs_where_there_are_none(terrain):
+    """The paper's rules, on the same drive: the simulator in contact throughout, Table I
+    sees the robot leave the ground at least once (a few % of the samples)."""
     table = run(terrain, "admittance", {})
-    assert force.status == table.status == "completed"
-    assert force["contact_true"].min() == 1.0  # PyBullet: always in contact
-    assert force["contact_estimated"].min() == 1.0
+    assert table.status == "completed"
     assert table["contact_true"].min() == 1.0
     assert np.count_nonzero(np.diff(table["contact_estimated"].min(axis=1)) < 0) >= 1

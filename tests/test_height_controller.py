@@ -71,8 +71,13 @@ def test_non_finite_input_holds_the_last_torques(bad):
 
 
 @pytest.mark.parametrize(
-    "kwargs", [{"stiffness": 0.0}, {"damping": -1.0}, {"gravity_compensation_mass": math.nan}]
+    ("kwargs", "message"),
+    [
+        ({"stiffness": 0.0}, "stiffness kp must be > 0, got 0.0"),
+        ({"damping": -1.0}, "damping kd must be >= 0, got -1.0"),
+        ({"gravity_compensation_mass": math.nan}, "gravity_compensation_mass must be a finite"),
+    ],
 )
-def test_bad_parameters_are_rejected(kwargs):
-    with pytest.raises(ParameterError):
+def test_bad_parameters_are_rejected(kwargs, message):
+    with pytest.raises(ParameterError, match=message):
         controller(**kwargs)

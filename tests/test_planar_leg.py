@@ -146,7 +146,7 @@ def test_singularity_measure_vanishes_at_straight_and_folded_leg(q2):
 
 
 def test_solve_refuses_nan_angle():
-    with pytest.raises(SingularLegError):
+    with pytest.raises(SingularLegError, match="near singular at q2 = nan rad"):
         LEG.solve_jacobian_transpose(0.0, math.nan, 1.0, 1.0)
 
 

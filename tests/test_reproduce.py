@@ -1,13 +1,16 @@
 """The reproduction job, in a short form (one terrain, no sweep)."""
 
 import csv
+import json
+import re
+import time
 
 import pytest
 from click.testing import CliRunner
 
 from analysis.reproduction_report import write_report
 from sim.cli import main
-from sim.reproduce import reproduce
+from sim.reproduce import compare, reproduce
 from sim.runner import run
 from wbr_dyn.exceptions import RunLogError
 
@@ -31,7 +34,7 @@ def test_reproduce_writes_the_report_folder(tmp_path):
         "rugged__lqr-suspension.npz",
         "rugged__skyhook.npz",
     ]
-    assert "Beyond the paper: active suspensions" in text
+    assert "Beyond the paper: every other controller" in text
     assert "| metric   | unit   | baseline   | admittance" in text and "lqr-suspension" in text
     assert (tmp_path / "figures" / "rugged_controllers.png").read_bytes()[:4] == b"\x89PNG"
     assert "What any causal controller can reach" in text
@@ -82,3 +85,28 @@ def test_a_run_that_never_reached_its_terrain_is_listed_not_measured(tmp_path, r
     assert "## Runs not measured" in text and "| slope/skyhook" in text
     assert "Experiment 1: single slope" in text
     assert (tmp_path / "logs" / "slope__skyhook.npz").is_file()
+
+
+def test_the_report_states_what_the_run_did(tmp_path):
+    """A user's terrain at a user's speed: the report gives that speed, the frequency its
+    features excite, the engine that ran it, and the whole job's wall time."""
+    terrain = tmp_path / "waves.toml"
+    terrain.write_text('kind = "sine"\nwavelength = 0.8\namplitude = 0.03\ncycles = 2\n')
+    start = time.perf_counter()
+    report, _ = compare(
+        str(terrain),
+        tmp_path / "out",
+        {"scenario.speed": 0.4},
+        workers=2,
+        show_progress=False,
+        controllers=("baseline", "admittance"),
+    )
+    elapsed = time.perf_counter() - start
+    text = report.read_text()
+    assert "10 runs" not in text and "2 runs at 0.4 m/s" in text and "0.5 m/s" not in text
+    assert "waves 0.5 Hz" in text  # 0.4 m/s over 0.8 m waves
+    assert "in pybullet" in text and "at 1000 Hz" in text
+    wall = float(re.search(r"from the command's start: ([\d.]+) s", text)[1])
+    assert wall >= elapsed
+    job = json.loads((tmp_path / "out" / "job.json").read_text())
+    assert job["speeds"] == [0.4] and job["command"] == "compare"

@@ -1,6 +1,8 @@
 """The URDF in Pinocchio against DIABLO's published figures."""
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -146,3 +148,21 @@ def test_wheel_columns_name_the_wheel_joints(robot):
     assert names[left] == "left_wheel_joint" and names[right] == "right_wheel_joint"
     # The same columns as Pinocchio's velocity indices past the free flyer's six.
     assert (left, right) == tuple(robot.legs[side].wheel_v_index - 6 for side in ("left", "right"))
+
+
+REFERENCE_FILE = Path(__file__).resolve().parents[2] / "shared" / "reference" / "diablo.md"
+
+
+@pytest.mark.skipif(not REFERENCE_FILE.is_file(), reason="no ../shared/reference/diablo.md here")
+def test_published_figures_match_the_reference_file():
+    """Every figure of ``published_figures`` stands in the reference, as written there."""
+    written = {
+        float(n) for n in re.findall(r"[-+]?\d+\.?\d*(?:e[-+]?\d+)?", REFERENCE_FILE.read_text())
+    }
+    figures = {name: value for name, value in vars(pub).items() if name.isupper()}
+    assert len(figures) > 15
+    for name, value in figures.items():
+        for number in value if isinstance(value, tuple) else (value,):
+            assert any(math.isclose(abs(number), abs(w), rel_tol=1e-9) for w in written) or (
+                number == 0.0
+            ), (name, number)

@@ -5,6 +5,7 @@ Their PyBullet runs are in ``test_closed_loop``.
 
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -157,15 +158,17 @@ def test_lqr_attenuates_fast_terrain_and_follows_slow(robot):
 
 
 def test_bad_parameters(robot):
-    with pytest.raises(ParameterError):
+    with pytest.raises(ParameterError, match=re.escape("spring_frequency must be > 0, got 0.0")):
         SkyhookParameters(spring_frequency=0.0)
-    with pytest.raises(ParameterError):
+    with pytest.raises(
+        ParameterError, match=re.escape("velocity_time_constant must be > 0, got -1.0")
+    ):
         SuspensionSettings(velocity_time_constant=-1.0)
-    with pytest.raises(ParameterError):
+    with pytest.raises(ParameterError, match=re.escape("travel must be > 0, got -0.01")):
         SuspensionWeights(travel=-0.01)
-    with pytest.raises(ParameterError):
+    with pytest.raises(ParameterError, match=re.escape("tyre_stiffness must be > 0, got 0.0")):
         LqrSuspensionParameters(tyre_stiffness=0.0)
-    with pytest.raises(ParameterError):
+    with pytest.raises(ParameterError, match="unsprung_mass must be a finite number, got nan"):
         QuarterCarModel(15.0, float("nan"), 6e4)
 
 

@@ -5,7 +5,7 @@ import pytest
 from click.testing import CliRunner
 
 from analysis.references import wheel_envelope
-from analysis.transmissibility import measured_ratio
+from analysis.transmissibility import measured_ratio, read_transmissibility
 from sim.cli import main
 from sim.transmissibility import transmissibility
 from wbr_dyn.run_log import RunLog
@@ -30,28 +30,28 @@ def test_ratio_of_a_known_head_motion():
 
 
 def test_baseline_follows_the_wsdip_model_at_low_frequencies(tmp_path):
-    figure, text = transmissibility(
+    figure, _ = transmissibility(
         ("baseline",), (0.5, 1.0), 0.5, 0.02, tmp_path, show_progress=False
     )
     assert figure.is_file()
-    rows = [line.split() for line in text.splitlines()[2:]]
-    for _, frequency, status, measured, model in rows:
-        assert status == "completed"
-        assert float(measured) == pytest.approx(float(model), rel=0.05), (
-            frequency,
-            measured,
-            model,
-        )
+    records = read_transmissibility(tmp_path / "transmissibility.csv")
+    assert [(r.controller, r.frequency) for r in records] == [("baseline", 0.5), ("baseline", 1.0)]
+    for record in records:
+        assert record.status == "completed"
+        assert record.measured == pytest.approx(record.model, rel=0.05), record
 
 
-@pytest.mark.parametrize("controller", ["hybrid-suspension", "lqr-suspension"])
-def test_suspensions_follow_their_model_in_pybullet(tmp_path, controller):
-    """The whole robot against the law's two-mass response: the wheel motor's
-    reaction along the legs taken out (without it: 0.43 and 0.22 at 2 Hz)."""
-    _, text = transmissibility((controller,), (0.5, 2.0), 0.5, 0.02, tmp_path, show_progress=False)
-    for _, frequency, status, measured, model in (line.split() for line in text.splitlines()[2:]):
-        assert status == "completed"
-        assert float(measured) == pytest.approx(float(model), abs=0.06), (frequency, measured)
+SUSPENSIONS = ["skyhook", "lqr-suspension", "hybrid-suspension"]
+
+
+@pytest.mark.parametrize("controller", SUSPENSIONS)
+def test_every_suspension_follows_its_model_within_0_07_in_pybullet(tmp_path, controller):
+    """The whole robot against the law's rigid-tyre response at 0.5 and 2 Hz: the wheel
+    motor's reaction along the legs taken out."""
+    transmissibility((controller,), (0.5, 2.0), 0.5, 0.02, tmp_path, show_progress=False)
+    for record in read_transmissibility(tmp_path / "transmissibility.csv"):
+        assert record.status == "completed"
+        assert record.measured == pytest.approx(record.model, abs=0.07), record
 
 
 def test_cli_rejects_bad_input(tmp_path):

@@ -77,11 +77,16 @@ def _pipeline_parameters(robot):
     return HeadStabilizerParameters.for_robot(robot, contact=wide, start_delay=0.0)
 
 
-@pytest.mark.parametrize("frequency", [1.0, 3.0, 8.0])
-def test_real_components_follow_the_wsdip_prediction(robot, frequency):
+@pytest.mark.parametrize("frequency", [0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0])
+def test_real_components_follow_the_wsdip_prediction_within_1_percent(robot, frequency):
+    """The real HeadStabilizer (admittance on) on the point-mass bench, 0.5 to 12 Hz."""
     params = _pipeline_parameters(robot)
     model = WsdipModel.for_stabilizer(params, robot.parameters.supported_mass)
     predicted = abs(model.frequency_response(np.array([frequency]))[0])
     stabilizer = HeadStabilizer(robot.planar_leg, params)
-    gain = head_gain(stabilizer, robot, frequency, amplitude=0.005, seconds=6.0, settle=2.0)
-    assert gain == pytest.approx(predicted, rel=0.02)
+    slow = frequency < 1.0  # two cycles settle, two are measured
+    gain = head_gain(
+        stabilizer, robot, frequency, amplitude=0.005, seconds=12.0 if slow else 6.0,
+        settle=4.0 if slow else 2.0,
+    )  # fmt: skip
+    assert gain == pytest.approx(predicted, rel=0.01)

@@ -24,16 +24,14 @@ DIABLO's stiff legs shrug it off, a soft suspension's legs do not, and the
 balance loop's wheel torque then drives the head. The legs take out its
 common mode (``wheel_reaction_compensation``), from the measured wheel
 torques and the estimator's k1, k2; the difference (yaw's opposite wheel
-torques) meets the stiff roll gains. (Taken out leg by leg, it let the
-hybrid suspension fall at the curb under one wheel: the stalled wheel's
-torque, compensated on one leg, drove that leg to its joint limit.)
-Measured (``wbr transmissibility``, 0.5 and 2 Hz): without it the
-hybrid's head followed 0.50 and 0.43 of the terrain against the model's
-0.79 and 0.64; the LQR's 0.76 and 0.22 against 0.84 and 0.30.
+torques) meets the stiff roll gains. Only the common mode: a stalled wheel
+(a curb under one wheel) has a torque that, compensated on its own leg,
+would drive that leg to its joint limit. ``wbr transmissibility`` measures
+the whole robot against the law's response.
 
 :mod:`~wbr_dyn.control.skyhook` picks the gains from a spring frequency and damping
 ratio (Karnopp's skyhook), :mod:`~wbr_dyn.control.lqr_suspension` from an LQR on the
-two-mass W-SDIP. Until ``start_delay`` (the run's settling) the legs keep
+two-mass W-SDIP. Until ``start_delay`` (while the contacts settle) the legs keep
 DIABLO's stiff gains and the integral takes over their static correction at
 the switch; so do they while the robot is airborne. Same sensors, torque
 limits and controller interface as the paper's stabilizer; no knowledge of

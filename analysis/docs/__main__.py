@@ -1,0 +1,80 @@
+"""``python -m analysis.docs build | check | collect FOLDER`` (see the package's doc).
+
+- ``build``: rewrite every generated block of ``README.md`` and ``docs/*.md``;
+- ``check``: exit 1 and name the blocks that differ from what the files give;
+- ``collect FOLDER``: copy the summaries that ``make results`` wrote under
+  ``FOLDER`` into ``docs/results/`` (never the run logs, figures or replays).
+"""
+
+import argparse
+import shutil
+import sys
+from pathlib import Path
+
+from wbr_dyn.exceptions import WbrDynError
+
+from ..reproduction_results import FILES
+from .blocks import RESULTS, Sources
+from .pages import build_pages, page_paths
+
+ROOT = Path(__file__).resolve().parents[2]
+
+# What `make results` writes (relative to its folder) -> where the docs read it.
+COLLECTED = {
+    **{f"reproduce/{name}": f"reproduction/{name}" for name in FILES},
+    "transmissibility/transmissibility.csv": "transmissibility.csv",
+    "validation.json": "validation.json",
+    "k_tuning/k_fit.json": "k_fit.json",
+}
+
+
+def collect(folder: Path, root: Path = ROOT) -> list[Path]:
+    """Copy the summaries under ``folder`` into ``docs/results``; the files written."""
+    target = root / RESULTS
+    written = []
+    pairs = dict(COLLECTED)
+    for faults in sorted((folder / "faults").glob("*/faults.csv")):
+        pairs[str(faults.relative_to(folder))] = f"faults/{faults.parent.name}.csv"
+    for source, destination in pairs.items():
+        path = folder / source
+        if not path.is_file():
+            raise WbrDynError(f"{path} not found: `make results` writes it")
+        out = target / destination
+        out.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(path, out)
+        written.append(out)
+    return written
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m analysis.docs", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True)
+    commands.add_parser("build", help="rewrite the generated blocks")
+    commands.add_parser("check", help="exit 1 if a generated block is stale")
+    gather = commands.add_parser("collect", help="copy result summaries into docs/results")
+    gather.add_argument("folder", type=Path)
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "collect":
+            for path in collect(args.folder):
+                print(f"collected {path.relative_to(ROOT)}")
+            return 0
+        sources = Sources(ROOT)
+        pages = build_pages(sources, page_paths(ROOT))
+        stale = [path for path, (old, new) in pages.items() if old != new]
+        if args.command == "check":
+            for path in stale:
+                print(f"stale: {path.relative_to(ROOT)} (run `make docs`)")
+            return 1 if stale else 0
+        for path, (old, new) in pages.items():
+            if old != new:
+                path.write_text(new, encoding="utf-8")
+                print(f"wrote {path.relative_to(ROOT)}")
+        return 0
+    except WbrDynError as exc:
+        print(f"Error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
