@@ -173,11 +173,10 @@ class Simulation:
         self.parameters = params
         self.controller_name = controller
         self.controller = make_controller(controller, robot, params.controller)
-        self.widths = log_widths(len(robot.joint_names()), dict(self.controller.log_channels))
+        declared = dict(self.controller.log_channels)
+        self.widths = log_widths(len(robot.joint_names()), declared)
         self.row_width = sum(self.widths.values())
-        self._controller_width = self.row_width - sum(
-            truth_widths(len(robot.joint_names())).values()
-        )
+        self._controller_width = sum(declared.values())
         self.world: World = create_world(robot.urdf_path, terrain, params.world, gui=gui)
         self.sensors = Sensors(params.sensors, params.scenario.seed, len(robot.joint_names()))
         bullet = self.world.robot

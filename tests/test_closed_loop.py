@@ -12,6 +12,7 @@ import pytest
 
 from sim.runner import Simulation, run
 from sim.scenario import prepare_run
+from wbr_dyn.control.registry import controller_names
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain.files import load_terrain
 
@@ -28,6 +29,10 @@ def _check_crossing(log, name):
     lengths = log["leg_length"]
     assert lengths.min() > 0.12 and lengths.max() < 0.27
     assert np.all(np.isfinite(log["joint_torques"]))
+
+
+def test_the_crossing_tests_cover_every_shipped_controller():
+    assert tuple(CONTROLLERS) == controller_names()
 
 
 def test_stands_for_ten_seconds_on_flat_ground():
