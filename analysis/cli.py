@@ -1,7 +1,9 @@
 """Commands of ``wbr`` that need no simulator."""
 
 import dataclasses
+import functools
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import click
@@ -9,9 +11,10 @@ import numpy as np
 
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.model.leg_validation import LegValidationTolerances, validate_planar_leg
-from wbr_dyn.model.robot_model import load_robot_model
+from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.model.static_stance import compare_static_estimates
 from wbr_dyn.model.wsdip import WsdipModel
+from wbr_dyn.paths import shipped_robots
 from wbr_dyn.run_log import RunLog
 
 from .replay import ReplayOptions, serve, write_html
@@ -27,13 +30,57 @@ from .validation_report import (
 )
 from .wsdip_plot import plot_transmissibility
 
-URDF_OPTION = click.option(
-    "--urdf",
-    "urdf_path",
-    type=click.Path(path_type=Path),
-    default=None,
-    help="Robot description (default: the DIABLO URDF shipped with wbr-dyn).",
-)
+
+def robot_options(function: Callable[..., object]) -> Callable[..., object]:
+    """``--robot NAME`` or ``--urdf FILE [--description FILE]``, handed to the command as
+    ``robot`` (a :class:`~wbr_dyn.model.robot_source.RobotSource`)."""
+
+    @functools.wraps(function)
+    def command(
+        *args: object,
+        robot_name: str | None,
+        urdf_path: Path | None,
+        description_path: Path | None,
+        **kwargs: object,
+    ) -> object:
+        if robot_name is not None and urdf_path is not None:
+            raise click.UsageError("give --robot or --urdf, not both")
+        if robot_name is not None:
+            source = RobotSource.shipped(robot_name)
+            source = dataclasses.replace(
+                source, description=str(description_path) if description_path else None
+            )
+        else:
+            source = RobotSource(
+                str(urdf_path) if urdf_path else None,
+                str(description_path) if description_path else None,
+            )
+        return function(*args, robot=source, **kwargs)
+
+    for option in (
+        click.option(
+            "--description",
+            "description_path",
+            type=click.Path(path_type=Path, dir_okay=False),
+            default=None,
+            help="The robot's roles (TOML; default: beside the URDF, else from its tree).",
+        ),
+        click.option(
+            "--urdf",
+            "urdf_path",
+            type=click.Path(path_type=Path),
+            default=None,
+            help="A wheeled biped's URDF (default: the DIABLO that ships with wbr-dyn).",
+        ),
+        click.option(
+            "--robot",
+            "robot_name",
+            default=None,
+            help=f"A robot that ships with wbr-dyn: {', '.join(shipped_robots())}.",
+        ),
+    ):
+        command = option(command)
+    return command
 
 
 def out_option(default: Path, help_text: str, folder: bool = False) -> object:
@@ -43,7 +90,7 @@ def out_option(default: Path, help_text: str, folder: bool = False) -> object:
 
 
 @click.command()
-@URDF_OPTION
+@robot_options
 @click.option(
     "--samples",
     type=click.IntRange(min=1),
@@ -58,7 +105,7 @@ def out_option(default: Path, help_text: str, folder: bool = False) -> object:
     default=None,
     help="Also write every figure checked to this JSON file.",
 )
-def validate(urdf_path: Path | None, samples: int, seed: int, out: Path | None) -> None:
+def validate(robot: RobotSource, samples: int, seed: int, out: Path | None) -> None:
     """Check the 2-DoF planar leg model against the full Pinocchio model.
 
     Kinematics on random configurations (eqs. 1-4), then the force estimate of
@@ -66,12 +113,12 @@ def validate(urdf_path: Path | None, samples: int, seed: int, out: Path | None) 
     flat ground. Exits 0 when every error is within tolerance, 1 otherwise,
     2 on bad input.
     """
-    robot = load_robot_model(urdf_path)
+    model = robot.load()
     tolerances = LegValidationTolerances()
-    results = validate_planar_leg(robot, samples=samples, seed=seed, tolerances=tolerances)
-    stances = compare_static_estimates(robot)
-    document = validation_document(robot, results, tolerances, stances, samples, seed)
-    click.echo(model_summary(robot))
+    results = validate_planar_leg(model, samples=samples, seed=seed, tolerances=tolerances)
+    stances = compare_static_estimates(model)
+    document = validation_document(model, results, tolerances, stances, samples, seed)
+    click.echo(model_summary(model))
     click.echo()
     click.echo(f"Kinematics: {samples} random configurations per leg, seed {seed}")
     click.echo(table(kinematics_rows(document), KINEMATICS_HEADERS, "simple"))
@@ -93,9 +140,9 @@ def validate(urdf_path: Path | None, samples: int, seed: int, out: Path | None) 
 
 
 @click.command()
-@URDF_OPTION
+@robot_options
 @out_option(Path("wsdip_response.png"), "Where to write the Bode magnitude plot (PNG).")
-def wsdip(urdf_path: Path | None, out: Path) -> None:
+def wsdip(robot: RobotSource, out: Path) -> None:
     """The W-SDIP model's terrain-to-head response for the default gains.
 
     Baseline (height controller alone), the paper's admittance with eq. (9)'s
@@ -103,9 +150,9 @@ def wsdip(urdf_path: Path | None, out: Path) -> None:
     Newton's law makes F_z vanish). Prints each model's modes and writes a
     Bode magnitude plot.
     """
-    robot = load_robot_model(urdf_path)
-    carried = robot.parameters.supported_mass
-    defaults = HeadStabilizerParameters.for_robot(robot)
+    model = robot.load()
+    carried = model.parameters.supported_mass
+    defaults = HeadStabilizerParameters.for_robot(model)
     newton = dataclasses.replace(defaults.estimator, mass=carried)
     models = {
         "baseline": WsdipModel.for_stabilizer(
@@ -168,7 +215,7 @@ def replay(
     options = ReplayOptions(
         speed=speed, start=start, end=end if end is not None else float("inf"), follow=follow
     )
-    robot = load_robot_model(logs[str(log_path)].metadata.get("urdf") or None)
+    robot = RobotSource.of_log(logs[str(log_path)].metadata).load()
     if html_path is not None:
         click.echo(f"wrote {write_html(robot, logs, html_path, options)}")
     else:

@@ -56,23 +56,21 @@ def estimate_terms(log: RunLog, robot: RobotModel) -> np.ndarray:
 
     Vertical support through the leg: -(R_zx f_x + R_zz f_z), f = (J^T)^-1 tau.
     """
-    names = robot.joint_names()
     positions, torques = log["joint_positions"], log["joint_torques"]
     rotations = _rotations(log)
     r_zx, r_zz = rotations[:, 2, 0], rotations[:, 2, 2]
-    length = robot.parameters.link_length
+    thigh, shank = robot.parameters.thigh_length, robot.parameters.shank_length
     terms = np.zeros((len(log), 2, 3))
     for i, side in enumerate(LEG_SIDES):
         leg = robot.legs[side]
-        hip = names.index(f"{side}_hip_joint")
-        knee = names.index(f"{side}_knee_joint")
-        wheel = names.index(f"{side}_wheel_joint")
-        q1, q2 = leg.hip_sign * positions[:, hip], leg.knee_sign * positions[:, knee]
+        hip, knee, wheel = robot.columns(side)
+        q1 = leg.hip_sign * positions[:, hip] + leg.hip_offset
+        q2 = leg.knee_sign * positions[:, knee] + leg.knee_offset
         c1, s1, c12, s12 = np.cos(q1), np.sin(q1), np.cos(q1 + q2), np.sin(q1 + q2)
-        j11, j12, j21, j22 = length * (c1 + c12), length * c12, length * (s1 + s12), length * s12
-        jacobian = (j11, j12, j21, j22)
+        j12, j22 = shank * c12, shank * s12
+        jacobian = (thigh * c1 + j12, j12, thigh * s1 + j22, j22)
         tau_hip, tau_knee = leg.hip_sign * torques[:, hip], leg.knee_sign * torques[:, knee]
-        tau_wheel = torques[:, wheel]
+        tau_wheel = leg.wheel_sign * torques[:, wheel]  # positive forward
         zero = np.zeros(len(log))
         terms[:, i, 0] = _support(jacobian, r_zx, r_zz, tau_hip, tau_knee)
         terms[:, i, 1] = _support(jacobian, r_zx, r_zz, tau_wheel, zero)

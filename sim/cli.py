@@ -5,12 +5,14 @@ from pathlib import Path
 import click
 from tqdm import tqdm
 
-from analysis.cli import out_option, replay, validate, wsdip
+from analysis.cli import out_option, replay, robot_options, validate, wsdip
 from analysis.run_summary import summarize
 from analysis.tables import table
 from wbr_dyn.control.registry import controller_names, controller_spec, load_plugin
 from wbr_dyn.exceptions import WbrDynError
+from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.overrides import load_config, parse_assignments
+from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
 from .scenario import prepare_run
 
@@ -136,7 +138,9 @@ def controllers_command() -> None:
     help="A fault scenario (wbr faults lists them); sets the terrain and its overrides.",
 )
 @click.option("--gui", is_flag=True, help="Open PyBullet's window (needs a display).")
+@robot_options
 def run_command(
+    robot: RobotSource,
     terrain: str,
     controller: str,
     speed: float | None,
@@ -153,20 +157,21 @@ def run_command(
         raise BadInputError(f"--out must name a .npz file (a run log), got {str(out)!r}")
     overrides: dict[str, object] = {}
     chosen: object = terrain
+    model = robot.load()
     if scenario_name is not None:
         from .fault_scenarios import scenario
 
-        entry = scenario(scenario_name)
+        entry = scenario(scenario_name, model)
         overrides.update(entry.overrides)
         chosen = entry.terrain
     overrides.update(_overrides(config_path, assignments))
     for name, value in (("speed", speed), ("duration", duration), ("seed", seed)):
         if value is not None:
             overrides[f"scenario.{name}"] = value
-    robot, resolved, params = prepare_run(chosen, controller, overrides)
+    model, resolved, params = prepare_run(chosen, controller, overrides, model)
     from .runner import check_run, run
 
-    check_run(robot, resolved, params, controller)  # before PyBullet starts
+    check_run(model, resolved, params, controller)  # before PyBullet starts
     with tqdm(
         total=100,
         unit="%",
@@ -179,7 +184,7 @@ def run_command(
             bar.n = int(100 * done / max(total, 1))
             bar.refresh()
 
-        log = run(resolved, controller, overrides, robot=robot, progress=progress, gui=gui)
+        log = run(resolved, controller, overrides, robot=model, progress=progress, gui=gui)
     path = log.save(out)
     summary = summarize(log)
     click.echo(f"status: {summary.status} after {summary.duration:.2f} s")
@@ -200,7 +205,9 @@ def run_command(
 @_WORKERS
 @_CONFIG
 @_SET
+@robot_options
 def reproduce_command(
+    robot: RobotSource,
     out: Path,
     sweep: bool,
     controller_list: str | None,
@@ -217,6 +224,7 @@ def reproduce_command(
         workers,
         sweep,
         controllers=_controllers(controller_list),
+        robot=robot,
     )
     click.echo(console)
     click.echo(f"report: {report}")
@@ -232,7 +240,9 @@ def reproduce_command(
 @_WORKERS
 @_CONFIG
 @_SET
+@robot_options
 def compare_command(
+    robot: RobotSource,
     terrain: str,
     speed: float | None,
     out: Path,
@@ -248,7 +258,7 @@ def compare_command(
     if speed is not None:
         overrides["scenario.speed"] = speed
     report, console = compare(
-        terrain, out, overrides, workers, controllers=_controllers(controller_list)
+        terrain, out, overrides, workers, controllers=_controllers(controller_list), robot=robot
     )
     click.echo(console)
     click.echo(f"report: {report}")
@@ -279,15 +289,28 @@ def compare_command(
     help="Folder for the figures and the fit's summary (k_fit.json).",
 )
 @_WORKERS
+@robot_options
 def tune_k_command(
-    logs: tuple[Path, ...], truth: str, ridge: float, out: Path, report: Path, workers: int | None
+    robot: RobotSource,
+    logs: tuple[Path, ...],
+    truth: str,
+    ridge: float,
+    out: Path,
+    report: Path,
+    workers: int | None,
 ) -> None:
-    """Fit k1, k2 of eq. (6) on run logs (default: record the paper's terrains at two speeds)."""
+    """Fit k1, k2 of eq. (6) on run logs (default: record the paper's terrains at two speeds).
+
+    Given logs, the robot is the one they were run with.
+    """
     from wbr_dyn.run_log import RunLog
 
     from .tune_k import record_runs, tune_k
 
-    runs = {str(path): RunLog.load(path) for path in logs} if logs else record_runs(workers)
+    if logs:
+        runs = {str(path): RunLog.load(path) for path in logs}
+    else:
+        runs = record_runs(workers, robot=robot)
     _, text = tune_k(runs, truth, out, report, ridge)
     click.echo(text)
 
@@ -305,33 +328,43 @@ def _floats(text: str) -> tuple[float, ...]:
 @main.command("transmissibility")
 @_CONTROLLERS
 @click.option("--frequencies", default="0.5,1,2,3,5", show_default=True, help="[Hz]")
-@click.option("--speed", type=float, default=0.5, show_default=True, help="[m/s]")
+@click.option(
+    "--speed", type=float, default=None, help="[m/s] (default: 0.5, scaled to the robot's wheels)."
+)
 @click.option(
     "--amplitude",
     type=float,
-    default=0.02,
-    show_default=True,
-    help="Peak to peak [m]; capped so the peak slope stays below 0.2.",
+    default=None,
+    help="Peak to peak [m] (default: 0.02, scaled to the robot's wheels); capped so the "
+    "peak slope stays below 0.2.",
 )
 @out_option(Path("results/transmissibility"), "Folder for the plot and the table.", folder=True)
 @_WORKERS
+@robot_options
 def transmissibility_command(
+    robot: RobotSource,
     controller_list: str | None,
     frequencies: str,
-    speed: float,
-    amplitude: float,
+    speed: float | None,
+    amplitude: float | None,
     out: Path,
     workers: int | None,
 ) -> None:
     """Head/terrain amplitude per frequency for each controller, over the models' prediction."""
     from .transmissibility import transmissibility
 
+    model = robot.load()
+    scale = scale_for(model.parameters.wheel_radius)
+    speed = scaled_speed(0.5, scale) if speed is None else speed
+    amplitude = 0.02 * scale if amplitude is None else amplitude
     names = _controllers(controller_list) or controller_names()
     for name in names:
-        prepare_run("flat", name, {"scenario.speed": speed})
+        prepare_run("flat", name, {"scenario.speed": speed}, model)
     if not amplitude > 0.0:
         raise BadInputError(f"amplitude must be > 0 m, got {amplitude!r}")
-    figure, text = transmissibility(names, _floats(frequencies), speed, amplitude, out, workers)
+    figure, text = transmissibility(
+        names, _floats(frequencies), speed, amplitude, out, workers, robot_source=robot
+    )
     click.echo(text)
     click.echo(f"plot: {figure}")
 
@@ -345,11 +378,12 @@ def transmissibility_command(
 )
 @out_option(Path("results/faults"), "Report folder.", folder=True)
 @_WORKERS
-def faults_command(controller: str, out: Path, workers: int | None) -> None:
+@robot_options
+def faults_command(robot: RobotSource, controller: str, out: Path, workers: int | None) -> None:
     """Run the fault catalogue with both contact detectors; survival and detection."""
     from .faults import faults
 
     controller_spec(controller)
-    report, table_text = faults(controller, out, workers)
+    report, table_text = faults(controller, out, workers, robot=robot)
     click.echo(table_text)
     click.echo(f"report: {report}")

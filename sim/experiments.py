@@ -18,8 +18,7 @@ from dataclasses import dataclass, field
 from tqdm import tqdm
 
 from wbr_dyn.control.registry import controller_names, load_plugin, loaded_plugins
-from wbr_dyn.model.robot_model import load_robot_model
-from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import Terrain
 
@@ -35,6 +34,7 @@ class Experiment:
     controller: str
     overrides: dict[str, object] = field(default_factory=dict)
     variant: str = ""  # empty for the paper's own runs
+    robot: RobotSource = field(default_factory=RobotSource)
 
     @property
     def key(self) -> str:
@@ -47,46 +47,56 @@ def controller_experiments(
     overrides: dict[str, object] | None = None,
     terrains: tuple[str, ...] = PAPER_TERRAINS,
     controllers: tuple[str, ...] | None = None,
+    robot: RobotSource | None = None,
 ) -> list[Experiment]:
     """Each controller (default: every registered one) on each terrain."""
     controllers = controllers or controller_names()
+    robot = robot or RobotSource()
     return [
-        Experiment(terrain, controller, dict(overrides or {}))
+        Experiment(terrain, controller, dict(overrides or {}), robot=robot)
         for terrain in terrains
         for controller in controllers
     ]
 
 
 def sweep_experiments(
-    overrides: dict[str, object] | None = None, terrains: tuple[str, ...] = PAPER_TERRAINS
+    overrides: dict[str, object] | None = None,
+    terrains: tuple[str, ...] = PAPER_TERRAINS,
+    robot: RobotSource | None = None,
 ) -> list[Experiment]:
     """The admittance with m = ratio x carried mass, and with k1 = k2 = 0."""
-    carried = load_robot_model(default_urdf_path()).parameters.supported_mass
+    robot = robot or RobotSource()
+    carried = robot.load().parameters.supported_mass
     base = dict(overrides or {})
-    experiments = []
+    variants = []
     for terrain in terrains:
         for ratio in SWEEP_MASS_RATIOS:
             mass = {"controller.stabilizer.estimator.mass": ratio * carried}
-            experiments.append(Experiment(terrain, "admittance", {**base, **mass}, f"m={ratio:g}"))
+            variants.append((terrain, {**base, **mass}, f"m={ratio:g}"))
         uncoupled = {
             "controller.stabilizer.estimator.k1": 0.0,
             "controller.stabilizer.estimator.k2": 0.0,
         }
-        experiments.append(Experiment(terrain, "admittance", {**base, **uncoupled}, "k=0"))
+        variants.append((terrain, {**base, **uncoupled}, "k=0"))
         never_off = {
             "controller.stabilizer.contact.head_acceleration_band": 1e3,
             "controller.stabilizer.contact.wheel_acceleration_band": 1e3,
         }
-        experiments.append(Experiment(terrain, "admittance", {**base, **never_off}, "no-detection"))
+        variants.append((terrain, {**base, **never_off}, "no-detection"))
         force = {"controller.stabilizer.contact_method": "force"}
-        experiments.append(Experiment(terrain, "admittance", {**base, **force}, "force-detection"))
-    return experiments
+        variants.append((terrain, {**base, **force}, "force-detection"))
+    return [
+        Experiment(terrain, "admittance", settings, variant, robot)
+        for terrain, settings, variant in variants
+    ]
 
 
 def _run_one(experiment: Experiment) -> tuple[str, RunLog]:
     from .runner import run
 
-    return experiment.key, run(experiment.terrain, experiment.controller, experiment.overrides)
+    return experiment.key, run(
+        experiment.terrain, experiment.controller, experiment.overrides, experiment.robot.load()
+    )
 
 
 def _load_plugins(plugins: tuple[str, ...]) -> None:

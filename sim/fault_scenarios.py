@@ -2,6 +2,10 @@
 
 Each scenario is a terrain and parameter overrides on top of a controller's
 defaults; ``wbr run --scenario NAME`` runs one, ``wbr faults`` all of them.
+The catalogue is sized for DIABLO and scaled to a robot as the paper's
+terrains are (``wbr_dyn.terrain.scaling``): lengths (lifts, drops, curbs,
+platforms) by s = r / r_DIABLO, pushes as a share of the robot's weight, the
+torque limit as a share of its joints' limit.
 """
 
 from dataclasses import dataclass, field
@@ -9,11 +13,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wbr_dyn.exceptions import ParameterError
-from wbr_dyn.model.robot_model import load_robot_model
+from wbr_dyn.model.robot_model import RobotModel, load_robot_model
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.terrain.kinds import GridTerrain, StepTerrain, Terrain
+from wbr_dyn.terrain.scaling import scale_for
 
 STAND = {"scenario.speed": 0.0}
+PUSH_SHARE = 0.24  # [-] of the robot's weight: 50 N for DIABLO
+TORQUE_SHARE = 0.22  # [-] of the hip and knee's effort limit: 20 N m for DIABLO
 
 
 @dataclass(frozen=True)
@@ -25,76 +32,84 @@ class FaultScenario:
     overrides: dict[str, object] = field(default_factory=dict)
 
 
-def curb_under_one_wheel(height: float = 0.03) -> GridTerrain:
-    """A curb of ``height`` [m] under the left wheel only, 1 m long, 1 m ahead."""
-    x = np.arange(0.0, 4.0 + 1e-9, 0.01)
+def curb_under_one_wheel(height: float = 0.03, scale: float = 1.0) -> GridTerrain:
+    """A curb of ``height`` [m] under the left wheel only, 1 m long and 1 m ahead
+    (times ``scale``)."""
+    x = np.arange(0.0, 4.0 * scale + 1e-9, 0.01)
     y = np.arange(-0.6, 0.6 + 1e-9, 0.05)
     grid = np.zeros((len(y), len(x)))
-    grid[np.ix_(y > 0.05, (x >= 1.0) & (x <= 2.0))] = height
+    grid[np.ix_(y > 0.05, (x >= 1.0 * scale) & (x <= 2.0 * scale))] = height
     return GridTerrain(
         heights=tuple(map(tuple, grid)), spacing=(0.01, 0.05), origin=(0.0, -0.6), name="curb"
     )
 
 
-def fault_scenarios() -> dict[str, FaultScenario]:
-    """The catalogue, by name."""
-    carried = load_robot_model(default_urdf_path()).parameters.supported_mass
+def fault_scenarios(robot: RobotModel | None = None) -> dict[str, FaultScenario]:
+    """The catalogue for ``robot`` (default: the shipped DIABLO), by name."""
+    robot = robot or load_robot_model(default_urdf_path())
+    params = robot.parameters
+    s = scale_for(params.wheel_radius)
+    carried = params.supported_mass
+    push = PUSH_SHARE * params.weight
+    torque = TORQUE_SHARE * min(params.hip_effort_limit, params.knee_effort_limit)
     heavier = {
         "controller.stabilizer.height.gravity_compensation_mass": 1.2 * carried / 2,
         "controller.stabilizer.height.feedforward_mass": 1.2 * carried / 2,
     }
     return {
         "picked-up": FaultScenario(
-            "a hand lifts the body 15 cm, holds it 1 s, sets it down",
+            f"a hand lifts the body {100 * 0.15 * s:.3g} cm, holds it 1 s, sets it down",
             "flat",
             {
                 **STAND,
-                "scenario.lift_height": 0.15,
+                "scenario.lift_height": 0.15 * s,
                 "scenario.lift_start": 2.0,
                 "scenario.duration": 5.5,
             },
         ),
         "platform": FaultScenario(
-            "a hand lifts the body 15 cm, carries it 1 m forward, sets it on a 5 cm platform",
-            StepTerrain(start=0.5, step_height=0.05, top_length=2.0),
+            f"a hand lifts the body {100 * 0.15 * s:.3g} cm, carries it {s:.3g} m forward, "
+            f"sets it on a {100 * 0.05 * s:.3g} cm platform",
+            StepTerrain(start=0.5 * s, step_height=0.05 * s, top_length=2.0 * s),
             {
                 **STAND,
-                "scenario.lift_height": 0.15,
+                "scenario.lift_height": 0.15 * s,
                 "scenario.lift_start": 2.0,
-                "scenario.lift_forward": 1.0,
-                "scenario.lift_set_down_height": 0.05,
+                "scenario.lift_forward": 1.0 * s,
+                "scenario.lift_set_down_height": 0.05 * s,
                 "scenario.duration": 6.0,
             },
         ),
         "dropped": FaultScenario(
-            "released 10 cm above the ground",
+            f"released {100 * 0.1 * s:.3g} cm above the ground",
             "flat",
-            {**STAND, "scenario.drop_height": 0.1, "scenario.duration": 3.5},
+            {**STAND, "scenario.drop_height": 0.1 * s, "scenario.duration": 3.5},
         ),
         "push-forward": FaultScenario(
-            "50 N forward on the body for 0.2 s, standing",
+            f"{push:.3g} N forward on the body for 0.2 s, standing",
             "flat",
             {
                 **STAND,
-                "scenario.push_force": "50,0,0",
+                "scenario.push_force": f"{push:.6g},0,0",
                 "scenario.push_start": 2.0,
                 "scenario.push_duration": 0.2,
                 "scenario.duration": 6.0,
             },
         ),
         "push-sideways": FaultScenario(
-            "50 N sideways on the body for 0.2 s, standing",
+            f"{push:.3g} N sideways on the body for 0.2 s, standing",
             "flat",
             {
                 **STAND,
-                "scenario.push_force": "0,50,0",
+                "scenario.push_force": f"0,{push:.6g},0",
                 "scenario.push_start": 2.0,
                 "scenario.push_duration": 0.2,
                 "scenario.duration": 6.0,
             },
         ),
         "curb-one-wheel": FaultScenario(
-            "a 3 cm curb under the left wheel only, at 0.5 m/s", curb_under_one_wheel()
+            f"a {100 * 0.03 * s:.3g} cm curb under the left wheel only",
+            curb_under_one_wheel(0.03 * s, s),
         ),
         "imu-bias": FaultScenario(
             "accelerometer bias 0.3 m/s^2 up, gyro bias 0.01 rad/s in pitch, 10x IMU noise, "
@@ -121,19 +136,19 @@ def fault_scenarios() -> dict[str, FaultScenario]:
             "the controller assumes 20% more carried mass, rugged ground", "rugged", heavier
         ),
         "torque-saturation": FaultScenario(
-            "the height controller limited to 20 N m at hip and knee, rugged ground",
+            f"the height controller limited to {torque:.3g} N m at hip and knee, rugged ground",
             "rugged",
             {
-                "controller.stabilizer.height.knee_effort_limit": 20.0,
-                "controller.stabilizer.height.hip_effort_limit": 20.0,
+                "controller.stabilizer.height.knee_effort_limit": torque,
+                "controller.stabilizer.height.hip_effort_limit": torque,
             },
         ),
     }
 
 
-def scenario(name: str) -> FaultScenario:
+def scenario(name: str, robot: RobotModel | None = None) -> FaultScenario:
     """One scenario by name, or a clear error listing the names."""
-    catalogue = fault_scenarios()
+    catalogue = fault_scenarios(robot)
     if name not in catalogue:
         raise ParameterError(f"unknown scenario {name!r}; allowed: {', '.join(sorted(catalogue))}")
     return catalogue[name]

@@ -11,8 +11,7 @@ from pathlib import Path
 from analysis.fault_figures import plot_fault_run
 from analysis.fault_results import FAULT_HEADERS, fault_record, fault_rows, write_fault_records
 from analysis.tables import table
-from wbr_dyn.model.robot_model import load_robot_model
-from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.model.robot_source import RobotSource
 
 from .experiments import PAPER_TERRAINS, Experiment, run_experiments
 from .fault_scenarios import FaultScenario, fault_scenarios
@@ -21,20 +20,26 @@ DETECTORS = ("table-i", "force")
 
 
 def faults(
-    controller: str, out: Path, workers: int | None = None, show_progress: bool = True
+    controller: str,
+    out: Path,
+    workers: int | None = None,
+    show_progress: bool = True,
+    robot: RobotSource | None = None,
 ) -> tuple[Path, str]:
     """Run the catalogue; a table of survival and detection per scenario and detector."""
-    catalogue = fault_scenarios()
+    robot = robot or RobotSource()
+    model = robot.load()
+    catalogue = fault_scenarios(model)
     for terrain in PAPER_TERRAINS:
         catalogue[f"drive-{terrain}"] = FaultScenario(f"the paper's {terrain}, no fault", terrain)
-    robot = load_robot_model(default_urdf_path())
-    wheels = robot.wheel_columns()
+    wheels = model.wheel_columns()
     experiments = [
         Experiment(
             entry.terrain,
             controller,
             {**entry.overrides, "controller.stabilizer.contact_method": detector},
             f"{name}/{detector}",
+            robot,
         )
         for name, entry in catalogue.items()
         for detector in DETECTORS

@@ -3,8 +3,7 @@
 from pathlib import Path
 
 from analysis.reproduction_report import write_report
-from wbr_dyn.model.robot_model import load_robot_model
-from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.model.robot_source import RobotSource
 
 from . import STARTED
 from .experiments import (
@@ -19,9 +18,17 @@ from .scenario import prepare_run
 
 def _check(experiments: list[Experiment]) -> None:
     """Every run's terrain, controller and parameters, before any run starts."""
-    robot = load_robot_model(default_urdf_path())
     for experiment in experiments:
-        prepare_run(experiment.terrain, experiment.controller, experiment.overrides, robot)
+        prepare_run(
+            experiment.terrain, experiment.controller, experiment.overrides, experiment.robot.load()
+        )
+
+
+def _with_paper_controllers(controllers: tuple[str, ...] | None) -> tuple[str, ...] | None:
+    """The report measures every controller against the baseline and the admittance."""
+    if not controllers:
+        return None
+    return tuple(dict.fromkeys(("baseline", "admittance", *controllers)))
 
 
 def reproduce(
@@ -32,19 +39,23 @@ def reproduce(
     terrains: tuple[str, ...] | None = None,
     show_progress: bool = True,
     controllers: tuple[str, ...] | None = None,
+    robot: RobotSource | None = None,
 ) -> tuple[Path, str]:
-    """Experiments 1-3 for every controller (and the sweep); the report in ``out``."""
+    """Experiments 1-3 for every controller (and the sweep); the report in ``out``.
+
+    For a robot other than DIABLO the paper's terrains and speed are scaled to
+    its wheels (``wbr_dyn.terrain.scaling``).
+    """
+    robot = robot or RobotSource()
     selected = terrains or PAPER_TERRAINS
-    chosen = controllers or None
-    if chosen is not None:
-        chosen = tuple(dict.fromkeys(("baseline", "admittance", *chosen)))
-    experiments = controller_experiments(overrides, selected, chosen)
+    experiments = controller_experiments(
+        overrides, selected, _with_paper_controllers(controllers), robot
+    )
     if sweep:
-        experiments += sweep_experiments(overrides, selected)
+        experiments += sweep_experiments(overrides, selected, robot)
     _check(experiments)
     logs = run_experiments(experiments, workers, show_progress)
-    robot = load_robot_model(default_urdf_path())
-    return write_report(logs, robot, out, started=STARTED)
+    return write_report(logs, robot.load(), out, started=STARTED)
 
 
 def compare(
@@ -54,14 +65,14 @@ def compare(
     workers: int | None = None,
     show_progress: bool = True,
     controllers: tuple[str, ...] | None = None,
+    robot: RobotSource | None = None,
 ) -> tuple[Path, str]:
     """Every controller (default: every registered one) on one terrain (a name or a file)."""
-    chosen = controllers or None
-    if chosen is not None:
-        chosen = tuple(dict.fromkeys(("baseline", "admittance", *chosen)))
-    experiments = controller_experiments(overrides, (terrain,), chosen)
+    robot = robot or RobotSource()
+    experiments = controller_experiments(
+        overrides, (terrain,), _with_paper_controllers(controllers), robot
+    )
     _check(experiments)
     logs = run_experiments(experiments, workers, show_progress)
     renamed = {f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}": log for key, log in logs.items()}
-    robot = load_robot_model(default_urdf_path())
-    return write_report(renamed, robot, out, started=STARTED, command="compare")
+    return write_report(renamed, robot.load(), out, started=STARTED, command="compare")

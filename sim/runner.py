@@ -39,6 +39,7 @@ import pybullet as p
 
 from wbr_dyn.control.registry import make_controller
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.robot_description import TREE
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.model.static_stance import balanced_stance
 from wbr_dyn.run_log import RunLog
@@ -112,15 +113,11 @@ def _channels(
         block = rows[:, column : column + width]
         channels[name] = block[:, 0].copy() if width == 1 else block.copy()
         column += width
-    names = robot.joint_names()
-    knees = []
-    for side in ("left", "right"):
-        angle = (
-            robot.legs[side].knee_sign
-            * channels["joint_positions"][:, names.index(f"{side}_knee_joint")]
-        )
-        knees.append(2.0 * robot.parameters.link_length * np.abs(np.cos(0.5 * angle)))
-    channels["leg_length"] = np.column_stack(knees) if knees[0].size else np.zeros((0, 2))
+    thigh, shank = robot.parameters.thigh_length, robot.parameters.shank_length
+    knees = robot.knee_angles(channels["joint_positions"])
+    channels["leg_length"] = np.sqrt(
+        np.maximum(thigh**2 + shank**2 + 2.0 * thigh * shank * np.cos(knees), 0.0)
+    )
     wheels = channels["wheel_position"]
     channels["terrain_height"] = (
         np.column_stack(
@@ -177,23 +174,24 @@ class Simulation:
         self.widths = log_widths(len(robot.joint_names()), declared)
         self.row_width = sum(self.widths.values())
         self._controller_width = sum(declared.values())
-        self.world: World = create_world(robot.urdf_path, terrain, params.world, gui=gui)
+        self.world: World = create_world(robot, terrain, params.world, gui=gui)
         self.sensors = Sensors(params.sensors, params.scenario.seed, len(robot.joint_names()))
         bullet = self.world.robot
         self._client = bullet.client
         self._body = bullet.body_id
         self._joints = [bullet.joint_index[name] for name in robot.joint_names()]
-        self._wheels = [bullet.link_index[f"{side}_wheel"] for side in ("left", "right")]
+        self._left_wheel = self.world.wheel_links["left"]
         self._grounds = frozenset(self.world.ground_ids)
         self._friction_sign = self.world.friction_sign
+        # The wheel joints' child links: their frames' origins are the axles.
         self._wheel_centres = [
-            bullet.link_index[f"{side}_wheel_center"] for side in ("left", "right")
+            bullet.joint_index[robot.description.legs[side].wheel] for side in ("left", "right")
         ]
         self._inertial_inverse = p.invertTransform(*bullet.base_inertial_offset)
         self._gravity = params.world.gravity
         self._dt = params.world.time_step
         self._applied = (0.0,) * len(self._joints)
-        self._corners = self.world.body_corners()
+        self._corners = robot.body_corners()
         self._corner_list = [tuple(map(float, corner)) for corner in self._corners]
         self._ground_top = _highest_ground(terrain, params.world.heightfield_width)
         self._hand: int | None = None  # the lifting hand's constraint
@@ -224,9 +222,10 @@ class Simulation:
         )
         position = stance.q[:3] - np.array([axle_x, 0.0, -scenario.drop_height])
         self.world.robot.set_base_pose(tuple(position), tuple(stance.q[3:7]))
+        wheels = {leg.wheel_joint_id for leg in robot.legs.values()}
         for name, index in zip(robot.joint_names(), self._joints, strict=True):
-            joint = model.joints[model.getJointId(name)]
-            angle = 0.0 if "wheel" in name else float(stance.q[joint.idx_q])
+            joint_id = model.getJointId(name)
+            angle = 0.0 if joint_id in wheels else float(stance.q[model.joints[joint_id].idx_q])
             p.resetJointState(self._body, index, angle, 0.0, physicsClientId=self._client)
         p.resetBaseVelocity(self._body, [0, 0, 0], [0, 0, 0], physicsClientId=self._client)
         self.controller.reset()
@@ -314,11 +313,11 @@ class Simulation:
         normal = [0.0, 0.0]
         touch = [0.0, 0.0]
         vector = [0.0] * 6  # ground on wheel, world frame, left xyz then right xyz
-        left_wheel, grounds, friction_sign = self._wheels[0], self._grounds, self._friction_sign
+        left_wheel, grounds, friction_sign = self._left_wheel, self._grounds, self._friction_sign
         for contact in p.getContactPoints(body, physicsClientId=client):
             if contact[2] not in grounds:
                 continue
-            side = 0 if contact[3] == left_wheel else 1  # only the wheels touch the ground
+            side = 0 if contact[3] in left_wheel else 1  # only the wheels touch the ground
             n = contact[9]
             f1, f2 = friction_sign * contact[10], friction_sign * contact[12]
             (nx, ny, nz), (sx, sy, sz), (tx, ty, tz) = contact[7], contact[11], contact[13]
@@ -504,6 +503,11 @@ def run(
         "overrides": {k: str(v) for k, v in (overrides or {}).items()},
         "seed": params.scenario.seed,
         "urdf": str(robot.urdf_path),
+        "robot": {
+            "name": robot.name,
+            "urdf": str(robot.urdf_path),
+            "description": None if robot.description.source == TREE else robot.description.source,
+        },
         "simulator": {"engine": "pybullet", "time_step": params.world.time_step},
         "versions": _versions(),
         "git_revision": _git_revision(),

@@ -4,6 +4,7 @@ No PyBullet here: the CLI checks a user's parameters before the simulator
 starts.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,8 +15,9 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel, load_robot_model
 from wbr_dyn.overrides import apply_overrides
 from wbr_dyn.paths import default_urdf_path
-from wbr_dyn.terrain.files import load_terrain
+from wbr_dyn.terrain.files import load_terrain, terrain_names
 from wbr_dyn.terrain.kinds import Terrain
+from wbr_dyn.terrain.scaling import scale_for, scaled_speed, scaled_terrain
 from wbr_dyn.validation import require_nonnegative, require_positive
 
 from .sensors import SensorParameters
@@ -27,7 +29,8 @@ class ScenarioParameters:
     """What the run asks of the robot."""
 
     speed: float = 0.5  # [m/s] commanded forward speed
-    leg_length: float = 0.2  # [m] nominal desired leg length
+    # [m] nominal desired leg length; 0: the robot's own (a right-angle knee)
+    leg_length: float = 0.0
     # [s] standing before the drive starts; the shipped stabilizers switch on after
     # their own start_delay (0.5 s), so they settle before the drive
     stand_time: float = 1.5
@@ -59,7 +62,7 @@ class ScenarioParameters:
             raise ParameterError(
                 f"speed must be within [0, 1.6] m/s (DIABLO's range), got {self.speed!r}"
             )
-        require_positive("leg_length", self.leg_length)
+        require_nonnegative("leg_length", self.leg_length)
         require_nonnegative("stand_time", self.stand_time)
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
             raise ParameterError(f"seed must be an integer >= 0, got {self.seed!r}")
@@ -189,11 +192,29 @@ def prepare_run(
     overrides: dict[str, object] | None = None,
     robot: RobotModel | None = None,
 ) -> tuple[RobotModel, Terrain, RunParameters]:
-    """Resolve and check everything a run needs, before any simulation starts."""
+    """Resolve and check everything a run needs, before any simulation starts.
+
+    The built-in terrains by name and the default speed are DIABLO-sized, and
+    are scaled to the robot's wheels (``wbr_dyn.terrain.scaling``); a terrain
+    object or file and a speed given explicitly are taken as they are. A leg
+    length of 0 is the robot's nominal one.
+    """
     robot = robot or load_robot_model(default_urdf_path())
-    terrain = terrain if isinstance(terrain, Terrain) else load_terrain(terrain)
-    params = apply_overrides(RunParameters.defaults(robot, controller), overrides or {})
-    return robot, terrain, params
+    overrides = overrides or {}
+    scale = scale_for(robot.parameters.wheel_radius)
+    if isinstance(terrain, Terrain):
+        resolved = terrain
+    elif str(terrain) in terrain_names():
+        resolved = scaled_terrain(load_terrain(terrain), scale)
+    else:
+        resolved = load_terrain(terrain)
+    params = apply_overrides(RunParameters.defaults(robot, controller), overrides)
+    scenario = params.scenario
+    if "scenario.speed" not in overrides:
+        scenario = dataclasses.replace(scenario, speed=scaled_speed(scenario.speed, scale))
+    if scenario.leg_length == 0.0:
+        scenario = dataclasses.replace(scenario, leg_length=robot.nominal_leg_length())
+    return robot, resolved, dataclasses.replace(params, scenario=scenario)
 
 
 def _smooth(fraction: float) -> float:

@@ -22,9 +22,8 @@ from analysis.transmissibility import (
 from wbr_dyn.control.diablo_controller import DiabloControllerParameters
 from wbr_dyn.control.registry import default_parameters
 from wbr_dyn.control.suspension import suspension_response
-from wbr_dyn.model.robot_model import load_robot_model
+from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.model.wsdip import WsdipModel
-from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.terrain.kinds import SineTerrain
 
 from .experiments import Experiment, run_experiments
@@ -49,12 +48,14 @@ def transmissibility(
     out: Path,
     workers: int | None = None,
     show_progress: bool = True,
+    robot_source: RobotSource | None = None,
 ) -> tuple[Path, str]:
     """Run every controller over every frequency; the Bode plot and a table."""
-    robot = load_robot_model(default_urdf_path())
+    robot_source = robot_source or RobotSource()
+    robot = robot_source.load()
     terrains = {f: _terrain(f, speed, amplitude) for f in frequencies}
     experiments = [
-        Experiment(terrains[f], controller, {"scenario.speed": speed}, f"f={f:g}")
+        Experiment(terrains[f], controller, {"scenario.speed": speed}, f"f={f:g}", robot_source)
         for f in frequencies
         for controller in controllers
     ]

@@ -15,20 +15,31 @@ from analysis.k_fit_results import (
 from analysis.k_tuning import KFit, fit_k, plot_landscape, plot_signals, write_gains
 from analysis.tables import table
 from wbr_dyn.estimation.contact_force_estimator import analytic_wheel_coupling
-from wbr_dyn.model.robot_model import load_robot_model
-from wbr_dyn.paths import default_urdf_path
+from wbr_dyn.exceptions import RunLogError
+from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.files import terrain_from_record
+from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
 from .experiments import PAPER_TERRAINS, Experiment, run_experiments
 
 SPEEDS = (0.3, 0.5)  # [m/s] of the runs tune-k records itself
 
 
-def record_runs(workers: int | None = None, show_progress: bool = True) -> dict[str, RunLog]:
-    """The baseline on the paper's terrains at two speeds."""
+def record_runs(
+    workers: int | None = None, show_progress: bool = True, robot: RobotSource | None = None
+) -> dict[str, RunLog]:
+    """The baseline on the paper's terrains at two speeds (scaled to the robot's wheels)."""
+    robot = robot or RobotSource()
+    scale = scale_for(robot.load().parameters.wheel_radius)
     experiments = [
-        Experiment(terrain, "baseline", {"scenario.speed": speed}, f"v={speed:g}")
+        Experiment(
+            terrain,
+            "baseline",
+            {"scenario.speed": scaled_speed(speed, scale)},
+            f"v={speed:g}",
+            robot,
+        )
         for terrain in PAPER_TERRAINS
         for speed in SPEEDS
     ]
@@ -43,8 +54,14 @@ def tune_k(
     ridge: float = 0.0,
     stride: int = 2,
 ) -> tuple[KFit, str]:
-    """Fit, write the gains file and the figures; returns the fit and the console text."""
-    robot = load_robot_model(default_urdf_path())
+    """Fit, write the gains file and the figures; returns the fit and the console text.
+
+    The robot is the one the logs were run with (they must agree).
+    """
+    robots = {RobotSource.of_log(log.metadata) for log in logs.values()}
+    if len(robots) != 1:
+        raise RunLogError(f"the logs come from different robots: {sorted(map(str, robots))}")
+    robot = robots.pop().load()
     signals = {
         name: force_signals(log, robot, terrain_from_record(log.metadata["terrain"]), stride)
         for name, log in logs.items()

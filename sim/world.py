@@ -52,9 +52,11 @@ import numpy as np
 import pybullet as p
 
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.terrain.kinds import FlatTerrain, Terrain
 
 from .pybullet_robot import PyBulletRobot, load_pybullet_robot
+from .simulation_urdf import simulation_urdf
 from .world_parameters import WorldParameters
 
 
@@ -67,6 +69,7 @@ class World:
     robot: PyBulletRobot
     terrain: Terrain
     parameters: WorldParameters
+    wheel_links: dict[str, frozenset[int]]  # per side, the engine's links that turn with the wheel
     ground_shape: str = "plane"  # what the ground was built of: "plane", "boxes", "heightfield"
 
     @property
@@ -85,48 +88,10 @@ class World:
         """
         return -1.0 if self.ground_shape == "boxes" else 1.0
 
-    def body_corners(self) -> np.ndarray:
-        """The 8 corners [m] of the body's collision box in the body link frame."""
-        shape = p.getCollisionShapeData(self.robot.body_id, -1, physicsClientId=self.client)[0]
-        # PyBullet gives the base's shapes in its inertial frame.
-        position, orientation = p.multiplyTransforms(
-            *self.robot.base_inertial_offset, shape[5], shape[6]
-        )
-        rotation = np.array(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-        half = np.asarray(shape[3]) / 2.0
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-        return np.asarray(position) + (signs * half) @ rotation.T
-
     def close(self) -> None:
         """Disconnect the client."""
         if p.isConnected(self.client):
             p.disconnect(self.client)
-
-
-def _simulation_urdf(urdf_path: Path, shape: str, folder: Path) -> Path:
-    """The URDF with the wheel collision swapped to a sphere, or as it is."""
-    if shape == "cylinder":
-        return urdf_path
-    text = urdf_path.read_text(encoding="utf-8")
-    start = 0
-    replaced = 0
-    while (start := text.find("<collision>", start)) != -1:
-        end = text.index("</collision>", start)
-        block = text[start:end]
-        if "<cylinder" in block:
-            radius = block.split('radius="')[1].split('"')[0]
-            new_block = (
-                block[: block.index("<geometry>")]
-                + f'<geometry><sphere radius="{radius}"/></geometry>\n    '
-            )
-            text = text[:start] + new_block + text[end:]
-            replaced += 1
-        start += 1
-    if replaced != 2:
-        raise ParameterError(f"expected two wheel cylinders in {urdf_path}, found {replaced}")
-    path = folder / urdf_path.name
-    path.write_text(text, encoding="utf-8")
-    return path
 
 
 _COMPOUND_LIMIT = 16  # PyBullet's most shapes in one compound
@@ -227,7 +192,7 @@ def _box_ground(
 
 
 def create_world(
-    urdf_path: Path,
+    robot: RobotModel,
     terrain: Terrain,
     params: WorldParameters | None = None,
     gui: bool = False,
@@ -253,16 +218,19 @@ def create_world(
             physicsClientId=client,
         )
     with tempfile.TemporaryDirectory() as folder:
-        robot = load_pybullet_robot(
-            client, _simulation_urdf(Path(urdf_path), params.wheel_shape, Path(folder))
-        )
-    wheels = {robot.link_index["left_wheel"], robot.link_index["right_wheel"]}
-    for link in set(robot.link_index.values()) - wheels:
-        p.setCollisionFilterGroupMask(robot.body_id, link, 0, 0, physicsClientId=client)
-    for name in ("left_wheel", "right_wheel"):
+        path, turning = simulation_urdf(robot, params.wheel_shape, Path(folder))
+        loaded = load_pybullet_robot(client, path)
+    wheel_links = {
+        side: frozenset(loaded.link_index[name] for name in names)
+        for side, names in turning.items()
+    }
+    wheels = set().union(*wheel_links.values())
+    for link in set(loaded.link_index.values()) - wheels:
+        p.setCollisionFilterGroupMask(loaded.body_id, link, 0, 0, physicsClientId=client)
+    for link in wheels:
         p.changeDynamics(
-            robot.body_id,
-            robot.link_index[name],
+            loaded.body_id,
+            link,
             lateralFriction=params.friction,
             rollingFriction=0.0,
             spinningFriction=0.0,
@@ -270,7 +238,7 @@ def create_world(
             contactDamping=params.tyre_damping,
             physicsClientId=client,
         )
-    return World(client, grounds, robot, terrain, params, ground_shape)
+    return World(client, grounds, loaded, terrain, params, wheel_links, ground_shape)
 
 
 def ground_error(world: World, samples: int = 200, probe_radius: float = 0.02) -> float:

@@ -38,7 +38,10 @@ def _foreign_npz(tmp_path):
 CASES = {
     "missing URDF": (["validate", "--urdf", "{tmp}/absent.urdf"], "URDF file not found"),
     "malformed URDF": (["validate", "--urdf", "{bad_xml}"], "malformed URDF XML"),
-    "URDF without the expected joints": (["validate", "--urdf", "{no_joints}"], "lacks joints"),
+    "URDF that is not a wheeled biped": (
+        ["validate", "--urdf", "{no_joints}"],
+        "is not a serial-leg wheeled biped",
+    ),
     "negative parameter": (
         ["run", "--set", "controller.stabilizer.admittance.stiffness=-1"],
         "must be > 0",

@@ -10,9 +10,10 @@ from click.testing import CliRunner
 from sim.cli import main
 from wbr_dyn.run_log import RunLog
 
-TILT = (
-    '<origin xyz="0 0 0" rpy="0 0 0"/>\n    <axis xyz="0 -1 0"/>',
-    '<origin xyz="0 0 0" rpy="0 0.02 0"/>\n    <axis xyz="0 -1 0"/>',
+SWAPPED = (
+    'imu = "imu"\n'
+    '[left]\nhip = "right_hip_joint"\nknee = "right_knee_joint"\nwheel = "right_wheel_joint"\n'
+    '[right]\nhip = "left_hip_joint"\nknee = "left_knee_joint"\nwheel = "left_wheel_joint"\n'
 )
 
 
@@ -29,11 +30,16 @@ def test_validate_passes_on_the_shipped_urdf():
     assert "all checks passed" in result.output
 
 
-def test_validate_fails_when_the_planar_model_does_not_hold(modified_urdf):
-    path = modified_urdf(TILT, count=1)
-    result = run("validate", "--urdf", str(path), "--samples", "20")
-    assert result.exit_code == 1
-    assert "FAIL" in result.output
+def test_validate_fails_when_the_planar_model_does_not_hold(modified_urdf, tmp_path):
+    """A description that swaps the legs: the planar model's lateral offset is wrong."""
+    description = tmp_path / "swapped.toml"
+    description.write_text(SWAPPED)
+    result = run(
+        "validate", "--urdf", str(modified_urdf()), "--description", str(description),
+        "--samples", "20",
+    )  # fmt: skip
+    assert result.exit_code == 1, result.output
+    assert "FAIL" in result.output and "some checks FAILED" in result.output
 
 
 def test_bad_samples_is_a_usage_error():

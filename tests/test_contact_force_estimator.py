@@ -11,7 +11,7 @@ from wbr_dyn.estimation.contact_force_estimator import (
     LegForceEstimator,
     analytic_wheel_coupling,
 )
-from wbr_dyn.model.static_stance import balanced_stance
+from wbr_dyn.model.static_stance import balanced_stance, compare_static_estimates
 
 LEG = PlanarLeg(0.14)
 G = 9.81
@@ -127,10 +127,17 @@ def test_bad_parameters_are_rejected(kwargs, message):
         ForceEstimatorParameters(**{"mass": 10.0, **kwargs})
 
 
-def test_analytic_coupling_follows_the_wheel_axis(robot, modified_urdf):
-    assert analytic_wheel_coupling(robot) == (1.0, 1.0)
+def test_a_wheel_axis_flipped_in_the_urdf_keeps_the_estimate_exact(robot, modified_urdf):
+    """Both wheel axes along -y: the wheels' URDF signs flip, the torques measured
+    positive forward do not, so k1 = k2 = 1 still projects the reaction exactly:
+    the estimate against the full model under a push is as good as before."""
     flipped = load_robot_model(modified_urdf(('<axis xyz="0 1 0"/>', '<axis xyz="0 -1 0"/>')))
-    assert analytic_wheel_coupling(flipped) == (-1.0, -1.0)
+    assert [leg.wheel_sign for leg in flipped.legs.values()] == [-1.0, -1.0]
+    assert analytic_wheel_coupling(flipped) == (1.0, 1.0)
+    for model in (robot, flipped):
+        stances = compare_static_estimates(model, leg_lengths=(0.18,), pushes=(30.0,))
+        assert abs(stances[0].wheel_torque) > 1.0 and stances[0].passed
+        assert abs(stances[0].error) < abs(stances[0].uncoupled_error)
 
 
 # Full rigid-body model: the robot balanced on flat ground, solved with Pinocchio.

@@ -7,9 +7,10 @@ from click.testing import CliRunner
 from analysis.contact_metrics import contact_metrics
 from analysis.fault_results import read_fault_records
 from sim.cli import main
-from sim.fault_scenarios import curb_under_one_wheel, fault_scenarios
+from sim.fault_scenarios import PUSH_SHARE, curb_under_one_wheel, fault_scenarios
 from sim.runner import run
 from sim.scenario import RunParameters
+from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.overrides import apply_overrides
 from wbr_dyn.run_log import RunLog
 
@@ -58,7 +59,9 @@ def test_run_a_scenario_and_refuse_an_unknown_one(tmp_path):
         main, ["run", "--scenario", "push-forward", "--duration", "2.5", "--out", str(out)]
     )
     assert result.exit_code == 0, result.output
-    assert RunLog.load(out).metadata["parameters"]["scenario"]["push_force"] == [50.0, 0.0, 0.0]
+    push = RunLog.load(out).metadata["parameters"]["scenario"]["push_force"]
+    weight = load_robot_model().parameters.weight
+    assert push == pytest.approx([PUSH_SHARE * weight, 0.0, 0.0], rel=1e-5)
     result = runner.invoke(main, ["run", "--scenario", "meteor", "--out", str(tmp_path / "x.npz")])
     assert result.exit_code == 2 and "unknown scenario 'meteor'" in result.output
     assert not (tmp_path / "x.npz").exists()

@@ -75,12 +75,12 @@ def test_airborne_enters_with_both_wheels_off_and_leaves_at_the_first_touchdown(
     assert off.update((False, False)) == "" and not off.airborne
 
 
-def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips():
+def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips(robot):
     last = BalanceOutput((1.0, 1.0), (5.0, 5.0), (0.01, -0.01), 0.1, 0.2, 0.3)
     under = LegSensors(-0.7, 1.4, 0.0, 0.0, 0.0, 0.0, 0.0)  # q1 = -q2 / 2: straight below
     forward = LegSensors(-0.6, 1.4, 0.0, 0.0, 0.0, 0.0, 0.0)
-    out = hanging_torques(AirborneParameters(wheel_damping=0.5), (under, forward), (10.0, -4.0),
-                          (30.0, 2.0), last)  # fmt: skip
+    out = hanging_torques(AirborneParameters(wheel_damping=0.5), robot.planar_leg,
+                          (under, forward), (10.0, -4.0), (30.0, 2.0), last)  # fmt: skip
     assert out.wheel_torque == pytest.approx((-5.0, 2.0))
     assert out.hip_torque[0] == pytest.approx(0.0)
     assert out.hip_torque[1] == pytest.approx(-30.0 * 0.1)

@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from wbr_dyn import load_robot_model
+from wbr_dyn import default_urdf_path, load_robot_model
 from wbr_dyn.model.leg_validation import (
     LegValidationTolerances,
     planar_jacobian_from_pinocchio,
@@ -45,8 +45,9 @@ def test_flipped_joint_axes_are_mapped_by_the_sign_convention(modified_urdf):
     assert all(result.passed(TOLERANCES) for result in results)
 
 
-def test_a_tilted_hip_frame_fails_the_check(modified_urdf):
-    """A hip joint mounted at an angle in {O}: the planar model no longer holds."""
+def test_a_hip_mounted_at_an_angle_is_a_zero_offset_the_model_reads(modified_urdf):
+    """The left hip joint turned 0.01 rad about y in its parent: at the URDF's zero the
+    left leg no longer hangs straight down, and the paper's q1 = URDF angle - 0.01."""
     path = modified_urdf(
         (
             '<joint name="left_hip_joint" type="revolute">\n    <parent link="left_hip"/>\n'
@@ -55,10 +56,28 @@ def test_a_tilted_hip_frame_fails_the_check(modified_urdf):
             '    <child link="left_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0.01 0"/>',
         )
     )
-    left, right = validate_planar_leg(load_robot_model(path), samples=50)
-    assert not left.passed(TOLERANCES)
-    assert left.position_error > 1e-4
-    assert right.passed(TOLERANCES)
+    robot = load_robot_model(path)
+    assert abs(robot.legs["left"].hip_offset) == pytest.approx(0.01, abs=1e-12)
+    assert robot.legs["right"].hip_offset == 0.0
+    results = validate_planar_leg(robot, samples=50)
+    assert all(result.passed(TOLERANCES) for result in results)
+
+
+def test_a_description_that_swaps_the_legs_fails_the_check(tmp_path):
+    """Roles given wrong on purpose: the 'left' leg is the one at negative y, so its
+    wheel sits on the wrong side of its hip, which the lateral check finds."""
+    urdf = tmp_path / "swapped.urdf"
+    urdf.write_text(default_urdf_path().read_text())
+    urdf.with_suffix(".toml").write_text(
+        'name = "swapped"\nimu = "imu"\n'
+        '[left]\nhip = "right_hip_joint"\nknee = "right_knee_joint"\nwheel = "right_wheel_joint"\n'
+        '[right]\nhip = "left_hip_joint"\nknee = "left_knee_joint"\nwheel = "left_wheel_joint"\n'
+    )
+    robot = load_robot_model(urdf)
+    assert robot.description.source == str(urdf.with_suffix(".toml"))
+    left, right = validate_planar_leg(robot, samples=20)
+    assert not left.passed(TOLERANCES) and not right.passed(TOLERANCES)
+    assert left.lateral_offset_error > 0.1 and left.position_error < 1e-9
 
 
 def test_jacobian_helper_matches_finite_differences_of_pinocchio(robot):

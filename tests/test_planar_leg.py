@@ -9,6 +9,9 @@ from wbr_dyn import ParameterError, PlanarLeg, SingularLegError
 
 L = 0.14
 LEG = PlanarLeg(L)
+# Equal links (DIABLO's) and unequal ones (Upkie's thigh and shank): every
+# geometric test runs on both.
+LEGS = [PlanarLeg(L), PlanarLeg(0.168, 0.175), PlanarLeg(0.2, 0.12, knee_sign=-1)]
 RNG_SEED = 12
 
 
@@ -41,27 +44,30 @@ def test_positive_angle_turns_from_minus_z_towards_plus_x():
 
 
 @pytest.mark.parametrize("state", random_states(50))
-def test_jacobian_matches_finite_differences(state):
+@pytest.mark.parametrize("leg", LEGS)
+def test_jacobian_matches_finite_differences(state, leg):
     q1, q2 = state[:2]
     h = 1e-6
     columns = []
     for dq in ((h, 0.0), (0.0, h)):
-        plus = LEG.wheel_position(q1 + dq[0], q2 + dq[1])
-        minus = LEG.wheel_position(q1 - dq[0], q2 - dq[1])
+        plus = leg.wheel_position(q1 + dq[0], q2 + dq[1])
+        minus = leg.wheel_position(q1 - dq[0], q2 - dq[1])
         columns.append((np.array(plus) - np.array(minus)) / (2 * h))
-    np.testing.assert_allclose(LEG.jacobian_matrix(q1, q2), np.column_stack(columns), atol=1e-9)
+    np.testing.assert_allclose(leg.jacobian_matrix(q1, q2), np.column_stack(columns), atol=1e-9)
 
 
 @pytest.mark.parametrize("state", random_states(20))
-def test_jacobian_first_column_is_the_wheel_position_turned(state):
+@pytest.mark.parametrize("leg", LEGS)
+def test_jacobian_first_column_is_the_wheel_position_turned(state, leg):
     q1, q2 = state[:2]
-    x, z = LEG.wheel_position(q1, q2)
-    j11, _, j21, _ = LEG.jacobian(q1, q2)
+    x, z = leg.wheel_position(q1, q2)
+    j11, _, j21, _ = leg.jacobian(q1, q2)
     assert (j11, j21) == pytest.approx((-z, x), abs=1e-15)
 
 
 @pytest.mark.parametrize("state", random_states(50))
-def test_jacobian_derivative_and_acceleration_match_finite_differences(state):
+@pytest.mark.parametrize("leg", LEGS)
+def test_jacobian_derivative_and_acceleration_match_finite_differences(state, leg):
     q1, q2, dq1, dq2, ddq1, ddq2 = state
     h = 1e-5
 
@@ -72,51 +78,68 @@ def test_jacobian_derivative_and_acceleration_match_finite_differences(state):
         )
 
     # dJ/dt at t = 0 depends on qd alone: the ddq term of q(t) cancels.
-    jdot_fd = (LEG.jacobian_matrix(*at(h)) - LEG.jacobian_matrix(*at(-h))) / (2 * h)
+    jdot_fd = (leg.jacobian_matrix(*at(h)) - leg.jacobian_matrix(*at(-h))) / (2 * h)
     np.testing.assert_allclose(
-        np.reshape(LEG.jacobian_derivative(q1, q2, dq1, dq2), (2, 2)), jdot_fd, atol=1e-6
+        np.reshape(leg.jacobian_derivative(q1, q2, dq1, dq2), (2, 2)), jdot_fd, atol=1e-6
     )
-    p_plus, p_0, p_minus = (np.array(LEG.wheel_position(*at(t))) for t in (h, 0.0, -h))
+    p_plus, p_0, p_minus = (np.array(leg.wheel_position(*at(t))) for t in (h, 0.0, -h))
     np.testing.assert_allclose(
-        LEG.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2),
+        leg.wheel_acceleration(q1, q2, dq1, dq2, ddq1, ddq2),
         (p_plus - 2 * p_0 + p_minus) / h**2,
         atol=1e-3,
     )
     np.testing.assert_allclose(
-        LEG.wheel_velocity(q1, q2, dq1, dq2), (p_plus - p_minus) / (2 * h), atol=1e-6
+        leg.wheel_velocity(q1, q2, dq1, dq2), (p_plus - p_minus) / (2 * h), atol=1e-6
     )
 
 
 @pytest.mark.parametrize("state", random_states(50))
-def test_leg_length_and_angle_from_position(state):
+@pytest.mark.parametrize("leg", LEGS)
+def test_leg_length_and_angle_from_position(state, leg):
     q1, q2, dq1, dq2 = state[:4]
-    x, z = LEG.wheel_position(q1, q2)
-    assert LEG.leg_length(q2) == pytest.approx(math.hypot(x, z), abs=1e-14)
+    x, z = leg.wheel_position(q1, q2)
+    assert leg.leg_length(q2) == pytest.approx(math.hypot(x, z), abs=1e-14)
     angle = math.atan2(x, -z)
-    assert math.remainder(LEG.leg_angle(q1, q2) - angle, 2 * math.pi) == pytest.approx(0, abs=1e-12)
+    assert math.remainder(leg.leg_angle(q1, q2) - angle, 2 * math.pi) == pytest.approx(0, abs=1e-12)
     h = 1e-6
-    length_fd = (LEG.leg_length(q2 + h * dq2) - LEG.leg_length(q2 - h * dq2)) / (2 * h)
-    assert LEG.leg_length_rate(q2, dq2) == pytest.approx(length_fd, abs=1e-7)
+    length_fd = (leg.leg_length(q2 + h * dq2) - leg.leg_length(q2 - h * dq2)) / (2 * h)
+    assert leg.leg_length_rate(q2, dq2) == pytest.approx(length_fd, abs=1e-7)
     angle_fd = (
-        LEG.leg_angle(q1 + h * dq1, q2 + h * dq2) - LEG.leg_angle(q1 - h * dq1, q2 - h * dq2)
+        leg.leg_angle(q1 + h * dq1, q2 + h * dq2) - leg.leg_angle(q1 - h * dq1, q2 - h * dq2)
     ) / (2 * h)
-    assert LEG.leg_angle_rate(dq1, dq2) == pytest.approx(angle_fd, abs=1e-7)
+    assert leg.leg_angle_rate(q2, dq1, dq2) == pytest.approx(angle_fd, abs=1e-7)
 
 
 @pytest.mark.parametrize("knee_sign", [1, -1])
-def test_inverse_kinematics_round_trip_on_both_branches(knee_sign):
+@pytest.mark.parametrize("leg", LEGS)
+def test_inverse_kinematics_round_trip_on_both_branches(knee_sign, leg):
     rng = np.random.default_rng(3)
     for _ in range(200):
         q1 = rng.uniform(-2.0, 2.0)
         q2 = knee_sign * rng.uniform(0.05, 3.1)
-        length, angle = LEG.leg_length(q2), LEG.leg_angle(q1, q2)
-        q1_ik, q2_ik = LEG.inverse_kinematics(length, angle, knee_sign)
+        length, angle = leg.leg_length(q2), leg.leg_angle(q1, q2)
+        q1_ik, q2_ik = leg.inverse_kinematics(length, angle, knee_sign)
         assert q1_ik == pytest.approx(q1, abs=1e-9)
         assert q2_ik == pytest.approx(q2, abs=1e-9)
         # And the IK pose really puts the wheel where asked.
-        x, z = LEG.wheel_position(q1_ik, q2_ik)
+        x, z = leg.wheel_position(q1_ik, q2_ik)
         assert x == pytest.approx(length * math.sin(angle), abs=1e-12)
         assert z == pytest.approx(-length * math.cos(angle), abs=1e-12)
+
+
+def test_unequal_links_by_hand():
+    """L1 = 0.2, L2 = 0.1: straight down the leg is 0.3 m long; at a right-angle knee
+    the wheel is at (0.1, -0.2), 0.2236 m from the hip."""
+    leg = PlanarLeg(0.2, 0.1)
+    assert leg.wheel_position(0.0, 0.0) == pytest.approx((0.0, -0.3), abs=1e-15)
+    assert leg.wheel_position(0.0, math.pi / 2) == pytest.approx((0.1, -0.2), abs=1e-15)
+    assert leg.leg_length(math.pi / 2) == pytest.approx(math.hypot(0.1, 0.2), rel=1e-15)
+    assert leg.leg_angle(0.0, math.pi / 2) == pytest.approx(math.atan2(0.1, 0.2), rel=1e-15)
+    np.testing.assert_allclose(
+        leg.jacobian_matrix(0.0, math.pi / 2), [[0.2, 0.0], [0.1, 0.1]], atol=1e-15
+    )
+    with pytest.raises(ParameterError, match=r"allowed \(0.1, 0.3\] m"):
+        leg.inverse_kinematics(0.05, 0.0)
 
 
 @pytest.mark.parametrize("length", [0.0, -0.1, 2 * L + 1e-9, math.nan, math.inf])
@@ -131,10 +154,12 @@ def test_inverse_kinematics_rejects_bad_branch():
 
 
 @pytest.mark.parametrize("state", random_states(30))
-def test_singularity_measure_is_normalised_determinant(state):
+@pytest.mark.parametrize("leg", LEGS)
+def test_singularity_measure_is_normalised_determinant(state, leg):
     q1, q2 = state[:2]
-    assert LEG.singularity_measure(q2) == pytest.approx(
-        abs(np.linalg.det(LEG.jacobian_matrix(q1, q2))) / L**2, abs=1e-12
+    assert leg.singularity_measure(q2) == pytest.approx(
+        abs(np.linalg.det(leg.jacobian_matrix(q1, q2))) / (leg.link_length * leg.shank_length),
+        abs=1e-12,
     )
 
 
@@ -151,11 +176,12 @@ def test_solve_refuses_nan_angle():
 
 
 @pytest.mark.parametrize("state", random_states(50))
-def test_jacobian_transpose_solve_recovers_force(state):
+@pytest.mark.parametrize("leg", LEGS)
+def test_jacobian_transpose_solve_recovers_force(state, leg):
     q1, q2 = state[:2]
     force = np.random.default_rng(int(abs(q1) * 1e6)).uniform(-300.0, 300.0, 2)
-    tau = LEG.jacobian_matrix(q1, q2).T @ force
-    np.testing.assert_allclose(LEG.solve_jacobian_transpose(q1, q2, *tau), force, atol=1e-9)
+    tau = leg.jacobian_matrix(q1, q2).T @ force
+    np.testing.assert_allclose(leg.solve_jacobian_transpose(q1, q2, *tau), force, atol=1e-9)
 
 
 @pytest.mark.parametrize("length", [0.0, -0.14, math.nan, math.inf])

@@ -21,7 +21,8 @@ def test_free_flyer_dimensions(robot):
 
 def test_parameters_read_off_the_model(robot):
     params = robot.parameters
-    assert params.link_length == pytest.approx(pub.LINK_LENGTH, abs=1e-12)
+    assert params.thigh_length == pytest.approx(pub.LINK_LENGTH, abs=1e-12)
+    assert params.shank_length == pytest.approx(pub.LINK_LENGTH, abs=1e-12)
     assert params.wheel_radius == pytest.approx(pub.WHEEL_RADIUS, abs=1e-12)
     assert params.hip_lateral_offset == pytest.approx(pub.HIP_LATERAL_OFFSET, abs=1e-12)
     assert params.wheel_lateral_offset == pytest.approx(pub.WHEEL_LATERAL_OFFSET, abs=1e-12)

@@ -9,7 +9,6 @@ import pytest
 from analysis.references import wheel_envelope
 from sim.world import create_world, ground_error, profile_pieces
 from sim.world_parameters import WorldParameters
-from wbr_dyn import default_urdf_path
 from wbr_dyn.exceptions import TerrainError
 from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.terrain.files import build_terrain, load_terrain, terrain_names
@@ -149,7 +148,7 @@ def test_build_rejects_booleans():
 def test_pybullet_ground_matches_the_height_function(name, shape):
     """Ray casts down onto PyBullet's ground against the exact heights."""
     params = WorldParameters(ground_shape=shape)
-    world = create_world(default_urdf_path(), load_terrain(name), params)
+    world = create_world(load_robot_model(), load_terrain(name), params)
     try:
         # Piecewise-linear kinds are exact at the heightfield's 1 cm grid and as
         # boxes, but for Bullet's rounding of box edges by its collision margin
@@ -177,7 +176,7 @@ def test_profile_pieces_merge_collinear_samples():
 
 def test_a_profile_past_max_boxes_is_a_heightfield():
     params = WorldParameters(max_boxes=64)  # the sine has 400 pieces
-    world = create_world(default_urdf_path(), load_terrain("sine"), params)
+    world = create_world(load_robot_model(), load_terrain("sine"), params)
     try:
         assert world.ground_shape == "heightfield"
         assert ground_error(world) < 3e-5
@@ -206,7 +205,7 @@ def test_a_wheel_on_the_envelope_just_touches_pybullets_ground(name):
     """
     terrain = load_terrain(name)
     radius = load_robot_model().parameters.wheel_radius
-    world = create_world(default_urdf_path(), terrain)
+    world = create_world(load_robot_model(), terrain)
     client = world.client
     try:
         shape = p.createCollisionShape(p.GEOM_SPHERE, radius=radius, physicsClientId=client)

@@ -2,7 +2,7 @@
 
 import pytest
 
-from wbr_dyn import UrdfError, load_robot_model
+from wbr_dyn import UrdfError, default_urdf_path, load_robot_model
 
 KNEE = '<joint name="right_knee_joint" type="revolute">'
 
@@ -32,31 +32,98 @@ def test_not_a_robot(tmp_path):
         load_robot_model(path)
 
 
-def test_missing_joint_lists_what_was_found(modified_urdf):
-    path = modified_urdf((KNEE, KNEE.replace("right_knee_joint", "right_elbow")))
-    with pytest.raises(UrdfError, match=r"lacks joints \['right_knee_joint'\]") as info:
-        load_robot_model(path)
-    assert "right_elbow" in str(info.value)
+def _description(path, text):
+    path.with_suffix(".toml").write_text(text)
+    return path
 
 
-def test_missing_frame(modified_urdf):
+LEGS = (
+    '[left]\nhip = "left_hip_joint"\nknee = "left_knee_joint"\nwheel = "left_wheel_joint"\n'
+    '[right]\nhip = "right_hip_joint"\nknee = "right_knee_joint"\nwheel = "right_wheel_joint"\n'
+)
+
+
+def test_a_leg_missing_from_the_tree_names_the_roles_and_what_was_found(modified_urdf):
+    """Without its right wheel, the tree has a chain of two joints: not a wheeled biped."""
+    text = default_urdf_path().read_text()
+
+    def element(start: str, end: str) -> str:
+        begin = text.index(start)
+        return text[begin : text.index(end, begin) + len(end)]
+
     path = modified_urdf(
-        ('<link name="imu">', '<link name="camera">'), ('link="imu"', 'link="camera"')
+        (element('<joint name="right_wheel_joint"', "</joint>"), ""),
+        (element('<link name="right_wheel">', "</link>"), ""),
     )
-    with pytest.raises(UrdfError, match=r"lacks links \['imu'\]"):
+    with pytest.raises(UrdfError, match="not a serial-leg wheeled biped") as info:
+        load_robot_model(path)
+    assert "['right_hip_joint', 'right_knee_joint']" in str(info.value)
+    assert "modified.toml" in str(info.value)  # where to name the roles instead
+
+
+def test_renamed_joints_are_found_from_the_tree(modified_urdf):
+    path = modified_urdf((KNEE, KNEE.replace("right_knee_joint", "right_elbow")))
+    robot = load_robot_model(path)
+    assert robot.description.legs["right"].knee == "right_elbow"
+    assert robot.description.source == "the kinematic tree"
+
+
+def test_a_described_joint_the_urdf_lacks(modified_urdf):
+    path = _description(modified_urdf(), LEGS.replace('knee = "right_knee_joint"', 'knee = "x"'))
+    with pytest.raises(UrdfError, match=r"lacks the right knee joint 'x'; found joints \["):
+        load_robot_model(path)
+
+
+def test_a_described_imu_the_urdf_lacks(modified_urdf):
+    path = _description(modified_urdf(), 'imu = "camera"\n' + LEGS)
+    with pytest.raises(UrdfError, match="lacks the IMU frame 'camera'"):
+        load_robot_model(path)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('colour = "red"\n' + LEGS, r"unknown keys \['colour'\]"),
+        (LEGS.split("[right]")[0], r"lacks the \[right\] table"),
+        (LEGS.replace('wheel = "left_wheel_joint"', ""), r"missing \['wheel'\]"),
+        ("wheel_radius = -1\n" + LEGS, "wheel_radius must be >= 0 m, got -1"),
+        ("knee_branch = 2\n" + LEGS, "knee_branch must be -1, 0 or 1, got 2"),
+        ('name = "x\n', "malformed robot description"),
+    ],
+)
+def test_a_malformed_description(modified_urdf, text, message):
+    with pytest.raises(UrdfError, match=message):
+        load_robot_model(_description(modified_urdf(), text))
+
+
+def test_an_explicit_description_that_does_not_exist(modified_urdf, tmp_path):
+    with pytest.raises(UrdfError, match="robot description not found"):
+        load_robot_model(modified_urdf(), tmp_path / "absent.toml")
+
+
+def test_a_leg_that_is_not_a_chain(modified_urdf):
+    """The roles given out of order: the knee is not the hip's child."""
+    path = _description(
+        modified_urdf(),
+        LEGS.replace('hip = "left_hip_joint"\nknee = "left_knee_joint"',
+                     'hip = "left_knee_joint"\nknee = "left_hip_joint"'),
+    )  # fmt: skip
+    with pytest.raises(UrdfError, match="must be a chain body -> left_knee_joint"):
         load_robot_model(path)
 
 
 def test_wrong_joint_type(modified_urdf):
     path = modified_urdf((KNEE, KNEE.replace("revolute", "prismatic")))
-    with pytest.raises(UrdfError, match=r"right_knee_joint .* 'prismatic'; expected 'revolute'"):
+    with pytest.raises(
+        UrdfError, match=r"right knee joint right_knee_joint is of type 'prismatic'"
+    ):
         load_robot_model(path)
 
 
 def test_non_pitch_axis(modified_urdf):
     # The first pitch axis in the file is left_hip_joint's.
     path = modified_urdf(('<axis xyz="0 -1 0"/>', '<axis xyz="1 0 0"/>'), count=1)
-    with pytest.raises(UrdfError, match=r"left_hip_joint .* pitch axis"):
+    with pytest.raises(UrdfError, match=r"left_hip_joint has axis .* pitch axis"):
         load_robot_model(path)
 
 
@@ -67,12 +134,14 @@ def test_bad_mass(modified_urdf, mass):
         load_robot_model(path)
 
 
-def test_unequal_links(modified_urdf):
+def test_unequal_links_are_a_planar_leg_too(modified_urdf):
+    """Both shanks 1 cm longer: thigh 0.14, shank 0.15 m, and the model holds."""
     path = modified_urdf(
-        ('<origin xyz="0 0 -0.14" rpy="0 0 0"/>', '<origin xyz="0 0 -0.15" rpy="0 0 0"/>')
+        ("0 0.0537 -0.14", "0 0.0537 -0.15"), ("0 -0.0537 -0.14", "0 -0.0537 -0.15")
     )
-    with pytest.raises(UrdfError, match="needs equal links"):
-        load_robot_model(path)
+    robot = load_robot_model(path)
+    assert robot.parameters.thigh_length == pytest.approx(0.14, abs=1e-12)
+    assert robot.parameters.shank_length == pytest.approx(0.15, abs=1e-12)
 
 
 def test_asymmetric_legs(modified_urdf):
@@ -86,5 +155,14 @@ def test_missing_wheel_cylinder(modified_urdf):
     path = modified_urdf(
         (cylinder, '<geometry><sphere radius="0.0935"/></geometry>\n    </collision>')
     )
-    with pytest.raises(UrdfError, match=r"left_wheel .* <cylinder>"):
+    with pytest.raises(UrdfError, match="no collision cylinder turns with the wheel joint"):
         load_robot_model(path)
+
+
+def test_a_stated_wheel_radius_needs_no_cylinder(modified_urdf):
+    cylinder = '<geometry><cylinder radius="0.0935" length="0.052"/></geometry>\n    </collision>'
+    path = modified_urdf(
+        (cylinder, '<geometry><sphere radius="0.0935"/></geometry>\n    </collision>')
+    )
+    robot = load_robot_model(_description(path, "wheel_radius = 0.09\n" + LEGS))
+    assert robot.parameters.wheel_radius == 0.09

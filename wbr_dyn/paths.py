@@ -1,20 +1,27 @@
-"""Where the robot description ships."""
+"""Where the robot descriptions that ship with wbr-dyn are."""
 
 from pathlib import Path
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
-# A wheel carries the URDF inside the package (pyproject's force-include);
-# a source checkout or editable install finds it in the top-level urdf/.
-_CANDIDATES = (
-    _PACKAGE_DIR / "urdf" / "diablo.urdf",
-    _PACKAGE_DIR.parent / "urdf" / "diablo.urdf",
-)
+# A wheel carries the urdf/ folder inside the package (pyproject's force-include);
+# a source checkout or editable install finds it at the top level.
+_CANDIDATES = (_PACKAGE_DIR / "urdf", _PACKAGE_DIR.parent / "urdf")
+
+
+def urdf_folder() -> Path:
+    """The folder of the shipped URDFs."""
+    for candidate in _CANDIDATES:
+        if (candidate / "diablo.urdf").is_file():
+            return candidate
+    return _CANDIDATES[-1]
 
 
 def default_urdf_path() -> Path:
-    """Path of the DIABLO URDF that ships with wbr-dyn."""
-    for candidate in _CANDIDATES:
-        if candidate.is_file():
-            return candidate
-    return _CANDIDATES[-1]
+    """Path of the DIABLO URDF that ships with wbr-dyn, the default robot."""
+    return urdf_folder() / "diablo.urdf"
+
+
+def shipped_robots() -> dict[str, Path]:
+    """The robots that ship with wbr-dyn, by name (their URDF's stem)."""
+    return {path.stem: path for path in sorted(urdf_folder().glob("*.urdf"))}

@@ -7,8 +7,8 @@ the robot lands on spinning wheels. While airborne:
 - **wheels**: a brake, tau = -c_w omega per wheel (``wheel_damping``), so the
   wheel speed decays instead of running away;
 - **hips**: each leg held under its hip, the wheel straight below the hip
-  in the body frame (q1 = -q2 / 2 for equal links), with the balance
-  controller's split gains;
+  in the body frame (the leg angle zero: q1 = -q2 / 2 for equal links), with
+  the balance controller's split gains;
 - **height channel**: the nominal leg length, admittance reset (the paper's
   rule), suspensions on their stiff gains; the legs hold the wheels' weight
   instead of carrying the body's (no gravity compensation), so they hang at
@@ -23,6 +23,7 @@ wheels are off the ground, and left as soon as either touches down again.
 from dataclasses import dataclass
 
 from ..estimation.readings import LegSensors
+from ..model.planar_leg import PlanarLeg
 from ..validation import require_nonnegative
 from .balance_controller import BalanceOutput
 
@@ -67,15 +68,20 @@ class AirborneMonitor:
 
 def hanging_torques(
     parameters: AirborneParameters,
+    planar_leg: PlanarLeg,
     legs: tuple[LegSensors, LegSensors],
     wheel_velocities: tuple[float, float],
     split_gains: tuple[float, float],
     last: BalanceOutput,
 ) -> BalanceOutput:
-    """The balance channels' torques while airborne (module doc), per leg."""
+    """The balance channels' torques while airborne (module doc), per leg.
+
+    Wheel velocities [rad/s] positive forward.
+    """
     stiffness, damping = split_gains
     hips = tuple(
-        -stiffness * (leg.hip_angle + 0.5 * leg.knee_angle) - damping * leg.hip_velocity
+        -stiffness * planar_leg.leg_angle(leg.hip_angle, leg.knee_angle)
+        - damping * leg.hip_velocity
         for leg in legs
     )
     brake = parameters.wheel_damping

@@ -43,6 +43,7 @@ from ..model.robot_model import RobotModel
 from ..model.static_stance import balanced_stance
 from ..model.wheeled_inverted_pendulum import pendulum_parameters
 from ..validation import require_positive
+from . import design_rules
 from .lqr import lqr_gain
 
 
@@ -69,6 +70,18 @@ class BalanceParameters:
         for name, value in vars(self).items():
             require_positive(name, value)
 
+    @classmethod
+    def for_robot(cls, robot: RobotModel) -> "BalanceParameters":
+        """The defaults for ``robot`` (:mod:`~wbr_dyn.control.design_rules`): the largest
+        wheel torque its wheels' effort limit, position and speed errors scaled."""
+        scale = design_rules.length_scale(robot)
+        return cls(
+            max_position_error=0.2 * scale,
+            max_speed_error=0.3 * math.sqrt(scale),
+            max_wheel_torque=robot.parameters.wheel_effort_limit,
+            position_error_limit=0.3 * scale,
+        )
+
 
 @dataclass(slots=True)
 class BalanceInput:
@@ -78,7 +91,7 @@ class BalanceInput:
     knee_angles: tuple[float, float]  # q2 [rad]
     hip_velocities: tuple[float, float]  # [rad/s]
     knee_velocities: tuple[float, float]  # [rad/s]
-    wheel_angles: tuple[float, float]  # [rad] URDF convention (+ drives forward)
+    wheel_angles: tuple[float, float]  # [rad] positive forward (the wheel sign applied)
     wheel_velocities: tuple[float, float]  # [rad/s]
     rotation: Rotation  # body to world, row-major (from the IMU's orientation)
     angular_velocity: tuple[float, float, float]  # [rad/s] gyro, body frame
@@ -102,9 +115,7 @@ class GainSchedule:
     """LQR gains and the carried CoM (body frame) on a uniform leg-length grid."""
 
     def __init__(self, robot: RobotModel, params: BalanceParameters) -> None:
-        leg = robot.planar_leg
-        shortest = leg.leg_length(robot.parameters.knee_upper)
-        longest = leg.leg_length(robot.parameters.knee_lower)
+        shortest, longest = robot.leg_length_range()
         count = max(2, math.ceil((longest - shortest) / params.schedule_step) + 1)
         self.lengths = np.linspace(shortest, longest, count)
         weights = np.diag(
@@ -159,9 +170,7 @@ class BalanceController:
         self._body_com = (float(body.lever[0]), float(body.lever[2]))
         self._gravity = robot.parameters.gravity
         self._wheel_radius = robot.parameters.wheel_radius
-        self._half_track = (
-            robot.parameters.hip_lateral_offset + robot.parameters.wheel_lateral_offset
-        )
+        self._half_track = robot.parameters.half_track
         pitch_inertia = float(
             body.inertia[1, 1] + body.mass * (body.lever[0] ** 2 + body.lever[2] ** 2)
         )

@@ -8,7 +8,7 @@ suspensions replace the height channel with a leg-force law
 airborne mode. :mod:`~wbr_dyn.control.shipped_controllers` registers each
 combination under its name. Observations and torques are in the model's
 joint order and signs; the controller converts to the paper's convention
-inside.
+inside (``LegIndices``' signs and offsets; wheels positive forward).
 """
 
 from dataclasses import dataclass, field
@@ -18,6 +18,7 @@ from ..exceptions import ParameterError
 from ..model.orientation import rotation_from_quaternion
 from ..model.robot_model import RobotModel
 from ..model.urdf_structure import LEG_SIDES
+from . import design_rules
 from .airborne import AirborneMonitor, AirborneParameters, hanging_torques
 from .balance_controller import BalanceController, BalanceInput, BalanceParameters
 from .controller import Command, Observation
@@ -28,7 +29,7 @@ from .head_stabilizer import (
 )
 from .lqr_suspension import LqrSuspensionParameters
 from .skyhook import SkyhookParameters
-from .suspension import SuspensionLaw, SuspensionStabilizer
+from .suspension import SuspensionLaw, SuspensionSettings, SuspensionStabilizer
 
 HEIGHT_CHANNELS = ("paper", "skyhook", "lqr-suspension")
 
@@ -73,11 +74,19 @@ class DiabloControllerParameters:
         admittance_enabled: bool = False,
         **fields: object,
     ) -> "DiabloControllerParameters":
-        """Defaults read off ``robot``; keyword arguments replace fields."""
-        stabilizer = HeadStabilizerParameters.for_robot(
-            robot, admittance_enabled=admittance_enabled
-        )
-        return cls(stabilizer=stabilizer, height_channel=height_channel, **fields)  # type: ignore[arg-type]
+        """Defaults read off ``robot`` (:mod:`~wbr_dyn.control.design_rules`); keyword
+        arguments replace fields."""
+        defaults: dict[str, object] = {
+            "stabilizer": HeadStabilizerParameters.for_robot(
+                robot, admittance_enabled=admittance_enabled
+            ),
+            "balance": BalanceParameters.for_robot(robot),
+            "skyhook": SkyhookParameters(settings=SuspensionSettings.for_robot(robot)),
+            "lqr_suspension": LqrSuspensionParameters.for_robot(robot),
+            "airborne": AirborneParameters(wheel_damping=design_rules.brake_damping(robot)),
+        }
+        defaults.update(fields)
+        return cls(height_channel=height_channel, **defaults)  # type: ignore[arg-type]
 
     def suspension_law(self, robot: RobotModel) -> SuspensionLaw:
         """The leg-force law of a suspension height channel (ParameterError for "paper")."""
@@ -114,6 +123,9 @@ class DiabloController:
                     leg.wheel_v_index - offset,
                     leg.hip_sign,
                     leg.knee_sign,
+                    leg.hip_offset,
+                    leg.knee_offset,
+                    leg.wheel_sign,
                 )
             )
         params = robot.parameters
@@ -138,24 +150,26 @@ class DiabloController:
             observation.joint_velocities,
             observation.joint_torques,
         )
-        (lh, lk, lw, lh_sign, lk_sign), (rh, rk, rw, rh_sign, rk_sign) = self._slots
+        left_slots, right_slots = self._slots
+        lh, lk, lw, lh_sign, lk_sign, lh_offset, lk_offset, lw_sign = left_slots
+        rh, rk, rw, rh_sign, rk_sign, rh_offset, rk_offset, rw_sign = right_slots
         left = LegSensors(
-            lh_sign * positions[lh],
-            lk_sign * positions[lk],
+            lh_sign * positions[lh] + lh_offset,
+            lk_sign * positions[lk] + lk_offset,
             lh_sign * velocities[lh],
             lk_sign * velocities[lk],
             lh_sign * torques[lh],
             lk_sign * torques[lk],
-            torques[lw],
+            lw_sign * torques[lw],
         )
         right = LegSensors(
-            rh_sign * positions[rh],
-            rk_sign * positions[rk],
+            rh_sign * positions[rh] + rh_offset,
+            rk_sign * positions[rk] + rk_offset,
             rh_sign * velocities[rh],
             rk_sign * velocities[rk],
             rh_sign * torques[rh],
             rk_sign * torques[rk],
-            torques[rw],
+            rw_sign * torques[rw],
         )
         rotation = rotation_from_quaternion(observation.orientation)
         balance = self.balance.step(
@@ -164,8 +178,8 @@ class DiabloController:
                 knee_angles=(left.knee_angle, right.knee_angle),
                 hip_velocities=(left.hip_velocity, right.hip_velocity),
                 knee_velocities=(left.knee_velocity, right.knee_velocity),
-                wheel_angles=(positions[lw], positions[rw]),
-                wheel_velocities=(velocities[lw], velocities[rw]),
+                wheel_angles=(lw_sign * positions[lw], rw_sign * positions[rw]),
+                wheel_velocities=(lw_sign * velocities[lw], rw_sign * velocities[rw]),
                 rotation=rotation,
                 angular_velocity=observation.angular_velocity,
                 speed_command=observation.speed_command,
@@ -177,8 +191,9 @@ class DiabloController:
         if airborne:
             balance = hanging_torques(
                 self.parameters.airborne,
+                self.balance.leg,
                 (left, right),
-                (velocities[lw], velocities[rw]),
+                (lw_sign * velocities[lw], rw_sign * velocities[rw]),
                 self.balance.split_gains,
                 balance,
             )
@@ -212,8 +227,8 @@ class DiabloController:
         output[rh] = rh_sign * min(max(tau, -hip_limit), hip_limit)
         output[lk] = lk_sign * min(max(knee_torque[0], -knee_limit), knee_limit)
         output[rk] = rk_sign * min(max(knee_torque[1], -knee_limit), knee_limit)
-        output[lw] = min(max(wheel_torque[0], -wheel_limit), wheel_limit)
-        output[rw] = min(max(wheel_torque[1], -wheel_limit), wheel_limit)
+        output[lw] = lw_sign * min(max(wheel_torque[0], -wheel_limit), wheel_limit)
+        output[rw] = rw_sign * min(max(wheel_torque[1], -wheel_limit), wheel_limit)
         on_left, on_right = height.on_ground
         return Command(
             tuple(output),

@@ -44,6 +44,7 @@ from ..exceptions import ParameterError
 from ..model.planar_leg import PlanarLeg
 from ..model.robot_model import RobotModel
 from ..validation import require_nonnegative
+from . import design_rules
 from .admittance import AdmittanceParameters, DiscreteAdmittance
 from .height_controller import HeightController, HeightControllerParameters
 
@@ -132,31 +133,43 @@ class HeadStabilizerParameters:
         """Defaults read off a robot model; keyword arguments replace fields.
 
         - eq. (9)'s m: the head link's mass m_H (the paper's "mass of the robot
-          head"), 0.77 of the 15.4 kg the legs carry for the shipped robot;
+          head");
         - k1, k2: the analytic projection of the wheel motor's reaction;
         - eq. (16)-(17) masses: half the mass the legs carry, per leg;
+        - the height and admittance gains and the force detector's thresholds
+          by the rules of :mod:`~wbr_dyn.control.design_rules`;
         - torque limits from the URDF; the admittance keeps L' in the
-          leg-length range of the knee limits.
+          knees' working range of leg lengths.
         """
         params = robot.parameters
         k1, k2 = analytic_wheel_coupling(robot)
-        leg = robot.planar_leg
+        shortest, longest = robot.leg_length_range()
+        kp, kd = design_rules.height_gains(robot)
+        stiffness, damping, inertia = design_rules.admittance_gains(robot)
+        off_force, on_force = design_rules.contact_thresholds(robot)
         per_leg = 0.5 * params.supported_mass
         defaults: dict[str, object] = {
             "estimator": ForceEstimatorParameters(mass=params.head_mass, k1=k1, k2=k2),
             "height": HeightControllerParameters(
                 feedforward_mass=per_leg,
                 gravity_compensation_mass=per_leg,
+                stiffness=kp,
+                damping=kd,
                 hip_effort_limit=params.hip_effort_limit,
                 knee_effort_limit=params.knee_effort_limit,
                 gravity=params.gravity,
             ),
             "admittance": AdmittanceParameters(
-                min_leg_length=leg.leg_length(params.knee_upper),
-                max_leg_length=leg.leg_length(params.knee_lower),
+                stiffness=stiffness,
+                damping=damping,
+                inertia=inertia,
+                min_leg_length=shortest,
+                max_leg_length=longest,
             ),
             "contact": ContactDetectionParameters(gravity=params.gravity),
-            "force_contact": ForceContactParameters(wheel_mass=params.wheel_mass),
+            "force_contact": ForceContactParameters(
+                off_force=off_force, on_force=on_force, wheel_mass=params.wheel_mass
+            ),
         }
         defaults.update(overrides)
         return cls(**defaults)  # type: ignore[arg-type]

@@ -18,13 +18,16 @@ stable without it. v_s is the complementary filter's estimate.
 50 mm s, tyre deflection 2 mm, leg force 100 N for both legs.
 """
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..exceptions import ParameterError
+from ..model.robot_model import RobotModel
 from ..model.robot_parameters import RobotParameters
 from ..validation import require_positive
+from . import design_rules
 from .quarter_car import QuarterCarModel, SuspensionWeights, closed_loop, suspension_gain
 from .suspension import SuspensionLaw, SuspensionSettings
 
@@ -39,6 +42,25 @@ class LqrSuspensionParameters:
 
     def __post_init__(self) -> None:
         require_positive("tyre_stiffness", self.tyre_stiffness)
+
+    @classmethod
+    def for_robot(cls, robot: RobotModel) -> "LqrSuspensionParameters":
+        """The defaults for ``robot`` (:mod:`~wbr_dyn.control.design_rules`): lengths and
+        speeds of the weights scaled, the leg force a share of the carried weight, the
+        tyres from the robot's weight."""
+        scale = design_rules.length_scale(robot)
+        weights = SuspensionWeights(
+            head_velocity=0.05 * math.sqrt(scale),
+            travel=0.02 * scale,
+            travel_integral=0.05 * scale * math.sqrt(scale),
+            tyre_deflection=0.002 * scale,
+            force=design_rules.LQR_FORCE_SHARE * design_rules.carried_weight(robot),
+        )
+        return cls(
+            weights=weights,
+            tyre_stiffness=design_rules.tyre_stiffness(robot),
+            settings=SuspensionSettings.for_robot(robot),
+        )
 
     def model(self, robot: RobotParameters) -> QuarterCarModel:
         """The quarter car of ``robot``."""

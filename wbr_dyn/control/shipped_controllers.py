@@ -17,6 +17,7 @@ with the same balance; their parameters are one
 from .diablo_controller import DiabloController, DiabloControllerParameters
 from .registry import register_controller
 from .skyhook import SkyhookParameters
+from .suspension import SuspensionSettings
 
 register_controller(
     "baseline",
@@ -46,7 +47,9 @@ register_controller(
     "hybrid-suspension",
     DiabloController,
     lambda robot: DiabloControllerParameters.for_robot(
-        robot, height_channel="skyhook", skyhook=SkyhookParameters.hybrid()
+        robot,
+        height_channel="skyhook",
+        skyhook=SkyhookParameters.hybrid(SuspensionSettings.for_robot(robot)),
     ),
     "the skyhook's law with passive and skyhook damping mixed",
 )

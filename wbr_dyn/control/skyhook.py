@@ -48,7 +48,7 @@ class SkyhookParameters:
         require_nonnegative("passive_damping", self.passive_damping)
 
     @classmethod
-    def hybrid(cls) -> "SkyhookParameters":
+    def hybrid(cls, settings: SuspensionSettings | None = None) -> "SkyhookParameters":
         """A hybrid of passive and skyhook damping: the head follows ~2/3 of the terrain.
 
         c_p = 300 N s/m against c_sky = 151 N s/m (zeta_sky 0.78 for the
@@ -61,7 +61,11 @@ class SkyhookParameters:
         ones beside).
         """
         return cls(
-            spring_frequency=1.0, integral_time=3.0, sky_damping_ratio=0.78, passive_damping=300.0
+            spring_frequency=1.0,
+            integral_time=3.0,
+            sky_damping_ratio=0.78,
+            passive_damping=300.0,
+            settings=settings or SuspensionSettings(),
         )
 
     def law(self, carried_mass: float) -> SuspensionLaw:

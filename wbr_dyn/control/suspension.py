@@ -47,7 +47,9 @@ from scipy import signal
 from ..estimation.contact_force_estimator import wheel_reaction_along_leg
 from ..estimation.head_velocity_filter import HeadVelocityFilter
 from ..model.planar_leg import PlanarLeg
+from ..model.robot_model import RobotModel
 from ..validation import require_nonnegative, require_positive
+from . import design_rules
 from .head_stabilizer import (
     HeadStabilizerCommand,
     HeadStabilizerObservation,
@@ -69,6 +71,14 @@ class SuspensionSettings:
     def __post_init__(self) -> None:
         require_nonnegative("integral_force_limit", self.integral_force_limit)
         require_positive("velocity_time_constant", self.velocity_time_constant)
+
+    @classmethod
+    def for_robot(cls, robot: RobotModel) -> "SuspensionSettings":
+        """The integral clamped at a share of the carried weight (design_rules)."""
+        return cls(
+            integral_force_limit=design_rules.INTEGRAL_FORCE_SHARE
+            * design_rules.carried_weight(robot)
+        )
 
 
 @dataclass(frozen=True)

@@ -9,11 +9,11 @@ Per leg and step:
 Signs and quantities, stated exactly (the paper is loose here):
 
 - Joint angles and torques are the paper's (positive about -y, see
-  ``planar_leg``). tau_wheel is the wheel motor's torque about the wheel
-  axle as the URDF defines it (+y for the shipped robot: positive drives
-  forward). Its reaction acts on the shank, whose angle is q1 + q2, so it
-  enters both joints equally: the exact projection is k1 = k2 = a_y, the y
-  component of the wheel axis (+1 here; see :func:`analytic_wheel_coupling`).
+  ``planar_leg``). tau_wheel is the wheel motor's torque, positive when it
+  drives the robot forward (about +y, whatever the URDF's axis). Its
+  reaction acts on the shank, whose angle is q1 + q2, so it enters both
+  joints equally: the exact projection is k1 = k2 = 1
+  (:func:`analytic_wheel_coupling`).
 - f = (J^T)^-1 tau is the force the massless leg exerts on the wheel axle
   (virtual work, eq. 5 with eq. 7); in stance it points down, about minus the
   weight the leg carries. ``support_force_z`` = -f_z (world) is the ground's
@@ -68,14 +68,16 @@ class ForceEstimatorParameters:
 
 
 def analytic_wheel_coupling(robot: RobotModel) -> tuple[float, float]:
-    """(k1, k2) that project the wheel motor's reaction exactly onto hip and knee.
+    """(k1, k2) that project the wheel motor's reaction exactly onto hip and knee: (1, 1).
 
-    The reaction -tau_wheel a (a the wheel axis) acts on the shank; about the
-    paper's positive axis -y it is tau_wheel a_y, and the shank's angle is
-    q1 + q2, so its generalised force is a_y tau_wheel on both joints.
+    The wheel torque is measured positive when it drives the robot forward,
+    i.e. about +y (``LegIndices.wheel_sign`` turns the URDF's sign into
+    that); its reaction on the shank is then tau_wheel about -y, the paper's
+    positive axis, and the shank's angle is q1 + q2, so its generalised force
+    is tau_wheel on both joints, whatever the link lengths.
     """
-    axis_y = robot.wheel_axis[1]
-    return (axis_y, axis_y)
+    del robot  # the same for every robot in this convention
+    return (1.0, 1.0)
 
 
 def wheel_reaction_along_leg(

@@ -44,7 +44,7 @@ class ContactForceSolver:
         self.robot = robot
         self.model = robot.model
         self.data = robot.model.createData()
-        self._wheel_frames = [self.model.getFrameId(f"{side}_wheel") for side in LEG_SIDES]
+        self._wheel_frames = [robot.legs[side].wheel_frame_id for side in LEG_SIDES]
         self._actuated = slice(6, self.model.nv)
 
     def solve(

@@ -88,7 +88,10 @@ def random_configuration(robot: RobotModel, rng: np.random.Generator) -> np.ndar
             rng.uniform(params.knee_lower, params.knee_upper),
         )
         angle = rng.uniform(-np.pi, np.pi)
-        q[leg.wheel_q_index : leg.wheel_q_index + 2] = (np.cos(angle), np.sin(angle))
+        if model.joints[leg.wheel_joint_id].nq == 2:  # continuous: (cos, sin)
+            q[leg.wheel_q_index : leg.wheel_q_index + 2] = (np.cos(angle), np.sin(angle))
+        else:
+            q[leg.wheel_q_index] = angle
     return q
 
 

@@ -9,7 +9,8 @@ Frame and signs (the paper's, and ours):
 - ``q1`` is the angle from the -z axis to the first serial link, ``q2`` the
   angle from the first to the second link (the paper's links OD and OB of the
   parallelogram; see ``urdf/README.md`` for their serial twins).
-- Both links have the same length L.
+- The first link (thigh) has length L1, the second (shank) L2; the paper's
+  DIABLO has L1 = L2 = L, other wheeled bipeds do not.
 
 The per-step functions take and return plain floats: for 2x2 math the
 overhead of numpy arrays is ten times the arithmetic. Angles in [rad], rates
@@ -32,39 +33,56 @@ DEFAULT_MIN_SINGULARITY_MEASURE = 0.05
 
 @dataclass(frozen=True)
 class PlanarLeg:
-    """A 2-link planar leg with equal links of length ``link_length`` [m]."""
+    """A 2-link planar leg: thigh ``link_length`` [m], shank ``shank_length`` [m].
 
-    link_length: float  # [m]
+    ``shank_length`` 0 means equal links (the paper's). ``knee_sign`` is the
+    branch the robot stands on (+1: q2 > 0), the default of
+    :meth:`inverse_kinematics`.
+    """
+
+    link_length: float  # [m] L1, the thigh
+    shank_length: float = 0.0  # [m] L2; 0: equal to the thigh
+    knee_sign: int = 1
 
     def __post_init__(self) -> None:
         require_positive("link_length", self.link_length)
+        if self.shank_length == 0.0:
+            object.__setattr__(self, "shank_length", self.link_length)
+        require_positive("shank_length", self.shank_length)
+        if self.knee_sign not in (1, -1):
+            raise ParameterError(f"knee_sign must be +1 or -1, got {self.knee_sign!r}")
+
+    @property
+    def reach(self) -> float:
+        """Hip-to-wheel distance of the straight leg, L1 + L2 [m]."""
+        return self.link_length + self.shank_length
 
     def wheel_position(self, q1: float, q2: float) -> tuple[float, float]:
         """Wheel centre (x, z) in {O} [m], eqs. (1)-(2).
 
-        x = L sin q1 + L sin(q1 + q2),  z = -L cos q1 - L cos(q1 + q2).
+        x = L1 sin q1 + L2 sin(q1 + q2),  z = -L1 cos q1 - L2 cos(q1 + q2).
         """
-        length = self.link_length
+        thigh, shank = self.link_length, self.shank_length
         q12 = q1 + q2
         return (
-            length * (math.sin(q1) + math.sin(q12)),
-            -length * (math.cos(q1) + math.cos(q12)),
+            thigh * math.sin(q1) + shank * math.sin(q12),
+            -thigh * math.cos(q1) - shank * math.cos(q12),
         )
 
     def jacobian(self, q1: float, q2: float) -> tuple[float, float, float, float]:
         """Jacobian (j11, j12, j21, j22), row-major, [m/rad], eq. (3).
 
         [xd, zd] = J [q1d, q2d] with
-        J = L [[cos q1 + cos(q1+q2), cos(q1+q2)],
-               [sin q1 + sin(q1+q2), sin(q1+q2)]].
+        J = [[L1 cos q1 + L2 cos(q1+q2), L2 cos(q1+q2)],
+             [L1 sin q1 + L2 sin(q1+q2), L2 sin(q1+q2)]].
 
         Its first column is the wheel position turned by 90 degrees (turning
         the whole leg about O): (j11, j21) = (-z, x), so one call gives both.
         """
-        length = self.link_length
-        c1, s1 = math.cos(q1), math.sin(q1)
-        c12, s12 = math.cos(q1 + q2), math.sin(q1 + q2)
-        return (length * (c1 + c12), length * c12, length * (s1 + s12), length * s12)
+        thigh, shank = self.link_length, self.shank_length
+        q12 = q1 + q2
+        c12, s12 = shank * math.cos(q12), shank * math.sin(q12)
+        return (thigh * math.cos(q1) + c12, c12, thigh * math.sin(q1) + s12, s12)
 
     def jacobian_matrix(self, q1: float, q2: float) -> np.ndarray:
         """The Jacobian of eq. (3) as a 2x2 array [m/rad]."""
@@ -75,8 +93,8 @@ class PlanarLeg:
     ) -> tuple[float, float, float, float]:
         """Time derivative of J along (dq1, dq2), row-major [m/(rad s)].
 
-        Jd = L [[-s1 dq1 - s12 dq12, -s12 dq12],
-                [ c1 dq1 + c12 dq12,  c12 dq12]],  dq12 = dq1 + dq2.
+        Jd = [[-L1 s1 dq1 - L2 s12 dq12, -L2 s12 dq12],
+              [ L1 c1 dq1 + L2 c12 dq12,  L2 c12 dq12]],  dq12 = dq1 + dq2.
         """
         return _jacobian_derivative(self.jacobian(q1, q2), dq1, dq2)
 
@@ -101,50 +119,62 @@ class PlanarLeg:
         )
 
     def leg_length(self, q2: float) -> float:
-        """Hip-to-wheel distance |OC| [m] = 2 L |cos(q2 / 2)|."""
-        return 2.0 * self.link_length * abs(math.cos(0.5 * q2))
+        """Hip-to-wheel distance |OC| [m] = sqrt(L1^2 + L2^2 + 2 L1 L2 cos q2)."""
+        thigh, shank = self.link_length, self.shank_length
+        return math.sqrt(
+            max(thigh * thigh + shank * shank + 2.0 * thigh * shank * math.cos(q2), 0.0)
+        )
 
     def leg_length_rate(self, q2: float, dq2: float) -> float:
-        """d|OC|/dt [m/s] = -L sin(q2 / 2) dq2, for |q2| < pi."""
-        return -self.link_length * math.sin(0.5 * q2) * dq2
+        """d|OC|/dt [m/s] = -L1 L2 sin(q2) dq2 / |OC| (0 at a folded leg of equal links)."""
+        length = self.leg_length(q2)
+        if length == 0.0:
+            return 0.0
+        return -self.link_length * self.shank_length * math.sin(q2) * dq2 / length
 
-    @staticmethod
-    def leg_angle(q1: float, q2: float) -> float:
-        """Angle from -z to OC [rad], counter-clockwise: q1 + q2 / 2 (|q2| < pi).
+    def leg_angle(self, q1: float, q2: float) -> float:
+        """Angle from -z to OC [rad], counter-clockwise: q1 + atan2(L2 sin q2, L1 + L2 cos q2).
 
-        With equal links, OC = 2 L cos(q2/2) (sin(q1 + q2/2), -cos(q1 + q2/2)).
+        With equal links, q1 + q2 / 2 (|q2| < pi).
         """
-        return q1 + 0.5 * q2
+        shank = self.shank_length
+        return q1 + math.atan2(shank * math.sin(q2), self.link_length + shank * math.cos(q2))
 
-    @staticmethod
-    def leg_angle_rate(dq1: float, dq2: float) -> float:
-        """Rate of :meth:`leg_angle` [rad/s]: dq1 + dq2 / 2."""
-        return dq1 + 0.5 * dq2
+    def leg_angle_rate(self, q2: float, dq1: float, dq2: float) -> float:
+        """Rate of :meth:`leg_angle` [rad/s]: dq1 + dq2 (L2^2 + L1 L2 cos q2) / |OC|^2."""
+        thigh, shank = self.link_length, self.shank_length
+        square = thigh * thigh + shank * shank + 2.0 * thigh * shank * math.cos(q2)
+        return dq1 + dq2 * (shank * shank + thigh * shank * math.cos(q2)) / square
 
     def inverse_kinematics(
-        self, leg_length: float, leg_angle: float, knee_sign: int = 1
+        self, leg_length: float, leg_angle: float, knee_sign: int | None = None
     ) -> tuple[float, float]:
         """Joint angles (q1, q2) [rad] for a leg length [m] and leg angle [rad].
 
-        q2 = knee_sign * 2 acos(|OC| / (2 L)),  q1 = leg_angle - q2 / 2.
-        ``knee_sign`` picks the branch: +1 gives q2 > 0 (the URDF's range),
-        -1 gives the mirror pose with q2 < 0.
+        cos q2 = (|OC|^2 - L1^2 - L2^2) / (2 L1 L2), q2 = knee_sign acos(.),
+        q1 = leg_angle - atan2(L2 sin q2, L1 + L2 cos q2). ``knee_sign`` picks
+        the branch (default: the leg's own): +1 gives q2 > 0, -1 the mirror
+        pose with q2 < 0.
         """
         require_finite("leg_length", leg_length)
         require_finite("leg_angle", leg_angle)
+        knee_sign = self.knee_sign if knee_sign is None else knee_sign
         if knee_sign not in (1, -1):
             raise ParameterError(f"knee_sign must be +1 or -1, got {knee_sign!r}")
-        reach = 2.0 * self.link_length
-        if not 0.0 < leg_length <= reach:
+        thigh, shank = self.link_length, self.shank_length
+        shortest = abs(thigh - shank)
+        if not shortest < leg_length <= self.reach:
             raise ParameterError(
-                f"leg_length {leg_length!r} m is out of reach; allowed (0, {reach}] m"
+                f"leg_length {leg_length!r} m is out of reach; allowed ({shortest:g}, "
+                f"{self.reach:g}] m"
             )
-        q2 = knee_sign * 2.0 * math.acos(leg_length / reach)
-        return (leg_angle - 0.5 * q2, q2)
+        cosine = (leg_length * leg_length - thigh * thigh - shank * shank) / (2.0 * thigh * shank)
+        q2 = knee_sign * math.acos(min(max(cosine, -1.0), 1.0))
+        return (leg_angle - self.leg_angle(0.0, q2), q2)
 
     @staticmethod
     def singularity_measure(q2: float) -> float:
-        """|det J| / L^2 = |sin q2|, in [0, 1].
+        """|det J| / (L1 L2) = |sin q2|, in [0, 1].
 
         1 at a right-angle knee (best conditioned), 0 at the straight leg
         (q2 = 0, the wheel at full reach) and the folded leg (q2 = pi, the wheel
@@ -163,7 +193,7 @@ class PlanarLeg:
     ) -> tuple[float, float]:
         """Force (f_x, f_z) [N] in {O} with J(q)^T f = tau, the solve of eq. (8).
 
-        f = (J^T)^-1 tau, by the closed-form 2x2 inverse, det J = L^2 sin q2.
+        f = (J^T)^-1 tau, by the closed-form 2x2 inverse, det J = L1 L2 sin q2.
         Raises :class:`SingularLegError` when ``singularity_measure(q2)`` is
         below ``min_singularity_measure``.
         """
@@ -181,7 +211,7 @@ class PlanarLeg:
 def _jacobian_derivative(
     jacobian: tuple[float, float, float, float], dq1: float, dq2: float
 ) -> tuple[float, float, float, float]:
-    """Jd from J's entries: L c12 = j12, L s12 = j22, L c1 = j11 - j12, L s1 = j21 - j22."""
+    """Jd from J's entries: L2 c12 = j12, L2 s12 = j22, L1 c1 = j11 - j12, L1 s1 = j21 - j22."""
     j11, j12, j21, j22 = jacobian
     dq12 = dq1 + dq2
     return (

@@ -1,8 +1,8 @@
-"""Physical parameters of a DIABLO-class robot, read off its model."""
+"""Physical parameters of a wheeled biped, read off its model."""
 
 from dataclasses import dataclass, fields
 
-from ..validation import require_interval, require_positive
+from ..validation import require_finite, require_interval, require_positive
 
 
 @dataclass(frozen=True)
@@ -13,7 +13,8 @@ class RobotParameters:
     typed in by hand. Masses are per part; the leg values hold for each leg.
     """
 
-    link_length: float  # [m] both serial links of the planar leg
+    thigh_length: float  # [m] L1, hip axis to knee axis in the leg's plane
+    shank_length: float  # [m] L2, knee axis to wheel axle
     wheel_radius: float  # [m]
     head_mass: float  # [kg] the body (head) link alone
     leg_mass: float  # [kg] thigh + shank of one leg (wheel excluded)
@@ -21,7 +22,7 @@ class RobotParameters:
     total_mass: float  # [kg] whole robot
     wheel_axial_inertia: float  # [kg m^2] one wheel, about its axle
     hip_lateral_offset: float  # [m] |y| of each hip joint in the body frame
-    wheel_lateral_offset: float  # [m] wheel centre outward of the leg plane
+    wheel_lateral_offset: float  # [m] wheel centre outward of the hip (negative: inward)
     hip_lower: float  # [rad] paper convention
     hip_upper: float  # [rad]
     knee_lower: float  # [rad]
@@ -35,9 +36,11 @@ class RobotParameters:
     gravity: float  # [m/s^2] magnitude
 
     def __post_init__(self) -> None:
-        intervals = {"hip_lower", "hip_upper", "knee_lower", "knee_upper"}
+        signed = {"hip_lower", "hip_upper", "knee_lower", "knee_upper", "wheel_lateral_offset"}
         for field in fields(self):
-            if field.name not in intervals:
+            if field.name in signed:
+                require_finite(field.name, getattr(self, field.name))
+            else:
                 require_positive(field.name, getattr(self, field.name))
         require_interval("hip range", self.hip_lower, self.hip_upper)
         require_interval("knee range", self.knee_lower, self.knee_upper)
@@ -56,6 +59,6 @@ class RobotParameters:
         return self.total_mass - 2.0 * self.wheel_mass
 
     @property
-    def max_leg_length(self) -> float:
-        """Reach of the straight leg, 2 L [m]."""
-        return 2.0 * self.link_length
+    def half_track(self) -> float:
+        """|y| of each wheel centre in the body frame [m]: half the distance between them."""
+        return self.hip_lateral_offset + self.wheel_lateral_offset

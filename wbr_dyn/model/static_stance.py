@@ -71,7 +71,7 @@ def _pitch_moment(robot: RobotModel, q: np.ndarray, push: float) -> float:
     com = pin.centerOfMass(model, data, q)
     pin.framesForwardKinematics(model, data, q)
     contact_x = data.oMf[robot.legs["left"].wheel_center_frame_id].translation[0]
-    body_height = data.oMf[model.getFrameId("body")].translation[2]
+    body_height = data.oMf[robot.body_frame_id].translation[2]
     weight = robot.parameters.total_mass * robot.parameters.gravity
     return weight * (com[0] - contact_x) + body_height * push
 
@@ -121,9 +121,9 @@ def _solve_forces(
     down = np.array([0.0, 0.0, -robot.parameters.wheel_radius])
     contact_jacobians = []
     for side in LEG_SIDES:
-        wheel = pin.getFrameJacobian(model, data, model.getFrameId(f"{side}_wheel"), _LWA)
+        wheel = pin.getFrameJacobian(model, data, robot.legs[side].wheel_frame_id, _LWA)
         contact_jacobians.append(wheel[:3] - _skew(down) @ wheel[3:])
-    body = pin.getFrameJacobian(model, data, model.getFrameId("body"), _LWA)[:3]
+    body = pin.getFrameJacobian(model, data, robot.body_frame_id, _LWA)[:3]
     actuated = np.zeros((model.nv, model.nv - 6))
     actuated[6:, :] = np.eye(model.nv - 6)
     system = np.hstack([actuated, *(jac.T for jac in contact_jacobians)])
@@ -139,7 +139,7 @@ def _solve_forces(
         joint_torques[side] = (
             leg.hip_sign * float(tau[leg.hip_v_index]),
             leg.knee_sign * float(tau[leg.knee_v_index]),
-            float(tau[leg.wheel_v_index]),
+            leg.wheel_sign * float(tau[leg.wheel_v_index]),
         )
         offset = model.nv - 6 + 3 * index
         contact_forces[side] = solution[offset : offset + 3].copy()

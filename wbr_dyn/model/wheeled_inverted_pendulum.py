@@ -92,7 +92,7 @@ def pendulum_parameters(robot: RobotModel, leg_length: float) -> PendulumParamet
     com = carried.lever
     body_rotation = data.oMi[1].rotation @ model.inertias[1].inertia @ data.oMi[1].rotation.T
     inertia_about_com = carried.inertia[1, 1] - body_rotation[1, 1]
-    body = data.oMf[model.getFrameId("body")]
+    body = data.oMf[robot.body_frame_id]
     com_in_body = body.actInv(com)
     params = robot.parameters
     return PendulumParameters(

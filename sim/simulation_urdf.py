@@ -1,0 +1,92 @@
+"""The URDF the physics engine loads: the robot's own, prepared for clean wheel contact.
+
+From the robot's URDF and its roles (:class:`~wbr_dyn.model.robot_model.RobotModel`):
+
+- each wheel's collision cylinder of the wheel's radius becomes a sphere of
+  that radius (``wheel_shape = "sphere"``, the default; see ``world``), and
+  the wheel's other collision shapes (hubs, rotors inside the tyre) are
+  dropped, so each wheel touches the ground with one shape;
+- ``package://NAME/...`` mesh paths become absolute paths (found in the
+  nearest parent folder named NAME), since the prepared file is written to
+  a temporary folder.
+
+It also gives, per side, the links that turn with each wheel (the wheel
+joint's child and the links fixed to it): the links whose contacts are the
+wheel's.
+"""
+
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from wbr_dyn.exceptions import UrdfError
+from wbr_dyn.model.robot_model import RobotModel
+
+
+def wheel_links(root: ET.Element, wheel_joint: str) -> list[str]:
+    """The links that turn with the wheel: the joint's child and what is fixed to it."""
+    joints = list(root.iter("joint"))
+    child = next(
+        (j.find("child").get("link") for j in joints if j.get("name") == wheel_joint), None
+    )
+    if child is None:
+        raise UrdfError(f"no wheel joint {wheel_joint!r} in the URDF")
+    links, frontier = [child], [child]
+    while frontier:
+        parent = frontier.pop()
+        for joint in joints:
+            if joint.get("type") == "fixed" and joint.find("parent").get("link") == parent:
+                name = joint.find("child").get("link")
+                links.append(name)
+                frontier.append(name)
+    return links
+
+
+def _resolve_packages(root: ET.Element, urdf_path: Path) -> None:
+    """``package://NAME/rest`` -> the absolute path below the nearest folder named NAME."""
+    for mesh in root.iter("mesh"):
+        filename = mesh.get("filename", "")
+        if not filename.startswith("package://"):
+            continue
+        package, _, rest = filename[len("package://") :].partition("/")
+        for folder in urdf_path.resolve().parents:
+            if folder.name == package:
+                mesh.set("filename", str(folder / rest))
+                break
+
+
+def simulation_urdf(
+    robot: RobotModel, shape: str, folder: Path
+) -> tuple[Path, dict[str, list[str]]]:
+    """(the prepared URDF in ``folder``, per side the links that turn with the wheel)."""
+    source = robot.urdf_path
+    root = ET.fromstring(source.read_text(encoding="utf-8"))
+    links = {element.get("name"): element for element in root.iter("link")}
+    radius = robot.parameters.wheel_radius
+    turning = {}
+    for side, leg in robot.description.legs.items():
+        turning[side] = wheel_links(root, leg.wheel)
+        if shape != "sphere":
+            continue
+        swapped = 0
+        for name in turning[side]:
+            for collision in list(links[name].iter("collision")):
+                cylinder = collision.find("geometry/cylinder")
+                if cylinder is not None and math.isclose(
+                    float(cylinder.get("radius", "nan")), radius, rel_tol=1e-9
+                ):
+                    geometry = collision.find("geometry")
+                    geometry.remove(cylinder)
+                    ET.SubElement(geometry, "sphere", radius=repr(radius))
+                    swapped += 1
+                else:
+                    links[name].remove(collision)
+        if swapped != 1:
+            raise UrdfError(
+                f"{source}: expected one collision cylinder of the wheel's radius {radius} m "
+                f"on the {side} wheel ({', '.join(turning[side])}), found {swapped}"
+            )
+    _resolve_packages(root, source)
+    path = folder / source.name
+    path.write_text(ET.tostring(root, encoding="unicode"), encoding="utf-8")
+    return path, turning
