@@ -1,4 +1,5 @@
-"""Shared fixtures: the shipped robot and modified copies of its URDF."""
+"""Shared fixtures: the shipped robot, Upkie's published model, modified copies of
+the shipped URDF."""
 
 from collections.abc import Callable
 from pathlib import Path
@@ -13,6 +14,25 @@ from wbr_dyn.control import registry
 def robot() -> RobotModel:
     """The shipped DIABLO model."""
     return load_robot_model()
+
+
+def upkie_urdf() -> Path:
+    """Upkie's URDF from the ``upkie_description`` package (a test dependency)."""
+    import upkie_description
+
+    return Path(upkie_description.URDF_PATH)
+
+
+@pytest.fixture(scope="session")
+def upkie() -> RobotModel:
+    """Upkie's published model, its roles found from its kinematic tree."""
+    return load_robot_model(upkie_urdf())
+
+
+@pytest.fixture(scope="session", params=["diablo", "upkie"])
+def any_robot(request: pytest.FixtureRequest) -> RobotModel:
+    """Each of the two robots the tests cover: the shipped DIABLO, then Upkie."""
+    return request.getfixturevalue("robot" if request.param == "diablo" else "upkie")
 
 
 @pytest.fixture

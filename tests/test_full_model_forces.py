@@ -23,9 +23,12 @@ def _contact_points(robot, q):
     return points
 
 
-@pytest.mark.parametrize("leg_length", [0.12, 0.2, 0.26])
-def test_static_stance_forces_are_recovered(robot, leg_length):
-    stance = balanced_stance(robot, leg_length)
+@pytest.mark.parametrize("share", [0.1, 0.5, 0.9])
+def test_static_stance_forces_are_recovered(any_robot, share):
+    """The solver's forces from the stance's torques, at lengths through the range."""
+    robot = any_robot
+    shortest, longest = robot.leg_length_range()
+    stance = balanced_stance(robot, shortest + share * (longest - shortest))
     torques = np.zeros(robot.model.nv - 6)
     for side, leg in robot.legs.items():
         hip, knee, wheel = stance.joint_torques[side]
@@ -45,11 +48,12 @@ def test_static_stance_forces_are_recovered(robot, leg_length):
     assert solution.residual < 1e-8
 
 
-def test_forces_behind_a_forward_dynamics_step_are_recovered(robot):
+def test_forces_behind_a_forward_dynamics_step_are_recovered(any_robot):
     """Apply known contact forces through Pinocchio's ABA; the solver gets them back."""
+    robot = any_robot
     model, data = robot.model, robot.model.createData()
     rng = np.random.default_rng(0)
-    stance = balanced_stance(robot, 0.18)
+    stance = balanced_stance(robot, robot.nominal_leg_length())
     q = stance.q
     v = rng.normal(0.0, 0.5, model.nv)
     tau = np.concatenate([np.zeros(6), rng.normal(0.0, 5.0, model.nv - 6)])
@@ -70,16 +74,22 @@ def test_forces_behind_a_forward_dynamics_step_are_recovered(robot):
     np.testing.assert_allclose(solution.forces, forces, atol=1e-6)
 
 
-def test_estimate_terms_match_the_estimator(robot):
-    """The vectorised estimate of the analysis against the 1 kHz estimator itself."""
+def test_estimate_terms_match_the_estimator(any_robot):
+    """The vectorised estimate of the analysis against the 1 kHz estimator itself, in
+    the paper's angles (the model's signs and offsets applied to the URDF's)."""
+    robot = any_robot
     rng = np.random.default_rng(2)
     count = 50
-    names = robot.joint_names()
     positions = np.zeros((count, 6))
     torques = rng.normal(0.0, 8.0, (count, 6))
-    for side in ("left", "right"):
-        positions[:, names.index(f"{side}_hip_joint")] = rng.uniform(-1.0, 1.0, count)
-        positions[:, names.index(f"{side}_knee_joint")] = rng.uniform(0.5, 2.5, count)
+    low, high = robot.knee_range()
+    paper = {}
+    for side, leg in robot.legs.items():
+        hip, knee, _ = robot.columns(side)
+        q1, q2 = rng.uniform(-1.0, 1.0, count), rng.uniform(low, high, count)
+        positions[:, hip] = leg.hip_sign * (q1 - leg.hip_offset)
+        positions[:, knee] = leg.knee_sign * (q2 - leg.knee_offset)
+        paper[side] = (q1, q2)
     pitch = rng.uniform(-0.3, 0.3, count)
     orientation = np.column_stack(
         [np.zeros(count), np.sin(pitch / 2), np.zeros(count), np.cos(pitch / 2)]
@@ -97,14 +107,16 @@ def test_estimate_terms_match_the_estimator(robot):
     estimator = LegForceEstimator(
         robot.planar_leg, ForceEstimatorParameters(mass=10.0, k1=k1, k2=k2)
     )
+    leg = robot.legs["left"]
+    hip, knee, wheel = robot.columns("left")
+    q1, q2 = paper["left"]
     for n in range(count):
-        hip, knee, wheel = (names.index(f"left_{p}_joint") for p in ("hip", "knee", "wheel"))
         estimator.step(
-            positions[n, hip],
-            positions[n, knee],
-            torques[n, hip],
-            torques[n, knee],
-            torques[n, wheel],
+            q1[n],
+            q2[n],
+            leg.hip_sign * torques[n, hip],
+            leg.knee_sign * torques[n, knee],
+            leg.wheel_sign * torques[n, wheel],
             -np.sin(pitch[n]),
             np.cos(pitch[n]),
             9.81,

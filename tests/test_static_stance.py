@@ -1,4 +1,4 @@
-"""The full-model static stance against hand-derived statics."""
+"""The full-model static stance against hand-derived statics, on both robots."""
 
 import math
 
@@ -9,27 +9,46 @@ import pytest
 from wbr_dyn.model.static_stance import balanced_stance
 
 
-@pytest.mark.parametrize("leg_length", [0.12, 0.2, 0.25])
-@pytest.mark.parametrize("push", [0.0, 25.0, -40.0])
-def test_contact_forces_balance_weight_and_push(robot, leg_length, push):
+def length_at(robot, share: float) -> float:
+    """[m] the leg length ``share`` of the way through the robot's working range."""
+    shortest, longest = robot.leg_length_range()
+    return shortest + share * (longest - shortest)
+
+
+@pytest.mark.parametrize("share", [0.1, 0.5, 0.9])
+@pytest.mark.parametrize("push_share", [0.0, 0.12, -0.19])
+def test_contact_forces_balance_weight_and_push(any_robot, share, push_share):
+    """Pushes of a share of the weight (25 and -40 N on DIABLO). The wheel's moments
+    about its axle, positive about +y (rolling forward): motor torque, the contact
+    force's -r F_x and the wheel's own weight's m g dx (Upkie's wheel carries a 1 g
+    virtual link on its rim, 4.7 cm off the axle) sum to zero."""
+    robot = any_robot
     params = robot.parameters
+    leg_length = length_at(robot, share)
+    push = push_share * params.weight
     stance = balanced_stance(robot, leg_length, horizontal_push=push)
     forces = np.array(list(stance.contact_forces.values()))
     assert forces[:, 2].sum() == pytest.approx(params.total_mass * params.gravity, rel=1e-10)
     assert forces[:, 0].sum() == pytest.approx(-push, abs=1e-9)
     assert forces[:, 1] == pytest.approx([0.0, 0.0], abs=1e-9)
+    model, data = robot.model, robot.model.createData()
+    pin.forwardKinematics(model, data, stance.q)
     for side, (_, _, tau_wheel) in stance.joint_torques.items():
-        # Wheel about its axle: motor torque + moment of the contact force = 0.
+        joint = robot.legs[side].wheel_joint_id
+        wheel = model.inertias[joint]
+        offset = data.oMi[joint].act(wheel.lever)[0] - data.oMi[joint].translation[0]
+        weight_moment = wheel.mass * params.gravity * offset
         assert tau_wheel == pytest.approx(
-            params.wheel_radius * stance.contact_forces[side][0], abs=1e-9
+            params.wheel_radius * stance.contact_forces[side][0] - weight_moment, abs=1e-9
         )
     assert robot.leg_configuration(stance.q, "left") == pytest.approx(
         robot.planar_leg.inverse_kinematics(leg_length, stance.leg_angle)
     )
 
 
-def test_wheels_touch_the_ground_under_a_balanced_com(robot):
-    stance = balanced_stance(robot, 0.2)
+def test_wheels_touch_the_ground_under_a_balanced_com(any_robot):
+    robot = any_robot
+    stance = balanced_stance(robot, robot.nominal_leg_length())
     model, data = robot.model, robot.model.createData()
     pin.framesForwardKinematics(model, data, stance.q)
     com = pin.centerOfMass(model, data, stance.q)
@@ -39,22 +58,26 @@ def test_wheels_touch_the_ground_under_a_balanced_com(robot):
         assert com[0] == pytest.approx(centre[0], abs=1e-9)
 
 
-def test_level_body_needs_the_hip_torque_of_its_com_offset(robot):
-    """At zero push the hips hold the body level against its CoM's lever."""
-    stance = balanced_stance(robot, 0.2)
+def test_level_body_needs_the_hip_torque_of_its_com_offset(any_robot):
+    """At zero push the hips hold the body level against its CoM's lever: their sum
+    exactly (both hip axes on one line), each its half to 1e-4 (the statics leave the
+    split free; Upkie's legs differ by a few grams)."""
+    robot = any_robot
+    stance = balanced_stance(robot, robot.nominal_leg_length())
     model, data = robot.model, robot.model.createData()
     pin.framesForwardKinematics(model, data, stance.q)
     body = model.inertias[1]
     hip_x = data.oMf[robot.legs["left"].hip_frame_id].translation[0]
-    body_com_x = data.oMf[model.getFrameId("body")].act(body.lever)[0]
+    body_com_x = data.oMf[robot.body_frame_id].act(body.lever)[0]
     # Paper sign: positive about -y. The body's weight pulls its front down.
     expected = -0.5 * body.mass * robot.parameters.gravity * (body_com_x - hip_x)
     hip_torques = [torques[0] for torques in stance.joint_torques.values()]
-    assert hip_torques == pytest.approx([expected, expected], rel=1e-9)
+    assert sum(hip_torques) == pytest.approx(2.0 * expected, rel=1e-9)
+    assert hip_torques == pytest.approx([expected, expected], rel=1e-4)
 
 
-def test_pitched_body_still_balances(robot):
-    stance = balanced_stance(robot, 0.2, pitch=0.1)
+def test_pitched_body_still_balances(any_robot):
+    stance = balanced_stance(any_robot, any_robot.nominal_leg_length(), pitch=0.1)
     rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
     assert math.atan2(-rotation[2, 0], rotation[2, 2]) == pytest.approx(0.1)
     assert stance.residual < 1e-9

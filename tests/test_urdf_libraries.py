@@ -10,8 +10,6 @@ from sim.pybullet_robot import load_pybullet_robot
 from wbr_dyn import UrdfError, default_urdf_path
 from wbr_dyn.model.leg_validation import random_configuration
 
-FRAMES = ("imu", "left_hip", "right_hip", "left_wheel_center", "right_wheel_center")
-
 
 @pytest.fixture
 def bullet():
@@ -21,30 +19,63 @@ def bullet():
 
 
 def _urdf_angles(robot, q):
-    """URDF joint angles by name (hip and knee) from a Pinocchio configuration."""
-    return {
-        f"{side}_{part}_joint": float(q[getattr(leg, f"{part}_q_index")])
-        for side, leg in robot.legs.items()
-        for part in ("hip", "knee")
-    }
+    """URDF joint angles by name (hip, knee, wheel) from a Pinocchio configuration."""
+    angles = {}
+    for side, leg in robot.legs.items():
+        roles = robot.description.legs[side]
+        angles[roles.hip] = float(q[leg.hip_q_index])
+        angles[roles.knee] = float(q[leg.knee_q_index])
+        angles[roles.wheel] = 0.0
+    return angles
 
 
-def test_yourdfpy_validates_and_agrees_with_pinocchio(robot):
-    urdf = yourdfpy.URDF.load(str(default_urdf_path()))
-    assert urdf.validate()
+def _leg_links(robot):
+    """The links each leg's joints move, by the URDF's names: the child of every
+    hip, knee and wheel joint, and the IMU's frame."""
+    model = robot.model
+    links = [robot.description.imu]
+    for roles in robot.description.legs.values():
+        for joint in (roles.hip, roles.knee, roles.wheel):
+            joint_id = model.getJointId(joint)
+            links += [
+                frame.name
+                for frame in model.frames
+                if frame.parentJoint == joint_id and frame.type == pin.FrameType.BODY
+            ][:1]
+    return links
+
+
+def test_yourdfpy_validates_and_agrees_with_pinocchio(any_robot):
+    """Both robots: every leg joint's child link where yourdfpy's forward kinematics
+    puts it, relative to the root link. yourdfpy's strict validation passes DIABLO's
+    URDF and finds in Upkie's only what it has: revolute wheels without position
+    limits (lower and upper missing, two each)."""
+    robot = any_robot
+    urdf = yourdfpy.URDF.load(str(robot.urdf_path), load_meshes=False)
+    found = []
+    valid = urdf.validate(lambda errors: not found.extend(errors) and not errors)
+    if robot.name == "upkie":
+        assert not valid
+        assert sorted(str(error) for error in found) == sorted(
+            f"URDFIncompleteError: Tag <limit> of joint is missing attribute '{bound}'."
+            for bound in ("lower", "upper", "lower", "upper")
+        )
+    else:
+        assert valid
     assert sorted(urdf.actuated_joint_names) == sorted(robot.joint_names())
     model, data = robot.model, robot.model.createData()
     rng = np.random.default_rng(4)
+    links = _leg_links(robot)
+    assert len(links) == 7
     for _ in range(10):
         q = random_configuration(robot, rng)
         q[:7] = pin.neutral(model)[:7]  # yourdfpy has a fixed root
         pin.framesForwardKinematics(model, data, q)
-        angles = _urdf_angles(robot, q)
-        urdf.update_cfg({**angles, "left_wheel_joint": 0.0, "right_wheel_joint": 0.0})
-        for frame in FRAMES:
-            transform = urdf.get_transform(frame, "body")
+        urdf.update_cfg(_urdf_angles(robot, q))
+        for link in links:
+            transform = urdf.get_transform(link, robot.description.body)
             np.testing.assert_allclose(
-                transform[:3, 3], data.oMf[model.getFrameId(frame)].translation, atol=1e-12
+                transform[:3, 3], data.oMf[model.getFrameId(link)].translation, atol=1e-12
             )
 
 
@@ -100,8 +131,9 @@ def test_pybullet_velocity_motors_are_off(bullet, disable_motors):
         assert abs(velocity) < 0.5
 
 
-def test_pybullet_kinematics_agree_with_pinocchio(robot, bullet):
-    loaded = load_pybullet_robot(bullet, default_urdf_path())
+def test_pybullet_kinematics_agree_with_pinocchio(any_robot, bullet):
+    robot = any_robot
+    loaded = load_pybullet_robot(bullet, robot.urdf_path)
     model, data = robot.model, robot.model.createData()
     rng = np.random.default_rng(6)
     for _ in range(10):
@@ -116,7 +148,7 @@ def test_pybullet_kinematics_agree_with_pinocchio(robot, bullet):
                 loaded.body_id, loaded.joint_index[name], angle, physicsClientId=bullet
             )
         pin.framesForwardKinematics(model, data, q)
-        for frame in FRAMES:
+        for frame in _leg_links(robot):
             state = p.getLinkState(
                 loaded.body_id,
                 loaded.link_index[frame],

@@ -2,10 +2,16 @@
 
 After DIABLO's own controller (the paper's reference [liu2024]):
 
-- **LQR** (wheel torque, both wheels): state [x - x_ref, theta, xd - v_ref,
-  thetad] of ``wheeled_inverted_pendulum``, the gain scheduled over leg length
-  (linear interpolation on a grid of balanced stances). Weights by Bryson's
-  rule: the largest acceptable excursion of each state and of the torque.
+- **LQR** (wheel torque, both wheels): state [x - x_ref, theta - theta_ref,
+  xd - v_ref, thetad] of ``wheeled_inverted_pendulum``, the gain scheduled
+  over leg length (linear interpolation on a grid of balanced stances).
+  Weights by Bryson's rule: the largest acceptable excursion of each state
+  and of the torque. The reference follows the speed command: its
+  acceleration a_ref (the command's change per period) asks for the lean
+  and torque that hold it in the linear model, A[2:, 1] theta_ref +
+  B[2:] tau_ref = (a_ref, 0), the lean clipped to ``max_lean``, so the
+  robot leans into a speed change instead of lagging until the position
+  error builds it.
 - **Body pitch** (hips, common mode): PD holding the body level, with the
   body's gravity torque as feedforward. The gains place the body's pitch mode
   (its inertia about the hip axis, from the model) at ``pitch_bandwidth``.
@@ -27,8 +33,9 @@ A NaN or infinite input holds the last output. Inputs are the robot's own
 sensors: joint encoders (the paper's angle convention for hips and knees,
 the URDF's for wheels), the IMU orientation and gyro. The lean theta is the
 angle of the line from the axle to the
-carried mass's CoM; that CoM's place in the body frame is read off the model
-per leg length, the axle from the planar leg model.
+carried mass's CoM; that CoM's place in the body frame follows the legs'
+measured angles (``carried_com``: a heavy leg's swing moves it), the axle
+from the planar leg model.
 """
 
 import math
@@ -37,6 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from ..model.carried_com import CarriedCom
 from ..model.orientation import Rotation
 from ..model.planar_leg import PlanarLeg
 from ..model.robot_model import RobotModel
@@ -112,7 +120,7 @@ class BalanceOutput:
 
 
 class GainSchedule:
-    """LQR gains and the carried CoM (body frame) on a uniform leg-length grid."""
+    """LQR gains and the acceleration feedforward on a uniform leg-length grid."""
 
     def __init__(self, robot: RobotModel, params: BalanceParameters) -> None:
         shortest, longest = robot.leg_length_range()
@@ -127,33 +135,34 @@ class GainSchedule:
             ]
         )
         effort = np.array([[params.max_wheel_torque**-2]])
-        gains, coms = [], []
+        gains, feedforwards = [], []
         for length in self.lengths:
-            pendulum = pendulum_parameters(robot, float(length))
-            a, b = pendulum.linear_model()
+            a, b = pendulum_parameters(robot, float(length)).linear_model()
             gains.append(lqr_gain(a, b, weights, effort)[0])
-            coms.append(pendulum.com_in_body)
+            steady = np.array([[a[2, 1], b[2, 0]], [a[3, 1], b[3, 0]]])
+            feedforwards.append(np.linalg.solve(steady, [1.0, 0.0]))
         self.gains = np.array(gains)  # (n, 4)
-        self.coms = np.array(coms)  # (n, 2)
+        # (theta_ref [rad], tau_ref [N m]) per unit of the reference's acceleration
+        self.feedforwards = np.array(feedforwards)  # (n, 2)
         self._first = float(self.lengths[0])
         self._step = float(self.lengths[1] - self.lengths[0])
         self._last_index = len(self.lengths) - 2
         # Plain floats for the per-step interpolation.
         self._rows = [
-            tuple(map(float, (*g, *c))) for g, c in zip(self.gains, self.coms, strict=True)
+            tuple(map(float, (*g, *w))) for g, w in zip(self.gains, self.feedforwards, strict=True)
         ]
 
-    def at(self, leg_length: float) -> tuple[tuple[float, ...], float, float]:
-        """(K, com_x, com_z) interpolated at ``leg_length`` [m], clamped to the grid."""
+    def at(self, leg_length: float) -> tuple[tuple[float, ...], tuple[float, float]]:
+        """(K, (theta_ref [rad], tau_ref [N m]) per m/s^2) interpolated at ``leg_length``
+        [m], clamped to the grid."""
         u = (leg_length - self._first) / self._step
         index = min(max(int(u), 0), self._last_index)
         f = min(max(u - index, 0.0), 1.0)
-        a0, a1, a2, a3, ax, az = self._rows[index]
-        b0, b1, b2, b3, bx, bz = self._rows[index + 1]
+        a0, a1, a2, a3, al, at = self._rows[index]
+        b0, b1, b2, b3, bl, bt = self._rows[index + 1]
         return (
             (a0 + f * (b0 - a0), a1 + f * (b1 - a1), a2 + f * (b2 - a2), a3 + f * (b3 - a3)),
-            ax + f * (bx - ax),
-            az + f * (bz - az),
+            (al + f * (bl - al), at + f * (bt - at)),
         )
 
 
@@ -164,16 +173,18 @@ class BalanceController:
         self.parameters = params = params or BalanceParameters()
         self.leg: PlanarLeg = robot.planar_leg
         self.schedule = GainSchedule(robot, params)
+        self.carried_com = CarriedCom(robot)
         model = robot.model
         body = model.inertias[1]
+        hips = _hips_in_body(robot)
         self._body_mass = float(body.mass)
-        self._body_com = (float(body.lever[0]), float(body.lever[2]))
+        # The body's CoM from the hips' axis, about which the hips hold it.
+        self._body_com = (float(body.lever[0] - hips[0]), float(body.lever[2] - hips[2]))
         self._gravity = robot.parameters.gravity
         self._wheel_radius = robot.parameters.wheel_radius
         self._half_track = robot.parameters.half_track
-        pitch_inertia = float(
-            body.inertia[1, 1] + body.mass * (body.lever[0] ** 2 + body.lever[2] ** 2)
-        )
+        c_x, c_z = self._body_com
+        pitch_inertia = float(body.inertia[1, 1] + body.mass * (c_x * c_x + c_z * c_z))
         w, zeta = params.pitch_bandwidth, params.pitch_damping_ratio
         self.pitch_gains = (0.5 * pitch_inertia * w * w, pitch_inertia * zeta * w)  # per leg
         middle = 0.5 * (self.schedule.lengths[0] + self.schedule.lengths[-1])  # [m]
@@ -194,6 +205,7 @@ class BalanceController:
         self._x_origin: float | None = None
         self.position_reference = 0.0  # [m]
         self.heading_reference: float | None = None  # [rad]
+        self._speed_command: float | None = None  # [m/s] the last period's
 
     def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
         """One control period of ``dt`` [s]."""
@@ -246,10 +258,15 @@ class BalanceController:
             left_spin + right_spin + 2.0 * pitch_rate - left_dq1 - left_dq2 - right_dq1 - right_dq2
         )
         leg_length = math.hypot(axle_x, axle_z)
-        gains, com_x, com_z = self.schedule.at(leg_length)
+        gains, (lean_per_acceleration, torque_per_acceleration) = self.schedule.at(leg_length)
+        com_x, com_z, com_vx, com_vz = self.carried_com.at(
+            (left_q1, left_q2, right_q1, right_q2), (left_dq1, left_dq2, right_dq1, right_dq2)
+        )
         d_x, d_z = com_x - axle_x, com_z - axle_z
         lean = pitch + math.atan2(d_x, d_z)
-        lean_rate = pitch_rate + (-axle_vx * d_z + d_x * axle_vz) / (d_x * d_x + d_z * d_z)
+        lean_rate = pitch_rate + ((com_vx - axle_vx) * d_z - d_x * (com_vz - axle_vz)) / (
+            d_x * d_x + d_z * d_z
+        )
         params = self.parameters
         position = self._wheel_radius * wheel_angle
         speed = self._wheel_radius * wheel_rate
@@ -261,10 +278,18 @@ class BalanceController:
         limit = params.position_error_limit
         error = min(max(error, -limit), limit)
         self.position_reference = position - self._x_origin - error
+        previous = self._speed_command
+        acceleration = 0.0 if previous is None else (sensed.speed_command - previous) / dt
+        self._speed_command = sensed.speed_command
+        lean_reference = lean_per_acceleration * acceleration
+        max_lean = params.max_lean
+        if abs(lean_reference) > max_lean:
+            acceleration *= max_lean / abs(lean_reference)
+            lean_reference = math.copysign(max_lean, lean_reference)
         k_x, k_lean, k_speed, k_rate = gains
-        total = -(
+        total = torque_per_acceleration * acceleration - (
             k_x * error
-            + k_lean * lean
+            + k_lean * (lean - lean_reference)
             + k_speed * (speed - sensed.speed_command)
             + k_rate * lean_rate
         )
@@ -293,6 +318,17 @@ class BalanceController:
             speed=speed,
         )
         return self.last_output
+
+
+def _hips_in_body(robot: RobotModel) -> np.ndarray:
+    """The midpoint [m] of the two hips' axes in the body frame (any configuration)."""
+    model, data = robot.model, robot.model.createData()
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    body = data.oMf[robot.body_frame_id]
+    return np.mean(
+        [body.actInv(data.oMf[leg.hip_frame_id].translation) for leg in robot.legs.values()],
+        axis=0,
+    )
 
 
 def _yaw_inertia(robot: RobotModel, leg_length: float) -> float:

@@ -176,18 +176,32 @@ class StaticForceComparison:
         return abs(self.error) <= self.tolerance
 
 
+# The stances compared by default: leg lengths across the knees' working range,
+# and a push of this share of the robot's weight (30 N for DIABLO).
+STANCE_COUNT = 5
+PUSH_SHARE = 0.144
+
+
 def compare_static_estimates(
     robot: RobotModel,
-    leg_lengths: tuple[float, ...] = (0.10, 0.14, 0.18, 0.22, 0.26),
-    pushes: tuple[float, ...] = (0.0, 30.0),
+    leg_lengths: tuple[float, ...] | None = None,
+    pushes: tuple[float, ...] | None = None,
 ) -> list[StaticForceComparison]:
     """Estimate vs full-model contact force on flat ground, per stance.
 
     The planar, massless leg sees the contact force minus the wheel's weight;
     what it misses beyond that is the leg links' own weight, which is the
-    tolerance.
+    tolerance. Defaults: ``STANCE_COUNT`` leg lengths evenly inside the knees'
+    working range (its ends left out), no push and a push of ``PUSH_SHARE``
+    of the weight.
     """
     params = robot.parameters
+    if leg_lengths is None:
+        shortest, longest = robot.leg_length_range()
+        inside = np.linspace(shortest, longest, STANCE_COUNT + 2)[1:-1]
+        leg_lengths = tuple(round(float(length), 3) for length in inside)
+    if pushes is None:
+        pushes = (0.0, round(PUSH_SHARE * params.weight, 1))
     k_analytic = analytic_wheel_coupling(robot)
     rows = []
     for leg_length in leg_lengths:

@@ -43,7 +43,6 @@ class PendulumParameters:
     wheel_inertia: float  # I_w [kg m^2] both wheels, axial
     wheel_radius: float  # r [m]
     gravity: float  # [m/s^2]
-    com_in_body: tuple[float, float]  # (x, z) [m] of the pendulum's CoM in the body frame
 
     def __post_init__(self) -> None:
         for name in (
@@ -92,8 +91,6 @@ def pendulum_parameters(robot: RobotModel, leg_length: float) -> PendulumParamet
     com = carried.lever
     body_rotation = data.oMi[1].rotation @ model.inertias[1].inertia @ data.oMi[1].rotation.T
     inertia_about_com = carried.inertia[1, 1] - body_rotation[1, 1]
-    body = data.oMf[robot.body_frame_id]
-    com_in_body = body.actInv(com)
     params = robot.parameters
     return PendulumParameters(
         leg_length=leg_length,
@@ -104,5 +101,4 @@ def pendulum_parameters(robot: RobotModel, leg_length: float) -> PendulumParamet
         wheel_inertia=2.0 * params.wheel_axial_inertia,
         wheel_radius=params.wheel_radius,
         gravity=params.gravity,
-        com_in_body=(float(com_in_body[0]), float(com_in_body[2])),
     )
