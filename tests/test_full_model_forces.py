@@ -34,7 +34,7 @@ def test_static_stance_forces_are_recovered(any_robot, share):
         hip, knee, wheel = stance.joint_torques[side]
         torques[leg.hip_v_index - 6] = leg.hip_sign * hip
         torques[leg.knee_v_index - 6] = leg.knee_sign * knee
-        torques[leg.wheel_v_index - 6] = wheel
+        torques[leg.wheel_v_index - 6] = leg.wheel_sign * wheel
     solution = ContactForceSolver(robot).solve(
         stance.q,
         np.zeros(robot.model.nv),
