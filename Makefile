@@ -7,6 +7,8 @@ STAMP := $(VENV)/.installed-stamp
 # are copied into docs/results/).
 RESULTS := results/docs
 SHIPPED := baseline admittance skyhook lqr-suspension hybrid-suspension
+# Upkie's published model (the upkie_description test dependency), beside DIABLO.
+UPKIE = "$$($(BIN)/python -c 'import upkie_description; print(upkie_description.URDF_PATH)')"
 
 .PHONY: install install-browser test test-slow reproduce results docs docs-check bench lint format clean
 
@@ -40,6 +42,11 @@ results: $(STAMP)
 		$(BIN)/wbr faults --controller $$controller --out $(RESULTS)/faults/$$controller || exit 1; \
 	done
 	$(BIN)/wbr tune-k --out $(RESULTS)/k_gains.toml --report $(RESULTS)/k_tuning
+	$(BIN)/wbr tune-k --leg-weight --out $(RESULTS)/k_gains_leg_weight.toml --report $(RESULTS)/k_tuning_leg_weight
+	$(BIN)/wbr validate --urdf $(UPKIE) --out $(RESULTS)/upkie/validation.json
+	$(BIN)/wbr reproduce --urdf $(UPKIE) --out $(RESULTS)/upkie/reproduce
+	$(BIN)/wbr tune-k --urdf $(UPKIE) --out $(RESULTS)/upkie/k_gains.toml --report $(RESULTS)/upkie/k_tuning
+	$(BIN)/wbr tune-k --urdf $(UPKIE) --leg-weight --out $(RESULTS)/upkie/k_gains_leg_weight.toml --report $(RESULTS)/upkie/k_tuning_leg_weight
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 
 # The generated tables of README.md and docs/ from docs/results/ and benchmarks/results.json.

@@ -126,7 +126,9 @@ def validate(robot: RobotSource, samples: int, seed: int, out: Path | None) -> N
     click.echo(
         "Contact force, left wheel, robot balanced on flat ground (full model: Pinocchio).\n"
         "The planar leg sees the contact force minus the wheel's weight ('through leg');\n"
-        "k1 = k2 take the analytic wheel coupling, 'k=0' leaves it out."
+        "k1 = k2 take the analytic wheel coupling, 'k=0' leaves it out. The paper's legs\n"
+        "are massless: the estimate misses their links' weight (the tolerance); with that\n"
+        "weight subtracted (the estimator's leg_weight) it is the statics exactly."
     )
     click.echo(table(static_rows(document), STATIC_HEADERS, "simple"))
     if out is not None:

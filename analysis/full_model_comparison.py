@@ -25,6 +25,7 @@ from scipy import signal
 from scipy.spatial.transform import Rotation
 
 from wbr_dyn.model.full_model_forces import ContactForceSolver
+from wbr_dyn.model.leg_weight import LegWeight
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.model.urdf_structure import LEG_SIDES
 from wbr_dyn.run_log import RunLog
@@ -51,10 +52,12 @@ def _rotations(log: RunLog) -> np.ndarray:
     return Rotation.from_quat(log["head_orientation"]).as_matrix()
 
 
-def estimate_terms(log: RunLog, robot: RobotModel) -> np.ndarray:
+def estimate_terms(log: RunLog, robot: RobotModel, leg_weight: bool = False) -> np.ndarray:
     """(n, 2, 3): per leg, the estimate's parts e0, e1, e2 with estimate = e0 + k1 e1 + k2 e2.
 
-    Vertical support through the leg: -(R_zx f_x + R_zz f_z), f = (J^T)^-1 tau.
+    Vertical support through the leg: -(R_zx f_x + R_zz f_z), f = (J^T)^-1 tau;
+    with ``leg_weight`` the torques that hold the leg's links are subtracted
+    first (``wbr_dyn.model.leg_weight``), as the estimator does when asked.
     """
     positions, torques = log["joint_positions"], log["joint_torques"]
     rotations = _rotations(log)
@@ -70,6 +73,9 @@ def estimate_terms(log: RunLog, robot: RobotModel) -> np.ndarray:
         j12, j22 = shank * c12, shank * s12
         jacobian = (thigh * c1 + j12, j12, thigh * s1 + j22, j22)
         tau_hip, tau_knee = leg.hip_sign * torques[:, hip], leg.knee_sign * torques[:, knee]
+        if leg_weight:
+            hold_hip, hold_knee = LegWeight(robot, side).torque_arrays(q1, q2, r_zx, r_zz)
+            tau_hip, tau_knee = tau_hip - hold_hip, tau_knee - hold_knee
         tau_wheel = leg.wheel_sign * torques[:, wheel]  # positive forward
         zero = np.zeros(len(log))
         terms[:, i, 0] = _support(jacobian, r_zx, r_zz, tau_hip, tau_knee)
@@ -137,9 +143,10 @@ class ForceSignals:
 
 
 def force_signals(
-    log: RunLog, robot: RobotModel, terrain: Terrain, stride: int = 1
+    log: RunLog, robot: RobotModel, terrain: Terrain, stride: int = 1, leg_weight: bool = False
 ) -> ForceSignals:
-    """All signals of the module doc; the full-model solve on every ``stride``-th sample."""
+    """All signals of the module doc; the full-model solve on every ``stride``-th sample;
+    ``leg_weight``: the estimate's terms with the leg links' weight subtracted."""
     rate = _rate(log)
     params = robot.parameters
     q, v = configurations(log, robot)
@@ -175,7 +182,7 @@ def force_signals(
         pybullet=vector,
         pybullet_filtered=filtered,
         pybullet_through_leg=filtered - inertial,
-        terms=estimate_terms(log, robot)[samples],
+        terms=estimate_terms(log, robot, leg_weight)[samples],
         residual=residual,
         wheel_weight=params.wheel_mass * params.gravity,
     )

@@ -69,6 +69,7 @@ def k_document(
     return {
         "truth": fit.truth,
         "ridge": fit.ridge,
+        "leg_weight": fit.leg_weight,
         "k": list(fit.k),
         "standard_error": list(fit.standard_error),
         "jackknife_error": list(fit.jackknife_error),
@@ -94,6 +95,7 @@ def k_sentence(document: dict) -> str:
         f"k1 = {k1:.3f} +/- {e1:.3f}, k2 = {k2:.3f} +/- {e2:.3f} (jackknife over runs; "
         f"OLS +/- {s1:.4f}, {s2:.4f}); analytic projection ({a1:g}, {a2:g}); "
         f"truth: {document['truth']}, ridge {document['ridge']:g}"
+        + ("; the legs' weight subtracted" if document.get("leg_weight") else "")
     )
 
 

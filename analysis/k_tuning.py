@@ -72,6 +72,7 @@ class KFit:
     jackknife_error: tuple[float, float]  # leave one run out
     cross_validated: dict[str, tuple[float, float, float]]  # run -> (k1, k2, held-out RMSE [N])
     ridge: float
+    leg_weight: bool = False  # fitted for the estimator that subtracts the legs' weight
 
 
 def fit_k(
@@ -79,8 +80,10 @@ def fit_k(
     truth: str = "pinocchio",
     ridge: float = 0.0,
     prior: tuple[float, float] = (1.0, 1.0),
+    leg_weight: bool = False,
 ) -> KFit:
-    """Least-squares k1, k2 over all ``runs`` (module doc)."""
+    """Least-squares k1, k2 over all ``runs`` (module doc); ``leg_weight`` says which
+    estimator the runs' terms are of (recorded in the fit and its gains file)."""
     if not runs:
         raise ParameterError("fitting k1, k2 needs at least one run")
     if ridge < 0.0:
@@ -111,6 +114,7 @@ def fit_k(
         jackknife_error=(float(spread[0]), float(spread[1])),
         cross_validated=folds,
         ridge=ridge,
+        leg_weight=leg_weight,
     )
 
 
@@ -123,7 +127,8 @@ def write_gains(fit: KFit, path: Path) -> Path:
         f"(jackknife +/- {fit.jackknife_error[0]:.3f}, {fit.jackknife_error[1]:.3f})\n"
         "[controller.stabilizer.estimator]\n"
         f"k1 = {fit.k[0]:.6f}\n"
-        f"k2 = {fit.k[1]:.6f}\n",
+        f"k2 = {fit.k[1]:.6f}\n"
+        f"leg_weight = {'true' if fit.leg_weight else 'false'}\n",
         encoding="utf-8",
     )
     return path

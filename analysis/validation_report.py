@@ -52,6 +52,7 @@ def validation_document(
     """Everything ``wbr validate`` checked, as plain data (its ``--out`` JSON file)."""
     params = robot.parameters
     return {
+        "robot": robot.name,
         "urdf": robot.urdf_path.name,
         "nq": robot.model.nq,
         "nv": robot.model.nv,
@@ -69,6 +70,8 @@ def validation_document(
                 **{item.name: getattr(row, item.name) for item in fields(row)},
                 "error": row.error,
                 "uncoupled_error": row.uncoupled_error,
+                "leg_weight_error": row.leg_weight_error,
+                "passed": bool(row.passed),
             }
             for row in stances
         ],
@@ -78,7 +81,7 @@ def validation_document(
 def passed(document: dict) -> bool:
     """Every kinematic error and every static estimate within its tolerance (NaN fails)."""
     kinematics = all(row["error"] <= row["tolerance"] for row in document["kinematics"])
-    return kinematics and all(abs(row["error"]) <= row["tolerance"] for row in document["static"])
+    return kinematics and all(row["passed"] for row in document["static"])
 
 
 KINEMATICS_HEADERS = (
@@ -116,6 +119,7 @@ STATIC_HEADERS = (
     "error [N]",
     "error k=0 [N]",
     "tolerance [N]",
+    "error, leg weight [N]",
     "result",
 )
 
@@ -133,7 +137,8 @@ def static_rows(document: dict) -> list[tuple[str, ...]]:
             f"{row['error']:+.3f}",
             f"{row['uncoupled_error']:+.3f}",
             f"{row['tolerance']:.1f}",
-            "pass" if abs(row["error"]) <= row["tolerance"] else "FAIL",
+            f"{row['leg_weight_error']:+.1e}",
+            "pass" if row["passed"] else "FAIL",
         )
         for row in document["static"]
     ]

@@ -280,6 +280,12 @@ def compare_command(
     show_default=True,
     help="Pull toward (1, 1).",
 )
+@click.option(
+    "--leg-weight/--massless-legs",
+    default=False,
+    show_default=True,
+    help="Fit the estimator that subtracts the leg links' weight, or the paper's.",
+)
 @out_option(Path("k_gains.toml"), "Where to write the fitted gains (a --config file).")
 @click.option(
     "--report",
@@ -295,6 +301,7 @@ def tune_k_command(
     logs: tuple[Path, ...],
     truth: str,
     ridge: float,
+    leg_weight: bool,
     out: Path,
     report: Path,
     workers: int | None,
@@ -311,7 +318,7 @@ def tune_k_command(
         runs = {str(path): RunLog.load(path) for path in logs}
     else:
         runs = record_runs(workers, robot=robot)
-    _, text = tune_k(runs, truth, out, report, ridge)
+    _, text = tune_k(runs, truth, out, report, ridge, leg_weight=leg_weight)
     click.echo(text)
 
 

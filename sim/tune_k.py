@@ -53,20 +53,24 @@ def tune_k(
     report: Path,
     ridge: float = 0.0,
     stride: int = 2,
+    leg_weight: bool = False,
 ) -> tuple[KFit, str]:
     """Fit, write the gains file and the figures; returns the fit and the console text.
 
-    The robot is the one the logs were run with (they must agree).
+    The robot is the one the logs were run with (they must agree); ``leg_weight``:
+    fit the estimator that subtracts the leg links' weight.
     """
     robots = {RobotSource.of_log(log.metadata) for log in logs.values()}
     if len(robots) != 1:
         raise RunLogError(f"the logs come from different robots: {sorted(map(str, robots))}")
     robot = robots.pop().load()
     signals = {
-        name: force_signals(log, robot, terrain_from_record(log.metadata["terrain"]), stride)
+        name: force_signals(
+            log, robot, terrain_from_record(log.metadata["terrain"]), stride, leg_weight
+        )
         for name, log in logs.items()
     }
-    fit = fit_k(signals, truth, ridge)
+    fit = fit_k(signals, truth, ridge, leg_weight=leg_weight)
     document = k_document(fit, signals, analytic_wheel_coupling(robot), robot.parameters.weight)
     report.mkdir(parents=True, exist_ok=True)
     write_document(document, report / "k_fit.json")

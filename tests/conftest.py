@@ -16,6 +16,7 @@ def robot() -> RobotModel:
     return load_robot_model()
 
 
+@pytest.fixture(scope="session")
 def upkie_urdf() -> Path:
     """Upkie's URDF from the ``upkie_description`` package (a test dependency)."""
     import upkie_description
@@ -24,9 +25,9 @@ def upkie_urdf() -> Path:
 
 
 @pytest.fixture(scope="session")
-def upkie() -> RobotModel:
+def upkie(upkie_urdf: Path) -> RobotModel:
     """Upkie's published model, its roles found from its kinematic tree."""
-    return load_robot_model(upkie_urdf())
+    return load_robot_model(upkie_urdf)
 
 
 @pytest.fixture(scope="session", params=["diablo", "upkie"])

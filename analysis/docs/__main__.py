@@ -19,13 +19,20 @@ from .pages import build_pages, page_paths
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# What `make results` writes (relative to its folder) -> where the docs read it.
-COLLECTED = {
+# What `make results` writes for a robot (relative to its folder) -> where the docs read it.
+ROBOT_FILES = {
     **{f"reproduce/{name}": f"reproduction/{name}" for name in FILES},
-    "transmissibility/transmissibility.csv": "transmissibility.csv",
     "validation.json": "validation.json",
     "k_tuning/k_fit.json": "k_fit.json",
+    "k_tuning_leg_weight/k_fit.json": "k_fit_leg_weight.json",
 }
+# What it writes for the shipped robot alone.
+COLLECTED = {
+    **ROBOT_FILES,
+    "transmissibility/transmissibility.csv": "transmissibility.csv",
+}
+# Other robots, each in a folder of its name beside the shipped robot's files.
+OTHER_ROBOTS = ("upkie",)
 
 
 def collect(folder: Path, root: Path = ROOT) -> list[Path]:
@@ -35,6 +42,8 @@ def collect(folder: Path, root: Path = ROOT) -> list[Path]:
     pairs = dict(COLLECTED)
     for faults in sorted((folder / "faults").glob("*/faults.csv")):
         pairs[str(faults.relative_to(folder))] = f"faults/{faults.parent.name}.csv"
+    for robot in OTHER_ROBOTS:
+        pairs.update({f"{robot}/{a}": f"{robot}/{b}" for a, b in ROBOT_FILES.items()})
     for source, destination in pairs.items():
         path = folder / source
         if not path.is_file():

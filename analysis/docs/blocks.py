@@ -63,10 +63,19 @@ REPRODUCTION = "`wbr reproduce` (`make results`)"
 
 
 class Sources:
-    """The result files under a checkout's root, each read once."""
+    """The result files under a checkout's root, each read once: the shipped robot's in
+    ``docs/results/``, another robot's in ``docs/results/<name>/`` (:meth:`robot`)."""
 
-    def __init__(self, root: Path) -> None:
+    def __init__(self, root: Path, results: Path = RESULTS) -> None:
         self.root = Path(root)
+        self.results = Path(results)
+        self._robots: dict[str, Sources] = {}
+
+    def robot(self, name: str) -> "Sources":
+        """The result files of robot ``name`` (``make results`` writes them)."""
+        if name not in self._robots:
+            self._robots[name] = Sources(self.root, RESULTS / name)
+        return self._robots[name]
 
     def path(self, relative: Path | str) -> Path:
         path = self.root / relative
@@ -78,26 +87,33 @@ class Sources:
 
     @cached_property
     def reproduction(self) -> Reproduction:
-        return Reproduction.load(self.path(RESULTS / "reproduction"))
+        return Reproduction.load(self.path(self.results / "reproduction"))
 
     @cached_property
     def transmissibility(self) -> list[TransmissibilityRecord]:
-        return read_transmissibility(self.path(RESULTS / "transmissibility.csv"))
+        return read_transmissibility(self.path(self.results / "transmissibility.csv"))
 
     @cached_property
     def faults(self) -> list[FaultRecord]:
         records = []
-        for path in sorted(self.path(RESULTS / "faults").glob("*.csv")):
+        for path in sorted(self.path(self.results / "faults").glob("*.csv")):
             records += read_fault_records(path)
         return records
 
     @cached_property
     def validation(self) -> dict:
-        return json.loads(self.path(RESULTS / "validation.json").read_text(encoding="utf-8"))
+        return self._json("validation.json")
 
     @cached_property
     def k_fit(self) -> dict:
-        return json.loads(self.path(RESULTS / "k_fit.json").read_text(encoding="utf-8"))
+        return self._json("k_fit.json")
+
+    @cached_property
+    def k_fit_leg_weight(self) -> dict:
+        return self._json("k_fit_leg_weight.json")
+
+    def _json(self, name: str) -> dict:
+        return json.loads(self.path(self.results / name).read_text(encoding="utf-8"))
 
     @cached_property
     def benchmarks(self) -> dict:

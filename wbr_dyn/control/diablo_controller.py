@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from ..estimation.readings import ImuReading, LegSensors
 from ..exceptions import ParameterError
+from ..model.leg_weight import LegWeight
 from ..model.orientation import rotation_from_quaternion
 from ..model.robot_model import RobotModel
 from ..model.urdf_structure import LEG_SIDES
@@ -107,11 +108,15 @@ class DiabloController:
         self.balance = BalanceController(robot, parameters.balance)
         channel = parameters.height_channel
         self.stabilizer: HeadStabilizer | SuspensionStabilizer
+        carried = self.balance.carried_com
+        weights = (LegWeight(robot, "left", carried), LegWeight(robot, "right", carried))
         if channel == "paper":
-            self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer)
+            self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer, weights)
         else:
             law = parameters.suspension_law(robot)
-            self.stabilizer = SuspensionStabilizer(robot.planar_leg, law, parameters.stabilizer)
+            self.stabilizer = SuspensionStabilizer(
+                robot.planar_leg, law, parameters.stabilizer, weights
+            )
         offset = 6  # joint torques and sensors skip the free flyer's velocity block
         self._slots = []
         for side in LEG_SIDES:

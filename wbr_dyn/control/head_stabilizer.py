@@ -41,6 +41,7 @@ from ..estimation.force_contact_detection import ForceContactParameters
 from ..estimation.leg_sensing import LegSensing
 from ..estimation.readings import ImuReading, LegSensors
 from ..exceptions import ParameterError
+from ..model.leg_weight import LegWeight
 from ..model.planar_leg import PlanarLeg
 from ..model.robot_model import RobotModel
 from ..validation import require_nonnegative
@@ -174,24 +175,33 @@ class HeadStabilizerParameters:
         defaults.update(overrides)
         return cls(**defaults)  # type: ignore[arg-type]
 
-    def leg_sensing(self, leg: PlanarLeg) -> LegSensing:
-        """One leg's detectors and estimator with these parameters."""
+    def leg_sensing(self, leg: PlanarLeg, leg_weight: LegWeight | None = None) -> LegSensing:
+        """One leg's detectors and estimator with these parameters (``leg_weight``:
+        the leg's links, used when ``estimator.leg_weight``)."""
         return LegSensing(
             leg,
             self.estimator,
             self.contact,
             self.force_contact,
             use_force_detector=self.contact_method == "force",
+            leg_weight=leg_weight,
         )
 
 
 class HeadStabilizer:
     """Contact detection -> estimator -> admittance -> height controller."""
 
-    def __init__(self, leg: PlanarLeg, parameters: HeadStabilizerParameters) -> None:
+    def __init__(
+        self,
+        leg: PlanarLeg,
+        parameters: HeadStabilizerParameters,
+        leg_weights: tuple[LegWeight, LegWeight] | None = None,
+    ) -> None:
+        """``leg_weights``: (left, right) links, for an estimator that subtracts them."""
         self.leg = leg
         self.parameters = parameters
-        self._sensing = (parameters.leg_sensing(leg), parameters.leg_sensing(leg))
+        left, right = leg_weights or (None, None)
+        self._sensing = (parameters.leg_sensing(leg, left), parameters.leg_sensing(leg, right))
         self._heights = (
             HeightController(leg, parameters.height),
             HeightController(leg, parameters.height),

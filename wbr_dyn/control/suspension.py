@@ -46,6 +46,7 @@ from scipy import signal
 
 from ..estimation.contact_force_estimator import wheel_reaction_along_leg
 from ..estimation.head_velocity_filter import HeadVelocityFilter
+from ..model.leg_weight import LegWeight
 from ..model.planar_leg import PlanarLeg
 from ..model.robot_model import RobotModel
 from ..validation import require_nonnegative, require_positive
@@ -152,9 +153,16 @@ def suspension_response(
 class SuspensionStabilizer:
     """reset() and step(observation, dt) -> HeadStabilizerCommand, like HeadStabilizer."""
 
-    def __init__(self, leg: PlanarLeg, law: SuspensionLaw, paper: HeadStabilizerParameters) -> None:
+    def __init__(
+        self,
+        leg: PlanarLeg,
+        law: SuspensionLaw,
+        paper: HeadStabilizerParameters,
+        leg_weights: tuple[LegWeight, LegWeight] | None = None,
+    ) -> None:
         """``paper``: the paper's stabilizer parameters, for the height gains, mass,
-        limits, sensing, and the start delay (its ``start_delay``)."""
+        limits, sensing, and the start delay (its ``start_delay``); ``leg_weights``:
+        (left, right) links, for an estimator that subtracts them."""
         height = paper.height
         self.law = law
         self.start_delay = paper.start_delay  # [s] stiff (DIABLO's) legs until then
@@ -172,7 +180,7 @@ class SuspensionStabilizer:
         self._stiffness_difference = height.stiffness - spring  # [N/m] per leg
         self._damping_difference = height.damping - damping  # [N s/m] per leg
         self._legs = [HeightController(leg, suspension) for _ in range(2)]
-        self._sensing = [paper.leg_sensing(leg) for _ in range(2)]
+        self._sensing = [paper.leg_sensing(leg, weight) for weight in leg_weights or (None, None)]
         self._velocity = HeadVelocityFilter(
             leg, law.settings.velocity_time_constant, height.gravity
         )

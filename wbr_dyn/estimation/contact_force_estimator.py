@@ -3,6 +3,9 @@
 Per leg and step:
 
 1. tau = [tau_hip + k1 tau_wheel, tau_knee + k2 tau_wheel]          (eq. 6)
+   (minus tau_g, the torques holding the leg's own links, with
+   ``leg_weight``: beyond the paper, whose legs are massless; see
+   ``model.leg_weight``)
 2. f = (J(q)^T)^-1 tau, in the leg's base frame {O}                 (eq. 8)
 3. F_z = f_z + m_leg s_z                                            (eq. 9)
 
@@ -43,7 +46,8 @@ held (zero before the first). F_z and the support force are clipped to
 import math
 from dataclasses import dataclass
 
-from ..exceptions import SingularLegError
+from ..exceptions import ParameterError, SingularLegError
+from ..model.leg_weight import LegWeight
 from ..model.planar_leg import DEFAULT_MIN_SINGULARITY_MEASURE, PlanarLeg
 from ..model.robot_model import RobotModel
 from ..validation import require_finite, require_positive
@@ -58,6 +62,9 @@ class ForceEstimatorParameters:
     k2: float = 1.0  # [-] wheel torque onto the knee, eq. (6)
     min_singularity_measure: float = DEFAULT_MIN_SINGULARITY_MEASURE  # [-] |sin q2|
     max_force: float = 2000.0  # [N] bound on |F_z| and the support force
+    # Subtract the torques that hold the thigh's and shank's own weight (the
+    # paper's legs are massless: False).
+    leg_weight: bool = False
 
     def __post_init__(self) -> None:
         require_positive("mass", self.mass)
@@ -111,6 +118,7 @@ class LegForceEstimator:
         "_k1",
         "_k2",
         "_leg",
+        "_leg_weight",
         "_max_force",
         "_min_measure",
         "axle_force_x",
@@ -120,8 +128,19 @@ class LegForceEstimator:
         "valid",
     )
 
-    def __init__(self, leg: PlanarLeg, parameters: ForceEstimatorParameters) -> None:
+    def __init__(
+        self,
+        leg: PlanarLeg,
+        parameters: ForceEstimatorParameters,
+        leg_weight: LegWeight | None = None,
+    ) -> None:
+        """``leg_weight``: this leg's links, needed when ``parameters.leg_weight``."""
+        if parameters.leg_weight and leg_weight is None:
+            raise ParameterError(
+                "the estimator's leg_weight is on but no LegWeight of the leg was given"
+            )
         self._leg = leg
+        self._leg_weight = leg_weight if parameters.leg_weight else None
         self._half_mass = 0.5 * parameters.mass
         self._k1 = parameters.k1
         self._k2 = parameters.k2
@@ -156,6 +175,10 @@ class LegForceEstimator:
         if not math.isfinite(total):
             self.valid = False
             return self.contact_force_z
+        if self._leg_weight is not None:
+            hold_hip, hold_knee = self._leg_weight.torques(q1, q2, body_x_axis_z, body_z_axis_z)
+            tau1 -= hold_hip
+            tau2 -= hold_knee
         try:
             f_x, f_z = self._leg.solve_jacobian_transpose(q1, q2, tau1, tau2, self._min_measure)
         except SingularLegError:  # straight or folded leg: hold the last estimate

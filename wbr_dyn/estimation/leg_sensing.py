@@ -21,6 +21,7 @@ the controller uses it to tell when the robot is airborne.
 
 import math
 
+from ..model.leg_weight import LegWeight
 from ..model.planar_leg import PlanarLeg
 from .contact_detection import ContactDetectionParameters, ContactDetector
 from .contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
@@ -50,15 +51,17 @@ class LegSensing:
         contact: ContactDetectionParameters,
         force_contact: ForceContactParameters,
         use_force_detector: bool = False,
+        leg_weight: LegWeight | None = None,
     ) -> None:
         """``use_force_detector``: the force detector's verdict gates the admittance
-        instead of Table I's."""
+        instead of Table I's; ``leg_weight``: this leg's links, for an estimator
+        that subtracts their weight."""
         self._leg = leg
         self.detector = ContactDetector(contact)
         self.force_detector = ForceContactDetector(force_contact)
         self._use_force = use_force_detector
         self._wheel_mass = force_contact.wheel_mass
-        self.estimator = LegForceEstimator(leg, estimator)
+        self.estimator = LegForceEstimator(leg, estimator, leg_weight)
         self.reset()
 
     def reset(self) -> None:

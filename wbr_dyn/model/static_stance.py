@@ -27,6 +27,7 @@ from ..estimation.contact_force_estimator import (
 )
 from ..exceptions import ParameterError
 from ..validation import require_finite
+from .leg_weight import LegWeight
 from .robot_model import RobotModel
 from .urdf_structure import LEG_SIDES
 
@@ -159,6 +160,7 @@ class StaticForceComparison:
     through_leg_force_z: float  # [N] contact force minus the wheel's weight
     estimate_z: float  # [N] support through the leg, k1 = k2 analytic
     estimate_uncoupled_z: float  # [N] the same with k1 = k2 = 0
+    estimate_leg_weight_z: float  # [N] k analytic, the leg links' weight subtracted
     tolerance: float  # [N] the leg links' weight
 
     @property
@@ -172,10 +174,19 @@ class StaticForceComparison:
         return self.estimate_uncoupled_z - self.through_leg_force_z
 
     @property
+    def leg_weight_error(self) -> float:
+        """The same with the leg links' weight subtracted [N]: the statics exactly."""
+        return self.estimate_leg_weight_z - self.through_leg_force_z
+
+    @property
     def passed(self) -> bool:
-        return abs(self.error) <= self.tolerance
+        """The massless-leg estimate within the links' weight, and the one that
+        subtracts it exact to ``EXACT_TOLERANCE``."""
+        return abs(self.error) <= self.tolerance and abs(self.leg_weight_error) <= EXACT_TOLERANCE
 
 
+# [N] the estimate with the legs' weight subtracted is the statics, to rounding.
+EXACT_TOLERANCE = 1e-6
 # The stances compared by default: leg lengths across the knees' working range,
 # and a push of this share of the robot's weight (30 N for DIABLO).
 STANCE_COUNT = 5
@@ -191,7 +202,8 @@ def compare_static_estimates(
 
     The planar, massless leg sees the contact force minus the wheel's weight;
     what it misses beyond that is the leg links' own weight, which is the
-    tolerance. Defaults: ``STANCE_COUNT`` leg lengths evenly inside the knees'
+    tolerance; with that weight subtracted (``leg_weight``) it is exact.
+    Defaults: ``STANCE_COUNT`` leg lengths evenly inside the knees'
     working range (its ends left out), no push and a push of ``PUSH_SHARE``
     of the weight.
     """
@@ -203,6 +215,7 @@ def compare_static_estimates(
     if pushes is None:
         pushes = (0.0, round(PUSH_SHARE * params.weight, 1))
     k_analytic = analytic_wheel_coupling(robot)
+    weight = LegWeight(robot, "left")
     rows = []
     for leg_length in leg_lengths:
         for push in pushes:
@@ -211,9 +224,17 @@ def compare_static_estimates(
             q1, q2 = robot.leg_configuration(stance.q, "left")
             tau_hip, tau_knee, tau_wheel = stance.joint_torques["left"]
             estimates = []
-            for k1, k2 in (k_analytic, (0.0, 0.0)):
+            for (k1, k2), leg_weight in (
+                (k_analytic, False),
+                ((0.0, 0.0), False),
+                (k_analytic, True),
+            ):
                 estimator = LegForceEstimator(
-                    robot.planar_leg, ForceEstimatorParameters(mass=params.head_mass, k1=k1, k2=k2)
+                    robot.planar_leg,
+                    ForceEstimatorParameters(
+                        mass=params.head_mass, k1=k1, k2=k2, leg_weight=leg_weight
+                    ),
+                    weight,
                 )
                 estimator.step(
                     q1,
@@ -236,6 +257,7 @@ def compare_static_estimates(
                     through_leg_force_z=contact - params.wheel_mass * params.gravity,
                     estimate_z=estimates[0],
                     estimate_uncoupled_z=estimates[1],
+                    estimate_leg_weight_z=estimates[2],
                     tolerance=params.leg_mass * params.gravity,
                 )
             )

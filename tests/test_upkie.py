@@ -1,0 +1,173 @@
+"""Upkie's published model (``upkie_description``) through the whole toolkit.
+
+The references: Upkie's URDF read as XML (masses, the wheel's cylinder, the
+joints' origins), Pinocchio's generalized gravity, PyBullet's ground truth.
+"""
+
+import math
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from click.testing import CliRunner
+
+from sim.cli import main
+from sim.runner import run
+from wbr_dyn.estimation.contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.leg_weight import LegWeight
+
+
+def _xml(path):
+    return ET.parse(path).getroot()
+
+
+def _axis_distance(root, first: str, second: str) -> float:
+    """[m] between the axes of two joints of one leg: the chain of joint origins from
+    the first joint's child to the second joint, across its (parallel) axis."""
+    joints = {joint.get("name"): joint for joint in root.findall("joint")}
+    by_child = {joint.find("child").get("link"): joint for joint in joints.values()}
+    start = joints[first].find("child").get("link")
+    transform = np.eye(4)
+    joint = joints[second]
+    while True:
+        origin = joint.find("origin")
+        xyz = [float(v) for v in origin.get("xyz", "0 0 0").split()]
+        rpy = [float(v) for v in origin.get("rpy", "0 0 0").split()]
+        step = np.eye(4)
+        step[:3, :3] = pin.rpy.rpyToMatrix(*rpy)
+        step[:3, 3] = xyz
+        transform = step @ transform
+        parent = joint.find("parent").get("link")
+        if parent == start:
+            break
+        joint = by_child[parent]
+    axis = np.array([float(v) for v in joints[first].find("axis").get("xyz").split()])
+    offset = transform[:3, 3]
+    return float(np.linalg.norm(offset - np.dot(offset, axis) * axis))
+
+
+def test_validate_passes_on_upkie_and_prints_its_figures_read_off_the_urdf(upkie_urdf):
+    root = _xml(upkie_urdf)
+    mass = sum(float(m.get("value")) for m in root.iter("mass"))
+    tyre = next(link for link in root.findall("link") if link.get("name") == "left_wheel_tire")
+    radius = float(tyre.find("collision/geometry/cylinder").get("radius"))
+    thigh = _axis_distance(root, "left_hip", "left_knee")
+    shank = _axis_distance(root, "left_knee", "left_wheel")
+    result = CliRunner().invoke(main, ["validate", "--urdf", str(upkie_urdf)])
+    assert result.exit_code == 0, result.output
+    assert "all checks passed" in result.output
+    assert "upkie (the kinematic tree)" in result.output
+    assert f"{thigh:.4f} / {shank:.4f}" in result.output
+    assert f"wheel radius                      {radius:.4f}" in result.output
+    assert f"total mass                        {mass:.4f}" in result.output
+    for side in ("left", "right"):
+        errors = [
+            float(line.split()[-3])
+            for line in result.output.splitlines()
+            if line.startswith(side) and ("wheel position" in line or "Jacobian" in line)
+        ]
+        assert len(errors) == 2 and max(errors) < 1e-9
+
+
+def test_leg_weight_is_pinocchios_gravity_on_the_leg_links(any_robot):
+    """tau_g against Pinocchio's generalized gravity with the wheels made massless."""
+    robot = any_robot
+    model = robot.model.copy()
+    for leg in robot.legs.values():
+        model.inertias[leg.wheel_joint_id] = pin.Inertia.Zero()
+    data = model.createData()
+    weights = {side: LegWeight(robot, side) for side in robot.legs}
+    rng = np.random.default_rng(5)
+    low, high = robot.knee_range()
+    for _ in range(10):
+        q = pin.neutral(model)
+        pitch = rng.uniform(-0.5, 0.5)
+        q[3:7] = [0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)]
+        angles = {}
+        for side in robot.legs:
+            angles[side] = (rng.uniform(-1.0, 1.0), rng.uniform(low, high))
+            robot.set_leg_configuration(q, side, *angles[side])
+        gravity = pin.computeGeneralizedGravity(model, data, q)
+        rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
+        for side, leg in robot.legs.items():
+            expected = (
+                leg.hip_sign * gravity[leg.hip_v_index],
+                leg.knee_sign * gravity[leg.knee_v_index],
+            )
+            got = weights[side].torques(*angles[side], rotation[2, 0], rotation[2, 2])
+            np.testing.assert_allclose(got, expected, atol=1e-12)
+
+
+def test_an_estimator_asked_for_the_leg_weight_needs_the_leg(upkie):
+    with pytest.raises(ParameterError, match="no LegWeight"):
+        LegForceEstimator(upkie.planar_leg, ForceEstimatorParameters(mass=1.0, leg_weight=True))
+
+
+def test_upkie_stands_ten_seconds(upkie):
+    log = run("flat", "baseline", {"scenario.speed": 0.0, "scenario.duration": 10.0}, upkie)
+    assert log.status == "completed"
+    assert log.time[-1] == pytest.approx(10.0, abs=2e-3)
+    wheels = log["wheel_position"]
+    assert np.ptp(wheels[:, 0]) < 0.02  # [m] it stays where it stood
+    assert np.max(np.abs(log["pitch"])) < 0.05
+
+
+@pytest.mark.parametrize("terrain", ["flat", "rugged"])
+@pytest.mark.parametrize("controller", ["baseline", "admittance", "hybrid-suspension"])
+def test_upkie_crosses_the_scaled_terrain(upkie, terrain, controller):
+    """The paper's terrain scaled to Upkie's wheels, at the scaled speed, to its end."""
+    log = run(terrain, controller, {}, upkie)
+    assert log.status == "completed"
+    speed = log.metadata["parameters"]["scenario"]["speed"]
+    assert speed == pytest.approx(0.5 * math.sqrt(0.05 / 0.0935))  # Froude: v ~ sqrt(r)
+
+
+def test_upkie_normal_force_estimate_with_the_leg_weight_against_pybullet(upkie):
+    """On the rugged ground: the estimator's wheel normal force against PyBullet's
+    contact force, mean over the drive, with the legs' weight subtracted and without."""
+    overrides = {"controller.stabilizer.estimator.leg_weight": True}
+    means = {}
+    for leg_weight in (False, True):
+        log = run("rugged", "admittance", overrides if leg_weight else {}, upkie)
+        drive = log.time > 2.0
+        estimate = log["normal_force_estimate"][drive].mean()
+        truth = log["contact_force_true"][drive].mean()
+        means[leg_weight] = (estimate, truth)
+    weight = upkie.parameters.weight
+    estimate, truth = means[True]
+    assert abs(estimate - truth) < 0.01 * weight
+    estimate, truth = means[False]
+    assert truth - estimate > 0.1 * weight  # the massless legs miss their weight
+
+
+def test_tune_k_on_upkie_against_full_dynamics(tmp_path, upkie, upkie_urdf):
+    """With the legs' weight subtracted the fit's RMSE through the leg is within 2%
+    of the weight on every run and its k within three jackknife errors of (1, 1)."""
+    import json
+
+    runner = CliRunner()
+    result = runner.invoke(
+        main,
+        [
+            "tune-k",
+            "--urdf",
+            str(upkie_urdf),
+            "--leg-weight",
+            "--out",
+            str(tmp_path / "k.toml"),
+            "--report",
+            str(tmp_path / "report"),
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    document = json.loads((tmp_path / "report" / "k_fit.json").read_text())
+    weight = document["weight"]
+    assert document["leg_weight"] is True
+    assert weight == pytest.approx(upkie.parameters.weight)
+    for row in document["runs"]:
+        assert row["fitted"] < 0.02 * weight
+    for k, error in zip(document["k"], document["jackknife_error"], strict=True):
+        assert abs(k - 1.0) < 3.0 * error
+    assert "leg_weight = true" in (tmp_path / "k.toml").read_text()
