@@ -1,7 +1,8 @@
 """Replaying run logs in meshcat: live on loopback, or as one offline HTML file.
 
 The scene: the robot drawn from its URDF's visual shapes (Pinocchio's
-geometry model, boxes and cylinders), the terrain as a mesh of its exact
+geometry model: boxes, cylinders, spheres and STL, DAE or OBJ meshes, package://
+paths found in the folders above the URDF), the terrain as a mesh of its exact
 height function, the head's path, and at each wheel two vertical arrows,
 the estimated (support through the leg plus the wheel's weight, blue; when
 the controller logs ``support_force_estimate``) and the simulator's contact
@@ -100,7 +101,21 @@ def _geometry(obj: pin.GeometryObject) -> tuple[mg.Geometry, np.ndarray]:
         return mg.Cylinder(2.0 * shape.halfLength, shape.radius), extra
     if kind == "Sphere":
         return mg.Sphere(shape.radius), np.eye(4)
-    raise ParameterError(f"replay draws boxes, cylinders and spheres; {obj.name} is a {kind}")
+    loader = _MESH_LOADERS.get(Path(obj.meshPath).suffix.lower())
+    if loader is not None and Path(obj.meshPath).is_file():
+        return loader(obj.meshPath), np.diag([*obj.meshScale, 1.0])
+    raise ParameterError(
+        f"replay draws boxes, cylinders, spheres and STL, DAE or OBJ meshes; {obj.name} is a "
+        f"{kind} ({obj.meshPath or 'no file'})"
+    )
+
+
+# Mesh files meshcat can show, by suffix.
+_MESH_LOADERS = {
+    ".stl": mg.StlMeshGeometry.from_file,
+    ".dae": mg.DaeMeshGeometry.from_file,
+    ".obj": mg.ObjMeshGeometry.from_file,
+}
 
 
 def _colour(rgba: np.ndarray, tint: bool) -> tuple[int, float]:
@@ -135,8 +150,10 @@ class ReplayScene:
             check_log(log, name)
         self.robot = robot
         self.logs = logs
+        # package:// paths resolved against the URDF's own folders.
+        folders = [str(folder) for folder in Path(robot.urdf_path).resolve().parents]
         self.visual = pin.buildGeomFromUrdf(
-            robot.model, str(robot.urdf_path), pin.GeometryType.VISUAL
+            robot.model, str(robot.urdf_path), pin.GeometryType.VISUAL, package_dirs=folders
         )
         self.terrain = terrain_from_record(next(iter(logs.values())).metadata["terrain"])
 

@@ -208,7 +208,7 @@ def measure(
         key.split("/")[0]: terrain_from_record(log.metadata["terrain"])
         for key, log in measured.items()
     }
-    knees = [robot.joint_names().index(f"{side}_knee_joint") for side in ("left", "right")]
+    knees = [robot.columns(side)[1] for side in ("left", "right")]
     runs = [_run(key, log, key in measured, terrains, knees) for key, log in logs.items()]
     bounds = []
     for quantity in QUANTITIES:

@@ -201,3 +201,27 @@ def test_ctrl_c_stops_the_live_viewer_and_its_server(logs):
             process.kill()
     leftover = subprocess.run(["pgrep", "-f", "meshcat-server"], capture_output=True, text=True)
     assert leftover.stdout.strip() == ""
+
+
+def test_upkie_replays_with_its_mesh_visuals(upkie, upkie_urdf, tmp_path):
+    """Upkie's visuals are STL files under package:// paths: each becomes a meshcat
+    mesh of the file Pinocchio resolved, the primitives stay primitives, and the
+    run's HTML is written."""
+    import meshcat.geometry as mg
+
+    from analysis.replay import ReplayScene, _geometry
+
+    log = run("flat", "baseline", {"scenario.duration": 1.0}, upkie)
+    scene = ReplayScene(upkie, {"a": log})
+    kinds = {}
+    for obj in scene.visual.geometryObjects:
+        geometry, _ = _geometry(obj)
+        kind = getattr(geometry, "mesh_format", type(geometry).__name__)
+        kinds[kind] = kinds.get(kind, 0) + 1
+        if obj.meshPath.endswith(".stl"):
+            assert isinstance(geometry, mg.MeshGeometry) and geometry.mesh_format == "stl"
+            assert Path(obj.meshPath).is_relative_to(upkie_urdf.parents[1])
+            assert geometry.contents.data == Path(obj.meshPath).read_bytes()
+    assert kinds.get("stl", 0) >= 10 and kinds.get("Box", 0) >= 1
+    out = write_html(upkie, {"a": log}, tmp_path / "upkie.html", ReplayOptions())
+    assert out.stat().st_size > 1_000_000  # the meshes ride along

@@ -4,6 +4,7 @@ The references: Upkie's URDF read as XML (masses, the wheel's cylinder, the
 joints' origins), Pinocchio's generalized gravity, PyBullet's ground truth.
 """
 
+import json
 import math
 import xml.etree.ElementTree as ET
 
@@ -145,7 +146,6 @@ def test_upkie_normal_force_estimate_with_the_leg_weight_against_pybullet(upkie)
 def test_tune_k_on_upkie_against_full_dynamics(tmp_path, upkie, upkie_urdf):
     """With the legs' weight subtracted the fit's RMSE through the leg is within 2%
     of the weight on every run and its k within three jackknife errors of (1, 1)."""
-    import json
 
     runner = CliRunner()
     result = runner.invoke(
@@ -171,3 +171,25 @@ def test_tune_k_on_upkie_against_full_dynamics(tmp_path, upkie, upkie_urdf):
     for k, error in zip(document["k"], document["jackknife_error"], strict=True):
         assert abs(k - 1.0) < 3.0 * error
     assert "leg_weight = true" in (tmp_path / "k.toml").read_text()
+
+
+def test_reproduce_on_upkie_measures_every_controller(tmp_path, upkie_urdf):
+    """The job's short form (one terrain, no sweep) on Upkie: every run completed and
+    measured, the report names Upkie's URDF and the scaled speed."""
+    import csv
+
+    from sim.reproduce import reproduce
+    from wbr_dyn.model.robot_source import RobotSource
+
+    robot = RobotSource(urdf=str(upkie_urdf))
+    report, _ = reproduce(
+        tmp_path, terrains=("rugged",), sweep=False, workers=2, show_progress=False, robot=robot
+    )
+    with (tmp_path / "runs.csv").open() as handle:
+        runs = list(csv.DictReader(handle))
+    assert len(runs) == 5
+    assert all(row["status"] == "completed" and row["measured"] == "True" for row in runs)
+    job = json.loads((tmp_path / "job.json").read_text())
+    assert job["robot"]["urdf"] == "upkie.urdf"
+    assert job["speeds"] == [pytest.approx(0.5 * math.sqrt(0.05 / 0.0935))]
+    assert report.is_file()
