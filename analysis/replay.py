@@ -2,7 +2,8 @@
 
 The scene: the robot drawn from its URDF's visual shapes (Pinocchio's
 geometry model: boxes, cylinders, spheres and STL, DAE or OBJ meshes, package://
-paths found in the folders above the URDF), the terrain as a mesh of its exact
+paths found in the folders above the URDF; its collision shapes instead when the
+meshes would make the file heavy, ``scene_geometry``), the terrain as a mesh of its exact
 height function, the head's path, and at each wheel two vertical arrows,
 the estimated (support through the leg plus the wheel's weight, blue; when
 the controller logs ``support_force_estimate``) and the simulator's contact
@@ -44,6 +45,8 @@ from .full_model_comparison import configurations
 FORCE_SCALE = 1000.0  # [N] per metre of arrow
 CAMERA_OFFSET = (-0.45, -1.1, 0.35)  # [m] camera from its aim, world frame (behind, right, up)
 CAMERA_LEAD = 0.4  # [m] the aim is this far ahead of the robot's head, along x
+# [B] the mesh files a replay may embed per robot drawn (scene_geometry)
+MESH_BYTES_LIMIT = 4 * 2**20
 REQUIRED_CHANNELS = (
     "head_position",
     "head_orientation",
@@ -142,6 +145,37 @@ def _terrain_mesh(terrain: Terrain, x_range: tuple[float, float]) -> mg.Triangul
     return mg.TriangularMeshGeometry(vertices, np.array(faces))
 
 
+def _is_mesh(obj: pin.GeometryObject) -> bool:
+    return type(obj.geometry).__name__ not in ("Box", "Cylinder", "Sphere")
+
+
+def scene_geometry(robot: RobotModel) -> tuple[pin.GeometryModel, str]:
+    """The shapes a replay draws, and which of the URDF's they are ("visual" or
+    "collision").
+
+    The visual shapes (package:// paths resolved in the folders above the URDF)
+    unless their mesh files pass ``MESH_BYTES_LIMIT`` together and the collision
+    shapes are all primitives: a replay embeds every mesh it draws, per robot.
+    """
+    folders = [str(folder) for folder in Path(robot.urdf_path).resolve().parents]
+
+    def build(kind: pin.GeometryType) -> pin.GeometryModel:
+        return pin.buildGeomFromUrdf(robot.model, str(robot.urdf_path), kind, package_dirs=folders)
+
+    visual = build(pin.GeometryType.VISUAL)
+    size = sum(  # each use of a mesh file is embedded again
+        Path(obj.meshPath).stat().st_size
+        for obj in visual.geometryObjects
+        if _is_mesh(obj) and Path(obj.meshPath).is_file()
+    )
+    if size <= MESH_BYTES_LIMIT:
+        return visual, "visual"
+    collision = build(pin.GeometryType.COLLISION)
+    if any(_is_mesh(obj) for obj in collision.geometryObjects):
+        return visual, "visual"
+    return collision, "collision"
+
+
 class ReplayScene:
     """Builds the scene and its animation in a meshcat visualizer."""
 
@@ -150,11 +184,8 @@ class ReplayScene:
             check_log(log, name)
         self.robot = robot
         self.logs = logs
-        # package:// paths resolved against the URDF's own folders.
-        folders = [str(folder) for folder in Path(robot.urdf_path).resolve().parents]
-        self.visual = pin.buildGeomFromUrdf(
-            robot.model, str(robot.urdf_path), pin.GeometryType.VISUAL, package_dirs=folders
-        )
+        self.visual, self.shapes_from = scene_geometry(robot)
+        self._shapes = [_geometry(obj) for obj in self.visual.geometryObjects]
         self.terrain = terrain_from_record(next(iter(logs.values())).metadata["terrain"])
 
     def draw(self, vis: meshcat.Visualizer, options: ReplayOptions) -> None:
@@ -190,8 +221,7 @@ class ReplayScene:
         self, vis: meshcat.Visualizer, prefix: str, tint: bool, estimated: bool
     ) -> None:
         """The robot's shapes, and its force arrows (the estimate's when it has one)."""
-        for obj in self.visual.geometryObjects:
-            geometry, _ = _geometry(obj)
+        for obj, (geometry, _) in zip(self.visual.geometryObjects, self._shapes, strict=True):
             colour, opacity = _colour(obj.meshColor, tint)
             material = mg.MeshLambertMaterial(
                 color=colour, opacity=opacity, transparent=opacity < 1.0
@@ -229,7 +259,7 @@ class ReplayScene:
         model, data = self.robot.model, self.robot.model.createData()
         geometry_data = self.visual.createData()
         q, _ = configurations(log, self.robot)
-        extras = [_geometry(obj)[1] for obj in self.visual.geometryObjects]
+        extras = [extra for _, extra in self._shapes]
         wheel_weight = self.robot.parameters.wheel_mass * self.robot.parameters.gravity
         wheels = log["wheel_position"].reshape(-1, 2, 3)
         estimated = "support_force_estimate" in log.channels

@@ -48,7 +48,7 @@ def test_carried_com_matches_pinocchio_at_fresh_configurations(any_robot):
     rng = np.random.default_rng(7)
     for _ in range(20):
         q, angles = _random_configuration(any_robot, rng)
-        x, z, _, _ = carried.at(angles, (0.0,) * 4)
+        x, z, _, _ = carried.at(*angles, *(0.0,) * 4)
         np.testing.assert_allclose((x, z), _pinocchio_carried_com(any_robot, q), atol=1e-12)
 
 
@@ -58,9 +58,9 @@ def test_carried_com_rate_matches_finite_differences(any_robot):
     _, angles = _random_configuration(any_robot, rng)
     rates = tuple(rng.uniform(-2.0, 2.0, 4))
     step = 1e-6
-    ahead = carried.at(tuple(a + step * r for a, r in zip(angles, rates, strict=True)), rates)
-    behind = carried.at(tuple(a - step * r for a, r in zip(angles, rates, strict=True)), rates)
-    _, _, rate_x, rate_z = carried.at(angles, rates)
+    ahead = carried.at(*(a + step * r for a, r in zip(angles, rates, strict=True)), *rates)
+    behind = carried.at(*(a - step * r for a, r in zip(angles, rates, strict=True)), *rates)
+    _, _, rate_x, rate_z = carried.at(*angles, *rates)
     assert rate_x == pytest.approx((ahead[0] - behind[0]) / (2 * step), abs=1e-8)
     assert rate_z == pytest.approx((ahead[1] - behind[1]) / (2 * step), abs=1e-8)
 
@@ -78,7 +78,7 @@ def test_upkie_carried_com_is_the_pendulum_height_from_the_axle(upkie):
         *upkie.leg_configuration(stance.q, "left"),
         *upkie.leg_configuration(stance.q, "right"),
     )
-    x, z, _, _ = CarriedCom(upkie).at(angles, (0.0,) * 4)
+    x, z, _, _ = CarriedCom(upkie).at(*angles, *(0.0,) * 4)
     a11, _, a21, _ = upkie.planar_leg.jacobian(angles[0], angles[1])
     axle = np.array([a21, -a11])
     assert np.hypot(x - axle[0], z - axle[1]) == pytest.approx(

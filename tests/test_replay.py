@@ -12,7 +12,7 @@ import pytest
 from click.testing import CliRunner
 from matplotlib import image
 
-from analysis.replay import ReplayOptions, serve, write_html
+from analysis.replay import ReplayOptions, scene_geometry, serve, write_html
 from sim.cli import main
 from sim.runner import run
 from wbr_dyn.exceptions import ParameterError, RunLogError
@@ -203,25 +203,45 @@ def test_ctrl_c_stops_the_live_viewer_and_its_server(logs):
     assert leftover.stdout.strip() == ""
 
 
-def test_upkie_replays_with_its_mesh_visuals(upkie, upkie_urdf, tmp_path):
-    """Upkie's visuals are STL files under package:// paths: each becomes a meshcat
-    mesh of the file Pinocchio resolved, the primitives stay primitives, and the
-    run's HTML is written."""
+def test_upkie_replays_with_its_collision_shapes_its_meshes_being_heavy(
+    upkie, upkie_urdf, tmp_path
+):
+    """Upkie's visuals are STL files under package:// paths, 25 MB of them: each
+    becomes a meshcat mesh of the file Pinocchio resolved, but a replay draws its
+    collision primitives instead and stays small."""
     import meshcat.geometry as mg
+    import pinocchio as pin
 
-    from analysis.replay import ReplayScene, _geometry
+    from analysis.replay import MESH_BYTES_LIMIT, ReplayScene, _geometry
 
-    log = run("flat", "baseline", {"scenario.duration": 1.0}, upkie)
-    scene = ReplayScene(upkie, {"a": log})
-    kinds = {}
-    for obj in scene.visual.geometryObjects:
-        geometry, _ = _geometry(obj)
-        kind = getattr(geometry, "mesh_format", type(geometry).__name__)
-        kinds[kind] = kinds.get(kind, 0) + 1
+    folders = [str(folder) for folder in upkie_urdf.resolve().parents]
+    visual = pin.buildGeomFromUrdf(
+        upkie.model, str(upkie_urdf), pin.GeometryType.VISUAL, package_dirs=folders
+    )
+    size, meshes = 0, 0
+    for obj in visual.geometryObjects:
         if obj.meshPath.endswith(".stl"):
+            geometry, _ = _geometry(obj)
             assert isinstance(geometry, mg.MeshGeometry) and geometry.mesh_format == "stl"
             assert Path(obj.meshPath).is_relative_to(upkie_urdf.parents[1])
             assert geometry.contents.data == Path(obj.meshPath).read_bytes()
-    assert kinds.get("stl", 0) >= 10 and kinds.get("Box", 0) >= 1
+            size += len(geometry.contents.data)
+            meshes += 1
+    assert meshes >= 10 and size > MESH_BYTES_LIMIT
+    shapes, source = scene_geometry(upkie)
+    assert source == "collision"
+    assert {type(obj.geometry).__name__ for obj in shapes.geometryObjects} <= {
+        "Box",
+        "Cylinder",
+        "Sphere",
+    }
+    log = run("flat", "baseline", {"scenario.duration": 1.0}, upkie)
+    assert ReplayScene(upkie, {"a": log}).shapes_from == "collision"
     out = write_html(upkie, {"a": log}, tmp_path / "upkie.html", ReplayOptions())
-    assert out.stat().st_size > 1_000_000  # the meshes ride along
+    assert out.stat().st_size < 5_000_000
+
+
+def test_diablo_replays_with_its_visual_shapes(robot):
+    """DIABLO's URDF draws primitives only: its visuals are the replay's."""
+    shapes, source = scene_geometry(robot)
+    assert source == "visual" and len(shapes.geometryObjects) > 0

@@ -259,8 +259,8 @@ class BalanceController:
         )
         leg_length = math.hypot(axle_x, axle_z)
         gains, (lean_per_acceleration, torque_per_acceleration) = self.schedule.at(leg_length)
-        com_x, com_z, com_vx, com_vz = self.carried_com.at(
-            (left_q1, left_q2, right_q1, right_q2), (left_dq1, left_dq2, right_dq1, right_dq2)
+        com_x, com_z, com_vx, com_vz = self.carried_com.from_jacobians(
+            (a11, a12, a21, a22), (b11, b12, b21, b22), left_dq1, left_dq2, right_dq1, right_dq2
         )
         d_x, d_z = com_x - axle_x, com_z - axle_z
         lean = pitch + math.atan2(d_x, d_z)

@@ -3,8 +3,9 @@
 A leg's hip and knee carry, besides the force at the axle, the weight of
 the thigh and the shank (the wheel's weight arrives through the axle). With
 the first moment of those links in {O}, M c_leg(q) (``carried_com``: the
-per-leg terms of the carried CoM times the carried mass), their potential
-energy in gravity g_O = -g (R_zx, R_zz) along {O}'s x and z is
+per-leg terms of the carried CoM, linear in the leg's Jacobian entries,
+times the carried mass), their potential energy in gravity
+g_O = -g (R_zx, R_zz) along {O}'s x and z is
 
     V(q) = M g (R_zx c_x(q) + R_zz c_z(q)),
 
@@ -14,12 +15,12 @@ and the torques that hold them still are tau_g = dV/dq (paper convention):
     tau_g,knee = M g (R_zx dc_x/dq2 + R_zz dc_z/dq2),
 
 with R_zx, R_zz the world-z components of the body's x and z axes (the
-IMU's), exact for any pitch. The estimator subtracts them when asked
-(``ForceEstimatorParameters.leg_weight``); DIABLO's light legs leave a few
-newtons, Upkie's heavy ones a third of the wheel's load.
+IMU's), exact for any pitch. The Jacobian's entries turn with the angles as
+dj11/dq1 = -j21, dj11/dq2 = dj12/dq1 = dj12/dq2 = -j22, dj21/dq1 = j11,
+dj21/dq2 = dj22/dq1 = dj22/dq2 = j12. The estimator subtracts tau_g when
+asked (``ForceEstimatorParameters.leg_weight``); DIABLO's light legs leave a
+few newtons, Upkie's heavy ones a third of the wheel's load.
 """
-
-import math
 
 import numpy as np
 
@@ -32,21 +33,21 @@ SIDES = ("left", "right")
 class LegWeight:
     """tau_g of one leg's links; see the module doc."""
 
-    __slots__ = ("_coefficients", "_weight")
+    __slots__ = ("_coefficients", "_leg", "_weight")
 
     def __init__(self, robot: RobotModel, side: str, carried: CarriedCom | None = None) -> None:
         carried = carried or CarriedCom(robot)
         leg = SIDES.index(side)
-        rows = carried.coefficients[1 + 4 * leg : 5 + 4 * leg]  # a1, b1, a2, b2 as (x, z)
+        rows = carried.coefficients[1 + 4 * leg : 5 + 4 * leg]  # p11, p12, p21, p22 as (x, z)
         self._coefficients = tuple(tuple(map(float, row)) for row in rows)
-        self._weight = robot.parameters.supported_mass * robot.parameters.gravity  # M g [N]
+        self._leg = robot.planar_leg
+        self._weight = carried.mass * robot.parameters.gravity  # M g [N]
 
     def torques(
         self, q1: float, q2: float, body_x_axis_z: float, body_z_axis_z: float
     ) -> tuple[float, float]:
         """(hip, knee) [N m] that hold the leg's links still at (q1, q2) [rad]."""
-        trig = (math.cos(q1), math.sin(q1), math.cos(q1 + q2), math.sin(q1 + q2))
-        return self._hold(trig, body_x_axis_z, body_z_axis_z)
+        return self._hold(self._leg.jacobian(q1, q2), body_x_axis_z, body_z_axis_z)
 
     def torque_arrays(
         self,
@@ -56,14 +57,19 @@ class LegWeight:
         body_z_axis_z: np.ndarray,
     ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`torques` over arrays of samples."""
-        trig = (np.cos(q1), np.sin(q1), np.cos(q1 + q2), np.sin(q1 + q2))
-        return self._hold(trig, body_x_axis_z, body_z_axis_z)
+        thigh, shank = self._leg.link_length, self._leg.shank_length
+        c12, s12 = shank * np.cos(q1 + q2), shank * np.sin(q1 + q2)
+        jacobian = (thigh * np.cos(q1) + c12, c12, thigh * np.sin(q1) + s12, s12)
+        return self._hold(jacobian, body_x_axis_z, body_z_axis_z)
 
-    def _hold(self, trig, body_x_axis_z, body_z_axis_z):  # floats or arrays alike
-        (a1x, a1z), (b1x, b1z), (a2x, a2z), (b2x, b2z) = self._coefficients
-        c1, s1, c12, s12 = trig
-        knee_x, knee_z = b2x * c12 - a2x * s12, b2z * c12 - a2z * s12
-        hip_x, hip_z = b1x * c1 - a1x * s1 + knee_x, b1z * c1 - a1z * s1 + knee_z
+    def _hold(self, jacobian, body_x_axis_z, body_z_axis_z):  # floats or arrays alike
+        (p11x, p11z), (p12x, p12z), (p21x, p21z), (p22x, p22z) = self._coefficients
+        j11, j12, j21, j22 = jacobian
+        # dc/dq1 and dc/dq2 through the Jacobian's own derivatives (module doc).
+        hip_x = -p11x * j21 - p12x * j22 + p21x * j11 + p22x * j12
+        hip_z = -p11z * j21 - p12z * j22 + p21z * j11 + p22z * j12
+        knee_x = -(p11x + p12x) * j22 + (p21x + p22x) * j12
+        knee_z = -(p11z + p12z) * j22 + (p21z + p22z) * j12
         weight = self._weight
         return (
             weight * (body_x_axis_z * hip_x + body_z_axis_z * hip_z),
