@@ -10,6 +10,7 @@ import click
 import numpy as np
 
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.leg_validation import LegValidationTolerances, validate_planar_leg
 from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.model.static_stance import compare_static_estimates
@@ -200,7 +201,9 @@ def wsdip(robot: RobotSource, out: Path) -> None:
 @click.option("--start", type=float, default=0.0, show_default=True, help="[s] of the run.")
 @click.option("--end", type=float, default=None, help="[s] of the run (default: its end).")
 @click.option("--serve-for", type=float, default=None, hidden=True, help="Stop serving after S s.")
+@robot_options
 def replay(
+    robot: RobotSource,
     log_path: Path,
     html_path: Path | None,
     compare_path: Path | None,
@@ -210,15 +213,28 @@ def replay(
     end: float | None,
     serve_for: float | None,
 ) -> None:
-    """Replay a run in meshcat: a viewer on loopback, or an offline HTML file."""
+    """Replay a run in meshcat: a viewer on loopback, or an offline HTML file.
+
+    The robot is the log's own, unless --robot or --urdf names another copy of it
+    (a log recorded where its URDF lived elsewhere).
+    """
     logs = {str(log_path): RunLog.load(log_path)}
     if compare_path is not None:
         logs[str(compare_path)] = RunLog.load(compare_path)
     options = ReplayOptions(
         speed=speed, start=start, end=end if end is not None else float("inf"), follow=follow
     )
-    robot = RobotSource.of_log(logs[str(log_path)].metadata).load()
+    source = robot if robot != RobotSource() else RobotSource.of_log(logs[str(log_path)].metadata)
+    model = source.load()
+    joints = len(model.joint_names())
+    for name, log in logs.items():
+        width = log["joint_positions"].shape[1] if "joint_positions" in log.channels else joints
+        if width != joints:
+            raise ParameterError(
+                f"{name} logs {width} joints; the robot {model.name!r} ({model.urdf_path}) "
+                f"has {joints}: replay it with the robot it was run with"
+            )
     if html_path is not None:
-        click.echo(f"wrote {write_html(robot, logs, html_path, options)}")
+        click.echo(f"wrote {write_html(model, logs, html_path, options)}")
     else:
-        serve(robot, logs, options, announce=click.echo, duration=serve_for)
+        serve(model, logs, options, announce=click.echo, duration=serve_for)

@@ -64,6 +64,43 @@ def test_cli_html_with_compare_and_range(logs, tmp_path):
     assert out.stat().st_size > single.stat().st_size + 20_000
 
 
+def test_cli_replays_a_log_whose_urdf_moved_with_the_urdf_given(logs, tmp_path):
+    """A log recorded where its URDF lived elsewhere: --urdf names a copy; a robot
+    with other joints is refused in one line."""
+    import shutil as copier
+
+    from wbr_dyn import default_urdf_path
+
+    log = RunLog.load(logs["baseline"])
+    log.metadata["robot"]["urdf"] = str(tmp_path / "gone" / "diablo.urdf")
+    log.metadata["urdf"] = str(tmp_path / "gone" / "diablo.urdf")
+    moved = log.save(tmp_path / "moved.npz")
+    copy = tmp_path / "copy" / "diablo.urdf"
+    copy.parent.mkdir()
+    copier.copyfile(default_urdf_path(), copy)
+    out = tmp_path / "moved.html"
+    result = CliRunner().invoke(main, ["replay", str(moved), "--html", str(out)])
+    assert result.exit_code == 2 and "not found" in result.output
+    result = CliRunner().invoke(
+        main, ["replay", str(moved), "--urdf", str(copy), "--html", str(out), "--end", "1"]
+    )
+    assert result.exit_code == 0, result.output
+    assert out.is_file()
+    short = RunLog(
+        {
+            key: value[:, :4] if key == "joint_positions" else value
+            for key, value in log.channels.items()
+        },
+        log.metadata,
+        log.status,
+    ).save(tmp_path / "four_joints.npz")
+    result = CliRunner().invoke(
+        main, ["replay", str(short), "--robot", "diablo", "--html", str(out)]
+    )
+    assert result.exit_code == 2
+    assert "logs 4 joints" in result.output and "has 6" in result.output
+
+
 @pytest.mark.parametrize(
     ("content", "message"),
     [(b"not a zip", "corrupt or not an .npz"), (None, "not found")],
