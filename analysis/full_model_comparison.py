@@ -74,7 +74,7 @@ def estimate_terms(log: RunLog, robot: RobotModel, leg_weight: bool = False) -> 
         jacobian = (thigh * c1 + j12, j12, thigh * s1 + j22, j22)
         tau_hip, tau_knee = leg.hip_sign * torques[:, hip], leg.knee_sign * torques[:, knee]
         if leg_weight:
-            hold_hip, hold_knee = LegWeight(robot, side).torque_arrays(q1, q2, r_zx, r_zz)
+            hold_hip, hold_knee = LegWeight(robot, side).torques_at(jacobian, r_zx, r_zz)
             tau_hip, tau_knee = tau_hip - hold_hip, tau_knee - hold_knee
         tau_wheel = leg.wheel_sign * torques[:, wheel]  # positive forward
         zero = np.zeros(len(log))

@@ -36,6 +36,7 @@ from meshcat.animation import Animation
 
 from wbr_dyn.exceptions import ParameterError, RunLogError
 from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.paths import package_folders
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.files import terrain_from_record
 from wbr_dyn.terrain.kinds import Terrain
@@ -157,7 +158,7 @@ def scene_geometry(robot: RobotModel) -> tuple[pin.GeometryModel, str]:
     unless their mesh files pass ``MESH_BYTES_LIMIT`` together and the collision
     shapes are all primitives: a replay embeds every mesh it draws, per robot.
     """
-    folders = [str(folder) for folder in Path(robot.urdf_path).resolve().parents]
+    folders = [str(folder) for folder in package_folders(robot.urdf_path)]
 
     def build(kind: pin.GeometryType) -> pin.GeometryModel:
         return pin.buildGeomFromUrdf(robot.model, str(robot.urdf_path), kind, package_dirs=folders)

@@ -19,7 +19,7 @@ Q1, Q2, TAU1, TAU2 = -0.7, 1.5, 3.0, -12.0
 def run() -> dict[str, object]:
     robot = load_robot_model()
     leg = robot.planar_leg
-    length = leg.link_length
+    length = leg.thigh_length
     model, data = robot.model, robot.model.createData()
     indices = robot.legs["left"]
     q = pin.neutral(model)

@@ -113,11 +113,10 @@ def _channels(
         block = rows[:, column : column + width]
         channels[name] = block[:, 0].copy() if width == 1 else block.copy()
         column += width
-    thigh, shank = robot.parameters.thigh_length, robot.parameters.shank_length
     knees = robot.knee_angles(channels["joint_positions"])
-    channels["leg_length"] = np.sqrt(
-        np.maximum(thigh**2 + shank**2 + 2.0 * thigh * shank * np.cos(knees), 0.0)
-    )
+    channels["leg_length"] = np.fromiter(
+        map(robot.planar_leg.leg_length, knees.ravel()), float, knees.size
+    ).reshape(knees.shape)
     wheels = channels["wheel_position"]
     channels["terrain_height"] = (
         np.column_stack(

@@ -6,9 +6,9 @@ From the robot's URDF and its roles (:class:`~wbr_dyn.model.robot_model.RobotMod
   that radius (``wheel_shape = "sphere"``, the default; see ``world``), and
   the wheel's other collision shapes (hubs, rotors inside the tyre) are
   dropped, so each wheel touches the ground with one shape;
-- ``package://NAME/...`` mesh paths become absolute paths (found in the
-  nearest parent folder named NAME), since the prepared file is written to
-  a temporary folder.
+- ``package://NAME/...`` mesh paths become absolute paths (found below the
+  URDF's package folders), since the prepared file is written to a
+  temporary folder.
 
 It also gives, per side, the links that turn with each wheel (the wheel
 joint's child and the links fixed to it): the links whose contacts are the
@@ -21,6 +21,7 @@ from pathlib import Path
 
 from wbr_dyn.exceptions import UrdfError
 from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.paths import package_folders
 
 
 def wheel_links(root: ET.Element, wheel_joint: str) -> list[str]:
@@ -43,16 +44,19 @@ def wheel_links(root: ET.Element, wheel_joint: str) -> list[str]:
 
 
 def _resolve_packages(root: ET.Element, urdf_path: Path) -> None:
-    """``package://NAME/rest`` -> the absolute path below the nearest folder named NAME."""
+    """``package://NAME/rest`` -> the first existing NAME/rest below the URDF's package
+    folders (``wbr_dyn.paths.package_folders``, as Pinocchio is given them)."""
+    folders = package_folders(urdf_path)
     for mesh in root.iter("mesh"):
         filename = mesh.get("filename", "")
         if not filename.startswith("package://"):
             continue
-        package, _, rest = filename[len("package://") :].partition("/")
-        for folder in urdf_path.resolve().parents:
-            if folder.name == package:
-                mesh.set("filename", str(folder / rest))
-                break
+        relative = filename[len("package://") :]
+        found = next(
+            (folder / relative for folder in folders if (folder / relative).is_file()), None
+        )
+        if found is not None:
+            mesh.set("filename", str(found))
 
 
 def simulation_urdf(

@@ -27,14 +27,14 @@ def head_gain(stabilizer, robot, frequency, amplitude=0.01, seconds=14.0, settle
         z_ground = amplitude * math.sin(phase)
         v_ground = amplitude * 2 * math.pi * frequency * math.cos(phase)
         q1, q2 = leg.inverse_kinematics(z - z_ground, 0.0)
-        dq2 = (v - v_ground) / (-leg.link_length * math.sin(q2 / 2))
+        dq2 = (v - v_ground) / (-leg.thigh_length * math.sin(q2 / 2))
         sensors = tuple(LegSensors(q1, q2, -dq2 / 2, dq2, *torques[i], 0.0) for i in range(2))
         imu = ImuReading(vertical_specific_force=acceleration + gravity)
         command = stabilizer.step(HeadStabilizerObservation(sensors, imu, nominal), dt)
         assert all(command.on_ground)
         torques = list(zip(command.hip_torque, command.knee_torque, strict=True))
         # The force these knee torques exert along the vertical legs.
-        force = sum(-tau / (leg.link_length * math.sin(q2 / 2)) for _, tau in torques)
+        force = sum(-tau / (leg.thigh_length * math.sin(q2 / 2)) for _, tau in torques)
         acceleration = force / mass - gravity
         v += acceleration * dt
         z += v * dt

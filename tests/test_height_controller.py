@@ -28,7 +28,7 @@ def test_force_along_the_leg_loads_the_knee_alone(seed):
     assert tau_hip == pytest.approx(0.0, abs=1e-12)
     # Hand-derived: the knee torque of a force F along OC is F d|OC|/dq2 = -F L sin(q2/2).
     assert tau_knee == pytest.approx(
-        -ctrl.leg_force * LEG.link_length * math.sin(q2 / 2), rel=1e-12
+        -ctrl.leg_force * LEG.thigh_length * math.sin(q2 / 2), rel=1e-12
     )
 
 

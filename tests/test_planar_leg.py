@@ -158,7 +158,7 @@ def test_inverse_kinematics_rejects_bad_branch():
 def test_singularity_measure_is_normalised_determinant(state, leg):
     q1, q2 = state[:2]
     assert leg.singularity_measure(q2) == pytest.approx(
-        abs(np.linalg.det(leg.jacobian_matrix(q1, q2))) / (leg.link_length * leg.shank_length),
+        abs(np.linalg.det(leg.jacobian_matrix(q1, q2))) / (leg.thigh_length * leg.shank_length),
         abs=1e-12,
     )
 
@@ -185,6 +185,6 @@ def test_jacobian_transpose_solve_recovers_force(state, leg):
 
 
 @pytest.mark.parametrize("length", [0.0, -0.14, math.nan, math.inf])
-def test_bad_link_length_is_rejected(length):
-    with pytest.raises(ParameterError, match="link_length"):
+def test_bad_thigh_length_is_rejected(length):
+    with pytest.raises(ParameterError, match="thigh_length"):
         PlanarLeg(length)

@@ -94,7 +94,7 @@ def test_wheel_reaction_along_the_leg_by_hand(robot):
     """q1 = 0, q2 = pi/2: J^T f = (k tau, k tau) gives f = (0, k tau / L), and along
     u = (1, -1) / sqrt(2) that is -k tau / (sqrt(2) L)."""
     leg = robot.planar_leg
-    length = leg.link_length
+    length = leg.thigh_length
     along = wheel_reaction_along_leg(leg, 0.0, math.pi / 2, 2.0, 1.5, 1.5)
     assert along == pytest.approx(-1.5 * 2.0 / (math.sqrt(2.0) * length), rel=1e-12)
     assert wheel_reaction_along_leg(leg, 0.0, 0.0, 2.0, 1.0, 1.0) == 0.0  # straight leg

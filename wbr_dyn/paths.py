@@ -1,4 +1,4 @@
-"""Where the robot descriptions that ship with wbr-dyn are."""
+"""Where the robot descriptions that ship with wbr-dyn are, and a URDF's packages."""
 
 from pathlib import Path
 
@@ -25,3 +25,10 @@ def default_urdf_path() -> Path:
 def shipped_robots() -> dict[str, Path]:
     """The robots that ship with wbr-dyn, by name (their URDF's stem)."""
     return {path.stem: path for path in sorted(urdf_folder().glob("*.urdf"))}
+
+
+def package_folders(urdf_path: Path) -> list[Path]:
+    """The folders a URDF's ``package://NAME/rest`` paths are looked up in, nearest
+    first: its parents, so that NAME/rest lies below one of them (a ROS package's
+    layout, and a Python description package's)."""
+    return list(Path(urdf_path).resolve().parents)

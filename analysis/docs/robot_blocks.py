@@ -5,9 +5,7 @@ writes under ``docs/results/<name>/``; the shipped DIABLO's are those of the
 other pages.
 """
 
-import math
-
-from wbr_dyn.terrain.scaling import REFERENCE_WHEEL_RADIUS
+from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
 from ..k_fit_results import k_sentence
 from ..metrics import improvement
@@ -54,9 +52,9 @@ def _figures(sources: Sources, other: str) -> str:
     derived = []
     for _, s in robots:
         p = s.validation["parameters"]
-        scale = p["wheel_radius"] / REFERENCE_WHEEL_RADIUS
+        scale = scale_for(p["wheel_radius"])
         load = 0.5 * p["total_mass"]  # [kg] a wheel's static load
-        derived.append((scale, 0.5 * math.sqrt(scale), 100 * p["leg_mass"] / load))
+        derived.append((scale, scaled_speed(0.5, scale), 100 * p["leg_mass"] / load))
     rows += [
         ("scale s = r / r_DIABLO", "-", *(f"{d[0]:.3f}" for d in derived)),
         ("the paper's 0.5 m/s, scaled: 0.5 sqrt(s)", "m/s", *(f"{d[1]:.3f}" for d in derived)),
@@ -130,10 +128,10 @@ def _controllers(sources: Sources, argument: str) -> str:
         for name in names:
             metrics = result.metrics[f"{terrain}/{name}"][PRIMARY_REFERENCE]
             status = result.statuses.get(f"{terrain}/{name}", "")
-            for quantity, scale in (("z", 1000.0), ("v_z", 1000.0)):
+            for quantity in ("z", "v_z"):
                 value = metrics.value(quantity, "RMSE")
                 change = improvement(base.value(quantity, "RMSE"), value)
-                text = f"{scale * value:.1f}" + ("" if name == "baseline" else f" ({change:+.0f}%)")
+                text = f"{1000 * value:.1f}" + ("" if name == "baseline" else f" ({change:+.0f}%)")
                 if status != "completed":
                     text += f" {status}"
                 cells.setdefault(name, []).append(text)

@@ -92,4 +92,5 @@ def hanging_torques(
         lean=last.lean,
         pitch=last.pitch,
         speed=last.speed,
+        lean_rate=last.lean_rate,
     )

@@ -117,6 +117,7 @@ class BalanceOutput:
     lean: float  # [rad] theta, for logs
     pitch: float  # [rad] body pitch about +y
     speed: float  # [m/s] wheel odometry
+    lean_rate: float = 0.0  # [rad/s] thetad
 
 
 class GainSchedule:
@@ -176,7 +177,7 @@ class BalanceController:
         self.carried_com = CarriedCom(robot)
         model = robot.model
         body = model.inertias[1]
-        hips = _hips_in_body(robot)
+        hips = robot.hips_in_body()
         self._body_mass = float(body.mass)
         # The body's CoM from the hips' axis, about which the hips hold it.
         self._body_com = (float(body.lever[0] - hips[0]), float(body.lever[2] - hips[2]))
@@ -316,19 +317,9 @@ class BalanceController:
             lean=lean,
             pitch=pitch,
             speed=speed,
+            lean_rate=lean_rate,
         )
         return self.last_output
-
-
-def _hips_in_body(robot: RobotModel) -> np.ndarray:
-    """The midpoint [m] of the two hips' axes in the body frame (any configuration)."""
-    model, data = robot.model, robot.model.createData()
-    pin.framesForwardKinematics(model, data, pin.neutral(model))
-    body = data.oMf[robot.body_frame_id]
-    return np.mean(
-        [body.actInv(data.oMf[leg.hip_frame_id].translation) for leg in robot.legs.values()],
-        axis=0,
-    )
 
 
 def _yaw_inertia(robot: RobotModel, leg_length: float) -> float:

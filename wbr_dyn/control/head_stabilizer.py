@@ -148,7 +148,7 @@ class HeadStabilizerParameters:
         kp, kd = design_rules.height_gains(robot)
         stiffness, damping, inertia = design_rules.admittance_gains(robot)
         off_force, on_force = design_rules.contact_thresholds(robot)
-        per_leg = 0.5 * params.supported_mass
+        per_leg = design_rules.per_leg_mass(robot)
         defaults: dict[str, object] = {
             "estimator": ForceEstimatorParameters(mass=params.head_mass, k1=k1, k2=k2),
             "height": HeightControllerParameters(

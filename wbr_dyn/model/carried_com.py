@@ -39,20 +39,23 @@ FIT_SAMPLES = 40
 FIT_TOLERANCE = 1e-9
 
 
+def carried_inertia(robot: RobotModel, data: pin.Data) -> pin.Inertia:
+    """Everything but the wheels, in the world frame of ``data``'s placements."""
+    wheels = {leg.wheel_joint_id for leg in robot.legs.values()}
+    total = pin.Inertia.Zero()
+    for joint in range(1, robot.model.njoints):
+        if joint not in wheels:
+            total += data.oMi[joint].act(robot.model.inertias[joint])
+    return total
+
+
 def _carried_com(robot: RobotModel, q: np.ndarray) -> np.ndarray:
     """(x, z) [m] in {O} of everything but the wheels at configuration ``q``."""
     model, data = robot.model, robot.model.createData()
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
-    legs = robot.legs.values()
-    wheels = {leg.wheel_joint_id for leg in legs}
-    total = pin.Inertia.Zero()
-    for joint in range(1, model.njoints):
-        if joint not in wheels:
-            total += data.oMi[joint].act(model.inertias[joint])
     body = data.oMf[robot.body_frame_id]
-    hips = np.mean([body.actInv(data.oMf[leg.hip_frame_id].translation) for leg in legs], axis=0)
-    local = body.actInv(total.lever) - hips
+    local = body.actInv(carried_inertia(robot, data).lever) - robot.hips_in_body()
     return np.array([local[0], local[2]])
 
 

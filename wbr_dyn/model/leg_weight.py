@@ -18,11 +18,9 @@ with R_zx, R_zz the world-z components of the body's x and z axes (the
 IMU's), exact for any pitch. The Jacobian's entries turn with the angles as
 dj11/dq1 = -j21, dj11/dq2 = dj12/dq1 = dj12/dq2 = -j22, dj21/dq1 = j11,
 dj21/dq2 = dj22/dq1 = dj22/dq2 = j12. The estimator subtracts tau_g when
-asked (``ForceEstimatorParameters.leg_weight``); DIABLO's light legs leave a
-few newtons, Upkie's heavy ones a third of the wheel's load.
+asked (``ForceEstimatorParameters.leg_weight``): the heavier a robot's legs,
+the more the paper's massless legs miss.
 """
-
-import numpy as np
 
 from .carried_com import CarriedCom
 from .robot_model import RobotModel
@@ -47,22 +45,11 @@ class LegWeight:
         self, q1: float, q2: float, body_x_axis_z: float, body_z_axis_z: float
     ) -> tuple[float, float]:
         """(hip, knee) [N m] that hold the leg's links still at (q1, q2) [rad]."""
-        return self._hold(self._leg.jacobian(q1, q2), body_x_axis_z, body_z_axis_z)
+        return self.torques_at(self._leg.jacobian(q1, q2), body_x_axis_z, body_z_axis_z)
 
-    def torque_arrays(
-        self,
-        q1: np.ndarray,
-        q2: np.ndarray,
-        body_x_axis_z: np.ndarray,
-        body_z_axis_z: np.ndarray,
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`torques` over arrays of samples."""
-        thigh, shank = self._leg.link_length, self._leg.shank_length
-        c12, s12 = shank * np.cos(q1 + q2), shank * np.sin(q1 + q2)
-        jacobian = (thigh * np.cos(q1) + c12, c12, thigh * np.sin(q1) + s12, s12)
-        return self._hold(jacobian, body_x_axis_z, body_z_axis_z)
-
-    def _hold(self, jacobian, body_x_axis_z, body_z_axis_z):  # floats or arrays alike
+    def torques_at(self, jacobian, body_x_axis_z, body_z_axis_z):  # floats or arrays alike
+        """:meth:`torques` from the leg's Jacobian (j11, j12, j21, j22), eq. (3):
+        plain floats, or arrays of samples."""
         (p11x, p11z), (p12x, p12z), (p21x, p21z), (p22x, p22z) = self._coefficients
         j11, j12, j21, j22 = jacobian
         # dc/dq1 and dc/dq2 through the Jacobian's own derivatives (module doc).

@@ -33,21 +33,21 @@ DEFAULT_MIN_SINGULARITY_MEASURE = 0.05
 
 @dataclass(frozen=True)
 class PlanarLeg:
-    """A 2-link planar leg: thigh ``link_length`` [m], shank ``shank_length`` [m].
+    """A 2-link planar leg: thigh ``thigh_length`` [m], shank ``shank_length`` [m].
 
     ``shank_length`` 0 means equal links (the paper's). ``knee_sign`` is the
     branch the robot stands on (+1: q2 > 0), the default of
     :meth:`inverse_kinematics`.
     """
 
-    link_length: float  # [m] L1, the thigh
+    thigh_length: float  # [m] L1, the thigh
     shank_length: float = 0.0  # [m] L2; 0: equal to the thigh
     knee_sign: int = 1
 
     def __post_init__(self) -> None:
-        require_positive("link_length", self.link_length)
+        require_positive("thigh_length", self.thigh_length)
         if self.shank_length == 0.0:
-            object.__setattr__(self, "shank_length", self.link_length)
+            object.__setattr__(self, "shank_length", self.thigh_length)
         require_positive("shank_length", self.shank_length)
         if self.knee_sign not in (1, -1):
             raise ParameterError(f"knee_sign must be +1 or -1, got {self.knee_sign!r}")
@@ -55,14 +55,14 @@ class PlanarLeg:
     @property
     def reach(self) -> float:
         """Hip-to-wheel distance of the straight leg, L1 + L2 [m]."""
-        return self.link_length + self.shank_length
+        return self.thigh_length + self.shank_length
 
     def wheel_position(self, q1: float, q2: float) -> tuple[float, float]:
         """Wheel centre (x, z) in {O} [m], eqs. (1)-(2).
 
         x = L1 sin q1 + L2 sin(q1 + q2),  z = -L1 cos q1 - L2 cos(q1 + q2).
         """
-        thigh, shank = self.link_length, self.shank_length
+        thigh, shank = self.thigh_length, self.shank_length
         q12 = q1 + q2
         return (
             thigh * math.sin(q1) + shank * math.sin(q12),
@@ -79,7 +79,7 @@ class PlanarLeg:
         Its first column is the wheel position turned by 90 degrees (turning
         the whole leg about O): (j11, j21) = (-z, x), so one call gives both.
         """
-        thigh, shank = self.link_length, self.shank_length
+        thigh, shank = self.thigh_length, self.shank_length
         q12 = q1 + q2
         c12, s12 = shank * math.cos(q12), shank * math.sin(q12)
         return (thigh * math.cos(q1) + c12, c12, thigh * math.sin(q1) + s12, s12)
@@ -120,7 +120,7 @@ class PlanarLeg:
 
     def leg_length(self, q2: float) -> float:
         """Hip-to-wheel distance |OC| [m] = sqrt(L1^2 + L2^2 + 2 L1 L2 cos q2)."""
-        thigh, shank = self.link_length, self.shank_length
+        thigh, shank = self.thigh_length, self.shank_length
         return math.sqrt(
             max(thigh * thigh + shank * shank + 2.0 * thigh * shank * math.cos(q2), 0.0)
         )
@@ -130,7 +130,7 @@ class PlanarLeg:
         length = self.leg_length(q2)
         if length == 0.0:
             return 0.0
-        return -self.link_length * self.shank_length * math.sin(q2) * dq2 / length
+        return -self.thigh_length * self.shank_length * math.sin(q2) * dq2 / length
 
     def leg_angle(self, q1: float, q2: float) -> float:
         """Angle from -z to OC [rad], counter-clockwise: q1 + atan2(L2 sin q2, L1 + L2 cos q2).
@@ -138,11 +138,11 @@ class PlanarLeg:
         With equal links, q1 + q2 / 2 (|q2| < pi).
         """
         shank = self.shank_length
-        return q1 + math.atan2(shank * math.sin(q2), self.link_length + shank * math.cos(q2))
+        return q1 + math.atan2(shank * math.sin(q2), self.thigh_length + shank * math.cos(q2))
 
     def leg_angle_rate(self, q2: float, dq1: float, dq2: float) -> float:
         """Rate of :meth:`leg_angle` [rad/s]: dq1 + dq2 (L2^2 + L1 L2 cos q2) / |OC|^2."""
-        thigh, shank = self.link_length, self.shank_length
+        thigh, shank = self.thigh_length, self.shank_length
         square = thigh * thigh + shank * shank + 2.0 * thigh * shank * math.cos(q2)
         return dq1 + dq2 * (shank * shank + thigh * shank * math.cos(q2)) / square
 
@@ -161,7 +161,7 @@ class PlanarLeg:
         knee_sign = self.knee_sign if knee_sign is None else knee_sign
         if knee_sign not in (1, -1):
             raise ParameterError(f"knee_sign must be +1 or -1, got {knee_sign!r}")
-        thigh, shank = self.link_length, self.shank_length
+        thigh, shank = self.thigh_length, self.shank_length
         shortest = abs(thigh - shank)
         if not shortest < leg_length <= self.reach:
             raise ParameterError(

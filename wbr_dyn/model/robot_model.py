@@ -190,6 +190,17 @@ class RobotModel:
             )
         return np.vstack(corners)
 
+    def hips_in_body(self) -> np.ndarray:
+        """[m] the midpoint of the two hips' {O} in the body frame: the origin of the
+        planar legs' plane (the ``wbr_<side>_hip`` frames are fixed to the body)."""
+        return np.mean(
+            [
+                self.model.frames[leg.hip_frame_id].placement.translation
+                for leg in self.legs.values()
+            ],
+            axis=0,
+        )
+
     def nominal_leg_length(self) -> float:
         """[m] the leg at a right-angle knee, where its Jacobian is best conditioned
         (|sin q2| = 1), clipped to the knee's range."""
@@ -324,7 +335,7 @@ def _local_axis(data: pin.Data, joint: int) -> np.ndarray:
     return angular / np.linalg.norm(angular)
 
 
-def wheel_radius(
+def _wheel_radius(
     model: pin.Model, data: pin.Data, structure: UrdfStructure, leg: LegIndices
 ) -> float:
     """[m] the radius of the wheel's collision cylinder: the largest cylinder that moves
@@ -394,7 +405,7 @@ def _read_parameters(
     )  # fmt: skip
     wheel_inertia = model.inertias[left.wheel_joint_id]
     axis = _local_axis(data, left.wheel_joint_id)
-    radius = description.wheel_radius or wheel_radius(model, data, structure, left)
+    radius = description.wheel_radius or _wheel_radius(model, data, structure, left)
     return RobotParameters(
         thigh_length=thigh,
         shank_length=shank,

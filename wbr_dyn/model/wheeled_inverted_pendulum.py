@@ -27,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..validation import require_positive
+from .carried_com import carried_inertia
 from .robot_model import RobotModel
 from .static_stance import balanced_stance
 
@@ -80,11 +81,7 @@ def pendulum_parameters(robot: RobotModel, leg_length: float) -> PendulumParamet
     stance = balanced_stance(robot, leg_length)
     pin.forwardKinematics(model, data, stance.q)
     pin.updateFramePlacements(model, data)
-    wheel_joints = {leg.wheel_joint_id for leg in robot.legs.values()}
-    carried = pin.Inertia.Zero()
-    for joint in range(1, model.njoints):
-        if joint not in wheel_joints:
-            carried += data.oMi[joint].act(model.inertias[joint])
+    carried = carried_inertia(robot, data)
     axle = np.mean(
         [data.oMf[leg.wheel_center_frame_id].translation for leg in robot.legs.values()], axis=0
     )
