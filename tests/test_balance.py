@@ -1,4 +1,7 @@
-"""The WIP model and LQR against scipy, and the gain schedule."""
+"""The WIP model and LQR against scipy, the gain schedule, and the balance's lean and hip
+feedforward against Pinocchio."""
+
+import math
 
 import numpy as np
 import pinocchio as pin
@@ -134,3 +137,71 @@ def test_a_speed_ramp_asks_for_the_feedforward_torque(upkie):
     expected = acceleration * (torque_per + k_lean * lean_per + k_speed * dt + k_x * dt * dt)
     total = sum(second.wheel_torque) - sum(first.wheel_torque)
     assert total == pytest.approx(expected, rel=1e-9)
+
+
+def test_lean_and_its_rate_against_pinocchio(any_robot):
+    """Body pitched, legs apart, joints moving: the controller's lean is the angle from
+    the world vertical of the line from the axles' midpoint to the carried CoM
+    (Pinocchio's placements), and its lean rate that angle's finite difference."""
+    from wbr_dyn.model.carried_com import carried_inertia
+
+    robot = any_robot
+    model, data = robot.model, robot.model.createData()
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    low, high = robot.knee_range()
+    angles = {"left": (-0.5, 0.6 * low + 0.4 * high), "right": (-0.3, 0.45 * low + 0.55 * high)}
+    rates = {"left": (0.4, -0.7), "right": (-0.2, 0.5)}
+    pitch, pitch_rate = 0.15, -0.3
+
+    def world_lean(t: float) -> float:
+        q = pin.neutral(model)
+        q[3:7] = [
+            0.0,
+            math.sin((pitch + pitch_rate * t) / 2),
+            0.0,
+            math.cos((pitch + pitch_rate * t) / 2),
+        ]
+        for side in robot.legs:
+            (q1, q2), (dq1, dq2) = angles[side], rates[side]
+            robot.set_leg_configuration(q, side, q1 + dq1 * t, q2 + dq2 * t)
+        pin.framesForwardKinematics(model, data, q)
+        com = carried_inertia(robot, data).lever
+        axle = np.mean(
+            [data.oMf[leg.wheel_center_frame_id].translation for leg in robot.legs.values()],
+            axis=0,
+        )
+        return math.atan2(com[0] - axle[0], com[2] - axle[2])
+
+    rotation = pin.rpy.rpyToMatrix(0.0, pitch, 0.0)
+    output = controller.step(
+        BalanceInput(
+            hip_angles=(angles["left"][0], angles["right"][0]),
+            knee_angles=(angles["left"][1], angles["right"][1]),
+            hip_velocities=(rates["left"][0], rates["right"][0]),
+            knee_velocities=(rates["left"][1], rates["right"][1]),
+            wheel_angles=(0.0, 0.0),
+            wheel_velocities=(0.0, 0.0),
+            rotation=tuple(rotation.reshape(-1)),
+            angular_velocity=(0.0, pitch_rate, 0.0),
+        ),
+        1e-3,
+    )
+    assert output.lean == pytest.approx(world_lean(0.0), abs=1e-12)
+    step = 1e-6
+    lean_rate = (world_lean(step) - world_lean(-step)) / (2 * step)
+    assert output.lean_rate == pytest.approx(lean_rate, abs=1e-6)
+
+
+@pytest.mark.parametrize("name", ["diablo", "upkie"])
+def test_hip_feedforward_is_the_static_stances_hip_torque(request, name):
+    """Standing balanced and level, still: each hip's torque is the one Pinocchio's
+    static stance needs (the body's weight about the hips' axis, not the body
+    frame's origin: Upkie's is above its hips)."""
+    robot = request.getfixturevalue("robot" if name == "diablo" else "upkie")
+    stance = balanced_stance(robot, robot.nominal_leg_length())
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    output = controller.step(_standing_input(robot), 1e-3)
+    expected = [stance.joint_torques[side][0] for side in ("left", "right")]
+    # Each half to 1e-4: the statics leave the split free (Upkie's legs differ by grams).
+    assert sum(output.hip_torque) == pytest.approx(sum(expected), rel=1e-9)
+    assert output.hip_torque == pytest.approx(expected, rel=1e-4)

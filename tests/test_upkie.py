@@ -193,3 +193,22 @@ def test_reproduce_on_upkie_measures_every_controller(tmp_path, upkie_urdf):
     assert job["robot"]["urdf"] == "upkie.urdf"
     assert job["speeds"] == [pytest.approx(0.5 * math.sqrt(0.05 / 0.0935))]
     assert report.is_file()
+
+
+def test_logged_leg_length_is_pybullets_hip_to_axle_distance(upkie):
+    """The log's leg length (the planar model at the true knee angles) against the
+    engine's own geometry: the axle's world position (PyBullet's link state) seen
+    from the hip's {O} through the body's logged pose, in the legs' plane."""
+    from scipy.spatial.transform import Rotation
+
+    log = run("rugged", "hybrid-suspension", {"scenario.duration": 4.0}, upkie)
+    rotations = Rotation.from_quat(log["head_orientation"]).as_matrix()
+    for column, side in enumerate(("left", "right")):
+        hip = upkie.model.frames[upkie.legs[side].hip_frame_id].placement.translation
+        wheel = log["wheel_position"][:, 3 * column : 3 * column + 3]
+        world_hip = log["head_position"] + rotations @ hip
+        local = np.einsum("nji,nj->ni", rotations, wheel - world_hip)
+        expected = np.hypot(local[:, 0], local[:, 2])
+        # PyBullet's transforms are single precision (measured 3e-8 m).
+        np.testing.assert_allclose(log["leg_length"][:, column], expected, atol=1e-6)
+    assert np.ptp(log["leg_length"]) > 0.005  # the legs moved

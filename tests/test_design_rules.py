@@ -1,0 +1,51 @@
+"""The design rules against the gains DIABLO ran with before they were rules.
+
+Those gains were chosen by hand on DIABLO (and every result before the rules
+came from them); the rules' constants were set so that DIABLO keeps them, and
+the module doc quotes them. On another robot the rules scale the same
+character: checked by hand on Upkie's masses.
+"""
+
+import math
+
+import pytest
+
+from wbr_dyn.control import design_rules
+
+# DIABLO's hand-chosen values, with the rule that now gives each.
+HAND_CHOSEN = {
+    "height kp [N/m]": (3000.0, lambda r: design_rules.height_gains(r)[0]),
+    "height kd [N s/m]": (200.0, lambda r: design_rules.height_gains(r)[1]),
+    "admittance K [N/m]": (2000.0, lambda r: design_rules.admittance_gains(r)[0]),
+    "admittance B [N s/m]": (180.0, lambda r: design_rules.admittance_gains(r)[1]),
+    "admittance M [kg]": (8.0, lambda r: design_rules.admittance_gains(r)[2]),
+    "contact off [N]": (25.0, lambda r: design_rules.contact_thresholds(r)[0]),
+    "contact on [N]": (50.0, lambda r: design_rules.contact_thresholds(r)[1]),
+    "integral clamp [N]": (
+        121.0,
+        lambda r: design_rules.INTEGRAL_FORCE_SHARE * design_rules.carried_weight(r),
+    ),
+    "LQR force [N]": (
+        100.0,
+        lambda r: design_rules.LQR_FORCE_SHARE * design_rules.carried_weight(r),
+    ),
+    "LQR tyre [N/m]": (60000.0, design_rules.tyre_stiffness),
+    "brake [N m s/rad]": (0.3, design_rules.brake_damping),
+}
+
+
+@pytest.mark.parametrize("name", HAND_CHOSEN)
+def test_the_rules_give_diablo_its_hand_chosen_gains_within_1_5_percent(robot, name):
+    value, rule = HAND_CHOSEN[name]
+    assert rule(robot) == pytest.approx(value, rel=0.015)
+
+
+def test_upkie_height_gains_by_hand(upkie):
+    """kp = m (2 pi f)^2, kd = 2 zeta m 2 pi f, m half of what is not wheels (validate's
+    masses: total minus two wheels)."""
+    params = upkie.parameters
+    mass = 0.5 * (params.total_mass - 2.0 * params.wheel_mass)
+    omega = 2.0 * math.pi * design_rules.VERTICAL_FREQUENCY
+    kp, kd = design_rules.height_gains(upkie)
+    assert kp == pytest.approx(mass * omega**2, rel=1e-12)
+    assert kd == pytest.approx(2.0 * design_rules.VERTICAL_DAMPING_RATIO * mass * omega, rel=1e-12)
