@@ -27,7 +27,6 @@ import dataclasses
 import math
 import platform
 import subprocess
-import time
 from array import array
 from collections.abc import Callable
 from importlib import metadata as package_metadata
@@ -35,7 +34,6 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import pybullet as p
 
 from wbr_dyn.control.registry import make_controller
 from wbr_dyn.exceptions import ParameterError
@@ -45,9 +43,10 @@ from wbr_dyn.model.static_stance import balanced_stance
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import Terrain
 
+from .backends import SimulatorBackend, create_backend
+from .backends.ground import highest_ground
 from .scenario import RunParameters, ScenarioParameters, prepare_run
 from .sensors import Sensors
-from .world import World, create_world
 
 # The body box is checked against the terrain every this many steps [-].
 FALL_CHECK_PERIOD = 10
@@ -62,13 +61,13 @@ TRUTH = {
     "head_orientation": 4,  # (x, y, z, w)
     "head_angular_velocity": 3,  # world [rad/s]
     "pitch": 1,  # [rad] about +y
-    "contact_force_true": 2,  # PyBullet's wheel-ground normal force [N]
-    "contact_true": 2,  # 1 when PyBullet reports wheel-ground contact
+    "contact_force_true": 2,  # the engine's wheel-ground normal force [N]
+    "contact_true": 2,  # 1 when the engine reports wheel-ground contact
     "joint_positions": "joints",  # [rad] model order and signs, true
     "joint_velocities": "joints",  # [rad/s]
     "joint_torques": "joints",  # applied [N m]
     "wheel_position": 6,  # world position of each wheel centre (left xyz, right xyz)
-    "contact_force_vector_true": 6,  # PyBullet's ground-on-wheel force, world (left, right)
+    "contact_force_vector_true": 6,  # the engine's ground-on-wheel force, world (left, right)
 }
 # Channels derived after the run from the recorded ones.
 DERIVED = {
@@ -144,7 +143,7 @@ def _git_revision() -> str:
 
 def _versions() -> dict[str, str]:
     versions = {"python": platform.python_version()}
-    for name in ("wbr-dyn", "pin", "pybullet", "numpy"):
+    for name in ("wbr-dyn", "pin", "pybullet", "mujoco", "numpy"):
         try:
             versions[name] = package_metadata.version(name)
         except package_metadata.PackageNotFoundError:
@@ -173,34 +172,30 @@ class Simulation:
         self.widths = log_widths(len(robot.joint_names()), declared)
         self.row_width = sum(self.widths.values())
         self._controller_width = sum(declared.values())
-        self.world: World = create_world(robot, terrain, params.world, gui=gui)
+        self.backend: SimulatorBackend = create_backend(robot, terrain, params.world, gui=gui)
         self.sensors = Sensors(params.sensors, params.scenario.seed, len(robot.joint_names()))
-        bullet = self.world.robot
-        self._client = bullet.client
-        self._body = bullet.body_id
-        self._joints = [bullet.joint_index[name] for name in robot.joint_names()]
-        self._left_wheel = self.world.wheel_links["left"]
-        self._grounds = frozenset(self.world.ground_ids)
-        self._friction_sign = self.world.friction_sign
-        # The wheel joints' child links: their frames' origins are the axles.
-        self._wheel_centres = [
-            bullet.joint_index[robot.description.legs[side].wheel] for side in ("left", "right")
-        ]
-        self._inertial_inverse = p.invertTransform(*bullet.base_inertial_offset)
         self._gravity = params.world.gravity
         self._dt = params.world.time_step
-        self._applied = (0.0,) * len(self._joints)
+        self._applied = (0.0,) * len(robot.joint_names())
+        model = robot.model
+        # [N m] the URDF's effort limits: no engine applies more (MuJoCo's motors cannot)
+        self._effort = [
+            float(model.effortLimit[model.joints[model.getJointId(name)].idx_v])
+            for name in robot.joint_names()
+        ]
         self._corners = robot.body_corners()
         self._corner_list = [tuple(map(float, corner)) for corner in self._corners]
-        self._ground_top = _highest_ground(terrain, params.world.heightfield_width)
-        self._hand: int | None = None  # the lifting hand's constraint
-        self._hand_origin = (0.0, 0.0, 0.0)
+        self._ground_top = highest_ground(terrain, params.world.heightfield_width)
         self._previous_velocity: tuple[float, float, float] | None = None
         self._place_robot()
         self.time = 0.0
         self.steps = 0
         self.status = "completed"
-        self.physics_seconds = 0.0  # wall time [s] spent inside stepSimulation
+
+    @property
+    def physics_seconds(self) -> float:
+        """Wall time [s] spent inside the engine's step."""
+        return self.backend.physics_seconds
 
     def columns(self, channel: str) -> slice:
         """Where ``channel`` sits in a row that :meth:`step` returns."""
@@ -220,17 +215,17 @@ class Simulation:
             [data.oMf[leg.wheel_center_frame_id].translation[0] for leg in robot.legs.values()]
         )
         position = stance.q[:3] - np.array([axle_x, 0.0, -scenario.drop_height])
-        self.world.robot.set_base_pose(tuple(position), tuple(stance.q[3:7]))
         wheels = {leg.wheel_joint_id for leg in robot.legs.values()}
-        for name, index in zip(robot.joint_names(), self._joints, strict=True):
+        angles = []
+        for name in robot.joint_names():
             joint_id = model.getJointId(name)
-            angle = 0.0 if joint_id in wheels else float(stance.q[model.joints[joint_id].idx_q])
-            p.resetJointState(self._body, index, angle, 0.0, physicsClientId=self._client)
-        p.resetBaseVelocity(self._body, [0, 0, 0], [0, 0, 0], physicsClientId=self._client)
+            wheel = joint_id in wheels
+            angles.append(0.0 if wheel else float(stance.q[model.joints[joint_id].idx_q]))
+        self.backend.place(tuple(position), tuple(stance.q[3:7]), angles)
         self.controller.reset()
 
     def close(self) -> None:
-        self.world.close()
+        self.backend.close()
 
     def step(self) -> tuple[float, ...] | None:
         """Sense, control, actuate, step the physics.
@@ -238,30 +233,13 @@ class Simulation:
         Returns this step's row of the recorded channels (``self.widths``'
         order), or None when the run must end (``self.status`` says why).
         """
-        client, body = self._client, self._body
+        backend = self.backend
         dt = self._dt
         scenario = self.parameters.scenario
-        fields = tuple(
-            zip(*p.getJointStates(body, self._joints, physicsClientId=client), strict=True)
-        )
-        positions, velocities = fields[0], fields[1]
-        com_position, com_orientation = p.getBasePositionAndOrientation(
-            body, physicsClientId=client
-        )
-        linear, angular = p.getBaseVelocity(body, physicsClientId=client)
-        head_position, head_orientation = p.multiplyTransforms(
-            com_position, com_orientation, *self._inertial_inverse
-        )
-        r = p.getMatrixFromQuaternion(head_orientation)
+        positions, velocities, head_position, head_orientation, velocity, angular = backend.state()
+        qx, qy, qz, qw = head_orientation
+        r = _rotation(qx, qy, qz, qw)
         wx, wy, wz = angular
-        rx = head_position[0] - com_position[0]
-        ry = head_position[1] - com_position[1]
-        rz = head_position[2] - com_position[2]
-        velocity = (
-            linear[0] + wy * rz - wz * ry,
-            linear[1] + wz * rx - wx * rz,
-            linear[2] + wx * ry - wy * rx,
-        )
         previous = self._previous_velocity
         if previous is None:
             ax = ay = 0.0
@@ -301,34 +279,15 @@ class Simulation:
                 f"and {len(log)} log values; the robot has {len(positions)} joints and its "
                 f"log_channels declare {self._controller_width} values"
             )
-        p.setJointMotorControlArray(
-            body, self._joints, p.TORQUE_CONTROL, forces=torques, physicsClientId=client
+        torques = tuple(
+            -limit if torque < -limit else limit if torque > limit else torque
+            for torque, limit in zip(torques, self._effort, strict=True)
         )
         self._applied = torques
-        self._disturb(scenario, com_position)
-        start = time.perf_counter()
-        p.stepSimulation(physicsClientId=client)
-        self.physics_seconds += time.perf_counter() - start
-        normal = [0.0, 0.0]
-        touch = [0.0, 0.0]
-        vector = [0.0] * 6  # ground on wheel, world frame, left xyz then right xyz
-        left_wheel, grounds, friction_sign = self._left_wheel, self._grounds, self._friction_sign
-        for contact in p.getContactPoints(body, physicsClientId=client):
-            if contact[2] not in grounds:
-                continue
-            side = 0 if contact[3] in left_wheel else 1  # only the wheels touch the ground
-            n = contact[9]
-            f1, f2 = friction_sign * contact[10], friction_sign * contact[12]
-            (nx, ny, nz), (sx, sy, sz), (tx, ty, tz) = contact[7], contact[11], contact[13]
-            normal[side] += n
-            touch[side] = 1.0
-            base = 3 * side
-            vector[base] += n * nx + f1 * sx + f2 * tx
-            vector[base + 1] += n * ny + f1 * sy + f2 * ty
-            vector[base + 2] += n * nz + f1 * sz + f2 * tz
-        left_centre, right_centre = (
-            state[4] for state in p.getLinkStates(body, self._wheel_centres, physicsClientId=client)
-        )
+        self._disturb(scenario)
+        backend.step(torques)
+        normal, touch, vector, _ = backend.contacts()
+        left_centre, right_centre = backend.wheel_centres()
         self.time += dt
         self.steps += 1
         if not math.isfinite(sum(positions) + sum(velocity)):
@@ -358,40 +317,16 @@ class Simulation:
             *log,
         )
 
-    def _disturb(self, scenario: ScenarioParameters, com_position: tuple[float, ...]) -> None:
-        """Apply the scenario's push and the lifting hand for the coming step."""
-        client, body = self._client, self._body
+    def _disturb(self, scenario: ScenarioParameters) -> None:
+        """Set the scenario's push and the lifting hand for the coming step."""
         push = scenario.push_at(self.time)
         if push is not None:
-            p.applyExternalForce(
-                body, -1, push, com_position, p.WORLD_FRAME, physicsClientId=client
-            )
+            self.backend.push(push)
         held = scenario.lift_at(self.time)
         if held is None:
-            if self._hand is not None:
-                p.removeConstraint(self._hand, physicsClientId=client)
-                self._hand = None
-            return
-        if self._hand is None:
-            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=client)
-            self._hand_origin = position
-            self._hand = p.createConstraint(
-                body,
-                -1,
-                -1,
-                -1,
-                p.JOINT_FIXED,
-                (0, 0, 0),
-                (0, 0, 0),
-                position,
-                childFrameOrientation=orientation,
-                physicsClientId=client,
-            )
-        x, y, z = self._hand_origin
-        forward, up = held
-        p.changeConstraint(
-            self._hand, (x + forward, y, z + up), maxForce=2000.0, physicsClientId=client
-        )
+            self.backend.release()
+        else:
+            self.backend.hold(*held)
 
     def _body_below_ground(self, position: tuple[float, ...], rotation: tuple[float, ...]) -> bool:
         """A corner of the body box below the terrain.
@@ -408,17 +343,21 @@ class Simulation:
         return bool(np.any(corners[:, 2] < self.terrain.height(corners[:, 0], corners[:, 1])))
 
 
-def _highest_ground(terrain: Terrain, width: float) -> float:
-    """An upper bound [m] of the terrain's height over the world's ground.
-
-    Sampled every 1 cm along x and across the ground's width, plus 1 cm: a
-    piecewise-linear profile peaks at a knot, so the samples miss at most a
-    slope times 5 mm.
-    """
-    x = np.arange(-1.0, terrain.length + 3.0, 0.01)
-    y = np.arange(-0.5 * width, 0.5 * width + 0.005, 0.01)
-    grid_x, grid_y = np.meshgrid(x, y)
-    return max(float(np.max(terrain.height(grid_x, grid_y))), 0.0) + 0.01
+def _rotation(x: float, y: float, z: float, w: float) -> tuple[float, ...]:
+    """The rotation matrix (row-major) of the unit quaternion (x, y, z, w)."""
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
+    return (
+        1.0 - 2.0 * (yy + zz),
+        2.0 * (xy - wz),
+        2.0 * (xz + wy),
+        2.0 * (xy + wz),
+        1.0 - 2.0 * (xx + zz),
+        2.0 * (yz - wx),
+        2.0 * (xz - wy),
+        2.0 * (yz + wx),
+        1.0 - 2.0 * (xx + yy),
+    )
 
 
 def crossed(log_axle_x: float, terrain: Terrain) -> bool:
@@ -448,7 +387,7 @@ def check_log_size(params: RunParameters, terrain: Terrain, row_width: int) -> N
 
 
 def check_run(robot: RobotModel, terrain: Terrain, params: RunParameters, controller: str) -> None:
-    """What can be known before PyBullet starts: the controller builds, its log
+    """What can be known before the engine starts: the controller builds, its log
     channels are valid, and the log fits ``log.max_bytes``."""
     built = make_controller(controller, robot, params.controller)
     widths = log_widths(len(robot.joint_names()), dict(built.log_channels))
@@ -507,7 +446,12 @@ def run(
             "urdf": str(robot.urdf_path),
             "description": None if robot.description.source == TREE else robot.description.source,
         },
-        "simulator": {"engine": "pybullet", "time_step": params.world.time_step},
+        "simulator": {
+            "engine": simulation.backend.engine,
+            "version": simulation.backend.version,
+            "ground": simulation.backend.ground_kind,
+            "time_step": params.world.time_step,
+        },
         "versions": _versions(),
         "git_revision": _git_revision(),
         "channels": {

@@ -162,7 +162,7 @@ def test_body_below_ground_against_the_terrain_at_every_corner():
 
 def _momentum(simulation: Simulation) -> np.ndarray:
     """The robot's linear momentum [kg m/s] from PyBullet's link velocities."""
-    client, body = simulation.world.client, simulation.world.robot.body_id
+    client, body = simulation.backend.world.client, simulation.backend.world.robot.body_id
     mass = p.getDynamicsInfo(body, -1, physicsClientId=client)[0]
     total = mass * np.asarray(p.getBaseVelocity(body, physicsClientId=client)[0])
     for link in range(p.getNumJoints(body, physicsClientId=client)):
@@ -183,7 +183,7 @@ def test_logged_contact_forces_balance_the_robots_momentum(robot, name, shape):
     robot_model, terrain, params = prepare_run(name, "baseline", overrides)
     simulation = Simulation(robot_model, terrain, params, "baseline")
     try:
-        assert simulation.world.ground_shape == shape
+        assert simulation.backend.ground_kind == shape
         rows, start = [], None
         forces = simulation.columns("contact_force_vector_true")
         for step in range(6000):

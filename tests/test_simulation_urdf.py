@@ -5,7 +5,7 @@ import xml.etree.ElementTree as ET
 import pinocchio as pin
 import pytest
 
-from sim.simulation_urdf import simulation_urdf
+from sim.backends.simulation_urdf import simulation_urdf
 from wbr_dyn import UrdfError, load_robot_model
 
 

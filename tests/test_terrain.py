@@ -7,7 +7,8 @@ import pybullet as p
 import pytest
 
 from analysis.references import wheel_envelope
-from sim.world import create_world, ground_error, profile_pieces
+from sim.backends.ground import profile_pieces
+from sim.backends.pybullet_world import create_world, ground_error
 from sim.world_parameters import WorldParameters
 from wbr_dyn.exceptions import TerrainError
 from wbr_dyn.model.robot_model import load_robot_model

@@ -6,7 +6,7 @@ import pybullet as p
 import pytest
 import yourdfpy
 
-from sim.pybullet_robot import load_pybullet_robot
+from sim.backends.pybullet_robot import load_pybullet_robot
 from wbr_dyn import UrdfError, default_urdf_path
 from wbr_dyn.model.leg_validation import random_configuration
 

@@ -1,39 +1,28 @@
-"""The PyBullet world: ground from a terrain, the robot, contact settings.
+"""The PyBullet world: the ground (``ground``), the robot, contact settings.
 
-Settings for clean wheel contact, and why:
+PyBullet's settings for clean wheel contact, and why:
 
 - The wheel's collision shape is a sphere of the wheel's radius by default
-  (``wheel_shape``): on a terrain that does not vary across y it touches
-  where the cylinder would (the lowest point of the same circle), steps
-  2-4x faster and gives far less force noise on heightfields. The cylinder
-  of the URDF is one parameter away.
-- Soft, tyre-like contact on the wheels (``tyre_stiffness``,
+  (``world.wheel_shape``): on a terrain that does not vary across y it
+  touches where the cylinder would (the lowest point of the same circle),
+  steps 2-4x faster and gives far less force noise on heightfields. The
+  cylinder of the URDF is one parameter away.
+- Soft, tyre-like contact on the wheels (``world.pybullet.tyre_stiffness``,
   ``tyre_damping``): PyBullet's default rigid contact makes the normal force
   jump between zero and hundreds of newtons from step to step.
 - Rolling and spinning friction zero: a rolling wheel loses nothing.
-- A terrain that varies only along x (every paper terrain) is built from
-  boxes (``ground_shape = "boxes"``): its profile sampled every
-  ``heightfield_spacing``, samples merged into straight pieces while none is
-  more than ``box_tolerance`` off (collinear samples always merge), one box
-  per piece with its top face on the piece. Their union is the polyline exactly (the end face
-  of one box lies inside its neighbour at every kink, so no edge sticks
-  out) and a sphere against a box is an analytic test. On a heightfield
-  each wheel keeps a full four-point contact manifold (two of the points a
-  few millimetres off the surface, still in the solver); on boxes a wheel
-  mostly has one point, and the normal force is half as noisy (sine,
-  standard deviation 10 against 20 N). The default tolerance, 0.1 mm, is
-  the size of Bullet's own rounding of box corners by its collision margin
-  (0.08-0.34 mm); it leaves the straight-piece terrains exact. Measured,
-  full runs interleaved in one process: a physics step costs 18-23 us
-  against 55 on the slope and rugged ground; on the sine 29-32 us (138
-  pieces) against 39-40 at 50 um (234), about 62 at 0 (394) and 63 on the
-  heightfield, with the head's z and v_z RMSE within 0.7% of the exact
+- Boxes (``ground``): on a heightfield each wheel keeps a full four-point
+  contact manifold (two of the points a few millimetres off the surface,
+  still in the solver); on boxes a wheel mostly has one point, and the
+  normal force is half as noisy (sine, standard deviation 10 against 20 N).
+  Measured, full runs interleaved in one process: a physics step costs
+  18-23 us against 55 on the slope and rugged ground; on the sine 29-32 us
+  (138 pieces) against 39-40 at 50 um (234), about 62 at 0 (394) and 63 on
+  the heightfield, with the head's z and v_z RMSE within 0.7% of the exact
   polyline's. PyBullet takes at most 16 shapes per compound, so the boxes
-  go 16 to a fixed body (bodies, not links of one body: a multibody's
-  links have their transforms updated every step: rugged 21 against 25 us);
-  past ``max_boxes`` pieces the ground is a heightfield.
-- Otherwise (a height grid, or ``ground_shape = "heightfield"``)
-  heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
+  go 16 to a fixed body (bodies, not links of one body: a multibody's links
+  have their transforms updated every step: rugged 21 against 25 us).
+- Heightfields with ``GEOM_CONCAVE_INTERNAL_EDGE``, so the wheel does not
   bump on the seams between triangles. PyBullet centres a heightfield on the
   midpoint of its lowest and highest point; the body is shifted back.
 - Only the wheels collide with the ground (the other links' collision mask
@@ -53,11 +42,12 @@ import pybullet as p
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel
-from wbr_dyn.terrain.kinds import FlatTerrain, Terrain
+from wbr_dyn.terrain.kinds import Terrain
 
+from ..world_parameters import WorldParameters
+from .ground import Ground, build_ground
 from .pybullet_robot import PyBulletRobot, load_pybullet_robot
 from .simulation_urdf import simulation_urdf
-from .world_parameters import WorldParameters
 
 
 @dataclass(frozen=True)
@@ -95,31 +85,34 @@ class World:
 
 
 _COMPOUND_LIMIT = 16  # PyBullet's most shapes in one compound
-_BOX_THICKNESS = 0.1  # [m] below the surface
 
 
-def _ground(client: int, terrain: Terrain, params: WorldParameters) -> tuple[tuple[int, ...], str]:
-    """The ground's bodies and what they are built of."""
-    if isinstance(terrain, FlatTerrain):
+def _ground_bodies(client: int, ground: Ground) -> tuple[int, ...]:
+    """PyBullet's fixed bodies for ``ground``."""
+    if ground.kind == "plane":
         shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
-        return (p.createMultiBody(0, shape, physicsClientId=client),), "plane"
-    dx = params.heightfield_spacing
-    x = np.arange(-1.0, terrain.length + 3.0 + dx, dx)
-    if params.ground_shape == "boxes" and not terrain.varies_across_y:
-        heights = np.asarray(terrain.height(x, 0.0), dtype=float)
-        pieces = profile_pieces(x, heights, params.box_tolerance)
-        if len(pieces[0]) - 1 <= params.max_boxes:
-            return _box_ground(client, *pieces, params), "boxes"
-    # A profile is exact with three rows across y (and 35% cheaper to collide
-    # with than a fine grid); a height grid gets 5 cm rows.
-    dy = 0.05 if terrain.varies_across_y else params.heightfield_width / 2
-    y = np.arange(-params.heightfield_width / 2, params.heightfield_width / 2 + dy / 2, dy)
-    grid_x, grid_y = np.meshgrid(x, y)  # rows along y, columns along x
-    heights = terrain.height(grid_x, grid_y)
+        return (p.createMultiBody(0, shape, physicsClientId=client),)
+    if ground.kind == "boxes":
+        bodies = []
+        for start in range(0, len(ground.boxes), _COMPOUND_LIMIT):
+            chunk = ground.boxes[start : start + _COMPOUND_LIMIT]
+            shape = p.createCollisionShapeArray(
+                [p.GEOM_BOX] * len(chunk),
+                halfExtents=[box.half_extents for box in chunk],
+                collisionFramePositions=[box.centre for box in chunk],
+                collisionFrameOrientations=[
+                    p.getQuaternionFromEuler((0.0, box.pitch, 0.0)) for box in chunk
+                ],
+                physicsClientId=client,
+            )
+            bodies.append(p.createMultiBody(0, shape, physicsClientId=client))
+        return tuple(bodies)
+    field = ground.field
+    x, y, heights = field.x, field.y, field.heights
     offset = 0.5 * (heights.max() + heights.min())
     shape = p.createCollisionShape(
         p.GEOM_HEIGHTFIELD,
-        meshScale=[dx, dy, 1.0],
+        meshScale=[x[1] - x[0], y[1] - y[0], 1.0],
         heightfieldData=heights.ravel().tolist(),
         numHeightfieldRows=len(x),
         numHeightfieldColumns=len(y),
@@ -127,68 +120,7 @@ def _ground(client: int, terrain: Terrain, params: WorldParameters) -> tuple[tup
         physicsClientId=client,
     )
     centre = (0.5 * (x[0] + x[-1]), 0.5 * (y[0] + y[-1]), offset)
-    body = p.createMultiBody(0, shape, basePosition=centre, physicsClientId=client)
-    return (body,), "heightfield"
-
-
-def profile_pieces(
-    x: np.ndarray, z: np.ndarray, tolerance: float = 0.0
-) -> tuple[np.ndarray, np.ndarray]:
-    """The corners (x, z) of straight pieces through samples (x, z), none off by more than
-    ``tolerance`` [m].
-
-    Greedy: each piece runs from its first sample as far as every sample in
-    between stays within ``tolerance`` of the chord (vertically), plus 1e-9 m
-    of rounding. Every sample is within the tolerance of the pieces, and
-    collinear samples always merge, so a polyline's own knots are kept
-    exactly at zero tolerance.
-    """
-    limit = tolerance + 1e-9
-    keep = [0]
-    start, last = 0, len(x) - 1
-    while start < last:
-        end = start + 1
-        while end < last:
-            candidate = end + 1
-            span = slice(start + 1, candidate)
-            chord = z[start] + (z[candidate] - z[start]) * (x[span] - x[start]) / (
-                x[candidate] - x[start]
-            )
-            if np.max(np.abs(z[span] - chord)) > limit:
-                break
-            end = candidate
-        keep.append(end)
-        start = end
-    return x[keep], z[keep]
-
-
-def _box_ground(
-    client: int, xs: np.ndarray, zs: np.ndarray, params: WorldParameters
-) -> tuple[int, ...]:
-    """Fixed bodies of boxes whose top faces are the pieces between corners (xs, zs)."""
-    half_width, half_thickness = 0.5 * params.heightfield_width, 0.5 * _BOX_THICKNESS
-    boxes = []
-    for x0, z0, x1, z1 in zip(xs[:-1], zs[:-1], xs[1:], zs[1:], strict=True):
-        angle = math.atan2(z1 - z0, x1 - x0)
-        centre = (
-            0.5 * (x0 + x1) + math.sin(angle) * half_thickness,
-            0.0,
-            0.5 * (z0 + z1) - math.cos(angle) * half_thickness,
-        )
-        extents = (0.5 * math.hypot(x1 - x0, z1 - z0), half_width, half_thickness)
-        boxes.append((extents, centre, p.getQuaternionFromEuler((0.0, -angle, 0.0))))
-    bodies = []
-    for start in range(0, len(boxes), _COMPOUND_LIMIT):
-        chunk = boxes[start : start + _COMPOUND_LIMIT]
-        shape = p.createCollisionShapeArray(
-            [p.GEOM_BOX] * len(chunk),
-            halfExtents=[box[0] for box in chunk],
-            collisionFramePositions=[box[1] for box in chunk],
-            collisionFrameOrientations=[box[2] for box in chunk],
-            physicsClientId=client,
-        )
-        bodies.append(p.createMultiBody(0, shape, physicsClientId=client))
-    return tuple(bodies)
+    return (p.createMultiBody(0, shape, basePosition=centre, physicsClientId=client),)
 
 
 def create_world(
@@ -205,12 +137,13 @@ def create_world(
     p.setTimeStep(params.time_step, physicsClientId=client)
     p.setGravity(0.0, 0.0, -params.gravity, physicsClientId=client)
     p.setPhysicsEngineParameter(
-        numSolverIterations=params.solver_iterations, physicsClientId=client
+        numSolverIterations=params.pybullet.solver_iterations, physicsClientId=client
     )
-    grounds, ground_shape = _ground(client, terrain, params)
-    for ground in grounds:
+    ground = build_ground(terrain, params)
+    grounds = _ground_bodies(client, ground)
+    for body in grounds:
         p.changeDynamics(
-            ground,
+            body,
             -1,
             lateralFriction=params.friction,
             rollingFriction=0.0,
@@ -234,11 +167,11 @@ def create_world(
             lateralFriction=params.friction,
             rollingFriction=0.0,
             spinningFriction=0.0,
-            contactStiffness=params.tyre_stiffness,
-            contactDamping=params.tyre_damping,
+            contactStiffness=params.pybullet.tyre_stiffness,
+            contactDamping=params.pybullet.tyre_damping,
             physicsClientId=client,
         )
-    return World(client, grounds, loaded, terrain, params, wheel_links, ground_shape)
+    return World(client, grounds, loaded, terrain, params, wheel_links, ground.kind)
 
 
 def ground_error(world: World, samples: int = 200, probe_radius: float = 0.02) -> float:

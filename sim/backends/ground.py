@@ -1,0 +1,138 @@
+"""The ground every engine builds from a terrain: a plane, boxes or a height field.
+
+The same exact height function gives the same ground in each engine:
+
+- flat ground is a plane;
+- a terrain that varies only along x (every paper terrain) is boxes
+  (``ground_shape = "boxes"``): its profile sampled every
+  ``heightfield_spacing``, samples merged into straight pieces while none is
+  more than ``box_tolerance`` off (collinear samples always merge), one box
+  per piece with its top face on the piece. Their union is the polyline
+  exactly (the end face of one box lies inside its neighbour at every kink,
+  so no edge sticks out) and a sphere against a box is an analytic test in
+  both engines. The default tolerance, 0.1 mm, is the size of Bullet's own
+  rounding of box corners by its collision margin (0.08-0.34 mm); it leaves
+  the straight-piece terrains exact. Past ``max_boxes`` pieces the ground
+  is a height field;
+- otherwise (a height grid, or ``ground_shape = "heightfield"``) a height
+  field: samples every ``heightfield_spacing`` along x, in rows across y (5 cm
+  apart on a grid, three rows for a profile, which is exact across y).
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbr_dyn.terrain.kinds import FlatTerrain, Terrain
+
+from ..world_parameters import WorldParameters
+
+BOX_THICKNESS = 0.1  # [m] of each box below the surface
+
+
+@dataclass(frozen=True)
+class GroundBox:
+    """A box whose top face is one straight piece of the profile."""
+
+    half_extents: tuple[float, float, float]  # [m] along the piece, across y, thickness
+    centre: tuple[float, float, float]  # [m] world
+    pitch: float  # [rad] about +y (a rise along +x is a negative pitch)
+
+
+@dataclass(frozen=True)
+class HeightField:
+    """Heights on a regular grid: ``heights[i, j]`` at (``x[j]``, ``y[i]``)."""
+
+    x: np.ndarray  # [m] columns
+    y: np.ndarray  # [m] rows
+    heights: np.ndarray  # [m] (len(y), len(x))
+
+
+@dataclass(frozen=True)
+class Ground:
+    """What the ground is built of: ``kind`` is "plane", "boxes" or "heightfield"."""
+
+    kind: str
+    boxes: tuple[GroundBox, ...] = ()
+    field: HeightField | None = None
+
+
+def profile_pieces(
+    x: np.ndarray, z: np.ndarray, tolerance: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """The corners (x, z) of straight pieces through samples (x, z), none off by more than
+    ``tolerance`` [m].
+
+    Greedy: each piece runs from its first sample as far as every sample in
+    between stays within ``tolerance`` of the chord (vertically), plus 1e-9 m
+    of rounding. Every sample is within the tolerance of the pieces, and
+    collinear samples always merge, so a polyline's own knots are kept
+    exactly at zero tolerance.
+    """
+    limit = tolerance + 1e-9
+    keep = [0]
+    start, last = 0, len(x) - 1
+    while start < last:
+        end = start + 1
+        while end < last:
+            candidate = end + 1
+            span = slice(start + 1, candidate)
+            chord = z[start] + (z[candidate] - z[start]) * (x[span] - x[start]) / (
+                x[candidate] - x[start]
+            )
+            if np.max(np.abs(z[span] - chord)) > limit:
+                break
+            end = candidate
+        keep.append(end)
+        start = end
+    return x[keep], z[keep]
+
+
+def piece_boxes(xs: np.ndarray, zs: np.ndarray, width: float) -> tuple[GroundBox, ...]:
+    """Boxes ``width`` [m] across whose top faces are the pieces between corners (xs, zs)."""
+    half_thickness = 0.5 * BOX_THICKNESS
+    boxes = []
+    for x0, z0, x1, z1 in zip(xs[:-1], zs[:-1], xs[1:], zs[1:], strict=True):
+        angle = math.atan2(z1 - z0, x1 - x0)
+        centre = (
+            0.5 * (x0 + x1) + math.sin(angle) * half_thickness,
+            0.0,
+            0.5 * (z0 + z1) - math.cos(angle) * half_thickness,
+        )
+        extents = (0.5 * math.hypot(x1 - x0, z1 - z0), 0.5 * width, half_thickness)
+        boxes.append(GroundBox(extents, tuple(map(float, centre)), -angle))
+    return tuple(boxes)
+
+
+def build_ground(terrain: Terrain, params: WorldParameters) -> Ground:
+    """The ground of ``terrain`` (see the module's description)."""
+    if isinstance(terrain, FlatTerrain):
+        return Ground("plane")
+    dx = params.heightfield_spacing
+    x = np.arange(-1.0, terrain.length + 3.0 + dx, dx)
+    if params.ground_shape == "boxes" and not terrain.varies_across_y:
+        heights = np.asarray(terrain.height(x, 0.0), dtype=float)
+        xs, zs = profile_pieces(x, heights, params.box_tolerance)
+        if len(xs) - 1 <= params.max_boxes:
+            return Ground("boxes", boxes=piece_boxes(xs, zs, params.heightfield_width))
+    # A profile is exact with three rows across y (and 35% cheaper to collide
+    # with than a fine grid); a height grid gets 5 cm rows.
+    dy = 0.05 if terrain.varies_across_y else params.heightfield_width / 2
+    y = np.arange(-params.heightfield_width / 2, params.heightfield_width / 2 + dy / 2, dy)
+    grid_x, grid_y = np.meshgrid(x, y)
+    heights = np.asarray(terrain.height(grid_x, grid_y), dtype=float)
+    return Ground("heightfield", field=HeightField(x, y, heights))
+
+
+def highest_ground(terrain: Terrain, width: float) -> float:
+    """An upper bound [m] of the terrain's height over the world's ground.
+
+    Sampled every 1 cm along x and across the ground's width, plus 1 cm: a
+    piecewise-linear profile peaks at a knot, so the samples miss at most a
+    slope times 5 mm.
+    """
+    x = np.arange(-1.0, terrain.length + 3.0, 0.01)
+    y = np.arange(-0.5 * width, 0.5 * width + 0.005, 0.01)
+    grid_x, grid_y = np.meshgrid(x, y)
+    return max(float(np.max(terrain.height(grid_x, grid_y))), 0.0) + 0.01
