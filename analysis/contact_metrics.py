@@ -1,4 +1,4 @@
-"""How well a run's contact detection agreed with PyBullet's contact truth."""
+"""How well a run's contact detection agreed with the engine's contact truth."""
 
 from dataclasses import dataclass
 

@@ -11,14 +11,14 @@ from .figures import save_figure
 
 
 def plot_fault_run(log: RunLog, path: Path, title: str, wheel_columns: tuple[int, int]) -> Path:
-    """The left leg's forces and verdicts against PyBullet's truth, both wheels' speeds.
+    """The left leg's forces and verdicts against the engine's truth, both wheels' speeds.
 
     ``wheel_columns``: the wheels' indices in the joint channels (URDF order).
     """
     figure = Figure(figsize=(8.0, 8.5), layout="constrained")
     force_axes, flag_axes, wheel_axes, z_axes = figure.subplots(4, 1, sharex=True)
     time = log.time
-    force_axes.plot(time, log["contact_force_true"][:, 0], color="0.5", lw=0.8, label="PyBullet")
+    force_axes.plot(time, log["contact_force_true"][:, 0], color="0.5", lw=0.8, label=log.engine)
     if "normal_force_estimate" in log.channels:
         force_axes.plot(time, log["normal_force_estimate"][:, 0], color="tab:red", lw=0.9,
                         label="estimate (leg + wheel inertia)")  # fmt: skip

@@ -45,7 +45,7 @@ def plot_experiment(
     """Head z, head v_z and the contact force against time, per controller.
 
     The estimate of the contact force is the support through both legs plus
-    the wheels' weight (what the planar leg cannot see at rest); PyBullet's
+    the wheels' weight (what the planar leg cannot see at rest); the engine's
     is the wheels' normal force. The dashed line is the primary reference.
     """
     figure = Figure(figsize=(8.0, 8.0), layout="constrained")
@@ -66,7 +66,9 @@ def plot_experiment(
         )
         v_axes.plot(time, log["head_velocity"][mask, 2], color=colour, label=label)
         true = log["contact_force_true"][mask].sum(axis=1)
-        f_axes.plot(time, true, color=colour, alpha=0.35, linewidth=0.7, label=f"{label}: PyBullet")
+        f_axes.plot(
+            time, true, color=colour, alpha=0.35, linewidth=0.7, label=f"{label}: {log.engine}"
+        )
         if "support_force_estimate" in log.channels:  # a controller that estimates it
             estimate = log["support_force_estimate"][mask].sum(axis=1) + wheel_weight
             f_axes.plot(

@@ -1,4 +1,4 @@
-"""Simplified (eqs. 5-9) against full-model and PyBullet contact forces, from a log.
+"""Simplified (eqs. 5-9) against full-model and the engine's contact forces, from a log.
 
 Signals, per wheel and sample, all vertical (world z) components in [N]:
 
@@ -9,8 +9,8 @@ Signals, per wheel and sample, all vertical (world z) components in [N]:
   (``wbr_dyn.model.full_model_forces``), with accelerations from the logged
   velocities: a zero-phase low-pass (``ACCELERATION_CUTOFF``) then central
   differences;
-- ``pybullet``: PyBullet's ground-on-wheel force (normal plus friction),
-  raw, and through a zero-phase low-pass (``FORCE_CUTOFF``): its rigid
+- ``simulator``: the engine's ground-on-wheel force (normal plus friction),
+  raw, and through a zero-phase low-pass (``FORCE_CUTOFF``): a simulated
   contact is noisy far above anything a leg can follow;
 - ``*_through_leg``: a contact force minus the wheel's weight and inertial
   force, m_w (g + zdd_wheel): the force the leg carries, which is what the
@@ -34,11 +34,11 @@ from wbr_dyn.terrain.kinds import Terrain
 from .references import wheel_contact
 
 ACCELERATION_CUTOFF = 40.0  # [Hz] on velocities before differentiating
-FORCE_CUTOFF = 20.0  # [Hz] on PyBullet's contact force
+FORCE_CUTOFF = 20.0  # [Hz] on the engine's contact force
 MAX_LAG = 0.05  # [s] searched for the lag between two signals
 
 
-def _lowpass(values: np.ndarray, cutoff: float, rate: float) -> np.ndarray:
+def lowpass(values: np.ndarray, cutoff: float, rate: float) -> np.ndarray:
     sos = signal.butter(2, cutoff, fs=rate, output="sos")
     return signal.sosfiltfilt(sos, values, axis=0)
 
@@ -130,9 +130,9 @@ class ForceSignals:
     time: np.ndarray
     pinocchio: np.ndarray
     pinocchio_through_leg: np.ndarray
-    pybullet: np.ndarray
-    pybullet_filtered: np.ndarray
-    pybullet_through_leg: np.ndarray
+    simulator: np.ndarray
+    simulator_filtered: np.ndarray
+    simulator_through_leg: np.ndarray
     terms: np.ndarray  # (n, 2, 3), see estimate_terms
     residual: np.ndarray  # (n,) of the full-model solve
     wheel_weight: float  # [N] one wheel
@@ -150,10 +150,10 @@ def force_signals(
     rate = _rate(log)
     params = robot.parameters
     q, v = configurations(log, robot)
-    a = np.gradient(_lowpass(v, ACCELERATION_CUTOFF, rate), log.time, axis=0)
+    a = np.gradient(lowpass(v, ACCELERATION_CUTOFF, rate), log.time, axis=0)
     wheels = log["wheel_position"].reshape(-1, 2, 3)
     wheel_acceleration = np.gradient(
-        np.gradient(_lowpass(wheels[:, :, 2], ACCELERATION_CUTOFF, rate), log.time, axis=0),
+        np.gradient(lowpass(wheels[:, :, 2], ACCELERATION_CUTOFF, rate), log.time, axis=0),
         log.time,
         axis=0,
     )
@@ -172,16 +172,16 @@ def force_signals(
         forces[row], residual[row] = solution.forces, solution.residual
     inertial = params.wheel_mass * (params.gravity + wheel_acceleration[samples])
     vector = log["contact_force_vector_true"].reshape(-1, 2, 3)[samples, :, 2]
-    filtered = _lowpass(
+    filtered = lowpass(
         log["contact_force_vector_true"].reshape(-1, 2, 3)[:, :, 2], FORCE_CUTOFF, rate
     )[samples]
     return ForceSignals(
         time=log.time[samples],
         pinocchio=forces[:, :, 2],
         pinocchio_through_leg=forces[:, :, 2] - inertial,
-        pybullet=vector,
-        pybullet_filtered=filtered,
-        pybullet_through_leg=filtered - inertial,
+        simulator=vector,
+        simulator_filtered=filtered,
+        simulator_through_leg=filtered - inertial,
         terms=estimate_terms(log, robot, leg_weight)[samples],
         residual=residual,
         wheel_weight=params.wheel_mass * params.gravity,

@@ -50,10 +50,10 @@ def k_document(
         contact = estimate + run.wheel_weight
         for label, a, b in (
             ("estimate vs Pinocchio through leg", estimate, run.pinocchio_through_leg),
-            ("estimate vs simulator through leg", estimate, run.pybullet_through_leg),
-            ("estimate + m_w g vs simulator low-passed", contact, run.pybullet_filtered),
-            ("estimate + m_w g vs simulator raw", contact, run.pybullet),
-            ("Pinocchio vs simulator low-passed", run.pinocchio, run.pybullet_filtered),
+            ("estimate vs simulator through leg", estimate, run.simulator_through_leg),
+            ("estimate + m_w g vs simulator low-passed", contact, run.simulator_filtered),
+            ("estimate + m_w g vs simulator raw", contact, run.simulator),
+            ("Pinocchio vs simulator low-passed", run.pinocchio, run.simulator_filtered),
         ):
             stats = compare(a, b, run.time)
             pairs.append(

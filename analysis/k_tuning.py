@@ -21,15 +21,15 @@ from wbr_dyn.exceptions import ParameterError
 from .figures import save_figure
 from .full_model_comparison import ForceSignals
 
-TRUTHS = ("pinocchio", "pybullet")
+TRUTHS = ("pinocchio", "simulator")
 SETTLED_TIME = 0.5  # [s] samples before this (contacts settling) are left out
 
 
 def _truth(signals: ForceSignals, truth: str) -> np.ndarray:
     if truth == "pinocchio":
         return signals.pinocchio_through_leg
-    if truth == "pybullet":
-        return signals.pybullet_through_leg
+    if truth == "simulator":
+        return signals.simulator_through_leg
     raise ParameterError(f"unknown truth {truth!r}; allowed: {', '.join(TRUTHS)}")
 
 
@@ -56,9 +56,9 @@ def rmse(signals: ForceSignals, truth: str, k1: float, k2: float) -> float:
 
 
 def contact_rmse(signals: ForceSignals, k1: float, k2: float) -> float:
-    """[N] of estimate + wheel weight against PyBullet's low-passed contact force."""
+    """[N] of estimate + wheel weight against the engine's low-passed contact force."""
     keep = signals.time > SETTLED_TIME
-    error = signals.estimate(k1, k2)[keep] + signals.wheel_weight - signals.pybullet_filtered[keep]
+    error = signals.estimate(k1, k2)[keep] + signals.wheel_weight - signals.simulator_filtered[keep]
     return float(np.sqrt(np.mean(error**2)))
 
 
@@ -172,13 +172,17 @@ def plot_signals(signals: ForceSignals, fit: KFit, path: Path, title: str) -> Pa
     time = signals.time[keep]
     weight = signals.wheel_weight
     top.plot(
-        time, signals.pybullet[keep, 0], color="0.75", linewidth=0.5, label="PyBullet contact (raw)"
+        time,
+        signals.simulator[keep, 0],
+        color="0.75",
+        linewidth=0.5,
+        label="simulator contact (raw)",
     )
     top.plot(
         time,
-        signals.pybullet_filtered[keep, 0],
+        signals.simulator_filtered[keep, 0],
         color="tab:gray",
-        label="PyBullet contact (low-passed)",
+        label="simulator contact (low-passed)",
     )
     top.plot(time, signals.pinocchio[keep, 0], color="tab:green", label="Pinocchio full model")
     top.plot(
@@ -194,7 +198,7 @@ def plot_signals(signals: ForceSignals, fit: KFit, path: Path, title: str) -> Pa
         color="tab:blue",
         label="estimate, fitted k (+ wheel weight)",
     )
-    top.set_ylim(np.percentile(signals.pybullet[keep, 0], [0.5, 99.5]))
+    top.set_ylim(np.percentile(signals.simulator[keep, 0], [0.5, 99.5]))
     top.set_xlabel("time [s]")
     top.set_ylabel("left wheel vertical force [N]")
     top.set_title(title)

@@ -32,6 +32,7 @@ from wbr_dyn.terrain.files import terrain_from_record
 from wbr_dyn.terrain.kinds import Terrain
 
 from .causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_bounds
+from .full_model_comparison import FORCE_CUTOFF, lowpass
 from .metrics import METRICS, QUANTITIES, HeadMetrics, head_metrics, measured_window
 from .references import PRIMARY_REFERENCE, REFERENCES, head_reference
 from .result_files import read_csv, read_records, write_atomically, write_csv, write_records
@@ -72,6 +73,9 @@ class RunRecord:
     travel: float  # [m] peak-to-peak of the legs' mean length
     peak_knee_torque: float  # [N m] either knee
     rms_knee_torque: float  # [N m]
+    # [N] per wheel, RMS of the estimator's F_z + the wheel's weight against the
+    # engine's normal force, both low-passed at FORCE_CUTOFF; NaN without an estimate
+    force_error_rms: float
 
     @property
     def terrain(self) -> str:
@@ -209,7 +213,10 @@ def measure(
         for key, log in measured.items()
     }
     knees = [robot.columns(side)[1] for side in ("left", "right")]
-    runs = [_run(key, log, key in measured, terrains, knees) for key, log in logs.items()]
+    wheel_weight = robot.parameters.wheel_mass * robot.parameters.gravity
+    runs = [
+        _run(key, log, key in measured, terrains, knees, wheel_weight) for key, log in logs.items()
+    ]
     bounds = []
     for quantity in QUANTITIES:
         memories = MEMORIES if quantity == "z" else (DEFAULT_MEMORY,)
@@ -317,17 +324,30 @@ def _gains(log: RunLog) -> dict[str, float]:
     }
 
 
+def force_error(log: RunLog, mask: np.ndarray, wheel_weight: float) -> float:
+    """[N] per wheel, RMS over ``mask`` of the estimator's F_z + ``wheel_weight`` against
+    the engine's normal force, both through the same zero-phase low-pass (FORCE_CUTOFF):
+    what the estimate misses of the contact force, not the contact's own noise."""
+    if "support_force_estimate" not in log.channels:
+        return math.nan
+    rate = 1.0 / float(np.median(np.diff(log.time)))
+    estimate = lowpass(log["support_force_estimate"] + wheel_weight, FORCE_CUTOFF, rate)
+    truth = lowpass(log["contact_force_true"], FORCE_CUTOFF, rate)
+    return float(np.sqrt(np.mean((estimate[mask] - truth[mask]) ** 2)))
+
+
 def _run(
     key: str,
     log: RunLog,
     measured: bool,
     terrains: dict[str, Terrain],
     knees: list[int],
+    wheel_weight: float,
 ) -> RunRecord:
     nan = math.nan
     ended = float(log.time[-1]) if len(log) else 0.0
     if not measured:
-        return RunRecord(key, log.status, ended, False, *([nan] * 9))
+        return RunRecord(key, log.status, ended, False, *([nan] * 10))
     mask = measured_window(log, terrains[key.split("/")[0]])
     if "contact_estimated" in log.channels:
         estimated = log["contact_estimated"][mask].min(axis=1)  # both legs on the ground
@@ -353,6 +373,7 @@ def _run(
         float(np.ptp(length.mean(axis=1))),
         float(torques.max()),
         float(np.sqrt(np.mean(torques**2))),
+        force_error(log, mask, wheel_weight),
     )
 
 

@@ -95,8 +95,9 @@ def plot_transmissibility(
     models: dict[str, tuple[np.ndarray, np.ndarray]],
     path: Path,
     title: str,
+    engine: str = "simulator",
 ) -> Path:
-    """Model lines (|H| against f) and simulation markers, per controller."""
+    """Model lines (|H| against f) and the ``engine``'s markers, per controller."""
     figure = Figure(figsize=(7.5, 4.5), layout="constrained")
     axes = figure.subplots()
     for controller, (frequencies, gains) in models.items():
@@ -108,7 +109,7 @@ def plot_transmissibility(
             [p.ratio for p in mine],
             "o",
             color=COLOURS.get(controller),
-            label=f"{controller}: PyBullet",
+            label=f"{controller}: {engine}",
         )
     axes.axhline(1.0, color="0.6", linewidth=0.8, linestyle="--")
     axes.set_xlabel("excitation frequency v / wavelength [Hz]")

@@ -15,6 +15,7 @@ from wbr_dyn.overrides import load_config, parse_assignments
 from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
 from .scenario import prepare_run
+from .world_parameters import SIMULATORS
 
 
 class BadInputError(click.ClickException):
@@ -95,6 +96,19 @@ _SET = click.option(
 _WORKERS = click.option(
     "--workers", type=click.IntRange(min=1), default=None, help="Parallel runs (default: cores)."
 )
+_SIMULATOR = click.option(
+    "--simulator",
+    type=click.Choice(SIMULATORS),
+    default=None,
+    help="The physics engine (default: world.simulator's, pybullet).",
+)
+
+
+def _engine(overrides: dict[str, object], simulator: str | None) -> dict[str, object]:
+    """``overrides`` with ``world.simulator`` set when --simulator was given."""
+    return overrides if simulator is None else {**overrides, "world.simulator": simulator}
+
+
 _CONTROLLERS = click.option(
     "--controllers",
     "controller_list",
@@ -138,9 +152,11 @@ def controllers_command() -> None:
     help="A fault scenario (wbr faults lists them); sets the terrain and its overrides.",
 )
 @click.option("--gui", is_flag=True, help="Open PyBullet's window (needs a display).")
+@_SIMULATOR
 @robot_options
 def run_command(
     robot: RobotSource,
+    simulator: str | None,
     terrain: str,
     controller: str,
     speed: float | None,
@@ -152,7 +168,7 @@ def run_command(
     scenario_name: str | None,
     gui: bool,
 ) -> None:
-    """Run one closed-loop scenario in PyBullet and save its log."""
+    """Run one closed-loop scenario and save its log."""
     if out.suffix != ".npz":
         raise BadInputError(f"--out must name a .npz file (a run log), got {str(out)!r}")
     overrides: dict[str, object] = {}
@@ -164,14 +180,14 @@ def run_command(
         entry = scenario(scenario_name, model)
         overrides.update(entry.overrides)
         chosen = entry.terrain
-    overrides.update(_overrides(config_path, assignments))
+    overrides.update(_engine(_overrides(config_path, assignments), simulator))
     for name, value in (("speed", speed), ("duration", duration), ("seed", seed)):
         if value is not None:
             overrides[f"scenario.{name}"] = value
     model, resolved, params = prepare_run(chosen, controller, overrides, model)
     from .runner import check_run, run
 
-    check_run(model, resolved, params, controller)  # before PyBullet starts
+    check_run(model, resolved, params, controller)  # before the engine starts
     with tqdm(
         total=100,
         unit="%",
@@ -205,9 +221,11 @@ def run_command(
 @_WORKERS
 @_CONFIG
 @_SET
+@_SIMULATOR
 @robot_options
 def reproduce_command(
     robot: RobotSource,
+    simulator: str | None,
     out: Path,
     sweep: bool,
     controller_list: str | None,
@@ -220,7 +238,7 @@ def reproduce_command(
 
     report, console = reproduce(
         out,
-        _overrides(config_path, assignments),
+        _engine(_overrides(config_path, assignments), simulator),
         workers,
         sweep,
         controllers=_controllers(controller_list),
@@ -240,9 +258,11 @@ def reproduce_command(
 @_WORKERS
 @_CONFIG
 @_SET
+@_SIMULATOR
 @robot_options
 def compare_command(
     robot: RobotSource,
+    simulator: str | None,
     terrain: str,
     speed: float | None,
     out: Path,
@@ -254,7 +274,7 @@ def compare_command(
     """Every controller on one terrain, with the report."""
     from .reproduce import compare
 
-    overrides = _overrides(config_path, assignments)
+    overrides = _engine(_overrides(config_path, assignments), simulator)
     if speed is not None:
         overrides["scenario.speed"] = speed
     report, console = compare(
@@ -268,10 +288,10 @@ def compare_command(
 @click.argument("logs", nargs=-1, type=click.Path(path_type=Path))
 @click.option(
     "--truth",
-    type=click.Choice(("pinocchio", "pybullet")),
+    type=click.Choice(("pinocchio", "simulator")),
     default="pinocchio",
     show_default=True,
-    help="Full rigid-body dynamics, or PyBullet's contact force (both through the leg).",
+    help="Full rigid-body dynamics, or the logs' engine's contact force (both through the leg).",
 )
 @click.option(
     "--ridge",
@@ -295,9 +315,11 @@ def compare_command(
     help="Folder for the figures and the fit's summary (k_fit.json).",
 )
 @_WORKERS
+@_SIMULATOR
 @robot_options
 def tune_k_command(
     robot: RobotSource,
+    simulator: str | None,
     logs: tuple[Path, ...],
     truth: str,
     ridge: float,
@@ -317,7 +339,7 @@ def tune_k_command(
     if logs:
         runs = {str(path): RunLog.load(path) for path in logs}
     else:
-        runs = record_runs(workers, robot=robot)
+        runs = record_runs(workers, robot=robot, overrides=_engine({}, simulator))
     _, text = tune_k(runs, truth, out, report, ridge, leg_weight=leg_weight)
     click.echo(text)
 
@@ -347,9 +369,11 @@ def _floats(text: str) -> tuple[float, ...]:
 )
 @out_option(Path("results/transmissibility"), "Folder for the plot and the table.", folder=True)
 @_WORKERS
+@_SIMULATOR
 @robot_options
 def transmissibility_command(
     robot: RobotSource,
+    simulator: str | None,
     controller_list: str | None,
     frequencies: str,
     speed: float | None,
@@ -370,10 +394,29 @@ def transmissibility_command(
     if not amplitude > 0.0:
         raise BadInputError(f"amplitude must be > 0 m, got {amplitude!r}")
     figure, text = transmissibility(
-        names, _floats(frequencies), speed, amplitude, out, workers, robot_source=robot
+        names,
+        _floats(frequencies),
+        speed,
+        amplitude,
+        out,
+        workers,
+        robot_source=robot,
+        overrides=_engine({}, simulator),
     )
     click.echo(text)
     click.echo(f"plot: {figure}")
+
+
+@main.command("engines")
+@out_option(Path("results/engines"), "Folder for engines.json and the figure.", folder=True)
+@_WORKERS
+def engines_command(out: Path, workers: int | None) -> None:
+    """PyBullet and MuJoCo against Pinocchio's static stance and each other (drop, stop)."""
+    from .engine_check import engine_check
+
+    path, text = engine_check(out, workers)
+    click.echo(text)
+    click.echo(f"results: {path}")
 
 
 @main.command("faults")
@@ -385,12 +428,17 @@ def transmissibility_command(
 )
 @out_option(Path("results/faults"), "Report folder.", folder=True)
 @_WORKERS
+@_SIMULATOR
 @robot_options
-def faults_command(robot: RobotSource, controller: str, out: Path, workers: int | None) -> None:
+def faults_command(
+    robot: RobotSource, simulator: str | None, controller: str, out: Path, workers: int | None
+) -> None:
     """Run the fault catalogue with both contact detectors; survival and detection."""
     from .faults import faults
 
     controller_spec(controller)
-    report, table_text = faults(controller, out, workers, robot=robot)
+    report, table_text = faults(
+        controller, out, workers, robot=robot, overrides=_engine({}, simulator)
+    )
     click.echo(table_text)
     click.echo(f"report: {report}")

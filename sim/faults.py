@@ -25,8 +25,11 @@ def faults(
     workers: int | None = None,
     show_progress: bool = True,
     robot: RobotSource | None = None,
+    overrides: dict[str, object] | None = None,
 ) -> tuple[Path, str]:
-    """Run the catalogue; a table of survival and detection per scenario and detector."""
+    """Run the catalogue; a table of survival and detection per scenario and detector.
+
+    ``overrides`` apply to every run, under each scenario's own."""
     robot = robot or RobotSource()
     model = robot.load()
     catalogue = fault_scenarios(model)
@@ -37,7 +40,11 @@ def faults(
         Experiment(
             entry.terrain,
             controller,
-            {**entry.overrides, "controller.stabilizer.contact_method": detector},
+            {
+                **(overrides or {}),
+                **entry.overrides,
+                "controller.stabilizer.contact_method": detector,
+            },
             f"{name}/{detector}",
             robot,
         )

@@ -35,6 +35,9 @@ class ScenarioParameters:
     # their own start_delay (0.5 s), so they settle before the drive
     stand_time: float = 1.5
     acceleration: float = 0.5  # [m/s^2] peak of the speed ramp
+    # [s] from then the speed command ramps back down to zero (the same half cosine,
+    # from wherever the ramp up is); 0: never. A run that stops needs a duration.
+    stop_time: float = 0.0
     run_out: float = 0.5  # [m] driven past the terrain's end
     duration: float = 0.0  # [s] 0: until the run-out is reached
     max_pitch: float = 1.0  # [rad] past it the robot has fallen
@@ -67,6 +70,7 @@ class ScenarioParameters:
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
             raise ParameterError(f"seed must be an integer >= 0, got {self.seed!r}")
         require_positive("acceleration", self.acceleration)
+        require_nonnegative("stop_time", self.stop_time)
         require_nonnegative("run_out", self.run_out)
         require_nonnegative("duration", self.duration)
         require_positive("max_pitch", self.max_pitch)
@@ -137,9 +141,10 @@ class ScenarioParameters:
         t = time - self.drive_time
         if t <= 0.0 or self.speed == 0.0:
             return 0.0
-        if t >= ramp:
-            return self.speed
-        return 0.5 * self.speed * (1.0 - math.cos(math.pi * t / ramp))
+        command = self.speed if t >= ramp else self.speed * _smooth(t / ramp)
+        if self.stop_time > 0.0 and time > self.stop_time:
+            command *= 1.0 - _smooth(min((time - self.stop_time) / ramp, 1.0))
+        return command
 
     def duration_for(self, terrain: Terrain) -> float:
         """[s] the run lasts on ``terrain``."""
@@ -210,6 +215,11 @@ def prepare_run(
         resolved = load_terrain(terrain)
     params = apply_overrides(RunParameters.defaults(robot, controller), overrides)
     scenario = params.scenario
+    if scenario.stop_time > 0.0 and scenario.duration == 0.0:
+        raise ParameterError(
+            f"scenario.stop_time = {scenario.stop_time} s needs a scenario.duration > 0: "
+            "a run that stops never reaches the end of its terrain"
+        )
     if "scenario.speed" not in overrides:
         scenario = dataclasses.replace(scenario, speed=scaled_speed(scenario.speed, scale))
     if scenario.leg_length == 0.0:

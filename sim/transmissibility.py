@@ -49,13 +49,21 @@ def transmissibility(
     workers: int | None = None,
     show_progress: bool = True,
     robot_source: RobotSource | None = None,
+    overrides: dict[str, object] | None = None,
 ) -> tuple[Path, str]:
-    """Run every controller over every frequency; the Bode plot and a table."""
+    """Run every controller over every frequency (``overrides`` on every run); the Bode
+    plot and a table."""
     robot_source = robot_source or RobotSource()
     robot = robot_source.load()
     terrains = {f: _terrain(f, speed, amplitude) for f in frequencies}
     experiments = [
-        Experiment(terrains[f], controller, {"scenario.speed": speed}, f"f={f:g}", robot_source)
+        Experiment(
+            terrains[f],
+            controller,
+            {**(overrides or {}), "scenario.speed": speed},
+            f"f={f:g}",
+            robot_source,
+        )
         for f in frequencies
         for controller in controllers
     ]
@@ -77,7 +85,7 @@ def transmissibility(
         if params.height_channel == "paper":
             model = WsdipModel.for_stabilizer(params.stabilizer, carried)
             responses[controller] = model.frequency_response
-        else:  # PyBullet's wheels are rigid
+        else:  # the model's wheels are rigid
             law = params.suspension_law(robot)
             responses[controller] = partial(suspension_response, law, carried)
     models = {name: (grid, np.abs(response(grid))) for name, response in responses.items()}
@@ -86,6 +94,7 @@ def transmissibility(
         models,
         out / "transmissibility.png",
         f"terrain to head at {speed:g} m/s, {1000 * amplitude:g} mm p2p",
+        next(iter(logs.values())).engine,
     )
     records = [
         TransmissibilityRecord(

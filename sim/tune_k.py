@@ -27,16 +27,20 @@ SPEEDS = (0.3, 0.5)  # [m/s] of the runs tune-k records itself
 
 
 def record_runs(
-    workers: int | None = None, show_progress: bool = True, robot: RobotSource | None = None
+    workers: int | None = None,
+    show_progress: bool = True,
+    robot: RobotSource | None = None,
+    overrides: dict[str, object] | None = None,
 ) -> dict[str, RunLog]:
-    """The baseline on the paper's terrains at two speeds (scaled to the robot's wheels)."""
+    """The baseline on the paper's terrains at two speeds (scaled to the robot's wheels),
+    with ``overrides`` on every run."""
     robot = robot or RobotSource()
     scale = scale_for(robot.load().parameters.wheel_radius)
     experiments = [
         Experiment(
             terrain,
             "baseline",
-            {"scenario.speed": scaled_speed(speed, scale)},
+            {**(overrides or {}), "scenario.speed": scaled_speed(speed, scale)},
             f"v={speed:g}",
             robot,
         )

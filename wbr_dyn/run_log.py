@@ -27,6 +27,7 @@ SCHEMA_VERSION = 1
 # ended early; interrupted: stopped by the user (Ctrl-C).
 STATUSES = ("completed", "stopped-short", "fell", "diverged", "interrupted")
 _METADATA_KEY = "__metadata__"
+ENGINE_NAMES = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}  # the log's name -> the written one
 
 
 @dataclass
@@ -61,6 +62,13 @@ class RunLog:
     def time(self) -> np.ndarray:
         """[s]"""
         return self.channels["time"]
+
+    @property
+    def engine(self) -> str:
+        """The physics engine's name as people write it ("PyBullet", "MuJoCo"), from the
+        metadata; "simulator" when the log does not say."""
+        name = self.metadata.get("simulator", {}).get("engine", "")
+        return ENGINE_NAMES.get(name, "simulator")
 
     def __len__(self) -> int:
         return len(self.time)
