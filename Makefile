@@ -37,6 +37,8 @@ reproduce: $(STAMP)
 results: $(STAMP)
 	$(BIN)/wbr validate --out $(RESULTS)/validation.json
 	$(BIN)/wbr reproduce --out $(RESULTS)/reproduce
+	$(BIN)/wbr reproduce --simulator mujoco --out $(RESULTS)/mujoco/reproduce
+	$(BIN)/wbr engines --out $(RESULTS)/engines
 	$(BIN)/wbr transmissibility --out $(RESULTS)/transmissibility
 	for controller in $(SHIPPED); do \
 		$(BIN)/wbr faults --controller $$controller --out $(RESULTS)/faults/$$controller || exit 1; \

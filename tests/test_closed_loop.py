@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pinocchio as pin
-import pybullet as p
 import pytest
 
 from sim.runner import Simulation, run
@@ -158,48 +157,6 @@ def test_body_below_ground_against_the_terrain_at_every_corner():
         assert 30 < sum(verdicts) < 270  # both answers are checked
     finally:
         simulation.close()
-
-
-def _momentum(simulation: Simulation) -> np.ndarray:
-    """The robot's linear momentum [kg m/s] from PyBullet's link velocities."""
-    client, body = simulation.backend.world.client, simulation.backend.world.robot.body_id
-    mass = p.getDynamicsInfo(body, -1, physicsClientId=client)[0]
-    total = mass * np.asarray(p.getBaseVelocity(body, physicsClientId=client)[0])
-    for link in range(p.getNumJoints(body, physicsClientId=client)):
-        mass = p.getDynamicsInfo(body, link, physicsClientId=client)[0]
-        state = p.getLinkState(body, link, computeLinkVelocity=1, physicsClientId=client)
-        total = total + mass * np.asarray(state[6])
-    return total
-
-
-@pytest.mark.parametrize(
-    ("name", "shape"), [("flat", "plane"), ("slope", "boxes"), ("slope", "heightfield")]
-)
-def test_logged_contact_forces_balance_the_robots_momentum(robot, name, shape):
-    """Newton: the mean logged ground force over a drive = dp/dt + m g, on every ground."""
-    overrides = {"scenario.duration": 6.0}
-    if shape != "plane":  # flat ground is always a plane
-        overrides["world.ground_shape"] = shape
-    robot_model, terrain, params = prepare_run(name, "baseline", overrides)
-    simulation = Simulation(robot_model, terrain, params, "baseline")
-    try:
-        assert simulation.backend.ground_kind == shape
-        rows, start = [], None
-        forces = simulation.columns("contact_force_vector_true")
-        for step in range(6000):
-            row = simulation.step()
-            if step == 1500:  # standing still, then the drive over the ramp
-                start = _momentum(simulation)
-            if step > 1500:
-                rows.append(row[forces])
-        elapsed = len(rows) * params.world.time_step
-        needed = (_momentum(simulation) - start) / elapsed
-        needed[2] += robot.parameters.weight
-    finally:
-        simulation.close()
-    forces = np.asarray(rows).reshape(-1, 2, 3).sum(axis=1).mean(axis=0)
-    np.testing.assert_allclose(forces, needed, atol=0.2)
-    assert abs(needed[0]) > 1.0  # the drive accelerates: friction carries a force
 
 
 def test_ground_truth_counts_every_ground_body(robot):

@@ -5,6 +5,7 @@ import pytest
 
 from sim.runner import run
 from sim.scenario import ScenarioParameters
+from sim.world_parameters import SIMULATORS
 from wbr_dyn.exceptions import ParameterError
 
 STANDING = {"scenario.speed": 0.0}
@@ -49,14 +50,16 @@ def test_push_window():
         ScenarioParameters(push_force=(1.0, float("nan"), 0.0))
 
 
-def test_a_forward_push_moves_the_robot_and_it_recovers():
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_a_forward_push_moves_the_robot_and_it_recovers(simulator):
     push = {
         "scenario.push_force": "50,0,0",
         "scenario.push_start": 2.0,
         "scenario.push_duration": 0.2,
     }
-    log = run("flat", "baseline", {**STANDING, "scenario.duration": 8.0, **push})
-    quiet = run("flat", "baseline", {**STANDING, "scenario.duration": 2.4})
+    engine = {"world.simulator": simulator}
+    log = run("flat", "baseline", {**STANDING, "scenario.duration": 8.0, **push, **engine})
+    quiet = run("flat", "baseline", {**STANDING, "scenario.duration": 2.4, **engine})
     assert log.status == "completed"
     during = (log.time > 2.0) & (log.time < 2.4)
     still = np.max(np.abs(quiet["head_velocity"][quiet.time > 2.0, 0]))
@@ -67,18 +70,19 @@ def test_a_forward_push_moves_the_robot_and_it_recovers():
     assert abs(log["head_position"][-1, 0] - start) < 0.05
 
 
-def test_the_hand_lifts_the_robot_off_the_ground():
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_the_hand_lifts_the_robot_off_the_ground(simulator):
     lift = {"scenario.lift_height": 0.12, "scenario.lift_start": 2.0, "scenario.duration": 3.4}
-    log = run("flat", "baseline", {**STANDING, **lift})
+    log = run("flat", "baseline", {**STANDING, **lift, "world.simulator": simulator})
     held = (log.time > 2.6) & (log.time < 3.4)
     before = log["head_position"][(log.time > 1.5) & (log.time < 2.0), 2].mean()
     assert log["head_position"][held, 2].mean() == pytest.approx(before + 0.12, abs=0.02)
     assert log["contact_true"][held].max() == 0.0  # both wheels in the air
 
 
-def test_a_drop_starts_above_the_ground():
-    log = run(
-        "flat", "baseline", {**STANDING, "scenario.drop_height": 0.1, "scenario.duration": 0.1}
-    )
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_a_drop_starts_above_the_ground(simulator):
+    drop = {"scenario.drop_height": 0.1, "scenario.duration": 0.1, "world.simulator": simulator}
+    log = run("flat", "baseline", {**STANDING, **drop})
     assert log["contact_true"][:20].max() == 0.0
     assert log["head_position"][0, 2] > 0.38

@@ -30,6 +30,8 @@ ROBOT_FILES = {
 COLLECTED = {
     **ROBOT_FILES,
     "transmissibility/transmissibility.csv": "transmissibility.csv",
+    "engines/engines.json": "engines.json",
+    **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
 }
 # Other robots, each in a folder of its name beside the shipped robot's files.
 OTHER_ROBOTS = ("upkie",)

@@ -9,6 +9,7 @@ prepares the next state. The free joint's angular velocity is in the base
 frame (MuJoCo's convention) and turned into the world's here.
 """
 
+import math
 import time
 
 import mujoco
@@ -20,7 +21,7 @@ from wbr_dyn.terrain.kinds import Terrain
 from ..world_parameters import WorldParameters
 from .backend import Quaternion, SimulatorBackend, TrueState, Vector3, WheelContacts
 from .ground import build_ground
-from .mujoco_model import HAND, build_model, wheel_geom_prefix
+from .mujoco_model import GROUND_GROUP, HAND, build_model, wheel_geom_prefix
 
 
 class MujocoBackend(SimulatorBackend):
@@ -62,6 +63,7 @@ class MujocoBackend(SimulatorBackend):
         self._holding = False
         self._pushed = False
         self._contacts = WheelContacts([0.0, 0.0], [0.0, 0.0], [0.0] * 6, [0.0] * 6)
+        mujoco.mj_forward(model, self.data)  # every pose, before the robot is placed
         self._elliptic = params.mujoco.cone == "elliptic"
         self._buffer = np.zeros(6)
 
@@ -195,3 +197,22 @@ class MujocoBackend(SimulatorBackend):
 
     def close(self) -> None:
         """Nothing to free: the model and data go with the object."""
+
+
+def ground_error(backend: MujocoBackend, terrain: Terrain, x: np.ndarray, y: np.ndarray) -> float:
+    """Largest |z - h(x, y)| [m] of the ground MuJoCo's rays hit, straight down at each
+    (x, y): the ground the wheels meet against the terrain's height function."""
+    groups = np.zeros(6, dtype=np.uint8)
+    groups[GROUND_GROUP] = 1
+    down = np.array([0.0, 0.0, -1.0])
+    hit = np.zeros(1, dtype=np.int32)
+    errors = []
+    for px, py in zip(np.ravel(x), np.ravel(y), strict=True):
+        top = float(terrain.height(px, py)) + 1.0
+        distance = mujoco.mj_ray(
+            backend.model, backend.data, np.array([px, py, top]), down, groups, 1, -1, hit
+        )
+        if distance < 0.0:
+            return math.inf
+        errors.append(abs(1.0 - distance))
+    return float(max(errors))

@@ -49,6 +49,7 @@ from .ground import Ground
 from .simulation_urdf import simulation_urdf
 
 HAND = "wbr_hand"  # the mocap body of the lifting hand
+GROUND_GROUP = 3  # the ground's geoms' group (rays cast against the ground alone)
 _GROUND_BITS = 1  # ground: contype 1, conaffinity 0; wheels: contype 0, conaffinity 1
 
 
@@ -118,6 +119,7 @@ def _add_ground(spec: mujoco.MjSpec, ground: Ground, params: WorldParameters) ->
     for index, geom in enumerate(geoms):
         geom.name = f"wbr_ground_{index}"
         geom.contype, geom.conaffinity = _GROUND_BITS, 0
+        geom.group = GROUND_GROUP
         _contact(geom, params)
         names.append(geom.name)
     return names
