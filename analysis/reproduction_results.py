@@ -76,6 +76,9 @@ class RunRecord:
     # [N] per wheel, RMS of the estimator's F_z + the wheel's weight against the
     # engine's normal force, both low-passed at FORCE_CUTOFF; NaN without an estimate
     force_error_rms: float
+    # [N] per wheel, RMS of the engine's normal force above FORCE_CUTOFF (raw less
+    # low-passed): how rough the simulated contact is
+    contact_noise_rms: float
 
     @property
     def terrain(self) -> str:
@@ -336,6 +339,14 @@ def force_error(log: RunLog, mask: np.ndarray, wheel_weight: float) -> float:
     return float(np.sqrt(np.mean((estimate[mask] - truth[mask]) ** 2)))
 
 
+def contact_noise(log: RunLog, mask: np.ndarray) -> float:
+    """[N] per wheel, RMS over ``mask`` of the engine's normal force less its zero-phase
+    low-pass (FORCE_CUTOFF): the contact's own noise, far above what a leg follows."""
+    rate = 1.0 / float(np.median(np.diff(log.time)))
+    force = log["contact_force_true"]
+    return float(np.sqrt(np.mean((force - lowpass(force, FORCE_CUTOFF, rate))[mask] ** 2)))
+
+
 def _run(
     key: str,
     log: RunLog,
@@ -347,7 +358,7 @@ def _run(
     nan = math.nan
     ended = float(log.time[-1]) if len(log) else 0.0
     if not measured:
-        return RunRecord(key, log.status, ended, False, *([nan] * 10))
+        return RunRecord(key, log.status, ended, False, *([nan] * 11))
     mask = measured_window(log, terrains[key.split("/")[0]])
     if "contact_estimated" in log.channels:
         estimated = log["contact_estimated"][mask].min(axis=1)  # both legs on the ground
@@ -374,6 +385,7 @@ def _run(
         float(torques.max()),
         float(np.sqrt(np.mean(torques**2))),
         force_error(log, mask, wheel_weight),
+        contact_noise(log, mask),
     )
 
 
