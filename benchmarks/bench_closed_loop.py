@@ -1,60 +1,34 @@
-"""Closed-loop speed per terrain, against the same scene's bare physics.
+"""Closed-loop speed per terrain in both engines, measured side by side.
 
 Each paper terrain (and flat ground) is run in full with the admittance
-controller, ``PASSES`` times; the figures are the fastest pass's, with the
-median pass's real-time factor beside. ``bare_steps_per_second`` counts only the time inside
-``stepSimulation`` during that run (the same scene, the same contacts), so
-``ratio_to_bare`` is the share of the step the physics takes: 1 - ratio is
-the overhead of sensing, control and logging. Targets (issue): at least 10x
-real time, and a ratio of at least 0.75.
+controller (the full stack: estimator, detector, admittance, balance) in
+PyBullet and in MuJoCo, the engines interleaved pass by pass, ``PASSES``
+times each; the figures are the fastest pass's, with the median pass's
+real-time factor beside. ``mujoco_over_pybullet`` is the ratio of the two
+engines' closed-loop steps per second on the same terrain, in the same run.
 
-A second, instrumented pass of each run splits the overhead: the
-controller's step and the sensor model, each timed around its call (the
-timers add well under a microsecond), and the rest (PyBullet queries,
-contacts, the log row). Half-way through it, on the terrain, the PyBullet
-calls no closed loop can do without (joint states, base pose and velocity
-for the IMU, the torque command, the contacts for the ground truth) are
-timed on their own, repeated in place: ``api_floor_us``. The best ratio any
-controller could reach in this stack, with a control step that cost
-nothing, is ``physics / (physics + api_floor)``: ``best_possible_ratio``.
+A further, instrumented pass of each splits a step: the engine's own step
+(``physics_us``), its API calls around it (the state, the torques, the
+contacts and the wheel axles through the simulator interface:
+``api_us``), the controller's step and the sensor model (each timed
+around its call; the timers add well under a microsecond each), and the
+rest (the runner's glue: the IMU's kinematics, the scenario, the log row).
+``bare_ratio`` is the best closed-loop ratio any Python stack could reach
+on this terrain: both engines' physics and API calls alone, what a control
+step costing nothing would leave.
 """
 
 import time
-import timeit
 from collections.abc import Callable
-
-import pybullet as p
 
 from sim.runner import Simulation
 from sim.scenario import prepare_run
-
-_FLOOR_REPEATS = 2000
-
-
-def _api_floor(simulation: Simulation) -> float:
-    """[us] of one step's indispensable PyBullet calls, in the current scene."""
-    bullet = simulation.world.robot
-    client, body = bullet.client, bullet.body_id
-    joints = [bullet.joint_index[name] for name in simulation.robot.joint_names()]
-    torques = [0.0] * len(joints)
-
-    def calls() -> None:
-        p.getJointStates(body, joints, physicsClientId=client)
-        p.getBasePositionAndOrientation(body, physicsClientId=client)
-        p.getBaseVelocity(body, physicsClientId=client)
-        p.setJointMotorControlArray(
-            body, joints, p.TORQUE_CONTROL, forces=torques, physicsClientId=client
-        )
-        p.getContactPoints(body, physicsClientId=client)
-
-    best = min(timeit.repeat(calls, number=_FLOOR_REPEATS, repeat=3))
-    # The commands are overwritten by the next step's; nothing was stepped.
-    return best / _FLOOR_REPEATS * 1e6
-
+from sim.world_parameters import SIMULATORS
 
 TERRAINS = ("flat", "slope", "rugged", "sine")
-CONTROLLER = "admittance"  # the full stack: estimator, detector, admittance, balance
-PASSES = 3  # timed full runs per terrain
+CONTROLLER = "admittance"
+PASSES = 3  # timed full runs per terrain and engine
+API_CALLS = ("state", "contacts", "wheel_centres", "step")  # the backend's, per step
 
 
 def _timed(function: Callable, totals: dict[str, float], key: str) -> Callable:
@@ -67,83 +41,106 @@ def _timed(function: Callable, totals: dict[str, float], key: str) -> Callable:
     return wrapper
 
 
-def _breakdown(name: str, overrides: dict[str, object]) -> dict[str, float]:
-    """[us per step] of the controller, the sensors, the rest and the API floor."""
+def _simulation(name: str, simulator: str) -> tuple[Simulation, int]:
+    overrides = {"world.simulator": simulator}
+    if name == "flat":
+        overrides["scenario.duration"] = 8.0
     robot, terrain, params = prepare_run(name, CONTROLLER, overrides)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
-    simulation = Simulation(robot, terrain, params, CONTROLLER)
-    totals = {"controller": 0.0, "sensors": 0.0}
+    return Simulation(robot, terrain, params, CONTROLLER), steps
+
+
+def _breakdown(name: str, simulator: str) -> dict[str, float]:
+    """[us per step] of the physics, the API calls, controller, sensors and the rest."""
+    simulation, steps = _simulation(name, simulator)
+    totals = dict.fromkeys(("controller", "sensors", "api"), 0.0)
     simulation.controller.step = _timed(simulation.controller.step, totals, "controller")
     simulation.sensors.read = _timed(simulation.sensors.read, totals, "sensors")
-    wall = 0.0
-    floor = 0.0
-    for k in range(steps):
-        start = time.perf_counter()
-        simulation.step()
-        wall += time.perf_counter() - start
-        if k == steps // 2:
-            floor = _api_floor(simulation)
-    physics = simulation.physics_seconds
-    simulation.close()
-    rest = wall - physics - totals["controller"] - totals["sensors"]
-    physics_us = physics / steps * 1e6
-    return {
-        "physics_us": physics_us,
-        "controller_us": totals["controller"] / steps * 1e6,
-        "sensors_us": totals["sensors"] / steps * 1e6,
-        "rest_us": rest / steps * 1e6,
-        "api_floor_us": floor,
-        "best_possible_ratio": physics_us / (physics_us + floor),
-    }
-
-
-def _timed_pass(name: str, overrides: dict[str, object]) -> dict[str, object]:
-    """One full run, timed around each step, with the physics inside it."""
-    robot, terrain, params = prepare_run(name, CONTROLLER, overrides)
-    steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
-    simulation = Simulation(robot, terrain, params, CONTROLLER)
+    backend = simulation.backend
+    for call in API_CALLS:
+        setattr(backend, call, _timed(getattr(backend, call), totals, "api"))
     start = time.perf_counter()
     for _ in range(steps):
         simulation.step()
     wall = time.perf_counter() - start
     physics = simulation.physics_seconds
-    shape = simulation.world.ground_shape
     simulation.close()
+    api = totals["api"] - physics  # the engine's step is inside the timed backend.step
+    rest = wall - physics - api - totals["controller"] - totals["sensors"]
+    per_step = 1e6 / steps
     return {
-        "ground_shape": shape,
+        "step_us": wall * per_step,
+        "physics_us": physics * per_step,
+        "api_us": api * per_step,
+        "controller_us": totals["controller"] * per_step,
+        "sensors_us": totals["sensors"] * per_step,
+        "rest_us": rest * per_step,
+        "api_share": api / wall,
+    }
+
+
+def _timed_pass(name: str, simulator: str) -> dict[str, object]:
+    """One full run, timed around its steps, with the physics inside it."""
+    simulation, steps = _simulation(name, simulator)
+    start = time.perf_counter()
+    for _ in range(steps):
+        simulation.step()
+    wall = time.perf_counter() - start
+    entry = {
+        "ground_shape": simulation.backend.ground_kind,
         "steps": steps,
         "wall": wall,
-        "physics": physics,
-        "time_step": params.world.time_step,
+        "physics": simulation.physics_seconds,
+        "time_step": simulation.parameters.world.time_step,
+    }
+    simulation.close()
+    return entry
+
+
+def _summary(passes: list[dict[str, object]], split: dict[str, float]) -> dict[str, object]:
+    passes = sorted(passes, key=lambda run: run["wall"])
+    best, median = passes[0], passes[len(passes) // 2]
+    steps, wall, physics = best["steps"], best["wall"], best["physics"]
+    closed = steps / wall
+    return {
+        "ground_shape": best["ground_shape"],
+        "steps": steps,
+        "passes": len(passes),
+        "closed_loop_steps_per_second": closed,
+        "real_time_factor": closed * best["time_step"],
+        "median_real_time_factor": steps / median["wall"] * best["time_step"],
+        "physics_share": physics / wall,
+        "instrumented_pass": split,
     }
 
 
 def run() -> dict[str, object]:
-    """Per terrain: the best and the median of ``PASSES`` full runs, and a breakdown.
+    """Per terrain and engine: the best and the median of ``PASSES`` full runs, a split;
+    per terrain the MuJoCo / PyBullet ratio of closed-loop steps per second.
 
-    The machine's speed drifts (runs an hour apart differ by 40%): the best
-    pass is what the code can do, the median what a user sees.
+    The machine's speed drifts (runs an hour apart differ by 40%): the passes of the
+    two engines alternate, so a drift reaches both.
     """
     results: dict[str, object] = {}
     for name in TERRAINS:
-        overrides = {"scenario.duration": 8.0} if name == "flat" else {}
-        passes = sorted(
-            (_timed_pass(name, overrides) for _ in range(PASSES)), key=lambda run: run["wall"]
-        )
-        best, median = passes[0], passes[len(passes) // 2]
-        steps, wall, physics = best["steps"], best["wall"], best["physics"]
-        closed = steps / wall
-        results[name] = {
-            "ground_shape": best["ground_shape"],
-            "steps": steps,
-            "passes": PASSES,
-            "closed_loop_steps_per_second": closed,
-            "real_time_factor": closed * best["time_step"],
-            "median_real_time_factor": steps / median["wall"] * best["time_step"],
-            "bare_steps_per_second": steps / physics,
-            "ratio_to_bare": physics / wall,
-            "overhead_us_per_step": (wall - physics) / steps * 1e6,
-            "instrumented_pass": _breakdown(name, overrides),
+        passes: dict[str, list] = {simulator: [] for simulator in SIMULATORS}
+        for _ in range(PASSES):
+            for simulator in SIMULATORS:
+                passes[simulator].append(_timed_pass(name, simulator))
+        entry: dict[str, object] = {
+            simulator: _summary(passes[simulator], _breakdown(name, simulator))
+            for simulator in SIMULATORS
         }
-    results["targets"] = {"real_time_factor": 10.0, "ratio_to_bare": 0.75}
+        pybullet, mujoco = entry["pybullet"], entry["mujoco"]
+        entry["mujoco_over_pybullet"] = (
+            mujoco["closed_loop_steps_per_second"] / pybullet["closed_loop_steps_per_second"]
+        )
+        a, b = pybullet["instrumented_pass"], mujoco["instrumented_pass"]
+        entry["bare_ratio"] = (a["physics_us"] + a["api_us"]) / (b["physics_us"] + b["api_us"])
+        results[name] = entry
+    results["targets"] = {
+        "mujoco_over_pybullet": 2.0,
+        "api_share": 0.2,
+        "real_time_factor": 10.0,
+    }
     return results

@@ -77,6 +77,11 @@ class Sources:
             self._robots[name] = Sources(self.root, RESULTS / name)
         return self._robots[name]
 
+    def engine(self, name: str) -> "Sources":
+        """The shipped robot's result files from engine ``name`` other than PyBullet
+        (``docs/results/<engine>/``)."""
+        return self.robot(name)
+
     def path(self, relative: Path | str) -> Path:
         path = self.root / relative
         if not path.exists():
@@ -103,6 +108,10 @@ class Sources:
     @cached_property
     def validation(self) -> dict:
         return self._json("validation.json")
+
+    @cached_property
+    def engines(self) -> dict:
+        return self._json("engines.json")
 
     @cached_property
     def k_fit(self) -> dict:
@@ -449,34 +458,61 @@ def _closed_loop(sources: Sources, _: str) -> str:
     loop = sources.benchmarks["closed_loop"]
     rows = []
     for name, entry in loop.items():
-        if not isinstance(entry, dict) or "instrumented_pass" not in entry:
+        if not isinstance(entry, dict) or "pybullet" not in entry:
             continue
-        split = entry["instrumented_pass"]
-        rows.append(
-            (
-                name,
-                entry["ground_shape"],
-                f"{entry['real_time_factor']:.1f}x ({entry['median_real_time_factor']:.1f}x)",
-                f"{entry['ratio_to_bare']:.2f}",
-                f"{split['physics_us']:.0f}",
-                f"{split['controller_us']:.0f}",
-                f"{split['sensors_us']:.0f}",
-                f"{split['rest_us']:.0f}",
-                f"{split['api_floor_us']:.1f}",
-                f"{split['best_possible_ratio']:.2f}",
+        for engine in ("pybullet", "mujoco"):
+            mine = entry[engine]
+            split = mine["instrumented_pass"]
+            rows.append(
+                (
+                    name,
+                    engine,
+                    mine["ground_shape"],
+                    f"{mine['closed_loop_steps_per_second']:.0f}",
+                    f"{mine['real_time_factor']:.1f}x ({mine['median_real_time_factor']:.1f}x)",
+                    f"{split['step_us']:.0f}",
+                    f"{split['physics_us']:.0f}",
+                    f"{split['api_us']:.0f} ({100 * split['api_share']:.0f}%)",
+                    f"{split['controller_us']:.0f}",
+                    f"{split['sensors_us']:.0f}",
+                    f"{split['rest_us']:.0f}",
+                )
             )
-        )
     headers = (
         "terrain",
+        "engine",
         "ground",
+        "steps/s",
         "real time, best (median)",
-        "ratio to bare stepping",
+        "step [us]",
         "physics [us]",
+        "API calls [us] (share)",
         "controller [us]",
         "sensors [us]",
         "rest [us]",
-        "API floor [us]",
-        "best possible ratio",
+    )
+    return table(rows, headers)
+
+
+@block("performance.engines", BENCH)
+def _engines(sources: Sources, _: str) -> str:
+    loop = sources.benchmarks["closed_loop"]
+    target = loop["targets"]["mujoco_over_pybullet"]
+    rows = [
+        (
+            name,
+            f"{entry['mujoco_over_pybullet']:.2f}",
+            f"{entry['bare_ratio']:.2f}",
+            "met" if entry["mujoco_over_pybullet"] >= target else "NOT met",
+        )
+        for name, entry in loop.items()
+        if isinstance(entry, dict) and "pybullet" in entry
+    ]
+    headers = (
+        "terrain",
+        "MuJoCo / PyBullet, closed loop",
+        "physics and API calls alone",
+        f"target {target:g}x",
     )
     return table(rows, headers)
 

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from . import robot_blocks  # noqa: F401  (registers the robots page's blocks)
+from . import engine_blocks, robot_blocks  # noqa: F401  (register their pages' blocks)
 from .blocks import Sources, render
 from .markers import rewrite
 

@@ -15,6 +15,7 @@ import time
 import mujoco
 import numpy as np
 
+from wbr_dyn.exceptions import UrdfError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.terrain.kinds import Terrain
 
@@ -42,10 +43,12 @@ class MujocoBackend(SimulatorBackend):
         model = self.model
         base_joint = model.joint("wbr_base")
         self._base = int(model.jnt_bodyid[base_joint.id])
-        self._qpos_joints = np.array([model.joint(n).qposadr[0] for n in robot.joint_names()])
-        self._qvel_joints = np.array([model.joint(n).dofadr[0] for n in robot.joint_names()])
-        # build_model adds one motor per joint, in the robot's joint order
-        assert [model.actuator(i).name for i in range(model.nu)] == robot.joint_names()
+        self._qpos_joints = [int(model.joint(n).qposadr[0]) for n in robot.joint_names()]
+        self._qvel_joints = [int(model.joint(n).dofadr[0]) for n in robot.joint_names()]
+        # build_model adds one motor per joint, in the robot's joint order: ctrl[:] = torques
+        motors = [model.actuator(i).name for i in range(model.nu)]
+        if motors != robot.joint_names():
+            raise UrdfError(f"MuJoCo's motors {motors} are not the joints {robot.joint_names()}")
         self._wheel_bodies = [
             int(model.jnt_bodyid[model.joint(robot.description.legs[side].wheel).id])
             for side in ("left", "right")
@@ -64,7 +67,10 @@ class MujocoBackend(SimulatorBackend):
         self._pushed = False
         self._contacts = WheelContacts([0.0, 0.0], [0.0, 0.0], [0.0] * 6, [0.0] * 6)
         mujoco.mj_forward(model, self.data)  # every pose, before the robot is placed
-        self._elliptic = params.mujoco.cone == "elliptic"
+        # Every contact has the wheels' condim: normal only, or normal and two tangents,
+        # which an elliptic cone's constraint forces are directly.
+        self._normal_only = params.mujoco.condim == 1
+        self._direct_forces = params.mujoco.cone == "elliptic"
         self._buffer = np.zeros(6)
 
     def place(
@@ -79,22 +85,21 @@ class MujocoBackend(SimulatorBackend):
 
     def state(self) -> TrueState:
         data = self.data
-        qpos, qvel = data.qpos, data.qvel
-        px, py, pz, w, x, y, z = qpos[:7].tolist()
-        vx, vy, vz, lx, ly, lz = qvel[:6].tolist()
+        qpos, qvel = data.qpos.tolist(), data.qvel.tolist()
+        px, py, pz, w, x, y, z = qpos[:7]
+        vx, vy, vz, lx, ly, lz = qvel[:6]
         r = data.xmat[self._base].tolist()  # row-major, base to world
-        angular = (
-            r[0] * lx + r[1] * ly + r[2] * lz,
-            r[3] * lx + r[4] * ly + r[5] * lz,
-            r[6] * lx + r[7] * ly + r[8] * lz,
-        )
         return TrueState(
-            tuple(qpos[self._qpos_joints].tolist()),
-            tuple(qvel[self._qvel_joints].tolist()),
+            tuple([qpos[i] for i in self._qpos_joints]),
+            tuple([qvel[i] for i in self._qvel_joints]),
             (px, py, pz),
             (x, y, z, w),
             (vx, vy, vz),
-            angular,
+            (
+                r[0] * lx + r[1] * ly + r[2] * lz,
+                r[3] * lx + r[4] * ly + r[5] * lz,
+                r[6] * lx + r[7] * ly + r[8] * lz,
+            ),
         )
 
     def step(self, joint_torques: tuple[float, ...]) -> None:
@@ -128,14 +133,13 @@ class MujocoBackend(SimulatorBackend):
             return WheelContacts(normal, touch, force, point)
         contact = data.contact
         efc = data.efc_force.tolist()
-        side_of, grounds = self._side, self._grounds
-        for index, ((geom1, geom2), frame, position, address, dimension) in enumerate(
+        side_of, grounds, direct = self._side, self._grounds, self._direct_forces
+        for index, ((geom1, geom2), frame, position, address) in enumerate(
             zip(
                 contact.geom.tolist(),
                 contact.frame.tolist(),
                 contact.pos.tolist(),
                 contact.efc_address.tolist(),
-                contact.dim.tolist(),
                 strict=True,
             )
         ):
@@ -147,9 +151,9 @@ class MujocoBackend(SimulatorBackend):
                 continue
             if side is None or address < 0:
                 continue
-            if dimension == 1:
+            if self._normal_only:
                 n, f1, f2 = efc[address], 0.0, 0.0
-            elif self._elliptic:
+            elif direct:
                 n, f1, f2 = efc[address], efc[address + 1], efc[address + 2]
             else:
                 mujoco.mj_contactForce(self.model, data, index, self._buffer)
@@ -157,16 +161,21 @@ class MujocoBackend(SimulatorBackend):
             normal[side] += n
             touch[side] = 1.0
             base = 3 * side
-            for axis in (0, 1, 2):
-                force[base + axis] += sign * (
-                    n * frame[axis] + f1 * frame[3 + axis] + f2 * frame[6 + axis]
-                )
-                point[base + axis] += n * position[axis]
+            n, f1, f2 = sign * n, sign * f1, sign * f2
+            force[base] += n * frame[0] + f1 * frame[3] + f2 * frame[6]
+            force[base + 1] += n * frame[1] + f1 * frame[4] + f2 * frame[7]
+            force[base + 2] += n * frame[2] + f1 * frame[5] + f2 * frame[8]
+            weight = abs(n)
+            point[base] += weight * position[0]
+            point[base + 1] += weight * position[1]
+            point[base + 2] += weight * position[2]
         for side in (0, 1):
-            if normal[side] > 0.0:
+            total = normal[side]
+            if total > 0.0:
                 base = 3 * side
-                for axis in (0, 1, 2):
-                    point[base + axis] /= normal[side]
+                point[base] /= total
+                point[base + 1] /= total
+                point[base + 2] /= total
         return WheelContacts(normal, touch, force, point)
 
     def contacts(self) -> WheelContacts:
