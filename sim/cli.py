@@ -151,7 +151,9 @@ def controllers_command() -> None:
     default=None,
     help="A fault scenario (wbr faults lists them); sets the terrain and its overrides.",
 )
-@click.option("--gui", is_flag=True, help="Open PyBullet's window (needs a display).")
+@click.option(
+    "--gui", is_flag=True, help="Open PyBullet's window (needs a display; PyBullet only)."
+)
 @_SIMULATOR
 @robot_options
 def run_command(

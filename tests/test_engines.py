@@ -19,7 +19,7 @@ from sim.engine_check import ENGINE_RUNS, engine_runs, stance_check, stance_leg_
 from sim.runner import run
 from sim.scenario import prepare_run
 from sim.world_parameters import SIMULATORS, WorldParameters
-from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.exceptions import ParameterError, WbrDynError
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.files import load_terrain
 from wbr_dyn.terrain.kinds import GridTerrain
@@ -196,3 +196,39 @@ def test_wbr_replay_shows_a_mujoco_log_beside_a_pybullet_one(tmp_path):
     )
     assert result.exit_code == 0, result.output
     assert out.stat().st_size > 100_000
+
+
+class _CapturedError(WbrDynError):
+    """Raised by the stand-in for ``run_experiments`` once it has the experiments."""
+
+
+@pytest.mark.parametrize(
+    ("module", "arguments"),
+    [
+        ("sim.reproduce", ["reproduce", "--no-sweep"]),
+        ("sim.reproduce", ["compare", "--terrain", "slope"]),
+        ("sim.faults", ["faults", "--controller", "baseline"]),
+        ("sim.transmissibility", ["transmissibility", "--controllers", "baseline"]),
+        ("sim.tune_k", ["tune-k"]),
+    ],
+)
+def test_simulator_option_reaches_every_run_of_a_command(monkeypatch, tmp_path, module, arguments):
+    """Each command that simulates passes --simulator to every run it sets up."""
+    captured = []
+
+    def capture(experiments, *args, **kwargs):
+        captured.extend(experiments)
+        raise _CapturedError("captured")
+
+    monkeypatch.setattr(f"{module}.run_experiments", capture)
+    result = CliRunner().invoke(
+        main, [*arguments, "--simulator", "mujoco", "--out", str(tmp_path / "out")]
+    )
+    assert "captured" in result.output, result.output
+    assert captured
+    assert all(e.overrides.get("world.simulator") == "mujoco" for e in captured)
+
+
+def test_gui_with_mujoco_is_refused():
+    with pytest.raises(ParameterError, match="MuJoCo runs without one"):
+        run("flat", "baseline", {"world.simulator": "mujoco"}, gui=True)

@@ -15,7 +15,7 @@ import time
 import mujoco
 import numpy as np
 
-from wbr_dyn.exceptions import UrdfError
+from wbr_dyn.exceptions import ParameterError, UrdfError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.terrain.kinds import Terrain
 
@@ -34,7 +34,11 @@ class MujocoBackend(SimulatorBackend):
     def __init__(
         self, robot: RobotModel, terrain: Terrain, params: WorldParameters, gui: bool = False
     ) -> None:
-        del gui  # no viewer: `wbr replay` shows any run
+        if gui:
+            raise ParameterError(
+                "--gui opens PyBullet's window; MuJoCo runs without one here: run with "
+                "--simulator pybullet, or replay the log (`wbr replay RUN.npz`)"
+            )
         ground = build_ground(terrain, params)
         self.ground_kind = ground.kind
         self.model, grounds = build_model(robot, ground, params)
