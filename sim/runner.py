@@ -183,6 +183,9 @@ class Simulation:
             float(model.effortLimit[model.joints[model.getJointId(name)].idx_v])
             for name in robot.joint_names()
         ]
+        self._smallest_effort = min(self._effort)  # within it, no torque needs clipping
+        scenario = params.scenario
+        self._disturbed = scenario.push_duration > 0.0 or scenario.lift_height > 0.0
         self._corners = robot.body_corners()
         self._corner_list = [tuple(map(float, corner)) for corner in self._corners]
         self._ground_top = highest_ground(terrain, params.world.heightfield_width)
@@ -279,12 +282,14 @@ class Simulation:
                 f"and {len(log)} log values; the robot has {len(positions)} joints and its "
                 f"log_channels declare {self._controller_width} values"
             )
-        torques = tuple(
-            -limit if torque < -limit else limit if torque > limit else torque
-            for torque, limit in zip(torques, self._effort, strict=True)
-        )
+        if not -self._smallest_effort <= min(torques) <= max(torques) <= self._smallest_effort:
+            torques = tuple(
+                -limit if torque < -limit else limit if torque > limit else torque
+                for torque, limit in zip(torques, self._effort, strict=True)
+            )
         self._applied = torques
-        self._disturb(scenario)
+        if self._disturbed:
+            self._disturb(scenario)
         backend.step(torques)
         normal, touch, vector, _ = backend.contacts()
         left_centre, right_centre = backend.wheel_centres()

@@ -19,6 +19,8 @@ from sim.engine_check import ENGINE_RUNS, engine_runs, stance_check, stance_leg_
 from sim.runner import run
 from sim.scenario import prepare_run
 from sim.world_parameters import SIMULATORS, WorldParameters
+from wbr_dyn.control.controller import Command
+from wbr_dyn.control.registry import register_controller
 from wbr_dyn.exceptions import ParameterError, WbrDynError
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.files import load_terrain
@@ -232,3 +234,35 @@ def test_simulator_option_reaches_every_run_of_a_command(monkeypatch, tmp_path, 
 def test_gui_with_mujoco_is_refused():
     with pytest.raises(ParameterError, match="MuJoCo runs without one"):
         run("flat", "baseline", {"world.simulator": "mujoco"}, gui=True)
+
+
+class _Overdriven:
+    """Asks every joint for 1000 N m, left legs forward, right legs back."""
+
+    def __init__(self, robot, parameters):
+        self.joints = len(robot.joint_names())
+        self.log_channels: dict[str, int] = {}
+
+    def reset(self):
+        pass
+
+    def step(self, observation, dt):
+        half = self.joints // 2
+        return Command((1000.0,) * half + (-1000.0,) * (self.joints - half))
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_no_engine_applies_more_than_the_urdfs_effort(robot, simulator, monkeypatch):
+    """A controller asking for more than a joint's URDF effort gets (and logs) the limit."""
+    from wbr_dyn.control import registry
+
+    registry.controller_names()  # the shipped ones discovered, then a copy for this test
+    monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
+    register_controller("overdriven", _Overdriven)
+    log = run("flat", "overdriven", {"scenario.duration": 0.05, "world.simulator": simulator})
+    model = robot.model
+    limits = [
+        model.effortLimit[model.joints[model.getJointId(name)].idx_v]
+        for name in robot.joint_names()
+    ]
+    np.testing.assert_allclose(np.abs(log["joint_torques"]), np.tile(limits, (len(log), 1)))
