@@ -514,7 +514,18 @@ def _engines(sources: Sources, _: str) -> str:
         "physics and API calls alone",
         f"target {target:g}x",
     )
-    return table(rows, headers)
+    entries = [e for e in loop.values() if isinstance(e, dict) and "pybullet" in e]
+    shares = []
+    for engine, name in (("pybullet", "PyBullet"), ("mujoco", "MuJoCo")):
+        values = [100 * e[engine]["instrumented_pass"]["api_share"] for e in entries]
+        shares.append(f"{name} {min(values):.0f}-{max(values):.0f}%")
+    api_target = 100 * loop["targets"]["api_share"]
+    return (
+        table(rows, headers)
+        + f"\n\nThe engine's API calls take {', '.join(shares)} of a step (target: at most "
+        f"{api_target:.0f}%; the instrumented pass's timers, about half a microsecond per "
+        "call, are counted in them)."
+    )
 
 
 @block("performance.parts", BENCH)
