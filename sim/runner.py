@@ -37,6 +37,7 @@ import pinocchio as pin
 
 from wbr_dyn.control.registry import make_controller
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.orientation import rotation_from_quaternion
 from wbr_dyn.model.robot_description import TREE
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.model.static_stance import balanced_stance
@@ -240,8 +241,7 @@ class Simulation:
         dt = self._dt
         scenario = self.parameters.scenario
         positions, velocities, head_position, head_orientation, velocity, angular = backend.state()
-        qx, qy, qz, qw = head_orientation
-        r = _rotation(qx, qy, qz, qw)
+        r = rotation_from_quaternion(head_orientation)
         wx, wy, wz = angular
         previous = self._previous_velocity
         if previous is None:
@@ -346,23 +346,6 @@ class Simulation:
         matrix = np.asarray(rotation).reshape(3, 3)
         corners = np.asarray(position) + self._corners @ matrix.T
         return bool(np.any(corners[:, 2] < self.terrain.height(corners[:, 0], corners[:, 1])))
-
-
-def _rotation(x: float, y: float, z: float, w: float) -> tuple[float, ...]:
-    """The rotation matrix (row-major) of the unit quaternion (x, y, z, w)."""
-    xx, yy, zz = x * x, y * y, z * z
-    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
-    return (
-        1.0 - 2.0 * (yy + zz),
-        2.0 * (xy - wz),
-        2.0 * (xz + wy),
-        2.0 * (xy + wz),
-        1.0 - 2.0 * (xx + zz),
-        2.0 * (yz - wx),
-        2.0 * (xz - wy),
-        2.0 * (yz + wx),
-        1.0 - 2.0 * (xx + yy),
-    )
 
 
 def crossed(log_axle_x: float, terrain: Terrain) -> bool:
