@@ -573,7 +573,12 @@ def _readme_setup(sources: Sources, _: str) -> str:
             ),
             (
                 "`make test`",
-                f"{setup['test_seconds']:.0f} s once installed",
+                f"{setup['test_seconds']:.0f} s once installed"
+                + (
+                    ""
+                    if setup["test_exit_code"] == 0
+                    else f", FAILED (exit {setup['test_exit_code']})"
+                ),
                 "nothing beyond `.venv`",
             ),
         ],
