@@ -45,6 +45,8 @@ results: $(STAMP)
 	done
 	$(BIN)/wbr tune-k --out $(RESULTS)/k_gains.toml --report $(RESULTS)/k_tuning
 	$(BIN)/wbr tune-k --leg-weight --out $(RESULTS)/k_gains_leg_weight.toml --report $(RESULTS)/k_tuning_leg_weight
+	$(BIN)/wbr validate --urdf urdf/diablo_webots.urdf --out $(RESULTS)/diablo_webots/validation.json
+	$(BIN)/wbr reproduce --urdf urdf/diablo_webots.urdf --out $(RESULTS)/diablo_webots/reproduce
 	$(BIN)/wbr validate --urdf $(UPKIE) --out $(RESULTS)/upkie/validation.json
 	$(BIN)/wbr reproduce --urdf $(UPKIE) --out $(RESULTS)/upkie/reproduce
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --out $(RESULTS)/upkie/k_gains.toml --report $(RESULTS)/upkie/k_tuning

@@ -5,7 +5,7 @@ defaults; ``wbr run --scenario NAME`` runs one, ``wbr faults`` all of them.
 The catalogue is sized for DIABLO and scaled to a robot as the paper's
 terrains are (``wbr_dyn.terrain.scaling``): lengths (lifts, drops, curbs,
 platforms) by s = r / r_DIABLO, pushes as a share of the robot's weight, the
-torque limit as a share of its joints' limit.
+derated motors' torque as a share of the knee's standing torque.
 """
 
 from dataclasses import dataclass, field
@@ -14,13 +14,16 @@ import numpy as np
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel, load_robot_model
+from wbr_dyn.model.static_stance import balanced_stance
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.terrain.kinds import GridTerrain, StepTerrain, Terrain
 from wbr_dyn.terrain.scaling import scale_for
 
 STAND = {"scenario.speed": 0.0}
 PUSH_SHARE = 0.24  # [-] of the robot's weight: 50 N for DIABLO
-TORQUE_SHARE = 0.22  # [-] of the hip and knee's effort limit: 20 N m for DIABLO
+# [-] of the knee's torque standing balanced: the derated leg motors still hold the
+# robot up, and saturate on the rugged ground's bumps
+DERATED_SHARE = 1.4
 
 
 @dataclass(frozen=True)
@@ -51,7 +54,8 @@ def fault_scenarios(robot: RobotModel | None = None) -> dict[str, FaultScenario]
     s = scale_for(params.wheel_radius)
     carried = params.supported_mass
     push = PUSH_SHARE * params.weight
-    torque = TORQUE_SHARE * min(params.hip_effort_limit, params.knee_effort_limit)
+    standing = balanced_stance(robot, robot.nominal_leg_length()).joint_torques["left"]
+    torque = DERATED_SHARE * abs(standing[1])
     heavier = {
         "controller.stabilizer.height.gravity_compensation_mass": 1.2 * carried / 2,
         "controller.stabilizer.height.feedforward_mass": 1.2 * carried / 2,
@@ -136,12 +140,10 @@ def fault_scenarios(robot: RobotModel | None = None) -> dict[str, FaultScenario]
             "the controller assumes 20% more carried mass, rugged ground", "rugged", heavier
         ),
         "torque-saturation": FaultScenario(
-            f"the height controller limited to {torque:.3g} N m at hip and knee, rugged ground",
+            f"hip and knee motors derated to {torque:.3g} N m (overheated), the controller "
+            "unaware, rugged ground",
             "rugged",
-            {
-                "controller.stabilizer.height.knee_effort_limit": torque,
-                "controller.stabilizer.height.hip_effort_limit": torque,
-            },
+            {"actuators.leg_continuous_torque": torque},
         ),
     }
 

@@ -37,6 +37,7 @@ import pinocchio as pin
 
 from wbr_dyn.control.registry import make_controller
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.actuators import actuator_model
 from wbr_dyn.model.orientation import rotation_from_quaternion
 from wbr_dyn.model.robot_description import TREE
 from wbr_dyn.model.robot_model import RobotModel
@@ -178,13 +179,8 @@ class Simulation:
         self._gravity = params.world.gravity
         self._dt = params.world.time_step
         self._applied = (0.0,) * len(robot.joint_names())
-        model = robot.model
-        # [N m] the URDF's effort limits: no engine applies more (MuJoCo's motors cannot)
-        self._effort = [
-            float(model.effortLimit[model.joints[model.getJointId(name)].idx_v])
-            for name in robot.joint_names()
-        ]
-        self._smallest_effort = min(self._effort)  # within it, no torque needs clipping
+        # The motors as the run's actuator parameters say: no engine applies more.
+        self._motors = actuator_model(robot, params.actuators)
         scenario = params.scenario
         self._disturbed = scenario.push_duration > 0.0 or scenario.lift_height > 0.0
         self._corners = robot.body_corners()
@@ -282,11 +278,7 @@ class Simulation:
                 f"and {len(log)} log values; the robot has {len(positions)} joints and its "
                 f"log_channels declare {self._controller_width} values"
             )
-        if not -self._smallest_effort <= min(torques) <= max(torques) <= self._smallest_effort:
-            torques = tuple(
-                -limit if torque < -limit else limit if torque > limit else torque
-                for torque, limit in zip(torques, self._effort, strict=True)
-            )
+        torques = self._motors.clip(torques, velocities)
         self._applied = torques
         if self._disturbed:
             self._disturb(scenario)

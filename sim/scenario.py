@@ -12,6 +12,7 @@ from typing import Any
 
 from wbr_dyn.control.registry import default_parameters
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.actuators import ActuatorParameters
 from wbr_dyn.model.robot_model import RobotModel, load_robot_model
 from wbr_dyn.overrides import apply_overrides
 from wbr_dyn.paths import default_urdf_path
@@ -180,6 +181,9 @@ class RunParameters:
     """
 
     controller: Any
+    # the motors the simulation applies; the robot's own by default, which the
+    # controller knows (a change here is a fault it does not know of)
+    actuators: ActuatorParameters = field(default_factory=ActuatorParameters)
     scenario: ScenarioParameters = field(default_factory=ScenarioParameters)
     world: WorldParameters = field(default_factory=WorldParameters)
     sensors: SensorParameters = field(default_factory=SensorParameters)
@@ -187,8 +191,12 @@ class RunParameters:
 
     @classmethod
     def defaults(cls, robot: RobotModel, controller: str = "baseline") -> "RunParameters":
-        """The defaults of a run of the registered controller ``controller``."""
-        return cls(controller=default_parameters(controller, robot))
+        """The defaults of a run of the registered controller ``controller``, with the
+        robot's own motors."""
+        return cls(
+            controller=default_parameters(controller, robot),
+            actuators=ActuatorParameters.of(robot),
+        )
 
 
 def prepare_run(

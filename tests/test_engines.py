@@ -22,6 +22,7 @@ from sim.world_parameters import SIMULATORS, WorldParameters
 from wbr_dyn.control.controller import Command
 from wbr_dyn.control.registry import register_controller
 from wbr_dyn.exceptions import ParameterError, WbrDynError
+from wbr_dyn.model.actuators import ActuatorParameters, actuator_model
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.files import load_terrain
 from wbr_dyn.terrain.kinds import GridTerrain
@@ -252,17 +253,18 @@ class _Overdriven:
 
 
 @pytest.mark.parametrize("simulator", SIMULATORS)
-def test_no_engine_applies_more_than_the_urdfs_effort(robot, simulator, monkeypatch):
-    """A controller asking for more than a joint's URDF effort gets (and logs) the limit."""
+def test_no_engine_applies_more_than_the_motors_give(robot, simulator, monkeypatch):
+    """A controller asking every joint for 1000 N m gets (and logs) what the actuator
+    model gives at the joints' speeds, in either engine."""
     from wbr_dyn.control import registry
 
     registry.controller_names()  # the shipped ones discovered, then a copy for this test
     monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
     register_controller("overdriven", _Overdriven)
     log = run("flat", "overdriven", {"scenario.duration": 0.05, "world.simulator": simulator})
-    model = robot.model
-    limits = [
-        model.effortLimit[model.joints[model.getJointId(name)].idx_v]
-        for name in robot.joint_names()
-    ]
-    np.testing.assert_allclose(np.abs(log["joint_torques"]), np.tile(limits, (len(log), 1)))
+    motors = actuator_model(robot, ActuatorParameters.of(robot))
+    asked = _Overdriven(robot, None).step(None, 0.001).joint_torques
+    for torques, speeds in zip(log["joint_torques"], log["joint_velocities"], strict=True):
+        expected = motors.clip(asked, tuple(speeds))
+        assert tuple(torques) == pytest.approx(expected)
+        assert all(abs(t) < 1000.0 for t in torques)

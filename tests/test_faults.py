@@ -90,6 +90,27 @@ def test_faults_table(tmp_path):
         assert records[f"drive-{terrain}", "table-i"].false_off > 100
     for name in ("picked-up", "platform"):
         assert records[name, "force"].latency <= 0.020
+    _each_fault_changed_its_run(tmp_path / "logs")
+
+
+def _each_fault_changed_its_run(folder):
+    """Every scenario's fault shows in its log: the rugged-ground faults against the plain
+    rugged drive (same detector), the disturbances by what they do to the robot."""
+    logs = {path.stem: RunLog.load(path) for path in folder.glob("*__force.npz")}
+    plain = logs["drive-rugged__force"]
+    for name in ("imu-bias", "sensor-noise", "mass-error", "torque-saturation"):
+        faulty = logs[f"{name}__force"]
+        n = min(len(faulty), len(plain))
+        change = np.abs(faulty["joint_torques"][:n] - plain["joint_torques"][:n]).max()
+        assert change > 0.1, f"{name}: the joint torques moved by {change} N m at most"
+    in_air = {name: log["contact_true"].max(axis=1) == 0.0 for name, log in logs.items()}
+    for name in ("picked-up", "platform", "dropped"):
+        assert in_air[f"{name}__force"].any(), f"{name}: the wheels never left the ground"
+    for name, axis in (("push-forward", 0), ("push-sideways", 1)):
+        speed = np.abs(logs[f"{name}__force"]["head_velocity"][:, axis]).max()
+        assert speed > 0.05, f"{name}: the head never moved faster than {speed} m/s"
+    curb = logs["curb-one-wheel__force"]["wheel_position"]
+    assert np.ptp(curb[:, 2] - curb[:, 5]) > 0.01  # one wheel rose over the other
 
 
 def test_a_curb_under_one_wheel_does_not_turn_the_robot_off_course():

@@ -33,8 +33,15 @@ COLLECTED = {
     "engines/engines.json": "engines.json",
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
 }
-# Other robots, each in a folder of its name beside the shipped robot's files.
-OTHER_ROBOTS = ("upkie",)
+# Other robots, each in a folder of its name beside the shipped robot's files, and the
+# files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction.
+OTHER_ROBOTS = {
+    "upkie": ROBOT_FILES,
+    "diablo_webots": {
+        **{f"reproduce/{name}": f"reproduction/{name}" for name in FILES},
+        "validation.json": "validation.json",
+    },
+}
 
 
 def collect(folder: Path, root: Path = ROOT) -> list[Path]:
@@ -44,8 +51,8 @@ def collect(folder: Path, root: Path = ROOT) -> list[Path]:
     pairs = dict(COLLECTED)
     for faults in sorted((folder / "faults").glob("*/faults.csv")):
         pairs[str(faults.relative_to(folder))] = f"faults/{faults.parent.name}.csv"
-    for robot in OTHER_ROBOTS:
-        pairs.update({f"{robot}/{a}": f"{robot}/{b}" for a, b in ROBOT_FILES.items()})
+    for robot, files in OTHER_ROBOTS.items():
+        pairs.update({f"{robot}/{a}": f"{robot}/{b}" for a, b in files.items()})
     for source, destination in pairs.items():
         path = folder / source
         if not path.is_file():

@@ -166,3 +166,30 @@ def _setup(sources: Sources, other: str) -> str:
         f"{completed} of {len(runs)} completed; {job['simulator']['engine']} at "
         f"{1 / job['simulator']['time_step']:.0f} Hz."
     )
+
+
+@block("robots.verdict", RUNS)
+def _verdict(sources: Sources, other: str) -> str:
+    """The admittance against each robot's baseline, and the paper's claims, side by side."""
+    robots = _pair(sources, other)
+    parts = []
+    for terrain in sources.reproduction.experiments:
+        changes = []
+        for robot, s in robots:
+            result = s.reproduction.experiments[terrain]
+            base = result.metrics[f"{terrain}/baseline"][PRIMARY_REFERENCE]
+            mine = result.metrics[f"{terrain}/admittance"][PRIMARY_REFERENCE]
+            change = improvement(base.value("z", "RMSE"), mine.value("z", "RMSE"))
+            changes.append(f"{change:+.1f}% ({robot})")
+        parts.append(f"{terrain} {' vs '.join(changes)}")
+    claims = []
+    for robot, s in robots:
+        rows = claim_rows(s.reproduction.experiments)
+        claims.append(f"{sum(row[-1] == 'met' for row in rows)} of {len(rows)} ({robot})")
+    return (
+        "The admittance's head z RMSE against the baseline: "
+        + "; ".join(parts)
+        + ". The paper's claims are met in "
+        + " and ".join(claims)
+        + " terrain and reference pairs."
+    )

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from ..estimation.readings import ImuReading, LegSensors
 from ..exceptions import ParameterError
+from ..model.actuators import ActuatorParameters, actuator_model
 from ..model.leg_weight import LegWeight
 from ..model.orientation import rotation_from_quaternion
 from ..model.robot_model import RobotModel
@@ -140,6 +141,9 @@ class DiabloController:
             params.wheel_effort_limit,
         )
         self._size = robot.model.nv - offset
+        # The robot's motors (its description's): the command saturates as they do, at the
+        # joints' sensed speeds, so what it logs is what they can give.
+        self._motors = actuator_model(robot, ActuatorParameters.of(robot))
         self.airborne = AirborneMonitor(parameters.airborne)
 
     def reset(self) -> None:
@@ -236,7 +240,7 @@ class DiabloController:
         output[rw] = rw_sign * min(max(wheel_torque[1], -wheel_limit), wheel_limit)
         on_left, on_right = height.on_ground
         return Command(
-            tuple(output),
+            self._motors.clip(tuple(output), velocities),
             (
                 balance.lean,
                 balance.speed,

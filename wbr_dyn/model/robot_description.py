@@ -20,6 +20,12 @@ right) the hip, knee and wheel joints. They are given in a small TOML file
     knee = "right_knee"
     wheel = "right_wheel"
 
+    [actuators]                    # optional: the motors (wbr_dyn.model.actuators)
+    torque_speed = true            # torque falls to 0 at the URDF's velocity limit
+    leg_continuous_torque = 53.0   # [N m] hips and knees; else their URDF effort
+    wheel_continuous_torque = 10.0 # [N m] wheels; else their URDF effort
+    wheel_stator = "thigh"         # the wheel motor turns with: "shank" (default), "thigh"
+
 or, without the file, found from the kinematic tree when it is unambiguous:
 exactly two chains of three movable joints from the body (hip, knee,
 wheel, in that order), the left one the chain whose hip lies at positive y
@@ -40,7 +46,13 @@ from .urdf_structure import LEG_SIDES, MOVABLE_TYPES, UrdfStructure
 
 LEG_ROLES = ("hip", "knee", "wheel")
 TREE = "the kinematic tree"  # the source of roles found without a file
-_KEYS = {"name", "imu", "wheel_radius", "knee_branch", *LEG_SIDES}
+_KEYS = {"name", "imu", "wheel_radius", "knee_branch", "actuators", *LEG_SIDES}
+_ACTUATOR_KEYS = (
+    "torque_speed",
+    "leg_continuous_torque",
+    "wheel_continuous_torque",
+    "wheel_stator",
+)
 
 
 @dataclass(frozen=True)
@@ -63,6 +75,10 @@ class RobotDescription:
     wheel_radius: float = 0.0  # [m] 0: read off the wheel's collision cylinder
     knee_branch: int = 0  # +1 or -1; 0: the sign of the knee range's middle, +1 if 0
     source: str = TREE  # where the roles came from: a file's path, or TREE
+    torque_speed: bool = False  # the motors' torque falls to 0 at the URDF's velocity limit
+    leg_continuous_torque: float = 0.0  # [N m] hips and knees; 0: their URDF effort
+    wheel_continuous_torque: float = 0.0  # [N m] wheels; 0: their URDF effort
+    wheel_stator: str = "shank"  # the link the wheel motor turns with: "shank" or "thigh"
 
 
 def description_path(urdf_path: Path) -> Path:
@@ -158,7 +174,45 @@ def _read_file(path: Path, structure: UrdfStructure) -> RobotDescription:
         wheel_radius=float(radius),
         knee_branch=int(branch),
         source=str(path),
+        **_actuators(table.get("actuators", {}), path),
     )
+
+
+def _actuators(table: object, path: Path) -> dict[str, object]:
+    """The ``[actuators]`` table's settings, checked."""
+    if not isinstance(table, dict):
+        raise UrdfError(f"robot description {path}: [actuators] must be a table, got {table!r}")
+    unknown = sorted(set(table) - set(_ACTUATOR_KEYS))
+    if unknown:
+        raise UrdfError(
+            f"robot description {path}: [actuators] has unknown keys {unknown}; "
+            f"allowed: {list(_ACTUATOR_KEYS)}"
+        )
+    settings: dict[str, object] = {}
+    if "torque_speed" in table:
+        if not isinstance(table["torque_speed"], bool):
+            raise UrdfError(
+                f"robot description {path}: [actuators] torque_speed must be true or false, "
+                f"got {table['torque_speed']!r}"
+            )
+        settings["torque_speed"] = table["torque_speed"]
+    if "wheel_stator" in table:
+        if table["wheel_stator"] not in ("shank", "thigh"):
+            raise UrdfError(
+                f"robot description {path}: [actuators] wheel_stator must be 'shank' or "
+                f"'thigh', got {table['wheel_stator']!r}"
+            )
+        settings["wheel_stator"] = table["wheel_stator"]
+    for key in ("leg_continuous_torque", "wheel_continuous_torque"):
+        if key not in table:
+            continue
+        value = table[key]
+        if not isinstance(value, int | float) or isinstance(value, bool) or not value > 0.0:
+            raise UrdfError(
+                f"robot description {path}: [actuators] {key} must be > 0 N m, got {value!r}"
+            )
+        settings[key] = float(value)
+    return settings
 
 
 def _check(description: RobotDescription, structure: UrdfStructure, model: pin.Model) -> None:
