@@ -7,6 +7,8 @@ STAMP := $(VENV)/.installed-stamp
 # are copied into docs/results/).
 RESULTS := results/docs
 SHIPPED := baseline admittance skyhook lqr-suspension hybrid-suspension
+# The reproduction's runs the serial legs are checked against the parallelogram on.
+CHAIN_LOGS = $(foreach t,slope rugged sine,$(foreach c,baseline admittance,$(RESULTS)/reproduce/logs/$(t)__$(c).npz))
 # Upkie's published model (the upkie_description test dependency), beside DIABLO.
 UPKIE = "$$($(BIN)/python -c 'import upkie_description; print(upkie_description.URDF_PATH)')"
 
@@ -39,6 +41,7 @@ results: $(STAMP)
 	$(BIN)/wbr reproduce --out $(RESULTS)/reproduce
 	$(BIN)/wbr reproduce --simulator mujoco --out $(RESULTS)/mujoco/reproduce
 	$(BIN)/wbr engines --out $(RESULTS)/engines
+	$(BIN)/wbr closed-chain $(CHAIN_LOGS) --out $(RESULTS)/closed_chain.json
 	$(BIN)/wbr transmissibility --out $(RESULTS)/transmissibility
 	for controller in $(SHIPPED); do \
 		$(BIN)/wbr faults --controller $$controller --out $(RESULTS)/faults/$$controller || exit 1; \

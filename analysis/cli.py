@@ -238,3 +238,33 @@ def replay(
         click.echo(f"wrote {write_html(model, logs, html_path, options)}")
     else:
         serve(model, logs, options, announce=click.echo, duration=serve_for)
+
+
+@click.command("closed-chain")
+@click.argument(
+    "log_paths", metavar="RUN.npz...", nargs=-1, required=True, type=click.Path(path_type=Path)
+)
+@out_option(Path("closed_chain.json"), "Where to write the comparison (JSON).")
+def closed_chain(log_paths: tuple[Path, ...], out: Path) -> None:
+    """The serial URDF's joint torques against DIABLO's parallelogram legs, along runs."""
+    from .closed_chain_comparison import compare_run, write_comparisons
+
+    comparisons = []
+    for path in log_paths:
+        log = RunLog.load(path)
+        robot = RobotSource.of_log(log.metadata).load()
+        comparisons += compare_run(path.stem, log, robot)
+    rows = [
+        (
+            c.run,
+            c.joint,
+            f"{c.difference_rms:.3f}",
+            f"{c.difference_max:.3f}",
+            f"{c.applied_rms:.3f}",
+            f"{100 * c.relative:.1f}%",
+        )
+        for c in comparisons
+    ]
+    headers = ("run", "joint", "difference RMS [N m]", "max [N m]", "applied RMS [N m]", "share")
+    click.echo(table(rows, headers, "simple"))
+    click.echo(f"wrote {write_comparisons(comparisons, out)}")

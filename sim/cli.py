@@ -5,7 +5,7 @@ from pathlib import Path
 import click
 from tqdm import tqdm
 
-from analysis.cli import out_option, replay, robot_options, validate, wsdip
+from analysis.cli import closed_chain, out_option, replay, robot_options, validate, wsdip
 from analysis.run_summary import summarize
 from analysis.tables import table
 from wbr_dyn.control.registry import controller_names, controller_spec, load_plugin
@@ -57,6 +57,7 @@ def main(plugins: tuple[str, ...]) -> None:
 main.add_command(validate)
 main.add_command(wsdip)
 main.add_command(replay)
+main.add_command(closed_chain)
 
 
 def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:

@@ -31,6 +31,7 @@ COLLECTED = {
     **ROBOT_FILES,
     "transmissibility/transmissibility.csv": "transmissibility.csv",
     "engines/engines.json": "engines.json",
+    "closed_chain.json": "closed_chain.json",
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
 }
 # Other robots, each in a folder of its name beside the shipped robot's files, and the

@@ -205,6 +205,46 @@ def _contacts(sources: Sources, _: str) -> str:
     return table(contact_rows(runs), CONTACT_HEADERS)
 
 
+@block(
+    "reproduction.closed_chain",
+    "`docs/results/closed_chain.json`, `wbr closed-chain` (`make results`)",
+)
+def _closed_chain(sources: Sources, _: str) -> str:
+    rows = sources._json("closed_chain.json")
+    by_joint: dict[str, list[dict]] = {}
+    for row in rows:
+        by_joint.setdefault(row["joint"], []).append(row)
+
+    def span(runs: list[dict], key: str, scale: float, digits: int) -> str:
+        values = [scale * r[key] for r in runs]
+        return f"{min(values):.{digits}f} - {max(values):.{digits}f}"
+
+    table_rows = [
+        (
+            joint,
+            span(runs, "difference_rms", 1.0, 3),
+            f"{max(r['difference_max'] for r in runs):.3f}",
+            span(runs, "applied_rms", 1.0, 2),
+            span(runs, "relative", 100.0, 1) + "%",
+        )
+        for joint, runs in by_joint.items()
+    ]
+    runs = sorted({row["run"] for row in rows})
+    headers = (
+        "joint (both legs)",
+        "difference RMS [N m]",
+        "largest [N m]",
+        "applied RMS [N m]",
+        "difference / applied",
+    )
+    within = all(row["relative"] <= 0.01 for row in rows)
+    return (
+        f"Over {len(runs)} runs ({', '.join(runs)}), the parallelogram's joint torques "
+        f"{'are' if within else 'are not'} within 1% of the serial URDF's:\n\n"
+        + table(table_rows, headers)
+    )
+
+
 @block("reproduction.wsdip", f"`docs/results/reproduction/wsdip.csv`, {REPRODUCTION}")
 def _wsdip(sources: Sources, _: str) -> str:
     rows, headers = wsdip_rows(sources.reproduction)
