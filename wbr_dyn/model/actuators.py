@@ -46,6 +46,7 @@ closed-chain Pinocchio model of the leg.
 
 import math
 from dataclasses import dataclass
+from operator import le
 
 import pinocchio as pin
 
@@ -175,7 +176,7 @@ class ActuatorModel:
     """Every actuated joint's motor, in the robot's joint order, and each leg's wheel
     coupling; :meth:`clip` is the step's: the serial torques the motors can give."""
 
-    __slots__ = ("_legs", "_limits", "_slow_speed", "motors", "safe_torque")
+    __slots__ = ("_legs", "_limits", "_safe_speeds", "_safe_torques", "motors")
 
     def __init__(
         self,
@@ -189,23 +190,25 @@ class ActuatorModel:
             raise ParameterError("an actuator model needs at least one motor")
         self.motors = motors
         self._legs = tuple(leg for leg in legs if leg[2] != 0.0)
-        coupled = 2.0 if self._legs else 1.0  # |tau_1| <= |tau_knee| + |tau_wheel|
-        # [N m] below it in magnitude no joint's torque is limited, whatever its speed
-        # up to half its no-load speed: the step's fast path
-        self.safe_torque = min(min(m.continuous_torque, 0.5 * m.peak_torque) for m in motors)
-        self.safe_torque /= coupled
-        self._slow_speed = 0.5 * min(m.no_load_speed for m in motors) / coupled  # [rad/s]
         self._limits = [(m.peak_torque, m.continuous_torque, 1.0 / m.no_load_speed) for m in motors]
+        # The step's fast path: with every joint's |torque| and |speed| within these, no
+        # motor limits: each motor below half its no-load speed gives min(cap, peak / 2).
+        # A coupled knee leaves its wheel's share of its motor's torque; a coupled
+        # wheel's motor also turns at the knee's speed.
+        torques = [min(m.continuous_torque, 0.5 * m.peak_torque) for m in motors]
+        speeds = [0.5 * m.no_load_speed for m in motors]
+        for knee, wheel, _ in self._legs:
+            torques[knee] = max(torques[knee] - torques[wheel], 0.0)
+            speeds[wheel] = max(speeds[wheel] - speeds[knee], 0.0)
+        self._safe_torques = tuple(torques)  # [N m]
+        self._safe_speeds = tuple(speeds)  # [rad/s]
 
     def clip(self, torques: tuple[float, ...], speeds: tuple[float, ...]) -> tuple[float, ...]:
         """The serial ``torques`` [N m] the motors give when asked for them at the joints'
         ``speeds`` [rad/s]: each leg's wheel motor first, then its knee motor asked for
         the knee's torque less the wheel's share (module doc)."""
-        safe = self.safe_torque
-        if (
-            -safe <= min(torques)
-            and max(torques) <= safe
-            and max(map(abs, speeds)) <= self._slow_speed
+        if all(map(le, map(abs, torques), self._safe_torques)) and all(
+            map(le, map(abs, speeds), self._safe_speeds)
         ):
             return torques
         motor = list(torques)
