@@ -76,16 +76,7 @@ class MotorLimits:
 
     def bounds(self, speed: float) -> tuple[float, float]:
         """(lowest, highest) torque [N m] at ``speed`` [rad/s] (see the module doc)."""
-        peak, cap = self.peak_torque, self.continuous_torque
-        ratio = speed / self.no_load_speed
-        high = min(max(peak * (1.0 - ratio), 0.0), peak, cap)
-        low = max(min(-peak * (1.0 + ratio), 0.0), -peak, -cap)
-        return low, high
-
-    def clip(self, torque: float, speed: float) -> float:
-        """``torque`` [N m] within :meth:`bounds` at ``speed`` [rad/s]."""
-        low, high = self.bounds(speed)
-        return low if torque < low else high if torque > high else torque
+        return _bounds(self.peak_torque, self.continuous_torque, 1.0 / self.no_load_speed, speed)
 
 
 WHEEL_STATORS = ("shank", "thigh")
@@ -216,12 +207,10 @@ class ActuatorModel:
         for knee, wheel, coupling in self._legs:
             motor[knee] -= coupling * torques[wheel]
             speed[wheel] += coupling * speeds[knee]
-        clipped = []
-        for torque, omega, (peak, cap, inverse) in zip(motor, speed, self._limits, strict=True):
-            ratio = omega * inverse
-            high = min(max(peak * (1.0 - ratio), 0.0), peak, cap)
-            low = max(min(-peak * (1.0 + ratio), 0.0), -peak, -cap)
-            clipped.append(low if torque < low else high if torque > high else torque)
+        clipped = [
+            _within(torque, limits, omega)
+            for torque, omega, limits in zip(motor, speed, self._limits, strict=True)
+        ]
         for knee, wheel, coupling in self._legs:
             # the knee motor was asked for tau_knee - c tau_wheel with the wheel's ask;
             # with the wheel's clipped torque the knee gets its own clipped share plus c
@@ -233,11 +222,18 @@ class ActuatorModel:
         return tuple(clipped)
 
 
-def _within(torque: float, limits: tuple[float, float, float], omega: float) -> float:
-    peak, cap, inverse = limits
+def _bounds(peak: float, cap: float, inverse: float, omega: float) -> tuple[float, float]:
+    """(low, high) [N m] of the module doc: peak and continuous torque, 1 / no-load speed,
+    the motor's speed."""
     ratio = omega * inverse
     high = min(max(peak * (1.0 - ratio), 0.0), peak, cap)
     low = max(min(-peak * (1.0 + ratio), 0.0), -peak, -cap)
+    return low, high
+
+
+def _within(torque: float, limits: tuple[float, float, float], omega: float) -> float:
+    """``torque`` [N m] clipped to the bounds of a motor's (peak, cap, 1 / no-load speed)."""
+    low, high = _bounds(*limits, omega)
     return low if torque < low else high if torque > high else torque
 
 
