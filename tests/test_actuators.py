@@ -237,3 +237,15 @@ def test_a_bad_actuators_table_is_refused(modified_urdf, tmp_path, table, messag
     urdf.with_suffix(".toml").write_text(f"imu = 'imu'\n{table}{roles}")
     with pytest.raises(UrdfError, match=re.escape(message)):
         load_robot_model(urdf)
+
+
+@pytest.mark.parametrize("controller", ["admittance", "hybrid-suspension"])
+def test_the_height_loop_is_told_the_motors_limits(robot, upkie, controller):
+    """The height controller saturates at the hip and knee motors' continuous torque:
+    DIABLO's 53 N m (its description), Upkie's URDF effort (none given)."""
+    from wbr_dyn.control.registry import default_parameters
+
+    height = default_parameters(controller, robot).stabilizer.height
+    assert height.hip_effort_limit == height.knee_effort_limit == 53.0
+    effort = upkie.parameters.knee_effort_limit
+    assert default_parameters(controller, upkie).stabilizer.height.knee_effort_limit == effort

@@ -134,12 +134,6 @@ class DiabloController:
                     leg.wheel_sign,
                 )
             )
-        params = robot.parameters
-        self._limits = (
-            params.hip_effort_limit,
-            params.knee_effort_limit,
-            params.wheel_effort_limit,
-        )
         self._size = robot.model.nv - offset
         # The robot's motors (its description's): the command saturates as they do, at the
         # joints' sensed speeds, so what it logs is what they can give.
@@ -223,21 +217,18 @@ class DiabloController:
         )
         if self.airborne.update(height.force_on_ground) == "touchdown":
             self.balance.reset()
-        hip_limit, knee_limit, wheel_limit = self._limits
         hip_torque, knee_torque, wheel_torque = (
             height.hip_torque,
             height.knee_torque,
             balance.wheel_torque,
         )
         output = [0.0] * self._size
-        tau = hip_torque[0] + balance.hip_torque[0]
-        output[lh] = lh_sign * min(max(tau, -hip_limit), hip_limit)
-        tau = hip_torque[1] + balance.hip_torque[1]
-        output[rh] = rh_sign * min(max(tau, -hip_limit), hip_limit)
-        output[lk] = lk_sign * min(max(knee_torque[0], -knee_limit), knee_limit)
-        output[rk] = rk_sign * min(max(knee_torque[1], -knee_limit), knee_limit)
-        output[lw] = lw_sign * min(max(wheel_torque[0], -wheel_limit), wheel_limit)
-        output[rw] = rw_sign * min(max(wheel_torque[1], -wheel_limit), wheel_limit)
+        output[lh] = lh_sign * (hip_torque[0] + balance.hip_torque[0])
+        output[rh] = rh_sign * (hip_torque[1] + balance.hip_torque[1])
+        output[lk] = lk_sign * knee_torque[0]
+        output[rk] = rk_sign * knee_torque[1]
+        output[lw] = lw_sign * wheel_torque[0]
+        output[rw] = rw_sign * wheel_torque[1]
         on_left, on_right = height.on_ground
         return Command(
             self._motors.clip(tuple(output), velocities),

@@ -41,6 +41,7 @@ from ..estimation.force_contact_detection import ForceContactParameters
 from ..estimation.leg_sensing import LegSensing
 from ..estimation.readings import ImuReading, LegSensors
 from ..exceptions import ParameterError
+from ..model.actuators import ActuatorParameters, motor_limits
 from ..model.leg_weight import LegWeight
 from ..model.planar_leg import PlanarLeg
 from ..model.robot_model import RobotModel
@@ -139,10 +140,16 @@ class HeadStabilizerParameters:
         - eq. (16)-(17) masses: half the mass the legs carry, per leg;
         - the height and admittance gains and the force detector's thresholds
           by the rules of :mod:`~wbr_dyn.control.design_rules`;
-        - torque limits from the URDF; the admittance keeps L' in the
+        - torque limits the hip and knee motors' continuous torques (the robot
+          description's, else the URDF's effort); the admittance keeps L' in the
           knees' working range of leg lengths.
         """
         params = robot.parameters
+        motors = motor_limits(robot, ActuatorParameters.of(robot))
+        names = robot.joint_names()
+        roles = robot.description.legs["left"]
+        hip_limit = motors[names.index(roles.hip)].continuous_torque
+        knee_limit = motors[names.index(roles.knee)].continuous_torque
         k1, k2 = analytic_wheel_coupling(robot)
         shortest, longest = robot.leg_length_range()
         kp, kd = design_rules.height_gains(robot)
@@ -156,8 +163,8 @@ class HeadStabilizerParameters:
                 gravity_compensation_mass=per_leg,
                 stiffness=kp,
                 damping=kd,
-                hip_effort_limit=params.hip_effort_limit,
-                knee_effort_limit=params.knee_effort_limit,
+                hip_effort_limit=hip_limit,
+                knee_effort_limit=knee_limit,
                 gravity=params.gravity,
             ),
             "admittance": AdmittanceParameters(
