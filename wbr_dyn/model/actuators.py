@@ -202,23 +202,19 @@ class ActuatorModel:
             map(le, map(abs, speeds), self._safe_speeds)
         ):
             return torques
-        motor = list(torques)
         speed = list(speeds)
         for knee, wheel, coupling in self._legs:
-            motor[knee] -= coupling * torques[wheel]
-            speed[wheel] += coupling * speeds[knee]
+            speed[wheel] += coupling * speeds[knee]  # the wheel motor turns with link 2
         clipped = [
             _within(torque, limits, omega)
-            for torque, omega, limits in zip(motor, speed, self._limits, strict=True)
+            for torque, omega, limits in zip(torques, speed, self._limits, strict=True)
         ]
         for knee, wheel, coupling in self._legs:
-            # the knee motor was asked for tau_knee - c tau_wheel with the wheel's ask;
-            # with the wheel's clipped torque the knee gets its own clipped share plus c
-            # times what the wheel gives
-            clipped[knee] = (
-                _within(torques[knee] - coupling * clipped[wheel], self._limits[knee], speed[knee])
-                + coupling * clipped[wheel]
-            )
+            # the knee motor gives tau_1 = tau_knee - c tau_wheel, with the wheel's clipped
+            # torque; the knee gets what it gives plus c times what the wheel gives
+            motor = motor_torques((0.0, torques[knee], clipped[wheel]), coupling)[1]
+            clipped[knee] = _within(motor, self._limits[knee], speed[knee])
+            clipped[knee] = serial_torques((0.0, clipped[knee], clipped[wheel]), coupling)[1]
         return tuple(clipped)
 
 
