@@ -128,8 +128,10 @@ def _run(reproduction: Reproduction, key: str) -> RunRecord | None:
 
 def false_lift_offs(run: RunRecord) -> float:
     """[-] share of the samples the detector called off the ground while both wheels
-    touched: 1 - detected / true contact (both shares of the measured window)."""
-    return 1.0 - run.detected_on_ground / run.true_contact if run.true_contact else float("nan")
+    touched. With d the share detected on the ground, t the share truly on it and a the
+    share where the two agree, that is P(detected off, truly on) = ((1 - a) + (t - d)) / 2:
+    1 - a holds both kinds of disagreement, t - d their difference."""
+    return 0.5 * ((1.0 - run.agreement) + (run.true_contact - run.detected_on_ground))
 
 
 def contact_rows(pybullet: Reproduction, mujoco: Reproduction) -> list[tuple[str, ...]]:

@@ -110,6 +110,10 @@ class Sources:
         return self._json("validation.json")
 
     @cached_property
+    def closed_chain(self) -> list[dict]:
+        return self._json("closed_chain.json")
+
+    @cached_property
     def engines(self) -> dict:
         return self._json("engines.json")
 
@@ -210,7 +214,7 @@ def _contacts(sources: Sources, _: str) -> str:
     "`docs/results/closed_chain.json`, `wbr closed-chain` (`make results`)",
 )
 def _closed_chain(sources: Sources, _: str) -> str:
-    rows = sources._json("closed_chain.json")
+    rows = sources.closed_chain
     by_joint: dict[str, list[dict]] = {}
     for row in rows:
         by_joint.setdefault(row["joint"], []).append(row)
