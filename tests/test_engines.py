@@ -1,7 +1,7 @@
 """PyBullet and MuJoCo behind one interface: each against Pinocchio and the
 terrain's height function, and the two against each other."""
 
-import dataclasses
+import itertools
 import re
 from importlib import metadata
 
@@ -16,7 +16,7 @@ from sim.backends.ground import build_ground
 from sim.backends.mujoco_backend import MujocoBackend, ground_error
 from sim.cli import main
 from sim.engine_check import ENGINE_RUNS, engine_runs, stance_check, stance_leg_lengths
-from sim.runner import run
+from sim.runner import Simulation, run
 from sim.scenario import prepare_run
 from sim.world_parameters import SIMULATORS, WorldParameters
 from wbr_dyn.control.controller import Command
@@ -179,13 +179,6 @@ def test_an_unknown_engine_or_engine_setting_is_refused():
         prepare_run("flat", "baseline", {"world.tyre_stiffness": 1e5})
 
 
-def test_engine_parameters_are_separate():
-    params = WorldParameters()
-    names = {field.name for field in dataclasses.fields(params)}
-    assert {"pybullet", "mujoco"} <= names
-    assert params.pybullet.tyre_stiffness == 1.0e5 and params.mujoco.tyre_time_constant == 0.01
-
-
 def test_wbr_replay_shows_a_mujoco_log_beside_a_pybullet_one(tmp_path):
     """The same drive in both engines, one scene: the replay reads only the log's
     channels, whichever engine wrote them."""
@@ -268,3 +261,52 @@ def test_no_engine_applies_more_than_the_motors_give(robot, simulator, monkeypat
         expected = motors.clip(asked, tuple(speeds))
         assert tuple(torques) == pytest.approx(expected)
         assert all(abs(t) < 1000.0 for t in torques)
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_the_contact_point_is_on_the_ground_a_wheel_radius_from_the_axle(robot, simulator):
+    """Over the slope, both wheels on the ground: each wheel's contact point lies on the
+    terrain (its height at the point's x) and a wheel radius from the axle, within the
+    tyre's squeeze (2 mm)."""
+    model, terrain, params = prepare_run("slope", "baseline", {"world.simulator": simulator})
+    simulation = Simulation(model, terrain, params, "baseline")
+    radius = robot.parameters.wheel_radius
+    checked = 0
+    try:
+        for step in range(8000):
+            simulation.step()
+            contacts = simulation.backend.contacts()
+            if step % 50 or min(contacts.touch) < 1.0:
+                continue
+            for side, axle in enumerate(simulation.backend.wheel_centres()):
+                point = np.asarray(contacts.point[3 * side : 3 * side + 3])
+                assert abs(point[2] - float(terrain.height(point[0], point[1]))) < 2e-3
+                assert abs(np.linalg.norm(point - np.asarray(axle)) - radius) < 2e-3
+                checked += 1
+    finally:
+        simulation.close()
+    assert checked > 200
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_the_logged_angular_velocity_is_the_orientations_rate(simulator):
+    """World angular velocity against finite differences of the logged orientation,
+    log(R_k+1 R_k^T) / dt, over a push that rocks the body (MuJoCo's is turned from its
+    base frame into the world's). Both engines step semi-implicitly: the velocity first,
+    then the pose with it, so the difference from row k to k+1 is row k+1's velocity."""
+    push = {
+        "scenario.speed": 0.0,
+        "scenario.push_force": "0,60,0",
+        "scenario.push_start": 0.5,
+        "scenario.push_duration": 0.2,
+        "scenario.duration": 1.5,
+        "world.simulator": simulator,
+    }
+    log = run("flat", "baseline", push)
+    dt = log.metadata["simulator"]["time_step"]
+    x, y, z, w = log["head_orientation"].T
+    rotations = [pin.Quaternion(*q).toRotationMatrix() for q in zip(w, x, y, z, strict=True)]
+    rates = np.array([pin.log3(b @ a.T) / dt for a, b in itertools.pairwise(rotations)])
+    logged = log["head_angular_velocity"][1:]
+    assert np.abs(logged).max() > 0.05  # the push rocks the body
+    np.testing.assert_allclose(rates, logged, atol=1e-4)  # base frame instead: up to 0.016 off

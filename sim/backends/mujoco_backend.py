@@ -6,7 +6,10 @@ are read without computing them again; ``mj_step2`` applies the torques,
 solves the contacts and integrates; the step's contact forces are read
 from MuJoCo's own contact data (``mj_contactForce``) before ``mj_step1``
 prepares the next state. The free joint's angular velocity is in the base
-frame (MuJoCo's convention) and turned into the world's here.
+frame (MuJoCo's convention) and turned into the world's here. The lifting
+hand is a mocap body welded to the base; MuJoCo builds its constraints in
+``mj_step1``, so taking hold, moving the hand and letting go act one step
+(1 ms) after they are asked for, where PyBullet's constraint acts at once.
 """
 
 import math
