@@ -54,6 +54,8 @@ results: $(STAMP)
 	$(BIN)/wbr reproduce --urdf $(UPKIE) --out $(RESULTS)/upkie/reproduce
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --out $(RESULTS)/upkie/k_gains.toml --report $(RESULTS)/upkie/k_tuning
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --leg-weight --out $(RESULTS)/upkie/k_gains_leg_weight.toml --report $(RESULTS)/upkie/k_tuning_leg_weight
+	$(BIN)/wbr study studies/smoke.toml --out $(RESULTS)/studies/smoke
+	$(BIN)/wbr study studies/hybrid_gains.toml --out $(RESULTS)/studies/hybrid_gains
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 
 # The generated tables of README.md and docs/ from docs/results/ and benchmarks/results.json.

@@ -268,15 +268,17 @@ def write_report(
     out: Path,
     started: float | None = None,
     command: str = "reproduce",
+    logs_saved: bool = False,
 ) -> tuple[Path, str]:
     """Write ``report.md``, the result files, figures, replays and logs to ``out``.
 
     ``started``: the job's start on ``time.perf_counter``'s clock, for its wall
-    time. Returns the report's path and the console text.
+    time; ``logs_saved``: the runs saved their logs in ``out/logs`` as they
+    ended. Returns the report's path and the console text.
     """
     out = Path(out)
     (out / "logs").mkdir(parents=True, exist_ok=True)
-    for key, log in logs.items():  # first, so that no run is lost if the report fails
+    for key, log in logs.items() if not logs_saved else ():  # first: no run lost if it fails
         log.save(out / "logs" / (key.replace("/", "__").replace("=", "") + ".npz"))
     measured, _ = split_measurable(logs)
     if not measured:

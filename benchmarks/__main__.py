@@ -17,6 +17,7 @@ from . import (
     bench_planar_leg,
     bench_reproduce,
     bench_setup,
+    bench_study,
 )
 
 BENCHMARKS = {
@@ -25,6 +26,7 @@ BENCHMARKS = {
     "planar_leg": bench_planar_leg.run,
     "reproduce": bench_reproduce.run,
     "setup": bench_setup.run,
+    "study": bench_study.run,
 }
 
 

@@ -15,6 +15,7 @@ from wbr_dyn.overrides import load_config, parse_assignments
 from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
 from .scenario import prepare_run
+from .study.command import study_command
 from .world_parameters import SIMULATORS
 
 
@@ -58,6 +59,7 @@ main.add_command(validate)
 main.add_command(wsdip)
 main.add_command(replay)
 main.add_command(closed_chain)
+main.add_command(study_command)
 
 
 def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:
@@ -96,6 +98,13 @@ _SET = click.option(
 )
 _WORKERS = click.option(
     "--workers", type=click.IntRange(min=1), default=None, help="Parallel runs (default: cores)."
+)
+_SCHEDULER = click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDRESS",
+    help="Run on a Dask cluster by its scheduler's address (default: a LocalCluster of "
+    "--workers here).",
 )
 _SIMULATOR = click.option(
     "--simulator",
@@ -222,6 +231,7 @@ def run_command(
 )
 @_CONTROLLERS
 @_WORKERS
+@_SCHEDULER
 @_CONFIG
 @_SET
 @_SIMULATOR
@@ -229,6 +239,7 @@ def run_command(
 def reproduce_command(
     robot: RobotSource,
     simulator: str | None,
+    scheduler: str | None,
     out: Path,
     sweep: bool,
     controller_list: str | None,
@@ -246,6 +257,7 @@ def reproduce_command(
         sweep,
         controllers=_controllers(controller_list),
         robot=robot,
+        scheduler=scheduler,
     )
     click.echo(console)
     click.echo(f"report: {report}")
@@ -259,6 +271,7 @@ def reproduce_command(
 @out_option(Path("results/compare"), "Report folder.", folder=True)
 @_CONTROLLERS
 @_WORKERS
+@_SCHEDULER
 @_CONFIG
 @_SET
 @_SIMULATOR
@@ -266,6 +279,7 @@ def reproduce_command(
 def compare_command(
     robot: RobotSource,
     simulator: str | None,
+    scheduler: str | None,
     terrain: str,
     speed: float | None,
     out: Path,
@@ -281,7 +295,13 @@ def compare_command(
     if speed is not None:
         overrides["scenario.speed"] = speed
     report, console = compare(
-        terrain, out, overrides, workers, controllers=_controllers(controller_list), robot=robot
+        terrain,
+        out,
+        overrides,
+        workers,
+        controllers=_controllers(controller_list),
+        robot=robot,
+        scheduler=scheduler,
     )
     click.echo(console)
     click.echo(f"report: {report}")
@@ -318,11 +338,13 @@ def compare_command(
     help="Folder for the figures and the fit's summary (k_fit.json).",
 )
 @_WORKERS
+@_SCHEDULER
 @_SIMULATOR
 @robot_options
 def tune_k_command(
     robot: RobotSource,
     simulator: str | None,
+    scheduler: str | None,
     logs: tuple[Path, ...],
     truth: str,
     ridge: float,
@@ -342,7 +364,9 @@ def tune_k_command(
     if logs:
         runs = {str(path): RunLog.load(path) for path in logs}
     else:
-        runs = record_runs(workers, robot=robot, overrides=_engine({}, simulator))
+        runs = record_runs(
+            workers, robot=robot, overrides=_engine({}, simulator), scheduler=scheduler
+        )
     _, text = tune_k(runs, truth, out, report, ridge, leg_weight=leg_weight)
     click.echo(text)
 
@@ -372,11 +396,13 @@ def _floats(text: str) -> tuple[float, ...]:
 )
 @out_option(Path("results/transmissibility"), "Folder for the plot and the table.", folder=True)
 @_WORKERS
+@_SCHEDULER
 @_SIMULATOR
 @robot_options
 def transmissibility_command(
     robot: RobotSource,
     simulator: str | None,
+    scheduler: str | None,
     controller_list: str | None,
     frequencies: str,
     speed: float | None,
@@ -405,6 +431,7 @@ def transmissibility_command(
         workers,
         robot_source=robot,
         overrides=_engine({}, simulator),
+        scheduler=scheduler,
     )
     click.echo(text)
     click.echo(f"plot: {figure}")
@@ -431,17 +458,32 @@ def engines_command(out: Path, workers: int | None) -> None:
 )
 @out_option(Path("results/faults"), "Report folder.", folder=True)
 @_WORKERS
+@_SCHEDULER
 @_SIMULATOR
 @robot_options
 def faults_command(
-    robot: RobotSource, simulator: str | None, controller: str, out: Path, workers: int | None
+    robot: RobotSource,
+    simulator: str | None,
+    scheduler: str | None,
+    controller: str,
+    out: Path,
+    workers: int | None,
 ) -> None:
     """Run the fault catalogue with both contact detectors; survival and detection."""
     from .faults import faults
 
     controller_spec(controller)
     report, table_text = faults(
-        controller, out, workers, robot=robot, overrides=_engine({}, simulator)
+        controller,
+        out,
+        workers,
+        robot=robot,
+        overrides=_engine({}, simulator),
+        scheduler=scheduler,
     )
     click.echo(table_text)
     click.echo(f"report: {report}")
+
+
+if __name__ == "__main__":
+    main()

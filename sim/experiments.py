@@ -1,4 +1,4 @@
-"""Sets of runs, run in parallel across the machine's cores.
+"""Sets of runs, on the study engine's executor (Dask, or serially).
 
 The paper's evaluation is six runs: Experiments 1-3 (``slope``, ``rugged``,
 ``sine`` at 0.5 m/s, constant desired leg length) for the baseline and the
@@ -11,16 +11,20 @@ force-based detector instead of Table I. Every other registered controller
 """
 
 import os
-from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+import shutil
+import tempfile
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from tqdm import tqdm
 
 from wbr_dyn.control.registry import controller_names, load_plugin, loaded_plugins
+from wbr_dyn.exceptions import RunFailedError
 from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import Terrain
+
+from .study.executors import make_executor
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
@@ -35,6 +39,12 @@ class Experiment:
     overrides: dict[str, object] = field(default_factory=dict)
     variant: str = ""  # empty for the paper's own runs
     robot: RobotSource = field(default_factory=RobotSource)
+    log_name: str = ""  # the log's file name; empty: from the key
+
+    @property
+    def log_file(self) -> str:
+        """``log_name``, or the key with ``/`` as ``__`` (and no ``=``), ``.npz``."""
+        return self.log_name or self.key.replace("/", "__").replace("=", "") + ".npz"
 
     @property
     def key(self) -> str:
@@ -91,42 +101,71 @@ def sweep_experiments(
     ]
 
 
-def _run_one(experiment: Experiment) -> tuple[str, RunLog]:
+def _run_one(experiment: Experiment, path: str, plugins: tuple[str, ...]) -> str:
+    """On a worker: run the experiment, save its log to ``path``, return the path."""
     from .runner import run
 
-    return experiment.key, run(
-        experiment.terrain, experiment.controller, experiment.overrides, experiment.robot.load()
-    )
-
-
-def _load_plugins(plugins: tuple[str, ...]) -> None:
-    """In a worker process: register the controllers the parent's plugins register."""
     for plugin in plugins:
         load_plugin(plugin)
+    log = run(
+        experiment.terrain, experiment.controller, experiment.overrides, experiment.robot.load()
+    )
+    return str(log.save(path))
 
 
 def run_experiments(
     experiments: list[Experiment],
     workers: int | None = None,
     show_progress: bool = True,
-    runner: Callable[[Experiment], tuple[str, RunLog]] = _run_one,
+    folder: Path | None = None,
+    scheduler: str | None = None,
 ) -> dict[str, RunLog]:
-    """Run every experiment, ``workers`` at a time (default: one per core)."""
-    workers = max(1, min(workers or os.cpu_count() or 1, len(experiments)))
-    logs: dict[str, RunLog] = {}
-    with tqdm(total=len(experiments), desc="runs", unit="run", disable=not show_progress) as bar:
-        if workers == 1:
-            for experiment in experiments:
-                key, log = runner(experiment)
-                logs[key] = log
+    """Run every experiment on the study engine's executor, ``workers`` at a time
+    (default: one per core; 1: serially here), or on the Dask ``scheduler``.
+
+    Each run saves its log as it ends, in ``folder`` (default: a temporary
+    folder, removed once the logs are read back) under its ``log_name``. A run
+    that raises is tried once more; if it fails again the others still finish,
+    and a :class:`~wbr_dyn.exceptions.RunFailedError` names it, with the
+    folder that keeps the finished runs' logs.
+    """
+    temporary = None
+    if folder is None:
+        temporary = Path(tempfile.mkdtemp(prefix="wbr-runs-"))
+    target = Path(folder or temporary)
+    target.mkdir(parents=True, exist_ok=True)
+    count = min(workers or os.cpu_count() or 1, max(len(experiments), 1))
+    executor = make_executor(scheduler, count)
+    plugins = loaded_plugins()
+    by_key = {experiment.key: experiment for experiment in experiments}
+    attempts = dict.fromkeys(by_key, 1)
+    paths: dict[str, str] = {}
+    failures: dict[str, str] = {}
+    try:
+        for key, experiment in by_key.items():
+            executor.submit(key, _run_one, experiment, str(target / experiment.log_file), plugins)
+        with tqdm(total=len(by_key), desc="runs", unit="run", disable=not show_progress) as bar:
+            while len(paths) + len(failures) < len(by_key):
+                key, value, error = executor.next_done()
+                if error is not None and attempts[key] < 2:
+                    attempts[key] += 1
+                    path = str(target / by_key[key].log_file)
+                    executor.submit(key, _run_one, by_key[key], path, plugins)
+                    continue
+                if error is None:
+                    paths[key] = str(value)
+                else:
+                    failures[key] = f"{type(error).__name__}: {error}"
                 bar.update()
-        else:
-            with ProcessPoolExecutor(
-                max_workers=workers, initializer=_load_plugins, initargs=(loaded_plugins(),)
-            ) as pool:
-                futures = [pool.submit(runner, experiment) for experiment in experiments]
-                for future in as_completed(futures):
-                    key, log = future.result()
-                    logs[key] = log
-                    bar.update()
-    return {experiment.key: logs[experiment.key] for experiment in experiments}
+    finally:
+        executor.close()
+    if failures:
+        listed = "; ".join(f"{key}: {text}" for key, text in failures.items())
+        raise RunFailedError(
+            f"{len(failures)} of {len(by_key)} runs failed twice ({listed}); "
+            f"the finished runs' logs are in {target}"
+        )
+    logs = {key: RunLog.load(paths[key]) for key in by_key}
+    if temporary is not None:
+        shutil.rmtree(temporary, ignore_errors=True)
+    return logs

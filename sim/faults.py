@@ -26,6 +26,7 @@ def faults(
     show_progress: bool = True,
     robot: RobotSource | None = None,
     overrides: dict[str, object] | None = None,
+    scheduler: str | None = None,
 ) -> tuple[Path, str]:
     """Run the catalogue; a table of survival and detection per scenario and detector.
 
@@ -47,17 +48,16 @@ def faults(
             },
             f"{name}/{detector}",
             robot,
+            log_name=f"{name}__{detector}.npz",
         )
         for name, entry in catalogue.items()
         for detector in DETECTORS
     ]
-    logs = run_experiments(experiments, workers, show_progress)
-    out.mkdir(parents=True, exist_ok=True)
+    logs = run_experiments(experiments, workers, show_progress, out / "logs", scheduler)
     records = []
     for experiment in experiments:
         log = logs[experiment.key]
         name, detector = experiment.variant.split("/")
-        log.save(out / "logs" / f"{name}__{detector}.npz")
         if detector == "force":
             plot_fault_run(log, out / "figures" / f"{name}.png", f"{name}, {controller}", wheels)
         description = catalogue[name].description

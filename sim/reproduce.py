@@ -1,4 +1,4 @@
-"""``wbr reproduce`` and ``wbr compare``: runs in parallel, then the report."""
+"""``wbr reproduce`` and ``wbr compare``: runs on the study engine, then the report."""
 
 from pathlib import Path
 
@@ -40,6 +40,7 @@ def reproduce(
     show_progress: bool = True,
     controllers: tuple[str, ...] | None = None,
     robot: RobotSource | None = None,
+    scheduler: str | None = None,
 ) -> tuple[Path, str]:
     """Experiments 1-3 for every controller (and the sweep); the report in ``out``.
 
@@ -54,8 +55,8 @@ def reproduce(
     if sweep:
         experiments += sweep_experiments(overrides, selected, robot)
     _check(experiments)
-    logs = run_experiments(experiments, workers, show_progress)
-    return write_report(logs, robot.load(), out, started=STARTED)
+    logs = run_experiments(experiments, workers, show_progress, Path(out) / "logs", scheduler)
+    return write_report(logs, robot.load(), out, started=STARTED, logs_saved=True)
 
 
 def compare(
@@ -66,6 +67,7 @@ def compare(
     show_progress: bool = True,
     controllers: tuple[str, ...] | None = None,
     robot: RobotSource | None = None,
+    scheduler: str | None = None,
 ) -> tuple[Path, str]:
     """Every controller (default: every registered one) on one terrain (a name or a file)."""
     robot = robot or RobotSource()
@@ -73,6 +75,6 @@ def compare(
         overrides, (terrain,), _with_paper_controllers(controllers), robot
     )
     _check(experiments)
-    logs = run_experiments(experiments, workers, show_progress)
+    logs = run_experiments(experiments, workers, show_progress, scheduler=scheduler)
     renamed = {f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}": log for key, log in logs.items()}
     return write_report(renamed, robot.load(), out, started=STARTED, command="compare")

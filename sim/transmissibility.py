@@ -50,6 +50,7 @@ def transmissibility(
     show_progress: bool = True,
     robot_source: RobotSource | None = None,
     overrides: dict[str, object] | None = None,
+    scheduler: str | None = None,
 ) -> tuple[Path, str]:
     """Run every controller over every frequency (``overrides`` on every run); the Bode
     plot and a table."""
@@ -67,7 +68,7 @@ def transmissibility(
         for f in frequencies
         for controller in controllers
     ]
-    logs = run_experiments(experiments, workers, show_progress)
+    logs = run_experiments(experiments, workers, show_progress, scheduler=scheduler)
     radius = robot.parameters.wheel_radius
     points = []
     for experiment in experiments:

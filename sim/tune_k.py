@@ -31,6 +31,7 @@ def record_runs(
     show_progress: bool = True,
     robot: RobotSource | None = None,
     overrides: dict[str, object] | None = None,
+    scheduler: str | None = None,
 ) -> dict[str, RunLog]:
     """The baseline on the paper's terrains at two speeds (scaled to the robot's wheels),
     with ``overrides`` on every run."""
@@ -47,7 +48,7 @@ def record_runs(
         for terrain in PAPER_TERRAINS
         for speed in SPEEDS
     ]
-    return run_experiments(experiments, workers, show_progress)
+    return run_experiments(experiments, workers, show_progress, scheduler=scheduler)
 
 
 def tune_k(

@@ -29,3 +29,7 @@ class TerrainError(WbrDynError):
 
 class RunLogError(WbrDynError):
     """A run log is missing, corrupt, foreign, or lacks a channel."""
+
+
+class RunFailedError(WbrDynError):
+    """A run of a set raised, and raised again when tried once more."""

@@ -33,6 +33,11 @@ COLLECTED = {
     "engines/engines.json": "engines.json",
     "closed_chain.json": "closed_chain.json",
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
+    **{
+        f"studies/{study}/{name}": f"studies/{study}/{name}"
+        for study in ("smoke", "hybrid_gains")
+        for name in ("study.json", "trials.json", "table.parquet")
+    },
 }
 # Other robots, each in a folder of its name beside the shipped robot's files, and the
 # files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction.

@@ -1,0 +1,109 @@
+"""The generated blocks of ``docs/studies.md``: each shipped study's results, the engine's
+scaling, and the hybrid suspension's gains against the search that chose them."""
+
+import json
+import math
+
+from wbr_dyn.control.skyhook import SkyhookParameters
+
+from ..study_report import SUMMARY_HEADERS, best_trials, summary_rows, terrain_rows, top_rows
+from ..study_table import read_study_table
+from ..tables import table
+from .blocks import BENCH, Sources, block
+
+STUDIES = "docs/results/studies"
+HYBRID = "hybrid_gains"
+SOURCE = f"`{STUDIES}/<study>/`, `wbr study studies/<study>.toml` (`make results`)"
+
+
+def _files(sources: Sources, name: str) -> tuple[dict, list[dict], list[dict]]:
+    folder = sources.path(f"{STUDIES}/{name}")
+    meta = json.loads((folder / "study.json").read_text(encoding="utf-8"))
+    trials = json.loads((folder / "trials.json").read_text(encoding="utf-8"))["trials"]
+    return meta, trials, read_study_table(folder)
+
+
+@block("studies.summary", SOURCE)
+def _summary(sources: Sources, name: str) -> str:
+    meta, trials, _ = _files(sources, name)
+    return (
+        f"{meta['mode']} study, objective {meta['objective']} (lower is better): "
+        f"{meta['runs']} runs ({meta['failed']} failed) on {meta['executor']} in "
+        f"{meta['wall_time']:.0f} s.\n\n" + table(summary_rows(trials), SUMMARY_HEADERS)
+    )
+
+
+@block("studies.terrains", SOURCE)
+def _terrains(sources: Sources, name: str) -> str:
+    _, trials, rows = _files(sources, name)
+    return table(terrain_rows(trials, rows), ("set", "controller", "run", "default", "best"))
+
+
+@block("studies.top", SOURCE)
+def _top(sources: Sources, name: str) -> str:
+    _, trials, _ = _files(sources, name)
+    return table(top_rows(trials)[:5], ("controller", "trial", "parameters", "objective"))
+
+
+def hybrid_best_against_shipped(trials: list[dict]) -> list[tuple[str, object, object, bool]]:
+    """Each searched parameter: the search's best, ``SkyhookParameters.hybrid()``'s, equal?"""
+    best = best_trials(trials)["hybrid-suspension"]
+    shipped = SkyhookParameters.hybrid()
+    rows = []
+    for name, value in best["parameters"].items():
+        field = name.removeprefix("controller.skyhook.")
+        own = getattr(shipped, field)
+        rows.append((field, value, own, math.isclose(float(value), float(own))))
+    return rows
+
+
+@block("studies.hybrid_defaults", f"`{STUDIES}/{HYBRID}/trials.json` (`make results`)")
+def _hybrid_defaults(sources: Sources, _: str) -> str:
+    _, trials, _ = _files(sources, HYBRID)
+    rows = [
+        (field, f"{best:g}", f"{own:g}", "yes" if equal else "NO")
+        for field, best, own, equal in hybrid_best_against_shipped(trials)
+    ]
+    return table(rows, ("parameter", "the search's best", "shipped default", "equal"))
+
+
+@block("studies.scaling", BENCH)
+def _scaling(sources: Sources, _: str) -> str:
+    bench = sources.benchmarks.get("study")
+    if not bench:
+        return "`make bench` has not measured the study engine yet."
+    rows = [
+        (
+            label,
+            str(entry["runs"]),
+            f"{entry['wall_seconds']:.1f}",
+            f"{entry['runs_per_second']:.2f}",
+            f"{1000 * entry['rows_seconds_per_run']:.0f}",
+            f"{1000 * entry['log_writing_seconds_per_run']:.0f}",
+            f"{100 * entry['overhead_share']:.1f}%",
+        )
+        for label, entry in (
+            ("serial", bench["serial"]),
+            ("Dask, 1 worker", bench["dask_1_worker"]),
+            ("Dask, 2 workers", bench["dask_2_workers"]),
+        )
+    ]
+    headers = (
+        "executor",
+        "runs",
+        "wall [s]",
+        "runs/s",
+        "rows [ms/run]",
+        "log writing [ms/run]",
+        "overhead",
+    )
+    scaling, target = bench["scaling_2_workers_vs_serial"], bench["target_scaling"]
+    overhead, bound = bench["overhead_share_1_worker"], bench["target_overhead_share"]
+    return (
+        table(rows, headers)
+        + f"\n\nScaling, 2 Dask workers against 2 x serial: {scaling:.2f} (target "
+        f"{target:g}: {'met' if scaling >= target else 'NOT met'}); against 2 x one Dask "
+        f"worker: {bench['scaling_2_workers_vs_1']:.2f}. Overhead per run on one worker: "
+        f"{100 * overhead:.1f}% of its simulation (target at most {100 * bound:g}%: "
+        f"{'met' if overhead <= bound else 'NOT met'})."
+    )

@@ -1,0 +1,102 @@
+"""A trial: one controller with one set of parameter values, on one terrain set.
+
+Its runs are every terrain case x speed x seed, each with its reference
+run (the objective's ``relative_to`` controller, the study's fixed
+parameters only) on the same terrain, speed and seed. Reference runs are
+shared by every trial that needs them: the run pool runs each key once.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+from .objective import Objective
+from .run_pool import RunPool
+from .run_spec import RunSpec
+from .study_file import Study
+from .terrain_cases import TerrainCase
+
+DEFAULT = "default"  # the label of the trial with the controller's shipped parameters
+
+
+@dataclass
+class Trial:
+    """A trial's definition, its runs' keys, and once complete, its objective."""
+
+    number: int
+    label: str  # "default", "grid 3", "random 7", "optuna 12", "best"
+    controller: str
+    parameters: dict[str, object]
+    terrain_set: str  # "train" or "holdout"
+    runs: list[tuple[str, str | None]] = field(default_factory=list)  # (run key, reference key)
+    objective: float = math.nan
+    values: dict[str, float] = field(default_factory=dict)  # run key -> its value
+
+    def request(self, study: Study, pool: RunPool) -> None:
+        """Ask the pool for every run of the trial."""
+        cases = study.train if self.terrain_set == "train" else study.holdout
+        for spec in trial_specs(study, self.controller, self.parameters, cases):
+            reference = None
+            if study.objective.relative_to:
+                reference = pool.request(reference_spec(study, spec))
+            self.runs.append((pool.request(spec), reference))
+
+    def ready(self, pool: RunPool) -> bool:
+        return all(
+            key in pool.results and (ref is None or ref in pool.results) for key, ref in self.runs
+        )
+
+    def finish(self, objective: Objective, pool: RunPool) -> float:
+        """The trial's objective from its runs' results."""
+        for key, ref in self.runs:
+            reference = pool.results[ref] if ref is not None else None
+            self.values[key] = objective.run_value(pool.results[key], reference)
+        self.objective = objective.combine(list(self.values.values()))
+        return self.objective
+
+    def record(self) -> dict[str, object]:
+        """The trial as plain data (``trials.json``)."""
+        return {
+            "number": self.number,
+            "label": self.label,
+            "controller": self.controller,
+            "parameters": self.parameters,
+            "set": self.terrain_set,
+            "objective": self.objective,
+            "runs": [
+                {"key": key, "reference": ref, "value": self.values.get(key, math.nan)}
+                for key, ref in self.runs
+            ],
+        }
+
+
+def trial_specs(
+    study: Study, controller: str, parameters: dict[str, object], cases: tuple[TerrainCase, ...]
+) -> list[RunSpec]:
+    """Every run of one trial (see the module doc)."""
+    return [
+        RunSpec(
+            case,
+            controller,
+            tuple(sorted(parameters.items())),
+            study.fixed,
+            seed,
+            speed,
+            study.robot,
+        )
+        for case in cases
+        for speed in study.speeds
+        for seed in study.seeds
+    ]
+
+
+def reference_spec(study: Study, spec: RunSpec) -> RunSpec:
+    """The objective's reference run beside ``spec``."""
+    return RunSpec(
+        spec.terrain,
+        study.objective.relative_to,
+        (),
+        study.fixed,
+        spec.seed,
+        spec.speed,
+        study.robot,
+    )
