@@ -15,7 +15,7 @@ from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import Terrain
 
-from .references import PRIMARY_REFERENCE, axle_position, head_reference
+from .references import PRIMARY_REFERENCE, HeadReference, axle_position, head_reference
 
 WINDOW_MARGIN = 0.3  # [m]
 METRICS = ("MAE", "RMSE", "P2P")
@@ -64,12 +64,16 @@ def head_metrics(
 ) -> HeadMetrics:
     """The six metrics of the paper's tables for one run."""
     mask = measured_window(log, terrain)
-    ref = head_reference(log, terrain, radius, reference)
-    z_error = log["head_position"][mask, 2] - ref.height[mask]
-    v_error = log["head_velocity"][mask, 2] - ref.velocity[mask]
+    return metrics_against(log, mask, head_reference(log, terrain, radius, reference))
+
+
+def metrics_against(log: RunLog, mask: np.ndarray, reference: HeadReference) -> HeadMetrics:
+    """The six metrics over ``mask`` against a reference already computed."""
+    z_error = log["head_position"][mask, 2] - reference.height[mask]
+    v_error = log["head_velocity"][mask, 2] - reference.velocity[mask]
     times = log.time[mask]
     return HeadMetrics(
-        reference,
+        reference.name,
         (float(times[0]), float(times[-1])),
         error_metrics(z_error),
         error_metrics(v_error),

@@ -117,21 +117,36 @@ def head_reference(
     cutoff: float = DEFAULT_CUTOFF,
 ) -> HeadReference:
     """One of ``REFERENCES`` for every sample of ``log`` (module doc)."""
-    if name not in REFERENCES:
-        raise ParameterError(f"unknown reference {name!r}; allowed: {', '.join(REFERENCES)}")
+    return head_references(log, terrain, radius, (name,), cutoff)[name]
+
+
+def head_references(
+    log: RunLog,
+    terrain: Terrain,
+    radius: float,
+    names: tuple[str, ...] = REFERENCES,
+    cutoff: float = DEFAULT_CUTOFF,
+) -> dict[str, HeadReference]:
+    """Several of ``REFERENCES`` for one run, the wheel envelope computed once."""
+    unknown = [name for name in names if name not in REFERENCES]
+    if unknown:
+        raise ParameterError(f"unknown reference {unknown[0]!r}; allowed: {', '.join(REFERENCES)}")
     base = settled_head_height(log)
     count = len(log)
-    if name == "world":
-        return HeadReference(name, np.full(count, base), np.zeros(count))
-    x = axle_position(log)
-    envelope = wheel_envelope(terrain, x, radius)
-    start = drive_start(log)
-    height = base + envelope - envelope[start]
     time = log.time
-    if name == "lowpass":
-        if not cutoff > 0.0:
-            raise ParameterError(f"low-pass cutoff must be > 0 Hz, got {cutoff!r}")
-        rate = 1.0 / float(np.median(np.diff(time)))
-        sos = signal.butter(2, cutoff, fs=rate, output="sos")
-        height = signal.sosfiltfilt(sos, height - base) + base
-    return HeadReference(name, height, np.gradient(height, time))
+    references = {}
+    if "world" in names:
+        references["world"] = HeadReference("world", np.full(count, base), np.zeros(count))
+    if "terrain" in names or "lowpass" in names:
+        envelope = wheel_envelope(terrain, axle_position(log), radius)
+        height = base + envelope - envelope[drive_start(log)]
+        if "terrain" in names:
+            references["terrain"] = HeadReference("terrain", height, np.gradient(height, time))
+        if "lowpass" in names:
+            if not cutoff > 0.0:
+                raise ParameterError(f"low-pass cutoff must be > 0 Hz, got {cutoff!r}")
+            rate = 1.0 / float(np.median(np.diff(time)))
+            sos = signal.butter(2, cutoff, fs=rate, output="sos")
+            smooth = signal.sosfiltfilt(sos, height - base) + base
+            references["lowpass"] = HeadReference("lowpass", smooth, np.gradient(smooth, time))
+    return {name: references[name] for name in names}

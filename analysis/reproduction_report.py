@@ -12,7 +12,7 @@ from pathlib import Path
 
 from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.model.robot_model import RobotModel
-from wbr_dyn.run_log import RunLog
+from wbr_dyn.run_log import RunLog, log_file_name
 from wbr_dyn.terrain.files import terrain_from_record
 
 from .controller_comparison import suspension_section
@@ -278,8 +278,9 @@ def write_report(
     """
     out = Path(out)
     (out / "logs").mkdir(parents=True, exist_ok=True)
-    for key, log in logs.items() if not logs_saved else ():  # first: no run lost if it fails
-        log.save(out / "logs" / (key.replace("/", "__").replace("=", "") + ".npz"))
+    if not logs_saved:  # first, so that no run is lost if the report fails
+        for key, log in logs.items():
+            log.save(out / "logs" / log_file_name(key))
     measured, _ = split_measurable(logs)
     if not measured:
         raise RunLogError(

@@ -33,8 +33,8 @@ from wbr_dyn.terrain.kinds import Terrain
 
 from .causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_bounds
 from .full_model_comparison import FORCE_CUTOFF, lowpass
-from .metrics import METRICS, QUANTITIES, HeadMetrics, head_metrics, measured_window
-from .references import PRIMARY_REFERENCE, REFERENCES, head_reference
+from .metrics import METRICS, QUANTITIES, HeadMetrics, measured_window, metrics_against
+from .references import PRIMARY_REFERENCE, head_reference, head_references
 from .result_files import read_csv, read_records, write_atomically, write_csv, write_records
 
 FILES = ("metrics.csv", "runs.csv", "bounds.csv", "wsdip.csv", "job.json")
@@ -190,7 +190,12 @@ def evaluate(logs: dict[str, RunLog], radius: float) -> dict[str, ExperimentResu
         metrics: dict[str, dict[str, HeadMetrics]] = {}
         for key, log in runs.items():
             terrain = terrain_from_record(log.metadata["terrain"])
-            metrics[key] = {ref: head_metrics(log, terrain, radius, ref) for ref in REFERENCES}
+            mask = measured_window(log, terrain)
+            references = head_references(log, terrain, radius)
+            metrics[key] = {
+                name: metrics_against(log, mask, reference)
+                for name, reference in references.items()
+            }
         results[terrain_name] = ExperimentResult(
             terrain_name, metrics, {k: v.status for k, v in runs.items()}
         )

@@ -19,8 +19,8 @@ from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.files import terrain_from_record
 
-from .metrics import METRICS, QUANTITIES, head_metrics, measured_window
-from .references import REFERENCES
+from .metrics import METRICS, QUANTITIES, measured_window, metrics_against
+from .references import REFERENCES, head_references
 
 # (quantity, unit) of the rows that need no reference
 RUN_FIGURES = {
@@ -51,8 +51,9 @@ def run_rows(log: RunLog, robot: RobotModel) -> list[dict[str, object]]:
     except RunLogError:
         mask = None
     rows: list[dict[str, object]] = []
+    references = {} if mask is None else head_references(log, terrain, radius)
     for reference in REFERENCES:
-        metrics = None if mask is None else head_metrics(log, terrain, radius, reference)
+        metrics = None if mask is None else metrics_against(log, mask, references[reference])
         for quantity, unit in QUANTITIES.items():
             for metric in METRICS:
                 value = math.nan if metrics is None else metrics.value(quantity, metric)

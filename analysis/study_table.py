@@ -58,7 +58,7 @@ def study_rows(study: str, results: list[dict], trials: list[object]) -> list[di
     return rows
 
 
-def write_study_table(folder: Path, study: str, results: list[dict], trials: list[object]) -> Path:
+def write_study_table(folder: Path, study: str, results: list[dict], trials: list[dict]) -> Path:
     """``table.parquet`` and ``table.csv`` in ``folder``; the Parquet file's path."""
     rows = study_rows(study, results, trials)
     table = pa.Table.from_pylist(rows) if rows else pa.table({})

@@ -21,10 +21,10 @@ from tqdm import tqdm
 from wbr_dyn.control.registry import controller_names, load_plugin, loaded_plugins
 from wbr_dyn.exceptions import RunFailedError
 from wbr_dyn.model.robot_source import RobotSource
-from wbr_dyn.run_log import RunLog
+from wbr_dyn.run_log import RunLog, log_file_name
 from wbr_dyn.terrain.kinds import Terrain
 
-from .study.executors import make_executor
+from .study.executors import Retrying, make_executor
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
@@ -43,8 +43,8 @@ class Experiment:
 
     @property
     def log_file(self) -> str:
-        """``log_name``, or the key with ``/`` as ``__`` (and no ``=``), ``.npz``."""
-        return self.log_name or self.key.replace("/", "__").replace("=", "") + ".npz"
+        """``log_name``, or the key's :func:`~wbr_dyn.run_log.log_file_name`."""
+        return self.log_name or log_file_name(self.key)
 
     @property
     def key(self) -> str:
@@ -135,10 +135,9 @@ def run_experiments(
     target = Path(folder or temporary)
     target.mkdir(parents=True, exist_ok=True)
     count = min(workers or os.cpu_count() or 1, max(len(experiments), 1))
-    executor = make_executor(scheduler, count)
+    executor = Retrying(make_executor(scheduler, count))
     plugins = loaded_plugins()
     by_key = {experiment.key: experiment for experiment in experiments}
-    attempts = dict.fromkeys(by_key, 1)
     paths: dict[str, str] = {}
     failures: dict[str, str] = {}
     try:
@@ -147,11 +146,6 @@ def run_experiments(
         with tqdm(total=len(by_key), desc="runs", unit="run", disable=not show_progress) as bar:
             while len(paths) + len(failures) < len(by_key):
                 key, value, error = executor.next_done()
-                if error is not None and attempts[key] < 2:
-                    attempts[key] += 1
-                    path = str(target / by_key[key].log_file)
-                    executor.submit(key, _run_one, by_key[key], path, plugins)
-                    continue
                 if error is None:
                     paths[key] = str(value)
                 else:

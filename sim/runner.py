@@ -26,10 +26,8 @@ run cannot exceed (``log.max_bytes``, checked before the first step).
 import dataclasses
 import math
 import platform
-import subprocess
 from array import array
 from collections.abc import Callable
-from importlib import metadata as package_metadata
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +45,7 @@ from wbr_dyn.terrain.kinds import Terrain
 
 from .backends import SimulatorBackend, create_backend
 from .backends.ground import highest_ground
+from .provenance import LOGGED_PACKAGES, git_revision, package_versions
 from .scenario import RunParameters, ScenarioParameters, prepare_run
 from .sensors import Sensors
 
@@ -127,30 +126,6 @@ def _channels(
         else np.zeros((0, 2))
     )
     return channels
-
-
-def _git_revision() -> str:
-    try:
-        return subprocess.run(
-            ["git", "rev-parse", "HEAD"],
-            cwd=Path(__file__).resolve().parent,
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=5,
-        ).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-
-
-def _versions() -> dict[str, str]:
-    versions = {"python": platform.python_version()}
-    for name in ("wbr-dyn", "pin", "pybullet", "mujoco", "numpy"):
-        try:
-            versions[name] = package_metadata.version(name)
-        except package_metadata.PackageNotFoundError:
-            versions[name] = "unknown"
-    return versions
 
 
 class Simulation:
@@ -432,8 +407,8 @@ def run(
             "ground": simulation.backend.ground_kind,
             "time_step": params.world.time_step,
         },
-        "versions": _versions(),
-        "git_revision": _git_revision(),
+        "versions": {"python": platform.python_version(), **package_versions(LOGGED_PACKAGES)},
+        "git_revision": git_revision(),
         "channels": {
             **simulation.widths,
             **DERIVED,

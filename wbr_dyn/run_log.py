@@ -131,3 +131,9 @@ class RunLog:
             return cls(channels, document.get("metadata", {}), document.get("status", ""))
         except RunLogError as exc:
             raise RunLogError(f"run log {path}: {exc}") from None
+
+
+def log_file_name(key: str) -> str:
+    """A run key (``terrain/controller[/variant]``) as a log's file name: ``/`` as
+    ``__``, no ``=``, ``.npz``."""
+    return key.replace("/", "__").replace("=", "") + ".npz"

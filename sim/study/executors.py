@@ -3,7 +3,8 @@ cluster by its address), or serially in this process.
 
 Both give the same three calls: :meth:`submit` a task under a tag,
 :meth:`next_done` for the next finished one (its tag, its value or the
-exception it raised), and :meth:`close`. The LocalCluster's workers are
+exception it raised), and :meth:`close`; :class:`Retrying` wraps either so
+that a task that raises is tried once more. The LocalCluster's workers are
 processes of one thread each (a run's simulator is not shared), and they
 end with the driver: a driver killed mid-study leaves no worker behind.
 """
@@ -30,9 +31,6 @@ class SerialExecutor:
 
     def submit(self, tag: str, function: Callable, *args: object) -> None:
         self._queue.append((tag, function, args))
-
-    def running(self) -> int:
-        return min(len(self._queue), 1)
 
     def next_done(self) -> tuple[str, object, BaseException | None]:
         tag, function, args = self._queue.popleft()
@@ -83,9 +81,6 @@ class DaskExecutor:
         self._tags[future.key] = tag
         self._done.add(future)
 
-    def running(self) -> int:
-        return self._done.count()
-
     def next_done(self) -> tuple[str, object, BaseException | None]:
         future = next(self._done)
         tag = self._tags.pop(future.key)
@@ -100,6 +95,42 @@ class DaskExecutor:
         self._client.close()
         if self._cluster is not None:
             self._cluster.close()
+
+
+ATTEMPTS = 2  # a task's first try and its one retry
+
+
+class Retrying:
+    """An executor whose tasks are each submitted once more when they raise (or their
+    worker dies); :meth:`next_done` gives a task's second error as its result."""
+
+    def __init__(self, executor: "SerialExecutor | DaskExecutor") -> None:
+        self.executor = executor
+        self.workers = executor.workers
+        self.description = executor.description
+        self.retried = 0
+        self._tasks: dict[str, tuple[Callable, tuple]] = {}
+        self._attempts: dict[str, int] = {}
+
+    def submit(self, tag: str, function: Callable, *args: object) -> None:
+        self._tasks[tag] = (function, args)
+        self._attempts[tag] = 1
+        self.executor.submit(tag, function, *args)
+
+    def next_done(self) -> tuple[str, object, BaseException | None]:
+        while True:
+            tag, value, error = self.executor.next_done()
+            if error is not None and self._attempts[tag] < ATTEMPTS:
+                self._attempts[tag] += 1
+                self.retried += 1
+                function, args = self._tasks[tag]
+                self.executor.submit(tag, function, *args)
+                continue
+            del self._tasks[tag], self._attempts[tag]
+            return tag, value, error
+
+    def close(self) -> None:
+        self.executor.close()
 
 
 def make_executor(scheduler: str | None, workers: int | None) -> "SerialExecutor | DaskExecutor":

@@ -16,10 +16,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from .executors import ATTEMPTS, Retrying
 from .run_spec import RunSpec
 from .run_task import RUNS, execute_run, read_result, spec_record, write_result
-
-ATTEMPTS = 2  # a run's first try and its one retry
 
 
 @dataclass
@@ -29,7 +28,6 @@ class PoolCounts:
     cached: int = 0  # found finished on disk
     ran: int = 0  # finished by this invocation
     failed: int = 0  # failed twice
-    retried: int = 0
     keys_ran: list[str] = field(default_factory=list)
 
 
@@ -45,7 +43,7 @@ class RunPool:
         plugins: tuple[str, ...] = (),
         show_progress: bool = True,
     ) -> None:
-        self.executor = executor
+        self.executor = Retrying(executor)
         self.folder = Path(folder)
         (self.folder / RUNS).mkdir(parents=True, exist_ok=True)
         self.code = code
@@ -54,7 +52,6 @@ class RunPool:
         self.counts = PoolCounts()
         self.results: dict[str, dict] = {}
         self._flight: dict[str, RunSpec] = {}
-        self._attempts: dict[str, int] = {}
         self._ready: list[str] = []
         self._bar = tqdm(total=0, desc="runs", unit="run", disable=not show_progress)
         self.started = time.perf_counter()
@@ -71,15 +68,16 @@ class RunPool:
             self._ready.append(key)
             return key
         self._flight[key] = spec
-        self._attempts[key] = 1
-        self._submit(key, spec)
+        folder = str(self.folder)
+        self.executor.submit(key, execute_run, spec, key, folder, self.keep_logs, self.plugins)
         self._bar.total += 1
         self._bar.refresh()
         return key
 
-    def _submit(self, key: str, spec: RunSpec) -> None:
-        folder = str(self.folder)
-        self.executor.submit(key, execute_run, spec, key, folder, self.keep_logs, self.plugins)
+    @property
+    def retried(self) -> int:
+        """Runs submitted a second time."""
+        return self.executor.retried
 
     @property
     def pending(self) -> int:
@@ -97,11 +95,6 @@ class RunPool:
                 self.results[key] = value  # type: ignore[assignment]
                 self.counts.ran += 1
                 self.counts.keys_ran.append(key)
-            elif self._attempts[key] < ATTEMPTS:
-                self._attempts[key] += 1
-                self.counts.retried += 1
-                self._submit(key, spec)
-                continue
             else:
                 self.results[key] = self._failure(key, spec, error)
                 self.counts.failed += 1
@@ -122,7 +115,7 @@ class RunPool:
             "error": text,
             "log": "",
             "rows": [],
-            "attempts": self._attempts[key],
+            "attempts": ATTEMPTS,
         }
         write_result(self.folder / RUNS / f"{key}.json", result)
         return result

@@ -10,13 +10,13 @@ under the same key and skips it; any change to any of these gives a new key.
 import hashlib
 import json
 from dataclasses import dataclass, field
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import analysis
 import wbr_dyn
 from wbr_dyn.model.robot_source import RobotSource
 
+from ..provenance import package_versions
 from .terrain_cases import TerrainCase
 
 # packages whose versions change a run's numbers, part of the code version
@@ -86,14 +86,3 @@ def code_version() -> str:
     for name, number in package_versions(PHYSICS_PACKAGES).items():
         digest.update(f"{name}={number}".encode())
     return digest.hexdigest()[:16]
-
-
-def package_versions(names: tuple[str, ...] = STUDY_PACKAGES) -> dict[str, str]:
-    """Installed versions (``missing`` for a package that is not)."""
-    found = {}
-    for name in names:
-        try:
-            found[name] = version(name)
-        except PackageNotFoundError:
-            found[name] = "missing"
-    return found

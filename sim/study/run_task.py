@@ -11,11 +11,10 @@ took, and the time spent simulating and writing.
 """
 
 import json
-import os
-import tempfile
 import time
 from pathlib import Path
 
+from analysis.result_files import write_atomically
 from wbr_dyn.control.registry import load_plugin
 
 from .run_spec import RunSpec
@@ -75,16 +74,7 @@ def execute_run(
 
 def write_result(path: Path, result: dict[str, object]) -> None:
     """Write ``result`` as JSON atomically: a finished file or none."""
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            json.dump(result, stream, default=_plain)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_atomically(path, lambda stream: json.dump(result, stream, default=_plain))
 
 
 def read_result(path: Path) -> dict[str, object] | None:

@@ -10,20 +10,19 @@
    the report (:mod:`analysis.study_report`).
 """
 
-import math
 import platform
 import time
 from pathlib import Path
 
-from analysis.study_report import write_study_report
+from analysis.study_report import best_trials, write_study_report
 from analysis.study_table import write_study_table
 from wbr_dyn.control.registry import loaded_plugins
 
-from ..runner import _git_revision
+from ..provenance import git_revision, package_versions
 from ..scenario import prepare_run
 from .executors import DaskExecutor, SerialExecutor, make_executor
 from .run_pool import RunPool
-from .run_spec import code_version, package_versions
+from .run_spec import STUDY_PACKAGES, code_version
 from .run_task import write_result
 from .search import make_search
 from .study_file import Study
@@ -77,8 +76,8 @@ def run_study(
         "study_file": study.path.name,
         "study_text": study.path.read_text(encoding="utf-8"),
         "code_version": code,
-        "git_revision": _git_revision(),
-        "packages": package_versions(),
+        "git_revision": git_revision(),
+        "packages": package_versions(STUDY_PACKAGES),
         "python": platform.python_version(),
         "objective": study.objective.label,
         "mode": study.mode,
@@ -104,12 +103,13 @@ def run_study(
             "ran": counts.ran,
             "cached": counts.cached,
             "failed": counts.failed,
-            "retried": counts.retried,
+            "retried": pool.retried,
         }
     )
-    write_result(out / "trials.json", {"trials": [trial.record() for trial in trials]})
+    records = [trial.record() for trial in trials]
+    write_result(out / "trials.json", {"trials": records})
     write_result(out / "study.json", meta)
-    write_study_table(out, study.name, [pool.results[key] for key in pool.results], trials)
+    write_study_table(out, study.name, list(pool.results.values()), records)
     report = write_study_report(out)
     return report, {**meta, "keys_ran": counts.keys_ran}
 
@@ -154,12 +154,12 @@ def _evaluate_train(study: Study, pool: RunPool, out: Path, workers: int) -> lis
 def _evaluate_holdout(study: Study, pool: RunPool, train: list[Trial]) -> list[Trial]:
     """Each controller's default and best training trial on the holdout terrains."""
     trials = []
+    best = best_trials([trial.record() for trial in train])
     for controller in study.controllers:
-        own = [trial for trial in train if trial.controller == controller]
-        best = min(own, key=lambda trial: (_rank(trial.objective), trial.number))
+        top = best[controller]
         chosen = [(DEFAULT, {})]
-        if best.label != DEFAULT:
-            chosen.append((f"best ({best.label})", best.parameters))
+        if top["label"] != DEFAULT:
+            chosen.append((f"best ({top['label']})", top["parameters"]))
         for label, parameters in chosen:
             trial = Trial(len(train) + len(trials), label, controller, parameters, "holdout")
             trial.request(study, pool)
@@ -169,7 +169,3 @@ def _evaluate_holdout(study: Study, pool: RunPool, train: list[Trial]) -> list[T
     for trial in trials:
         trial.finish(study.objective, pool)
     return trials
-
-
-def _rank(objective: float) -> float:
-    return objective if not math.isnan(objective) else math.inf
