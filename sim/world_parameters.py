@@ -88,6 +88,9 @@ class WorldParameters:
     heightfield_spacing: float = 0.01  # [m] along x (the sampling of the box profile too)
     box_tolerance: float = 1e-4  # [m] largest height error of the box pieces off the samples
     heightfield_width: float = 1.2  # [m] across y, centred on the path
+    # [-] a payload unknown to the controllers, as a share of the body link's mass
+    # (negative: lighter); see sim.backends.simulation_urdf
+    payload_share: float = 0.0
     pybullet: PyBulletParameters = field(default_factory=PyBulletParameters)
     mujoco: MujocoParameters = field(default_factory=MujocoParameters)
 
@@ -102,3 +105,8 @@ class WorldParameters:
         require_positive("heightfield_spacing", self.heightfield_spacing)
         require_nonnegative("box_tolerance", self.box_tolerance)
         require_positive("heightfield_width", self.heightfield_width)
+        if not -0.9 <= self.payload_share <= 10.0:
+            raise ParameterError(
+                f"payload_share must be in [-0.9, 10] (of the body's mass), "
+                f"got {self.payload_share!r}"
+            )

@@ -78,3 +78,20 @@ def test_a_wheel_with_two_tyre_cylinders_is_refused(modified_urdf, tmp_path):
     robot = load_robot_model(urdf)
     with pytest.raises(UrdfError, match=r"expected one collision cylinder .* found 2"):
         simulation_urdf(robot, "sphere", tmp_path)
+
+
+@pytest.mark.parametrize("share", [-0.3, 0.3])
+def test_a_payload_changes_the_body_link_alone_as_pinocchio_reads_it(any_robot, share, tmp_path):
+    """Pinocchio's reading of the prepared URDF: the total mass grows by the share of
+    the body link's mass (the URDF's), every joint below the body keeps its own."""
+    robot = any_robot
+    path, _ = simulation_urdf(robot, "sphere", tmp_path, payload_share=share)
+    loaded = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+    original = ET.parse(robot.urdf_path).getroot()
+    body = next(e for e in original.iter("link") if e.get("name") == robot.description.body)
+    body_mass = float(body.find("inertial/mass").get("value"))
+    assert pin.computeTotalMass(loaded) == pytest.approx(
+        pin.computeTotalMass(robot.model) + share * body_mass, rel=1e-9
+    )
+    for index in range(2, robot.model.njoints):
+        assert loaded.inertias[index].mass == pytest.approx(robot.model.inertias[index].mass)

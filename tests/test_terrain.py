@@ -10,10 +10,18 @@ from analysis.references import wheel_envelope
 from sim.backends.ground import profile_pieces
 from sim.backends.pybullet_world import create_world, ground_error
 from sim.world_parameters import WorldParameters
-from wbr_dyn.exceptions import TerrainError
+from wbr_dyn.exceptions import ParameterError, TerrainError
 from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.terrain.files import build_terrain, load_terrain, terrain_names
-from wbr_dyn.terrain.kinds import GridTerrain, RuggedTerrain, SineTerrain, SlopeTerrain, StepTerrain
+from wbr_dyn.terrain.kinds import (
+    SIDE_RAMP,
+    GridTerrain,
+    LedgeTerrain,
+    RuggedTerrain,
+    SineTerrain,
+    SlopeTerrain,
+    StepTerrain,
+)
 
 
 def test_slope_is_ten_degrees_up_one_metre_flat_and_down():
@@ -61,15 +69,53 @@ def test_step_and_grid():
     assert grid.height(0.25, 0.0) == pytest.approx(0.25)
 
 
-@pytest.mark.parametrize("name", ["flat", "slope", "rugged", "sine", "step"])
+def test_a_negative_step_is_a_pothole_of_that_depth_and_length():
+    pothole = StepTerrain(step_height=-0.02, top_length=0.1)
+    x = pothole.start + np.array([-0.1, 0.005, 0.01, 0.06, 0.11, 0.115, 0.2])
+    np.testing.assert_allclose(pothole.height(x), [0, -0.01, -0.02, -0.02, -0.02, -0.01, 0])
+
+
+def test_a_ledge_stays_at_its_new_height():
+    drop = LedgeTerrain(ledge_height=-0.04, run_out=0.5)
+    x = drop.start + np.array([-0.5, 0.005, 0.01, 0.5, 3.0])
+    np.testing.assert_allclose(drop.height(x), [0, -0.02, -0.04, -0.04, -0.04])
+    assert drop.length == pytest.approx(drop.start + 0.51)
+
+
+@pytest.mark.parametrize("kind", [StepTerrain, LedgeTerrain])
+def test_a_feature_under_one_wheel_leaves_the_other_on_flat_ground(kind):
+    both, left, right = kind(), kind(side="left"), kind(side="right")
+    x = both.start + 0.5
+    full = float(both.height(x))
+    assert not both.varies_across_y and left.varies_across_y
+    y = np.array([-0.2, -SIDE_RAMP, 0.0, SIDE_RAMP / 2, SIDE_RAMP, 0.2])
+    np.testing.assert_allclose(left.height(x, y), full * np.array([0, 0, 0, 0.5, 1, 1]))
+    np.testing.assert_allclose(right.height(x, -y), left.height(x, y))
+    np.testing.assert_allclose(both.height(x, y), full)
+
+
+@pytest.mark.parametrize(
+    ("kind", "fields", "message"),
+    [
+        (StepTerrain, {"step_height": 0.0}, "step_height must be finite and nonzero"),
+        (LedgeTerrain, {"ledge_height": math.nan}, "ledge_height must be finite and nonzero"),
+        (LedgeTerrain, {"side": "middle"}, "side must be one of both, left, right"),
+    ],
+)
+def test_bad_feature_fields_say_what_is_allowed(kind, fields, message):
+    with pytest.raises(ParameterError, match=message):
+        kind(**fields)
+
+
+@pytest.mark.parametrize("name", ["flat", "slope", "rugged", "sine", "step", "ledge"])
 def test_names_build_the_defaults(name):
     assert load_terrain(name).kind == name
 
 
 def test_unknown_name_lists_the_allowed():
-    with pytest.raises(TerrainError, match="allowed: flat, rugged, sine, slope, step"):
+    with pytest.raises(TerrainError, match="allowed: flat, ledge, rugged, sine, slope, step"):
         load_terrain("moon")
-    assert terrain_names() == ["flat", "rugged", "sine", "slope", "step"]
+    assert terrain_names() == ["flat", "ledge", "rugged", "sine", "slope", "step"]
 
 
 def test_toml_file(tmp_path):

@@ -59,7 +59,9 @@ def _wheel_only_urdf(
     """(the simulation URDF's text with only the wheels' collision shapes, per side the
     links that turn with the wheel)."""
     with tempfile.TemporaryDirectory() as folder:
-        path, turning = simulation_urdf(robot, params.wheel_shape, Path(folder))
+        path, turning = simulation_urdf(
+            robot, params.wheel_shape, Path(folder), params.payload_share
+        )
         root = ET.fromstring(path.read_text(encoding="utf-8"))
     wheels = {name for names in turning.values() for name in names}
     for link in root.iter("link"):

@@ -151,7 +151,9 @@ def create_world(
             physicsClientId=client,
         )
     with tempfile.TemporaryDirectory() as folder:
-        path, turning = simulation_urdf(robot, params.wheel_shape, Path(folder))
+        path, turning = simulation_urdf(
+            robot, params.wheel_shape, Path(folder), params.payload_share
+        )
         loaded = load_pybullet_robot(client, path)
     wheel_links = {
         side: frozenset(loaded.link_index[name] for name in names)

@@ -8,7 +8,10 @@ From the robot's URDF and its roles (:class:`~wbr_dyn.model.robot_model.RobotMod
   dropped, so each wheel touches the ground with one shape;
 - ``package://NAME/...`` mesh paths become absolute paths (found below the
   URDF's package folders), since the prepared file is written to a
-  temporary folder.
+  temporary folder;
+- with a payload (``world.payload_share``), the body link's mass and
+  rotational inertia are times (1 + share), its centre of mass where it was:
+  a load the controllers, which read the robot's own URDF, do not know of.
 
 It also gives, per side, the links that turn with each wheel (the wheel
 joint's child and the links fixed to it): the links whose contacts are the
@@ -59,13 +62,29 @@ def _resolve_packages(root: ET.Element, urdf_path: Path) -> None:
             mesh.set("filename", str(found))
 
 
+def _add_payload(body: ET.Element, share: float, source: Path) -> None:
+    """The body link's mass and inertia times (1 + ``share``)."""
+    inertial = body.find("inertial")
+    mass = inertial.find("mass") if inertial is not None else None
+    if mass is None:
+        raise UrdfError(f"{source}: the body link {body.get('name')!r} has no mass for a payload")
+    factor = 1.0 + share
+    mass.set("value", repr(float(mass.get("value")) * factor))
+    inertia = inertial.find("inertia")
+    if inertia is not None:
+        for name in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
+            inertia.set(name, repr(float(inertia.get(name, "0")) * factor))
+
+
 def simulation_urdf(
-    robot: RobotModel, shape: str, folder: Path
+    robot: RobotModel, shape: str, folder: Path, payload_share: float = 0.0
 ) -> tuple[Path, dict[str, list[str]]]:
     """(the prepared URDF in ``folder``, per side the links that turn with the wheel)."""
     source = robot.urdf_path
     root = ET.fromstring(source.read_text(encoding="utf-8"))
     links = {element.get("name"): element for element in root.iter("link")}
+    if payload_share != 0.0:
+        _add_payload(links[robot.description.body], payload_share, source)
     radius = robot.parameters.wheel_radius
     turning = {}
     for side, leg in robot.description.legs.items():

@@ -66,6 +66,10 @@ def build_terrain(
 
 def _coerce(name: str, value: object, default: object, where: str) -> object:
     """Check a parameter's type against its default's."""
+    if isinstance(default, str):
+        if not isinstance(value, str):
+            raise TerrainError(f"terrain parameter {name!r}{where} must be a string, got {value!r}")
+        return value
     if isinstance(default, bool) or isinstance(value, bool):
         raise TerrainError(f"terrain parameter {name!r}{where} must be a number, got {value!r}")
     if isinstance(default, int):

@@ -180,35 +180,106 @@ class RuggedTerrain(Terrain):
         return np.interp(_along(x, y), knot_x, knot_z, left=0.0, right=0.0)
 
 
+SIDES = ("both", "left", "right")
+SIDE_RAMP = 0.05  # [m] across y, from no feature at y = 0 to the full feature beyond
+
+
+def _across(y: np.ndarray | float, side: str) -> np.ndarray:
+    """[-] how much of a feature under ``side``'s wheels lies at ``y`` (left: y > 0).
+
+    1 everywhere for ``both``; for one side, 0 at and beyond the centre line
+    and 1 from ``SIDE_RAMP`` on, linear between (one row of the simulator's
+    5 cm height field across y), so the other wheel stays on flat ground.
+    """
+    y = np.asarray(y, dtype=float)
+    if side == "both":
+        return np.ones_like(y)
+    sign = 1.0 if side == "left" else -1.0
+    return np.clip(sign * y / SIDE_RAMP, 0.0, 1.0)
+
+
+def _require_side(side: str) -> None:
+    if side not in SIDES:
+        raise ParameterError(f"side must be one of {', '.join(SIDES)}, got {side!r}")
+
+
+def _require_nonzero(name: str, value: float) -> None:
+    if not math.isfinite(value) or value == 0.0:
+        raise ParameterError(f"{name} must be finite and nonzero, got {value!r}")
+
+
 @dataclass(frozen=True)
 class StepTerrain(Terrain):
-    """A curb up, a flat top, a curb down; the edges are ramps of ``edge_width``.
+    """A curb up, a flat top, a curb down; negative ``step_height``: a pothole.
 
-    A vertical edge has no height function; 10 mm (one heightfield cell of the
-    simulator) is nearly a step for a 93.5 mm wheel.
+    The edges are ramps of ``edge_width``: a vertical edge has no height
+    function; 10 mm (one heightfield cell of the simulator) is nearly a step
+    for a 93.5 mm wheel. ``side``: under both wheels, or under the left or
+    the right one only (see :func:`_across`).
     """
 
-    step_height: float = 0.03  # [m]
+    step_height: float = 0.03  # [m] up (> 0) or down (< 0, a pothole's depth)
     top_length: float = 0.8  # [m]
     edge_width: float = 0.01  # [m]
+    side: str = "both"
 
     kind = "step"
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        require_positive("step_height", self.step_height)
+        _require_nonzero("step_height", self.step_height)
         require_positive("top_length", self.top_length)
         require_positive("edge_width", self.edge_width)
+        _require_side(self.side)
 
     @property
     def length(self) -> float:
         return self.start + 2.0 * self.edge_width + self.top_length
 
+    @property
+    def varies_across_y(self) -> bool:
+        return self.side != "both"
+
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
         s = _along(x, y) - self.start
         up = np.clip(s / self.edge_width, 0.0, 1.0)
         down = np.clip((s - self.edge_width - self.top_length) / self.edge_width, 0.0, 1.0)
-        return self.step_height * (up - down)
+        return self.step_height * (up - down) * _across(y, self.side)
+
+
+@dataclass(frozen=True)
+class LedgeTerrain(Terrain):
+    """One edge that stays: a curb up (``ledge_height`` > 0) or a drop-off (< 0).
+
+    The edge is a ramp of ``edge_width`` (as :class:`StepTerrain`'s), then
+    ``run_out`` of level ground at the new height; ``side`` as for the step.
+    """
+
+    ledge_height: float = -0.03  # [m]
+    run_out: float = 1.0  # [m] level ground after the edge
+    edge_width: float = 0.01  # [m]
+    side: str = "both"
+
+    kind = "ledge"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _require_nonzero("ledge_height", self.ledge_height)
+        require_positive("run_out", self.run_out)
+        require_positive("edge_width", self.edge_width)
+        _require_side(self.side)
+
+    @property
+    def length(self) -> float:
+        return self.start + self.edge_width + self.run_out
+
+    @property
+    def varies_across_y(self) -> bool:
+        return self.side != "both"
+
+    def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        edge = np.clip((_along(x, y) - self.start) / self.edge_width, 0.0, 1.0)
+        return self.ledge_height * edge * _across(y, self.side)
 
 
 @dataclass(frozen=True, eq=False)
@@ -299,5 +370,6 @@ class GridTerrain(Terrain):
 
 
 TERRAIN_KINDS: dict[str, type[Terrain]] = {
-    cls.kind: cls for cls in (FlatTerrain, SlopeTerrain, RuggedTerrain, SineTerrain, StepTerrain)
+    cls.kind: cls
+    for cls in (FlatTerrain, SlopeTerrain, RuggedTerrain, SineTerrain, StepTerrain, LedgeTerrain)
 }

@@ -29,6 +29,8 @@ _LENGTHS = frozenset(
         "extent",
         "step_height",
         "edge_width",
+        "ledge_height",
+        "run_out",
     }
 )
 
