@@ -12,7 +12,7 @@ CHAIN_LOGS = $(foreach t,slope rugged sine,$(foreach c,baseline admittance,$(RES
 # Upkie's published model (the upkie_description test dependency), beside DIABLO.
 UPKIE = "$$($(BIN)/python -c 'import upkie_description; print(upkie_description.URDF_PATH)')"
 
-.PHONY: install install-browser test test-slow reproduce results docs docs-check bench lint format clean
+.PHONY: install install-browser test test-slow reproduce results studies docs docs-check bench lint format clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -56,6 +56,15 @@ results: $(STAMP)
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --leg-weight --out $(RESULTS)/upkie/k_gains_leg_weight.toml --report $(RESULTS)/upkie/k_tuning_leg_weight
 	$(BIN)/wbr study studies/smoke.toml --out $(RESULTS)/studies/smoke
 	$(BIN)/wbr study studies/hybrid_gains.toml --out $(RESULTS)/studies/hybrid_gains
+	$(BIN)/python -m analysis.docs collect $(RESULTS)
+
+# The long studies (about 1.5 h on 2 cores; each resumes where it stopped), then the
+# copy of their summaries into docs/results/ with the rest.
+LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load
+studies: $(STAMP)
+	for study in $(LONG_STUDIES); do \
+		$(BIN)/wbr study studies/$$study.toml --out $(RESULTS)/studies/$$study || exit 1; \
+	done
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 
 # The generated tables of README.md and docs/ from docs/results/ and benchmarks/results.json.

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from analysis.docs.study_blocks import hybrid_best_against_shipped
-from sim.study.objective import Objective
+from sim.study.objective import Objective, objective_from
 from sim.study.parameter_space import parameter_spec
 from sim.study.run_spec import RunSpec
 from sim.study.study_file import load_study
@@ -78,6 +78,9 @@ def test_families_expand_to_every_combination_with_readable_labels(tmp_path):
     built = cases[-1].resolve()
     assert (built.wavelength, built.amplitude) == (2.0, 0.06)
     assert cases[0].resolve() == "slope"
+    sided = terrain_cases([{"kind": "step", "side": "left", "step_height": [0.02]}], tmp_path, "h")
+    assert sided[0].label == "step[side=left,step_height=0.02]"
+    assert sided[0].resolve().varies_across_y
 
 
 def test_a_grid_range_is_evenly_or_geometrically_spaced():
@@ -165,6 +168,19 @@ def test_the_objective_divides_by_the_reference_run_and_aggregates():
     assert Objective(aggregate="median").combine([0.5, 0.8, 0.6]) == 0.6
     absolute = Objective(relative_to="")
     assert absolute.run_value(_result(0.002), None) == 0.002
+
+
+def test_an_objective_of_two_quantities_is_the_mean_of_their_ratios():
+    both = objective_from({"quantity": ["z", "v_z"]}, "here")
+    assert both.label == "mean z+v_z RMSE (lowpass) / baseline"
+    run, base = _result(0.002), _result(0.004)
+    run["rows"].append({**run["rows"][0], "quantity": "v_z", "value": 0.03})
+    base["rows"].append({**base["rows"][0], "quantity": "v_z", "value": 0.02})
+    assert both.run_value(run, base) == pytest.approx((0.5 + 1.5) / 2)
+    assert objective_from({"quantity": ["z"]}, "here") == Objective()
+    for bad in (["z", "z"], [], ["z", "travel"]):
+        with pytest.raises(ParameterError, match=r"objective\.quantity"):
+            objective_from({"quantity": bad}, "here")
 
 
 def test_a_run_that_fell_or_failed_makes_its_trial_infinite():

@@ -39,6 +39,13 @@ COLLECTED = {
         for name in ("study.json", "trials.json", "table.parquet")
     },
 }
+# The long studies' (`make studies`), copied when they are there.
+LONG_STUDIES = ("admittance_best", "admittance_best_world", "robustness", "robustness_load")
+OPTIONAL = {
+    f"studies/{study}/{name}": f"studies/{study}/{name}"
+    for study in LONG_STUDIES
+    for name in ("study.json", "trials.json", "table.parquet")
+}
 # Other robots, each in a folder of its name beside the shipped robot's files, and the
 # files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction.
 OTHER_ROBOTS = {
@@ -59,10 +66,13 @@ def collect(folder: Path, root: Path = ROOT) -> list[Path]:
         pairs[str(faults.relative_to(folder))] = f"faults/{faults.parent.name}.csv"
     for robot, files in OTHER_ROBOTS.items():
         pairs.update({f"{robot}/{a}": f"{robot}/{b}" for a, b in files.items()})
-    for source, destination in pairs.items():
+    required = dict.fromkeys(pairs, True) | dict.fromkeys(OPTIONAL, False)
+    for source, destination in (pairs | OPTIONAL).items():
         path = folder / source
         if not path.is_file():
-            raise WbrDynError(f"{path} not found: `make results` writes it")
+            if required[source]:
+                raise WbrDynError(f"{path} not found: `make results` writes it")
+            continue
         out = target / destination
         out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(path, out)

@@ -1,13 +1,21 @@
 """The generated blocks of ``docs/studies.md``: each shipped study's results, the engine's
 scaling, and the hybrid suspension's gains against the search that chose them."""
 
-import json
 import math
 
 from wbr_dyn.control.skyhook import SkyhookParameters
 
-from ..study_report import SUMMARY_HEADERS, best_trials, summary_rows, terrain_rows, top_rows
-from ..study_table import read_study_table
+from ..robustness_summary import FAMILY_HEADERS, family_rows
+from ..study_claims import HEADERS as CLAIM_HEADERS
+from ..study_claims import claim_rows
+from ..study_report import (
+    SUMMARY_HEADERS,
+    best_trials,
+    load_study_files,
+    summary_rows,
+    terrain_rows,
+    top_rows,
+)
 from ..tables import table
 from .blocks import BENCH, Sources, block
 
@@ -17,10 +25,7 @@ SOURCE = f"`{STUDIES}/<study>/`, `wbr study studies/<study>.toml` (`make results
 
 
 def _files(sources: Sources, name: str) -> tuple[dict, list[dict], list[dict]]:
-    folder = sources.path(f"{STUDIES}/{name}")
-    meta = json.loads((folder / "study.json").read_text(encoding="utf-8"))
-    trials = json.loads((folder / "trials.json").read_text(encoding="utf-8"))["trials"]
-    return meta, trials, read_study_table(folder)
+    return load_study_files(sources.path(f"{STUDIES}/{name}"))
 
 
 @block("studies.summary", SOURCE)
@@ -43,6 +48,19 @@ def _terrains(sources: Sources, name: str) -> str:
 def _top(sources: Sources, name: str) -> str:
     _, trials, _ = _files(sources, name)
     return table(top_rows(trials)[:5], ("controller", "trial", "parameters", "objective"))
+
+
+@block("studies.claims", SOURCE)
+def _claims(sources: Sources, name: str) -> str:
+    _, trials, rows = _files(sources, name)
+    controller = next(t["controller"] for t in trials)
+    return table(claim_rows(trials, rows, controller), CLAIM_HEADERS)
+
+
+@block("studies.outcomes", SOURCE)
+def _outcomes(sources: Sources, name: str) -> str:
+    _, _, rows = _files(sources, name)
+    return table(family_rows(rows), FAMILY_HEADERS)
 
 
 def hybrid_best_against_shipped(trials: list[dict]) -> list[tuple[str, object, object, bool]]:
@@ -70,14 +88,17 @@ def _hybrid_defaults(sources: Sources, _: str) -> str:
 @block("studies.scaling", BENCH)
 def _scaling(sources: Sources, _: str) -> str:
     bench = sources.benchmarks.get("study")
-    if not bench:
+    if not bench or "report_seconds" not in bench["serial"]:
         return "`make bench` has not measured the study engine yet."
     rows = [
         (
             label,
             str(entry["runs"]),
+            f"{entry['cluster_start_seconds']:.1f}",
             f"{entry['wall_seconds']:.1f}",
+            f"{entry['report_seconds']:.1f}",
             f"{entry['runs_per_second']:.2f}",
+            f"{entry['simulation_seconds_per_run']:.2f}",
             f"{1000 * entry['rows_seconds_per_run']:.0f}",
             f"{1000 * entry['log_writing_seconds_per_run']:.0f}",
             f"{100 * entry['overhead_share']:.1f}%",
@@ -91,19 +112,23 @@ def _scaling(sources: Sources, _: str) -> str:
     headers = (
         "executor",
         "runs",
-        "wall [s]",
+        "cluster start [s]",
+        "runs [s]",
+        "report [s]",
         "runs/s",
+        "simulation [s/run]",
         "rows [ms/run]",
         "log writing [ms/run]",
         "overhead",
     )
-    scaling, target = bench["scaling_2_workers_vs_serial"], bench["target_scaling"]
+    target = bench["target_scaling"]
+    one, serial = bench["scaling_2_workers_vs_1"], bench["scaling_2_workers_vs_serial"]
     overhead, bound = bench["overhead_share_1_worker"], bench["target_overhead_share"]
     return (
         table(rows, headers)
-        + f"\n\nScaling, 2 Dask workers against 2 x serial: {scaling:.2f} (target "
-        f"{target:g}: {'met' if scaling >= target else 'NOT met'}); against 2 x one Dask "
-        f"worker: {bench['scaling_2_workers_vs_1']:.2f}. Overhead per run on one worker: "
-        f"{100 * overhead:.1f}% of its simulation (target at most {100 * bound:g}%: "
-        f"{'met' if overhead <= bound else 'NOT met'})."
+        + f"\n\nOn `{bench['study']}`. Scaling, 2 Dask workers against 2 x one Dask "
+        f"worker: {one:.2f} (target {target:g}: {'met' if one >= target else 'NOT met'}); "
+        f"against 2 x serial: {serial:.2f} ({'met' if serial >= target else 'NOT met'}). "
+        f"Overhead per run on one worker: {100 * overhead:.1f}% of its simulation (target "
+        f"at most {100 * bound:g}%: {'met' if overhead <= bound else 'NOT met'})."
     )

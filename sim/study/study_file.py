@@ -23,7 +23,7 @@
     holdout = [{ kind = "rugged", seed = [5, 6] }]
 
     [objective]                       # objective.py
-    quantity = "z"
+    quantity = "z"                    # or a list: ["z", "v_z"], the mean of both
     metric = "RMSE"
     reference = "lowpass"
     relative_to = "baseline"

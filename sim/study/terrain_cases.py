@@ -8,7 +8,8 @@ An entry of ``[terrains] train = [...]`` (or ``holdout``) is
   file's folder: taken as it is;
 - a family, a table with ``kind`` and that kind's parameters, any of them a
   list: every combination, in metres as given (e.g. ``{ kind = "rugged",
-  seed = [0, 1, 2] }``, ``{ kind = "step", step_height = [0.02, 0.04] }``).
+  seed = [0, 1, 2] }``, ``{ kind = "step", step_height = [0.02, 0.04] }``),
+  labelled by the parameters given (``step[side=left,step_height=0.02]``).
 
 A case's ``spec`` is what it is made of (a file by its content's hash),
 so that a run's key changes when its terrain does.
@@ -81,10 +82,19 @@ def _cases(entry: object, folder: Path, where: str) -> list[TerrainCase]:
     cases = []
     for combination in itertools.product(*varied.values()):
         parameters = {**fixed, **dict(zip(varied, combination, strict=True))}
-        shown = {name: parameters[name] for name in varied} or fixed
         label = kind + (
-            "[" + ",".join(f"{k}={v:g}" for k, v in shown.items()) + "]" if shown else ""
+            "[" + ",".join(f"{k}={_shown(v)}" for k, v in parameters.items()) + "]"
+            if parameters
+            else ""
         )
         build_terrain(kind, parameters, f"{where} ({label})")  # checked now, built on the worker
         cases.append(TerrainCase(label, "family", kind, tuple(sorted(parameters.items()))))
     return cases
+
+
+def _shown(value: object) -> str:
+    return (
+        f"{value:g}"
+        if isinstance(value, int | float) and not isinstance(value, bool)
+        else str(value)
+    )

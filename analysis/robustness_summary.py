@@ -1,0 +1,118 @@
+"""What a stress-matrix study's runs ended as: per controller and terrain family.
+
+A terrain's family comes from its label in the study's table
+(``kind[name=value,...]``, :mod:`sim.study.terrain_cases`): a ``step`` is a
+curb (under one wheel with ``side``), a pothole when its height is negative;
+a ``ledge`` a drop-off when negative; a ``slope`` a ramp; other kinds keep
+their name. Per controller and family: how many runs completed, fell or
+stopped short (the runner's statuses), the worst pitch, and the first cell
+each controller fell in: the mildest along the family's severity axis
+(``SEVERITY``: the curb's or pothole's height, the ramp's angle, the bumps'
+height, the sine's amplitude), then the slowest.
+"""
+
+import math
+import re
+
+FAMILY_HEADERS = (
+    "controller",
+    "family",
+    "runs",
+    "completed",
+    "fell",
+    "stopped short",
+    "failed",
+    "worst pitch [rad]",
+    "first fall",
+)
+# each kind's severity axis: its feature's size
+SEVERITY = {
+    "step": "step_height",
+    "ledge": "ledge_height",
+    "slope": "angle",
+    "rugged": "bump_height",
+    "sine": "amplitude",
+}
+_LABEL = re.compile(r"^(?P<kind>[a-z_]+)(\[(?P<fields>.*)\])?$")
+
+
+def label_fields(label: str) -> tuple[str, dict[str, str]]:
+    """(kind, {name: value}) of a study's terrain label."""
+    match = _LABEL.match(label)
+    if match is None:
+        return label, {}
+    fields = match.group("fields") or ""
+    pairs = [field.split("=", 1) for field in fields.split(",") if "=" in field]
+    return match.group("kind"), {name: value for name, value in pairs}
+
+
+def terrain_family(label: str) -> str:
+    """The family of a terrain label (see the module doc)."""
+    kind, fields = label_fields(label)
+    one_wheel = fields.get("side", "both") != "both"
+    if kind == "step":
+        if float(fields.get("step_height", "1")) < 0.0:
+            return "pothole"
+        return "curb, one wheel" if one_wheel else "curb"
+    if kind == "ledge":
+        down = float(fields.get("ledge_height", "-1")) < 0.0
+        name = "drop-off" if down else "ledge up"
+        return f"{name}, one wheel" if one_wheel else name
+    if kind == "slope":
+        return "ramp"
+    return kind
+
+
+def _runs(rows: list[dict]) -> dict[str, dict]:
+    """Per run key: its controller, terrain, speed, status, outcome and max pitch."""
+    runs: dict[str, dict] = {}
+    for row in rows:
+        run = runs.setdefault(
+            row["key"],
+            {
+                "controller": row["controller"],
+                "terrain": row["terrain"],
+                "speed": row["speed"],
+                "status": row["status"],
+                "outcome": row["outcome"],
+                "pitch": math.nan,
+            },
+        )
+        if row.get("quantity") == "max_pitch":
+            run["pitch"] = row["value"]
+    return runs
+
+
+def family_rows(rows: list[dict]) -> list[tuple[str, ...]]:
+    """Per controller and family: the runs' outcomes (``FAMILY_HEADERS``)."""
+    grouped: dict[tuple[str, str], list[dict]] = {}
+    for run in _runs(rows).values():
+        family = terrain_family(run["terrain"])
+        grouped.setdefault((run["controller"], family), []).append(run)
+    table = []
+    for (controller, family), runs in grouped.items():
+        fell = [run for run in runs if run["status"] == "fell"]
+        pitches = [run["pitch"] for run in runs if math.isfinite(run["pitch"])]
+        first = min(fell, key=_severity_and_speed, default=None)
+        table.append(
+            (
+                controller,
+                family,
+                str(len(runs)),
+                str(sum(run["status"] == "completed" for run in runs)),
+                str(len(fell)),
+                str(sum(run["status"] == "stopped-short" for run in runs)),
+                str(sum(run["outcome"] == "failed" for run in runs)),
+                f"{max(pitches):.3f}" if pitches else "-",
+                f"{first['terrain']} at {first['speed']:g} m/s" if first else "-",
+            )
+        )
+    return table
+
+
+def _severity_and_speed(run: dict) -> tuple[float, float]:
+    """The size of a run's terrain along its family's severity axis (``SEVERITY``),
+    then its speed: the mildest cell a controller fell in comes first."""
+    kind, fields = label_fields(run["terrain"])
+    size = abs(float(fields.get(SEVERITY.get(kind, ""), "0")))
+    return (size, run["speed"])
