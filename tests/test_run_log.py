@@ -41,7 +41,7 @@ def test_failed_save_keeps_the_old_file_and_no_partial_one(tmp_path, monkeypatch
     def broken(*args, **kwargs):
         raise OSError("disk full")
 
-    monkeypatch.setattr(np, "savez_compressed", broken)
+    monkeypatch.setattr(np, "savez", broken)
     with pytest.raises(OSError, match="disk full"):
         sample_log("fell").save(path)
     assert path.read_bytes() == before

@@ -74,7 +74,9 @@ class RunLog:
         return len(self.time)
 
     def save(self, path: Path | str) -> Path:
-        """Write atomically to ``path`` (.npz)."""
+        """Write atomically to ``path`` (.npz), uncompressed: zlib saves only about a
+        quarter of a run's bytes for many times the writing time, which a study
+        pays on every run (``benchmarks/bench_study.py`` measures it)."""
         path = Path(path)
         if path.suffix != ".npz":
             raise RunLogError(f"run logs are .npz files, got {path}")
@@ -92,7 +94,7 @@ class RunLog:
         )
         try:
             with os.fdopen(handle, "wb") as stream:
-                np.savez_compressed(stream, **arrays)
+                np.savez(stream, **arrays)
             os.replace(temporary, path)
         except BaseException:
             Path(temporary).unlink(missing_ok=True)

@@ -111,7 +111,8 @@ def run_study(
     write_result(out / "study.json", meta)
     write_study_table(out, study.name, list(pool.results.values()), records)
     report = write_study_report(out)
-    return report, {**meta, "keys_ran": counts.keys_ran}
+    written = time.perf_counter() - started - wall
+    return report, {**meta, "keys_ran": counts.keys_ran, "report_time": written}
 
 
 def _evaluate_train(study: Study, pool: RunPool, out: Path, workers: int) -> list[Trial]:
