@@ -13,14 +13,12 @@ from pathlib import Path
 from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog, log_file_name
-from wbr_dyn.terrain.files import terrain_from_record
 
 from .controller_comparison import suspension_section
-from .figures import plot_controllers, plot_experiment, plot_terrain_path
-from .metrics import METRICS, QUANTITIES, WINDOW_MARGIN, improvement
+from .metrics import METRICS, QUANTITIES, WINDOW_MARGIN, HeadMetrics, improvement
 from .paper_tables import CLAIMS, EXPERIMENTS, PAPER
 from .references import DEFAULT_CUTOFF, PRIMARY_REFERENCE, REFERENCES
-from .replay import ReplayOptions, write_html
+from .reproduction_figures import Mapper, serial_map, terrain_figures
 from .reproduction_results import (
     ExperimentResult,
     Reproduction,
@@ -269,12 +267,17 @@ def write_report(
     started: float | None = None,
     command: str = "reproduce",
     logs_saved: bool = False,
+    known: dict[str, dict[str, HeadMetrics]] | None = None,
+    mapper: Mapper = serial_map,
 ) -> tuple[Path, str]:
     """Write ``report.md``, the result files, figures, replays and logs to ``out``.
 
     ``started``: the job's start on ``time.perf_counter``'s clock, for its wall
     time; ``logs_saved``: the runs saved their logs in ``out/logs`` as they
-    ended. Returns the report's path and the console text.
+    ended; ``known``: the metrics the runs' tasks measured, by run key;
+    ``mapper``: how the figures and replays are made, one task per terrain and
+    part (:func:`terrain_output`; default: here, one after the other).
+    Returns the report's path and the console text.
     """
     out = Path(out)
     (out / "logs").mkdir(parents=True, exist_ok=True)
@@ -291,8 +294,8 @@ def write_report(
             + f"; the logs are in {out / 'logs'}"
         )
     job = describe_job(logs, robot, command)
-    reproduction = measure(logs, robot, job)
-    figures = _figures(measured, robot, out)
+    figures = terrain_figures(measured, out, mapper)
+    reproduction = measure(logs, robot, job, known)
     if started is not None:
         job["wall_time"] = time.perf_counter() - started
     reproduction.save(out)
@@ -300,54 +303,6 @@ def write_report(
     report = out / "report.md"
     report.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return report, "\n".join(console)
-
-
-def _figures(logs: dict[str, RunLog], robot: RobotModel, out: Path) -> dict[str, list[str]]:
-    """Per terrain, the figures and the replay (Markdown lines linking them)."""
-    params = robot.parameters
-    radius, wheel_weight = params.wheel_radius, 2.0 * params.wheel_mass * params.gravity
-    links: dict[str, list[str]] = {}
-    for terrain in dict.fromkeys(key.split("/")[0] for key in logs):
-        pair = {
-            "baseline": logs[f"{terrain}/baseline"],
-            "admittance": logs[f"{terrain}/admittance"],
-        }
-        record = terrain_from_record(pair["baseline"].metadata["terrain"])
-        title = EXPERIMENTS.get(terrain, f"Terrain {terrain}")
-        figure = plot_experiment(
-            pair, record, radius, wheel_weight, out / "figures" / f"{terrain}.png", title
-        )
-        path = plot_terrain_path(
-            pair["baseline"],
-            record,
-            radius,
-            out / "figures" / f"{terrain}_path.png",
-            f"{title}: path (baseline)",
-        )
-        replay = write_html(robot, pair, out / "replays" / f"{terrain}.html", ReplayOptions())
-        every = {
-            key.split("/")[1]: log
-            for key, log in logs.items()
-            if key.count("/") == 1 and key.startswith(f"{terrain}/")
-        }
-        if len(every) > len(pair):
-            plot_controllers(
-                every,
-                record,
-                radius,
-                out / "figures" / f"{terrain}_controllers.png",
-                f"{terrain}: every controller",
-            )
-        links[terrain] = [
-            f"![{terrain}](figures/{figure.name})",
-            "",
-            f"![{terrain} path](figures/{path.name})",
-            "",
-            "3-D replay, baseline and (tinted) admittance: "
-            f"[replays/{replay.name}](replays/{replay.name})",
-            "",
-        ]
-    return links
 
 
 def render(

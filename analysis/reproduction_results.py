@@ -34,7 +34,7 @@ from wbr_dyn.terrain.kinds import Terrain
 from .causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_bounds
 from .full_model_comparison import FORCE_CUTOFF, lowpass
 from .metrics import METRICS, QUANTITIES, HeadMetrics, measured_window, metrics_against
-from .references import PRIMARY_REFERENCE, head_reference, head_references
+from .references import PRIMARY_REFERENCE, HeadReference, head_references
 from .result_files import read_csv, read_records, write_atomically, write_csv, write_records
 
 FILES = ("metrics.csv", "runs.csv", "bounds.csv", "wsdip.csv", "job.json")
@@ -180,22 +180,31 @@ def split_measurable(
     return measured, skipped
 
 
-def evaluate(logs: dict[str, RunLog], radius: float) -> dict[str, ExperimentResult]:
-    """Metrics of every run against every reference, grouped by terrain."""
+def run_metrics(log: RunLog, radius: float) -> dict[str, HeadMetrics]:
+    """One run's metrics against every reference (what a run's task measures)."""
+    terrain = terrain_from_record(log.metadata["terrain"])
+    mask = measured_window(log, terrain)
+    references = head_references(log, terrain, radius)
+    return {name: metrics_against(log, mask, reference) for name, reference in references.items()}
+
+
+def evaluate(
+    logs: dict[str, RunLog],
+    radius: float,
+    known: dict[str, dict[str, HeadMetrics]] | None = None,
+) -> dict[str, ExperimentResult]:
+    """Metrics of every run against every reference, grouped by terrain; a run's
+    ``known`` metrics (measured by its task) are taken as they are."""
+    known = known or {}
     grouped: dict[str, dict[str, RunLog]] = {}
     for key, log in logs.items():
         grouped.setdefault(key.split("/")[0], {})[key] = log
     results = {}
     for terrain_name, runs in grouped.items():
-        metrics: dict[str, dict[str, HeadMetrics]] = {}
-        for key, log in runs.items():
-            terrain = terrain_from_record(log.metadata["terrain"])
-            mask = measured_window(log, terrain)
-            references = head_references(log, terrain, radius)
-            metrics[key] = {
-                name: metrics_against(log, mask, reference)
-                for name, reference in references.items()
-            }
+        metrics = {
+            key: known[key] if key in known else run_metrics(log, radius)
+            for key, log in runs.items()
+        }
         results[terrain_name] = ExperimentResult(
             terrain_name, metrics, {k: v.status for k, v in runs.items()}
         )
@@ -203,9 +212,13 @@ def evaluate(logs: dict[str, RunLog], radius: float) -> dict[str, ExperimentResu
 
 
 def measure(
-    logs: dict[str, RunLog], robot: RobotModel, job: dict[str, object] | None = None
+    logs: dict[str, RunLog],
+    robot: RobotModel,
+    job: dict[str, object] | None = None,
+    known: dict[str, dict[str, HeadMetrics]] | None = None,
 ) -> Reproduction:
-    """The job's tables from its logs (the measurable ones are measured)."""
+    """The job's tables from its logs (the measurable ones are measured; ``known``: the
+    metrics the runs' tasks measured, by run key)."""
     measured, _ = split_measurable(logs)
     if not measured:
         raise RunLogError(
@@ -225,12 +238,19 @@ def measure(
     runs = [
         _run(key, log, key in measured, terrains, knees, wheel_weight) for key, log in logs.items()
     ]
+    paths = {
+        name: head_references(
+            measured[f"{name}/baseline"], terrain, radius, ("terrain", PRIMARY_REFERENCE)
+        )
+        for name, terrain in terrains.items()
+    }
     bounds = []
     for quantity in QUANTITIES:
         memories = MEMORIES if quantity == "z" else (DEFAULT_MEMORY,)
         for memory in memories:
-            bounds += bound_records(measured, terrains, radius, quantity, memory)
-    return Reproduction(evaluate(measured, radius), runs, bounds, wsdip_gains(robot), job or {})
+            bounds += bound_records(measured, terrains, paths, quantity, memory)
+    results = evaluate(measured, radius, known)
+    return Reproduction(results, runs, bounds, wsdip_gains(robot), job or {})
 
 
 def wsdip_gains(robot: RobotModel) -> list[tuple[str, float, float]]:
@@ -397,17 +417,18 @@ def _run(
 def bound_records(
     logs: dict[str, RunLog],
     terrains: dict[str, Terrain],
-    radius: float,
+    paths: dict[str, dict[str, HeadReference]],
     quantity: str,
     memory: float,
 ) -> list[BoundRecord]:
-    """The causal bound from each terrain's baseline run; none where a window is too short."""
+    """The causal bound from each terrain's baseline run (``paths``: its ``terrain`` and
+    primary references); none where a window is too short."""
     signals = []
     for name, terrain in terrains.items():
         log = logs[f"{name}/baseline"]
         pair = []
         for reference in ("terrain", PRIMARY_REFERENCE):
-            ref = head_reference(log, terrain, radius, reference)
+            ref = paths[name][reference]
             pair.append(ref.height if quantity == "z" else ref.velocity)
         signals.append(BoundSignals(name, log.time, *pair, measured_window(log, terrain)))
     try:

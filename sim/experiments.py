@@ -15,16 +15,20 @@ import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tqdm import tqdm
 
 from wbr_dyn.control.registry import controller_names, load_plugin, loaded_plugins
-from wbr_dyn.exceptions import RunFailedError
+from wbr_dyn.exceptions import RunFailedError, RunLogError
 from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.run_log import RunLog, log_file_name
 from wbr_dyn.terrain.kinds import Terrain
 
 from .study.executors import Retrying, make_executor
+
+if TYPE_CHECKING:
+    from analysis.metrics import HeadMetrics
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
@@ -101,16 +105,26 @@ def sweep_experiments(
     ]
 
 
-def _run_one(experiment: Experiment, path: str, plugins: tuple[str, ...]) -> str:
-    """On a worker: run the experiment, save its log to ``path``, return the path."""
+def _run_one(
+    experiment: Experiment, path: str, plugins: tuple[str, ...], measure: bool
+) -> tuple[str, dict[str, "HeadMetrics"] | None]:
+    """On a worker: run the experiment, save its log to ``path``; the path and, with
+    ``measure``, the run's metrics (None for a run that did not reach its terrain)."""
+    from analysis.reproduction_results import run_metrics
+
     from .runner import run
 
     for plugin in plugins:
         load_plugin(plugin)
-    log = run(
-        experiment.terrain, experiment.controller, experiment.overrides, experiment.robot.load()
-    )
-    return str(log.save(path))
+    robot = experiment.robot.load()
+    log = run(experiment.terrain, experiment.controller, experiment.overrides, robot)
+    saved = str(log.save(path))
+    if not measure:
+        return saved, None
+    try:
+        return saved, run_metrics(log, robot.parameters.wheel_radius)
+    except RunLogError:
+        return saved, None
 
 
 def run_experiments(
@@ -129,30 +143,48 @@ def run_experiments(
     and a :class:`~wbr_dyn.exceptions.RunFailedError` names it, with the
     folder that keeps the finished runs' logs.
     """
+    count = min(workers or os.cpu_count() or 1, max(len(experiments), 1))
+    executor = Retrying(make_executor(scheduler, count))
+    try:
+        logs, _ = run_on(executor, experiments, show_progress, folder)
+    finally:
+        executor.close()
+    return logs
+
+
+def run_on(
+    executor: Retrying,
+    experiments: list[Experiment],
+    show_progress: bool = True,
+    folder: Path | None = None,
+    measure: bool = False,
+) -> tuple[dict[str, RunLog], dict[str, dict[str, "HeadMetrics"]]]:
+    """:func:`run_experiments` on an open ``executor`` (left open); with ``measure``
+    each run's task measures it too: (the logs, the metrics by key of the runs that
+    reached their terrain)."""
     temporary = None
     if folder is None:
         temporary = Path(tempfile.mkdtemp(prefix="wbr-runs-"))
     target = Path(folder or temporary)
     target.mkdir(parents=True, exist_ok=True)
-    count = min(workers or os.cpu_count() or 1, max(len(experiments), 1))
-    executor = Retrying(make_executor(scheduler, count))
     plugins = loaded_plugins()
     by_key = {experiment.key: experiment for experiment in experiments}
     paths: dict[str, str] = {}
+    metrics: dict[str, dict[str, HeadMetrics]] = {}
     failures: dict[str, str] = {}
-    try:
-        for key, experiment in by_key.items():
-            executor.submit(key, _run_one, experiment, str(target / experiment.log_file), plugins)
-        with tqdm(total=len(by_key), desc="runs", unit="run", disable=not show_progress) as bar:
-            while len(paths) + len(failures) < len(by_key):
-                key, value, error = executor.next_done()
-                if error is None:
-                    paths[key] = str(value)
-                else:
-                    failures[key] = f"{type(error).__name__}: {error}"
-                bar.update()
-    finally:
-        executor.close()
+    for key, experiment in by_key.items():
+        path = str(target / experiment.log_file)
+        executor.submit(key, _run_one, experiment, path, plugins, measure)
+    with tqdm(total=len(by_key), desc="runs", unit="run", disable=not show_progress) as bar:
+        while len(paths) + len(failures) < len(by_key):
+            key, value, error = executor.next_done()
+            if error is None:
+                paths[key], measured = value
+                if measured is not None:
+                    metrics[key] = measured
+            else:
+                failures[key] = f"{type(error).__name__}: {error}"
+            bar.update()
     if failures:
         listed = "; ".join(f"{key}: {text}" for key, text in failures.items())
         raise RunFailedError(
@@ -162,4 +194,4 @@ def run_experiments(
     logs = {key: RunLog.load(paths[key]) for key in by_key}
     if temporary is not None:
         shutil.rmtree(temporary, ignore_errors=True)
-    return logs
+    return logs, metrics

@@ -1,19 +1,30 @@
-"""``wbr reproduce`` and ``wbr compare``: runs on the study engine, then the report."""
+"""``wbr reproduce`` and ``wbr compare``: runs on the study engine, then the report.
 
+Each run's task measures its run as it ends; the figures and replays are
+tasks on the same executor (one per terrain and figure), so that both
+scale with the workers.
+"""
+
+import functools
+import os
+from collections.abc import Callable
 from pathlib import Path
 
+from analysis.reproduction_figures import Mapper
 from analysis.reproduction_report import write_report
 from wbr_dyn.model.robot_source import RobotSource
+from wbr_dyn.run_log import RunLog
 
 from . import STARTED
 from .experiments import (
     PAPER_TERRAINS,
     Experiment,
     controller_experiments,
-    run_experiments,
+    run_on,
     sweep_experiments,
 )
 from .scenario import prepare_run
+from .study.executors import Retrying, make_executor, map_tasks
 
 
 def _check(experiments: list[Experiment]) -> None:
@@ -22,6 +33,25 @@ def _check(experiments: list[Experiment]) -> None:
         prepare_run(
             experiment.terrain, experiment.controller, experiment.overrides, experiment.robot.load()
         )
+
+
+def _report_on_executor(
+    experiments: list[Experiment],
+    workers: int | None,
+    scheduler: str | None,
+    show_progress: bool,
+    folder: Path | None,
+    report: Callable[..., tuple[Path, str]],
+) -> tuple[Path, str]:
+    """The runs (each measured by its task), then ``report(logs, known=, mapper=)`` with
+    the figures and replays on the same executor."""
+    count = min(workers or os.cpu_count() or 1, max(len(experiments), 1))
+    executor = Retrying(make_executor(scheduler, count))
+    try:
+        logs, known = run_on(executor, experiments, show_progress, folder, measure=True)
+        return report(logs, known=known, mapper=functools.partial(map_tasks, executor))
+    finally:
+        executor.close()
 
 
 def _with_paper_controllers(controllers: tuple[str, ...] | None) -> tuple[str, ...] | None:
@@ -55,8 +85,12 @@ def reproduce(
     if sweep:
         experiments += sweep_experiments(overrides, selected, robot)
     _check(experiments)
-    logs = run_experiments(experiments, workers, show_progress, Path(out) / "logs", scheduler)
-    return write_report(logs, robot.load(), out, started=STARTED, logs_saved=True)
+    report = functools.partial(
+        write_report, robot=robot.load(), out=out, started=STARTED, logs_saved=True
+    )
+    return _report_on_executor(
+        experiments, workers, scheduler, show_progress, Path(out) / "logs", report
+    )
 
 
 def compare(
@@ -75,6 +109,19 @@ def compare(
         overrides, (terrain,), _with_paper_controllers(controllers), robot
     )
     _check(experiments)
-    logs = run_experiments(experiments, workers, show_progress, scheduler=scheduler)
-    renamed = {f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}": log for key, log in logs.items()}
-    return write_report(renamed, robot.load(), out, started=STARTED, command="compare")
+
+    def renamed(key: str) -> str:
+        return f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}"
+
+    def report(logs: dict[str, RunLog], known: dict, mapper: Mapper) -> tuple[Path, str]:
+        return write_report(
+            {renamed(key): log for key, log in logs.items()},
+            robot.load(),
+            out,
+            started=STARTED,
+            command="compare",
+            known={renamed(key): metrics for key, metrics in known.items()},
+            mapper=mapper,
+        )
+
+    return _report_on_executor(experiments, workers, scheduler, show_progress, None, report)

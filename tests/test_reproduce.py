@@ -9,10 +9,13 @@ import pytest
 from click.testing import CliRunner
 
 from analysis.reproduction_report import write_report
+from analysis.reproduction_results import Reproduction, evaluate
 from sim.cli import main
 from sim.reproduce import compare, reproduce
 from sim.runner import run
 from wbr_dyn.exceptions import RunLogError
+from wbr_dyn.model.robot_model import load_robot_model
+from wbr_dyn.run_log import RunLog
 
 
 def test_reproduce_writes_the_report_folder(tmp_path):
@@ -44,6 +47,16 @@ def test_reproduce_writes_the_report_folder(tmp_path):
     assert len(rows) == 90
     assert {row["reference"] for row in rows} == {"lowpass", "world", "terrain"}
     assert "z RMSE" in console
+    # the metrics the runs' tasks measured on the workers, as the driver measures the logs
+    logs = {
+        f"rugged/{p.stem.split('__')[1]}": RunLog.load(p) for p in (tmp_path / "logs").iterdir()
+    }
+    again = evaluate(logs, load_robot_model().parameters.wheel_radius)["rugged"].metrics
+    saved = Reproduction.load(tmp_path).experiments["rugged"].metrics
+    for key, by_reference in again.items():
+        for reference, metrics in by_reference.items():
+            assert saved[key][reference].z == pytest.approx(metrics.z, rel=1e-12)
+            assert saved[key][reference].v_z == pytest.approx(metrics.v_z, rel=1e-12)
 
 
 def test_compare_on_a_users_terrain_file(tmp_path):

@@ -133,6 +133,22 @@ class Retrying:
         self.executor.close()
 
 
+def map_tasks(executor: Retrying, function: Callable, tasks: list[tuple]) -> list:
+    """``function(*task)`` for each task on ``executor``, side by side: the values in the
+    tasks' order; a task's second error is raised once every task has ended."""
+    for index, task in enumerate(tasks):
+        executor.submit(f"map {index}", function, *task)
+    values, errors = {}, []
+    for _ in tasks:
+        tag, value, error = executor.next_done()
+        values[tag] = value
+        if error is not None:
+            errors.append(error)
+    if errors:
+        raise errors[0]
+    return [values[f"map {index}"] for index in range(len(tasks))]
+
+
 def make_executor(scheduler: str | None, workers: int | None) -> "SerialExecutor | DaskExecutor":
     """Serial for one local worker (``--workers 1``), Dask otherwise."""
     if scheduler is None and workers == 1:
