@@ -82,12 +82,12 @@ def test_hybrid_gains_follow_most_of_the_terrain_with_little_lag(robot):
     params, mass = SkyhookParameters.hybrid(), robot.parameters.supported_mass
     law = params.law(mass)
     assert law.passive_damping / (law.passive_damping + law.sky_damping) == pytest.approx(
-        0.67, abs=0.01
+        0.62, abs=0.01
     )
-    for frequency, gain in ((0.5, 0.79), (1.0, 0.71), (2.0, 0.64), (5.0, 0.46)):
+    for frequency, gain in ((0.5, 0.72), (1.0, 0.65), (2.0, 0.62), (5.0, 0.57)):
         assert _hand_skyhook(params, mass, frequency) == pytest.approx(gain, abs=0.006)
-    lag = -np.degrees(np.angle(suspension_response(law, mass, [0.5, 5.0])))
-    assert 15.0 < lag[0] < 25.0 and 45.0 < lag[1] < 55.0
+    lag = -np.degrees(np.angle(suspension_response(law, mass, [0.5, 1.0, 5.0])))
+    assert 16.0 < lag[0] < 17.5 and 13.0 < lag[1] < 14.5 and 26.0 < lag[2] < 27.5
 
 
 def test_wheel_reaction_along_the_leg_by_hand(robot):

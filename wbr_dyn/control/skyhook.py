@@ -20,8 +20,8 @@ and their ratio sets the fraction of the terrain the head follows.
 Karnopp's skyhook (the defaults: c_p small) holds the head still (0.58 at
 1 Hz, 90 degrees behind), which a reference that follows the terrain at
 0.5 Hz punishes; :meth:`SkyhookParameters.hybrid` (the ``hybrid-suspension``
-controller) follows most of it with little lag (0.79 at 0.5 Hz, 0.71 at
-1 Hz, 0.64 at 2 Hz, 0.46 at 5 Hz; 19-50 degrees behind).
+controller) follows most of it with little lag (0.72 at 0.5 Hz, 0.65 at
+1 Hz, 0.62 at 2 Hz, 0.57 at 5 Hz; 14-27 degrees behind).
 """
 
 import math
@@ -49,22 +49,23 @@ class SkyhookParameters:
 
     @classmethod
     def hybrid(cls, settings: SuspensionSettings | None = None) -> "SkyhookParameters":
-        """A hybrid of passive and skyhook damping: the head follows ~2/3 of the terrain.
+        """A hybrid of passive and skyhook damping: the head follows ~0.6 of the terrain.
 
-        c_p = 300 N s/m against c_sky = 151 N s/m (zeta_sky 0.78 for the
-        15.4 kg the shipped robot's legs carry): c_p / (c_p + c_sky) = 0.67,
-        the 1 Hz spring, the leg's integral slower than the spring (3 s).
-        Chosen by a grid search of the rigid-tyre model's response (f_s 0.3-1
-        Hz, T_i 1-3 s, c_p and c_sky 100-400 N s/m) against the reproduction's
-        primary reference on the three paper terrains, then checked in
-        simulation: fitted to those terrains (the README reports held-out
-        ones beside).
+        c_p = 650 N s/m against c_sky = 406 N s/m (zeta_sky 1.5 for the
+        15.4 kg the shipped robot's legs carry): c_p / (c_p + c_sky) = 0.62,
+        a 1.4 Hz spring, the leg's integral much slower than the spring
+        (12 s). The best of ``studies/hybrid_gains.toml``: a grid in closed
+        loop on the three paper terrains, scored by the mean of the head's z
+        and v_z RMSE against the primary reference, each relative to the
+        baseline's; fitted to those terrains (the study reports held-out ones
+        beside). The best lies on the grid's edge in T_i, zeta_sky and c_p
+        (docs/studies.md).
         """
         return cls(
-            spring_frequency=1.0,
-            integral_time=3.0,
-            sky_damping_ratio=0.78,
-            passive_damping=300.0,
+            spring_frequency=1.4,
+            integral_time=12.0,
+            sky_damping_ratio=1.5,
+            passive_damping=650.0,
             settings=settings or SuspensionSettings(),
         )
 
