@@ -58,7 +58,7 @@ results: $(STAMP)
 	$(BIN)/wbr study studies/hybrid_gains.toml --out $(RESULTS)/studies/hybrid_gains
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 
-# The long studies (about 1.5 h on 2 cores; each resumes where it stopped), then the
+# The long studies (each resumes where it stopped), then the
 # copy of their summaries into docs/results/ with the rest.
 LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load
 studies: $(STAMP)

@@ -594,10 +594,18 @@ def _parts(sources: Sources, _: str) -> str:
 @block("performance.reproduce", BENCH)
 def _reproduce(sources: Sources, _: str) -> str:
     entry = sources.benchmarks["reproduce"]
-    return (
-        f"`wbr reproduce` (its sweep included) in-process: {entry['wall_seconds']:.0f} s on "
+    text = (
+        f"`wbr reproduce` (its sweep included): {entry['wall_seconds']:.0f} s on "
         f"{entry['cpu_count']} cores."
     )
+    if "no_sweep_scaling" in entry:
+        scaling, target = entry["no_sweep_scaling"], entry["target_scaling"]
+        text += (
+            f" Without the sweep: {entry['no_sweep_1_worker_seconds']:.1f} s on one worker, "
+            f"{entry['no_sweep_2_workers_seconds']:.1f} s on two, {scaling:.2f} of linear "
+            f"scaling (target {target:g}: {'met' if scaling >= target else 'NOT met'})."
+        )
+    return text
 
 
 @block("readme.setup", BENCH)
