@@ -20,6 +20,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+from .robustness_cells import CELL_SUMMARY_HEADERS, cell_summary_rows, study_cells
+from .robustness_maps import plot_family_maps
+from .robustness_summary import FAMILY_HEADERS, family_rows
 from .study_table import read_study_table
 from .tables import table
 
@@ -176,9 +179,31 @@ def write_study_report(folder: Path) -> Path:
         ]
     )
     lines += [f"![{path.stem}](figures/{path.name})\n" for path in drawn if path is not None]
+    lines += robustness_section(rows, figures)
     report = folder / "report.md"
     report.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return report
+
+
+def robustness_section(rows: list[dict], figures: Path) -> list[str]:
+    """With the baseline among the studied controllers: how the runs ended, each cell
+    against the baseline (:mod:`.robustness_cells`), and the maps per family."""
+    if not any(row["controller"] == "baseline" and row["role"] == "studied" for row in rows):
+        return []
+    studied = [row for row in rows if row["role"] == "studied"]
+    cells = study_cells(studied)
+    maps = plot_family_maps(cells, figures)
+    return [
+        "## Robustness: how the runs ended",
+        "",
+        table(family_rows(studied), FAMILY_HEADERS),
+        "",
+        "## Robustness: each cell against the baseline",
+        "",
+        table(cell_summary_rows(cells), CELL_SUMMARY_HEADERS),
+        "",
+        *(f"![{path.stem}](figures/{path.name})\n" for path in maps),
+    ]
 
 
 def _parameter_effects(trials: list[dict], meta: dict, path: Path) -> Path | None:

@@ -66,8 +66,13 @@ def collect(folder: Path, root: Path = ROOT) -> list[Path]:
         pairs[str(faults.relative_to(folder))] = f"faults/{faults.parent.name}.csv"
     for robot, files in OTHER_ROBOTS.items():
         pairs.update({f"{robot}/{a}": f"{robot}/{b}" for a, b in files.items()})
-    required = dict.fromkeys(pairs, True) | dict.fromkeys(OPTIONAL, False)
-    for source, destination in (pairs | OPTIONAL).items():
+    optional = dict(OPTIONAL)
+    for study in LONG_STUDIES:  # a stress matrix's maps (analysis.robustness_maps)
+        for found in sorted((folder / "studies" / study / "figures").glob("map_*.png")):
+            name = str(found.relative_to(folder))
+            optional[name] = name
+    required = dict.fromkeys(pairs, True) | dict.fromkeys(optional, False)
+    for source, destination in (pairs | optional).items():
         path = folder / source
         if not path.is_file():
             if required[source]:

@@ -5,6 +5,7 @@ import math
 
 from wbr_dyn.control.skyhook import SkyhookParameters
 
+from ..robustness_cells import CELL_SUMMARY_HEADERS, cell_summary_rows, study_cells
 from ..robustness_summary import FAMILY_HEADERS, family_rows
 from ..study_claims import HEADERS as CLAIM_HEADERS
 from ..study_claims import claim_rows
@@ -61,6 +62,13 @@ def _claims(sources: Sources, name: str) -> str:
 def _outcomes(sources: Sources, name: str) -> str:
     _, _, rows = _files(sources, name)
     return table(family_rows(rows), FAMILY_HEADERS)
+
+
+@block("studies.cells", SOURCE)
+def _cells(sources: Sources, name: str) -> str:
+    _, _, rows = _files(sources, name)
+    studied = [row for row in rows if row["role"] == "studied"]
+    return table(cell_summary_rows(study_cells(studied)), CELL_SUMMARY_HEADERS)
 
 
 def hybrid_best_against_shipped(trials: list[dict]) -> list[tuple[str, object, object, bool]]:
