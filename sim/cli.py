@@ -141,7 +141,7 @@ def controllers_command() -> None:
     "--terrain",
     default="flat",
     show_default=True,
-    help="flat, slope, rugged, sine, step, or a .toml / .csv terrain file.",
+    help="flat, slope, rugged, sine, step, ledge, or a .toml / .csv terrain file.",
 )
 @click.option(
     "--controller",

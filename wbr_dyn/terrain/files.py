@@ -1,11 +1,17 @@
 """Terrains from names and files: TOML parameters, CSV profiles, CSV grids.
 
-- A name: ``flat``, ``slope``, ``rugged``, ``sine``, ``step`` (defaults).
+- A name: ``flat``, ``slope``, ``rugged``, ``sine``, ``step``, ``ledge``
+  (defaults; :mod:`.kinds` documents each kind's parameters).
 - A ``.toml`` file naming a kind and its parameters::
 
       kind = "sine"
       amplitude = 0.05   # [m]
       wavelength = 0.8   # [m]
+
+      kind = "step"      # a pothole 2 cm deep, 10 cm long, under the left wheel
+      step_height = -0.02
+      top_length = 0.1
+      side = "left"
 
   or a sampled profile or grid beside it::
 
