@@ -125,6 +125,15 @@ def test_toml_file(tmp_path):
     assert isinstance(terrain, SineTerrain) and terrain.amplitude == 0.02 and terrain.cycles == 2
 
 
+def test_the_documented_pothole_file_is_a_pothole_under_the_left_wheel(tmp_path):
+    path = tmp_path / "pothole.toml"
+    path.write_text('kind = "step"\nstep_height = -0.02\ntop_length = 0.1\nside = "left"\n')
+    pothole = load_terrain(path)
+    middle = pothole.start + 0.06
+    assert pothole.height(middle, 0.2) == pytest.approx(-0.02)
+    assert pothole.height(middle, -0.2) == 0.0
+
+
 def test_csv_profile_and_grid_files(tmp_path):
     profile = tmp_path / "profile.csv"
     profile.write_text("x,z\n0,0\n1,0\n1.5,0.03\n2,0\n")
