@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .references import PRIMARY_REFERENCE
-from .robustness_summary import SEVERITY, label_fields, terrain_family
+from .robustness_summary import SEVERITY, label_fields, runs_by_key, terrain_family
 
 HARM_MARGIN = 1.10  # [-] z RMSE at most 10% above the baseline's
 BETTER_RATIO = 0.75  # [-] v_z RMSE at least 25% below the baseline's
@@ -56,36 +56,6 @@ class Cell:
     v_z_ratio: float  # [-]
 
 
-def _figures(rows: list[dict]) -> dict[str, dict]:
-    """Per run key: where it ran, how it ended, and its figures."""
-    runs: dict[str, dict] = {}
-    for row in rows:
-        run = runs.setdefault(
-            row["key"],
-            {
-                "controller": row["controller"],
-                "terrain": row["terrain"],
-                "speed": row["speed"],
-                "seed": row["seed"],
-                "parameters": _parameters(row),
-                "completed": row["outcome"] == "ok" and row["status"] == "completed",
-                "fell": row["status"] == "fell",
-                "values": {},
-            },
-        )
-        run["values"][(row["quantity"], row["metric"], row["reference"])] = row["value"]
-    return runs
-
-
-def _parameters(row: dict) -> str:
-    """The trial's parameters of a table row (its dotted columns that are set)."""
-    return ", ".join(
-        f"{name.rsplit('.', 1)[-1]}={value}"
-        for name, value in sorted(row.items())
-        if "." in name and value is not None and value == value
-    )
-
-
 def _ratio(run: dict, base: dict | None, quantity: str) -> float:
     figure = (quantity, "RMSE", PRIMARY_REFERENCE)
     if base is None or not (run["completed"] and base["completed"]):
@@ -96,7 +66,7 @@ def _ratio(run: dict, base: dict | None, quantity: str) -> float:
 
 def study_cells(rows: list[dict], baseline: str = "baseline") -> list[Cell]:
     """Every cell of a study's table (see the module doc)."""
-    runs = _figures(rows)
+    runs = runs_by_key(rows)
     bases = {
         (run["parameters"], run["terrain"], run["speed"], run["seed"]): run
         for run in runs.values()

@@ -63,8 +63,10 @@ def terrain_family(label: str) -> str:
     return kind
 
 
-def _runs(rows: list[dict]) -> dict[str, dict]:
-    """Per run key: its controller, terrain, speed, status, outcome and max pitch."""
+def runs_by_key(rows: list[dict]) -> dict[str, dict]:
+    """Per run key of a study's table: where it ran (controller, terrain, speed, seed,
+    the trial's ``parameters``), how it ended (``status``, ``outcome``, ``completed``,
+    ``fell``) and its ``values`` by (quantity, metric, reference)."""
     runs: dict[str, dict] = {}
     for row in rows:
         run = runs.setdefault(
@@ -73,26 +75,39 @@ def _runs(rows: list[dict]) -> dict[str, dict]:
                 "controller": row["controller"],
                 "terrain": row["terrain"],
                 "speed": row["speed"],
+                "seed": row["seed"],
+                "parameters": _parameters(row),
                 "status": row["status"],
                 "outcome": row["outcome"],
-                "pitch": math.nan,
+                "completed": row["outcome"] == "ok" and row["status"] == "completed",
+                "fell": row["status"] == "fell",
+                "values": {},
             },
         )
-        if row.get("quantity") == "max_pitch":
-            run["pitch"] = row["value"]
+        run["values"][(row["quantity"], row["metric"], row["reference"])] = row["value"]
     return runs
+
+
+def _parameters(row: dict) -> str:
+    """The trial's parameters of a table row (its dotted columns that are set)."""
+    return ", ".join(
+        f"{name.rsplit('.', 1)[-1]}={value}"
+        for name, value in sorted(row.items())
+        if "." in name and value is not None and value == value
+    )
 
 
 def family_rows(rows: list[dict]) -> list[tuple[str, ...]]:
     """Per controller and family: the runs' outcomes (``FAMILY_HEADERS``)."""
     grouped: dict[tuple[str, str], list[dict]] = {}
-    for run in _runs(rows).values():
+    for run in runs_by_key(rows).values():
         family = terrain_family(run["terrain"])
         grouped.setdefault((run["controller"], family), []).append(run)
     table = []
     for (controller, family), runs in grouped.items():
         fell = [run for run in runs if run["status"] == "fell"]
-        pitches = [run["pitch"] for run in runs if math.isfinite(run["pitch"])]
+        pitches = [run["values"].get(("max_pitch", "value", ""), math.nan) for run in runs]
+        pitches = [pitch for pitch in pitches if math.isfinite(pitch)]
         first = min(fell, key=_severity_and_speed, default=None)
         table.append(
             (

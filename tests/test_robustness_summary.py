@@ -31,7 +31,7 @@ def test_label_fields_read_what_the_study_wrote():
 
 def _run(key, terrain, speed, status, pitch, controller="skyhook"):
     common = {"key": key, "controller": controller, "terrain": terrain, "speed": speed}
-    common |= {"status": status, "outcome": "ok"}
+    common |= {"seed": 0, "status": status, "outcome": "ok"}
     return [
         {**common, "quantity": "z", "metric": "RMSE", "reference": "lowpass", "value": 0.01},
         {**common, "quantity": "max_pitch", "metric": "value", "reference": "", "value": pitch},
