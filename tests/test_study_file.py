@@ -199,10 +199,11 @@ def test_every_shipped_study_parses_and_its_parameters_check_before_any_run(path
     check_study(load_study(path))
 
 
-def test_the_hybrid_study_holds_the_shipped_gains_and_scores_them_as_its_default():
-    """``studies/hybrid_gains.toml`` (its results as `make results` wrote them): one grid
-    point is ``SkyhookParameters.hybrid()``, and set by name its runs give exactly the
-    objective of the default trial's (the same physics through the overrides)."""
+def test_the_hybrid_studys_best_is_the_shipped_gains_and_scores_as_its_default():
+    """``studies/hybrid_gains.toml`` (its results as `make results` wrote them): the
+    grid's best point is ``SkyhookParameters.hybrid()``, and set by name its runs give
+    exactly the objective of the default trial's (the same physics through the
+    overrides)."""
     folder = ROOT / "docs" / "results" / "studies" / "hybrid_gains"
     trials = json.loads((folder / "trials.json").read_text())["trials"]
     shipped = SkyhookParameters.hybrid()
@@ -219,4 +220,5 @@ def test_the_hybrid_study_holds_the_shipped_gains_and_scores_them_as_its_default
     default = [trial for trial in train if trial["label"] == "default"]
     assert len(point) == 1 and len(default) == 1
     assert point[0]["objective"] == default[0]["objective"]
-    assert len(hybrid_best_against_shipped(trials)) == 4
+    compared = hybrid_best_against_shipped(trials)
+    assert len(compared) == 4 and all(equal for *_, equal in compared), compared

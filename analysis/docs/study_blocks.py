@@ -72,8 +72,9 @@ def _cells(sources: Sources, name: str) -> str:
 
 
 def hybrid_best_against_shipped(trials: list[dict]) -> list[tuple[str, object, object, bool]]:
-    """Each searched parameter: the search's best, ``SkyhookParameters.hybrid()``'s, equal?"""
-    best = best_trials(trials)["hybrid-suspension"]
+    """Each searched parameter: the search's best proposal (the default trial aside, which
+    ties with it when they are the same gains), ``SkyhookParameters.hybrid()``'s, equal?"""
+    best = best_trials([trial for trial in trials if trial["parameters"]])["hybrid-suspension"]
     shipped = SkyhookParameters.hybrid()
     rows = []
     for name, value in best["parameters"].items():
