@@ -4,7 +4,8 @@ The paper claims the head's z MAE and RMSE at least 49% and its z P2P at
 least 35% better than the baseline's, on every terrain (``CLAIMS``). For a
 trial, each of its runs is set against the baseline's run on the same
 terrain, speed and seed (the objective's reference runs, which a study
-relative to the baseline has): improvement = 100 (1 - run / baseline) [%],
+relative to the baseline has), in the ``world`` frame (the paper's most
+likely) and against the primary reference: improvement = 100 (1 - run / baseline) [%],
 averaged over the seeds and speeds of a terrain. A terrain meets the claim
 when every claimed metric reaches its threshold; a run that did not
 complete meets nothing.
@@ -15,11 +16,11 @@ import math
 import numpy as np
 
 from .paper_tables import CLAIMS
-from .references import REFERENCES
+from .references import PRIMARY_REFERENCE
 from .study_report import best_trials
 
 DEFAULT_LABEL = "default"  # the trial of the shipped parameters (sim.study.trials.DEFAULT)
-CLAIM_REFERENCES = ("world", *(r for r in REFERENCES if r != "world"))
+CLAIM_REFERENCES = ("world", PRIMARY_REFERENCE)  # the paper's likely frame, the primary
 HEADERS = ("set", "trial", "terrain", "reference", *(f"{q} {m}" for q, m in CLAIMS), "claim")
 
 

@@ -72,10 +72,8 @@ def test_the_rows_show_the_default_and_the_best_in_every_frame():
     assert [(row[1], row[3]) for row in table] == [
         ("default", "world"),
         ("default", "lowpass"),
-        ("default", "terrain"),
         ("best (7)", "world"),
         ("best (7)", "lowpass"),
-        ("best (7)", "terrain"),
     ]
-    assert table[3][4:] == ("+80.0%", "+80.0%", "+80.0%", "met")
+    assert table[2][4:] == ("+80.0%", "+80.0%", "+80.0%", "met")
     assert table[0][-1] == "met"  # 50% in each: at or above every threshold
