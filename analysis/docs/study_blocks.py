@@ -55,7 +55,18 @@ def _top(sources: Sources, name: str) -> str:
 def _claims(sources: Sources, name: str) -> str:
     _, trials, rows = _files(sources, name)
     controller = next(t["controller"] for t in trials)
-    return table(claim_rows(trials, rows, controller), CLAIM_HEADERS)
+    found = claim_rows(trials, rows, controller)
+    counts = []
+    for label in dict.fromkeys(row[1] for row in found):
+        mine = [row for row in found if row[1] == label]
+        met = sum(row[-1] == "met" for row in mine)
+        counts.append(f"{label} on {met} of {len(mine)}")
+    return (
+        table(found, CLAIM_HEADERS)
+        + "\n\nThe paper's claims met (terrain and frame pairs, train and holdout): "
+        + "; ".join(counts)
+        + "."
+    )
 
 
 @block("studies.outcomes", SOURCE)
