@@ -38,7 +38,6 @@ REFERENCES = ("lowpass", "world", "terrain")
 PRIMARY_REFERENCE = "lowpass"
 DEFAULT_CUTOFF = 0.5  # [Hz]
 _ENVELOPE_SAMPLES = 1001  # contact points tried across the wheel's width
-_ENVELOPE_GRID = 1e-3  # [m] the envelope is computed on this grid and interpolated
 
 
 @dataclass(frozen=True)
@@ -55,20 +54,25 @@ def wheel_envelope(terrain: Terrain, x: np.ndarray, radius: float, y: float = 0.
 
     z_c(x) = max over |d| <= r of h(x + d) + sqrt(r^2 - d^2), over
     ``_ENVELOPE_SAMPLES`` contact offsets (spacing dd = 2 r / 1000), on a grid
-    of ``_ENVELOPE_GRID`` in x, interpolated linearly. Errors: below r dd^2 / 8
-    on smooth ground, up to |d| dd / (2 sqrt(r^2 - d^2)) where the wheel rests
-    on a corner at offset d (0.05 mm for the DIABLO wheel on a curb's edge
-    at d = 50 mm), and dx^2 / (8 r) from the interpolation (1.3e-6 m).
+    of spacing dd in x, interpolated linearly. Grid and offsets share the
+    spacing, so the terrain is sampled once, every offset of every grid point
+    is one of its samples, and the maximum is a running max-plus over the
+    offsets. Errors: below r dd^2 / 8 on smooth ground, up to |d| dd /
+    (2 sqrt(r^2 - d^2)) where the wheel rests on a corner at offset d (0.05
+    mm for the DIABLO wheel on a curb's edge at d = 50 mm), and dd^2 / (8 r)
+    from the interpolation (5e-8 m).
     """
     x = np.asarray(x, dtype=float)
-    grid = np.arange(x.min() - _ENVELOPE_GRID, x.max() + 2 * _ENVELOPE_GRID, _ENVELOPE_GRID)
+    step = 2.0 * radius / (_ENVELOPE_SAMPLES - 1)
+    count = int(np.ceil((x.max() - x.min()) / step)) + 3
+    first = x.min() - step
+    grid = first + step * np.arange(count)
+    samples = terrain.height(first - radius + step * np.arange(count + _ENVELOPE_SAMPLES - 1), y)
     offsets = np.linspace(-radius, radius, _ENVELOPE_SAMPLES)
     rise = np.sqrt(np.maximum(radius**2 - offsets**2, 0.0))
-    envelope = np.empty(len(grid))
-    for start in range(0, len(grid), 2048):  # bounded memory
-        chunk = grid[start : start + 2048]
-        heights = terrain.height(chunk[:, None] + offsets[None, :], y)
-        envelope[start : start + 2048] = np.max(heights + rise[None, :], axis=1)
+    envelope = np.full(count, -np.inf)
+    for k in range(_ENVELOPE_SAMPLES):  # grid point j, offset k: sample j + k
+        np.maximum(envelope, samples[k : k + count] + rise[k], out=envelope)
     return np.interp(x, grid, envelope)
 
 
