@@ -70,9 +70,10 @@ def wheel_envelope(terrain: Terrain, x: np.ndarray, radius: float, y: float = 0.
     samples = terrain.height(first - radius + step * np.arange(count + _ENVELOPE_SAMPLES - 1), y)
     offsets = np.linspace(-radius, radius, _ENVELOPE_SAMPLES)
     rise = np.sqrt(np.maximum(radius**2 - offsets**2, 0.0))
-    envelope = np.full(count, -np.inf)
+    envelope, lifted = np.full(count, -np.inf), np.empty(count)
     for k in range(_ENVELOPE_SAMPLES):  # grid point j, offset k: sample j + k
-        np.maximum(envelope, samples[k : k + count] + rise[k], out=envelope)
+        np.add(samples[k : k + count], rise[k], out=lifted)  # no array made per offset
+        np.maximum(envelope, lifted, out=envelope)
     return np.interp(x, grid, envelope)
 
 

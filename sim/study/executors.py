@@ -7,6 +7,8 @@ exception it raised), and :meth:`close`; :class:`Retrying` wraps either so
 that a task that raises is tried once more. The LocalCluster's workers are
 processes of one thread each (a run's simulator is not shared), and they
 end with the driver: a driver killed mid-study leaves no worker behind.
+Each worker imports what a run needs as the executor starts
+(:func:`warm_up`), a cost of the cluster's start, not of its first run.
 """
 
 import logging
@@ -43,6 +45,14 @@ class SerialExecutor:
         self._queue.clear()
 
 
+def warm_up() -> None:
+    """On each worker as the executor starts: import what a run's task needs (the
+    runner, the engines, the metrics), once per worker rather than in its first run."""
+    import analysis.reproduction_results
+    import analysis.run_rows  # noqa: F401
+    import sim.runner  # noqa: F401
+
+
 class DaskExecutor:
     """Tasks on a Dask cluster: ``scheduler`` by address, or a LocalCluster of ``workers``."""
 
@@ -73,6 +83,7 @@ class DaskExecutor:
                 f"cannot reach the Dask scheduler {scheduler!r}: {exc}; start one with "
                 "`dask scheduler` or leave --scheduler out for a LocalCluster"
             ) from None
+        self._client.run(warm_up)
         self._done = as_completed()
         self._tags: dict[str, str] = {}
 
