@@ -1,6 +1,6 @@
 """The study engine: runs per second on 1 and 2 workers, and its overhead per run.
 
-The same study (``benchmarks/study_bench.toml``: 24 runs on the paper's
+The same study (``benchmarks/study_bench.toml``: 27 runs on the paper's
 terrains with their logs, every run new each time) three ways: serially in
 this process, on a Dask LocalCluster of 1 worker, and of 2.
 

@@ -199,24 +199,24 @@ class _CapturedError(WbrDynError):
 
 
 @pytest.mark.parametrize(
-    ("module", "arguments"),
+    ("target", "arguments"),
     [
-        ("sim.reproduce", ["reproduce", "--no-sweep"]),
-        ("sim.reproduce", ["compare", "--terrain", "slope"]),
-        ("sim.faults", ["faults", "--controller", "baseline"]),
-        ("sim.transmissibility", ["transmissibility", "--controllers", "baseline"]),
-        ("sim.tune_k", ["tune-k"]),
+        ("sim.reproduce.run_on", ["reproduce", "--no-sweep"]),
+        ("sim.reproduce.run_on", ["compare", "--terrain", "slope"]),
+        ("sim.faults.run_experiments", ["faults", "--controller", "baseline"]),
+        ("sim.transmissibility.run_experiments", ["transmissibility", "--controllers", "baseline"]),
+        ("sim.tune_k.run_experiments", ["tune-k"]),
     ],
 )
-def test_simulator_option_reaches_every_run_of_a_command(monkeypatch, tmp_path, module, arguments):
+def test_simulator_option_reaches_every_run_of_a_command(monkeypatch, tmp_path, target, arguments):
     """Each command that simulates passes --simulator to every run it sets up."""
     captured = []
 
-    def capture(experiments, *args, **kwargs):
-        captured.extend(experiments)
+    def capture(*args, **kwargs):
+        captured.extend(next(a for a in args if isinstance(a, list)))
         raise _CapturedError("captured")
 
-    monkeypatch.setattr(f"{module}.run_experiments", capture)
+    monkeypatch.setattr(target, capture)
     result = CliRunner().invoke(
         main, [*arguments, "--simulator", "mujoco", "--out", str(tmp_path / "out")]
     )

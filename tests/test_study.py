@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
+from analysis.study_report import best_trials
 from analysis.study_table import read_study_table
 from sim.cli import main
 from sim.study.run_task import RUNS
@@ -53,9 +54,12 @@ def test_the_smoke_study_runs_on_a_local_cluster_and_writes_its_files(smoke_on_c
     keys = {run["key"] for trial in trials for run in trial["runs"]}
     assert all((out / RUNS / f"{key}.json").is_file() for key in keys)
     assert all((out / RUNS / f"{key}.npz").is_file() for key in keys)
-    # 4 grid points and the default on 2 terrains; default and best on the holdout
+    # 4 grid points and the default on 2 terrains; the default and the best (when it is
+    # another trial) on the holdout
     assert [t["set"] for t in trials].count("train") == 5
-    assert [t["set"] for t in trials].count("holdout") == 2
+    best = best_trials(trials)["hybrid-suspension"]["label"]
+    held = [t["label"] for t in trials if t["set"] == "holdout"]
+    assert held == ["default"] + ([f"best ({best})"] if best != "default" else [])
     assert "report:" in output
 
 
