@@ -81,7 +81,8 @@ def wheel_contact(terrain: Terrain, x: np.ndarray, radius: float, y: float = 0.0
     """Forward offset [m] of the ground contact from the wheel centre at each ``x``.
 
     The contact offset d maximising h(x + d) + sqrt(r^2 - d^2), the point the
-    resting wheel touches (same sampling as :func:`wheel_envelope`).
+    resting wheel touches, over :func:`wheel_envelope`'s offsets, at each ``x``
+    itself (no grid: the contact is not interpolated).
     """
     x = np.asarray(x, dtype=float)
     offsets = np.linspace(-radius, radius, _ENVELOPE_SAMPLES)

@@ -60,7 +60,7 @@ def test_a_run_that_fell_meets_no_claim():
     assert not meets_claims(found["step"]["world"])
 
 
-def test_the_rows_show_the_default_and_the_best_in_every_frame():
+def test_the_rows_show_the_default_and_the_best_in_the_world_and_primary_frames():
     rows = _rows("b0", "sine", (0.01, 0.02, 0.04)) + _rows("a0", "sine", (0.005, 0.01, 0.02))
     rows += _rows("a1", "sine", (0.002, 0.004, 0.008))
     trials = [
