@@ -4,8 +4,9 @@ A terrain's family comes from its label in the study's table
 (``kind[name=value,...]``, :mod:`sim.study.terrain_cases`): a ``step`` is a
 curb (under one wheel with ``side``), a pothole when its height is negative;
 a ``ledge`` a drop-off when negative; a ``slope`` a ramp; other kinds keep
-their name. Per controller and family: how many runs completed, fell or
-stopped short (the runner's statuses), the worst pitch, and the first cell
+their name. Per controller and family: how many runs completed, fell,
+stopped short (still driving when their time was up) or stalled (the wheels
+stopped short of the terrain's end; the runner's statuses), the worst pitch, and the first cell
 each controller fell in: the mildest along the family's severity axis
 (``SEVERITY``: the curb's or pothole's height, the ramp's angle, the bumps'
 height, the sine's amplitude), then the slowest.
@@ -21,6 +22,7 @@ FAMILY_HEADERS = (
     "completed",
     "fell",
     "stopped short",
+    "stalled",
     "failed",
     "worst pitch [rad]",
     "first fall",
@@ -117,6 +119,7 @@ def family_rows(rows: list[dict]) -> list[tuple[str, ...]]:
                 str(sum(run["status"] == "completed" for run in runs)),
                 str(len(fell)),
                 str(sum(run["status"] == "stopped-short" for run in runs)),
+                str(sum(run["status"] == "stalled" for run in runs)),
                 str(sum(run["outcome"] == "failed" for run in runs)),
                 f"{max(pitches):.3f}" if pitches else "-",
                 f"{first['terrain']} at {first['speed']:g} m/s" if first else "-",

@@ -8,9 +8,11 @@ smoothly (a half cosine, peak acceleration ``acceleration``) and holds
 until the robot should be ``run_out`` past the end of the terrain.
 
 Its status: ``completed`` when it ran its whole duration and, if it drove,
-its wheel axle passed the terrain's end; ``stopped-short`` when it drove
-but the axle never got there (too slow, too short a duration, or terrain
-the wheels cannot climb); ``fell`` (pitch past ``max_pitch``, or a corner
+its wheel axle passed the terrain's end; when it drove but the axle never
+got there, ``stalled`` if the axle moved less than ``STALL_SHARE`` of the
+commanded speed's distance over the last ``STALL_WINDOW`` (terrain the
+wheels cannot climb), else ``stopped-short`` (still driving when its time
+ran out: too slow, or too short a duration); ``fell`` (pitch past ``max_pitch``, or a corner
 of the body box below the terrain, checked every ``FALL_CHECK_PERIOD``
 steps) or ``diverged`` (a non-finite state) end it early; ``interrupted``
 by Ctrl-C. The log is kept whatever the status. Runs are deterministic for
@@ -51,6 +53,10 @@ from .sensors import Sensors
 
 # The body box is checked against the terrain every this many steps [-].
 FALL_CHECK_PERIOD = 10
+# A run that did not cross its terrain stalled if its axle moved less than this
+# share of the commanded speed's distance over the last window [-], [s].
+STALL_SHARE = 0.1
+STALL_WINDOW = 1.0
 
 # The simulator's truth, recorded at every step, with its width (1 = a plain
 # series; "joints" = one column per actuated joint), in the order of a row.
@@ -315,6 +321,15 @@ class Simulation:
         return bool(np.any(corners[:, 2] < self.terrain.height(corners[:, 0], corners[:, 1])))
 
 
+def stalled(channels: dict[str, np.ndarray], speed: float) -> bool:
+    """True if the axle moved less than ``STALL_SHARE`` x ``speed`` x ``STALL_WINDOW``
+    [m] over the run's last ``STALL_WINDOW`` [s]."""
+    time, wheels = channels["time"], channels["wheel_position"]
+    start = int(np.searchsorted(time, time[-1] - STALL_WINDOW))
+    axle = 0.5 * (wheels[:, 0] + wheels[:, 3])
+    return abs(float(axle[-1] - axle[start])) < STALL_SHARE * abs(speed) * STALL_WINDOW
+
+
 def crossed(log_axle_x: float, terrain: Terrain) -> bool:
     """The wheel axle at ``log_axle_x`` [m] is past the terrain's last feature."""
     return log_axle_x > terrain.length
@@ -387,7 +402,7 @@ def run(
     if status == "completed" and params.scenario.speed > 0.0 and len(recorded):
         wheels = channels["wheel_position"][-1]
         if not crossed(0.5 * (wheels[0] + wheels[3]), terrain):
-            status = "stopped-short"
+            status = "stalled" if stalled(channels, params.scenario.speed) else "stopped-short"
     metadata = {
         "controller": controller,
         "controller_channels": dict(simulation.controller.log_channels),

@@ -68,13 +68,13 @@ def test_a_run_that_stops_short_of_the_terrains_end_is_not_a_crossing():
         _check_crossing(log, "sine")
 
 
-def test_terrain_the_wheels_cannot_climb_stops_the_run_short(tmp_path):
+def test_terrain_the_wheels_cannot_climb_stalls_the_run(tmp_path):
     """Rugged ground of 0.5 m bumps, five times the wheel's radius: the robot pushes
-    against the first bump until its time is up, and the run says so."""
+    against the first bump until its time is up, and the run says it stalled."""
     path = tmp_path / "wall.toml"
     path.write_text('kind = "rugged"\nbump_height = 0.5\n')
     log = run(load_terrain(path), "baseline")
-    assert log.status == "stopped-short"
+    assert log.status == "stalled"
     wheels = log["wheel_position"][-1]
     assert 0.5 * (wheels[0] + wheels[3]) < load_terrain(path).length
 

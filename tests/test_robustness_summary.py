@@ -45,6 +45,7 @@ def test_outcomes_are_counted_and_the_mildest_fall_named():
         + _run("c", "step[step_height=0.04]", 0.8, "fell", 0.9)
         + _run("d", "step[step_height=0.02]", 1.0, "completed", 0.05)
         + _run("e", "step[step_height=-0.02,top_length=0.2]", 1.0, "stopped-short", 0.02)
+        + _run("f", "step[step_height=-0.04,top_length=0.2]", 0.2, "stalled", 0.03)
     )
     found = {row[1]: row for row in family_rows(rows)}
     assert found["curb"] == (
@@ -55,8 +56,9 @@ def test_outcomes_are_counted_and_the_mildest_fall_named():
         "3",
         "0",
         "0",
+        "0",
         "1.200",
         "step[step_height=0.04] at 0.8 m/s",
     )
-    assert found["pothole"][2:6] == ("1", "0", "0", "1")
+    assert found["pothole"][2:7] == ("2", "0", "0", "1", "1")
     assert found["pothole"][-1] == "-"

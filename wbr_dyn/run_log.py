@@ -23,9 +23,11 @@ from .exceptions import RunLogError
 SCHEMA = "wbr-dyn/run-log"
 SCHEMA_VERSION = 1
 # completed: ran its whole duration (and, if it drove, crossed its terrain);
-# stopped-short: it drove but never got past the terrain's end; fell, diverged:
-# ended early; interrupted: stopped by the user (Ctrl-C).
-STATUSES = ("completed", "stopped-short", "fell", "diverged", "interrupted")
+# stopped-short: it drove, was still moving, but never got past the terrain's end
+# in its time; stalled: it drove and its wheels stopped short of the end (terrain
+# they cannot climb); fell, diverged: ended early; interrupted: stopped by the user
+# (Ctrl-C).
+STATUSES = ("completed", "stopped-short", "stalled", "fell", "diverged", "interrupted")
 _METADATA_KEY = "__metadata__"
 ENGINE_NAMES = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}  # the log's name -> the written one
 

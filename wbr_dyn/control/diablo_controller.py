@@ -46,6 +46,7 @@ LOG_CHANNELS = {
     "contact_estimated": 2,  # 1 on the ground, as the height channel's detector says
     "normal_force_estimate": 2,  # [N] ground on wheel, from the leg and the wheel's inertia
     "airborne": 1,  # 1 while the airborne mode is on
+    "stiff_blend": 1,  # [-] a suspension's blend towards stiff legs (travel_guard)
 }
 
 
@@ -116,7 +117,7 @@ class DiabloController:
         else:
             law = parameters.suspension_law(robot)
             self.stabilizer = SuspensionStabilizer(
-                robot.planar_leg, law, parameters.stabilizer, weights
+                robot.planar_leg, law, parameters.stabilizer, weights, robot.leg_length_range()
             )
         offset = 6  # joint torques and sensors skip the free flyer's velocity block
         self._slots = []
@@ -244,5 +245,6 @@ class DiabloController:
                 1.0 if on_right else 0.0,
                 *height.normal_force_z,
                 1.0 if airborne else 0.0,
+                height.stiff_blend,
             ),
         )

@@ -86,6 +86,8 @@ class HeadStabilizerCommand:
     force_on_ground: tuple[bool, bool]  # the force detector's verdict, whatever gates
     normal_force_z: tuple[float, float]  # [N] ground on wheel, estimated (leg_sensing)
     length_adjustment: float  # Delta L of eq. (13) [m], common to both legs
+    # [-] a suspension's blend towards stiff legs (travel_guard); 0 for the paper's
+    stiff_blend: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,9 @@
 - ``hybrid-suspension``: the skyhook's law with passive and skyhook damping
   mixed (:meth:`~wbr_dyn.control.skyhook.SkyhookParameters.hybrid`).
 
+``RECOMMENDED`` names the one the docs recommend for head stabilization:
+the robustness report holds it to the do-no-harm rule against the baseline.
+
 All five are :class:`~wbr_dyn.control.diablo_controller.DiabloController`
 with the same balance; their parameters are one
 :class:`~wbr_dyn.control.diablo_controller.DiabloControllerParameters` tree.
@@ -18,6 +21,8 @@ from .diablo_controller import DiabloController, DiabloControllerParameters
 from .registry import register_controller
 from .skyhook import SkyhookParameters
 from .suspension import SuspensionSettings
+
+RECOMMENDED = "hybrid-suspension"
 
 register_controller(
     "baseline",

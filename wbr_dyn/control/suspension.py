@@ -33,7 +33,14 @@ the whole robot against the law's response.
 ratio (Karnopp's skyhook), :mod:`~wbr_dyn.control.lqr_suspension` from an LQR on the
 two-mass W-SDIP. Until ``start_delay`` (while the contacts settle) the legs keep
 DIABLO's stiff gains and the integral takes over their static correction at
-the switch; so do they while the robot is airborne. Same sensors, torque
+the switch; airborne, the legs are stiff and the integral holds its value
+for the touchdown. Near the legs' end stops and after an impact,
+:class:`~wbr_dyn.control.travel_guard.TravelGuard` blends the common mode
+towards the stiff legs and back (self-protection; ``guard`` in
+:class:`SuspensionSettings`):
+
+    u_common = (1 - beta) (u_soft) + beta (u_stiff).
+ Same sensors, torque
 limits and controller interface as the paper's stabilizer; no knowledge of
 the terrain. The paper's estimator and detector still run, so the logs carry
 the same signals."""
@@ -57,6 +64,7 @@ from .head_stabilizer import (
     HeadStabilizerParameters,
 )
 from .height_controller import HeightController, HeightControllerParameters
+from .travel_guard import TravelGuard, TravelGuardParameters
 
 
 @dataclass(frozen=True)
@@ -68,6 +76,8 @@ class SuspensionSettings:
     # Take out the common mode of the force along the legs that the wheel
     # motors' reaction adds (eq. 6's coupling, the estimator's k1, k2)
     wheel_reaction_compensation: bool = True
+    # Stiff legs near the end stops and after impacts (travel_guard)
+    guard: TravelGuardParameters = field(default_factory=TravelGuardParameters)
 
     def __post_init__(self) -> None:
         require_nonnegative("integral_force_limit", self.integral_force_limit)
@@ -159,10 +169,13 @@ class SuspensionStabilizer:
         law: SuspensionLaw,
         paper: HeadStabilizerParameters,
         leg_weights: tuple[LegWeight, LegWeight] | None = None,
+        leg_length_range: tuple[float, float] | None = None,
     ) -> None:
         """``paper``: the paper's stabilizer parameters, for the height gains, mass,
         limits, sensing, and the start delay (its ``start_delay``); ``leg_weights``:
-        (left, right) links, for an estimator that subtracts them."""
+        (left, right) links, for an estimator that subtracts them;
+        ``leg_length_range``: (shortest, longest) leg [m] between the knee's end
+        stops, for the travel guard (None: no guard)."""
         height = paper.height
         self.law = law
         self.start_delay = paper.start_delay  # [s] stiff (DIABLO's) legs until then
@@ -185,6 +198,15 @@ class SuspensionStabilizer:
             leg, law.settings.velocity_time_constant, height.gravity
         )
         self._hanging_force = paper.hanging_force  # [N] per leg, in the air
+        self._guard = (
+            None
+            if leg_length_range is None
+            else TravelGuard(
+                law.settings.guard,
+                leg_length_range,
+                0.5 * height.gravity_compensation_mass * height.gravity,
+            )
+        )
         self._coupling = (
             (paper.estimator.k1, paper.estimator.k2)
             if law.settings.wheel_reaction_compensation
@@ -201,6 +223,8 @@ class SuspensionStabilizer:
         """Head at rest, filters empty."""
         for part in (*self._legs, *self._sensing, self._velocity):
             part.reset()
+        if self._guard is not None:
+            self._guard.reset()
         self._integral = 0.0  # [N] per leg, k_i / 2 times the integrated common travel
         self.time = 0.0  # [s] since reset
 
@@ -209,7 +233,9 @@ class SuspensionStabilizer:
         require_positive("dt", dt)
         law = self.law
         sky_force = (
-            -0.5 * law.sky_damping * self._velocity.update(observation.legs, observation.imu, dt)
+            -0.5
+            * law.sky_damping
+            * self._velocity.update(observation.legs, observation.imu, dt, observation.airborne)
         )
         imu = observation.imu
         references, on_ground, accelerations, sensed = [], [], [], []
@@ -220,25 +246,40 @@ class SuspensionStabilizer:
             reference = observation.leg_length_command + observation.leg_length_offset[i]
             error = reference - self.leg.leg_length(q2) if finite else 0.0
             rate = self.leg.leg_length_rate(q2, dq2) if finite else 0.0
-            sensed.append((error, rate))
+            sensed.append((error, rate, reference - error))
             references.append(reference)
             on_ground.append(on)
             accelerations.append(a_z)
+        blend = 0.0
+        if self._guard is not None:
+            blend = self._guard.update(
+                (sensed[0][2], sensed[1][2]),
+                (sensed[0][1], sensed[1][1]),
+                (self._sensing[0].normal_force_z, self._sensing[1].normal_force_z),
+                dt,
+            )
         common_error = 0.5 * (sensed[0][0] + sensed[1][0])
         common_rate = 0.5 * (sensed[0][1] + sensed[1][1])
         limit = 0.5 * law.settings.integral_force_limit
         self.time += dt
-        if observation.airborne:
-            self._velocity.reset()  # no ground to measure the head against
-        if self.time <= self.start_delay or observation.airborne:
-            # Settling, or in the air: the stiff height controller's gains for the
-            # common mode too, and the integral tracks its static correction, so
-            # that the switch to the soft suspension is bumpless.
+        stiff = self._stiffness_difference * common_error  # [N] per leg, DIABLO's legs
+        if self.time <= self.start_delay:
+            # Settling: the stiff height controller's gains for the common mode
+            # too, and the integral tracks their static correction, so that the
+            # switch to the soft suspension is bumpless.
+            self._integral = correction = min(max(stiff, -limit), limit)
             sky_force = -self._damping_difference * common_rate
-            self._integral = min(max(self._stiffness_difference * common_error, -limit), limit)
+        elif observation.airborne:
+            # In the air: stiff legs, the integral held for the touchdown (the
+            # hanging legs' stretch is no static load to learn).
+            correction = stiff
+            sky_force = -self._damping_difference * common_rate
         else:
             gain = 0.5 * law.integral
             self._integral = min(max(self._integral + gain * common_error * dt, -limit), limit)
+            stiff_damping = -self._damping_difference * common_rate
+            sky_force = (1.0 - blend) * sky_force + blend * stiff_damping
+            correction = (1.0 - blend) * self._integral + blend * stiff
         hanging = self._hanging_force if observation.airborne else 0.0
         torques = []
         reaction = 0.0  # [N] per leg, the common mode of the wheels' reaction
@@ -250,7 +291,7 @@ class SuspensionStabilizer:
                 for s in observation.legs
             )
         for i, sensors in enumerate(observation.legs):
-            error, rate = sensed[i]
+            error, rate, _ = sensed[i]
             differential = self._stiffness_difference * (
                 error - common_error
             ) - self._damping_difference * (rate - common_rate)
@@ -263,7 +304,7 @@ class SuspensionStabilizer:
                     references[i],
                     0.0,
                     0.0,
-                    sky_force + self._integral + differential + hanging - reaction,
+                    sky_force + correction + differential + hanging - reaction,
                 )
             )
         left, right = (sensing.estimator for sensing in self._sensing)
@@ -277,6 +318,7 @@ class SuspensionStabilizer:
             estimate_valid=(on_ground[0] and left.valid, on_ground[1] and right.valid),
             wheel_acceleration_z=(accelerations[0], accelerations[1]),
             length_adjustment=0.0,
+            stiff_blend=blend,
             force_on_ground=(self._sensing[0].force_on_ground, self._sensing[1].force_on_ground),
             normal_force_z=(self._sensing[0].normal_force_z, self._sensing[1].normal_force_z),
         )

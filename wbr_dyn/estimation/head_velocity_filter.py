@@ -39,12 +39,22 @@ class HeadVelocityFilter:
         self._low = 0.0  # [m/s] low-passed vertical leg rate
         self.velocity = 0.0  # [m/s] v_hat
 
-    def update(self, legs: tuple[LegSensors, LegSensors], imu: ImuReading, dt: float) -> float:
+    def update(
+        self,
+        legs: tuple[LegSensors, LegSensors],
+        imu: ImuReading,
+        dt: float,
+        airborne: bool = False,
+    ) -> float:
         """v_hat [m/s] after one sample of ``dt`` [s] of both legs and the IMU."""
         tau = self._tau
         specific = imu.vertical_specific_force
         if math.isfinite(specific):
-            self._high += dt * ((specific - self._gravity) - self._high / tau)
+            leak = 0.0 if airborne else self._high / tau
+            self._high += dt * ((specific - self._gravity) - leak)
+        if airborne:
+            self.velocity = self._high + self._low
+            return self.velocity
         relative = 0.0  # the head's vertical velocity relative to the axles, both legs
         for sensors in legs:
             q1, q2 = sensors.hip_angle, sensors.knee_angle

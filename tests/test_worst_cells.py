@@ -1,0 +1,56 @@
+"""A short form of the stress matrix's worst cells (``studies/robustness.toml``),
+every shipped controller: none may fall inside the robustness envelope.
+
+The cells are the mildest in which a shipped controller fell before the soft
+suspensions protected themselves (``wbr_dyn.control.travel_guard``): a 4 cm
+curb under one wheel, a 4 cm deep, 20 cm long pothole and a 5 cm drop-off at
+0.5 m/s, and a 5 cm curb at 0.5 m/s and a 3 cm one at 1 m/s, the envelope's
+corners. The terrains are the matrix's; the short form drives 0.3 m past their end, and
+tops the 5 cm and the fast curb at 0.3 m.
+"""
+
+import pytest
+
+from sim.runner import run
+from wbr_dyn.control.registry import controller_names
+from wbr_dyn.control.shipped_controllers import RECOMMENDED
+from wbr_dyn.terrain.kinds import LedgeTerrain, StepTerrain
+
+SHIPPED = ["baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension"]
+CELLS = {
+    "curb-4cm-one-wheel": (StepTerrain(step_height=0.04, side="left"), 0.5),
+    "pothole-4cm-20cm": (StepTerrain(step_height=-0.04, top_length=0.2), 0.5),
+    "drop-off-5cm": (LedgeTerrain(ledge_height=-0.05, run_out=0.3), 0.5),
+    "curb-5cm": (StepTerrain(step_height=0.05, top_length=0.3), 0.5),
+    "curb-3cm-fast": (StepTerrain(step_height=0.03, top_length=0.3), 1.0),
+}
+SHORT = {"scenario.run_out": 0.3}
+UPRIGHT = ("completed", "stopped-short", "stalled")
+
+
+def test_every_shipped_controller_is_in_the_matrix():
+    assert set(SHIPPED) <= set(controller_names())
+    assert RECOMMENDED in SHIPPED
+
+
+@pytest.mark.parametrize("cell", CELLS)
+@pytest.mark.parametrize("controller", SHIPPED)
+def test_no_fall_in_the_worst_cells_of_the_envelope(controller, cell):
+    terrain, speed = CELLS[cell]
+    log = run(terrain, controller, {**SHORT, "scenario.speed": speed})
+    assert log.status in UPRIGHT, f"{controller} {log.status} on {cell} at {speed} m/s"
+
+
+def test_the_travel_guard_keeps_the_recommended_suspension_up_on_a_curb_under_one_wheel():
+    """The same cell with the guard off: the soft legs run to the end stop and
+    the robot falls; with it on, the legs stiffen (the blend reaches 1) and it
+    drives on."""
+    terrain, speed = CELLS["curb-4cm-one-wheel"]
+    overrides = {**SHORT, "scenario.speed": speed}
+    guarded = run(terrain, RECOMMENDED, overrides)
+    assert guarded.status in UPRIGHT
+    assert guarded["stiff_blend"].max() == pytest.approx(1.0)
+    unguarded = run(
+        terrain, RECOMMENDED, {**overrides, "controller.skyhook.settings.guard.enabled": False}
+    )
+    assert unguarded.status == "fell"

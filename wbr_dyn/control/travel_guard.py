@@ -1,0 +1,152 @@
+"""A soft suspension's self-protection: stiff legs near the end stops and after impacts.
+
+A soft suspension lets the legs travel far from their nominal length. At a
+knee's end stop the joint limit, not the controller, stops the body, with a
+shock the head feels in full; on a curb or a landing the soft spring lets the
+body sink onto it. The guard gives the suspension a blend beta in [0, 1]
+between its soft law (0) and DIABLO's stiff legs (1), for the legs' common
+mode:
+
+    u = (1 - beta) u_soft + beta u_stiff,
+
+with the target
+
+    beta_travel = clip((m_soft - m) / (m_soft - m_hard), 0, 1),
+    m = min over legs of (margin to the nearer end stop
+                          - the leg's rate towards it x t_preview),
+
+the margin looked ahead by ``preview_time`` at the leg's current rate, so
+that a leg closing fast on its stop stiffens earlier; and beta_impact = 1
+for ``hold_time`` after a wheel's estimated normal force exceeds
+``impact_share`` times its static load (the force detector's estimate: a
+curb's edge or a landing). The blend follows the larger target within
+``engage_time`` and returns to the soft law at 1 / ``release_time`` per
+second: continuous both ways, so the legs' force has no step (bumpless).
+"""
+
+import math
+from dataclasses import dataclass
+
+from ..exceptions import ParameterError
+from ..validation import require_nonnegative, require_positive
+
+
+@dataclass(frozen=True)
+class TravelGuardParameters:
+    """Where and how fast a soft suspension falls back to stiff legs (ours).
+
+    Defaults: the blend starts 40 mm from an end stop (a fifth of DIABLO's
+    nominal leg, about the travel its stiff legs use on a 5 cm drop-off) and
+    is full 15 mm from it; a 0.1 s look-ahead (a 1 m/s leg closes 100 mm in
+    that time, so the blend is full before the stop); an impact is three
+    times a wheel's static load (the stiff baseline's landing after a 5 cm
+    drop-off reaches about two); the blend engages in 20 ms (a tenth of the
+    leg's 3 Hz vertical period's half, fast against a landing's 0.1 s) and
+    returns in 0.5 s (slow against the 1-1.4 Hz springs of the shipped
+    suspensions, so the return does not excite them).
+    """
+
+    enabled: bool = True
+    soft_margin: float = 0.04  # [m] to an end stop where the blend begins
+    hard_margin: float = 0.015  # [m] to an end stop where the legs are fully stiff
+    preview_time: float = 0.1  # [s] look-ahead of the margin at the leg's rate
+    impact_share: float = 6.0  # [-] of a wheel's static load: an impact
+    hold_time: float = 0.2  # [s] stiff legs after an impact
+    engage_time: float = 0.02  # [s] from soft to stiff
+    release_time: float = 0.5  # [s] from stiff back to soft
+
+    def __post_init__(self) -> None:
+        require_positive("soft_margin", self.soft_margin)
+        require_nonnegative("hard_margin", self.hard_margin)
+        if not self.hard_margin < self.soft_margin:
+            raise ParameterError(
+                f"hard_margin must be < soft_margin ({self.soft_margin!r} m), "
+                f"got {self.hard_margin!r} m"
+            )
+        require_nonnegative("preview_time", self.preview_time)
+        require_positive("impact_share", self.impact_share)
+        require_nonnegative("hold_time", self.hold_time)
+        require_positive("engage_time", self.engage_time)
+        require_positive("release_time", self.release_time)
+
+
+class TravelGuard:
+    """reset() and update(lengths, rates, normal_forces, dt) -> beta in [0, 1]."""
+
+    __slots__ = ("_longest", "_shortest", "_since_impact", "_static_load", "blend", "params")
+
+    def __init__(
+        self,
+        params: TravelGuardParameters,
+        leg_length_range: tuple[float, float],
+        static_load: float,
+    ) -> None:
+        """``leg_length_range``: (shortest, longest) leg [m] between the end stops;
+        ``static_load``: a wheel's share of the carried weight [N]."""
+        shortest, longest = leg_length_range
+        if not shortest < longest:
+            raise ParameterError(
+                f"leg_length_range must be (shortest, longest) with shortest < longest, "
+                f"got {leg_length_range!r} m"
+            )
+        require_positive("static_load", static_load)
+        self.params = params
+        self._shortest = shortest  # [m]
+        self._longest = longest  # [m]
+        self._static_load = static_load  # [N]
+        self.reset()
+
+    def reset(self) -> None:
+        """Soft legs, no impact seen."""
+        self.blend = 0.0  # [-] beta
+        self._since_impact = math.inf  # [s]
+
+    def margin(self, length: float, rate: float) -> float:
+        """[m] the leg's looked-ahead distance to the nearer end stop (may be < 0)."""
+        ahead = length + rate * self.params.preview_time
+        return min(
+            length - self._shortest,
+            self._longest - length,
+            ahead - self._shortest,
+            self._longest - ahead,
+        )
+
+    def target(self, lengths: tuple[float, ...], rates: tuple[float, ...]) -> float:
+        """beta_travel of the module doc; non-finite legs are left out."""
+        params = self.params
+        margins = [
+            self.margin(length, rate)
+            for length, rate in zip(lengths, rates, strict=True)
+            if math.isfinite(length + rate)
+        ]
+        if not margins:
+            return 0.0
+        share = (params.soft_margin - min(margins)) / (params.soft_margin - params.hard_margin)
+        return min(max(share, 0.0), 1.0)
+
+    def update(
+        self,
+        lengths: tuple[float, ...],
+        rates: tuple[float, ...],
+        normal_forces: tuple[float, ...],
+        dt: float,
+    ) -> float:
+        """beta after one period of ``dt`` [s]: legs' lengths [m] and rates [m/s],
+        wheels' estimated normal forces [N]."""
+        params = self.params
+        if not params.enabled:
+            self.blend = 0.0
+            return 0.0
+        threshold = params.impact_share * self._static_load
+        if any(force > threshold for force in normal_forces if math.isfinite(force)):
+            self._since_impact = 0.0
+        else:
+            self._since_impact += dt
+        target = self.target(lengths, rates)
+        if self._since_impact <= params.hold_time:
+            target = 1.0
+        if target > self.blend:
+            self.blend = min(self.blend + dt / params.engage_time, target)
+        else:
+            self.blend = max(self.blend - dt / params.release_time, target)
+        return self.blend
