@@ -3,12 +3,15 @@ the baseline on the same terrain, speed and seed.
 
 A cell is a controller with one trial's parameters (a study's varied
 parameters: a payload, a bias) on one terrain at one speed, over the
-study's seeds; its baseline runs with the same parameters.
+study's seeds; its baseline runs with the same parameters, or with none
+when the study has no such baseline run (its objective's reference runs,
+when the parameters are the studied controller's own gains).
 Its figures: how many runs fell, the worst pitch [rad], the largest leg
 travel [m], and the head's z and v_z RMSE against the primary reference
 relative to the baseline's run on the same terrain, speed and seed (the
 mean of the ratios over the seeds whose runs both completed; NaN when
-none did). A cell is *harmless* when its z ratio is at most
+none did), and the z RMSE's excess over the baseline's [m] (the mean of
+the differences over the same seeds). A cell is *harmless* when its z ratio is at most
 ``HARM_MARGIN`` and *better* when its v_z ratio is at most ``BETTER_RATIO``
 (the robustness targets' do-no-harm rule).
 """
@@ -54,13 +57,20 @@ class Cell:
     travel: float  # [m]
     z_ratio: float  # [-]
     v_z_ratio: float  # [-]
+    z_excess: float = math.nan  # [m] z RMSE minus the baseline's
+    stalled: int = 0  # runs whose wheels stopped short of the terrain's end
+
+
+def _pair(run: dict, base: dict | None, quantity: str) -> tuple[float, float]:
+    """(own, baseline's) RMSE of ``quantity``; NaN unless both runs completed."""
+    figure = (quantity, "RMSE", PRIMARY_REFERENCE)
+    if base is None or not (run["completed"] and base["completed"]):
+        return math.nan, math.nan
+    return run["values"].get(figure, math.nan), base["values"].get(figure, math.nan)
 
 
 def _ratio(run: dict, base: dict | None, quantity: str) -> float:
-    figure = (quantity, "RMSE", PRIMARY_REFERENCE)
-    if base is None or not (run["completed"] and base["completed"]):
-        return math.nan
-    own, reference = run["values"].get(figure, math.nan), base["values"].get(figure, math.nan)
+    own, reference = _pair(run, base, quantity)
     return own / reference if reference > 0.0 else math.nan
 
 
@@ -79,11 +89,15 @@ def study_cells(rows: list[dict], baseline: str = "baseline") -> list[Cell]:
     cells = []
     for (controller, parameters, terrain, speed), members in grouped.items():
         kind, fields = label_fields(terrain)
-        z, v_z = [], []
+        z, v_z, excess = [], [], []
         for run in members:
-            base = bases.get((parameters, terrain, speed, run["seed"]))
+            base = bases.get((parameters, terrain, speed, run["seed"])) or bases.get(
+                ("", terrain, speed, run["seed"])
+            )
             z.append(_ratio(run, base, "z"))
             v_z.append(_ratio(run, base, "v_z"))
+            own, reference = _pair(run, base, "z")
+            excess.append(own - reference)
         pitches = [run["values"].get(("max_pitch", "value", ""), math.nan) for run in members]
         travels = [run["values"].get(("travel", "value", ""), math.nan) for run in members]
         cells.append(
@@ -100,6 +114,8 @@ def study_cells(rows: list[dict], baseline: str = "baseline") -> list[Cell]:
                 _largest(travels),
                 _mean(z),
                 _mean(v_z),
+                _mean(excess),
+                sum(run["status"] == "stalled" for run in members),
             )
         )
     return sorted(

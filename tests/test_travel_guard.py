@@ -42,47 +42,59 @@ def test_the_margin_looks_ahead_at_the_legs_rate():
 def test_blend_engages_and_releases_at_its_rates_by_hand():
     guard = _guard(engage_time=0.02, release_time=0.5, preview_time=0.0)
     at_stop = (RANGE[0], 0.17)
-    assert guard.update(at_stop, (0.0, 0.0), (LOAD, LOAD), DT) == pytest.approx(DT / 0.02)
+    assert guard.update(at_stop, (0.0, 0.0), (LOAD, LOAD), DT) == pytest.approx(
+        (DT / 0.02, DT / 0.02)
+    )
     for _ in range(19):
         guard.update(at_stop, (0.0, 0.0), (LOAD, LOAD), DT)
     assert guard.blend == pytest.approx(1.0)
+    assert guard.damping_blend == pytest.approx(1.0)  # the damper follows the travel too
     for _ in range(250):  # back in the middle: down at 1 / release_time per second
         guard.update((0.17, 0.17), (0.0, 0.0), (LOAD, LOAD), DT)
     assert guard.blend == pytest.approx(0.5)
 
 
-def test_an_impact_holds_stiff_legs_for_the_hold_time_then_releases():
-    guard = _guard(impact_share=6.0, hold_time=0.2, engage_time=0.02, release_time=0.5)
+def test_an_impact_holds_the_stiff_damper_not_the_spring_then_releases():
+    guard = _guard(
+        impact_damping=True, impact_share=6.0, hold_time=0.2, engage_time=0.02, release_time=0.5
+    )
     middle, still = (0.17, 0.17), (0.0, 0.0)
     guard.update(middle, still, (6.5 * LOAD, LOAD), DT)  # above 6 x the static load
     for _ in range(199):
         guard.update(middle, still, (LOAD, LOAD), DT)
-    assert guard.blend == pytest.approx(1.0)  # 0.2 s after the impact: still held
+    assert guard.damping_blend == pytest.approx(1.0)  # 0.2 s after the impact: still held
+    assert guard.blend == 0.0  # far from the stops: the soft spring stays
     for _ in range(100):
         guard.update(middle, still, (LOAD, LOAD), DT)
-    assert 0.75 < guard.blend < 0.85  # 0.1 s of release at 2 per second, less a step
+    assert 0.75 < guard.damping_blend < 0.85  # 0.1 s of release at 2 per second, less a step
     guard.reset()
     guard.update(middle, still, (5.5 * LOAD, LOAD), DT)  # below the threshold
-    assert guard.blend == 0.0
+    assert guard.damping_blend == 0.0
+    quiet = _guard(impact_share=6.0)  # impact_damping off, the default
+    quiet.update(middle, still, (60.0 * LOAD, LOAD), DT)
+    assert quiet.damping_blend == 0.0
 
 
 def test_blend_never_steps_faster_than_its_rates_on_random_input():
     rng = np.random.default_rng(0)
-    guard = _guard()
-    previous = guard.blend
+    guard = _guard(impact_damping=True)
+    previous = (guard.blend, guard.damping_blend)
     for _ in range(5000):
         lengths = tuple(rng.uniform(RANGE[0] - 0.01, RANGE[1] + 0.01, 2))
         rates = tuple(rng.normal(0.0, 0.5, 2))
         forces = tuple(rng.uniform(0.0, 10.0 * LOAD, 2))
-        blend = guard.update(lengths, rates, forces, DT)
-        assert 0.0 <= blend <= 1.0
-        assert blend - previous <= DT / guard.params.engage_time + 1e-12
-        assert previous - blend <= DT / guard.params.release_time + 1e-12
-        previous = blend
+        blends = guard.update(lengths, rates, forces, DT)
+        for blend, before in zip(blends, previous, strict=True):
+            assert 0.0 <= blend <= 1.0
+            assert blend - before <= DT / guard.params.engage_time + 1e-12
+            assert before - blend <= DT / guard.params.release_time + 1e-12
+        assert blends[1] >= blends[0]  # the damper is at least as stiff as the spring
+        previous = blends
 
 
 def test_disabled_guard_and_non_finite_legs_give_soft_legs():
-    assert _guard(enabled=False).update((RANGE[0], RANGE[0]), (0, 0), (1e4, 1e4), DT) == 0.0
+    off = _guard(enabled=False)
+    assert off.update((RANGE[0], RANGE[0]), (0, 0), (1e4, 1e4), DT) == (0.0, 0.0)
     guard = _guard()
     assert guard.target((float("nan"), float("nan")), (0.0, 0.0)) == 0.0
 

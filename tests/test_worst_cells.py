@@ -43,13 +43,13 @@ def test_no_fall_in_the_worst_cells_of_the_envelope(controller, cell):
 
 def test_the_travel_guard_keeps_the_recommended_suspension_up_on_a_curb_under_one_wheel():
     """The same cell with the guard off: the soft legs run to the end stop and
-    the robot falls; with it on, the legs stiffen (the blend reaches 1) and it
-    drives on."""
+    the robot falls; with it on, the legs stiffen (the spring's blend rises
+    past a quarter) and it drives on."""
     terrain, speed = CELLS["curb-4cm-one-wheel"]
     overrides = {**SHORT, "scenario.speed": speed}
     guarded = run(terrain, RECOMMENDED, overrides)
     assert guarded.status in UPRIGHT
-    assert guarded["stiff_blend"].max() == pytest.approx(1.0)
+    assert guarded["stiff_blend"].max() > 0.25
     unguarded = run(
         terrain, RECOMMENDED, {**overrides, "controller.skyhook.settings.guard.enabled": False}
     )

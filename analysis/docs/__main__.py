@@ -40,7 +40,13 @@ COLLECTED = {
     },
 }
 # The long studies' (`make studies`), copied when they are there.
-LONG_STUDIES = ("admittance_best", "admittance_best_world", "robustness", "robustness_load")
+LONG_STUDIES = (
+    "admittance_best",
+    "admittance_best_world",
+    "robustness",
+    "robustness_load",
+    "guard_impact",
+)
 OPTIONAL = {
     f"studies/{study}/{name}": f"studies/{study}/{name}"
     for study in LONG_STUDIES

@@ -3,9 +3,18 @@ scaling, and the hybrid suspension's gains against the search that chose them.""
 
 import math
 
+from wbr_dyn.control.shipped_controllers import RECOMMENDED
 from wbr_dyn.control.skyhook import SkyhookParameters
 
 from ..robustness_cells import CELL_SUMMARY_HEADERS, cell_summary_rows, study_cells
+from ..robustness_envelope import (
+    ENVELOPE_HEADERS,
+    HARM_HEADERS,
+    envelope_rows,
+    envelope_sentence,
+    harm_rows,
+    harmful_cells,
+)
 from ..robustness_summary import FAMILY_HEADERS, family_rows
 from ..study_claims import HEADERS as CLAIM_HEADERS
 from ..study_claims import claim_rows
@@ -80,6 +89,46 @@ def _cells(sources: Sources, name: str) -> str:
     _, _, rows = _files(sources, name)
     studied = [row for row in rows if row["role"] == "studied"]
     return table(cell_summary_rows(study_cells(studied)), CELL_SUMMARY_HEADERS)
+
+
+def _studied_cells(sources: Sources, name: str) -> list:
+    """Every cell, the objective's reference runs (a baseline) among them."""
+    _, _, rows = _files(sources, name)
+    return study_cells(rows)
+
+
+@block("studies.envelope", SOURCE)
+def _envelope(sources: Sources, name: str) -> str:
+    cells = _studied_cells(sources, name)
+    return envelope_sentence(cells) + "\n\n" + table(envelope_rows(cells), ENVELOPE_HEADERS)
+
+
+@block("readme.robustness", SOURCE)
+def _readme_robustness(sources: Sources, name: str) -> str:
+    cells = _studied_cells(sources, name)
+    row = next(row for row in harm_rows(cells, RECOMMENDED) if row[1] == "(shipped)")
+    return (
+        envelope_sentence(cells)
+        + f" The recommended {RECOMMENDED}'s do-no-harm rule there (z RMSE within 10% "
+        f"of the baseline's in every cell, v_z RMSE 25% better in 80% of them): "
+        f"z within 10% in {row[3]}, v_z 25% better in {row[4]}: {row[-1]}."
+    )
+
+
+@block("studies.no_harm", SOURCE)
+def _no_harm(sources: Sources, name: str) -> str:
+    cells = _studied_cells(sources, name)
+    others = [c for c in dict.fromkeys(cell.controller for cell in cells) if c != "baseline"]
+    order = [RECOMMENDED, *sorted(c for c in others if c != RECOMMENDED)]
+    text = table([row for c in order for row in harm_rows(cells, c)], HARM_HEADERS)
+    harmful = harmful_cells(cells, RECOMMENDED)
+    if harmful:
+        text += (
+            f"\n\nThe envelope's cells where {RECOMMENDED}'s z RMSE is more than 10% above "
+            "the baseline's, the worst first (at most ten):\n\n"
+            + table(harmful, ("family", "cell", "z / baseline", "z excess [mm]", "v_z / baseline"))
+        )
+    return text
 
 
 def hybrid_best_against_shipped(trials: list[dict]) -> list[tuple[str, object, object, bool]]:

@@ -36,10 +36,11 @@ DIABLO's stiff gains and the integral takes over their static correction at
 the switch; airborne, the legs are stiff and the integral holds its value
 for the touchdown. Near the legs' end stops and after an impact,
 :class:`~wbr_dyn.control.travel_guard.TravelGuard` blends the common mode
-towards the stiff legs and back (self-protection; ``guard`` in
-:class:`SuspensionSettings`):
+towards the stiff legs and back, the spring (beta_s) and the dampers
+(beta_d) apart (self-protection; ``guard`` in :class:`SuspensionSettings`):
 
-    u_common = (1 - beta) (u_soft) + beta (u_stiff).
+    u_common = (1 - beta_s) u_spring + beta_s u_spring,stiff
+             + (1 - beta_d) u_dampers + beta_d u_damper,stiff.
  Same sensors, torque
 limits and controller interface as the paper's stabilizer; no knowledge of
 the terrain. The paper's estimator and detector still run, so the logs carry
@@ -250,9 +251,9 @@ class SuspensionStabilizer:
             references.append(reference)
             on_ground.append(on)
             accelerations.append(a_z)
-        blend = 0.0
+        blend = damping_blend = 0.0
         if self._guard is not None:
-            blend = self._guard.update(
+            blend, damping_blend = self._guard.update(
                 (sensed[0][2], sensed[1][2]),
                 (sensed[0][1], sensed[1][1]),
                 (self._sensing[0].normal_force_z, self._sensing[1].normal_force_z),
@@ -278,7 +279,7 @@ class SuspensionStabilizer:
             gain = 0.5 * law.integral
             self._integral = min(max(self._integral + gain * common_error * dt, -limit), limit)
             stiff_damping = -self._damping_difference * common_rate
-            sky_force = (1.0 - blend) * sky_force + blend * stiff_damping
+            sky_force = (1.0 - damping_blend) * sky_force + damping_blend * stiff_damping
             correction = (1.0 - blend) * self._integral + blend * stiff
         hanging = self._hanging_force if observation.airborne else 0.0
         torques = []

@@ -1,25 +1,30 @@
-"""A soft suspension's self-protection: stiff legs near the end stops and after impacts.
+"""A soft suspension's self-protection: stiff legs near the end stops, a stiff damper
+after impacts.
 
 A soft suspension lets the legs travel far from their nominal length. At a
 knee's end stop the joint limit, not the controller, stops the body, with a
-shock the head feels in full; on a curb or a landing the soft spring lets the
-body sink onto it. The guard gives the suspension a blend beta in [0, 1]
-between its soft law (0) and DIABLO's stiff legs (1), for the legs' common
-mode:
+shock the head feels in full; near full extension the knee also loses its
+authority over the leg's length. The guard blends the suspension's common
+mode towards DIABLO's stiff legs, spring and damper apart:
 
-    u = (1 - beta) u_soft + beta u_stiff,
+    u = (1 - beta_s) u_spring,soft + beta_s u_spring,stiff
+      + (1 - beta_d) u_damper,soft + beta_d u_damper,stiff,
 
-with the target
+with the spring's blend from the travel left,
 
-    beta_travel = clip((m_soft - m) / (m_soft - m_hard), 0, 1),
+    beta_s = clip((m_soft - m) / (m_soft - m_hard), 0, 1),
     m = min over legs of (margin to the nearer end stop
                           - the leg's rate towards it x t_preview),
 
 the margin looked ahead by ``preview_time`` at the leg's current rate, so
-that a leg closing fast on its stop stiffens earlier; and beta_impact = 1
-for ``hold_time`` after a wheel's estimated normal force exceeds
+that a leg closing fast on its stop stiffens earlier; and the damper's
+blend the larger of beta_s and, with ``impact_damping``, an impact's: 1 for
+``hold_time`` after a wheel's estimated normal force exceeds
 ``impact_share`` times its static load (the force detector's estimate: a
-curb's edge or a landing). The blend follows the larger target within
+curb's edge or a landing). An impact
+brakes the legs' travel but does not pull a deflected leg back with the
+stiff spring: that kick, in the middle of an impact, is what topples a
+robot on a high curb. Each blend follows a rising target within
 ``engage_time`` and returns to the soft law at 1 / ``release_time`` per
 second: continuous both ways, so the legs' force has no step (bumpless).
 """
@@ -36,22 +41,23 @@ class TravelGuardParameters:
     """Where and how fast a soft suspension falls back to stiff legs (ours).
 
     Defaults: the blend starts 40 mm from an end stop (a fifth of DIABLO's
-    nominal leg, about the travel its stiff legs use on a 5 cm drop-off) and
-    is full 15 mm from it; a 0.1 s look-ahead (a 1 m/s leg closes 100 mm in
-    that time, so the blend is full before the stop); an impact is three
-    times a wheel's static load (the stiff baseline's landing after a 5 cm
-    drop-off reaches about two); the blend engages in 20 ms (a tenth of the
-    leg's 3 Hz vertical period's half, fast against a landing's 0.1 s) and
-    returns in 0.5 s (slow against the 1-1.4 Hz springs of the shipped
-    suspensions, so the return does not excite them).
+    nominal leg) and is full 15 mm from it; a 0.1 s look-ahead (a leg
+    closing at 1 m/s, a hard landing's rate, is fully stiff 85 mm before
+    its stop, and the look-ahead is how an impact that threatens the stops
+    is seen); the blends engage in 20 ms (fast against a landing's 0.1 s)
+    and return in 0.5 s (slow against the 1-1.4 Hz springs of the shipped
+    suspensions, so the return does not excite them). The stiff damper on
+    the force detector's impacts is off by default: ``studies/guard_impact.toml``
+    measures it against the travel guard alone.
     """
 
     enabled: bool = True
     soft_margin: float = 0.04  # [m] to an end stop where the blend begins
     hard_margin: float = 0.015  # [m] to an end stop where the legs are fully stiff
     preview_time: float = 0.1  # [s] look-ahead of the margin at the leg's rate
+    impact_damping: bool = False  # the stiff damper after an impact
     impact_share: float = 6.0  # [-] of a wheel's static load: an impact
-    hold_time: float = 0.2  # [s] stiff legs after an impact
+    hold_time: float = 0.2  # [s] the stiff damper after an impact
     engage_time: float = 0.02  # [s] from soft to stiff
     release_time: float = 0.5  # [s] from stiff back to soft
 
@@ -71,9 +77,17 @@ class TravelGuardParameters:
 
 
 class TravelGuard:
-    """reset() and update(lengths, rates, normal_forces, dt) -> beta in [0, 1]."""
+    """reset() and update(lengths, rates, normal_forces, dt) -> (beta_s, beta_d) in [0, 1]."""
 
-    __slots__ = ("_longest", "_shortest", "_since_impact", "_static_load", "blend", "params")
+    __slots__ = (
+        "_longest",
+        "_shortest",
+        "_since_impact",
+        "_static_load",
+        "blend",
+        "damping_blend",
+        "params",
+    )
 
     def __init__(
         self,
@@ -98,7 +112,8 @@ class TravelGuard:
 
     def reset(self) -> None:
         """Soft legs, no impact seen."""
-        self.blend = 0.0  # [-] beta
+        self.blend = 0.0  # [-] beta_s, the spring's
+        self.damping_blend = 0.0  # [-] beta_d, the damper's
         self._since_impact = math.inf  # [s]
 
     def margin(self, length: float, rate: float) -> float:
@@ -130,23 +145,28 @@ class TravelGuard:
         rates: tuple[float, ...],
         normal_forces: tuple[float, ...],
         dt: float,
-    ) -> float:
-        """beta after one period of ``dt`` [s]: legs' lengths [m] and rates [m/s],
-        wheels' estimated normal forces [N]."""
+    ) -> tuple[float, float]:
+        """(beta_s, beta_d) after one period of ``dt`` [s]: legs' lengths [m] and
+        rates [m/s], wheels' estimated normal forces [N]."""
         params = self.params
         if not params.enabled:
-            self.blend = 0.0
-            return 0.0
+            self.blend = self.damping_blend = 0.0
+            return 0.0, 0.0
         threshold = params.impact_share * self._static_load
-        if any(force > threshold for force in normal_forces if math.isfinite(force)):
+        if params.impact_damping and any(
+            force > threshold for force in normal_forces if math.isfinite(force)
+        ):
             self._since_impact = 0.0
         else:
             self._since_impact += dt
-        target = self.target(lengths, rates)
-        if self._since_impact <= params.hold_time:
-            target = 1.0
-        if target > self.blend:
-            self.blend = min(self.blend + dt / params.engage_time, target)
-        else:
-            self.blend = max(self.blend - dt / params.release_time, target)
-        return self.blend
+        spring = self.target(lengths, rates)
+        damping = 1.0 if self._since_impact <= params.hold_time else spring
+        self.blend = self._follow(self.blend, spring, dt)
+        self.damping_blend = self._follow(self.damping_blend, damping, dt)
+        return self.blend, self.damping_blend
+
+    def _follow(self, blend: float, target: float, dt: float) -> float:
+        """``blend`` moved towards ``target`` at the engage and release rates."""
+        if target > blend:
+            return min(blend + dt / self.params.engage_time, target)
+        return max(blend - dt / self.params.release_time, target)
