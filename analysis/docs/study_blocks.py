@@ -111,7 +111,7 @@ def _readme_robustness(sources: Sources, name: str) -> str:
         envelope_sentence(cells)
         + f" The recommended {RECOMMENDED}'s do-no-harm rule there (z RMSE within 10% "
         f"of the baseline's in every cell, v_z RMSE 25% better in 80% of them): "
-        f"z within 10% in {row[3]}, v_z 25% better in {row[4]}: {row[-1]}."
+        f"z within 10% in {row[4]}, v_z 25% better in {row[5]}: {row[-1]}."
     )
 
 
