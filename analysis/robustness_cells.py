@@ -11,8 +11,8 @@ travel [m], and the head's z and v_z RMSE against the primary reference
 relative to the baseline's run on the same terrain, speed and seed (the
 mean of the ratios over the seeds whose runs both completed; NaN when
 none did), and the z RMSE's excess over the baseline's [m] (the mean of
-the differences over the same seeds). A cell is *harmless* when its z ratio is at most
-``HARM_MARGIN`` and *better* when its v_z ratio is at most ``BETTER_RATIO``
+the differences over the same seeds). A cell is *harmless* when its z
+ratio is at most ``HARM_MARGIN`` and *better* when its v_z ratio is at most ``BETTER_RATIO``
 (the robustness targets' do-no-harm rule).
 """
 
@@ -69,8 +69,7 @@ def _pair(run: dict, base: dict | None, quantity: str) -> tuple[float, float]:
     return run["values"].get(figure, math.nan), base["values"].get(figure, math.nan)
 
 
-def _ratio(run: dict, base: dict | None, quantity: str) -> float:
-    own, reference = _pair(run, base, quantity)
+def _ratio(own: float, reference: float) -> float:
     return own / reference if reference > 0.0 else math.nan
 
 
@@ -94,10 +93,10 @@ def study_cells(rows: list[dict], baseline: str = "baseline") -> list[Cell]:
             base = bases.get((parameters, terrain, speed, run["seed"])) or bases.get(
                 ("", terrain, speed, run["seed"])
             )
-            z.append(_ratio(run, base, "z"))
-            v_z.append(_ratio(run, base, "v_z"))
             own, reference = _pair(run, base, "z")
+            z.append(_ratio(own, reference))
             excess.append(own - reference)
+            v_z.append(_ratio(*_pair(run, base, "v_z")))
         pitches = [run["values"].get(("max_pitch", "value", ""), math.nan) for run in members]
         travels = [run["values"].get(("travel", "value", ""), math.nan) for run in members]
         cells.append(

@@ -6,8 +6,8 @@ curb (under one wheel with ``side``), a pothole when its height is negative;
 a ``ledge`` a drop-off when negative; a ``slope`` a ramp; other kinds keep
 their name. Per controller and family: how many runs completed, fell,
 stopped short (still driving when their time was up) or stalled (the wheels
-stopped short of the terrain's end; the runner's statuses), the worst pitch, and the first cell
-each controller fell in: the mildest along the family's severity axis
+stopped short of the terrain's end; the runner's statuses), the worst
+pitch, and the first cell each controller fell in: the mildest along the family's severity axis
 (``SEVERITY``: the curb's or pothole's height, the ramp's angle, the bumps'
 height, the sine's amplitude), then the slowest.
 """

@@ -12,9 +12,9 @@ its wheel axle passed the terrain's end; when it drove but the axle never
 got there, ``stalled`` if the axle moved less than ``STALL_SHARE`` of the
 commanded speed's distance over the last ``STALL_WINDOW`` (terrain the
 wheels cannot climb), else ``stopped-short`` (still driving when its time
-ran out: too slow, or too short a duration); ``fell`` (pitch past ``max_pitch``, or a corner
-of the body box below the terrain, checked every ``FALL_CHECK_PERIOD``
-steps) or ``diverged`` (a non-finite state) end it early; ``interrupted``
+ran out: too slow, or too short a duration); ``fell`` (pitch past
+``max_pitch``, or a corner of the body box below the terrain, checked every
+``FALL_CHECK_PERIOD`` steps) or ``diverged`` (a non-finite state) end it early; ``interrupted``
 by Ctrl-C. The log is kept whatever the status. Runs are deterministic for
 a seed.
 

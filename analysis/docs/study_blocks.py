@@ -91,7 +91,7 @@ def _cells(sources: Sources, name: str) -> str:
     return table(cell_summary_rows(study_cells(studied)), CELL_SUMMARY_HEADERS)
 
 
-def _studied_cells(sources: Sources, name: str) -> list:
+def _all_cells(sources: Sources, name: str) -> list:
     """Every cell, the objective's reference runs (a baseline) among them."""
     _, _, rows = _files(sources, name)
     return study_cells(rows)
@@ -99,25 +99,27 @@ def _studied_cells(sources: Sources, name: str) -> list:
 
 @block("studies.envelope", SOURCE)
 def _envelope(sources: Sources, name: str) -> str:
-    cells = _studied_cells(sources, name)
+    cells = _all_cells(sources, name)
     return envelope_sentence(cells) + "\n\n" + table(envelope_rows(cells), ENVELOPE_HEADERS)
 
 
 @block("readme.robustness", SOURCE)
 def _readme_robustness(sources: Sources, name: str) -> str:
-    cells = _studied_cells(sources, name)
-    row = next(row for row in harm_rows(cells, RECOMMENDED) if row[1] == "(shipped)")
+    cells = _all_cells(sources, name)
+    found = next(row for row in harm_rows(cells, RECOMMENDED) if row[1] == "(shipped)")
+    row = dict(zip(HARM_HEADERS, found, strict=True))
     return (
         envelope_sentence(cells)
         + f" The recommended {RECOMMENDED}'s do-no-harm rule there (z RMSE within 10% "
         f"of the baseline's in every cell, v_z RMSE 25% better in 80% of them): "
-        f"z within 10% in {row[4]}, v_z 25% better in {row[5]}: {row[-1]}."
+        f"z within 10% in {row['z within 10%']}, v_z 25% better in "
+        f"{row['v_z 25% better']}: {row['verdict']}."
     )
 
 
 @block("studies.no_harm", SOURCE)
 def _no_harm(sources: Sources, name: str) -> str:
-    cells = _studied_cells(sources, name)
+    cells = _all_cells(sources, name)
     others = [c for c in dict.fromkeys(cell.controller for cell in cells) if c != "baseline"]
     order = [RECOMMENDED, *sorted(c for c in others if c != RECOMMENDED)]
     text = table([row for c in order for row in harm_rows(cells, c)], HARM_HEADERS)

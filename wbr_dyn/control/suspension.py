@@ -41,10 +41,10 @@ towards the stiff legs and back, the spring (beta_s) and the dampers
 
     u_common = (1 - beta_s) u_spring + beta_s u_spring,stiff
              + (1 - beta_d) u_dampers + beta_d u_damper,stiff.
- Same sensors, torque
-limits and controller interface as the paper's stabilizer; no knowledge of
-the terrain. The paper's estimator and detector still run, so the logs carry
-the same signals."""
+
+Same sensors, torque limits and controller interface as the paper's
+stabilizer; no knowledge of the terrain. The paper's estimator and detector
+still run, so the logs carry the same signals."""
 
 import math
 from dataclasses import dataclass, field
@@ -245,9 +245,9 @@ class SuspensionStabilizer:
             q2, dq2 = sensors.knee_angle, sensors.knee_velocity
             finite = math.isfinite(sensors.hip_angle + q2 + sensors.hip_velocity + dq2)
             reference = observation.leg_length_command + observation.leg_length_offset[i]
-            error = reference - self.leg.leg_length(q2) if finite else 0.0
+            length = self.leg.leg_length(q2) if finite else reference
             rate = self.leg.leg_length_rate(q2, dq2) if finite else 0.0
-            sensed.append((error, rate, reference - error))
+            sensed.append((reference - length, rate, length))
             references.append(reference)
             on_ground.append(on)
             accelerations.append(a_z)

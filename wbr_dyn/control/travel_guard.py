@@ -21,10 +21,9 @@ that a leg closing fast on its stop stiffens earlier; and the damper's
 blend the larger of beta_s and, with ``impact_damping``, an impact's: 1 for
 ``hold_time`` after a wheel's estimated normal force exceeds
 ``impact_share`` times its static load (the force detector's estimate: a
-curb's edge or a landing). An impact
-brakes the legs' travel but does not pull a deflected leg back with the
-stiff spring: that kick, in the middle of an impact, is what topples a
-robot on a high curb. Each blend follows a rising target within
+curb's edge or a landing). An impact brakes the legs' travel but does not
+pull a deflected leg back with the stiff spring. Each blend follows a
+rising target within
 ``engage_time`` and returns to the soft law at 1 / ``release_time`` per
 second: continuous both ways, so the legs' force has no step (bumpless).
 """
@@ -42,9 +41,9 @@ class TravelGuardParameters:
 
     Defaults: the blend starts 40 mm from an end stop (a fifth of DIABLO's
     nominal leg) and is full 15 mm from it; a 0.1 s look-ahead (a leg
-    closing at 1 m/s, a hard landing's rate, is fully stiff 85 mm before
-    its stop, and the look-ahead is how an impact that threatens the stops
-    is seen); the blends engage in 20 ms (fast against a landing's 0.1 s)
+    closing at 1 m/s, about a 5 cm drop's landing speed, is fully stiff
+    115 mm before its stop: the look-ahead is how an impact that threatens
+    the stops is seen); the blends engage in 20 ms (fast against a landing's 0.1 s)
     and return in 0.5 s (slow against the 1-1.4 Hz springs of the shipped
     suspensions, so the return does not excite them). The stiff damper on
     the force detector's impacts is off by default: ``studies/guard_impact.toml``
@@ -119,24 +118,19 @@ class TravelGuard:
     def margin(self, length: float, rate: float) -> float:
         """[m] the leg's looked-ahead distance to the nearer end stop (may be < 0)."""
         ahead = length + rate * self.params.preview_time
-        return min(
-            length - self._shortest,
-            self._longest - length,
-            ahead - self._shortest,
-            self._longest - ahead,
-        )
+        low, high = (ahead, length) if ahead < length else (length, ahead)
+        return min(low - self._shortest, self._longest - high)
 
     def target(self, lengths: tuple[float, ...], rates: tuple[float, ...]) -> float:
         """beta_travel of the module doc; non-finite legs are left out."""
         params = self.params
-        margins = [
-            self.margin(length, rate)
-            for length, rate in zip(lengths, rates, strict=True)
-            if math.isfinite(length + rate)
-        ]
-        if not margins:
+        nearest = math.inf
+        for length, rate in zip(lengths, rates, strict=True):
+            if math.isfinite(length + rate):
+                nearest = min(nearest, self.margin(length, rate))
+        if nearest == math.inf:
             return 0.0
-        share = (params.soft_margin - min(margins)) / (params.soft_margin - params.hard_margin)
+        share = (params.soft_margin - nearest) / (params.soft_margin - params.hard_margin)
         return min(max(share, 0.0), 1.0)
 
     def update(
