@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed-stamp
 # Where `make results` writes (logs, figures and replays stay here; the summaries
 # are copied into docs/results/).
 RESULTS := results/docs
-SHIPPED := baseline admittance skyhook lqr-suspension hybrid-suspension
+SHIPPED := baseline admittance skyhook lqr-suspension hybrid-suspension wiener-target wiener-hold
 # The reproduction's runs the serial legs are checked against the parallelogram on.
 CHAIN_LOGS = $(foreach t,slope rugged sine,$(foreach c,baseline admittance,$(RESULTS)/reproduce/logs/$(t)__$(c).npz))
 # Upkie's published model (the upkie_description test dependency), beside DIABLO.
@@ -56,11 +56,13 @@ results: $(STAMP)
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --leg-weight --out $(RESULTS)/upkie/k_gains_leg_weight.toml --report $(RESULTS)/upkie/k_tuning_leg_weight
 	$(BIN)/wbr study studies/smoke.toml --out $(RESULTS)/studies/smoke
 	$(BIN)/wbr study studies/hybrid_gains.toml --out $(RESULTS)/studies/hybrid_gains
+	$(BIN)/wbr study studies/hold_time.toml --out $(RESULTS)/studies/hold_time
+	$(BIN)/wbr study studies/hold_time_ideal_imu.toml --out $(RESULTS)/studies/hold_time_ideal_imu
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 
 # The long studies (each resumes where it stopped), then the
 # copy of their summaries into docs/results/ with the rest.
-LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact
+LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact robustness_target
 studies: $(STAMP)
 	for study in $(LONG_STUDIES); do \
 		$(BIN)/wbr study studies/$$study.toml --out $(RESULTS)/studies/$$study || exit 1; \

@@ -30,13 +30,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
+from wbr_dyn.control.wiener_target import REFERENCE_CUTOFF
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import Terrain
 
 REFERENCES = ("lowpass", "world", "terrain")
 PRIMARY_REFERENCE = "lowpass"
-DEFAULT_CUTOFF = 0.5  # [Hz]
+DEFAULT_CUTOFF = REFERENCE_CUTOFF  # [Hz]
 _ENVELOPE_SAMPLES = 1001  # contact points tried across the wheel's width
 
 

@@ -28,6 +28,7 @@ from .reproduction_results import (
     split_measurable,
 )
 from .tables import table
+from .target_report import target_section
 
 PAPER_HEADERS = (
     "metric",
@@ -355,6 +356,9 @@ def render(
     beyond, beyond_console = suspension_section(reproduction)
     lines += beyond
     console += beyond_console
+    target, target_console = target_section(reproduction)
+    lines += target
+    console += target_console
     skipped = [run for run in reproduction.runs if not run.measured]
     if skipped:
         lines += [

@@ -11,6 +11,8 @@ same files, show the same numbers.
   the legs in the measured window;
 - ``bounds.csv``: the causal bound per terrain, quantity and memory;
 - ``wsdip.csv``: the W-SDIP model's terrain-to-head gain for the gains used;
+- ``predictions.csv``: the target stabilizer's own model of its head per terrain
+  (:mod:`.target_prediction`), where it ran;
 - ``job.json``: what the job did (robot, simulator, speeds, terrains, gains,
   wall time, versions).
 """
@@ -36,8 +38,10 @@ from .full_model_comparison import FORCE_CUTOFF, lowpass
 from .metrics import METRICS, QUANTITIES, HeadMetrics, measured_window, metrics_against
 from .references import PRIMARY_REFERENCE, HeadReference, head_references
 from .result_files import read_csv, read_records, write_atomically, write_csv, write_records
+from .target_prediction import CONTROLLER as TARGET_CONTROLLER
+from .target_prediction import PredictionRecord, prediction_records
 
-FILES = ("metrics.csv", "runs.csv", "bounds.csv", "wsdip.csv", "job.json")
+FILES = ("metrics.csv", "runs.csv", "bounds.csv", "wsdip.csv", "predictions.csv", "job.json")
 MEMORIES = (0.5, 1.0, 2.0, 4.0)  # [s] the bound's sensitivity to the filter's memory
 WSDIP_FREQUENCIES = (0.25, 0.5, 1.0, 2.0, 3.3, 5.0, 10.0)  # [Hz]
 
@@ -110,6 +114,7 @@ class Reproduction:
     bounds: list[BoundRecord]
     wsdip: list[tuple[str, float, float]]  # (model, frequency [Hz], |Z_h / Z_g|)
     job: dict[str, object] = field(default_factory=dict)
+    predictions: list[PredictionRecord] = field(default_factory=list)
 
     def save(self, folder: Path) -> Path:
         """Write ``FILES`` to ``folder``, each atomically."""
@@ -130,6 +135,7 @@ class Reproduction:
         write_records(folder / "runs.csv", self.runs, RunRecord)
         write_records(folder / "bounds.csv", self.bounds, BoundRecord)
         write_csv(folder / "wsdip.csv", ("model", "frequency_hz", "gain"), self.wsdip)
+        write_records(folder / "predictions.csv", self.predictions, PredictionRecord)
         document = json.dumps(self.job, indent=1, sort_keys=True) + "\n"
         write_atomically(folder / "job.json", lambda handle: handle.write(document))
         return folder
@@ -147,9 +153,10 @@ class Reproduction:
                 for row in read_csv(folder / "wsdip.csv")
             ]
             job = json.loads((folder / "job.json").read_text(encoding="utf-8"))
+            predictions = read_records(folder / "predictions.csv", PredictionRecord)
         except (OSError, KeyError, ValueError) as exc:
             raise RunLogError(f"cannot read the reproduction results in {folder}: {exc}") from None
-        return cls(_experiments(metrics), runs, bounds, wsdip, job)
+        return cls(_experiments(metrics), runs, bounds, wsdip, job, predictions)
 
 
 def split_measurable(
@@ -249,8 +256,21 @@ def measure(
         memories = MEMORIES if quantity == "z" else (DEFAULT_MEMORY,)
         for memory in memories:
             bounds += bound_records(measured, terrains, paths, quantity, memory)
+    predictions = []
+    for name, terrain in terrains.items():
+        if f"{name}/{TARGET_CONTROLLER}" in measured:
+            baseline = measured[f"{name}/baseline"]
+            predictions += prediction_records(
+                name,
+                measured[f"{name}/{TARGET_CONTROLLER}"],
+                baseline,
+                paths[name],
+                measured_window(baseline, terrain),
+                robot,
+                PRIMARY_REFERENCE,
+            )
     results = evaluate(measured, radius, known)
-    return Reproduction(results, runs, bounds, wsdip_gains(robot), job or {})
+    return Reproduction(results, runs, bounds, wsdip_gains(robot), job or {}, predictions)
 
 
 def wsdip_gains(robot: RobotModel) -> list[tuple[str, float, float]]:

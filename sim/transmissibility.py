@@ -22,6 +22,7 @@ from analysis.transmissibility import (
 from wbr_dyn.control.diablo_controller import DiabloControllerParameters
 from wbr_dyn.control.registry import default_parameters
 from wbr_dyn.control.suspension import suspension_response
+from wbr_dyn.control.target_stabilizer import head_response
 from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.model.wsdip import WsdipModel
 from wbr_dyn.terrain.kinds import SineTerrain
@@ -86,6 +87,8 @@ def transmissibility(
         if params.height_channel == "paper":
             model = WsdipModel.for_stabilizer(params.stabilizer, carried)
             responses[controller] = model.frequency_response
+        elif params.height_channel == "target":
+            responses[controller] = partial(head_response, params.target, params.stabilizer)
         else:  # the model's wheels are rigid
             law = params.suspension_law(robot)
             responses[controller] = partial(suspension_response, law, carried)

@@ -16,7 +16,15 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain.files import load_terrain
 
 PAPER_TERRAINS = ["slope", "rugged", "sine"]
-CONTROLLERS = ["baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension"]
+CONTROLLERS = [
+    "baseline",
+    "admittance",
+    "skyhook",
+    "lqr-suspension",
+    "hybrid-suspension",
+    "wiener-target",
+    "wiener-hold",
+]
 
 
 def _check_crossing(log, name):

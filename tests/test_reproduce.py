@@ -36,15 +36,18 @@ def test_reproduce_writes_the_report_folder(tmp_path):
         "rugged__hybrid-suspension.npz",
         "rugged__lqr-suspension.npz",
         "rugged__skyhook.npz",
+        "rugged__wiener-hold.npz",
+        "rugged__wiener-target.npz",
     ]
     assert "Beyond the paper: every other controller" in text
     assert "| metric   | unit   | baseline   | admittance" in text and "lqr-suspension" in text
     assert (tmp_path / "figures" / "rugged_controllers.png").read_bytes()[:4] == b"\x89PNG"
     assert "What any causal controller can reach" in text
+    assert "The target stabilizer against the limit" in text
     with (tmp_path / "metrics.csv").open() as handle:
         rows = list(csv.DictReader(handle))
-    # 5 runs x 3 references x 2 quantities x 3 metrics
-    assert len(rows) == 90
+    # 7 runs x 3 references x 2 quantities x 3 metrics
+    assert len(rows) == 126
     assert {row["reference"] for row in rows} == {"lowpass", "world", "terrain"}
     assert "z RMSE" in console
     # the metrics the runs' tasks measured on the workers, as the driver measures the logs

@@ -179,6 +179,7 @@ def test_reproduce_on_upkie_measures_every_controller(tmp_path, upkie_urdf):
     import csv
 
     from sim.reproduce import reproduce
+    from wbr_dyn.control.registry import controller_names
     from wbr_dyn.model.robot_source import RobotSource
 
     robot = RobotSource(urdf=str(upkie_urdf))
@@ -187,7 +188,7 @@ def test_reproduce_on_upkie_measures_every_controller(tmp_path, upkie_urdf):
     )
     with (tmp_path / "runs.csv").open() as handle:
         runs = list(csv.DictReader(handle))
-    assert len(runs) == 5
+    assert len(runs) == len(controller_names())
     assert all(row["status"] == "completed" and row["measured"] == "True" for row in runs)
     job = json.loads((tmp_path / "job.json").read_text())
     assert job["robot"]["urdf"] == "upkie.urdf"

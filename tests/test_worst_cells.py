@@ -16,7 +16,15 @@ from wbr_dyn.control.registry import controller_names
 from wbr_dyn.control.shipped_controllers import RECOMMENDED
 from wbr_dyn.terrain.kinds import LedgeTerrain, StepTerrain
 
-SHIPPED = ["baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension"]
+SHIPPED = [
+    "baseline",
+    "admittance",
+    "skyhook",
+    "lqr-suspension",
+    "hybrid-suspension",
+    "wiener-target",
+    "wiener-hold",
+]
 CELLS = {
     "curb-4cm-one-wheel": (StepTerrain(step_height=0.04, side="left"), 0.5),
     "pothole-4cm-20cm": (StepTerrain(step_height=-0.04, top_length=0.2), 0.5),
@@ -29,7 +37,7 @@ UPRIGHT = ("completed", "stopped-short", "stalled")
 
 
 def test_every_shipped_controller_is_in_the_matrix():
-    assert set(SHIPPED) <= set(controller_names())
+    assert set(SHIPPED) == set(controller_names())
     assert RECOMMENDED in SHIPPED
 
 

@@ -35,7 +35,7 @@ COLLECTED = {
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
     **{
         f"studies/{study}/{name}": f"studies/{study}/{name}"
-        for study in ("smoke", "hybrid_gains")
+        for study in ("smoke", "hybrid_gains", "hold_time", "hold_time_ideal_imu")
         for name in ("study.json", "trials.json", "table.parquet")
     },
 }
@@ -46,6 +46,7 @@ LONG_STUDIES = (
     "robustness",
     "robustness_load",
     "guard_impact",
+    "robustness_target",
 )
 OPTIONAL = {
     f"studies/{study}/{name}": f"studies/{study}/{name}"

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from . import engine_blocks, robot_blocks, study_blocks  # noqa: F401  (register their blocks)
+from . import engine_blocks, robot_blocks, study_blocks, target_blocks  # noqa: F401  (register)
 from .blocks import Sources, render
 from .markers import rewrite
 

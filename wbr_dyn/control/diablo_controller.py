@@ -4,7 +4,9 @@ Baseline (DIABLO's) = :class:`~wbr_dyn.control.balance_controller.BalanceControl
 + :class:`~wbr_dyn.control.head_stabilizer.HeadStabilizer` with the admittance
 off; the paper's method = the same with the admittance on; the active
 suspensions replace the height channel with a leg-force law
-(:mod:`~wbr_dyn.control.suspension`). All share the balance gains and the
+(:mod:`~wbr_dyn.control.suspension`), and the target stabilizer sets the
+legs' reference from a filter of the wheels' path
+(:mod:`~wbr_dyn.control.target_stabilizer`). All share the balance gains and the
 airborne mode. :mod:`~wbr_dyn.control.shipped_controllers` registers each
 combination under its name. Observations and torques are in the model's
 joint order and signs; the controller converts to the paper's convention
@@ -32,8 +34,9 @@ from .head_stabilizer import (
 from .lqr_suspension import LqrSuspensionParameters
 from .skyhook import SkyhookParameters
 from .suspension import SuspensionLaw, SuspensionSettings, SuspensionStabilizer
+from .target_stabilizer import TargetParameters, TargetStabilizer
 
-HEIGHT_CHANNELS = ("paper", "skyhook", "lqr-suspension")
+HEIGHT_CHANNELS = ("paper", "skyhook", "lqr-suspension", "target")
 
 # What the controller reports each step (Command.log), name -> width.
 LOG_CHANNELS = {
@@ -59,7 +62,9 @@ class DiabloControllerParameters:
     skyhook: SkyhookParameters = field(default_factory=SkyhookParameters)
     lqr_suspension: LqrSuspensionParameters = field(default_factory=LqrSuspensionParameters)
     airborne: AirborneParameters = field(default_factory=AirborneParameters)
-    # "paper" (HeadStabilizer) or a suspension law: "skyhook", "lqr-suspension"
+    target: TargetParameters = field(default_factory=TargetParameters)
+    # "paper" (HeadStabilizer), a suspension law ("skyhook", "lqr-suspension") or
+    # "target" (TargetStabilizer)
     height_channel: str = "paper"
 
     def __post_init__(self) -> None:
@@ -87,17 +92,18 @@ class DiabloControllerParameters:
             "skyhook": SkyhookParameters(settings=SuspensionSettings.for_robot(robot)),
             "lqr_suspension": LqrSuspensionParameters.for_robot(robot),
             "airborne": AirborneParameters(wheel_damping=design_rules.brake_damping(robot)),
+            "target": TargetParameters.for_robot(robot),
         }
         defaults.update(fields)
         return cls(height_channel=height_channel, **defaults)  # type: ignore[arg-type]
 
     def suspension_law(self, robot: RobotModel) -> SuspensionLaw:
-        """The leg-force law of a suspension height channel (ParameterError for "paper")."""
+        """The leg-force law of a suspension height channel (ParameterError otherwise)."""
         if self.height_channel == "skyhook":
             return self.skyhook.law(robot.parameters.supported_mass)
         if self.height_channel == "lqr-suspension":
             return self.lqr_suspension.law(robot.parameters)
-        raise ParameterError("the paper's height channel has no suspension law")
+        raise ParameterError(f"the {self.height_channel!r} height channel has no suspension law")
 
 
 class DiabloController:
@@ -109,11 +115,20 @@ class DiabloController:
         self.parameters = parameters
         self.balance = BalanceController(robot, parameters.balance)
         channel = parameters.height_channel
-        self.stabilizer: HeadStabilizer | SuspensionStabilizer
+        self.stabilizer: HeadStabilizer | SuspensionStabilizer | TargetStabilizer
         carried = self.balance.carried_com
         weights = (LegWeight(robot, "left", carried), LegWeight(robot, "right", carried))
         if channel == "paper":
             self.stabilizer = HeadStabilizer(robot.planar_leg, parameters.stabilizer, weights)
+        elif channel == "target":
+            self.stabilizer = TargetStabilizer(
+                robot.planar_leg,
+                parameters.target,
+                parameters.stabilizer,
+                robot.leg_length_range(),
+                design_rules.wheel_static_load(robot),
+                weights,
+            )
         else:
             law = parameters.suspension_law(robot)
             self.stabilizer = SuspensionStabilizer(
@@ -140,12 +155,14 @@ class DiabloController:
         # joints' sensed speeds, so what it logs is what they can give.
         self._motors = actuator_model(robot, ActuatorParameters.of(robot))
         self.airborne = AirborneMonitor(parameters.airborne)
+        self._standing = True
 
     def reset(self) -> None:
         """Back to the initial state."""
         self.balance.reset()
         self.stabilizer.reset()
         self.airborne.reset()
+        self._standing = True  # no motion commanded since reset
 
     def step(self, observation: Observation, dt: float) -> Command:
         """One control period of ``dt`` [s]."""
@@ -206,6 +223,8 @@ class DiabloController:
         imu = ImuReading(r20 * a_x + r21 * a_y + r22 * a_z, r20, r22)
         nominal = observation.leg_length_command
         offsets = balance.leg_length_offset
+        if observation.speed_command != 0.0 or observation.yaw_rate_command != 0.0:
+            self._standing = False
         height = self.stabilizer.step(
             HeadStabilizerObservation(
                 (left, right),
@@ -213,6 +232,7 @@ class DiabloController:
                 nominal,
                 leg_length_offset=offsets,
                 airborne=airborne,
+                standing=self._standing,
             ),
             dt,
         )

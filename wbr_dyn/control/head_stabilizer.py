@@ -69,6 +69,9 @@ class HeadStabilizerObservation:
     leg_length_command_acceleration: float = 0.0  # [m/s^2]
     leg_length_offset: tuple[float, float] = (0.0, 0.0)  # [m] per leg, e.g. roll levelling
     airborne: bool = False  # the robot is off the ground (the caller's verdict): legs nominal
+    # the robot stands still as it has since reset (no motion commanded yet; the caller's
+    # verdict): a stabilizer may calibrate its sensors
+    standing: bool = False
 
 
 @dataclass(slots=True)

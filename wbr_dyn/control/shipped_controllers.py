@@ -7,12 +7,17 @@
 - ``skyhook``: Karnopp's skyhook suspension;
 - ``lqr-suspension``: the LQR of the two-mass W-SDIP as a suspension;
 - ``hybrid-suspension``: the skyhook's law with passive and skyhook damping
-  mixed (:meth:`~wbr_dyn.control.skyhook.SkyhookParameters.hybrid`).
+  mixed (:meth:`~wbr_dyn.control.skyhook.SkyhookParameters.hybrid`);
+- ``wiener-target``: the legs follow a head target designed from a terrain
+  spectrum against the causal limit (:mod:`~wbr_dyn.control.target_stabilizer`,
+  intent ``follow``);
+- ``wiener-hold``: the same stabilizer with intent ``hold``: the head keeps
+  its world height while the legs' travel allows.
 
 ``RECOMMENDED`` names the one the docs recommend for head stabilization:
 the robustness report holds it to the do-no-harm rule against the baseline.
 
-All five are :class:`~wbr_dyn.control.diablo_controller.DiabloController`
+All seven are :class:`~wbr_dyn.control.diablo_controller.DiabloController`
 with the same balance; their parameters are one
 :class:`~wbr_dyn.control.diablo_controller.DiabloControllerParameters` tree.
 """
@@ -21,6 +26,7 @@ from .diablo_controller import DiabloController, DiabloControllerParameters
 from .registry import register_controller
 from .skyhook import SkyhookParameters
 from .suspension import SuspensionSettings
+from .target_stabilizer import TargetParameters
 
 RECOMMENDED = "hybrid-suspension"
 
@@ -57,4 +63,19 @@ register_controller(
         skyhook=SkyhookParameters.hybrid(SuspensionSettings.for_robot(robot)),
     ),
     "the skyhook's law with passive and skyhook damping mixed",
+)
+register_controller(
+    "wiener-target",
+    DiabloController,
+    lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="target"),
+    "the legs follow a head target, the best causal filter of the wheels' path for a "
+    "terrain spectrum (intent follow)",
+)
+register_controller(
+    "wiener-hold",
+    DiabloController,
+    lambda robot: DiabloControllerParameters.for_robot(
+        robot, height_channel="target", target=TargetParameters.for_robot(robot, intent="hold")
+    ),
+    "the target stabilizer with intent hold: the head keeps its world height",
 )

@@ -22,6 +22,24 @@ from ..model.planar_leg import PlanarLeg
 from .readings import ImuReading, LegSensors
 
 
+def relative_vertical_velocity(
+    leg: PlanarLeg, legs: tuple[LegSensors, LegSensors], imu: ImuReading
+) -> float:
+    """[m/s] the head's vertical velocity relative to the wheel axles, both legs' mean.
+
+    -(x_B . e_z v_x + z_B . e_z v_z) / 2 per leg, with (v_x, v_z) the axle's
+    velocity in the body frame from the encoders and the planar leg; a leg
+    with a non-finite sample adds nothing.
+    """
+    relative = 0.0
+    for sensors in legs:
+        q1, q2 = sensors.hip_angle, sensors.knee_angle
+        if math.isfinite(q1 + q2 + sensors.hip_velocity + sensors.knee_velocity):
+            v_x, v_z = leg.wheel_velocity(q1, q2, sensors.hip_velocity, sensors.knee_velocity)
+            relative -= 0.5 * (imu.body_x_axis_z * v_x + imu.body_z_axis_z * v_z)
+    return relative
+
+
 class HeadVelocityFilter:
     """reset() and update(legs, imu, dt) -> v_hat [m/s]."""
 
@@ -55,14 +73,7 @@ class HeadVelocityFilter:
         if airborne:
             self.velocity = self._high + self._low
             return self.velocity
-        relative = 0.0  # the head's vertical velocity relative to the axles, both legs
-        for sensors in legs:
-            q1, q2 = sensors.hip_angle, sensors.knee_angle
-            if math.isfinite(q1 + q2 + sensors.hip_velocity + sensors.knee_velocity):
-                v_x, v_z = self._leg.wheel_velocity(
-                    q1, q2, sensors.hip_velocity, sensors.knee_velocity
-                )
-                relative -= 0.5 * (imu.body_x_axis_z * v_x + imu.body_z_axis_z * v_z)
+        relative = relative_vertical_velocity(self._leg, legs, imu)
         if math.isfinite(relative):
             self._low += dt / tau * (relative - self._low)
         self.velocity = self._high + self._low

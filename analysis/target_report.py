@@ -1,0 +1,178 @@
+"""The target stabilizer in the report: against the causal bound, its own model, the world.
+
+Three tables from the result files (:mod:`.reproduction_results`):
+
+- every controller's RMSE over the causal bound (one filter for all
+  terrains, ``DEFAULT_MEMORY``), per terrain, z and v_z: the issue's
+  ``BOUND_TARGET`` for the stabilizer designed against it;
+- the target stabilizer's own model beside the simulator, with the model's
+  variants that remove one part at a time (:mod:`.target_prediction`);
+- the ``hold`` intent on the ``world`` reference against the paper's claims.
+"""
+
+from .causal_bound import DEFAULT_MEMORY
+from .controller_comparison import controllers_of
+from .metrics import QUANTITIES, improvement
+from .references import PRIMARY_REFERENCE
+from .reproduction_results import ExperimentResult, Reproduction
+from .tables import table
+from .target_prediction import CONTROLLER, VARIANTS
+
+BOUND_TARGET = 1.15  # [-] the stabilizer's RMSE over the bound, on each paper terrain
+HOLD_CONTROLLER = "wiener-hold"
+# The paper's claims on the world reference: z MAE, RMSE and P2P better by [%].
+WORLD_CLAIMS = (("MAE", 49.0), ("RMSE", 49.0), ("P2P", 35.0))
+VARIANT_HEADERS = {
+    "design": "model",
+    "ideal_servo": "model, legs follow exactly",
+    "ideal_estimator": "model, path velocity exact",
+    "ideal_both": "model, both",
+}
+PREDICTION_HEADERS = (
+    "terrain",
+    "metric",
+    "bound, one for all",
+    "bound, per terrain",
+    *VARIANT_HEADERS.values(),
+    "simulated",
+    "simulated / bound",
+)
+WORLD_HEADERS = (
+    "terrain",
+    "status",
+    *(f"z {metric} vs baseline (claim {claim:g}%)" for metric, claim in WORLD_CLAIMS),
+    "v_z RMSE vs baseline",
+    "leg length [mm]",
+    "claims",
+)
+
+
+def _bounds(reproduction: Reproduction) -> dict[tuple[str, str], tuple[float, float]]:
+    """(terrain, quantity) -> (one for all, per terrain) RMSE of the causal bound."""
+    return {
+        (b.name, b.quantity): (b.joint_rmse, b.own_rmse)
+        for b in reproduction.bounds
+        if b.memory == DEFAULT_MEMORY
+    }
+
+
+def _rmse(result: ExperimentResult, controller: str, quantity: str, reference: str) -> float:
+    return result.metrics[f"{result.terrain}/{controller}"][reference].value(quantity, "RMSE")
+
+
+def ratio_rows(reproduction: Reproduction) -> tuple[list[tuple[str, ...]], tuple[str, ...]]:
+    """(rows, headers): per terrain and quantity, each controller's RMSE over the bound."""
+    bounds = _bounds(reproduction)
+    rows, names = [], []
+    for terrain, result in reproduction.experiments.items():
+        names = controllers_of(result)
+        for quantity in QUANTITIES:
+            if (terrain, quantity) not in bounds:
+                continue
+            joint = bounds[terrain, quantity][0]
+            rows.append(
+                (
+                    terrain,
+                    f"{quantity} RMSE",
+                    *(
+                        f"{_rmse(result, name, quantity, PRIMARY_REFERENCE) / joint:.2f}"
+                        for name in names
+                    ),
+                )
+            )
+    return rows, ("terrain", "metric", *names)
+
+
+def prediction_rows(reproduction: Reproduction) -> list[tuple[str, ...]]:
+    """Per terrain and quantity: the bound, the model's variants, the simulator's RMSE."""
+    bounds = _bounds(reproduction)
+    found = {(p.name, p.variant): p for p in reproduction.predictions}
+    rows = []
+    for terrain, result in reproduction.experiments.items():
+        if (terrain, "design") not in found or CONTROLLER not in controllers_of(result):
+            continue
+        for quantity, unit in QUANTITIES.items():
+            if (terrain, quantity) not in bounds:
+                continue
+            joint, own = bounds[terrain, quantity]
+            simulated = _rmse(result, CONTROLLER, quantity, PRIMARY_REFERENCE)
+            models = (getattr(found[terrain, v], f"{quantity}_rmse") for v in VARIANTS)
+            rows.append(
+                (
+                    terrain,
+                    f"{quantity} RMSE [{unit}]",
+                    f"{joint:.4f}",
+                    f"{own:.4f}",
+                    *(f"{value:.4f} ({value / joint:.2f})" for value in models),
+                    f"{simulated:.4f}",
+                    f"{simulated / joint:.2f}",
+                )
+            )
+    return rows
+
+
+def world_rows(reproduction: Reproduction) -> list[tuple[str, ...]]:
+    """Per terrain: the hold intent's world-reference improvements and the claims' verdict."""
+    rows = []
+    lengths = {run.key: (run.leg_length_min, run.leg_length_max) for run in reproduction.runs}
+    for terrain, result in reproduction.experiments.items():
+        if HOLD_CONTROLLER not in controllers_of(result):
+            continue
+        base = result.metrics[f"{terrain}/baseline"]["world"]
+        hold = result.metrics[f"{terrain}/{HOLD_CONTROLLER}"]["world"]
+        gains = [improvement(base.value("z", m), hold.value("z", m)) for m, _ in WORLD_CLAIMS]
+        met = all(gain >= claim for gain, (_, claim) in zip(gains, WORLD_CLAIMS, strict=True))
+        shortest, longest = lengths[f"{terrain}/{HOLD_CONTROLLER}"]
+        rows.append(
+            (
+                terrain,
+                result.statuses[f"{terrain}/{HOLD_CONTROLLER}"],
+                *(f"{gain:+.0f}%" for gain in gains),
+                f"{improvement(base.value('v_z', 'RMSE'), hold.value('v_z', 'RMSE')):+.0f}%",
+                f"{1000 * shortest:.0f}-{1000 * longest:.0f}",
+                "met" if met else "not met",
+            )
+        )
+    return rows
+
+
+def target_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
+    """The report's section on the target stabilizer: (Markdown, console) lines; empty
+    without its runs."""
+    predictions = prediction_rows(reproduction)
+    world = world_rows(reproduction)
+    if not predictions and not world:
+        return [], []
+    ratios, ratio_headers = ratio_rows(reproduction)
+    lines = [
+        "## The target stabilizer against the limit",
+        "",
+        f"Every controller's RMSE over the causal bound (primary reference, one filter for all "
+        f"terrains, {DEFAULT_MEMORY:g} s of memory); the target for `{CONTROLLER}` is "
+        f"{BOUND_TARGET:g} or less:",
+        "",
+        table(ratios, ratio_headers),
+        "",
+    ]
+    console = ["RMSE over the causal bound:", table(ratios, ratio_headers, "simple"), ""]
+    if predictions:
+        lines += [
+            f"`{CONTROLLER}`'s own model (no simulator) on the baseline run's wheel path, its "
+            "ratio to the bound in brackets; the variants remove the leg servo's lag and the "
+            "estimator's washouts; what is left with both removed is the design spectrum's "
+            "limit on this terrain:",
+            "",
+            table(predictions, PREDICTION_HEADERS),
+            "",
+        ]
+        console += ["Target stabilizer, model:", table(predictions, PREDICTION_HEADERS, "simple")]
+    if world:
+        lines += [
+            f"`{HOLD_CONTROLLER}` on the `world` reference (the head's settled start height), "
+            "against the paper's claims:",
+            "",
+            table(world, WORLD_HEADERS),
+            "",
+        ]
+        console += ["", "Hold intent, world reference:", table(world, WORLD_HEADERS, "simple")]
+    return lines, [*console, ""]

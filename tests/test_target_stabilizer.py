@@ -1,0 +1,123 @@
+"""The target stabilizer's leg reference against numpy's convolution and hand-derived cases."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from wbr_dyn import load_robot_model
+from wbr_dyn.control.head_stabilizer import HeadStabilizerObservation, HeadStabilizerParameters
+from wbr_dyn.control.target_stabilizer import TargetParameters, TargetStabilizer
+from wbr_dyn.control.wiener_target import design_taps
+from wbr_dyn.estimation.readings import ImuReading, LegSensors
+from wbr_dyn.estimation.wheel_path_velocity import WheelPathVelocity
+from wbr_dyn.exceptions import ParameterError
+
+DT = 0.001  # [s]
+NOMINAL = 0.2  # [m]
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot_model()
+
+
+def _stabilizer(robot, **fields) -> tuple[TargetStabilizer, TargetParameters]:
+    paper = HeadStabilizerParameters.for_robot(robot)
+    parameters = TargetParameters.for_robot(robot, **fields)
+    load = 0.5 * robot.parameters.weight
+    stabilizer = TargetStabilizer(
+        robot.planar_leg, parameters, paper, robot.leg_length_range(), load
+    )
+    return stabilizer, parameters
+
+
+def _observations(robot, wheel_height: np.ndarray, standing_until: float = 0.0):
+    """Rigid legs at the nominal length over wheels at ``wheel_height`` [m] per sample:
+    the head moves with the wheels, the IMU reads its acceleration."""
+    q1, q2 = robot.planar_leg.inverse_kinematics(NOMINAL, 0.0)
+    sensors = LegSensors(q1, q2, 0.0, 0.0, 0.0, 0.0, 0.0)
+    acceleration = np.gradient(np.gradient(wheel_height, DT), DT)
+    g = robot.parameters.gravity
+    return [
+        HeadStabilizerObservation(
+            (sensors, sensors),
+            ImuReading(g + a, 0.0, 1.0),
+            NOMINAL,
+            standing=k * DT < standing_until,
+        )
+        for k, a in enumerate(acceleration)
+    ]
+
+
+def _adjustments(stabilizer, observations) -> np.ndarray:
+    return np.array([stabilizer.step(o, DT).length_adjustment for o in observations])
+
+
+def test_follow_is_the_designed_filter_of_the_estimate_by_numpy(robot):
+    """After the start delay, Delta L = sum g_k V_hat[n - k], V_hat from its own
+    estimator fed the same samples, the sum by numpy's convolution."""
+    stabilizer, parameters = _stabilizer(robot)
+    time = np.arange(0.0, 4.0, DT)
+    wheel = 0.02 * np.sin(2.0 * math.pi * 0.8 * np.maximum(time - 0.6, 0.0)) ** 2
+    observations = _observations(robot, wheel)
+    found = _adjustments(stabilizer, observations)
+    start = round(stabilizer.start_delay / DT)  # the first sample past the delay
+    estimator = WheelPathVelocity(
+        robot.planar_leg, parameters.design.washout_time, robot.parameters.gravity
+    )
+    velocity = np.array([estimator.update(o.legs, o.imu, DT) for o in observations[start:]])
+    paper = HeadStabilizerParameters.for_robot(robot)
+    taps = design_taps(parameters.design, parameters.servo(paper))
+    expected = np.convolve(velocity, taps)[: len(velocity)]
+    assert np.all(found[:start] == 0.0)
+    np.testing.assert_allclose(found[start:], expected, atol=1e-9)
+
+
+def test_hold_takes_up_a_rise_and_gives_it_back_hand_derived(robot):
+    """The wheels rise H = 20 mm in 0.4 s. Hold's Delta L = -T_h / (T_h s + 1) E V with
+    E two washouts of T_h: for a step, -H T^3 s^2 / (T s + 1)^3, that is
+    Delta L(t) = -H (1 - 2 t / T + t^2 / (2 T^2)) e^(-t / T) after it: the legs take
+    up the rise, give it back over T_h, overshoot by 0.18 H at T_h and settle."""
+    stabilizer, parameters = _stabilizer(robot, intent="hold")
+    time = np.arange(0.0, 20.0, DT)
+    ramp = np.clip((time - 1.0) / 0.4, 0.0, 1.0)
+    wheel = 0.02 * (3.0 * ramp**2 - 2.0 * ramp**3)
+    found = _adjustments(stabilizer, _observations(robot, wheel))
+    after = time >= 1.6
+    elapsed = (time[after] - 1.2) / parameters.hold_time  # from the rise's middle
+    expected = -0.02 * (1.0 - 2.0 * elapsed + 0.5 * elapsed**2) * np.exp(-elapsed)
+    assert np.max(np.abs(found[after] - expected)) < 5e-4  # [m]
+
+
+def test_the_adjustment_stops_at_the_travel_margin(robot):
+    """A 300 mm rise, more than the legs can take: Delta L stops at the shortest leg
+    plus the margin, less the nominal length."""
+    stabilizer, parameters = _stabilizer(robot, intent="hold")
+    time = np.arange(0.0, 3.0, DT)
+    ramp = np.clip((time - 1.0) / 1.0, 0.0, 1.0)
+    found = _adjustments(stabilizer, _observations(robot, 0.3 * (3 * ramp**2 - 2 * ramp**3)))
+    shortest = robot.leg_length_range()[0]
+    assert found.min() == pytest.approx(shortest + parameters.travel_margin - NOMINAL)
+
+
+def test_standing_calibrates_and_holds_the_legs(robot):
+    """While the robot stands, nothing moves the legs and the bias is learnt."""
+    stabilizer, _ = _stabilizer(robot)
+    observations = _observations(robot, np.zeros(1500), standing_until=1.2)
+    biased = [
+        replace(o, imu=ImuReading(o.imu.vertical_specific_force + 0.2, 0.0, 1.0))
+        for o in observations
+    ]
+    found = _adjustments(stabilizer, biased[:1200])
+    assert np.all(found == 0.0)
+    assert stabilizer._wheels.bias == pytest.approx(0.2, abs=1e-9)
+
+
+def test_wrong_period_and_intent_are_refused(robot):
+    stabilizer, _ = _stabilizer(robot)
+    with pytest.raises(ParameterError, match="sampling time"):
+        stabilizer.step(_observations(robot, np.zeros(3))[0], 0.002)
+    with pytest.raises(ParameterError, match="intent must be one of follow, hold"):
+        TargetParameters(intent="float")

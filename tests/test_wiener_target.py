@@ -1,0 +1,115 @@
+"""The target filter's design against the closed-form Wiener filter and ISO 8608's formula."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from wbr_dyn.control.wiener_target import (
+    NOMINAL_SPATIAL_FREQUENCY,
+    LegServo,
+    TargetDesign,
+    TerrainSpectrum,
+    balanced_velocity_weight,
+    design_taps,
+    target_response,
+)
+from wbr_dyn.exceptions import ParameterError
+
+# A leg servo far faster than the terrain (T = 1 below 10 Hz within 1e-4).
+IDEAL_SERVO = LegServo(mass=1e-6, stiffness=1.0, damping=2e-3)
+
+
+def _causal_part_of_the_reference(cutoff: float, frequency: np.ndarray) -> np.ndarray:
+    """P(j omega): the partial fractions of B(s) B(-s) at its left-half-plane poles, with
+    B the second-order Butterworth of ``cutoff`` [Hz] (the zero-phase reference R)."""
+    omega = 2.0 * math.pi * cutoff
+    butterworth = np.array([1.0, math.sqrt(2.0) * omega, omega * omega])
+    mirrored = butterworth * np.array([1.0, -1.0, 1.0])
+    residues, poles, _ = signal.residue([omega**4], np.polymul(butterworth, mirrored))
+    s = 2j * math.pi * frequency
+    return sum(r / (s - p) for r, p in zip(residues, poles, strict=True) if p.real < 0.0)
+
+
+def test_white_slope_design_is_the_closed_form_wiener_filter():
+    """For a random walk (white V), a perfect servo and estimator and the height error
+    alone, the best causal estimate of the zero-phase low-passed path is its kernel's
+    causal half plus the future's half lumped at now (E[w(t + tau) | past] = w(t)):
+    Z / W = 1/2 + P(j omega)."""
+    design = TargetDesign(
+        spectrum=TerrainSpectrum(lowest=1e-6, highest=1e6),
+        velocity_weight=0.0,
+        washout_time=1e4,
+        memory=8.0,
+        sampling_time=0.002,
+        velocity_noise=1e-7,
+    )
+    frequency = np.linspace(0.05, 3.0, 60)
+    expected = 0.5 + _causal_part_of_the_reference(design.reference_cutoff, frequency)
+    found = target_response(design, IDEAL_SERVO, design_taps(design, IDEAL_SERVO), frequency)
+    # Discretisation: half a 2 ms sample of phase at 3 Hz is about 0.01.
+    assert np.max(np.abs(found - expected)) < 0.015
+
+
+def test_the_design_follows_slow_terrain_and_amplifies_no_fast_terrain():
+    design = TargetDesign.balanced()
+    servo = LegServo(7.7, 2994.0, 200.0)
+    taps = design_taps(design, servo)
+    slow = target_response(design, servo, taps, [0.02])
+    assert abs(slow[0]) == pytest.approx(1.0, abs=0.02)
+    # Above the reference's cutoff no terrain frequency is amplified: the design
+    # sees terrain at every frequency, so it leaves none to grow.
+    fast = target_response(design, servo, taps, np.linspace(design.reference_cutoff, 100.0, 996))
+    assert np.max(np.abs(fast)) < 1.0
+
+
+def test_velocity_spectrum_is_iso_8608s_inside_its_band_by_hand():
+    spectrum = TerrainSpectrum(roughness=64e-6, waviness=2.0, speeds=(0.5,))
+    frequency = np.array([0.1, 0.5, 1.0])  # [Hz] spatial 0.2, 1, 2 cycles/m
+    spatial = frequency / 0.5
+    profile = 64e-6 * (spatial / NOMINAL_SPATIAL_FREQUENCY) ** -2.0 / 0.5  # G_d(f/u)/u
+    expected = (2.0 * math.pi * frequency) ** 2 * profile
+    np.testing.assert_allclose(spectrum.velocity_spectrum(frequency), expected, rtol=1e-12)
+    # Above the band the wheel's envelope: (highest / n)^2 on top of ISO's n^-2
+    # profile, so V's spectrum falls as n^-2 (twice the frequency, a quarter).
+    above = spectrum.velocity_spectrum(np.array([2.0 * 0.5 * spectrum.highest]))
+    at_edge = spectrum.velocity_spectrum(np.array([0.5 * spectrum.highest]))
+    assert above[0] == pytest.approx(at_edge[0] / 4.0, rel=1e-9)
+
+
+def test_balanced_weight_does_not_depend_on_the_roughness_class():
+    """The class G_d(n_0) scales both errors alike, so their ratio does not see it."""
+    low = balanced_velocity_weight(TerrainSpectrum(roughness=16e-6))
+    high = balanced_velocity_weight(TerrainSpectrum(roughness=1024e-6))
+    assert low == pytest.approx(high, rel=1e-12)
+    assert TargetDesign.balanced().velocity_weight == pytest.approx(
+        balanced_velocity_weight(TerrainSpectrum())
+    )
+
+
+def test_taps_are_cached_and_read_only():
+    design, servo = TargetDesign(), LegServo(7.7, 2994.0, 200.0)
+    taps = design_taps(design, servo)
+    assert design_taps(design, servo) is taps
+    assert len(taps) == design.taps == 2000
+    with pytest.raises(ValueError):
+        taps[0] = 1.0
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda: TerrainSpectrum(highest=0.001), "highest spatial frequency must be > lowest"),
+        (lambda: TerrainSpectrum(speeds=()), "speeds must name at least one speed"),
+        (lambda: TerrainSpectrum(speeds=(0.5, -1.0)), "speed must be > 0"),
+        (lambda: TargetDesign(memory=0.001), "memory must cover at least two samples"),
+        (lambda: TargetDesign(velocity_noise=0.0), "velocity_noise must be > 0"),
+        (lambda: LegServo(0.0, 1.0, 1.0), "servo mass must be > 0"),
+        (lambda: dataclasses.replace(TargetDesign(), washout_time=-1.0), "washout_time"),
+    ],
+)
+def test_bad_design_parameters_say_what_is_allowed(make, message):
+    with pytest.raises(ParameterError, match=message):
+        make()
