@@ -176,3 +176,28 @@ def target_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
         ]
         console += ["", "Hold intent, world reference:", table(world, WORLD_HEADERS, "simple")]
     return lines, [*console, ""]
+
+
+def verdict(reproduction: Reproduction) -> str:
+    """Sentences: the target stabilizer's ratios to the bound per terrain against
+    ``BOUND_TARGET``, and on how many terrains the hold intent meets the world claims."""
+    bounds = _bounds(reproduction)
+    found: dict[str, list[float]] = {}
+    for terrain, result in reproduction.experiments.items():
+        if CONTROLLER in controllers_of(result):
+            found[terrain] = [
+                _rmse(result, CONTROLLER, q, PRIMARY_REFERENCE) / bounds[terrain, q][0]
+                for q in QUANTITIES
+                if (terrain, q) in bounds
+            ]
+    ratios = "; ".join(
+        f"{terrain} {' / '.join(f'{r:.2f}' for r in pair)}" for terrain, pair in found.items()
+    )
+    within = all(r <= BOUND_TARGET for pair in found.values() for r in pair)
+    world = world_rows(reproduction)
+    met = sum(row[-1] == "met" for row in world)
+    return (
+        f"`{CONTROLLER}`'s z / v_z RMSE over the causal bound (target {BOUND_TARGET:g} or less): "
+        f"{ratios}: {'met' if within else 'NOT met'}. `{HOLD_CONTROLLER}` meets the paper's "
+        f"claims on the world reference on {met} of {len(world)} paper terrains."
+    )

@@ -1,19 +1,24 @@
 """Per-step cost of the whole height channel, both legs (issue target: 20 us median).
 
 Each step is timed alone with perf_counter_ns over a replayed sequence of
-observations that exercises every stage (on the ground, admittance active).
+observations that exercises every stage (on the ground, admittance active),
+the paper's channel with and without the admittance and the target
+stabilizer with either intent (its 2000-tap filter included), side by side.
 """
 
 import math
 import statistics
 import time
+from dataclasses import replace
 
 from wbr_dyn import load_robot_model
+from wbr_dyn.control import design_rules
 from wbr_dyn.control.head_stabilizer import (
     HeadStabilizer,
     HeadStabilizerObservation,
     HeadStabilizerParameters,
 )
+from wbr_dyn.control.target_stabilizer import INTENTS, TargetParameters, TargetStabilizer
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 
 STEPS = 50_000
@@ -36,10 +41,22 @@ def run() -> dict[str, object]:
     robot = load_robot_model()
     results: dict[str, object] = {}
     observations = _observations(robot, 1000)
-    for name, enabled in (("admittance", True), ("baseline", False)):
-        stabilizer = HeadStabilizer(
-            robot.planar_leg, HeadStabilizerParameters.for_robot(robot, admittance_enabled=enabled)
-        )
+    paper = HeadStabilizerParameters.for_robot(robot)
+    stabilizers = {
+        "admittance": HeadStabilizer(robot.planar_leg, paper),
+        "baseline": HeadStabilizer(robot.planar_leg, replace(paper, admittance_enabled=False)),
+        **{
+            f"target, {intent}": TargetStabilizer(
+                robot.planar_leg,
+                TargetParameters.for_robot(robot, intent=intent),
+                paper,
+                robot.leg_length_range(),
+                design_rules.wheel_static_load(robot),
+            )
+            for intent in INTENTS
+        },
+    }
+    for name, stabilizer in stabilizers.items():
         timings = []
         clock = time.perf_counter_ns
         for k in range(STEPS):

@@ -100,3 +100,19 @@ def test_non_finite_readings_change_nothing(leg):
     bad = LegSensors(math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     assert estimator.update((bad, bad), ImuReading(math.nan, 0.0, 1.0), DT) == before
     assert estimator.calibrate((bad, bad), ImuReading(math.nan, 0.0, 1.0), DT) == 0.0
+
+
+def test_restart_empties_the_filters_and_keeps_the_calibrated_bias(leg):
+    estimator = WheelPathVelocity(leg, TAU, G)
+    legs = _legs(leg, 0.2, 0.0)
+    for _ in range(300):
+        estimator.calibrate(legs, ImuReading(G + 0.1, 0.0, 1.0), DT)
+    estimator.update(legs, ImuReading(G + 2.0, 0.0, 1.0), DT)
+    assert estimator.velocity != 0.0
+    estimator.restart()
+    assert estimator.velocity == 0.0
+    assert estimator.bias == pytest.approx(0.1, abs=1e-9)
+    # At rest after the restart, the bias is taken out: nothing moves.
+    assert estimator.update(legs, ImuReading(G + 0.1, 0.0, 1.0), DT) == pytest.approx(
+        0.0, abs=1e-12
+    )

@@ -16,15 +16,7 @@ from wbr_dyn.control.registry import controller_names
 from wbr_dyn.control.shipped_controllers import RECOMMENDED
 from wbr_dyn.terrain.kinds import LedgeTerrain, StepTerrain
 
-SHIPPED = [
-    "baseline",
-    "admittance",
-    "skyhook",
-    "lqr-suspension",
-    "hybrid-suspension",
-    "wiener-target",
-    "wiener-hold",
-]
+SHIPPED = controller_names()  # every registered one: the shipped controllers here
 CELLS = {
     "curb-4cm-one-wheel": (StepTerrain(step_height=0.04, side="left"), 0.5),
     "pothole-4cm-20cm": (StepTerrain(step_height=-0.04, top_length=0.2), 0.5),
@@ -36,8 +28,7 @@ SHORT = {"scenario.run_out": 0.3}
 UPRIGHT = ("completed", "stopped-short", "stalled")
 
 
-def test_every_shipped_controller_is_in_the_matrix():
-    assert set(SHIPPED) == set(controller_names())
+def test_the_recommended_controller_is_in_the_matrix():
     assert RECOMMENDED in SHIPPED
 
 
@@ -62,3 +53,16 @@ def test_the_travel_guard_keeps_the_recommended_suspension_up_on_a_curb_under_on
         terrain, RECOMMENDED, {**overrides, "controller.skyhook.settings.guard.enabled": False}
     )
     assert unguarded.status == "fell"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known defect (studies/robustness_target.toml): wiener-hold falls on a 2 cm curb "
+    "under one wheel at 0.2 m/s with noise seed 1; docs/stabilizer.md",
+)
+def test_the_hold_intent_on_a_curb_under_one_wheel_with_noise_seed_1():
+    """The full cell of the stress matrix, not its short form: the hold's legs drift with
+    the calibration's error while it drives and stalls at the edge."""
+    terrain = StepTerrain(step_height=0.02, side="left")
+    log = run(terrain, "wiener-hold", {"scenario.speed": 0.2, "scenario.seed": 1})
+    assert log.status in UPRIGHT, f"wiener-hold {log.status}"

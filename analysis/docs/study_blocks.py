@@ -121,9 +121,10 @@ def _readme_robustness(sources: Sources, name: str) -> str:
 def _no_harm(sources: Sources, name: str) -> str:
     cells = _all_cells(sources, name)
     others = [c for c in dict.fromkeys(cell.controller for cell in cells) if c != "baseline"]
-    order = [RECOMMENDED, *sorted(c for c in others if c != RECOMMENDED)]
+    first = [RECOMMENDED] if RECOMMENDED in others else []
+    order = [*first, *sorted(c for c in others if c != RECOMMENDED)]
     text = table([row for c in order for row in harm_rows(cells, c)], HARM_HEADERS)
-    harmful = harmful_cells(cells, RECOMMENDED)
+    harmful = harmful_cells(cells, RECOMMENDED) if first else []
     if harmful:
         text += (
             f"\n\nThe envelope's cells where {RECOMMENDED}'s z RMSE is more than 10% above "

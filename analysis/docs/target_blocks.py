@@ -6,6 +6,7 @@ from ..target_report import (
     WORLD_HEADERS,
     prediction_rows,
     ratio_rows,
+    verdict,
     world_rows,
 )
 from .blocks import REPRODUCTION, Sources, block
@@ -27,3 +28,8 @@ def _prediction(sources: Sources, _: str) -> str:
 @block("stabilizer.world", SOURCE)
 def _world(sources: Sources, _: str) -> str:
     return table(world_rows(sources.reproduction), WORLD_HEADERS)
+
+
+@block("stabilizer.verdict", SOURCE)
+def _verdict(sources: Sources, _: str) -> str:
+    return verdict(sources.reproduction)

@@ -27,8 +27,8 @@ in the air Delta L is held. At an impact (the force detector's estimate of a
 wheel's normal force far above its static load: a curb's edge, a landing)
 the path's estimate is not to be trusted (the wheel's path jumps, the IMU
 spikes): Delta L returns to zero and the estimate restarts from rest, the
-legs stiff, as DIABLO's, while the wheel climbs. The paper's estimator and detectors run as in the
-baseline, so the logs carry the same signals.
+legs stiff, as DIABLO's, while the wheel climbs. The paper's estimator and
+detectors run as in the baseline, so the logs carry the same signals.
 """
 
 import math
@@ -65,13 +65,14 @@ class TargetParameters:
     # and of studies/hold_time_ideal_imu.toml (noise-free), on the paper's terrains
     hold_time: float = 32.0
     travel_margin: float = 0.02  # [m] Delta L keeps this far from each end stop
-    # [s] the bias is averaged from then to start_delay (the shipped robot has settled:
-    # its head moves by under 2 mm/s from 0.2 s on)
+    # [s] the bias's calibration starts then and runs while the robot stands (the
+    # shipped robot's head moves by under 2 mm/s from 0.2 s on; the calibration's
+    # regression allows for what is left of its settling)
     calibration_start: float = 0.2
     # An impact (a wheel's estimated normal force above ``impact_share`` times its static
     # load: a curb's edge, a landing) makes the path's estimate unreliable: for
     # ``impact_time`` Delta L returns to zero with ``return_time`` and the estimate
-    # restarts from rest (0: never)
+    # restarts from rest (0: never); the share is the travel guard's
     impact_share: float = 6.0  # [-]
     impact_time: float = 0.5  # [s]
     return_time: float = 0.1  # [s]
