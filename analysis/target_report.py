@@ -19,6 +19,7 @@ from .tables import table
 from .target_prediction import CONTROLLER, VARIANTS
 
 BOUND_TARGET = 1.15  # [-] the stabilizer's RMSE over the bound, on each paper terrain
+HOLDOUT_TARGET = 1.3  # [-] the same on terrain it was not designed on
 HOLD_CONTROLLER = "wiener-hold"
 # The paper's claims on the world reference: z MAE, RMSE and P2P better by [%].
 WORLD_CLAIMS = (("MAE", 49.0), ("RMSE", 49.0), ("P2P", 35.0))
@@ -178,9 +179,11 @@ def target_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
     return lines, [*console, ""]
 
 
-def verdict(reproduction: Reproduction) -> str:
+def verdict(
+    reproduction: Reproduction, target: float = BOUND_TARGET, where: str = "paper terrains"
+) -> str:
     """Sentences: the target stabilizer's ratios to the bound per terrain against
-    ``BOUND_TARGET``, and on how many terrains the hold intent meets the world claims."""
+    ``target``, and on how many terrains the hold intent meets the world claims."""
     bounds = _bounds(reproduction)
     found: dict[str, list[float]] = {}
     for terrain, result in reproduction.experiments.items():
@@ -193,11 +196,16 @@ def verdict(reproduction: Reproduction) -> str:
     ratios = "; ".join(
         f"{terrain} {' / '.join(f'{r:.2f}' for r in pair)}" for terrain, pair in found.items()
     )
-    within = all(r <= BOUND_TARGET for pair in found.values() for r in pair)
-    world = world_rows(reproduction)
-    met = sum(row[-1] == "met" for row in world)
-    return (
-        f"`{CONTROLLER}`'s z / v_z RMSE over the causal bound (target {BOUND_TARGET:g} or less): "
-        f"{ratios}: {'met' if within else 'NOT met'}. `{HOLD_CONTROLLER}` meets the paper's "
-        f"claims on the world reference on {met} of {len(world)} paper terrains."
+    within = [terrain for terrain, pair in found.items() if all(r <= target for r in pair)]
+    text = (
+        f"`{CONTROLLER}`'s z / v_z RMSE over the causal bound on the {where} (target "
+        f"{target:g} or less): {ratios}: met on {len(within)} of {len(found)}."
     )
+    world = world_rows(reproduction)
+    if world:
+        met = sum(row[-1] == "met" for row in world)
+        text += (
+            f" `{HOLD_CONTROLLER}` meets the paper's claims on the world reference on {met} of "
+            f"{len(world)} {where}."
+        )
+    return text

@@ -265,7 +265,12 @@ def reproduce_command(
 
 @main.command("compare")
 @click.option(
-    "--terrain", required=True, help="slope, rugged, sine, step, flat, or a terrain file."
+    "--terrain",
+    "terrains",
+    required=True,
+    multiple=True,
+    help="slope, rugged, sine, step, flat, or a terrain file (repeatable: one report, the "
+    "causal bound fitted over all of them).",
 )
 @click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
 @out_option(Path("results/compare"), "Report folder.", folder=True)
@@ -280,7 +285,7 @@ def compare_command(
     robot: RobotSource,
     simulator: str | None,
     scheduler: str | None,
-    terrain: str,
+    terrains: tuple[str, ...],
     speed: float | None,
     out: Path,
     controller_list: str | None,
@@ -288,14 +293,14 @@ def compare_command(
     config_path: Path | None,
     assignments: tuple[str, ...],
 ) -> None:
-    """Every controller on one terrain, with the report."""
+    """Every controller on each terrain, with one report."""
     from .reproduce import compare
 
     overrides = _engine(_overrides(config_path, assignments), simulator)
     if speed is not None:
         overrides["scenario.speed"] = speed
     report, console = compare(
-        terrain,
+        terrains,
         out,
         overrides,
         workers,

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from analysis.reproduction_figures import Mapper
 from analysis.reproduction_report import write_report
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.run_log import RunLog
 
@@ -94,7 +95,7 @@ def reproduce(
 
 
 def compare(
-    terrain: str,
+    terrains: str | tuple[str, ...],
     out: Path,
     overrides: dict[str, object] | None = None,
     workers: int | None = None,
@@ -103,15 +104,22 @@ def compare(
     robot: RobotSource | None = None,
     scheduler: str | None = None,
 ) -> tuple[Path, str]:
-    """Every controller (default: every registered one) on one terrain (a name or a file)."""
+    """Every controller (default: every registered one) on each terrain (names or files),
+    one report; a file's terrain is named by its stem, and the causal bound is fitted
+    over all of them."""
     robot = robot or RobotSource()
+    selected = (terrains,) if isinstance(terrains, str) else tuple(terrains)
+    stems = [Path(terrain).stem for terrain in selected]
+    if len(set(stems)) < len(stems):
+        raise ParameterError(f"terrains must have different names, got {', '.join(stems)}")
     experiments = controller_experiments(
-        overrides, (terrain,), _with_paper_controllers(controllers), robot
+        overrides, selected, _with_paper_controllers(controllers), robot
     )
     _check(experiments)
 
     def renamed(key: str) -> str:
-        return f"{Path(terrain).stem}/{key.rsplit('/', 1)[1]}"
+        terrain, controller = key.rsplit("/", 1)
+        return f"{Path(terrain).stem}/{controller}"
 
     def report(logs: dict[str, RunLog], known: dict, mapper: Mapper) -> tuple[Path, str]:
         return write_report(

@@ -13,7 +13,7 @@ from analysis.reproduction_results import Reproduction, evaluate
 from sim.cli import main
 from sim.reproduce import compare, reproduce
 from sim.runner import run
-from wbr_dyn.exceptions import RunLogError
+from wbr_dyn.exceptions import ParameterError, RunLogError
 from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.run_log import RunLog
 
@@ -126,3 +126,26 @@ def test_the_report_states_what_the_run_did(tmp_path):
     assert wall >= elapsed
     job = json.loads((tmp_path / "out" / "job.json").read_text())
     assert job["speeds"] == [0.4] and job["command"] == "compare"
+
+
+def test_compare_fits_one_bound_over_several_terrain_files(tmp_path):
+    """Two files in one report: each terrain named by its file's stem, the causal bound
+    fitted over both; two files of one name are refused."""
+    first, second = tmp_path / "waves.toml", tmp_path / "long_waves.toml"
+    first.write_text('kind = "sine"\nwavelength = 0.8\namplitude = 0.03\ncycles = 3\n')
+    second.write_text('kind = "sine"\nwavelength = 1.6\namplitude = 0.03\ncycles = 2\n')
+    report, _ = compare(
+        (str(first), str(second)),
+        tmp_path / "out",
+        workers=2,
+        show_progress=False,
+        controllers=("baseline", "admittance"),
+    )
+    saved = Reproduction.load(tmp_path / "out")
+    assert set(saved.experiments) == {"waves", "long_waves"}
+    assert {b.name for b in saved.bounds} == {"waves", "long_waves"}
+    assert report.is_file()
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "waves.toml").write_text(first.read_text())
+    with pytest.raises(ParameterError, match="terrains must have different names"):
+        compare((str(first), str(tmp_path / "other" / "waves.toml")), tmp_path / "again")

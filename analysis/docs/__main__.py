@@ -54,13 +54,15 @@ OPTIONAL = {
     for name in ("study.json", "trials.json", "table.parquet")
 }
 # Other robots, each in a folder of its name beside the shipped robot's files, and the
-# files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction.
+# files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction; and
+# the target stabilizer on held-out terrain (`wbr compare`, its report's tables).
 OTHER_ROBOTS = {
     "upkie": ROBOT_FILES,
     "diablo_webots": {
         **{f"reproduce/{name}": f"reproduction/{name}" for name in FILES},
         "validation.json": "validation.json",
     },
+    "target_holdout": {name: f"reproduction/{name}" for name in FILES},
 }
 
 
