@@ -55,14 +55,11 @@ def test_the_travel_guard_keeps_the_recommended_suspension_up_on_a_curb_under_on
     assert unguarded.status == "fell"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect (studies/robustness_target.toml): wiener-hold falls on a 2 cm curb "
-    "under one wheel at 0.2 m/s with noise seed 1; docs/stabilizer.md",
-)
 def test_the_hold_intent_on_a_curb_under_one_wheel_with_noise_seed_1():
-    """The full cell of the stress matrix, not its short form: the hold's legs drift with
-    the calibration's error while it drives and stalls at the edge."""
+    """The full cell of the stress matrix, not its short form, in which the hold fell
+    before its travel guard: its legs drift long with the calibration's error while it
+    drives, and the roll levelling's offset took the outer one to its end stop at the
+    edge. With the guard, Delta L returns as a leg nears its stop, and it stays up."""
     terrain = StepTerrain(step_height=0.02, side="left")
     log = run(terrain, "wiener-hold", {"scenario.speed": 0.2, "scenario.seed": 1})
     assert log.status in UPRIGHT, f"wiener-hold {log.status}"

@@ -20,7 +20,11 @@ follow it, with Delta L's rate as feedforward. Two intents (``intent``):
 
 Either way Delta L stays ``travel_margin`` inside the knees' end stops (the
 hold's integral is clamped there, so it gives the travel back as it runs
-out). Until ``start_delay``, and for as long after it as the robot stands
+out), and where a leg itself comes near an end stop (the roll levelling's
+offset and the terrain on top of Delta L; the margin looked ahead at the
+leg's rate by :class:`~wbr_dyn.control.travel_guard.TravelGuard`) Delta L
+returns towards zero, the faster the nearer the stop. Until ``start_delay``,
+and for as long after it as the robot stands
 still as it has since reset (the observation's ``standing``), the legs hold
 L_0 while the accelerometer's bias is calibrated (from ``calibration_start``);
 in the air Delta L is held. At an impact (the force detector's estimate of a
@@ -50,6 +54,7 @@ from .head_stabilizer import (
     HeadStabilizerObservation,
     HeadStabilizerParameters,
 )
+from .travel_guard import TravelGuard, TravelGuardParameters
 from .wiener_target import LegServo, TargetDesign, TerrainSpectrum, design_taps, target_response
 
 INTENTS = ("follow", "hold")
@@ -76,6 +81,9 @@ class TargetParameters:
     impact_share: float = 6.0  # [-]
     impact_time: float = 0.5  # [s]
     return_time: float = 0.1  # [s]
+    # Near a knee's end stop (the travel guard's blend beta, its margins looked ahead at
+    # the leg's rate) Delta L returns towards zero at beta / return_time
+    guard: TravelGuardParameters = field(default_factory=TravelGuardParameters)
 
     def __post_init__(self) -> None:
         if self.intent not in INTENTS:
@@ -153,6 +161,8 @@ class TargetStabilizer:
         self._taps = design_taps(parameters.design, parameters.servo(paper))[::-1].copy()
         self._range = leg_length_range
         self._impact_force = parameters.impact_share * wheel_load  # [N]
+        self._guard = TravelGuard(parameters.guard, leg_length_range, wheel_load)
+        self._leg = leg
         self._sampling_time = parameters.design.sampling_time
         self.reset()
 
@@ -160,6 +170,7 @@ class TargetStabilizer:
         """At rest: no adjustment, filters empty, bias unknown, clock at 0."""
         self._baseline.reset()
         self._wheels.reset()
+        self._guard.reset()
         count = len(self._taps)
         self._history = np.zeros(2 * count)  # V_hat twice over, for a contiguous window
         self._index = 0
@@ -172,6 +183,18 @@ class TargetStabilizer:
         margin = self.parameters.travel_margin
         shortest, longest = self._range
         return shortest + margin - nominal, longest - margin - nominal
+
+    def _guarded(self, observation: HeadStabilizerObservation, dt: float) -> float:
+        """The travel guard's blend [-] after this period, from the legs' lengths and rates
+        (a leg with a non-finite sample counts as far from its stops)."""
+        lengths, rates = [], []
+        for sensors in observation.legs:
+            q2, dq2 = sensors.knee_angle, sensors.knee_velocity
+            if math.isfinite(q2 + dq2):
+                lengths.append(self._leg.leg_length(q2))
+                rates.append(self._leg.leg_length_rate(q2, dq2))
+        blend, _ = self._guard.update(tuple(lengths), tuple(rates), (), dt)
+        return blend
 
     def step(self, observation: HeadStabilizerObservation, dt: float) -> HeadStabilizerCommand:
         """One control period of ``dt`` [s] (the design's sampling time, within 1%)."""
@@ -194,10 +217,13 @@ class TargetStabilizer:
                 observation.legs, observation.imu, dt, observation.airborne
             )
             self._since_impact += dt
+            blend = self._guarded(observation, dt)
             if self._since_impact <= params.impact_time:
                 self._wheels.restart()
                 self._history[:] = 0.0
                 self.adjustment = previous * (1.0 - dt / params.return_time)
+            elif blend > 0.0:
+                self.adjustment = previous * (1.0 - blend * dt / params.return_time)
             elif not observation.airborne and math.isfinite(nominal):
                 lower, upper = self._bounds(nominal)
                 if params.intent == "follow":
