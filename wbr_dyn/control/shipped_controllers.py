@@ -12,9 +12,7 @@
   spectrum against the causal limit (:mod:`~wbr_dyn.control.target_stabilizer`,
   intent ``follow``);
 - ``wiener-hold``: the same stabilizer with intent ``hold``: the head keeps
-  its world height while the legs' travel allows. Experimental: inside the
-  robustness envelope it falls on some curbs under one wheel
-  (``studies/robustness_target.toml``).
+  its world height while the legs' travel allows.
 
 ``RECOMMENDED`` names the one the docs recommend for head stabilization:
 the robustness report holds it to the do-no-harm rule against the baseline.
@@ -79,6 +77,5 @@ register_controller(
     lambda robot: DiabloControllerParameters.for_robot(
         robot, height_channel="target", target=TargetParameters.for_robot(robot, intent="hold")
     ),
-    "the target stabilizer with intent hold: the head keeps its world height "
-    "(experimental: it falls on some curbs under one wheel, docs/stabilizer.md)",
+    "the target stabilizer with intent hold: the head keeps its world height",
 )
