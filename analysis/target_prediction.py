@@ -15,7 +15,8 @@ one part at a time, it measures what that part costs:
   the terrain is not the one the filter was designed for.
 
 What the model leaves out (the sensors' noise on the terrain, the wheel's
-mass and the rigid tyre's contact, the pitch and balance loop) shows as
+mass and the rigid tyre's contact, the pitch and balance loop, and the
+stabilizer's returns of Delta L at impacts and near the end stops) shows as
 the gap between the prediction and the simulator's measurement.
 """
 

@@ -8,7 +8,7 @@ import pytest
 
 from wbr_dyn import load_robot_model
 from wbr_dyn.control.head_stabilizer import HeadStabilizerObservation, HeadStabilizerParameters
-from wbr_dyn.control.target_stabilizer import TargetParameters, TargetStabilizer
+from wbr_dyn.control.target_stabilizer import TargetParameters, TargetStabilizer, head_response
 from wbr_dyn.control.wiener_target import design_taps
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 from wbr_dyn.estimation.wheel_path_velocity import WheelPathVelocity
@@ -121,3 +121,21 @@ def test_wrong_period_and_intent_are_refused(robot):
         stabilizer.step(_observations(robot, np.zeros(3))[0], 0.002)
     with pytest.raises(ParameterError, match="intent must be one of follow, hold"):
         TargetParameters(intent="float")
+
+
+@pytest.mark.parametrize("frequency", [0.1, 1.0])
+def test_hold_follows_its_model_response_over_a_sine(robot, frequency):
+    """Steady state over a sinusoidal wheel path with rigid legs: w + Delta L over w is
+    head_response's Z / W without the servo (1 + j omega E G), from the stabilizer's own
+    time series (a short hold time, so that the washouts settle within the run)."""
+    stabilizer, parameters = _stabilizer(robot, intent="hold", hold_time=2.0)
+    time = np.arange(0.0, 30.0, DT)
+    wheel = 0.01 * np.sin(2.0 * math.pi * frequency * np.maximum(time - 1.0, 0.0))
+    found = _adjustments(stabilizer, _observations(robot, wheel))
+    settled = time > 20.0
+    phasor = np.exp(-2j * math.pi * frequency * time[settled])
+    ratio = np.mean((wheel + found)[settled] * phasor) / np.mean(wheel[settled] * phasor)
+    paper = HeadStabilizerParameters.for_robot(robot)
+    model = head_response(parameters, paper, np.array([frequency]))[0]
+    expected = model / parameters.servo(paper).response(np.array([frequency]))[0]
+    assert abs(ratio - expected) < 0.02
