@@ -9,6 +9,7 @@ import pytest
 from wbr_dyn import load_robot_model
 from wbr_dyn.control.head_stabilizer import HeadStabilizerObservation, HeadStabilizerParameters
 from wbr_dyn.control.target_stabilizer import TargetParameters, TargetStabilizer, head_response
+from wbr_dyn.control.travel_guard import TravelGuard
 from wbr_dyn.control.wiener_target import design_taps
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 from wbr_dyn.estimation.wheel_path_velocity import WheelPathVelocity
@@ -139,3 +140,41 @@ def test_hold_follows_its_model_response_over_a_sine(robot, frequency):
     model = head_response(parameters, paper, np.array([frequency]))[0]
     expected = model / parameters.servo(paper).response(np.array([frequency]))[0]
     assert abs(ratio - expected) < 0.02
+
+
+def test_follow_rejoins_its_filter_bumplessly_after_the_travel_guard(robot):
+    """For 0.3 s the legs sit 5 mm from their shortest stop (the travel guard blends;
+    no joint moves, so V_hat is the unguarded run's): Delta L is kappa times the
+    unguarded run's filter output, kappa falling at beta / return_time while the
+    guard blends and returning towards 1 at 1 / return_time after (the docstring's law);
+    no step of Delta L is larger than the unguarded run's plus its largest value
+    times dt / return_time, and 5 return times after the release both runs agree."""
+    stabilizer, parameters = _stabilizer(robot)
+    time = np.arange(0.0, 4.0, DT)
+    wheel = 0.02 * np.sin(2.0 * math.pi * 0.8 * np.maximum(time - 0.6, 0.0)) ** 2
+    free = _observations(robot, wheel)
+    near = robot.planar_leg.inverse_kinematics(robot.leg_length_range()[0] + 0.005, 0.0)
+    pinned = LegSensors(*near, 0.0, 0.0, 0.0, 0.0, 0.0)
+    guarded = [
+        replace(o, legs=(pinned, pinned)) if 1.5 <= t < 1.8 else o
+        for t, o in zip(time, free, strict=True)
+    ]
+    unguarded = _adjustments(stabilizer, free)
+    stabilizer.reset()
+    found = _adjustments(stabilizer, guarded)
+    guard = TravelGuard(parameters.guard, robot.leg_length_range(), 1.0)
+    rate = DT / parameters.return_time
+    share = np.ones(len(time))
+    kappa = 1.0
+    for k, observation in enumerate(guarded):
+        if k * DT + DT > stabilizer.start_delay:
+            length = robot.planar_leg.leg_length(observation.legs[0].knee_angle)
+            blend, _ = guard.update((length, length), (0.0, 0.0), (), DT)
+            kappa = kappa * (1.0 - blend * rate) if blend > 0.0 else kappa + (1.0 - kappa) * rate
+        share[k] = kappa
+    assert share.min() < 0.2  # the guard engaged
+    np.testing.assert_allclose(found, share * unguarded, atol=1e-12)
+    steps = np.abs(np.diff(found))
+    assert steps.max() <= np.abs(np.diff(unguarded)).max() + np.abs(unguarded).max() * rate
+    after = time > time[np.argmin(share)] + 5 * parameters.return_time
+    assert np.abs(found - unguarded)[after].max() < 0.01 * np.abs(unguarded).max()

@@ -23,7 +23,9 @@ hold's integral is clamped there, so it gives the travel back as it runs
 out), and where a leg itself comes near an end stop (the roll levelling's
 offset and the terrain on top of Delta L; the margin looked ahead at the
 leg's rate by :class:`~wbr_dyn.control.travel_guard.TravelGuard`) Delta L
-returns towards zero, the faster the nearer the stop. Until ``start_delay``,
+returns towards zero, the faster the nearer the stop (``follow`` scales the
+filter's output, which keeps running, so Delta L rejoins it continuously as
+the guard releases; ``hold`` shrinks its integral). Until ``start_delay``,
 and for as long after it as the robot stands
 still as it has since reset (the observation's ``standing``), the legs hold
 L_0 while the accelerometer's bias is calibrated (from ``calibration_start``);
@@ -82,7 +84,7 @@ class TargetParameters:
     impact_time: float = 0.5  # [s]
     return_time: float = 0.1  # [s]
     # Near a knee's end stop (the travel guard's blend beta, its margins looked ahead at
-    # the leg's rate) Delta L returns towards zero at beta / return_time
+    # the leg's rate) Delta L returns towards zero at beta / return_time, and back after
     guard: TravelGuardParameters = field(default_factory=TravelGuardParameters)
 
     def __post_init__(self) -> None:
@@ -174,6 +176,8 @@ class TargetStabilizer:
         count = len(self._taps)
         self._history = np.zeros(2 * count)  # V_hat twice over, for a contiguous window
         self._index = 0
+        self._output = 0.0  # [m] the follow filter's G V_hat
+        self._share = 1.0  # [-] kappa, the share of it the travel guard leaves
         self.adjustment = 0.0  # Delta L [m]
         self._started = False  # the calibration is over
         self._since_impact = math.inf  # [s]
@@ -195,6 +199,34 @@ class TargetStabilizer:
                 rates.append(self._leg.leg_length_rate(q2, dq2))
         blend, _ = self._guard.update(tuple(lengths), tuple(rates), (), dt)
         return blend
+
+    def _followed(
+        self, velocity: float, blend: float, on_ground: bool, nominal: float, dt: float
+    ) -> float:
+        """The follow intent's Delta L [m] = kappa (G V_hat), clamped inside the margins.
+
+        The filter's history runs on the ground whatever the guard does (in the
+        air its output is held); the guard's share kappa falls at
+        beta / ``return_time`` while it blends and returns to 1 at 1 / ``return_time``
+        after, so Delta L leaves and rejoins the filter's output continuously.
+        """
+        rate = dt / self.parameters.return_time
+        self._share = (
+            self._share * (1.0 - blend * rate)
+            if blend > 0.0
+            else (self._share + (1.0 - self._share) * rate)
+        )
+        if on_ground:
+            count = len(self._taps)
+            self._index = (self._index + 1) % count
+            self._history[self._index] = self._history[self._index + count] = velocity
+            window = self._history[self._index + 1 : self._index + 1 + count]
+            self._output = float(np.dot(self._taps, window))
+        target = self._share * self._output
+        if not math.isfinite(nominal):
+            return target
+        lower, upper = self._bounds(nominal)
+        return min(max(target, lower), upper)
 
     def step(self, observation: HeadStabilizerObservation, dt: float) -> HeadStabilizerCommand:
         """One control period of ``dt`` [s] (the design's sampling time, within 1%)."""
@@ -218,22 +250,19 @@ class TargetStabilizer:
             )
             self._since_impact += dt
             blend = self._guarded(observation, dt)
+            on_ground = not observation.airborne and math.isfinite(nominal)
             if self._since_impact <= params.impact_time:
                 self._wheels.restart()
                 self._history[:] = 0.0
+                self._output = 0.0
                 self.adjustment = previous * (1.0 - dt / params.return_time)
+            elif params.intent == "follow":
+                self.adjustment = self._followed(velocity, blend, on_ground, nominal, dt)
             elif blend > 0.0:
                 self.adjustment = previous * (1.0 - blend * dt / params.return_time)
-            elif not observation.airborne and math.isfinite(nominal):
+            elif on_ground:
                 lower, upper = self._bounds(nominal)
-                if params.intent == "follow":
-                    count = len(self._taps)
-                    self._index = (self._index + 1) % count
-                    self._history[self._index] = self._history[self._index + count] = velocity
-                    window = self._history[self._index + 1 : self._index + 1 + count]
-                    target = float(np.dot(self._taps, window))
-                else:
-                    target = previous - dt * (velocity + previous / params.hold_time)
+                target = previous - dt * (velocity + previous / params.hold_time)
                 self.adjustment = min(max(target, lower), upper)
         rate = (self.adjustment - previous) / dt
         command = self._baseline.step(
