@@ -12,7 +12,11 @@ signal, so the best filter over a set of runs is a least-squares problem:
 over the taps h of a finite impulse response with ``memory`` seconds of past,
 one filter for all runs (one gain set, as the reproduction uses) or one per
 run (a filter fitted to each terrain, a looser bound). Normalising by the
-baseline's error weighs the runs equally. The bound's RMSE is a floor: no
+baseline's error weighs the runs equally. A third figure asks how much of
+the bound on a run comes from having fitted on it: the filter fitted on all
+the other runs, applied to this one (held out; none with a single run). A
+controller designed without a terrain can do no better there than its
+design allows, and the held-out filter is one such design. The bound's RMSE is a floor: no
 causal linear map from the wheels' path to the head does better on these
 runs, whatever the robot's dynamics, so an improvement target above it is
 out of reach for any suspension without preview.
@@ -50,6 +54,7 @@ class CausalBound:
     baseline_rmse: float
     joint_rmse: float  # one filter for all runs
     own_rmse: float  # a filter for this run alone
+    held_out_rmse: float  # the filter fitted on the other runs (NaN with one run)
 
     @property
     def joint_improvement(self) -> float:
@@ -60,6 +65,11 @@ class CausalBound:
     def own_improvement(self) -> float:
         """[%] the best per-run improvement over the baseline."""
         return 100.0 * (1.0 - self.own_rmse / self.baseline_rmse)
+
+    @property
+    def held_out_improvement(self) -> float:
+        """[%] the other runs' filter's improvement over the baseline (NaN with one run)."""
+        return 100.0 * (1.0 - self.held_out_rmse / self.baseline_rmse)
 
 
 def _resampled(signals: BoundSignals, rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -99,12 +109,23 @@ def causal_bounds(
         if not baseline > 0.0:
             raise ParameterError(f"run {run.name!r}: the baseline already meets the reference")
         systems.append((_delays(wheel, taps)[window], reference[window], baseline))
+    joint = _fit(systems)
+    bounds = []
+    for index, (run, (a, r, b)) in enumerate(zip(runs, systems, strict=True)):
+        own = np.linalg.lstsq(a, r, rcond=None)[0]
+        joint_rmse, own_rmse = (_rmse(a, r, h) for h in (joint, own))
+        others = systems[:index] + systems[index + 1 :]
+        held_out = _rmse(a, r, _fit(others)) if others else float("nan")
+        bounds.append(CausalBound(run.name, b, joint_rmse, own_rmse, held_out))
+    return bounds
+
+
+def _fit(systems: list[tuple[np.ndarray, np.ndarray, float]]) -> np.ndarray:
+    """The taps of one filter for all ``systems``, each weighed by its baseline's error."""
     stacked = np.vstack([a / b for a, _, b in systems])
     target = np.concatenate([r / b for _, r, b in systems])
-    joint = np.linalg.lstsq(stacked, target, rcond=None)[0]
-    bounds = []
-    for run, (a, r, b) in zip(runs, systems, strict=True):
-        own = np.linalg.lstsq(a, r, rcond=None)[0]
-        joint_rmse, own_rmse = (float(np.sqrt(np.mean((a @ h - r) ** 2))) for h in (joint, own))
-        bounds.append(CausalBound(run.name, b, joint_rmse, own_rmse))
-    return bounds
+    return np.linalg.lstsq(stacked, target, rcond=None)[0]
+
+
+def _rmse(delays: np.ndarray, reference: np.ndarray, taps: np.ndarray) -> float:
+    return float(np.sqrt(np.mean((delays @ taps - reference) ** 2)))

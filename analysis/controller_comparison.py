@@ -7,6 +7,8 @@ controller can reach. The tables take the result files' contents
 (:mod:`.reproduction_results`).
 """
 
+import math
+
 from .causal_bound import DEFAULT_MEMORY
 from .metrics import METRICS, QUANTITIES, improvement
 from .references import PRIMARY_REFERENCE
@@ -32,6 +34,7 @@ BOUND_HEADERS = (
     "rigid head",
     "best causal filter, one for all",
     "best causal filter, one per terrain",
+    "causal filter fitted on the other terrains",
 )
 
 
@@ -120,6 +123,11 @@ def bound_rows(bounds: list[BoundRecord], memory: float = DEFAULT_MEMORY) -> lis
             f"{bound.baseline_rmse:.4f}",
             f"{bound.joint_rmse:.4f} ({bound.joint_improvement:+.0f}%)",
             f"{bound.own_rmse:.4f} ({bound.own_improvement:+.0f}%)",
+            (
+                f"{bound.held_out_rmse:.4f} ({bound.held_out_improvement:+.0f}%)"
+                if math.isfinite(bound.held_out_rmse)
+                else "-"
+            ),
         )
         for quantity, unit in QUANTITIES.items()
         for bound in bounds
@@ -150,7 +158,8 @@ BOUND_TEXT = (
     "head's height a causal filter of the wheels' path. The best such filter (least squares over "
     "the runs, {memory:g} s of memory, perfect actuation; `analysis/causal_bound.py`) bounds the "
     "RMSE any causal linear controller can reach here, whatever the robot's dynamics (fitted for "
-    "z and for v_z separately):"
+    "z and for v_z separately). The last column applies the filter fitted on the other "
+    "terrains to each: what is left of the bound for a design that has not seen the terrain:"
 )
 
 

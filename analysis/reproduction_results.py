@@ -456,7 +456,9 @@ def bound_records(
     except ParameterError:  # a window shorter than the filter's memory
         return []
     return [
-        BoundRecord(b.name, b.baseline_rmse, b.joint_rmse, b.own_rmse, quantity, memory)
+        BoundRecord(
+            b.name, b.baseline_rmse, b.joint_rmse, b.own_rmse, b.held_out_rmse, quantity, memory
+        )
         for b in found
     ]
 

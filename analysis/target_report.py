@@ -10,6 +10,8 @@ Three tables from the result files (:mod:`.reproduction_results`):
 - the ``hold`` intent on the ``world`` reference against the paper's claims.
 """
 
+import math
+
 from .causal_bound import DEFAULT_MEMORY
 from .controller_comparison import controllers_of
 from .metrics import QUANTITIES, improvement
@@ -34,6 +36,7 @@ PREDICTION_HEADERS = (
     "metric",
     "bound, one for all",
     "bound, per terrain",
+    "bound, fitted without this terrain",
     *VARIANT_HEADERS.values(),
     "simulated",
     "simulated / bound",
@@ -48,10 +51,10 @@ WORLD_HEADERS = (
 )
 
 
-def _bounds(reproduction: Reproduction) -> dict[tuple[str, str], tuple[float, float]]:
-    """(terrain, quantity) -> (one for all, per terrain) RMSE of the causal bound."""
+def _bounds(reproduction: Reproduction) -> dict[tuple[str, str], tuple[float, float, float]]:
+    """(terrain, quantity) -> (one for all, per terrain, held out) RMSE of the causal bound."""
     return {
-        (b.name, b.quantity): (b.joint_rmse, b.own_rmse)
+        (b.name, b.quantity): (b.joint_rmse, b.own_rmse, b.held_out_rmse)
         for b in reproduction.bounds
         if b.memory == DEFAULT_MEMORY
     }
@@ -95,7 +98,7 @@ def prediction_rows(reproduction: Reproduction) -> list[tuple[str, ...]]:
         for quantity, unit in QUANTITIES.items():
             if (terrain, quantity) not in bounds:
                 continue
-            joint, own = bounds[terrain, quantity]
+            joint, own, held_out = bounds[terrain, quantity]
             simulated = _rmse(result, CONTROLLER, quantity, PRIMARY_REFERENCE)
             models = (getattr(found[terrain, v], f"{quantity}_rmse") for v in VARIANTS)
             rows.append(
@@ -104,6 +107,7 @@ def prediction_rows(reproduction: Reproduction) -> list[tuple[str, ...]]:
                     f"{quantity} RMSE [{unit}]",
                     f"{joint:.4f}",
                     f"{own:.4f}",
+                    f"{held_out:.4f} ({held_out / joint:.2f})" if math.isfinite(held_out) else "-",
                     *(f"{value:.4f} ({value / joint:.2f})" for value in models),
                     f"{simulated:.4f}",
                     f"{simulated / joint:.2f}",
@@ -161,7 +165,8 @@ def target_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
             f"`{CONTROLLER}`'s own model (no simulator) on the baseline run's wheel path, its "
             "ratio to the bound in brackets; the variants remove the leg servo's lag and the "
             "estimator's washouts; what is left with both removed is the design spectrum's "
-            "limit on this terrain:",
+            "limit on this terrain. The bound fitted without this terrain (on the others, "
+            "applied to it) is what a filter designed on other terrain reaches here:",
             "",
             table(predictions, PREDICTION_HEADERS),
             "",
@@ -201,6 +206,20 @@ def verdict(
         f"`{CONTROLLER}`'s z / v_z RMSE over the causal bound on the {where} (target "
         f"{target:g} or less): {ratios}: met on {len(within)} of {len(found)}."
     )
+    held_out = {
+        terrain: [bounds[terrain, q][2] / bounds[terrain, q][0] for q in QUANTITIES]
+        for terrain in found
+        if all(math.isfinite(bounds.get((terrain, q), (0.0, 0.0, math.nan))[2]) for q in QUANTITIES)
+    }
+    if held_out:
+        text += (
+            " The best causal filter fitted on the other terrains reaches "
+            + "; ".join(
+                f"{terrain} {' / '.join(f'{r:.2f}' for r in pair)}"
+                for terrain, pair in held_out.items()
+            )
+            + " times the bound on each: the rest of the bound is having fitted on that terrain."
+        )
     world = world_rows(reproduction)
     if world:
         met = sum(row[-1] == "met" for row in world)

@@ -47,6 +47,32 @@ def test_one_filter_for_two_runs_is_no_better_than_one_each():
         assert 0.0 < bound.own_improvement < 100.0
 
 
+def test_held_out_recovers_a_law_the_other_run_shares():
+    rng = np.random.default_rng(3)
+    runs = []
+    for name in ("a", "b"):
+        wheel = rng.normal(size=3000)
+        runs.append(_signals(name, wheel, np.concatenate([np.zeros(25), wheel[:-25]])))
+    for bound in causal_bounds(runs, memory=0.5, rate=RATE):
+        assert bound.held_out_rmse < 1e-9 * bound.baseline_rmse
+
+
+def test_held_out_applies_the_other_runs_law_by_hand():
+    # run a: r = w 0.25 s late, run b: r = -w, white w of unit variance. Each run's
+    # filter fitted alone is its law, so held out, run a gets -w[n] against w[n - 25]
+    # and run b w[n - 25] against -w[n]: both errors rms(w[n] + w[n - 25]) = sqrt(2).
+    rng = np.random.default_rng(4)
+    first, second = rng.normal(size=20000), rng.normal(size=20000)
+    late = np.concatenate([np.zeros(25), first[:-25]])
+    runs = [_signals("a", first, late), _signals("b", second, -second)]
+    bounds = causal_bounds(runs, memory=0.5, rate=RATE)
+    for bound in bounds:
+        assert bound.own_rmse < 1e-9
+        assert bound.held_out_rmse == pytest.approx(2**0.5, rel=0.03)
+    (alone,) = causal_bounds(runs[:1], memory=0.5, rate=RATE)
+    assert np.isnan(alone.held_out_rmse)
+
+
 def test_bad_input():
     wheel = np.zeros(100)
     with pytest.raises(ParameterError, match="taps"):
