@@ -268,3 +268,42 @@ def closed_chain(log_paths: tuple[Path, ...], out: Path) -> None:
     headers = ("run", "joint", "difference RMS [N m]", "max [N m]", "applied RMS [N m]", "share")
     click.echo(table(rows, headers, "simple"))
     click.echo(f"wrote {write_comparisons(comparisons, out)}")
+
+
+@click.command("harm-front")
+@click.argument(
+    "study_folder", metavar="STUDY", type=click.Path(path_type=Path, file_okay=False, exists=True)
+)
+@robot_options
+@out_option(Path("harm_front"), "Folder for front.csv and front.png.", folder=True)
+def harm_front_command(study_folder: Path, robot: RobotSource, out: Path) -> None:
+    """The do-no-harm rule over the target design's family, from its model.
+
+    STUDY is a baseline study with its logs kept (studies/robustness_logs.toml):
+    each design of the family is run as a model on every cell's wheel path.
+    """
+    from .harm_front import FrontPoint, front_figure, harm_front
+    from .result_files import write_records
+    from .robustness_envelope import BETTER_SHARE
+
+    points = harm_front(study_folder, robot.load())
+    if not any(point.cells for point in points):
+        raise click.ClickException(
+            f"{study_folder} holds no completed baseline run with its log inside the envelope: "
+            "run a baseline study with keep_logs = true (studies/robustness_logs.toml)"
+        )
+    rows = [
+        (
+            p.label + (" (shipped)" if p.shipped else ""),
+            str(p.cells),
+            f"{p.harmless:.0%}",
+            f"{p.better:.0%}",
+            "met" if p.met else "not met",
+        )
+        for p in points
+    ]
+    click.echo(table(rows, ("design", "cells", "z within 10%", "v_z 25% better", "rule"), "simple"))
+    out.mkdir(parents=True, exist_ok=True)
+    click.echo(f"wrote {write_records(out / 'front.csv', points, FrontPoint)}")
+    figure = front_figure(points, out / "front.png", (1.0, BETTER_SHARE))
+    click.echo(f"wrote {figure}")

@@ -116,18 +116,33 @@ def harm_rows(cells: list[Cell], controller: str) -> list[tuple[str, ...]]:
     ]
 
 
-def _harm_row(controller: str, parameters: str, cells: list[Cell]) -> tuple[str, ...]:
+def harm_shares(cells: list[Cell]) -> tuple[list[Cell], list[Cell], float, float]:
+    """(envelope cells, those with a ratio, share harmless, share better) of ``cells``
+    (one controller's, one trial's): the do-no-harm rule's figures (NaN shares
+    without a ratio)."""
     inside = [cell for cell in cells if in_envelope(cell)]
     rated = [cell for cell in inside if math.isfinite(cell.z_ratio + cell.v_z_ratio)]
+    if not rated:
+        return inside, rated, math.nan, math.nan
+    harmless = sum(cell.z_ratio <= HARM_MARGIN for cell in rated) / len(rated)
+    better = sum(cell.v_z_ratio <= BETTER_RATIO for cell in rated) / len(rated)
+    return inside, rated, harmless, better
+
+
+def harm_met(harmless: float, better: float) -> bool:
+    """The do-no-harm rule on its shares."""
+    return harmless == 1.0 and better >= BETTER_SHARE
+
+
+def _harm_row(controller: str, parameters: str, cells: list[Cell]) -> tuple[str, ...]:
+    inside, rated, harmless, better = harm_shares(cells)
     shown = parameters or "(shipped)"
     if not rated:
         return (controller, shown, str(len(inside)), "0", "-", "-", "-", "-", "no ratio defined")
-    harmless = sum(cell.z_ratio <= HARM_MARGIN for cell in rated) / len(rated)
-    better = sum(cell.v_z_ratio <= BETTER_RATIO for cell in rated) / len(rated)
     worst = max(rated, key=lambda c: c.z_ratio)
     above = [cell for cell in rated if cell.z_ratio > HARM_MARGIN]
     small = sum(cell.z_excess < SMALL_EXCESS for cell in above)
-    met = harmless == 1.0 and better >= BETTER_SHARE
+    met = harm_met(harmless, better)
     return (
         controller,
         shown,

@@ -5,7 +5,15 @@ from pathlib import Path
 import click
 from tqdm import tqdm
 
-from analysis.cli import closed_chain, out_option, replay, robot_options, validate, wsdip
+from analysis.cli import (
+    closed_chain,
+    harm_front_command,
+    out_option,
+    replay,
+    robot_options,
+    validate,
+    wsdip,
+)
 from analysis.run_summary import summarize
 from analysis.tables import table
 from wbr_dyn.control.registry import controller_names, controller_spec, load_plugin
@@ -59,6 +67,7 @@ main.add_command(validate)
 main.add_command(wsdip)
 main.add_command(replay)
 main.add_command(closed_chain)
+main.add_command(harm_front_command)
 main.add_command(study_command)
 
 

@@ -32,6 +32,8 @@ COLLECTED = {
     "transmissibility/transmissibility.csv": "transmissibility.csv",
     "engines/engines.json": "engines.json",
     "closed_chain.json": "closed_chain.json",
+    "harm_front/front.csv": "harm_front/front.csv",
+    "harm_front/front.png": "harm_front/front.png",
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
     **{
         f"studies/{study}/{name}": f"studies/{study}/{name}"

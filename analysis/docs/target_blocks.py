@@ -1,5 +1,7 @@
 """The generated blocks of ``docs/stabilizer.md``: the target stabilizer against the limit."""
 
+from ..harm_front import FrontPoint
+from ..result_files import read_records
 from ..tables import table
 from ..target_report import (
     HOLDOUT_TARGET,
@@ -44,3 +46,33 @@ def _verdict(sources: Sources, folder: str) -> str:
     if folder:
         return verdict(_reproduction(sources, folder), HOLDOUT_TARGET, "held-out terrain")
     return verdict(sources.reproduction)
+
+
+@block(
+    "stabilizer.front",
+    "`docs/results/harm_front/front.csv`, `wbr harm-front` on `studies/robustness_logs.toml`'s "
+    "baseline runs (`make results`)",
+)
+def _front(sources: Sources, _: str) -> str:
+    points = read_records(sources.path(sources.results / "harm_front" / "front.csv"), FrontPoint)
+    rows = [
+        (
+            f"{p.waviness:g}",
+            f"{p.velocity_weight:.3f}" + (" (shipped)" if p.shipped else ""),
+            str(p.cells),
+            f"{p.harmless:.0%}",
+            f"{p.better:.0%}",
+            "met" if p.met else "not met",
+        )
+        for p in points
+    ]
+    best = max(points, key=lambda p: (p.harmless, p.better))
+    text = (
+        f"Of the {len(points)} designs, the rule is met by {sum(p.met for p in points)}. The most "
+        f"cells with z within 10% of the model baseline's is {best.harmless:.0%} "
+        f"(w = {best.waviness:g}, lambda = {best.velocity_weight:.3f} s), where v_z is 25% better "
+        f"in {best.better:.0%}; the most cells with v_z 25% better is "
+        f"{max(p.better for p in points):.0%}."
+    )
+    headers = ("waviness w", "lambda [s]", "cells", "z within 10%", "v_z 25% better", "rule")
+    return text + "\n\n" + table(rows, headers)

@@ -1,0 +1,220 @@
+"""The do-no-harm rule against the target stabilizer's design family, from its model.
+
+The rule of :mod:`.robustness_envelope` asks two things of one controller:
+a head z no worse than the baseline's (within ``HARM_MARGIN``) in every cell
+of the envelope, and a v_z at least 25% better in most of them. For the
+target stabilizer (:mod:`wbr_dyn.control.wiener_target`) both follow from
+its design: its spectrum's waviness w (how much of the terrain is slow)
+and its velocity weight lambda (how much the head's velocity counts against
+its height). This module asks where the whole family stands.
+
+A study of the baseline with its logs kept (``studies/robustness_logs.toml``)
+gives each cell's wheel path and its measured window. The design's model
+(:func:`~analysis.target_prediction.predicted_head`: the washouts, the
+filter, the leg servo; Delta L inside the travel margin) gives the head
+each design of ``design_family`` would give there, with no simulator, and
+the same model with Delta L held at zero gives the baseline's rigid legs
+(``MODEL_BASELINE``). Their z and v_z RMSE (primary reference) make the
+cell's ratios, model against model, and the rule's shares come from the
+same code as the simulated controllers' (:func:`harm_shares`). The model
+leaves out what :mod:`.target_prediction` names (the sensors' noise, the
+robot's own vibration, the returns of Delta L at impacts and near the end
+stops): on the head's z it predicts the simulator's share of harmless cells
+closely; its v_z shares are optimistic, most on slow terrain and at curbs,
+where the simulated baseline's v_z error is mostly the robot's own
+vibration. The stress matrix of ``studies/robustness_target.toml`` measures
+the shipped design in PyBullet.
+"""
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.control.target_stabilizer import TargetParameters
+from wbr_dyn.control.wiener_target import TargetDesign
+from wbr_dyn.exceptions import ParameterError, RunLogError
+from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.run_log import RunLog
+from wbr_dyn.terrain.files import terrain_from_record
+
+from .metrics import measured_window
+from .references import PRIMARY_REFERENCE, head_references
+from .robustness_cells import Cell, study_cells
+from .robustness_envelope import harm_met, harm_shares
+from .robustness_summary import runs_by_key
+from .study_table import TABLE, read_study_table
+from .target_prediction import predicted_head
+
+WAVINESSES = (1.5, 2.0, 2.5, 3.0)  # [-] the design spectrum's w
+WEIGHT_SCALES = (1.0 / 3.0, 1.0, 3.0)  # [-] of each spectrum's balanced lambda
+BASELINE = "baseline"
+MODEL_BASELINE = "baseline (model)"  # the model's rigid legs: Delta L = 0
+RUNS = "runs"  # the study's folder of logs (sim.study.run_task)
+
+
+@dataclass(frozen=True)
+class FrontPoint:
+    """One design's do-no-harm shares over the envelope's cells, from the model."""
+
+    label: str
+    waviness: float  # [-]
+    velocity_weight: float  # lambda [s]
+    shipped: bool  # the design TargetParameters ships
+    cells: int  # envelope cells with a ratio
+    harmless: float  # [-] share with z within HARM_MARGIN
+    better: float  # [-] share with v_z at most BETTER_RATIO
+    met: bool
+
+
+def design_family(shipped: TargetDesign) -> dict[str, TargetDesign]:
+    """The designs of ``WAVINESSES`` x ``WEIGHT_SCALES`` around ``shipped``, by label;
+    the shipped design's own among them."""
+    designs = {}
+    for waviness in WAVINESSES:
+        spectrum = dataclasses.replace(shipped.spectrum, waviness=waviness)
+        balanced = TargetDesign.balanced(spectrum)
+        for scale in WEIGHT_SCALES:
+            weight = balanced.velocity_weight * scale
+            design = dataclasses.replace(shipped, spectrum=spectrum, velocity_weight=weight)
+            if waviness == shipped.spectrum.waviness and scale == 1.0:
+                design = shipped
+            designs[f"w = {waviness:g}, lambda = {design.velocity_weight:.3f} s"] = design
+    return designs
+
+
+def _model_rmse(
+    log: RunLog, robot: RobotModel, designs: dict[str, TargetDesign]
+) -> dict[str, tuple[float, float]] | None:
+    """Per design and ``MODEL_BASELINE``: the model's (z, v_z) RMSE on the run's wheel
+    path, primary reference; None when the run never reached its terrain."""
+    terrain = terrain_from_record(log.metadata["terrain"])
+    try:
+        window = measured_window(log, terrain)
+    except RunLogError:
+        return None
+    radius = robot.parameters.wheel_radius
+    paths = head_references(log, terrain, radius, ("terrain", PRIMARY_REFERENCE))
+    parameters = TargetParameters.for_robot(robot)
+    servo = parameters.servo(HeadStabilizerParameters.for_robot(robot))
+    shortest, longest = robot.leg_length_range()
+    nominal = float(np.median(log["leg_length_command"][:, 0]))
+    margin = parameters.travel_margin
+    travel = (shortest + margin - nominal, longest - margin - nominal)
+    time = log.time
+    found = {}
+    for label, design in {**designs, MODEL_BASELINE: parameters.design}.items():
+        limits = (0.0, 0.0) if label == MODEL_BASELINE else travel
+        grid, head = predicted_head(design, servo, time, paths["terrain"].height, limits)
+        inside = np.interp(grid, time, window.astype(float)) > 0.5
+        reference = np.interp(grid, time, paths[PRIMARY_REFERENCE].height)
+        rate = np.interp(grid, time, paths[PRIMARY_REFERENCE].velocity)
+        z = float(np.sqrt(np.mean((head - reference)[inside] ** 2)))
+        v_z = float(np.sqrt(np.mean((np.gradient(head, grid) - rate)[inside] ** 2)))
+        found[label] = (z, v_z)
+    return found
+
+
+def model_rows(
+    rows: list[dict], folder: Path, robot: RobotModel, designs: dict[str, TargetDesign]
+) -> list[dict]:
+    """Table rows of each design and of ``MODEL_BASELINE`` as a controller named by its
+    label: the baseline's rows of every run that completed and left a log, its z and
+    v_z RMSE (primary reference) the model's."""
+    runs = runs_by_key(rows)
+    by_key: dict[str, list[dict]] = {}
+    for row in rows:
+        by_key.setdefault(row["key"], []).append(row)
+    made = []
+    for key, run in runs.items():
+        path = Path(folder) / RUNS / f"{key}.npz"
+        if run["controller"] != BASELINE or not run["completed"] or not path.is_file():
+            continue
+        found = _model_rmse(RunLog.load(path), robot, designs)
+        if found is None:
+            continue
+        for label, (z, v_z) in found.items():
+            values = {("z", "RMSE", PRIMARY_REFERENCE): z, ("v_z", "RMSE", PRIMARY_REFERENCE): v_z}
+            for row in by_key[key]:
+                value = values.get((row["quantity"], row["metric"], row["reference"]), row["value"])
+                made.append({**row, "key": f"{key}/{label}", "controller": label, "value": value})
+    return made
+
+
+def model_cells(folder: Path, robot: RobotModel, designs: dict[str, TargetDesign]) -> list[Cell]:
+    """The stress-matrix cells of each of ``designs`` (and of ``MODEL_BASELINE``) from the
+    model on the baseline runs of the study in ``folder``, ratios model against model."""
+    if not (Path(folder) / TABLE).is_file():
+        raise ParameterError(
+            f"{folder} holds no study table ({TABLE}); run `wbr study` with a baseline study "
+            "whose keep_logs is true (studies/robustness_logs.toml) and give its folder"
+        )
+    rows = read_study_table(folder)
+    return study_cells(model_rows(rows, folder, robot, designs), MODEL_BASELINE)
+
+
+def harm_front(folder: Path, robot: RobotModel) -> list[FrontPoint]:
+    """Every design of :func:`design_family`'s do-no-harm shares over the envelope of the
+    baseline study in ``folder`` (its table and its logs)."""
+    shipped = TargetParameters.for_robot(robot).design
+    designs = design_family(shipped)
+    cells = model_cells(folder, robot, designs)
+    points = []
+    for label, design in designs.items():
+        _, rated, harmless, better = harm_shares([c for c in cells if c.controller == label])
+        points.append(
+            FrontPoint(
+                label,
+                design.spectrum.waviness,
+                design.velocity_weight,
+                design == shipped,
+                len(rated),
+                harmless,
+                better,
+                bool(rated) and harm_met(harmless, better),
+            )
+        )
+    return points
+
+
+def front_figure(points: list[FrontPoint], path: Path, target: tuple[float, float]) -> Path:
+    """Each design's shares (harmless against better) beside the rule's ``target`` corner."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot
+
+    figure, axes = pyplot.subplots(figsize=(6.0, 4.5))
+    wavinesses = sorted({p.waviness for p in points})
+    for waviness in wavinesses:
+        mine = sorted(
+            (p for p in points if p.waviness == waviness), key=lambda p: p.velocity_weight
+        )
+        axes.plot(
+            [100 * p.harmless for p in mine],
+            [100 * p.better for p in mine],
+            "o-",
+            label=f"w = {waviness:g} (lambda rising)",
+        )
+    for point in points:
+        if point.shipped:
+            axes.plot(
+                100 * point.harmless, 100 * point.better, "k*", markersize=14, label="shipped"
+            )
+    axes.axvline(100 * target[0], color="grey", linestyle="--")
+    axes.axhline(100 * target[1], color="grey", linestyle="--")
+    axes.fill_between([100 * target[0], 101], 100 * target[1], 101, color="green", alpha=0.15)
+    axes.set_xlim(0, 101)
+    axes.set_ylim(0, 101)
+    axes.set_xlabel("envelope cells with z within 10% of the baseline [%]")
+    axes.set_ylabel("cells with v_z 25% better [%]")
+    axes.set_title("Do-no-harm over the target design's family (model)")
+    axes.legend(fontsize=8, loc="lower left")
+    figure.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=100)
+    pyplot.close(figure)
+    return path
