@@ -18,11 +18,11 @@ the same model with Delta L held at zero gives the baseline's rigid legs
 cell's ratios, model against model, and the rule's shares come from the
 same code as the simulated controllers' (:func:`harm_shares`). The model
 leaves out what :mod:`.target_prediction` names (the sensors' noise, the
-robot's own vibration, the returns of Delta L at impacts and near the end
-stops): on the head's z it predicts the simulator's share of harmless cells
-closely; its v_z shares are optimistic, most on slow terrain and at curbs,
-where the simulated baseline's v_z error is mostly the robot's own
-vibration. The stress matrix of ``studies/robustness_target.toml`` measures
+pitch and balance loop, the wheel's contact, the returns of Delta L at
+impacts and near the end stops): on the head's z it predicts the
+simulator's share of harmless cells closely; its v_z shares are optimistic,
+most on slow terrain and at curbs, where most of the simulated baseline's
+v_z error is the robot's own motion rather than the terrain's. The stress matrix of ``studies/robustness_target.toml`` measures
 the shipped design in PyBullet.
 """
 
