@@ -22,8 +22,9 @@ pitch and balance loop, the wheel's contact, the returns of Delta L at
 impacts and near the end stops): on the head's z it predicts the
 simulator's share of harmless cells closely; its v_z shares are optimistic,
 most on slow terrain and at curbs, where most of the simulated baseline's
-v_z error is the robot's own motion rather than the terrain's. The stress matrix of ``studies/robustness_target.toml`` measures
-the shipped design in PyBullet.
+v_z error is the robot's own motion rather than the terrain's. The stress
+matrix of ``studies/robustness_target.toml`` measures the shipped design in
+PyBullet.
 """
 
 import dataclasses
