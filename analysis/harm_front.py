@@ -4,9 +4,10 @@ The rule of :mod:`.robustness_envelope` asks two things of one controller:
 a head z no worse than the baseline's (within ``HARM_MARGIN``) in every cell
 of the envelope, and a v_z at least 25% better in most of them. For the
 target stabilizer (:mod:`wbr_dyn.control.wiener_target`) both follow from
-its design: its spectrum's waviness w (how much of the terrain is slow)
-and its velocity weight lambda (how much the head's velocity counts against
-its height). This module asks where the whole family stands.
+its design: its spectrum's waviness w (how much of the terrain is slow),
+the grade G_g of its persisting ramps, and its velocity weight lambda (how
+much the head's velocity counts against its height). This module asks
+where the whole family stands.
 
 A study of the baseline with its logs kept (``studies/robustness_logs.toml``)
 gives each cell's wheel path and its measured window. The design's model
@@ -49,7 +50,8 @@ from .robustness_summary import runs_by_key
 from .study_table import TABLE, read_study_table
 from .target_prediction import predicted_head
 
-WAVINESSES = (1.5, 2.0, 2.5, 3.0)  # [-] the design spectrum's w
+WAVINESSES = (1.5, 2.0, 2.5, 3.0)  # [-] the design spectrum's w (no grade)
+GRADES = (1e-4, 1e-3, 1e-2)  # [m^3] G_g added to the shipped spectrum (class B is 64e-6)
 WEIGHT_SCALES = (1.0 / 3.0, 1.0, 3.0)  # [-] of each spectrum's balanced lambda
 BASELINE = "baseline"
 MODEL_BASELINE = "baseline (model)"  # the model's rigid legs: Delta L = 0
@@ -62,6 +64,7 @@ class FrontPoint:
 
     label: str
     waviness: float  # [-]
+    grade: float  # [m^3]
     velocity_weight: float  # lambda [s]
     shipped: bool  # the design TargetParameters ships
     cells: int  # envelope cells with a ratio
@@ -71,18 +74,22 @@ class FrontPoint:
 
 
 def design_family(shipped: TargetDesign) -> dict[str, TargetDesign]:
-    """The designs of ``WAVINESSES`` x ``WEIGHT_SCALES`` around ``shipped``, by label;
-    the shipped design's own among them."""
+    """By label, the designs around ``shipped``: each spectrum of ``WAVINESSES`` and
+    each of the shipped spectrum with a grade of ``GRADES``, with each spectrum's
+    balanced lambda times ``WEIGHT_SCALES``; the shipped design's own among them."""
+    spectra = [dataclasses.replace(shipped.spectrum, waviness=w) for w in WAVINESSES]
+    spectra += [dataclasses.replace(shipped.spectrum, grade=g) for g in GRADES]
     designs = {}
-    for waviness in WAVINESSES:
-        spectrum = dataclasses.replace(shipped.spectrum, waviness=waviness)
+    for spectrum in spectra:
         balanced = TargetDesign.balanced(spectrum)
         for scale in WEIGHT_SCALES:
             weight = balanced.velocity_weight * scale
             design = dataclasses.replace(shipped, spectrum=spectrum, velocity_weight=weight)
-            if waviness == shipped.spectrum.waviness and scale == 1.0:
+            if spectrum == shipped.spectrum and scale == 1.0:
                 design = shipped
-            designs[f"w = {waviness:g}, lambda = {design.velocity_weight:.3f} s"] = design
+            grade = f", G_g = {spectrum.grade:g}" if spectrum.grade else ""
+            label = f"w = {spectrum.waviness:g}{grade}, lambda = {design.velocity_weight:.3f} s"
+            designs[label] = design
     return designs
 
 
@@ -169,6 +176,7 @@ def harm_front(folder: Path, robot: RobotModel) -> list[FrontPoint]:
             FrontPoint(
                 label,
                 design.spectrum.waviness,
+                design.spectrum.grade,
                 design.velocity_weight,
                 design == shipped,
                 len(rated),
@@ -188,16 +196,14 @@ def front_figure(points: list[FrontPoint], path: Path, target: tuple[float, floa
     from matplotlib import pyplot
 
     figure, axes = pyplot.subplots(figsize=(6.0, 4.5))
-    wavinesses = sorted({p.waviness for p in points})
-    for waviness in wavinesses:
-        mine = sorted(
-            (p for p in points if p.waviness == waviness), key=lambda p: p.velocity_weight
-        )
+    for waviness, grade in dict.fromkeys((p.waviness, p.grade) for p in points):
+        mine = [p for p in points if (p.waviness, p.grade) == (waviness, grade)]
+        mine.sort(key=lambda p: p.velocity_weight)
         axes.plot(
             [100 * p.harmless for p in mine],
             [100 * p.better for p in mine],
-            "o-",
-            label=f"w = {waviness:g} (lambda rising)",
+            "o-" if grade == 0.0 else "s--",
+            label=f"w = {waviness:g}" + (f", G_g = {grade:g}" if grade else ""),
         )
     for point in points:
         if point.shipped:
@@ -212,7 +218,7 @@ def front_figure(points: list[FrontPoint], path: Path, target: tuple[float, floa
     axes.set_xlabel("envelope cells with z within 10% of the baseline [%]")
     axes.set_ylabel("cells with v_z 25% better [%]")
     axes.set_title("Do-no-harm over the target design's family (model)")
-    axes.legend(fontsize=8, loc="lower left")
+    axes.legend(fontsize=7, loc="lower left", title="lambda rising along each", title_fontsize=7)
     figure.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -113,3 +113,15 @@ def test_taps_are_cached_and_read_only():
 def test_bad_design_parameters_say_what_is_allowed(make, message):
     with pytest.raises(ParameterError, match=message):
         make()
+
+
+def test_a_grade_adds_an_n_to_the_minus_4_profile_by_hand():
+    """G_d = G_d(n_0) (n / n_0)^-2 + G_g (n / n_0)^-4 inside ISO's band, one speed."""
+    spectrum = TerrainSpectrum(roughness=64e-6, waviness=2.0, grade=1e-3, speeds=(0.5,))
+    frequency = np.array([0.1, 0.5, 1.0])  # [Hz] spatial 0.2, 1, 2 cycles/m
+    relative = frequency / 0.5 / NOMINAL_SPATIAL_FREQUENCY
+    profile = (64e-6 * relative**-2.0 + 1e-3 * relative**-4.0) / 0.5
+    expected = (2.0 * math.pi * frequency) ** 2 * profile
+    np.testing.assert_allclose(spectrum.velocity_spectrum(frequency), expected, rtol=1e-12)
+    with pytest.raises(ParameterError, match="grade"):
+        TerrainSpectrum(grade=-1.0)

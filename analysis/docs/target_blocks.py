@@ -58,6 +58,7 @@ def _front(sources: Sources, _: str) -> str:
     rows = [
         (
             f"{p.waviness:g}",
+            f"{p.grade:g}",
             f"{p.velocity_weight:.3f}" + (" (shipped)" if p.shipped else ""),
             str(p.cells),
             f"{p.harmless:.0%}",
@@ -70,9 +71,17 @@ def _front(sources: Sources, _: str) -> str:
     text = (
         f"Of the {len(points)} designs, the rule is met by {sum(p.met for p in points)}. The most "
         f"cells with z within 10% of the model baseline's is {best.harmless:.0%} "
-        f"(w = {best.waviness:g}, lambda = {best.velocity_weight:.3f} s), where v_z is 25% better "
-        f"in {best.better:.0%}; the most cells with v_z 25% better is "
-        f"{max(p.better for p in points):.0%}."
+        f"(w = {best.waviness:g}, G_g = {best.grade:g} m^3, lambda = "
+        f"{best.velocity_weight:.3f} s), where v_z is 25% better in {best.better:.0%}; "
+        f"the most cells with v_z 25% better is {max(p.better for p in points):.0%}."
     )
-    headers = ("waviness w", "lambda [s]", "cells", "z within 10%", "v_z 25% better", "rule")
+    headers = (
+        "waviness w",
+        "grade G_g [m^3]",
+        "lambda [s]",
+        "cells",
+        "z within 10%",
+        "v_z 25% better",
+        "rule",
+    )
     return text + "\n\n" + table(rows, headers)

@@ -59,8 +59,10 @@ _FFT_OVERSAMPLING = 32  # FFT length over the filter's taps, for the covariances
 class TerrainSpectrum:
     """ISO 8608 road profiles, as the wheels meet them at the robot's speeds.
 
-    G_d(n) = G_d(n_0) (n / n_0)^-w [m^3] over spatial frequencies n [cycles/m]
-    between ``lowest`` and ``highest``, n_0 = 0.1 cycles/m. At speed u the
+    G_d(n) = G_d(n_0) (n / n_0)^-w + G_g (n / n_0)^-4 [m^3] over spatial
+    frequencies n [cycles/m] between ``lowest`` and ``highest``, n_0 = 0.1
+    cycles/m: ISO's profile and, with ``grade`` G_g > 0, grades that persist
+    (ramps: the road's slope a random walk, not white). At speed u the
     wheels' path has the one-sided temporal spectrum G_d(f / u) / u [m^2/Hz],
     its vertical velocity (2 pi f)^2 times that; ``speeds`` are equally
     likely. The default roughness is ISO 8608's class B (its geometric mean).
@@ -68,6 +70,7 @@ class TerrainSpectrum:
 
     roughness: float = 64e-6  # G_d(n_0) [m^3]
     waviness: float = 2.0  # w [-]; 2: the road's slope is white noise
+    grade: float = 0.0  # G_g [m^3] of the persisting grades; 0: ISO's profile alone
     lowest: float = 0.011  # [cycles/m] ISO 8608's lowest
     highest: float = 2.83  # [cycles/m] ISO 8608's highest
     speeds: tuple[float, ...] = (0.2, 0.5, 0.8, 1.0)  # [m/s]
@@ -75,6 +78,7 @@ class TerrainSpectrum:
     def __post_init__(self) -> None:
         require_positive("roughness", self.roughness)
         require_positive("waviness", self.waviness)
+        require_nonnegative("grade", self.grade)
         require_positive("lowest spatial frequency", self.lowest)
         if not self.highest > self.lowest:
             raise ParameterError(
@@ -99,7 +103,10 @@ class TerrainSpectrum:
         total = np.zeros_like(frequency)
         for speed in self.speeds:
             spatial = np.maximum(frequency / speed, self.lowest)
-            profile = self.roughness * (spatial / NOMINAL_SPATIAL_FREQUENCY) ** (-self.waviness)
+            relative = spatial / NOMINAL_SPATIAL_FREQUENCY
+            profile = self.roughness * relative ** (-self.waviness)
+            if self.grade > 0.0:
+                profile = profile + self.grade * relative**-4.0
             bridged = np.minimum(self.highest / spatial, 1.0) ** BRIDGED_ROLL_OFF
             total += (2.0 * math.pi * frequency) ** 2 * profile * bridged / speed
         return total / len(self.speeds)
