@@ -48,13 +48,30 @@ def _verdict(sources: Sources, folder: str) -> str:
     return verdict(sources.reproduction)
 
 
-@block(
-    "stabilizer.front",
+FRONT_SOURCE = (
     "`docs/results/harm_front/front.csv`, `wbr harm-front` on `studies/robustness_logs.toml`'s "
-    "baseline runs (`make results`)",
+    "baseline runs (`make results`)"
 )
+
+
+def _points(sources: Sources) -> list[FrontPoint]:
+    return read_records(sources.path(sources.results / "harm_front" / "front.csv"), FrontPoint)
+
+
+def _front_sentence(points: list[FrontPoint]) -> str:
+    best = max(points, key=lambda p: (p.harmless, p.better))
+    return (
+        f"Of the {len(points)} designs, the rule is met by {sum(p.met for p in points)}. The most "
+        f"cells with z within 10% of the model baseline's is {best.harmless:.0%} "
+        f"(w = {best.waviness:g}, G_g = {best.grade:g} m^3, lambda = "
+        f"{best.velocity_weight:.3f} s), where v_z is 25% better in {best.better:.0%}; "
+        f"the most cells with v_z 25% better is {max(p.better for p in points):.0%}."
+    )
+
+
+@block("stabilizer.front", FRONT_SOURCE)
 def _front(sources: Sources, _: str) -> str:
-    points = read_records(sources.path(sources.results / "harm_front" / "front.csv"), FrontPoint)
+    points = _points(sources)
     rows = [
         (
             f"{p.waviness:g}",
@@ -67,14 +84,6 @@ def _front(sources: Sources, _: str) -> str:
         )
         for p in points
     ]
-    best = max(points, key=lambda p: (p.harmless, p.better))
-    text = (
-        f"Of the {len(points)} designs, the rule is met by {sum(p.met for p in points)}. The most "
-        f"cells with z within 10% of the model baseline's is {best.harmless:.0%} "
-        f"(w = {best.waviness:g}, G_g = {best.grade:g} m^3, lambda = "
-        f"{best.velocity_weight:.3f} s), where v_z is 25% better in {best.better:.0%}; "
-        f"the most cells with v_z 25% better is {max(p.better for p in points):.0%}."
-    )
     headers = (
         "waviness w",
         "grade G_g [m^3]",
@@ -84,4 +93,9 @@ def _front(sources: Sources, _: str) -> str:
         "v_z 25% better",
         "rule",
     )
-    return text + "\n\n" + table(rows, headers)
+    return _front_sentence(points) + "\n\n" + table(rows, headers)
+
+
+@block("stabilizer.front_verdict", FRONT_SOURCE)
+def _front_verdict(sources: Sources, _: str) -> str:
+    return _front_sentence(_points(sources))
