@@ -61,6 +61,7 @@ results: $(STAMP)
 	$(BIN)/wbr compare $(foreach t,$(HOLDOUT),--terrain $(t)) --controllers wiener-target --out $(RESULTS)/target_holdout
 	$(BIN)/wbr study studies/hold_time.toml --out $(RESULTS)/studies/hold_time
 	$(BIN)/wbr study studies/hold_time_ideal_imu.toml --out $(RESULTS)/studies/hold_time_ideal_imu
+	$(BIN)/wbr study studies/hold_calibration.toml --out $(RESULTS)/studies/hold_calibration
 	$(BIN)/wbr study studies/robustness_logs.toml --out $(RESULTS)/studies/robustness_logs
 	$(BIN)/wbr harm-front $(RESULTS)/studies/robustness_logs --out $(RESULTS)/harm_front
 	$(BIN)/python -m analysis.docs collect $(RESULTS)

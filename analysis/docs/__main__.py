@@ -37,7 +37,13 @@ COLLECTED = {
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
     **{
         f"studies/{study}/{name}": f"studies/{study}/{name}"
-        for study in ("smoke", "hybrid_gains", "hold_time", "hold_time_ideal_imu")
+        for study in (
+            "smoke",
+            "hybrid_gains",
+            "hold_time",
+            "hold_time_ideal_imu",
+            "hold_calibration",
+        )
         for name in ("study.json", "trials.json", "table.parquet")
     },
 }
