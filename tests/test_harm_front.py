@@ -71,9 +71,7 @@ def test_the_shipped_designs_model_gives_pybullets_z_ratio_within_15_percent(cel
         assert cell.z_ratio == pytest.approx(simulated[terrain].z_ratio, rel=0.15), terrain
 
 
-def test_the_model_baseline_is_its_own_reference_and_the_front_counts_the_cells(
-    cells_study, robot
-):
+def test_the_model_baseline_is_its_own_reference_and_the_front_counts_the_cells(cells_study, robot):
     """The rigid legs' cells have ratio 1; every design of the family is rated on both
     cells, the shipped one marked, and its shares are its cells' ratios against the rule."""
     cells = model_cells(cells_study, robot, {})
