@@ -68,7 +68,7 @@ results: $(STAMP)
 
 # The long studies (each resumes where it stopped), then the
 # copy of their summaries into docs/results/ with the rest.
-LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact robustness_target
+LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact robustness_target robustness_hybrid robustness_hybrid_stiff
 studies: $(STAMP)
 	for study in $(LONG_STUDIES); do \
 		$(BIN)/wbr study studies/$$study.toml --out $(RESULTS)/studies/$$study || exit 1; \

@@ -55,6 +55,8 @@ LONG_STUDIES = (
     "robustness_load",
     "guard_impact",
     "robustness_target",
+    "robustness_hybrid",
+    "robustness_hybrid_stiff",
 )
 OPTIONAL = {
     f"studies/{study}/{name}": f"studies/{study}/{name}"
