@@ -588,7 +588,18 @@ def _parts(sources: Sources, _: str) -> str:
     for name, entry in bench["planar_leg"].items():
         if isinstance(entry, dict) and "median_us" in entry:
             rows.append((f"planar leg: {name.replace('_', ' ')}", f"{entry['median_us']:.2f}", "-"))
-    return table(rows, ("part", "median [us]", "p99 [us]"))
+    text = table(rows, ("part", "median [us]", "p99 [us]"))
+    target = bench["head_stabilizer"].get("target_median_us")
+    if target is None:
+        return text
+    channels = {
+        name: entry["median_us"]
+        for name, entry in bench["head_stabilizer"].items()
+        if isinstance(entry, dict)
+    }
+    over = [name for name, median in channels.items() if median > target]
+    verdict = f"NOT met by {', '.join(over)}" if over else "met by every channel"
+    return f"{text}\n\nThe height channel's target, a median of {target:g} us: {verdict}."
 
 
 @block("performance.reproduce", BENCH)

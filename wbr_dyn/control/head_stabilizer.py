@@ -247,7 +247,11 @@ class HeadStabilizer:
         return sum(wheel_weight - force + head for force in forces)
 
     def _adjustment(
-        self, observation: HeadStabilizerObservation, on_ground: bool, active: bool
+        self,
+        observation: HeadStabilizerObservation,
+        command_length: float,
+        on_ground: bool,
+        active: bool,
     ) -> tuple[float, float, float]:
         """(Delta L [m], its rate [m/s] and acceleration [m/s^2]) of eqs. (13)-(15).
 
@@ -269,28 +273,39 @@ class HeadStabilizer:
         else:
             forces = (left_sensing.normal_force_z, right_sensing.normal_force_z)
             total_force = self._ground_force(forces, observation)
-        command_length = observation.leg_length_command
         delta = admittance.step(total_force, command_length) - command_length
         return delta, admittance.rate, admittance.acceleration
 
     def step(self, observation: HeadStabilizerObservation, dt: float) -> HeadStabilizerCommand:
         """One control period of ``dt`` [s] (the admittance's T, within 1%)."""
+        return self.track(
+            observation, dt, observation.leg_length_command, observation.leg_length_command_rate
+        )
+
+    def track(
+        self,
+        observation: HeadStabilizerObservation,
+        dt: float,
+        command_length: float,
+        command_rate: float,
+    ) -> HeadStabilizerCommand:
+        """:meth:`step` with the leg length command L_d [m] and its rate [m/s] given in place
+        of the observation's (a stabilizer that sets its own target on top of it)."""
         period = self.parameters.admittance.sampling_time
         if not abs(dt - period) <= SAMPLING_TIME_TOLERANCE * period:
             raise ParameterError(
                 f"dt = {dt!r} s differs from the admittance sampling time T = {period} s; "
                 f"allowed within {SAMPLING_TIME_TOLERANCE:.0%}"
             )
-        command_length = observation.leg_length_command
         if not math.isfinite(
             command_length
             + sum(observation.leg_length_offset)
-            + observation.leg_length_command_rate
+            + command_rate
             + observation.leg_length_command_acceleration
         ):
             raise ParameterError(
                 f"leg length command must be finite, got {command_length!r} m, "
-                f"{observation.leg_length_command_rate!r} m/s, "
+                f"{command_rate!r} m/s, "
                 f"{observation.leg_length_command_acceleration!r} m/s^2"
             )
         self.time += dt
@@ -308,8 +323,10 @@ class HeadStabilizer:
         if observation.airborne:
             left_on = right_on = False
         left_estimate, right_estimate = left_sensing.estimator, right_sensing.estimator
-        delta, rate, acceleration = self._adjustment(observation, left_on and right_on, active)
-        rate += observation.leg_length_command_rate
+        delta, rate, acceleration = self._adjustment(
+            observation, command_length, left_on and right_on, active
+        )
+        rate += command_rate
         acceleration += observation.leg_length_command_acceleration
         hanging = self._hanging_force if observation.airborne else 0.0
         left_offset, right_offset = observation.leg_length_offset

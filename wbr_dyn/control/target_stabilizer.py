@@ -195,9 +195,10 @@ class TargetStabilizer:
         for sensors in observation.legs:
             q2, dq2 = sensors.knee_angle, sensors.knee_velocity
             if math.isfinite(q2 + dq2):
-                lengths.append(self._leg.leg_length(q2))
-                rates.append(self._leg.leg_length_rate(q2, dq2))
-        blend, _ = self._guard.update(tuple(lengths), tuple(rates), (), dt)
+                length, rate = self._leg.leg_length_and_rate(q2, dq2)
+                lengths.append(length)
+                rates.append(rate)
+        blend, _ = self._guard.update(lengths, rates, (), dt)
         return blend
 
     def _followed(
@@ -265,13 +266,11 @@ class TargetStabilizer:
                 target = previous - dt * (velocity + previous / params.hold_time)
                 self.adjustment = min(max(target, lower), upper)
         rate = (self.adjustment - previous) / dt
-        command = self._baseline.step(
-            replace(
-                observation,
-                leg_length_command=nominal + self.adjustment,
-                leg_length_command_rate=observation.leg_length_command_rate + rate,
-            ),
+        command = self._baseline.track(
+            observation,
             dt,
+            nominal + self.adjustment,
+            observation.leg_length_command_rate + rate,
         )
         command.length_adjustment = self.adjustment
         if self._impact_force > 0.0 and any(

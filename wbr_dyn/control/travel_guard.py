@@ -29,6 +29,7 @@ second: continuous both ways, so the legs' force has no step (bumpless).
 """
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ..exceptions import ParameterError
@@ -121,7 +122,7 @@ class TravelGuard:
         low, high = (ahead, length) if ahead < length else (length, ahead)
         return min(low - self._shortest, self._longest - high)
 
-    def target(self, lengths: tuple[float, ...], rates: tuple[float, ...]) -> float:
+    def target(self, lengths: Sequence[float], rates: Sequence[float]) -> float:
         """beta_travel of the module doc; non-finite legs are left out."""
         params = self.params
         nearest = math.inf
@@ -135,9 +136,9 @@ class TravelGuard:
 
     def update(
         self,
-        lengths: tuple[float, ...],
-        rates: tuple[float, ...],
-        normal_forces: tuple[float, ...],
+        lengths: Sequence[float],
+        rates: Sequence[float],
+        normal_forces: Sequence[float],
         dt: float,
     ) -> tuple[float, float]:
         """(beta_s, beta_d) after one period of ``dt`` [s]: legs' lengths [m] and

@@ -127,10 +127,15 @@ class PlanarLeg:
 
     def leg_length_rate(self, q2: float, dq2: float) -> float:
         """d|OC|/dt [m/s] = -L1 L2 sin(q2) dq2 / |OC| (0 at a folded leg of equal links)."""
+        return self.leg_length_and_rate(q2, dq2)[1]
+
+    def leg_length_and_rate(self, q2: float, dq2: float) -> tuple[float, float]:
+        """(|OC| [m], d|OC|/dt [m/s]) of :meth:`leg_length` and :meth:`leg_length_rate`,
+        the length computed once."""
         length = self.leg_length(q2)
         if length == 0.0:
-            return 0.0
-        return -self.thigh_length * self.shank_length * math.sin(q2) * dq2 / length
+            return length, 0.0
+        return length, -self.thigh_length * self.shank_length * math.sin(q2) * dq2 / length
 
     def leg_angle(self, q1: float, q2: float) -> float:
         """Angle from -z to OC [rad], counter-clockwise: q1 + atan2(L2 sin q2, L1 + L2 cos q2).
