@@ -12,11 +12,11 @@ signal, so the best filter over a set of runs is a least-squares problem:
 over the taps h of a finite impulse response with ``memory`` seconds of past,
 one filter for all runs (one gain set, as the reproduction uses) or one per
 run (a filter fitted to each terrain, a looser bound). Normalising by the
-baseline's error weighs the runs equally. A third figure asks how much of
-the bound on a run comes from having fitted on it: the filter fitted on all
-the other runs, applied to this one (held out; none with a single run). A
-controller designed without a terrain can do no better there than its
-design allows, and the held-out filter is one such design. The bound's RMSE is a floor: no
+baseline's error weighs the runs equally. A third figure, not a bound,
+shows how much of the bound on a run comes from having fitted on it: the
+filter fitted on all the other runs, applied to this one (held out; none
+with a single run), one design that has not seen the run. The bound's RMSE
+is a floor: no
 causal linear map from the wheels' path to the head does better on these
 runs, whatever the robot's dynamics, so an improvement target above it is
 out of reach for any suspension without preview.

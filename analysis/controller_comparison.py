@@ -158,8 +158,8 @@ BOUND_TEXT = (
     "head's height a causal filter of the wheels' path. The best such filter (least squares over "
     "the runs, {memory:g} s of memory, perfect actuation; `analysis/causal_bound.py`) bounds the "
     "RMSE any causal linear controller can reach here, whatever the robot's dynamics (fitted for "
-    "z and for v_z separately). The last column applies the filter fitted on the other "
-    "terrains to each: what is left of the bound for a design that has not seen the terrain:"
+    "z and for v_z separately). The last column, not a bound, applies the filter fitted on "
+    "the other terrains to each: how one filter that has not seen the terrain does there:"
 )
 
 

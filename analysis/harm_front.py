@@ -129,12 +129,15 @@ def model_rows(
     rows: list[dict], folder: Path, robot: RobotModel, designs: dict[str, TargetDesign]
 ) -> list[dict]:
     """Table rows of each design and of ``MODEL_BASELINE`` as a controller named by its
-    label: the baseline's rows of every run that completed and left a log, its z and
-    v_z RMSE (primary reference) the model's."""
+    label, for every baseline run that completed and left a log: the run's z and v_z
+    RMSE rows (primary reference) with the model's values, nothing else the model
+    does not give."""
     runs = runs_by_key(rows)
+    figures = {("z", "RMSE", PRIMARY_REFERENCE), ("v_z", "RMSE", PRIMARY_REFERENCE)}
     by_key: dict[str, list[dict]] = {}
     for row in rows:
-        by_key.setdefault(row["key"], []).append(row)
+        if (row["quantity"], row["metric"], row["reference"]) in figures:
+            by_key.setdefault(row["key"], []).append(row)
     made = []
     for key, run in runs.items():
         path = Path(folder) / RUNS / f"{key}.npz"
@@ -146,7 +149,7 @@ def model_rows(
         for label, (z, v_z) in found.items():
             values = {("z", "RMSE", PRIMARY_REFERENCE): z, ("v_z", "RMSE", PRIMARY_REFERENCE): v_z}
             for row in by_key[key]:
-                value = values.get((row["quantity"], row["metric"], row["reference"]), row["value"])
+                value = values[row["quantity"], row["metric"], row["reference"]]
                 made.append({**row, "key": f"{key}/{label}", "controller": label, "value": value})
     return made
 

@@ -36,7 +36,7 @@ PREDICTION_HEADERS = (
     "metric",
     "bound, one for all",
     "bound, per terrain",
-    "bound, fitted without this terrain",
+    "filter fitted on the other terrains",
     *VARIANT_HEADERS.values(),
     "simulated",
     "simulated / bound",
@@ -165,8 +165,8 @@ def target_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
             f"`{CONTROLLER}`'s own model (no simulator) on the baseline run's wheel path, its "
             "ratio to the bound in brackets; the variants remove the leg servo's lag and the "
             "estimator's washouts; what is left with both removed is the design spectrum's "
-            "limit on this terrain. The bound fitted without this terrain (on the others, "
-            "applied to it) is what a filter designed on other terrain reaches here:",
+            "limit on this terrain. The filter fitted on the other terrains (least squares, "
+            "applied to this one; not a bound) is one design that has not seen it:",
             "",
             table(predictions, PREDICTION_HEADERS),
             "",
@@ -213,12 +213,13 @@ def verdict(
     }
     if held_out:
         text += (
-            " The best causal filter fitted on the other terrains reaches "
+            " The least-squares causal filter fitted on the other terrains (one design that "
+            "has not seen the terrain, not a bound) reaches "
             + "; ".join(
                 f"{terrain} {' / '.join(f'{r:.2f}' for r in pair)}"
                 for terrain, pair in held_out.items()
             )
-            + " times the bound on each: the rest of the bound is having fitted on that terrain."
+            + " times the bound on each."
         )
     world = world_rows(reproduction)
     if world:

@@ -1,6 +1,5 @@
 """The target design's model over a stress study's cells against PyBullet's runs."""
 
-import math
 import textwrap
 
 import pytest
@@ -88,7 +87,6 @@ def test_the_model_baseline_is_its_own_reference_and_the_front_counts_the_cells(
         assert point.cells == len(mine) == 2
         assert point.harmless == sum(c.z_ratio <= 1.1 for c in mine) / 2
         assert point.better == sum(c.v_z_ratio <= 0.75 for c in mine) / 2
-        assert not math.isnan(point.harmless)
 
 
 def test_harm_front_without_a_study_is_a_clear_error(tmp_path):

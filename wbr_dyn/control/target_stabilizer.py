@@ -224,8 +224,6 @@ class TargetStabilizer:
             window = self._history[self._index + 1 : self._index + 1 + count]
             self._output = float(np.dot(self._taps, window))
         target = self._share * self._output
-        if not math.isfinite(nominal):
-            return target
         lower, upper = self._bounds(nominal)
         return min(max(target, lower), upper)
 
