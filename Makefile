@@ -64,6 +64,7 @@ results: $(STAMP)
 	$(BIN)/wbr study studies/hold_calibration.toml --out $(RESULTS)/studies/hold_calibration
 	$(BIN)/wbr study studies/robustness_logs.toml --out $(RESULTS)/studies/robustness_logs
 	$(BIN)/wbr harm-front $(RESULTS)/studies/robustness_logs --out $(RESULTS)/harm_front
+	$(BIN)/wbr harm-bound $(RESULTS)/studies/robustness_logs --out $(RESULTS)/harm_bound
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 
 # The long studies (each resumes where it stopped), then the

@@ -307,3 +307,39 @@ def harm_front_command(study_folder: Path, robot: RobotSource, out: Path) -> Non
     click.echo(f"wrote {write_records(out / 'front.csv', points, FrontPoint)}")
     figure = front_figure(points, out / "front.png", (1.0, BETTER_SHARE))
     click.echo(f"wrote {figure}")
+
+
+@click.command("harm-bound")
+@click.argument(
+    "study_folder", metavar="STUDY", type=click.Path(path_type=Path, file_okay=False, exists=True)
+)
+@robot_options
+@out_option(Path("harm_bound"), "Folder for cells.csv and bound.json.", folder=True)
+def harm_bound_command(study_folder: Path, robot: RobotSource, out: Path) -> None:
+    """The do-no-harm rule's limit for one causal linear filter of the wheels' path.
+
+    STUDY is a baseline study with its logs kept (studies/robustness_logs.toml).
+    With perfect actuation, the filter that keeps z within 10% of the baseline's
+    in every envelope cell with the least mean v_z, fitted on the envelope
+    itself, and each cell's least v_z under the same condition.
+    """
+    from .harm_bound import HarmCell, harm_bound, harm_systems, write_summary
+    from .result_files import write_records
+
+    systems = harm_systems(study_folder, robot.load())
+    if not systems:
+        raise click.ClickException(
+            f"{study_folder} holds no completed baseline run with its log inside the envelope: "
+            "run a baseline study with keep_logs = true (studies/robustness_logs.toml)"
+        )
+    cells, summary = harm_bound(systems)
+    click.echo(
+        f"{summary.cells} cells; the no-harm filter: z within 10% in "
+        f"{summary.filter_harmless:.0%}, v_z 25% better in {summary.filter_better:.0%} "
+        f"(rigid legs: {summary.rigid_better:.0%}; a filter per terrain family: "
+        f"{summary.scheduled_better:.0%}); cells no such filter makes 25% better: "
+        f"{summary.cells_limited}"
+    )
+    out.mkdir(parents=True, exist_ok=True)
+    click.echo(f"wrote {write_records(out / 'cells.csv', cells, HarmCell)}")
+    click.echo(f"wrote {write_summary(out / 'bound.json', summary)}")

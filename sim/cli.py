@@ -7,6 +7,7 @@ from tqdm import tqdm
 
 from analysis.cli import (
     closed_chain,
+    harm_bound_command,
     harm_front_command,
     out_option,
     replay,
@@ -68,6 +69,7 @@ main.add_command(wsdip)
 main.add_command(replay)
 main.add_command(closed_chain)
 main.add_command(harm_front_command)
+main.add_command(harm_bound_command)
 main.add_command(study_command)
 
 

@@ -34,6 +34,8 @@ COLLECTED = {
     "closed_chain.json": "closed_chain.json",
     "harm_front/front.csv": "harm_front/front.csv",
     "harm_front/front.png": "harm_front/front.png",
+    "harm_bound/cells.csv": "harm_bound/cells.csv",
+    "harm_bound/bound.json": "harm_bound/bound.json",
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
     **{
         f"studies/{study}/{name}": f"studies/{study}/{name}"

@@ -2,7 +2,13 @@
 
 from pathlib import Path
 
-from . import engine_blocks, robot_blocks, study_blocks, target_blocks  # noqa: F401  (register)
+from . import (  # noqa: F401  (register)
+    engine_blocks,
+    harm_blocks,
+    robot_blocks,
+    study_blocks,
+    target_blocks,
+)
 from .blocks import Sources, render
 from .markers import rewrite
 

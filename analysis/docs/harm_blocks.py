@@ -1,0 +1,89 @@
+"""The generated blocks of the do-no-harm rule's limit (:mod:`analysis.harm_bound`)."""
+
+import json
+
+from ..harm_bound import HarmCell
+from ..result_files import read_records
+from ..robustness_cells import BETTER_RATIO, HARM_MARGIN
+from ..tables import table
+from .blocks import Sources, block
+
+SOURCE = (
+    "`docs/results/harm_bound/`, `wbr harm-bound` on `studies/robustness_logs.toml`'s "
+    "baseline runs (`make results`)"
+)
+HEADERS = (
+    "family",
+    "cells",
+    "rigid legs: v_z 25% better",
+    "no-harm filter: z within 10%",
+    "no-harm filter: v_z 25% better",
+    "a filter per family: v_z 25% better",
+    "cells no harmless filter makes 25% better",
+)
+
+
+def _cells(sources: Sources) -> list[HarmCell]:
+    return read_records(sources.path(sources.results / "harm_bound" / "cells.csv"), HarmCell)
+
+
+def _summary(sources: Sources) -> dict:
+    path = sources.path(sources.results / "harm_bound" / "bound.json")
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+def _share(cells: list[HarmCell], test) -> str:
+    return f"{sum(map(test, cells)) / len(cells):.0%}"
+
+
+def _sentence(sources: Sources) -> str:
+    cells = _cells(sources)
+    summary = _summary(sources)
+    limited = [c for c in cells if c.limit_v_z > BETTER_RATIO]
+    return (
+        f"With perfect actuation, the causal linear filter of the wheels' path "
+        f"({summary['memory']:g} s of memory) that keeps z within 10% of the baseline's in "
+        f"every one of the {len(cells)} envelope cells with the least mean squared v_z ratio, "
+        "fitted on those cells themselves, makes v_z 25% better in "
+        f"{_share(cells, lambda c: c.filter_v_z <= BETTER_RATIO)} of them "
+        f"(target {summary['better_share_target']:.0%}); the rigid legs, perfectly servoed, in "
+        f"{_share(cells, lambda c: c.rigid_v_z <= BETTER_RATIO)}. One cell at a time, a filter "
+        f"harmless in every cell could make all but {len(limited)} of them 25% better "
+        f"({', '.join(f'{c.terrain} at {c.speed:g} m/s' for c in limited) or 'none'} cannot "
+        "be): the rule's two halves conflict across the cells, not within one. A controller "
+        "that knew the terrain's family and had a filter for each (fitted the same way, "
+        "harmless in every cell) would make v_z 25% better in "
+        f"{_share(cells, lambda c: c.scheduled_v_z <= BETTER_RATIO)} with z within 10% in "
+        f"{_share(cells, lambda c: c.scheduled_z <= HARM_MARGIN)}."
+    )
+
+
+@block("studies.harm_bound", SOURCE)
+def _harm_bound(sources: Sources, _: str) -> str:
+    cells = _cells(sources)
+    summary = _summary(sources)
+    rows = []
+    for family in sorted({c.family for c in cells}):
+        mine = [c for c in cells if c.family == family]
+        rows.append(
+            (
+                family,
+                str(len(mine)),
+                _share(mine, lambda c: c.rigid_v_z <= BETTER_RATIO),
+                _share(mine, lambda c: c.filter_z <= HARM_MARGIN),
+                _share(mine, lambda c: c.filter_v_z <= BETTER_RATIO),
+                _share(mine, lambda c: c.scheduled_v_z <= BETTER_RATIO),
+                str(sum(c.limit_v_z > BETTER_RATIO for c in mine)),
+            )
+        )
+    gap = (
+        f"The no-harm filter's mean squared v_z ratio lies between "
+        f"{summary['mean_v_z_squared_lower']:.5f} (its dual's value) and "
+        f"{summary['mean_v_z_squared_upper']:.5f} (the filter shown, harmless in every cell)."
+    )
+    return _sentence(sources) + " " + gap + "\n\n" + table(rows, HEADERS)
+
+
+@block("readme.harm_bound", SOURCE)
+def _readme_harm_bound(sources: Sources, _: str) -> str:
+    return _sentence(sources)

@@ -1,0 +1,358 @@
+"""The do-no-harm rule's limit for one causal linear filter of the wheels' path.
+
+As for the causal bound (:mod:`.causal_bound`): with perfect actuation and no
+terrain preview, the best a head stabilizer can make of the head is a causal
+linear filter H of the wheels' path w, here with ``memory`` seconds of past at
+``rate``. The rule of :mod:`.robustness_envelope` holds one controller to all
+the envelope's cells at once; for a filter with taps h, in cell c (the
+reference r_c and its rate r'_c, the path w_c and its rate w'_c over the
+measured window of n_c samples, the simulated baseline's RMSEs Z_c and V_c as
+the rule's denominators)
+
+    z_c(h) = ||r_c - H w_c|| / (sqrt(n_c) Z_c),   v_c(h) = ||r'_c - H w'_c|| / (sqrt(n_c) V_c),
+
+whose squares are convex quadratics in h. Three figures per cell:
+
+- **rigid**: h = delta, the wheels' path itself (rigid legs, perfectly servoed);
+- **the no-harm filter**: one filter for the whole envelope, the least mean of
+  v_c^2 subject to z_c <= ``HARM_MARGIN`` in every cell, fitted on the
+  envelope itself: the convex problem is solved through its dual, whose value
+  bounds its optimum from below, and the dual's filter is moved towards the
+  rigid one until every cell is harmless, whose value bounds it from above;
+- **the scheduled filters**: one filter per terrain family, for a controller
+  that knows which family it is on: each family's own no-harm filter (the
+  same problem over its cells alone), or the whole envelope's where that
+  makes more of the family's cells better; harmless in every cell too;
+- **the cell's limit**: the least v_c of any filter whose z_c stays within the
+  margin in every cell, from below (the dual's value): no such filter makes
+  a cell whose limit is above ``BETTER_RATIO`` 25% better.
+
+The rule asks for v_c <= ``BETTER_RATIO`` in ``BETTER_SHARE`` of the cells from
+one filter. That count is no convex problem: the no-harm filter's share is
+the share one filter fitted to the envelope reaches, not a bound, and the
+cells' limits bound the share only one cell at a time. Every filter here is
+fitted on the cells it is rated on.
+"""
+
+import json
+import math
+import warnings
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy import linalg, optimize
+
+from wbr_dyn.exceptions import ParameterError, RunLogError
+from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.run_log import RunLog
+from wbr_dyn.terrain.files import terrain_from_record
+
+from .causal_bound import DEFAULT_MEMORY, DEFAULT_RATE, _delays
+from .metrics import measured_window
+from .references import PRIMARY_REFERENCE, head_references
+from .result_files import write_atomically
+from .robustness_cells import BETTER_RATIO, HARM_MARGIN, study_cells
+from .robustness_envelope import BETTER_SHARE, in_envelope
+from .robustness_summary import runs_by_key
+from .study_table import TABLE, read_study_table
+
+RUNS = "runs"  # the study's folder of logs (sim.study.run_task)
+_FEASIBLE_STEPS = 60  # bisection steps of the move towards the rigid filter
+
+
+@dataclass(frozen=True)
+class Quadratic:
+    """q(h) = h^T G h - 2 b^T h + c, a squared ratio of one cell."""
+
+    gram: np.ndarray
+    linear: np.ndarray
+    constant: float
+
+    def __call__(self, taps: np.ndarray) -> float:
+        return float(taps @ self.gram @ taps - 2.0 * self.linear @ taps + self.constant)
+
+
+@dataclass(frozen=True)
+class HarmSystem:
+    """One envelope cell's squared ratios as quadratics in the taps."""
+
+    terrain: str
+    family: str
+    speed: float  # [m/s]
+    baseline_z: float  # [m] the simulated baseline's RMSE, the rule's denominators
+    baseline_v_z: float  # [m/s]
+    z: Quadratic
+    v_z: Quadratic
+
+
+@dataclass(frozen=True)
+class HarmCell:
+    """One cell's ratios to the simulated baseline (module doc)."""
+
+    terrain: str
+    family: str
+    speed: float  # [m/s]
+    baseline_z: float  # [m]
+    baseline_v_z: float  # [m/s]
+    rigid_z: float  # [-]
+    rigid_v_z: float  # [-]
+    filter_z: float  # [-] the no-harm filter's
+    filter_v_z: float  # [-]
+    scheduled_z: float  # [-] the scheduled filters'
+    scheduled_v_z: float  # [-]
+    limit_v_z: float  # [-] the least v_z ratio of a filter harmless in every cell (from below)
+
+
+@dataclass(frozen=True)
+class HarmBound:
+    """The no-harm filter's mean v_z^2 ratio, from below and above, and the set-up."""
+
+    cells: int
+    memory: float  # [s]
+    rate: float  # [Hz]
+    mean_v_z_squared_lower: float  # [-] the dual's value
+    mean_v_z_squared_upper: float  # [-] a filter harmless in every cell
+    filter_harmless: float  # [-] shares of the no-harm filter's cells
+    filter_better: float  # [-]
+    scheduled_harmless: float  # [-] shares of the scheduled filters' cells
+    scheduled_better: float  # [-]
+    rigid_better: float  # [-]
+    cells_limited: int  # cells whose limit is above BETTER_RATIO
+
+
+def _quadratic(delays: np.ndarray, target: np.ndarray, scale: float) -> Quadratic:
+    count = len(target)
+    weight = 1.0 / (count * scale * scale)
+    return Quadratic(
+        weight * delays.T @ delays, weight * delays.T @ target, weight * float(target @ target)
+    )
+
+
+def harm_signals(
+    log: RunLog,
+    robot: RobotModel,
+    memory: float = DEFAULT_MEMORY,
+    rate: float = DEFAULT_RATE,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """(delays of w, delays of w', r, r') over the measured window of a run at ``rate``,
+    the wheels' path being the ``terrain`` reference; None when the run never
+    reached its terrain."""
+    terrain = terrain_from_record(log.metadata["terrain"])
+    try:
+        window = measured_window(log, terrain)
+    except RunLogError:
+        return None
+    radius = robot.parameters.wheel_radius
+    paths = head_references(log, terrain, radius, ("terrain", PRIMARY_REFERENCE))
+    time = log.time
+    grid = np.arange(time[0], time[-1], 1.0 / rate)
+    inside = np.interp(grid, time, window.astype(float)) > 0.5
+    wheel = np.interp(grid, time, paths["terrain"].height)
+    reference = np.interp(grid, time, paths[PRIMARY_REFERENCE].height)
+    taps = max(1, round(memory * rate))
+    delays = _delays(wheel, taps)[inside]
+    rates = _delays(np.gradient(wheel, grid), taps)[inside]
+    return delays, rates, reference[inside], np.gradient(reference, grid)[inside]
+
+
+def harm_systems(
+    folder: Path, robot: RobotModel, memory: float = DEFAULT_MEMORY, rate: float = DEFAULT_RATE
+) -> list[HarmSystem]:
+    """Every envelope cell of the baseline study in ``folder`` (its table and logs) whose
+    run completed, with the baseline's z and v_z RMSE (primary reference) above zero."""
+    if not (Path(folder) / TABLE).is_file():
+        raise ParameterError(
+            f"{folder} holds no study table ({TABLE}); run `wbr study` with a baseline study "
+            "whose keep_logs is true (studies/robustness_logs.toml) and give its folder"
+        )
+    if not (memory > 0.0 and rate > 0.0):
+        raise ParameterError(f"memory and rate must be > 0, got {memory!r} s and {rate!r} Hz")
+    rows = read_study_table(folder)
+    cells = {
+        (cell.terrain, cell.speed): cell
+        for cell in study_cells(rows)
+        if cell.controller == "baseline" and cell.parameters == ""
+    }
+    systems = []
+    for key, run in runs_by_key(rows).items():
+        cell = cells.get((run["terrain"], float(run["speed"])))
+        path = Path(folder) / RUNS / f"{key}.npz"
+        if cell is None or not in_envelope(cell) or not run["completed"] or not path.is_file():
+            continue
+        values = run["values"]
+        base_z = values.get(("z", "RMSE", PRIMARY_REFERENCE), math.nan)
+        base_v = values.get(("v_z", "RMSE", PRIMARY_REFERENCE), math.nan)
+        if not (base_z > 0.0 and base_v > 0.0):
+            continue
+        signals = harm_signals(RunLog.load(path), robot, memory, rate)
+        if signals is None:
+            continue
+        delays, rates, reference, reference_rate = signals
+        systems.append(
+            HarmSystem(
+                run["terrain"],
+                cell.family,
+                cell.speed,
+                base_z,
+                base_v,
+                _quadratic(delays, reference, base_z),
+                _quadratic(rates, reference_rate, base_v),
+            )
+        )
+    return sorted(systems, key=lambda s: (s.family, s.terrain, s.speed))
+
+
+def constrained_minimum(
+    objective: Quadratic, constraints: list[Quadratic], cap: float, feasible: np.ndarray
+) -> tuple[np.ndarray, float, float]:
+    """(taps, value, lower bound): min objective(h) subject to q_k(h) <= cap for every k.
+
+    The dual function L(mu) = min_h objective + sum mu_k (q_k - cap), mu >= 0,
+    is concave and bounds the minimum from below; it is maximised by L-BFGS-B
+    (its gradient is q_k - cap at the inner minimiser). The inner minimiser is
+    moved towards ``feasible`` (a point inside every constraint) by bisection
+    until every constraint holds, which bounds the minimum from above.
+    """
+    grams = np.array([q.gram for q in constraints])
+    linears = np.array([q.linear for q in constraints])
+    constants = np.array([q.constant for q in constraints]) - cap
+
+    def inner(mu: np.ndarray) -> tuple[np.ndarray, float]:
+        gram = objective.gram + np.tensordot(mu, grams, 1)
+        linear = objective.linear + mu @ linears
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", linalg.LinAlgWarning)
+                taps = linalg.solve(gram, linear, assume_a="pos")
+        except (linalg.LinAlgError, linalg.LinAlgWarning):  # the least-norm minimiser
+            taps = linalg.lstsq(gram, linear)[0]
+        return taps, float(objective.constant + mu @ constants - linear @ taps)
+
+    def negative(mu: np.ndarray) -> tuple[float, np.ndarray]:
+        taps, value = inner(mu)
+        slack = np.einsum("i,kij,j->k", taps, grams, taps) - 2.0 * linears @ taps + constants
+        return -value, -slack
+
+    start = np.full(len(constraints), 1e-3)
+    found = optimize.minimize(
+        negative,
+        start,
+        jac=True,
+        method="L-BFGS-B",
+        bounds=[(0.0, None)] * len(constraints),
+        options={"maxiter": 2000, "ftol": 1e-14, "gtol": 1e-10},
+    )
+    taps, lower = inner(found.x)
+
+    def worst(point: np.ndarray) -> float:
+        return max(q(point) for q in constraints)
+
+    if worst(feasible) > cap:
+        raise ParameterError(
+            f"the feasible point given violates a constraint ({worst(feasible)!r} > {cap!r})"
+        )
+    if worst(taps) > cap:
+        low, high = 0.0, 1.0  # share of the way towards the feasible point
+        for _ in range(_FEASIBLE_STEPS):
+            middle = 0.5 * (low + high)
+            if worst((1.0 - middle) * taps + middle * feasible) > cap:
+                low = middle
+            else:
+                high = middle
+        taps = (1.0 - high) * taps + high * feasible
+    return taps, objective(taps), lower
+
+
+def _mean(quadratics: list[Quadratic]) -> Quadratic:
+    count = len(quadratics)
+    return Quadratic(
+        sum(q.gram for q in quadratics) / count,
+        sum(q.linear for q in quadratics) / count,
+        sum(q.constant for q in quadratics) / count,
+    )
+
+
+def harm_bound(
+    systems: list[HarmSystem], memory: float = DEFAULT_MEMORY, rate: float = DEFAULT_RATE
+) -> tuple[list[HarmCell], HarmBound]:
+    """The module's figures for every cell of ``systems`` and the no-harm filter's."""
+    if not systems:
+        raise ParameterError("harm_bound needs at least one cell")
+    size = len(systems[0].z.linear)
+    rigid = np.zeros(size)
+    rigid[0] = 1.0
+    cap = HARM_MARGIN**2
+    constraints = [s.z for s in systems]
+    if max(q(rigid) for q in constraints) > cap:
+        raise ParameterError(
+            "the rigid legs already break the rule's margin in a cell: no feasible start"
+        )
+    taps, upper, lower = constrained_minimum(
+        _mean([s.v_z for s in systems]), constraints, cap, rigid
+    )
+    scheduled = _scheduled(systems, taps, cap, rigid)
+    cells = []
+    for system in systems:
+        _, _, limit = constrained_minimum(system.v_z, constraints, cap, rigid)
+        own = scheduled[system.family]
+        cells.append(
+            HarmCell(
+                system.terrain,
+                system.family,
+                system.speed,
+                system.baseline_z,
+                system.baseline_v_z,
+                _ratio(system.z, rigid),
+                _ratio(system.v_z, rigid),
+                _ratio(system.z, taps),
+                _ratio(system.v_z, taps),
+                _ratio(system.z, own),
+                _ratio(system.v_z, own),
+                math.sqrt(max(limit, 0.0)),
+            )
+        )
+    count = len(cells)
+    summary = HarmBound(
+        count,
+        memory,
+        rate,
+        lower,
+        upper,
+        sum(c.filter_z <= HARM_MARGIN for c in cells) / count,
+        sum(c.filter_v_z <= BETTER_RATIO for c in cells) / count,
+        sum(c.scheduled_z <= HARM_MARGIN for c in cells) / count,
+        sum(c.scheduled_v_z <= BETTER_RATIO for c in cells) / count,
+        sum(c.rigid_v_z <= BETTER_RATIO for c in cells) / count,
+        sum(c.limit_v_z > BETTER_RATIO for c in cells),
+    )
+    return cells, summary
+
+
+def _scheduled(
+    systems: list[HarmSystem], envelope: np.ndarray, cap: float, rigid: np.ndarray
+) -> dict[str, np.ndarray]:
+    """Per family, its own no-harm filter's taps, or ``envelope``'s where those make
+    more of its cells better (the module doc)."""
+    chosen = {}
+    for family in dict.fromkeys(s.family for s in systems):
+        mine = [s for s in systems if s.family == family]
+        own, _, _ = constrained_minimum(
+            _mean([s.v_z for s in mine]), [s.z for s in mine], cap, rigid
+        )
+
+        def better(taps: np.ndarray, mine: list[HarmSystem] = mine) -> int:
+            return sum(_ratio(s.v_z, taps) <= BETTER_RATIO for s in mine)
+
+        chosen[family] = own if better(own) > better(envelope) else envelope
+    return chosen
+
+
+def _ratio(quadratic: Quadratic, taps: np.ndarray) -> float:
+    return math.sqrt(max(quadratic(taps), 0.0))
+
+
+def write_summary(path: Path, summary: HarmBound) -> Path:
+    """``summary`` as JSON, with the rule's target shares beside it."""
+    record = {**asdict(summary), "better_share_target": BETTER_SHARE}
+    return write_atomically(path, lambda out: out.write(json.dumps(record, indent=2) + "\n"))

@@ -1,0 +1,106 @@
+"""The do-no-harm rule's limit against scipy's solver and hand-derived one-tap cases."""
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from scipy import optimize
+
+from analysis.harm_bound import HarmSystem, Quadratic, constrained_minimum, harm_bound
+from sim.cli import main
+from wbr_dyn.exceptions import ParameterError
+
+
+def _random_quadratic(rng, size: int) -> Quadratic:
+    a = rng.normal(size=(3 * size, size))
+    target = rng.normal(size=3 * size)
+    return Quadratic(a.T @ a, a.T @ target, float(target @ target))
+
+
+def test_the_constrained_minimum_is_scipys_and_its_dual_bounds_it_from_below():
+    """A random convex problem (5 taps, 3 constraints, the origin well inside them): the
+    value equals SLSQP's, every constraint holds, the dual's value is below and close."""
+    rng = np.random.default_rng(3)
+    objective = _random_quadratic(rng, 5)
+    constraints = [_random_quadratic(rng, 5) for _ in range(3)]
+    cap = 1.2 * max(q(np.zeros(5)) for q in constraints)
+    taps, value, lower = constrained_minimum(objective, constraints, cap, np.zeros(5))
+    reference = optimize.minimize(
+        objective,
+        np.zeros(5),
+        method="SLSQP",
+        constraints=[{"type": "ineq", "fun": lambda h, q=q: cap - q(h)} for q in constraints],
+        options={"ftol": 1e-14, "maxiter": 500},
+    )
+    assert reference.success
+    assert value == pytest.approx(reference.fun, rel=1e-5)
+    assert max(q(taps) for q in constraints) <= cap
+    assert lower <= value + 1e-9
+    assert lower == pytest.approx(value, rel=1e-5)
+
+
+def _one_tap(scale: float, target: float, denominator: float) -> Quadratic:
+    """(h - target)^2 scale^2 / denominator^2: the squared ratio of a cell whose signal
+    has RMS ``scale`` and whose reference is ``target`` times it."""
+    weight = (scale / denominator) ** 2
+    return Quadratic(np.array([[weight]]), np.array([weight * target]), weight * target**2)
+
+
+def test_one_tap_cells_where_a_stiff_cell_forbids_the_soft_cells_gain_hand_derived():
+    """Cell A wants half its path (v_A = |1 - 2 h|, rigid 1; its z is free); cell B's
+    reference is its path and its baseline error tiny, so z_B = |1 - h| / eps' with
+    1.1 eps' = eps = 0.05: h >= 0.95. Each cell's limit and the no-harm filter are
+    then h = 0.95: v_A = 0.9, above 0.75 (A cannot be 25% better), and
+    v_B = 0.05 / 0.5 = 0.1 for B, whose velocity wants h = 1 at a denominator of 0.5.
+    In families of their own, A gets the filter it wants."""
+    epsilon = 0.05
+    free = Quadratic(np.array([[1e-6]]), np.array([0.0]), 0.0)
+    cell_a = HarmSystem("a", "soft", 0.5, 1.0, 1.0, free, _one_tap(1.0, 0.5, 0.5))
+    cell_b = HarmSystem(
+        "b", "stiff", 0.5, 1.0, 1.0, _one_tap(1.0, 1.0, epsilon / 1.1), _one_tap(1.0, 1.0, 0.5)
+    )
+    cells, summary = harm_bound([cell_a, cell_b])
+    a, b = cells
+    assert a.rigid_v_z == pytest.approx(1.0)
+    assert a.limit_v_z == pytest.approx(1.0 - 2.0 * epsilon, rel=1e-4)
+    assert a.filter_v_z == pytest.approx(1.0 - 2.0 * epsilon, rel=1e-4)
+    assert b.filter_z == pytest.approx(1.1, rel=1e-4) and b.filter_z <= 1.1
+    assert b.filter_v_z == pytest.approx(2.0 * epsilon, rel=1e-3)
+    assert summary.cells_limited == 1
+    assert summary.filter_better == 0.5
+    # Scheduled by family: A's own filter is h = 0.5; B's own (h = 1) makes no more of
+    # its cells better than the envelope's, which B keeps.
+    assert a.scheduled_v_z == pytest.approx(0.0, abs=1e-4)
+    assert b.scheduled_v_z == pytest.approx(b.filter_v_z) and b.scheduled_z <= 1.1
+    assert summary.scheduled_better == 1.0 and summary.scheduled_harmless == 1.0
+    mean = 0.5 * ((1.0 - 2.0 * epsilon) ** 2 + (2.0 * epsilon) ** 2)
+    assert summary.mean_v_z_squared_upper == pytest.approx(mean, rel=1e-4)
+    assert summary.mean_v_z_squared_lower <= summary.mean_v_z_squared_upper
+
+
+def test_one_tap_cells_without_conflict_are_all_better_hand_derived():
+    """Both cells want h = 0.5 and allow it (their z ratio there is 0.5 / 1 * 1 = 0.5):
+    the no-harm filter is h = 0.5, v_z 0 in both, z 0.5 in both."""
+    cells_in = [
+        HarmSystem(name, "sine", 1.0, 1.0, 1.0, _one_tap(1.0, 0.0, 1.0), _one_tap(1.0, 0.5, 1.0))
+        for name in ("x", "y")
+    ]
+    cells, summary = harm_bound(cells_in)
+    for cell in cells:
+        assert cell.filter_v_z == pytest.approx(0.0, abs=1e-4)
+        assert cell.filter_z == pytest.approx(0.5, rel=1e-4)
+        assert cell.rigid_z == pytest.approx(1.0) and cell.rigid_v_z == pytest.approx(0.5)
+    assert summary.filter_better == 1.0 and summary.rigid_better == 1.0
+    assert summary.cells_limited == 0
+
+
+def test_rigid_legs_outside_the_margin_are_refused():
+    """A cell whose rigid legs are 20% worse than its baseline leaves no feasible start."""
+    cell = HarmSystem("c", "curb", 1.0, 1.0, 1.0, _one_tap(1.0, 0.0, 1.0 / 1.2), _one_tap(1, 0, 1))
+    with pytest.raises(ParameterError, match="rigid legs"):
+        harm_bound([cell])
+
+
+def test_the_command_answers_a_folder_without_a_study_in_one_line(tmp_path):
+    result = CliRunner().invoke(main, ["harm-bound", str(tmp_path)])
+    assert result.exit_code != 0
+    assert "no study table" in result.output
