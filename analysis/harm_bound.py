@@ -43,14 +43,13 @@ from pathlib import Path
 import numpy as np
 from scipy import linalg, optimize
 
-from wbr_dyn.exceptions import ParameterError, RunLogError
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain.files import terrain_from_record
 
 from .causal_bound import DEFAULT_MEMORY, DEFAULT_RATE, _delays
-from .metrics import measured_window
-from .references import PRIMARY_REFERENCE, head_references
+from .metrics import logged_window
+from .references import PRIMARY_REFERENCE
 from .result_files import write_atomically
 from .robustness_cells import BETTER_RATIO, HARM_MARGIN, study_cells
 from .robustness_envelope import BETTER_SHARE, in_envelope
@@ -138,13 +137,10 @@ def harm_signals(
     """(delays of w, delays of w', r, r') over the measured window of a run at ``rate``,
     the wheels' path being the ``terrain`` reference; None when the run never
     reached its terrain."""
-    terrain = terrain_from_record(log.metadata["terrain"])
-    try:
-        window = measured_window(log, terrain)
-    except RunLogError:
+    found = logged_window(log, robot.parameters.wheel_radius, ("terrain", PRIMARY_REFERENCE))
+    if found is None:
         return None
-    radius = robot.parameters.wheel_radius
-    paths = head_references(log, terrain, radius, ("terrain", PRIMARY_REFERENCE))
+    window, paths = found
     time = log.time
     grid = np.arange(time[0], time[-1], 1.0 / rate)
     inside = np.interp(grid, time, window.astype(float)) > 0.5

@@ -37,13 +37,12 @@ import numpy as np
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.control.target_stabilizer import TargetParameters
 from wbr_dyn.control.wiener_target import TargetDesign
-from wbr_dyn.exceptions import ParameterError, RunLogError
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain.files import terrain_from_record
 
-from .metrics import measured_window
-from .references import PRIMARY_REFERENCE, head_references
+from .metrics import logged_window
+from .references import PRIMARY_REFERENCE
 from .robustness_cells import Cell, study_cells
 from .robustness_envelope import harm_met, harm_shares
 from .robustness_summary import runs_by_key
@@ -98,13 +97,10 @@ def _model_rmse(
 ) -> dict[str, tuple[float, float]] | None:
     """Per design and ``MODEL_BASELINE``: the model's (z, v_z) RMSE on the run's wheel
     path, primary reference; None when the run never reached its terrain."""
-    terrain = terrain_from_record(log.metadata["terrain"])
-    try:
-        window = measured_window(log, terrain)
-    except RunLogError:
+    found = logged_window(log, robot.parameters.wheel_radius, ("terrain", PRIMARY_REFERENCE))
+    if found is None:
         return None
-    radius = robot.parameters.wheel_radius
-    paths = head_references(log, terrain, radius, ("terrain", PRIMARY_REFERENCE))
+    window, paths = found
     parameters = TargetParameters.for_robot(robot)
     servo = parameters.servo(HeadStabilizerParameters.for_robot(robot))
     shortest, longest = robot.leg_length_range()

@@ -13,9 +13,16 @@ import numpy as np
 
 from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.run_log import RunLog
+from wbr_dyn.terrain.files import terrain_from_record
 from wbr_dyn.terrain.kinds import Terrain
 
-from .references import PRIMARY_REFERENCE, HeadReference, axle_position, head_reference
+from .references import (
+    PRIMARY_REFERENCE,
+    HeadReference,
+    axle_position,
+    head_reference,
+    head_references,
+)
 
 WINDOW_MARGIN = 0.3  # [m]
 METRICS = ("MAE", "RMSE", "P2P")
@@ -78,6 +85,19 @@ def metrics_against(log: RunLog, mask: np.ndarray, reference: HeadReference) -> 
         error_metrics(z_error),
         error_metrics(v_error),
     )
+
+
+def logged_window(
+    log: RunLog, radius: float, names: tuple[str, ...]
+) -> tuple[np.ndarray, dict[str, HeadReference]] | None:
+    """The measured window and the references ``names`` of a run on the terrain its log
+    records (wheel radius ``radius`` [m]); None when the run never reached it."""
+    terrain = terrain_from_record(log.metadata["terrain"])
+    try:
+        window = measured_window(log, terrain)
+    except RunLogError:
+        return None
+    return window, head_references(log, terrain, radius, names)
 
 
 def improvement(baseline: float, proposed: float) -> float:
