@@ -23,6 +23,9 @@ whose squares are convex quadratics in h. Three figures per cell:
   that knows which family it is on: each family's own no-harm filter (the
   same problem over its cells alone), or the whole envelope's where that
   makes more of the family's cells better; harmless in every cell too;
+- **held out**: the family's no-harm filter fitted on the family's other cells,
+  applied to this one (NaN for a family of one cell): whether a family's
+  filter carries to terrain of the family it has not seen;
 - **the cell's limit**: the least v_c of any filter whose z_c stays within the
   margin in every cell, from below (the dual's value): no such filter makes
   a cell whose limit is above ``BETTER_RATIO`` 25% better.
@@ -30,8 +33,8 @@ whose squares are convex quadratics in h. Three figures per cell:
 The rule asks for v_c <= ``BETTER_RATIO`` in ``BETTER_SHARE`` of the cells from
 one filter. That count is no convex problem: the no-harm filter's share is
 the share one filter fitted to the envelope reaches, not a bound, and the
-cells' limits bound the share only one cell at a time. Every filter here is
-fitted on the cells it is rated on.
+cells' limits bound the share only one cell at a time. Every filter but the
+held-out ones is fitted on the cells it is rated on.
 """
 
 import json
@@ -100,6 +103,8 @@ class HarmCell:
     filter_v_z: float  # [-]
     scheduled_z: float  # [-] the scheduled filters'
     scheduled_v_z: float  # [-]
+    held_out_z: float  # [-] the family's filter fitted on its other cells (NaN: none)
+    held_out_v_z: float  # [-]
     limit_v_z: float  # [-] the least v_z ratio of a filter harmless in every cell (from below)
 
 
@@ -116,6 +121,8 @@ class HarmBound:
     filter_better: float  # [-]
     scheduled_harmless: float  # [-] shares of the scheduled filters' cells
     scheduled_better: float  # [-]
+    held_out_harmless: float  # [-] shares of the cells with a held-out filter
+    held_out_better: float  # [-]
     rigid_better: float  # [-]
     cells_limited: int  # cells whose limit is above BETTER_RATIO
 
@@ -292,6 +299,7 @@ def harm_bound(
     for system in systems:
         _, _, limit = constrained_minimum(system.v_z, constraints, cap, rigid)
         own = scheduled[system.family]
+        held_z, held_v = _held_out(system, systems, cap, rigid)
         cells.append(
             HarmCell(
                 system.terrain,
@@ -305,10 +313,13 @@ def harm_bound(
                 _ratio(system.v_z, taps),
                 _ratio(system.z, own),
                 _ratio(system.v_z, own),
+                held_z,
+                held_v,
                 math.sqrt(max(limit, 0.0)),
             )
         )
     count = len(cells)
+    held = [c for c in cells if math.isfinite(c.held_out_z)]
     summary = HarmBound(
         count,
         memory,
@@ -319,10 +330,26 @@ def harm_bound(
         sum(c.filter_v_z <= BETTER_RATIO for c in cells) / count,
         sum(c.scheduled_z <= HARM_MARGIN for c in cells) / count,
         sum(c.scheduled_v_z <= BETTER_RATIO for c in cells) / count,
+        sum(c.held_out_z <= HARM_MARGIN for c in held) / len(held) if held else math.nan,
+        sum(c.held_out_v_z <= BETTER_RATIO for c in held) / len(held) if held else math.nan,
         sum(c.rigid_v_z <= BETTER_RATIO for c in cells) / count,
         sum(c.limit_v_z > BETTER_RATIO for c in cells),
     )
     return cells, summary
+
+
+def _held_out(
+    system: HarmSystem, systems: list[HarmSystem], cap: float, rigid: np.ndarray
+) -> tuple[float, float]:
+    """(z, v_z) ratios of ``system`` under its family's no-harm filter fitted on the
+    family's other cells; NaN when it has none."""
+    others = [s for s in systems if s.family == system.family and s is not system]
+    if not others:
+        return math.nan, math.nan
+    taps, _, _ = constrained_minimum(
+        _mean([s.v_z for s in others]), [s.z for s in others], cap, rigid
+    )
+    return _ratio(system.z, taps), _ratio(system.v_z, taps)
 
 
 def _scheduled(

@@ -72,6 +72,8 @@ def test_one_tap_cells_where_a_stiff_cell_forbids_the_soft_cells_gain_hand_deriv
     assert a.scheduled_v_z == pytest.approx(0.0, abs=1e-4)
     assert b.scheduled_v_z == pytest.approx(b.filter_v_z) and b.scheduled_z <= 1.1
     assert summary.scheduled_better == 1.0 and summary.scheduled_harmless == 1.0
+    # Each is alone in its family: nothing to fit a held-out filter on.
+    assert np.isnan(a.held_out_v_z) and np.isnan(summary.held_out_better)
     mean = 0.5 * ((1.0 - 2.0 * epsilon) ** 2 + (2.0 * epsilon) ** 2)
     assert summary.mean_v_z_squared_upper == pytest.approx(mean, rel=1e-4)
     assert summary.mean_v_z_squared_lower <= summary.mean_v_z_squared_upper
@@ -79,7 +81,8 @@ def test_one_tap_cells_where_a_stiff_cell_forbids_the_soft_cells_gain_hand_deriv
 
 def test_one_tap_cells_without_conflict_are_all_better_hand_derived():
     """Both cells want h = 0.5 and allow it (their z ratio there is 0.5 / 1 * 1 = 0.5):
-    the no-harm filter is h = 0.5, v_z 0 in both, z 0.5 in both."""
+    the no-harm filter is h = 0.5, v_z 0 in both, z 0.5 in both; so is the one fitted
+    on the other cell of the family alone."""
     cells_in = [
         HarmSystem(name, "sine", 1.0, 1.0, 1.0, _one_tap(1.0, 0.0, 1.0), _one_tap(1.0, 0.5, 1.0))
         for name in ("x", "y")
@@ -89,8 +92,11 @@ def test_one_tap_cells_without_conflict_are_all_better_hand_derived():
         assert cell.filter_v_z == pytest.approx(0.0, abs=1e-4)
         assert cell.filter_z == pytest.approx(0.5, rel=1e-4)
         assert cell.rigid_z == pytest.approx(1.0) and cell.rigid_v_z == pytest.approx(0.5)
+        assert cell.held_out_v_z == pytest.approx(0.0, abs=1e-4)
+        assert cell.held_out_z == pytest.approx(0.5, rel=1e-4)
     assert summary.filter_better == 1.0 and summary.rigid_better == 1.0
     assert summary.cells_limited == 0
+    assert summary.held_out_better == 1.0 and summary.held_out_harmless == 1.0
 
 
 def test_rigid_legs_outside_the_margin_are_refused():

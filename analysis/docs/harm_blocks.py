@@ -1,6 +1,7 @@
 """The generated blocks of the do-no-harm rule's limit (:mod:`analysis.harm_bound`)."""
 
 import json
+import math
 
 from ..harm_bound import HarmCell
 from ..result_files import read_records
@@ -19,6 +20,8 @@ HEADERS = (
     "no-harm filter: z within 10%",
     "no-harm filter: v_z 25% better",
     "a filter per family: v_z 25% better",
+    "held out in the family: z within 10%",
+    "held out in the family: v_z 25% better",
     "cells no harmless filter makes 25% better",
 )
 
@@ -34,6 +37,11 @@ def _summary(sources: Sources) -> dict:
 
 def _share(cells: list[HarmCell], test) -> str:
     return f"{sum(map(test, cells)) / len(cells):.0%}"
+
+
+def _held_share(cells: list[HarmCell], test) -> str:
+    held = [c for c in cells if math.isfinite(c.held_out_z)]
+    return _share(held, test) if held else "-"
 
 
 def _sentence(sources: Sources) -> str:
@@ -54,7 +62,11 @@ def _sentence(sources: Sources) -> str:
         "that knew the terrain's family and had a filter for each (fitted the same way, "
         "harmless in every cell) would make v_z 25% better in "
         f"{_share(cells, lambda c: c.scheduled_v_z <= BETTER_RATIO)} with z within 10% in "
-        f"{_share(cells, lambda c: c.scheduled_z <= HARM_MARGIN)}."
+        f"{_share(cells, lambda c: c.scheduled_z <= HARM_MARGIN)}; fitted on the family's "
+        "other cells, each family's filter keeps z within 10% in "
+        f"{_held_share(cells, lambda c: c.held_out_z <= HARM_MARGIN)} of the cells it has not "
+        f"seen and makes v_z 25% better in "
+        f"{_held_share(cells, lambda c: c.held_out_v_z <= BETTER_RATIO)}."
     )
 
 
@@ -73,6 +85,8 @@ def _harm_bound(sources: Sources, _: str) -> str:
                 _share(mine, lambda c: c.filter_z <= HARM_MARGIN),
                 _share(mine, lambda c: c.filter_v_z <= BETTER_RATIO),
                 _share(mine, lambda c: c.scheduled_v_z <= BETTER_RATIO),
+                _held_share(mine, lambda c: c.held_out_z <= HARM_MARGIN),
+                _held_share(mine, lambda c: c.held_out_v_z <= BETTER_RATIO),
                 str(sum(c.limit_v_z > BETTER_RATIO for c in mine)),
             )
         )
