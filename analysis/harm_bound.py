@@ -11,7 +11,8 @@ the rule's denominators)
 
     z_c(h) = ||r_c - H w_c|| / (sqrt(n_c) Z_c),   v_c(h) = ||r'_c - H w'_c|| / (sqrt(n_c) V_c),
 
-whose squares are convex quadratics in h. Three figures per cell:
+whose squares are convex quadratics in h (a cell per run: a study of several
+seeds gives each seed's run its own). Per cell:
 
 - **rigid**: h = delta, the wheels' path itself (rigid legs, perfectly servoed);
 - **the no-harm filter**: one filter for the whole envelope, the least mean of
@@ -162,8 +163,9 @@ def harm_signals(
 def harm_systems(
     folder: Path, robot: RobotModel, memory: float = DEFAULT_MEMORY, rate: float = DEFAULT_RATE
 ) -> list[HarmSystem]:
-    """Every envelope cell of the baseline study in ``folder`` (its table and logs) whose
-    run completed, with the baseline's z and v_z RMSE (primary reference) above zero."""
+    """Every run of the baseline study in ``folder`` (its table and logs) inside the
+    envelope that completed, with the baseline's z and v_z RMSE (primary reference)
+    above zero, as a cell of its own."""
     if not (Path(folder) / TABLE).is_file():
         raise ParameterError(
             f"{folder} holds no study table ({TABLE}); run `wbr study` with a baseline study "
