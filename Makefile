@@ -44,6 +44,7 @@ results: $(STAMP)
 	$(BIN)/wbr reproduce --simulator mujoco --out $(RESULTS)/mujoco/reproduce
 	$(BIN)/wbr engines --out $(RESULTS)/engines
 	$(BIN)/wbr closed-chain $(CHAIN_LOGS) --out $(RESULTS)/closed_chain.json
+	$(BIN)/wbr hold-bound $(foreach t,slope rugged sine,$(RESULTS)/reproduce/logs/$(t)__baseline.npz) --out $(RESULTS)/hold_bound.csv
 	$(BIN)/wbr transmissibility --out $(RESULTS)/transmissibility
 	for controller in $(SHIPPED); do \
 		$(BIN)/wbr faults --controller $$controller --out $(RESULTS)/faults/$$controller || exit 1; \

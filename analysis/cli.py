@@ -344,3 +344,38 @@ def harm_bound_command(study_folder: Path, robot: RobotSource, out: Path) -> Non
     out.mkdir(parents=True, exist_ok=True)
     click.echo(f"wrote {write_records(out / 'cells.csv', cells, HarmCell)}")
     click.echo(f"wrote {write_summary(out / 'bound.json', summary)}")
+
+
+@click.command("hold-bound")
+@click.argument(
+    "logs", metavar="RUN.npz...", nargs=-1, required=True, type=click.Path(path_type=Path)
+)
+@out_option(Path("hold_bound.csv"), "Where to write the table.")
+def hold_bound_command(logs: tuple[Path, ...], out: Path) -> None:
+    """The hold's floor: the best causal linear estimate of the wheels' world height from
+    the accelerometer, with the noise each run's log records and perfect actuation.
+
+    Give the baseline's runs (`wbr reproduce` keeps them in its logs/ folder): each
+    run's own world-frame z RMSE stands beside its floor.
+    """
+    from .hold_bound import HoldRecord, hold_record
+    from .result_files import write_records
+
+    records = []
+    for path in logs:
+        if not path.is_file():
+            raise click.ClickException(f"{path}: no such run log")
+        log = RunLog.load(path)
+        robot = RobotSource.of_log(log.metadata).load()
+        records.append(hold_record(path.stem, log, robot.parameters.wheel_radius))
+    rows = [
+        (
+            r.name,
+            f"{1e3 * r.run_rmse:.2f}",
+            f"{1e3 * r.bound_rmse:.2f}",
+            f"{r.bound_rmse / r.run_rmse:.2f}",
+        )
+        for r in records
+    ]
+    click.echo(table(rows, ("run", "world z RMSE [mm]", "floor [mm]", "floor / run"), "simple"))
+    click.echo(f"wrote {write_records(out, records, HoldRecord)}")

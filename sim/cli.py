@@ -9,6 +9,7 @@ from analysis.cli import (
     closed_chain,
     harm_bound_command,
     harm_front_command,
+    hold_bound_command,
     out_option,
     replay,
     robot_options,
@@ -70,6 +71,7 @@ main.add_command(replay)
 main.add_command(closed_chain)
 main.add_command(harm_front_command)
 main.add_command(harm_bound_command)
+main.add_command(hold_bound_command)
 main.add_command(study_command)
 
 

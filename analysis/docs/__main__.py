@@ -32,6 +32,7 @@ COLLECTED = {
     "transmissibility/transmissibility.csv": "transmissibility.csv",
     "engines/engines.json": "engines.json",
     "closed_chain.json": "closed_chain.json",
+    "hold_bound.csv": "hold_bound.csv",
     "harm_front/front.csv": "harm_front/front.csv",
     "harm_front/front.png": "harm_front/front.png",
     "harm_bound/cells.csv": "harm_bound/cells.csv",

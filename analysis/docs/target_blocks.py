@@ -1,6 +1,8 @@
 """The generated blocks of ``docs/stabilizer.md``: the target stabilizer against the limit."""
 
 from ..harm_front import FrontPoint
+from ..hold_bound import HoldRecord
+from ..paper_tables import CLAIMS
 from ..result_files import read_records
 from ..tables import table
 from ..target_report import (
@@ -99,3 +101,40 @@ def _front(sources: Sources, _: str) -> str:
 @block("stabilizer.front_verdict", FRONT_SOURCE)
 def _front_verdict(sources: Sources, _: str) -> str:
     return _front_sentence(_points(sources))
+
+
+HOLD_SOURCE = (
+    "`docs/results/hold_bound.csv`, `wbr hold-bound` on `wbr reproduce`'s baseline runs "
+    "(`make results`)"
+)
+
+
+@block("stabilizer.hold_bound", HOLD_SOURCE)
+def _hold_bound(sources: Sources, _: str) -> str:
+    records = read_records(sources.path(sources.results / "hold_bound.csv"), HoldRecord)
+    target = 1.0 - CLAIMS[("z", "RMSE")] / 100.0
+    rows = [
+        (
+            r.name.split("__")[0],
+            f"{1e3 * r.run_rmse:.1f}",
+            f"{1e3 * r.bound_rmse:.1f}",
+            f"{r.bound_rmse / r.run_rmse:.2f}",
+            "yes" if r.bound_rmse / r.run_rmse <= target else "no",
+        )
+        for r in records
+    ]
+    below = sum(row[-1] == "yes" for row in rows)
+    noise = sorted({f"{r.accelerometer_noise:g}" for r in records})
+    headers = (
+        "terrain",
+        "baseline's world z RMSE [mm]",
+        "floor [mm]",
+        "floor / baseline",
+        f"floor within the claim (at most {target:.2f})",
+    )
+    return (
+        f"With the accelerometer noise of the runs ({', '.join(noise)} m/s^2 per control "
+        f"period), the floor is within the z RMSE claim on {below} of {len(rows)} paper "
+        "terrains: there the noise alone does not put the claim out of reach.\n\n"
+        + table(rows, headers)
+    )
