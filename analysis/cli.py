@@ -372,10 +372,11 @@ def hold_bound_command(logs: tuple[Path, ...], out: Path) -> None:
         (
             r.name,
             f"{1e3 * r.run_rmse:.2f}",
-            f"{1e3 * r.bound_rmse:.2f}",
             f"{r.bound_rmse / r.run_rmse:.2f}",
+            f"{r.calibrated_rmse / r.run_rmse:.2f}",
         )
         for r in records
     ]
-    click.echo(table(rows, ("run", "world z RMSE [mm]", "floor [mm]", "floor / run"), "simple"))
+    headers = ("run", "world z RMSE [mm]", "floor / run, bias known", "bias learnt standing")
+    click.echo(table(rows, headers, "simple"))
     click.echo(f"wrote {write_records(out, records, HoldRecord)}")

@@ -15,10 +15,16 @@ measured window W,
     E ||d - F (a + n)||^2 = ||d - F a||^2 + sigma_s^2 sum_k c_k f_k^2,
 
 c_k the samples of W at least k after t_0 (tap k acts on noise only there): a
-ridge problem. Fitted on the run itself, with no bias left by the standstill
-calibration, no travel limit and perfect legs, its RMSE is a floor for any
-linear stabilizer with this accelerometer: a world-frame target below it is
-out of reach, and one above it is not held out of reach by the noise alone.
+ridge problem. A bias b that the stabilizer had to learn standing still for
+T_s before the drive is known at best to sigma_b = sigma sqrt(T / T_s) (the
+mean of T_s / T samples); it reaches the estimate at sample i as
+b sum_{k <= i} f_k, which adds sigma_b^2 f^T S f, S_kl = c_max(k, l). Fitted on
+the run itself, with perfect legs and no travel limit, the RMSE is a floor
+for any linear stabilizer with this accelerometer: with sigma_b = 0 (a
+stabilizer that may take the bias as zero, as the simulated sensors have it
+by default), and with the bias learnt from the run's own standstill (any
+bias, as a real IMU has). A world-frame target below a floor is out of reach
+on those terms.
 """
 
 import math
@@ -43,7 +49,9 @@ class HoldRecord:
     name: str
     accelerometer_noise: float  # [m/s^2] sigma per control period
     run_rmse: float  # [m] the run's head against its settled start height
-    bound_rmse: float  # [m] the best causal linear estimate's, perfect actuation
+    bound_rmse: float  # [m] the best causal linear estimate's, perfect actuation, bias known
+    standstill: float  # [s] T_s, the run's standing before the drive
+    calibrated_rmse: float  # [m] the same with the bias learnt over T_s
 
 
 @dataclass(frozen=True)
@@ -64,12 +72,16 @@ def hold_fit(
     start: int,
     noise: float,
     rate: float = DEFAULT_RATE,
+    bias: float = 0.0,
 ) -> HoldFit:
     """The module's filter for one run: ``time`` [s], the wheels' ``path`` [m] and the
-    measured ``window`` (bool) per sample, the drive's ``start`` index, and the noise
-    sigma_s [m/s^2] of one sample at ``rate`` [Hz]."""
-    if not (rate > 0.0 and noise >= 0.0):
-        raise ParameterError(f"rate must be > 0 and noise >= 0, got {rate!r} Hz, {noise!r}")
+    measured ``window`` (bool) per sample, the drive's ``start`` index, the noise
+    sigma_s [m/s^2] of one sample at ``rate`` [Hz] and the bias's uncertainty sigma_b
+    [m/s^2]."""
+    if not (rate > 0.0 and noise >= 0.0 and bias >= 0.0):
+        raise ParameterError(
+            f"rate must be > 0 and noise and bias >= 0, got {rate!r} Hz, {noise!r}, {bias!r}"
+        )
     grid = np.arange(time[start], time[-1], 1.0 / rate)
     inside = np.interp(grid, time, window.astype(float)) > 0.5
     if not inside.any():
@@ -81,9 +93,11 @@ def hold_fit(
     rows = np.flatnonzero(inside)
     counts = len(rows) - np.searchsorted(rows, np.arange(len(grid)))  # c_k
     weights = noise**2 * counts
-    normal = delays.T @ delays + np.diag(weights)
+    index = np.arange(len(grid))
+    spread = bias**2 * counts[np.maximum.outer(index, index)]  # sigma_b^2 S
+    normal = delays.T @ delays + np.diag(weights) + spread
     taps = linalg.lstsq(normal, delays.T @ target)[0]
-    squared = np.sum((target - delays @ taps) ** 2) + weights @ (taps * taps)
+    squared = np.sum((target - delays @ taps) ** 2) + weights @ (taps * taps) + taps @ spread @ taps
     return HoldFit(rise, acceleration, inside, taps, math.sqrt(squared / len(target)))
 
 
@@ -99,6 +113,14 @@ def hold_record(name: str, log: RunLog, radius: float, rate: float = DEFAULT_RAT
     period = float(parameters["world"]["time_step"])
     start = drive_start(log)
     own = log["head_position"][window, 2] - paths["world"].height[window]
+    standstill = float(parameters["scenario"]["stand_time"])
     noise = sigma * math.sqrt(period * rate)
-    fit = hold_fit(log.time, paths["terrain"].height, window, start, noise, rate)
-    return HoldRecord(name, sigma, float(np.sqrt(np.mean(own**2))), fit.rmse)
+    path = paths["terrain"].height
+    known = hold_fit(log.time, path, window, start, noise, rate)
+    bias = sigma * math.sqrt(period / standstill) if standstill > 0.0 else math.inf
+    if not math.isfinite(bias):
+        raise ParameterError(f"{name}: no standstill before the drive to learn the bias on")
+    learnt = hold_fit(log.time, path, window, start, noise, rate, bias)
+    return HoldRecord(
+        name, sigma, float(np.sqrt(np.mean(own**2))), known.rmse, standstill, learnt.rmse
+    )

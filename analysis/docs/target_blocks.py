@@ -117,24 +117,25 @@ def _hold_bound(sources: Sources, _: str) -> str:
         (
             r.name.split("__")[0],
             f"{1e3 * r.run_rmse:.1f}",
-            f"{1e3 * r.bound_rmse:.1f}",
             f"{r.bound_rmse / r.run_rmse:.2f}",
-            "yes" if r.bound_rmse / r.run_rmse <= target else "no",
+            f"{r.calibrated_rmse / r.run_rmse:.2f}",
         )
         for r in records
     ]
-    below = sum(row[-1] == "yes" for row in rows)
-    noise = sorted({f"{r.accelerometer_noise:g}" for r in records})
+    known = sum(r.bound_rmse / r.run_rmse <= target for r in records)
+    learnt = sum(r.calibrated_rmse / r.run_rmse <= target for r in records)
+    noise = ", ".join(sorted({f"{r.accelerometer_noise:g}" for r in records}))
+    standing = ", ".join(sorted({f"{r.standstill:g}" for r in records}))
     headers = (
         "terrain",
         "baseline's world z RMSE [mm]",
-        "floor [mm]",
-        "floor / baseline",
-        f"floor within the claim (at most {target:.2f})",
+        "floor / baseline, bias known",
+        f"floor / baseline, bias learnt standing {standing} s",
     )
     return (
-        f"With the accelerometer noise of the runs ({', '.join(noise)} m/s^2 per control "
-        f"period), the floor is within the z RMSE claim on {below} of {len(rows)} paper "
-        "terrains: there the noise alone does not put the claim out of reach.\n\n"
+        f"With the runs' accelerometer noise ({noise} m/s^2 per control period), the floor "
+        f"is within the z RMSE claim (at most {target:.2f} of the baseline's) on {known} of "
+        f"{len(records)} paper terrains when the bias is known, and on {learnt} of "
+        f"{len(records)} when it is learnt from the scenario's {standing} s standstill.\n\n"
         + table(rows, headers)
     )
