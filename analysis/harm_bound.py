@@ -29,7 +29,9 @@ seeds gives each seed's run its own). Per cell:
   filter carries to terrain of the family it has not seen;
 - **the cell's limit**: the least v_c of any filter whose z_c stays within the
   margin in every cell, from below (the dual's value): no such filter makes
-  a cell whose limit is above ``BETTER_RATIO`` 25% better.
+  a cell whose limit is above ``BETTER_RATIO`` 25% better; and the v_c a
+  filter harmless in every cell reaches (from above): one that does not
+  exceed ``BETTER_RATIO`` shows the cell can be made 25% better.
 
 The rule asks for v_c <= ``BETTER_RATIO`` in ``BETTER_SHARE`` of the cells from
 one filter. That count is no convex problem: the no-harm filter's share is
@@ -107,6 +109,7 @@ class HarmCell:
     held_out_z: float  # [-] the family's filter fitted on its other cells (NaN: none)
     held_out_v_z: float  # [-]
     limit_v_z: float  # [-] the least v_z ratio of a filter harmless in every cell (from below)
+    reached_v_z: float  # [-] that of one such filter (from above)
 
 
 @dataclass(frozen=True)
@@ -126,6 +129,7 @@ class HarmBound:
     held_out_better: float  # [-]
     rigid_better: float  # [-]
     cells_limited: int  # cells whose limit is above BETTER_RATIO
+    cells_reached: int  # cells a filter harmless in every cell makes 25% better, one at a time
 
 
 def _quadratic(delays: np.ndarray, target: np.ndarray, scale: float) -> Quadratic:
@@ -299,7 +303,7 @@ def harm_bound(
     scheduled = _scheduled(systems, taps, cap, rigid)
     cells = []
     for system in systems:
-        _, _, limit = constrained_minimum(system.v_z, constraints, cap, rigid)
+        _, reached, limit = constrained_minimum(system.v_z, constraints, cap, rigid)
         own = scheduled[system.family]
         held_z, held_v = _held_out(system, systems, cap, rigid)
         cells.append(
@@ -318,6 +322,7 @@ def harm_bound(
                 held_z,
                 held_v,
                 math.sqrt(max(limit, 0.0)),
+                math.sqrt(max(reached, 0.0)),
             )
         )
     count = len(cells)
@@ -336,6 +341,7 @@ def harm_bound(
         sum(c.held_out_v_z <= BETTER_RATIO for c in held) / len(held) if held else math.nan,
         sum(c.rigid_v_z <= BETTER_RATIO for c in cells) / count,
         sum(c.limit_v_z > BETTER_RATIO for c in cells),
+        sum(c.reached_v_z <= BETTER_RATIO for c in cells),
     )
     return cells, summary
 

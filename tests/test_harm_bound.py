@@ -62,10 +62,13 @@ def test_one_tap_cells_where_a_stiff_cell_forbids_the_soft_cells_gain_hand_deriv
     a, b = cells
     assert a.rigid_v_z == pytest.approx(1.0)
     assert a.limit_v_z == pytest.approx(1.0 - 2.0 * epsilon, rel=1e-4)
+    assert a.reached_v_z == pytest.approx(a.limit_v_z, rel=1e-4)
+    assert a.reached_v_z >= a.limit_v_z - 1e-9  # from above and below, to round-off
+    assert b.reached_v_z == pytest.approx(0.0, abs=1e-4)  # B alone wants h = 1
     assert a.filter_v_z == pytest.approx(1.0 - 2.0 * epsilon, rel=1e-4)
     assert b.filter_z == pytest.approx(1.1, rel=1e-4) and b.filter_z <= 1.1
     assert b.filter_v_z == pytest.approx(2.0 * epsilon, rel=1e-3)
-    assert summary.cells_limited == 1
+    assert summary.cells_limited == 1 and summary.cells_reached == 1
     assert summary.filter_better == 0.5
     # Scheduled by family: A's own filter is h = 0.5; B's own (h = 1) makes no more of
     # its cells better than the envelope's, which B keeps.
@@ -95,7 +98,7 @@ def test_one_tap_cells_without_conflict_are_all_better_hand_derived():
         assert cell.held_out_v_z == pytest.approx(0.0, abs=1e-4)
         assert cell.held_out_z == pytest.approx(0.5, rel=1e-4)
     assert summary.filter_better == 1.0 and summary.rigid_better == 1.0
-    assert summary.cells_limited == 0
+    assert summary.cells_limited == 0 and summary.cells_reached == 2
     assert summary.held_out_better == 1.0 and summary.held_out_harmless == 1.0
 
 

@@ -48,6 +48,7 @@ def _sentence(sources: Sources) -> str:
     cells = _cells(sources)
     summary = _summary(sources)
     limited = [c for c in cells if c.limit_v_z > BETTER_RATIO]
+    reached = sum(c.reached_v_z <= BETTER_RATIO for c in cells)
     return (
         f"With perfect actuation, the causal linear filter of the wheels' path "
         f"({summary['memory']:g} s of memory) that keeps z within 10% of the baseline's in "
@@ -56,9 +57,10 @@ def _sentence(sources: Sources) -> str:
         f"{_share(cells, lambda c: c.filter_v_z <= BETTER_RATIO)} of them "
         f"(target {summary['better_share_target']:.0%}); the rigid legs, perfectly servoed, in "
         f"{_share(cells, lambda c: c.rigid_v_z <= BETTER_RATIO)}. One cell at a time, a filter "
-        f"harmless in every cell could make all but {len(limited)} of them 25% better "
-        f"({', '.join(f'{c.terrain} at {c.speed:g} m/s' for c in limited) or 'none'} cannot "
-        "be): the rule's two halves conflict across the cells, not within one. A controller "
+        f"harmless in every cell makes {reached} of them 25% better, and no such filter can "
+        f"make {len(limited)}"
+        + (f" ({', '.join(f'{c.terrain} at {c.speed:g} m/s' for c in limited)})" if limited else "")
+        + ": the rule's two halves conflict across the cells, not within one. A controller "
         "that knew the terrain's family and had a filter for each (fitted the same way, "
         "harmless in every cell) would make v_z 25% better in "
         f"{_share(cells, lambda c: c.scheduled_v_z <= BETTER_RATIO)} with z within 10% in "
