@@ -270,10 +270,21 @@ def closed_chain(log_paths: tuple[Path, ...], out: Path) -> None:
     click.echo(f"wrote {write_comparisons(comparisons, out)}")
 
 
-@click.command("harm-front")
-@click.argument(
+# A baseline study with its logs kept (studies/robustness_logs.toml), for harm-front/-bound.
+study_argument = click.argument(
     "study_folder", metavar="STUDY", type=click.Path(path_type=Path, file_okay=False, exists=True)
 )
+
+
+def _no_logged_runs(folder: Path) -> click.ClickException:
+    return click.ClickException(
+        f"{folder} holds no completed baseline run with its log inside the envelope: "
+        "run a baseline study with keep_logs = true (studies/robustness_logs.toml)"
+    )
+
+
+@click.command("harm-front")
+@study_argument
 @robot_options
 @out_option(Path("harm_front"), "Folder for front.csv and front.png.", folder=True)
 def harm_front_command(study_folder: Path, robot: RobotSource, out: Path) -> None:
@@ -288,10 +299,7 @@ def harm_front_command(study_folder: Path, robot: RobotSource, out: Path) -> Non
 
     points = harm_front(study_folder, robot.load())
     if not any(point.cells for point in points):
-        raise click.ClickException(
-            f"{study_folder} holds no completed baseline run with its log inside the envelope: "
-            "run a baseline study with keep_logs = true (studies/robustness_logs.toml)"
-        )
+        raise _no_logged_runs(study_folder)
     rows = [
         (
             p.label + (" (shipped)" if p.shipped else ""),
@@ -310,9 +318,7 @@ def harm_front_command(study_folder: Path, robot: RobotSource, out: Path) -> Non
 
 
 @click.command("harm-bound")
-@click.argument(
-    "study_folder", metavar="STUDY", type=click.Path(path_type=Path, file_okay=False, exists=True)
-)
+@study_argument
 @robot_options
 @out_option(Path("harm_bound"), "Folder for cells.csv and bound.json.", folder=True)
 def harm_bound_command(study_folder: Path, robot: RobotSource, out: Path) -> None:
@@ -328,10 +334,7 @@ def harm_bound_command(study_folder: Path, robot: RobotSource, out: Path) -> Non
 
     systems = harm_systems(study_folder, robot.load())
     if not systems:
-        raise click.ClickException(
-            f"{study_folder} holds no completed baseline run with its log inside the envelope: "
-            "run a baseline study with keep_logs = true (studies/robustness_logs.toml)"
-        )
+        raise _no_logged_runs(study_folder)
     cells, summary = harm_bound(systems)
     click.echo(
         f"{summary.cells} cells; the no-harm filter: z within 10% in "

@@ -89,6 +89,7 @@ class HarmSystem:
     baseline_v_z: float  # [m/s]
     z: Quadratic
     v_z: Quadratic
+    rate: float = DEFAULT_RATE  # [Hz] of the taps; their count over it is the memory
 
 
 @dataclass(frozen=True)
@@ -207,6 +208,7 @@ def harm_systems(
                 base_v,
                 _quadratic(delays, reference, base_z),
                 _quadratic(rates, reference_rate, base_v),
+                rate,
             )
         )
     return sorted(systems, key=lambda s: (s.family, s.terrain, s.speed))
@@ -223,6 +225,14 @@ def constrained_minimum(
     moved towards ``feasible`` (a point inside every constraint) by bisection
     until every constraint holds, which bounds the minimum from above.
     """
+
+    def worst(point: np.ndarray) -> float:
+        return max(q(point) for q in constraints)
+
+    if worst(feasible) > cap:
+        raise ParameterError(
+            f"the feasible point given violates a constraint ({worst(feasible)!r} > {cap!r})"
+        )
     grams = np.array([q.gram for q in constraints])
     linears = np.array([q.linear for q in constraints])
     constants = np.array([q.constant for q in constraints]) - cap
@@ -253,14 +263,6 @@ def constrained_minimum(
         options={"maxiter": 2000, "ftol": 1e-14, "gtol": 1e-10},
     )
     taps, lower = inner(found.x)
-
-    def worst(point: np.ndarray) -> float:
-        return max(q(point) for q in constraints)
-
-    if worst(feasible) > cap:
-        raise ParameterError(
-            f"the feasible point given violates a constraint ({worst(feasible)!r} > {cap!r})"
-        )
     if worst(taps) > cap:
         low, high = 0.0, 1.0  # share of the way towards the feasible point
         for _ in range(_FEASIBLE_STEPS):
@@ -282,13 +284,15 @@ def _mean(quadratics: list[Quadratic]) -> Quadratic:
     )
 
 
-def harm_bound(
-    systems: list[HarmSystem], memory: float = DEFAULT_MEMORY, rate: float = DEFAULT_RATE
-) -> tuple[list[HarmCell], HarmBound]:
-    """The module's figures for every cell of ``systems`` and the no-harm filter's."""
+def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
+    """The module's figures for every cell of ``systems`` (one filter length and rate)
+    and the no-harm filter's."""
     if not systems:
         raise ParameterError("harm_bound needs at least one cell")
-    size = len(systems[0].z.linear)
+    size, rate = len(systems[0].z.linear), systems[0].rate
+    if any((len(s.z.linear), s.rate) != (size, rate) for s in systems):
+        raise ParameterError("harm_bound needs every cell's filter at one length and rate")
+    memory = size / rate
     rigid = np.zeros(size)
     rigid[0] = 1.0
     cap = HARM_MARGIN**2

@@ -114,12 +114,12 @@ def hold_record(name: str, log: RunLog, radius: float, rate: float = DEFAULT_RAT
     start = drive_start(log)
     own = log["head_position"][window, 2] - paths["world"].height[window]
     standstill = float(parameters["scenario"]["stand_time"])
+    if not standstill > 0.0:
+        raise ParameterError(f"{name}: no standstill before the drive to learn the bias on")
     noise = sigma * math.sqrt(period * rate)
     path = paths["terrain"].height
     known = hold_fit(log.time, path, window, start, noise, rate)
-    bias = sigma * math.sqrt(period / standstill) if standstill > 0.0 else math.inf
-    if not math.isfinite(bias):
-        raise ParameterError(f"{name}: no standstill before the drive to learn the bias on")
+    bias = sigma * math.sqrt(period / standstill)
     learnt = hold_fit(log.time, path, window, start, noise, rate, bias)
     return HoldRecord(
         name, sigma, float(np.sqrt(np.mean(own**2))), known.rmse, standstill, learnt.rmse
