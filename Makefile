@@ -11,6 +11,8 @@ SHIPPED := baseline admittance skyhook lqr-suspension hybrid-suspension wiener-t
 CHAIN_LOGS = $(foreach t,slope rugged sine,$(foreach c,baseline admittance,$(RESULTS)/reproduce/logs/$(t)__$(c).npz))
 # Terrain the target stabilizer was not designed on (its held-out families).
 HOLDOUT := $(sort $(wildcard studies/target_holdout/*.toml))
+# The sensors of DIABLO's Webots model, which the paper most likely ran: noise-free.
+NOISE_FREE := --config configs/noise_free_sensors.toml
 # Upkie's published model (the upkie_description test dependency), beside DIABLO.
 UPKIE = "$$($(BIN)/python -c 'import upkie_description; print(upkie_description.URDF_PATH)')"
 
@@ -59,7 +61,9 @@ results: $(STAMP)
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --leg-weight --out $(RESULTS)/upkie/k_gains_leg_weight.toml --report $(RESULTS)/upkie/k_tuning_leg_weight
 	$(BIN)/wbr study studies/smoke.toml --out $(RESULTS)/studies/smoke
 	$(BIN)/wbr study studies/hybrid_gains.toml --out $(RESULTS)/studies/hybrid_gains
-	$(BIN)/wbr compare $(foreach t,$(HOLDOUT),--terrain $(t)) --controllers wiener-target --out $(RESULTS)/target_holdout
+	$(BIN)/wbr compare $(foreach t,$(HOLDOUT),--terrain $(t)) --controllers wiener-target,wiener-hold --out $(RESULTS)/target_holdout
+	$(BIN)/wbr reproduce --no-sweep --controllers baseline,admittance,wiener-target,wiener-hold $(NOISE_FREE) --out $(RESULTS)/noise_free_sensors/reproduce
+	$(BIN)/wbr compare $(foreach t,$(HOLDOUT),--terrain $(t)) --controllers wiener-target,wiener-hold $(NOISE_FREE) --out $(RESULTS)/noise_free_holdout
 	$(BIN)/wbr study studies/hold_time.toml --out $(RESULTS)/studies/hold_time
 	$(BIN)/wbr study studies/hold_time_ideal_imu.toml --out $(RESULTS)/studies/hold_time_ideal_imu
 	$(BIN)/wbr study studies/hold_calibration.toml --out $(RESULTS)/studies/hold_calibration

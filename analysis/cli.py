@@ -340,10 +340,15 @@ def harm_bound_command(study_folder: Path, robot: RobotSource, out: Path) -> Non
         f"{summary.cells} cells; the no-harm filter: z within 10% in "
         f"{summary.filter_harmless:.0%}, v_z 25% better in {summary.filter_better:.0%} "
         f"(rigid legs: {summary.rigid_better:.0%}; a filter per terrain family: "
-        f"{summary.scheduled_better:.0%}, fitted on the family's other cells: "
-        f"{summary.held_out_harmless:.0%} harmless, {summary.held_out_better:.0%} better); "
-        f"cells no such filter makes 25% better: {summary.cells_limited}"
+        f"{summary.scheduled_better:.0%}); cells no such filter makes 25% better: "
+        f"{summary.cells_limited}"
     )
+    for schedule in summary.held_out:
+        click.echo(
+            f"held out, by {schedule.key}, z capped at {schedule.cap:.3f}: z within 10% in "
+            f"{schedule.harmless:.0%}, v_z 25% better in {schedule.better:.0%} "
+            f"of {schedule.cells} cells"
+        )
     out.mkdir(parents=True, exist_ok=True)
     click.echo(f"wrote {write_records(out / 'cells.csv', cells, HarmCell)}")
     click.echo(f"wrote {write_summary(out / 'bound.json', summary)}")

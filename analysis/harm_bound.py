@@ -26,7 +26,9 @@ seeds gives each seed's run its own). Per cell:
   makes more of the family's cells better; harmless in every cell too;
 - **held out**: the family's no-harm filter fitted on the family's other cells,
   applied to this one (NaN for a family of one cell): whether a family's
-  filter carries to terrain of the family it has not seen;
+  filter carries to terrain of the family it has not seen; the summary adds
+  the schedules of :mod:`.harm_held_out` (by family and speed, and with a
+  tighter cap);
 - **the cell's limit**: the least v_c of any filter whose z_c stays within the
   margin in every cell, from below (the dual's value): no such filter makes
   a cell whose limit is above ``BETTER_RATIO`` 25% better; and the v_c a
@@ -42,19 +44,19 @@ held-out ones is fitted on the cells it is rated on.
 
 import json
 import math
-import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy import linalg, optimize
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
 
 from .causal_bound import DEFAULT_MEMORY, DEFAULT_RATE, _delays
+from .harm_held_out import KEYS, HeldOutSchedule, held_out_ratios, held_out_schedules
 from .metrics import logged_window
+from .quadratic_program import Quadratic, constrained_minimum, mean_quadratic, ratio
 from .references import PRIMARY_REFERENCE
 from .result_files import write_atomically
 from .robustness_cells import BETTER_RATIO, HARM_MARGIN, study_cells
@@ -63,19 +65,6 @@ from .robustness_summary import runs_by_key
 from .study_table import TABLE, read_study_table
 
 RUNS = "runs"  # the study's folder of logs (sim.study.run_task)
-_FEASIBLE_STEPS = 60  # bisection steps of the move towards the rigid filter
-
-
-@dataclass(frozen=True)
-class Quadratic:
-    """q(h) = h^T G h - 2 b^T h + c, a squared ratio of one cell."""
-
-    gram: np.ndarray
-    linear: np.ndarray
-    constant: float
-
-    def __call__(self, taps: np.ndarray) -> float:
-        return float(taps @ self.gram @ taps - 2.0 * self.linear @ taps + self.constant)
 
 
 @dataclass(frozen=True)
@@ -126,11 +115,10 @@ class HarmBound:
     filter_better: float  # [-]
     scheduled_harmless: float  # [-] shares of the scheduled filters' cells
     scheduled_better: float  # [-]
-    held_out_harmless: float  # [-] shares of the cells with a held-out filter
-    held_out_better: float  # [-]
     rigid_better: float  # [-]
     cells_limited: int  # cells whose limit is above BETTER_RATIO
     cells_reached: int  # cells a filter harmless in every cell makes 25% better, one at a time
+    held_out: tuple[HeldOutSchedule, ...]  # the schedules of harm_held_out, fitted without the cell
 
 
 def _quadratic(delays: np.ndarray, target: np.ndarray, scale: float) -> Quadratic:
@@ -214,76 +202,6 @@ def harm_systems(
     return sorted(systems, key=lambda s: (s.family, s.terrain, s.speed))
 
 
-def constrained_minimum(
-    objective: Quadratic, constraints: list[Quadratic], cap: float, feasible: np.ndarray
-) -> tuple[np.ndarray, float, float]:
-    """(taps, value, lower bound): min objective(h) subject to q_k(h) <= cap for every k.
-
-    The dual function L(mu) = min_h objective + sum mu_k (q_k - cap), mu >= 0,
-    is concave and bounds the minimum from below; it is maximised by L-BFGS-B
-    (its gradient is q_k - cap at the inner minimiser). The inner minimiser is
-    moved towards ``feasible`` (a point inside every constraint) by bisection
-    until every constraint holds, which bounds the minimum from above.
-    """
-
-    def worst(point: np.ndarray) -> float:
-        return max(q(point) for q in constraints)
-
-    if worst(feasible) > cap:
-        raise ParameterError(
-            f"the feasible point given violates a constraint ({worst(feasible)!r} > {cap!r})"
-        )
-    grams = np.array([q.gram for q in constraints])
-    linears = np.array([q.linear for q in constraints])
-    constants = np.array([q.constant for q in constraints]) - cap
-
-    def inner(mu: np.ndarray) -> tuple[np.ndarray, float]:
-        gram = objective.gram + np.tensordot(mu, grams, 1)
-        linear = objective.linear + mu @ linears
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("error", linalg.LinAlgWarning)
-                taps = linalg.solve(gram, linear, assume_a="pos")
-        except (linalg.LinAlgError, linalg.LinAlgWarning):  # the least-norm minimiser
-            taps = linalg.lstsq(gram, linear)[0]
-        return taps, float(objective.constant + mu @ constants - linear @ taps)
-
-    def negative(mu: np.ndarray) -> tuple[float, np.ndarray]:
-        taps, value = inner(mu)
-        slack = np.einsum("i,kij,j->k", taps, grams, taps) - 2.0 * linears @ taps + constants
-        return -value, -slack
-
-    start = np.full(len(constraints), 1e-3)
-    found = optimize.minimize(
-        negative,
-        start,
-        jac=True,
-        method="L-BFGS-B",
-        bounds=[(0.0, None)] * len(constraints),
-        options={"maxiter": 2000, "ftol": 1e-14, "gtol": 1e-10},
-    )
-    taps, lower = inner(found.x)
-    if worst(taps) > cap:
-        low, high = 0.0, 1.0  # share of the way towards the feasible point
-        for _ in range(_FEASIBLE_STEPS):
-            middle = 0.5 * (low + high)
-            if worst((1.0 - middle) * taps + middle * feasible) > cap:
-                low = middle
-            else:
-                high = middle
-        taps = (1.0 - high) * taps + high * feasible
-    return taps, objective(taps), lower
-
-
-def _mean(quadratics: list[Quadratic]) -> Quadratic:
-    count = len(quadratics)
-    return Quadratic(
-        sum(q.gram for q in quadratics) / count,
-        sum(q.linear for q in quadratics) / count,
-        sum(q.constant for q in quadratics) / count,
-    )
-
-
 def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
     """The module's figures for every cell of ``systems`` (one filter length and rate)
     and the no-harm filter's."""
@@ -302,14 +220,14 @@ def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
             "the rigid legs already break the rule's margin in a cell: no feasible start"
         )
     taps, upper, lower = constrained_minimum(
-        _mean([s.v_z for s in systems]), constraints, cap, rigid
+        mean_quadratic([s.v_z for s in systems]), constraints, cap, rigid
     )
     scheduled = _scheduled(systems, taps, cap, rigid)
+    held_out = held_out_ratios(systems, KEYS["family"], HARM_MARGIN, rigid)
     cells = []
-    for system in systems:
+    for system, (held_z, held_v) in zip(systems, held_out, strict=True):
         _, reached, limit = constrained_minimum(system.v_z, constraints, cap, rigid)
         own = scheduled[system.family]
-        held_z, held_v = _held_out(system, systems, cap, rigid)
         cells.append(
             HarmCell(
                 system.terrain,
@@ -317,12 +235,12 @@ def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
                 system.speed,
                 system.baseline_z,
                 system.baseline_v_z,
-                _ratio(system.z, rigid),
-                _ratio(system.v_z, rigid),
-                _ratio(system.z, taps),
-                _ratio(system.v_z, taps),
-                _ratio(system.z, own),
-                _ratio(system.v_z, own),
+                ratio(system.z, rigid),
+                ratio(system.v_z, rigid),
+                ratio(system.z, taps),
+                ratio(system.v_z, taps),
+                ratio(system.z, own),
+                ratio(system.v_z, own),
                 held_z,
                 held_v,
                 math.sqrt(max(limit, 0.0)),
@@ -330,7 +248,6 @@ def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
             )
         )
     count = len(cells)
-    held = [c for c in cells if math.isfinite(c.held_out_z)]
     summary = HarmBound(
         count,
         memory,
@@ -341,27 +258,12 @@ def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
         sum(c.filter_v_z <= BETTER_RATIO for c in cells) / count,
         sum(c.scheduled_z <= HARM_MARGIN for c in cells) / count,
         sum(c.scheduled_v_z <= BETTER_RATIO for c in cells) / count,
-        sum(c.held_out_z <= HARM_MARGIN for c in held) / len(held) if held else math.nan,
-        sum(c.held_out_v_z <= BETTER_RATIO for c in held) / len(held) if held else math.nan,
         sum(c.rigid_v_z <= BETTER_RATIO for c in cells) / count,
         sum(c.limit_v_z > BETTER_RATIO for c in cells),
         sum(c.reached_v_z <= BETTER_RATIO for c in cells),
+        tuple(held_out_schedules(systems, rigid, held_out)),
     )
     return cells, summary
-
-
-def _held_out(
-    system: HarmSystem, systems: list[HarmSystem], cap: float, rigid: np.ndarray
-) -> tuple[float, float]:
-    """(z, v_z) ratios of ``system`` under its family's no-harm filter fitted on the
-    family's other cells; NaN when it has none."""
-    others = [s for s in systems if s.family == system.family and s is not system]
-    if not others:
-        return math.nan, math.nan
-    taps, _, _ = constrained_minimum(
-        _mean([s.v_z for s in others]), [s.z for s in others], cap, rigid
-    )
-    return _ratio(system.z, taps), _ratio(system.v_z, taps)
 
 
 def _scheduled(
@@ -373,18 +275,14 @@ def _scheduled(
     for family in dict.fromkeys(s.family for s in systems):
         mine = [s for s in systems if s.family == family]
         own, _, _ = constrained_minimum(
-            _mean([s.v_z for s in mine]), [s.z for s in mine], cap, rigid
+            mean_quadratic([s.v_z for s in mine]), [s.z for s in mine], cap, rigid
         )
 
         def better(taps: np.ndarray, mine: list[HarmSystem] = mine) -> int:
-            return sum(_ratio(s.v_z, taps) <= BETTER_RATIO for s in mine)
+            return sum(ratio(s.v_z, taps) <= BETTER_RATIO for s in mine)
 
         chosen[family] = own if better(own) > better(envelope) else envelope
     return chosen
-
-
-def _ratio(quadratic: Quadratic, taps: np.ndarray) -> float:
-    return math.sqrt(max(quadratic(taps), 0.0))
 
 
 def write_summary(path: Path, summary: HarmBound) -> Path:

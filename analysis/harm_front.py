@@ -28,7 +28,6 @@ matrix of ``studies/robustness_target.toml`` measures the shipped design in
 PyBullet.
 """
 
-import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,6 +40,7 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
 
+from .design_family import design_family
 from .metrics import logged_window
 from .references import PRIMARY_REFERENCE
 from .robustness_cells import Cell, study_cells
@@ -49,9 +49,6 @@ from .robustness_summary import runs_by_key
 from .study_table import TABLE, read_study_table
 from .target_prediction import predicted_head
 
-WAVINESSES = (1.5, 2.0, 2.5, 3.0)  # [-] the design spectrum's w (no grade)
-GRADES = (1e-4, 1e-3, 1e-2)  # [m^3] G_g added to the shipped spectrum (class B is 64e-6)
-WEIGHT_SCALES = (1.0 / 3.0, 1.0, 3.0)  # [-] of each spectrum's balanced lambda
 BASELINE = "baseline"
 MODEL_BASELINE = "baseline (model)"  # the model's rigid legs: Delta L = 0
 RUNS = "runs"  # the study's folder of logs (sim.study.run_task)
@@ -70,26 +67,6 @@ class FrontPoint:
     harmless: float  # [-] share with z within HARM_MARGIN
     better: float  # [-] share with v_z at most BETTER_RATIO
     met: bool
-
-
-def design_family(shipped: TargetDesign) -> dict[str, TargetDesign]:
-    """By label, the designs around ``shipped``: each spectrum of ``WAVINESSES`` and
-    each of the shipped spectrum with a grade of ``GRADES``, with each spectrum's
-    balanced lambda times ``WEIGHT_SCALES``; the shipped design's own among them."""
-    spectra = [dataclasses.replace(shipped.spectrum, waviness=w) for w in WAVINESSES]
-    spectra += [dataclasses.replace(shipped.spectrum, grade=g) for g in GRADES]
-    designs = {}
-    for spectrum in spectra:
-        balanced = TargetDesign.balanced(spectrum)
-        for scale in WEIGHT_SCALES:
-            weight = balanced.velocity_weight * scale
-            design = dataclasses.replace(shipped, spectrum=spectrum, velocity_weight=weight)
-            if spectrum == shipped.spectrum and scale == 1.0:
-                design = shipped
-            grade = f", G_g = {spectrum.grade:g}" if spectrum.grade else ""
-            label = f"w = {spectrum.waviness:g}{grade}, lambda = {design.velocity_weight:.3f} s"
-            designs[label] = design
-    return designs
 
 
 def _model_rmse(

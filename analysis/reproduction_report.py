@@ -72,11 +72,20 @@ def setup_sentence(job: dict) -> str:
     speeds = ", ".join(f"{speed:g}" for speed in job["speeds"])
     lengths = ", ".join(f"{length:g}" for length in job["leg_lengths"])
     seeds = ", ".join(str(seed) for seed in job["seeds"])
+    sensors = job.get("sensors") or {}
+    noises = [value for name, value in sensors.items() if name.endswith("_noise")]
+    noise = "noise-free sensors" if noises and not any(noises) else f"sensor noise seed {seeds}"
     text = (
         f"Robot: `{robot['urdf']}`, {robot['total_mass']:.2f} kg. {job['runs']} runs at "
         f"{speeds} m/s, constant desired leg length {lengths} m, in {simulator['engine']} "
-        f"{simulator['version']} at {rate:g} Hz, sensor noise seed {seeds}."
+        f"{simulator['version']} at {rate:g} Hz, {noise}."
     )
+    if job.get("overrides"):
+        text += (
+            " Parameters set: "
+            + ", ".join(f"`{name}={value}`" for name, value in job["overrides"].items())
+            + "."
+        )
     if "wall_time" in job:
         text += f" Wall time of the whole job, from the command's start: {job['wall_time']:.1f} s."
     return text

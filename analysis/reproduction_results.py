@@ -12,7 +12,8 @@ same files, show the same numbers.
 - ``bounds.csv``: the causal bound per terrain, quantity and memory;
 - ``wsdip.csv``: the W-SDIP model's terrain-to-head gain for the gains used;
 - ``predictions.csv``: the target stabilizer's own model of its head per terrain
-  (:mod:`.target_prediction`), where it ran;
+  (:mod:`.target_prediction`), and its design family's (:mod:`.target_family`),
+  where it ran;
 - ``job.json``: what the job did (robot, simulator, speeds, terrains, gains,
   wall time, versions).
 """
@@ -38,8 +39,9 @@ from .full_model_comparison import FORCE_CUTOFF, lowpass
 from .metrics import METRICS, QUANTITIES, HeadMetrics, measured_window, metrics_against
 from .references import PRIMARY_REFERENCE, HeadReference, head_references
 from .result_files import read_csv, read_records, write_atomically, write_csv, write_records
+from .target_family import family_records
 from .target_prediction import CONTROLLER as TARGET_CONTROLLER
-from .target_prediction import PredictionRecord, prediction_records
+from .target_prediction import PredictionInputs, PredictionRecord, prediction_records
 
 FILES = ("metrics.csv", "runs.csv", "bounds.csv", "wsdip.csv", "predictions.csv", "job.json")
 MEMORIES = (0.5, 1.0, 2.0, 4.0)  # [s] the bound's sensitivity to the filter's memory
@@ -260,8 +262,7 @@ def measure(
     for name, terrain in terrains.items():
         if f"{name}/{TARGET_CONTROLLER}" in measured:
             baseline = measured[f"{name}/baseline"]
-            predictions += prediction_records(
-                name,
+            inputs = PredictionInputs(
                 measured[f"{name}/{TARGET_CONTROLLER}"],
                 baseline,
                 paths[name],
@@ -269,6 +270,7 @@ def measure(
                 robot,
                 PRIMARY_REFERENCE,
             )
+            predictions += prediction_records(name, inputs) + family_records(name, inputs)
     results = evaluate(measured, radius, known)
     return Reproduction(results, runs, bounds, wsdip_gains(robot), job or {}, predictions)
 
@@ -346,6 +348,8 @@ def describe_job(logs: dict[str, RunLog], robot: RobotModel, command: str) -> di
         "controllers": list(dict.fromkeys(key.split("/")[1] for key in logs)),
         "runs": len(logs),
         "gains": _gains(admittance) if admittance else None,
+        "sensors": first.get("parameters", {}).get("sensors"),
+        "overrides": first.get("overrides", {}),
         "versions": first.get("versions", {}),
         "git_revision": first.get("git_revision", "unknown"),
     }

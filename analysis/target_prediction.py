@@ -67,7 +67,10 @@ def target_parameters(
     return tree.target, tree.stabilizer
 
 
-def _variant(design: TargetDesign, servo: LegServo, variant: str) -> tuple[TargetDesign, LegServo]:
+def ideal_variant(
+    design: TargetDesign, servo: LegServo, variant: str
+) -> tuple[TargetDesign, LegServo]:
+    """``design`` and ``servo`` with the parts ``variant`` of ``VARIANTS`` removes made ideal."""
     if variant in ("ideal_estimator", "ideal_both"):
         design = dataclasses.replace(design, washout_time=_IDEAL_WASHOUT)
     if variant in ("ideal_servo", "ideal_both"):
@@ -101,39 +104,68 @@ def predicted_head(
     return grid, head
 
 
-def prediction_records(
-    name: str,
-    target_log: RunLog,
-    baseline_log: RunLog,
-    paths: dict[str, HeadReference],
-    window: np.ndarray,
-    robot: RobotModel,
-    primary: str,
-) -> list[PredictionRecord]:
-    """The four variants' RMSE on terrain ``name``: ``target_log`` is its wiener-target
-    run (for its parameters and leg command), ``paths`` the ``baseline_log``'s
-    ``terrain`` and ``primary`` references, ``window`` its measured samples."""
+def prediction_setting(
+    target_log: RunLog, robot: RobotModel
+) -> tuple[TargetParameters, LegServo, tuple[float, float]]:
+    """The ``wiener-target`` run's design parameters, its leg servo, and the travel [m]
+    Delta L may use around the legs' median command, inside the travel margin."""
     parameters, paper = target_parameters(target_log, robot)
-    servo = parameters.servo(paper)
-    time = baseline_log.time
     shortest, longest = robot.leg_length_range()
     margin = parameters.travel_margin
     nominal = float(np.median(target_log["leg_length_command"][:, 0]))
     travel = (shortest + margin - nominal, longest - margin - nominal)
+    return parameters, parameters.servo(paper), travel
+
+
+def head_rmse(
+    design: TargetDesign,
+    servo: LegServo,
+    time: np.ndarray,
+    paths: dict[str, HeadReference],
+    primary: str,
+    window: np.ndarray,
+    travel: tuple[float, float],
+) -> tuple[float, float]:
+    """The model's (z [m], v_z [m/s]) RMSE against reference ``primary`` over ``window``,
+    on the ``terrain`` reference's wheel path, both of ``paths`` sampled at ``time``."""
+    grid, head = predicted_head(design, servo, time, paths["terrain"].height, travel)
+    reference = np.interp(grid, time, paths[primary].height)
+    reference_rate = np.interp(grid, time, paths[primary].velocity)
+    inside = np.interp(grid, time, window.astype(float)) > 0.5
+    rate = np.gradient(head, grid)
+    return (
+        float(np.sqrt(np.mean((head - reference)[inside] ** 2))),
+        float(np.sqrt(np.mean((rate - reference_rate)[inside] ** 2))),
+    )
+
+
+@dataclass(frozen=True)
+class PredictionInputs:
+    """What the model takes of one terrain's runs: its ``wiener-target`` run (for its
+    parameters and leg command), the baseline's run with its ``terrain`` and
+    ``primary`` references (``paths``) and its measured samples (``window``)."""
+
+    target_log: RunLog
+    baseline_log: RunLog
+    paths: dict[str, HeadReference]
+    window: np.ndarray
+    robot: RobotModel
+    primary: str
+
+    def rmse(
+        self, design: TargetDesign, servo: LegServo, travel: tuple[float, float]
+    ) -> tuple[float, float]:
+        """:func:`head_rmse` of ``design`` and ``servo`` on the baseline run's path."""
+        return head_rmse(
+            design, servo, self.baseline_log.time, self.paths, self.primary, self.window, travel
+        )
+
+
+def prediction_records(name: str, inputs: PredictionInputs) -> list[PredictionRecord]:
+    """The four variants' RMSE on terrain ``name``."""
+    parameters, servo, travel = prediction_setting(inputs.target_log, inputs.robot)
     records = []
     for variant in VARIANTS:
-        design, variant_servo = _variant(parameters.design, servo, variant)
-        grid, head = predicted_head(design, variant_servo, time, paths["terrain"].height, travel)
-        reference = np.interp(grid, time, paths[primary].height)
-        reference_rate = np.interp(grid, time, paths[primary].velocity)
-        inside = np.interp(grid, time, window.astype(float)) > 0.5
-        rate = np.gradient(head, grid)
-        records.append(
-            PredictionRecord(
-                name,
-                variant,
-                float(np.sqrt(np.mean((head - reference)[inside] ** 2))),
-                float(np.sqrt(np.mean((rate - reference_rate)[inside] ** 2))),
-            )
-        )
+        design, variant_servo = ideal_variant(parameters.design, servo, variant)
+        records.append(PredictionRecord(name, variant, *inputs.rmse(design, variant_servo, travel)))
     return records

@@ -185,10 +185,14 @@ def target_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
 
 
 def verdict(
-    reproduction: Reproduction, target: float = BOUND_TARGET, where: str = "paper terrains"
+    reproduction: Reproduction,
+    target: float = BOUND_TARGET,
+    where: str = "paper terrains",
+    hold: bool = True,
 ) -> str:
     """Sentences: the target stabilizer's ratios to the bound per terrain against
-    ``target``, and on how many terrains the hold intent meets the world claims."""
+    ``target``, and (``hold``) on how many terrains the hold intent meets the world
+    claims."""
     bounds = _bounds(reproduction)
     found: dict[str, list[float]] = {}
     for terrain, result in reproduction.experiments.items():
@@ -221,7 +225,7 @@ def verdict(
             )
             + " times the bound on each."
         )
-    world = world_rows(reproduction)
+    world = world_rows(reproduction) if hold else []
     if world:
         met = sum(row[-1] == "met" for row in world)
         text += (

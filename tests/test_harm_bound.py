@@ -5,7 +5,9 @@ import pytest
 from click.testing import CliRunner
 from scipy import optimize
 
-from analysis.harm_bound import HarmSystem, Quadratic, constrained_minimum, harm_bound
+from analysis.harm_bound import HarmSystem, harm_bound
+from analysis.harm_held_out import KEYS, held_out_ratios, held_out_schedules
+from analysis.quadratic_program import Quadratic, constrained_minimum
 from sim.cli import main
 from wbr_dyn.exceptions import ParameterError
 
@@ -76,7 +78,8 @@ def test_one_tap_cells_where_a_stiff_cell_forbids_the_soft_cells_gain_hand_deriv
     assert b.scheduled_v_z == pytest.approx(b.filter_v_z) and b.scheduled_z <= 1.1
     assert summary.scheduled_better == 1.0 and summary.scheduled_harmless == 1.0
     # Each is alone in its family: nothing to fit a held-out filter on.
-    assert np.isnan(a.held_out_v_z) and np.isnan(summary.held_out_better)
+    assert np.isnan(a.held_out_v_z)
+    assert all(s.cells == 0 and np.isnan(s.better) for s in summary.held_out)
     mean = 0.5 * ((1.0 - 2.0 * epsilon) ** 2 + (2.0 * epsilon) ** 2)
     assert summary.mean_v_z_squared_upper == pytest.approx(mean, rel=1e-4)
     assert summary.mean_v_z_squared_lower <= summary.mean_v_z_squared_upper
@@ -99,7 +102,8 @@ def test_one_tap_cells_without_conflict_are_all_better_hand_derived():
         assert cell.held_out_z == pytest.approx(0.5, rel=1e-4)
     assert summary.filter_better == 1.0 and summary.rigid_better == 1.0
     assert summary.cells_limited == 0 and summary.cells_reached == 2
-    assert summary.held_out_better == 1.0 and summary.held_out_harmless == 1.0
+    family = [s for s in summary.held_out if s.key == "family"]
+    assert all(s.better == 1.0 and s.harmless == 1.0 and s.cells == 2 for s in family)
 
 
 def test_rigid_legs_outside_the_margin_are_refused():
@@ -113,3 +117,33 @@ def test_the_command_answers_a_folder_without_a_study_in_one_line(tmp_path):
     result = CliRunner().invoke(main, ["harm-bound", str(tmp_path)])
     assert result.exit_code != 0
     assert "no study table" in result.output
+
+
+def test_held_out_schedules_of_three_one_tap_cells_hand_derived():
+    """x and y (speed 0.5) want h = 0.5 (v = |h - 0.5|) and allow it (z = |h|); w (speed 1)
+    wants h = 1 and its z = |1 - h| / eps' (1.1 eps' = 0.05) forbids h < 0.95. By family,
+    x's filter is fitted on y and w: h = 0.95, so z_x = 0.95, v_x = 0.45; w's on x and y:
+    h = 0.5, z_w = 11, harmful. By family and speed, x's is y's own h = 0.5 and w has no
+    other cell. The rigid legs' worst z is 1 (x and y): capped there, w forbids
+    h < 1 - eps', and v_x = 0.5 - eps' = 0.4545."""
+    stiff = 0.05 / 1.1
+    systems = [
+        HarmSystem(name, "f", 0.5, 1.0, 1.0, _one_tap(1.0, 0.0, 1.0), _one_tap(1.0, 0.5, 1.0))
+        for name in ("x", "y")
+    ]
+    systems.append(
+        HarmSystem("w", "f", 1.0, 1.0, 1.0, _one_tap(1.0, 1.0, stiff), _one_tap(1.0, 1.0, 1.0))
+    )
+    rigid = np.ones(1)
+    family = held_out_ratios(systems, KEYS["family"], 1.1, rigid)
+    assert family[0] == pytest.approx((0.95, 0.45), rel=1e-4)
+    assert family[2][0] == pytest.approx(0.5 / stiff, rel=1e-4)
+    schedules = {(s.key, round(s.cap, 6)): s for s in held_out_schedules(systems, rigid, family)}
+    by_family = schedules["family", 1.1]
+    assert (by_family.cells, by_family.better) == (3, 1.0)
+    assert by_family.harmless == pytest.approx(2.0 / 3.0)
+    by_speed = schedules["family and speed", 1.1]
+    assert (by_speed.cells, by_speed.harmless, by_speed.better) == (2, 1.0, 1.0)
+    tight = held_out_ratios(systems, KEYS["family"], 1.0, rigid)
+    assert tight[0][1] == pytest.approx(1.0 - stiff - 0.5, rel=1e-4)
+    assert ("family", 1.0) in schedules

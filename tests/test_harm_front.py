@@ -5,7 +5,8 @@ import textwrap
 import pytest
 from click.testing import CliRunner
 
-from analysis.harm_front import MODEL_BASELINE, design_family, harm_front, model_cells
+from analysis.design_family import design_family
+from analysis.harm_front import MODEL_BASELINE, harm_front, model_cells
 from analysis.robustness_cells import study_cells
 from analysis.study_table import read_study_table
 from sim.cli import main

@@ -67,8 +67,9 @@ OPTIONAL = {
     for name in ("study.json", "trials.json", "table.parquet")
 }
 # Other robots, each in a folder of its name beside the shipped robot's files, and the
-# files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction; and
-# the target stabilizer on held-out terrain (`wbr compare`, its report's tables).
+# files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction; the
+# target stabilizer on held-out terrain (`wbr compare`, its report's tables); and the
+# paper terrains and the held-out ones with noise-free sensors.
 OTHER_ROBOTS = {
     "upkie": ROBOT_FILES,
     "diablo_webots": {
@@ -76,6 +77,8 @@ OTHER_ROBOTS = {
         "validation.json": "validation.json",
     },
     "target_holdout": {name: f"reproduction/{name}" for name in FILES},
+    "noise_free_sensors": {f"reproduce/{name}": f"reproduction/{name}" for name in FILES},
+    "noise_free_holdout": {name: f"reproduction/{name}" for name in FILES},
 }
 
 

@@ -24,6 +24,13 @@ HEADERS = (
     "held out in the family: v_z 25% better",
     "cells no harmless filter makes 25% better",
 )
+SCHEDULE_HEADERS = (
+    "scheduled by",
+    "z capped at",
+    "cells",
+    "z within 10%",
+    "v_z 25% better",
+)
 
 
 def _cells(sources: Sources) -> list[HarmCell]:
@@ -68,7 +75,23 @@ def _sentence(sources: Sources) -> str:
         "other cells, each family's filter keeps z within 10% in "
         f"{_held_share(cells, lambda c: c.held_out_z <= HARM_MARGIN)} of the cells it has not "
         f"seen and makes v_z 25% better in "
-        f"{_held_share(cells, lambda c: c.held_out_v_z <= BETTER_RATIO)}."
+        f"{_held_share(cells, lambda c: c.held_out_v_z <= BETTER_RATIO)}. "
+        + _schedules_sentence(summary)
+    )
+
+
+def _schedules_sentence(summary: dict) -> str:
+    """What the schedules fitted without the cell keep of each half at their best."""
+    schedules = summary["held_out"]
+    harmless = max(schedules, key=lambda s: (s["harmless"], s["better"]))
+    better = max(schedules, key=lambda s: (s["better"], s["harmless"]))
+    return (
+        f"Of the schedules fitted without the cell (by family, or by family and speed; z "
+        f"capped at the rule's {HARM_MARGIN:g} or at the rigid legs' worst "
+        f"{min(s['cap'] for s in schedules):.3f}), the most harmless keeps z within 10% in "
+        f"{harmless['harmless']:.0%} (by {harmless['key']}, cap {harmless['cap']:.3f}) and the "
+        f"most improving makes v_z 25% better in {better['better']:.0%} (by {better['key']}, "
+        f"cap {better['cap']:.3f}, z within 10% in {better['harmless']:.0%})."
     )
 
 
@@ -97,7 +120,25 @@ def _harm_bound(sources: Sources, _: str) -> str:
         f"{summary['mean_v_z_squared_lower']:.5f} (its dual's value) and "
         f"{summary['mean_v_z_squared_upper']:.5f} (the filter shown, harmless in every cell)."
     )
-    return _sentence(sources) + " " + gap + "\n\n" + table(rows, HEADERS)
+    schedules = [
+        (
+            s["key"],
+            f"{s['cap']:.3f}",
+            str(s["cells"]),
+            f"{s['harmless']:.0%}",
+            f"{s['better']:.0%}",
+        )
+        for s in summary["held_out"]
+    ]
+    return (
+        _sentence(sources)
+        + " "
+        + gap
+        + "\n\n"
+        + table(rows, HEADERS)
+        + "\n\nEach schedule's filters fitted without the cell they are rated on:\n\n"
+        + table(schedules, SCHEDULE_HEADERS)
+    )
 
 
 @block("readme.harm_bound", SOURCE)

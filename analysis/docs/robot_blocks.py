@@ -35,10 +35,13 @@ FIGURES = (
 
 
 def _pair(sources: Sources, other: str) -> tuple[tuple[str, Sources], tuple[str, Sources]]:
+    """The shipped robot's and ``other``'s results, each labelled by its robot's name; a
+    folder without a validation (the shipped robot run another way) by its own name."""
     mine = sources.robot(other)
+    validated = (mine.root / mine.results / "validation.json").is_file()
     return (
         (sources.validation.get("robot", "diablo"), sources),
-        (mine.validation.get("robot", other), mine),
+        (mine.validation.get("robot", other) if validated else other, mine),
     )
 
 

@@ -5,7 +5,10 @@ from ..hold_bound import HoldRecord
 from ..paper_tables import CLAIMS
 from ..result_files import read_records
 from ..tables import table
+from ..target_family import family_headers, family_rows, family_verdict
 from ..target_report import (
+    BOUND_TARGET,
+    HOLD_CONTROLLER,
     HOLDOUT_TARGET,
     PREDICTION_HEADERS,
     WORLD_HEADERS,
@@ -38,16 +41,55 @@ def _prediction(sources: Sources, folder: str) -> str:
     return table(prediction_rows(_reproduction(sources, folder)), PREDICTION_HEADERS)
 
 
-@block("stabilizer.world", SOURCE)
-def _world(sources: Sources, _: str) -> str:
-    return table(world_rows(sources.reproduction), WORLD_HEADERS)
+NOISE_FREE_SOURCE = (
+    f"{SOURCE}; `docs/results/noise_free_sensors/` and `docs/results/noise_free_holdout/`, "
+    "the same with `--config configs/noise_free_sensors.toml` (`make results`)"
+)
+# Where the hold's world claims were measured: (results folder, terrain, sensors).
+HOLD_SETS = (
+    ("", "paper terrains", "DIABLO's simulated sensors"),
+    ("target_holdout", "held-out terrains", "DIABLO's simulated sensors"),
+    ("noise_free_sensors", "paper terrains", "noise-free sensors"),
+    ("noise_free_holdout", "held-out terrains", "noise-free sensors"),
+)
 
 
-@block("stabilizer.verdict", SOURCE)
+@block("stabilizer.world", NOISE_FREE_SOURCE)
+def _world(sources: Sources, folder: str) -> str:
+    return table(world_rows(_reproduction(sources, folder)), WORLD_HEADERS)
+
+
+@block("stabilizer.hold_verdict", NOISE_FREE_SOURCE)
+def _hold_verdict(sources: Sources, _: str) -> str:
+    parts = []
+    for folder, terrain, sensors in HOLD_SETS:
+        rows = world_rows(_reproduction(sources, folder))
+        met = sum(row[-1] == "met" for row in rows)
+        parts.append(f"{met} of {len(rows)} {terrain} with {sensors}")
+    return (
+        f"`{HOLD_CONTROLLER}` meets the paper's claims on the world reference (z MAE and RMSE "
+        "49%, z P2P 35% better than the baseline's, the run completed) on " + "; ".join(parts) + "."
+    )
+
+
+@block("stabilizer.family", SOURCE)
+def _family(sources: Sources, folder: str) -> str:
+    reproduction = _reproduction(sources, folder)
+    target, where = (
+        (HOLDOUT_TARGET, "held-out terrains") if folder else (BOUND_TARGET, "paper terrains")
+    )
+    return (
+        family_verdict(reproduction, target, where)
+        + "\n\n"
+        + table(family_rows(reproduction), family_headers(reproduction))
+    )
+
+
+@block("stabilizer.verdict", NOISE_FREE_SOURCE)
 def _verdict(sources: Sources, folder: str) -> str:
     if folder:
         return verdict(_reproduction(sources, folder), HOLDOUT_TARGET, "held-out terrain")
-    return verdict(sources.reproduction)
+    return verdict(sources.reproduction, hold=False) + " " + _hold_verdict(sources, "")
 
 
 FRONT_SOURCE = (
