@@ -8,6 +8,7 @@ quadratic subject to caps on others.
 
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,8 @@ from scipy import linalg, optimize
 from wbr_dyn.exceptions import ParameterError
 
 _FEASIBLE_STEPS = 60  # bisection steps of the move towards the feasible point
+_GAP = 1e-6  # [-] a gap between the primal and the dual value, relative, left unpolished
+_GAP_FLOOR = 1e-9  # [-] the gap's scale where the value is near zero
 
 
 @dataclass(frozen=True)
@@ -39,7 +42,10 @@ def constrained_minimum(
     is concave and bounds the minimum from below; it is maximised by L-BFGS-B
     (its gradient is q_k - cap at the inner minimiser). The inner minimiser is
     moved towards ``feasible`` (a point inside every constraint) by bisection
-    until every constraint holds, which bounds the minimum from above.
+    until every constraint holds, which bounds the minimum from above. Where
+    that leaves a gap to the dual's value (an objective that does not fix
+    every tap, its constraints slack at the optimum), SLSQP polishes the
+    point and the better feasible one is kept.
     """
 
     def worst(point: np.ndarray) -> float:
@@ -79,16 +85,59 @@ def constrained_minimum(
         options={"maxiter": 2000, "ftol": 1e-14, "gtol": 1e-10},
     )
     taps, lower = inner(found.x)
-    if worst(taps) > cap:
-        low, high = 0.0, 1.0  # share of the way towards the feasible point
-        for _ in range(_FEASIBLE_STEPS):
-            middle = 0.5 * (low + high)
-            if worst((1.0 - middle) * taps + middle * feasible) > cap:
-                low = middle
-            else:
-                high = middle
-        taps = (1.0 - high) * taps + high * feasible
+    taps = _towards(taps, feasible, worst, cap)
+    if objective(taps) - lower > _GAP * max(abs(lower), _GAP_FLOOR):
+        polished = _polished(objective, constraints, cap, taps)
+        polished = _towards(polished, feasible, worst, cap)
+        if objective(polished) < objective(taps):
+            taps = polished
     return taps, objective(taps), lower
+
+
+def _towards(
+    taps: np.ndarray, feasible: np.ndarray, worst: Callable[[np.ndarray], float], cap: float
+) -> np.ndarray:
+    """``taps`` if every constraint holds there, else the nearest point towards
+    ``feasible`` where they all do (bisection)."""
+    if worst(taps) <= cap:
+        return taps
+    low, high = 0.0, 1.0  # share of the way towards the feasible point
+    for _ in range(_FEASIBLE_STEPS):
+        middle = 0.5 * (low + high)
+        if worst((1.0 - middle) * taps + middle * feasible) > cap:
+            low = middle
+        else:
+            high = middle
+    return (1.0 - high) * taps + high * feasible
+
+
+def _polished(
+    objective: Quadratic, constraints: list[Quadratic], cap: float, start: np.ndarray
+) -> np.ndarray:
+    """SLSQP's minimum from ``start``, for where the dual leaves a gap: a singular
+    objective whose constraints are all slack at the optimum, whose dual maximum
+    sits at mu -> 0 where the inner minimiser is not unique."""
+
+    found = optimize.minimize(
+        objective,
+        start,
+        jac=lambda taps: _gradient(objective, taps),
+        method="SLSQP",
+        constraints=[
+            {
+                "type": "ineq",
+                "fun": lambda taps, q=q: cap - q(taps),
+                "jac": lambda taps, q=q: -_gradient(q, taps),
+            }
+            for q in constraints
+        ],
+        options={"maxiter": 500, "ftol": 1e-14},
+    )
+    return found.x
+
+
+def _gradient(quadratic: Quadratic, taps: np.ndarray) -> np.ndarray:
+    return 2.0 * (quadratic.gram @ taps - quadratic.linear)
 
 
 def mean_quadratic(quadratics: list[Quadratic]) -> Quadratic:

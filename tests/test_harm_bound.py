@@ -40,6 +40,19 @@ def test_the_constrained_minimum_is_scipys_and_its_dual_bounds_it_from_below():
     assert lower == pytest.approx(value, rel=1e-5)
 
 
+def test_a_singular_objective_with_slack_constraints_reaches_its_minimum_hand_derived():
+    """min (h_1 - 1)^2 subject to (h_2 - 5)^2 <= 1, from (0, 5): the minimum is 0 at h_1 = 1
+    with any h_2 in [4, 6]. The dual's maximum is at mu = 0, where the inner minimiser
+    (the least-norm one, h_2 = 0) breaks the constraint; moved towards the start it
+    would stop at (0.2, 4), value 0.64."""
+    objective = Quadratic(np.diag([1.0, 0.0]), np.array([1.0, 0.0]), 1.0)
+    constraint = Quadratic(np.diag([0.0, 1.0]), np.array([0.0, 5.0]), 25.0)
+    taps, value, lower = constrained_minimum(objective, [constraint], 1.0, np.array([0.0, 5.0]))
+    assert value == pytest.approx(0.0, abs=1e-8)
+    assert taps[0] == pytest.approx(1.0, abs=1e-4) and 4.0 - 1e-6 <= taps[1] <= 6.0
+    assert constraint(taps) <= 1.0 and lower <= value + 1e-12
+
+
 def _one_tap(scale: float, target: float, denominator: float) -> Quadratic:
     """(h - target)^2 scale^2 / denominator^2: the squared ratio of a cell whose signal
     has RMS ``scale`` and whose reference is ``target`` times it."""

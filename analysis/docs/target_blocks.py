@@ -25,22 +25,6 @@ SOURCE = (
 )
 
 
-def _reproduction(sources: Sources, folder: str):
-    """The paper terrains' reproduction, or that of ``docs/results/<folder>/``."""
-    return sources.robot(folder).reproduction if folder else sources.reproduction
-
-
-@block("stabilizer.ratios", SOURCE)
-def _ratios(sources: Sources, folder: str) -> str:
-    rows, headers = ratio_rows(_reproduction(sources, folder))
-    return table(rows, headers)
-
-
-@block("stabilizer.prediction", SOURCE)
-def _prediction(sources: Sources, folder: str) -> str:
-    return table(prediction_rows(_reproduction(sources, folder)), PREDICTION_HEADERS)
-
-
 NOISE_FREE_SOURCE = (
     f"{SOURCE}; `docs/results/noise_free_sensors/` and `docs/results/noise_free_holdout/`, "
     "the same with `--config configs/noise_free_sensors.toml` (`make results`)"
@@ -52,6 +36,22 @@ HOLD_SETS = (
     ("noise_free_sensors", "paper terrains", "noise-free sensors"),
     ("noise_free_holdout", "held-out terrains", "noise-free sensors"),
 )
+
+
+def _reproduction(sources: Sources, folder: str):
+    """The paper terrains' reproduction, or that of ``docs/results/<folder>/``."""
+    return sources.robot(folder).reproduction if folder else sources.reproduction
+
+
+@block("stabilizer.ratios", SOURCE)
+def _ratios(sources: Sources, folder: str) -> str:
+    rows, headers = ratio_rows(_reproduction(sources, folder))
+    return table(rows, headers)
+
+
+@block("stabilizer.prediction", NOISE_FREE_SOURCE)
+def _prediction(sources: Sources, folder: str) -> str:
+    return table(prediction_rows(_reproduction(sources, folder)), PREDICTION_HEADERS)
 
 
 @block("stabilizer.world", NOISE_FREE_SOURCE)
