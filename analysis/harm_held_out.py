@@ -25,7 +25,7 @@ import numpy as np
 from .quadratic_program import constrained_minimum, mean_quadratic, ratio
 from .robustness_cells import BETTER_RATIO, HARM_MARGIN
 
-# The schedule keys of HELD_OUT_SCHEDULES, by name.
+# The schedule keys of held_out_schedules, by name.
 KEYS: dict[str, Callable] = {
     "family": lambda s: s.family,
     "family and speed": lambda s: (s.family, s.speed),
