@@ -17,7 +17,7 @@ from scipy import linalg, optimize
 from wbr_dyn.exceptions import ParameterError
 
 _FEASIBLE_STEPS = 60  # bisection steps of the move towards the feasible point
-_GAP = 1e-6  # [-] a gap between the primal and the dual value, relative, left unpolished
+_GAP = 1e-3  # [-] a gap between the primal and the dual value, relative, left unpolished
 _GAP_FLOOR = 1e-9  # [-] the gap's scale where the value is near zero
 
 
