@@ -31,8 +31,6 @@ PyBullet.
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.control.target_stabilizer import TargetParameters
 from wbr_dyn.control.wiener_target import TargetDesign
@@ -47,7 +45,7 @@ from .robustness_cells import Cell, study_cells
 from .robustness_envelope import harm_met, harm_shares
 from .robustness_summary import runs_by_key
 from .study_table import TABLE, read_study_table
-from .target_prediction import predicted_head
+from .target_prediction import head_rmse, travel_around
 
 BASELINE = "baseline"
 MODEL_BASELINE = "baseline (model)"  # the model's rigid legs: Delta L = 0
@@ -80,21 +78,11 @@ def _model_rmse(
     window, paths = found
     parameters = TargetParameters.for_robot(robot)
     servo = parameters.servo(HeadStabilizerParameters.for_robot(robot))
-    shortest, longest = robot.leg_length_range()
-    nominal = float(np.median(log["leg_length_command"][:, 0]))
-    margin = parameters.travel_margin
-    travel = (shortest + margin - nominal, longest - margin - nominal)
-    time = log.time
+    travel = travel_around(log, robot, parameters.travel_margin)
     found = {}
     for label, design in {**designs, MODEL_BASELINE: parameters.design}.items():
         limits = (0.0, 0.0) if label == MODEL_BASELINE else travel
-        grid, head = predicted_head(design, servo, time, paths["terrain"].height, limits)
-        inside = np.interp(grid, time, window.astype(float)) > 0.5
-        reference = np.interp(grid, time, paths[PRIMARY_REFERENCE].height)
-        rate = np.interp(grid, time, paths[PRIMARY_REFERENCE].velocity)
-        z = float(np.sqrt(np.mean((head - reference)[inside] ** 2)))
-        v_z = float(np.sqrt(np.mean((np.gradient(head, grid) - rate)[inside] ** 2)))
-        found[label] = (z, v_z)
+        found[label] = head_rmse(design, servo, log.time, paths, PRIMARY_REFERENCE, window, limits)
     return found
 
 

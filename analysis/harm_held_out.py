@@ -19,14 +19,18 @@ linear stabilizer scheduled that way, not a design.
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .quadratic_program import constrained_minimum, mean_quadratic, ratio
 from .robustness_cells import BETTER_RATIO, HARM_MARGIN
 
+if TYPE_CHECKING:
+    from .harm_bound import HarmSystem
+
 # The schedule keys of held_out_schedules, by name.
-KEYS: dict[str, Callable] = {
+KEYS: dict[str, Callable[["HarmSystem"], object]] = {
     "family": lambda s: s.family,
     "family and speed": lambda s: (s.family, s.speed),
 }
@@ -44,9 +48,12 @@ class HeldOutSchedule:
 
 
 def held_out_ratios(
-    systems: list, key: Callable, cap: float, rigid: np.ndarray
+    systems: list["HarmSystem"],
+    key: Callable[["HarmSystem"], object],
+    cap: float,
+    rigid: np.ndarray,
 ) -> list[tuple[float, float]]:
-    """Per system of ``systems`` (:class:`~analysis.harm_bound.HarmSystem`), its (z, v_z)
+    """Per cell of ``systems``, its (z, v_z)
     ratios under its group's no-harm filter fitted on the group's other cells with z
     held to ``cap``; (NaN, NaN) for a cell alone in its group."""
     found = []
@@ -76,7 +83,7 @@ def schedule_shares(key: str, cap: float, ratios: list[tuple[float, float]]) -> 
 
 
 def held_out_schedules(
-    systems: list, rigid: np.ndarray, family: list[tuple[float, float]]
+    systems: list["HarmSystem"], rigid: np.ndarray, family: list[tuple[float, float]]
 ) -> list[HeldOutSchedule]:
     """Every key of ``KEYS`` at the rule's cap and at the rigid legs' worst z ratio;
     ``family`` is the family schedule's ratios at the rule's cap, already computed."""

@@ -118,6 +118,10 @@ class Reproduction:
     job: dict[str, object] = field(default_factory=dict)
     predictions: list[PredictionRecord] = field(default_factory=list)
 
+    def bounds_at(self, memory: float) -> dict[tuple[str, str], BoundRecord]:
+        """The causal bound of filter memory ``memory`` [s] by (terrain, quantity)."""
+        return {(b.name, b.quantity): b for b in self.bounds if b.memory == memory}
+
     def save(self, folder: Path) -> Path:
         """Write ``FILES`` to ``folder``, each atomically."""
         folder = Path(folder)

@@ -50,11 +50,7 @@ def family_records(name: str, inputs: PredictionInputs) -> list[PredictionRecord
 def family_ratios(reproduction: "Reproduction") -> dict[str, dict[str, tuple[float, float]]]:
     """Per design label, per terrain: its (z, v_z) RMSE over the causal bound (one
     filter for all terrains, ``DEFAULT_MEMORY``); terrains without a bound left out."""
-    bounds = {
-        (b.name, b.quantity): b.joint_rmse
-        for b in reproduction.bounds
-        if b.memory == DEFAULT_MEMORY
-    }
+    bounds = {key: b.joint_rmse for key, b in reproduction.bounds_at(DEFAULT_MEMORY).items()}
     found: dict[str, dict[str, tuple[float, float]]] = {}
     for record in reproduction.predictions:
         if not record.variant.startswith(FAMILY_VARIANT):
@@ -69,16 +65,21 @@ def family_ratios(reproduction: "Reproduction") -> dict[str, dict[str, tuple[flo
     return found
 
 
+def _worst(ratios: dict[str, tuple[float, float]]) -> float:
+    """The largest ratio of a design over the terrains and both quantities."""
+    return max(max(pair) for pair in ratios.values())
+
+
 def family_rows(reproduction: "Reproduction", count: int = 5) -> list[tuple[str, ...]]:
     """The ``count`` designs of least worst ratio: label, worst, each terrain's z / v_z."""
     ranked = sorted(
         family_ratios(reproduction).items(),
-        key=lambda item: max(max(pair) for pair in item[1].values()),
+        key=lambda item: _worst(item[1]),
     )
     return [
         (
             label,
-            f"{max(max(pair) for pair in ratios.values()):.2f}",
+            f"{_worst(ratios):.2f}",
             *(f"{z:.2f} / {v_z:.2f}" for z, v_z in ratios.values()),
         )
         for label, ratios in ranked[:count]
@@ -100,7 +101,7 @@ def family_verdict(reproduction: "Reproduction", target: float, where: str) -> s
     ratios = family_ratios(reproduction)
     if not ratios:
         return ""
-    worst = {label: max(max(pair) for pair in r.values()) for label, r in ratios.items()}
+    worst = {label: _worst(r) for label, r in ratios.items()}
     best = min(worst, key=worst.get)
     within = sum(value <= target for value in worst.values())
     terrains = "; ".join(f"{t} {z:.2f} / {v:.2f}" for t, (z, v) in ratios[best].items())

@@ -110,11 +110,16 @@ def prediction_setting(
     """The ``wiener-target`` run's design parameters, its leg servo, and the travel [m]
     Delta L may use around the legs' median command, inside the travel margin."""
     parameters, paper = target_parameters(target_log, robot)
-    shortest, longest = robot.leg_length_range()
-    margin = parameters.travel_margin
-    nominal = float(np.median(target_log["leg_length_command"][:, 0]))
-    travel = (shortest + margin - nominal, longest - margin - nominal)
+    travel = travel_around(target_log, robot, parameters.travel_margin)
     return parameters, parameters.servo(paper), travel
+
+
+def travel_around(log: RunLog, robot: RobotModel, margin: float) -> tuple[float, float]:
+    """(least, most) Delta L [m] around the median of the run's leg length command that
+    keeps the legs ``margin`` [m] inside their range."""
+    shortest, longest = robot.leg_length_range()
+    nominal = float(np.median(log["leg_length_command"][:, 0]))
+    return shortest + margin - nominal, longest - margin - nominal
 
 
 def head_rmse(

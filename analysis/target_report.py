@@ -54,9 +54,8 @@ WORLD_HEADERS = (
 def _bounds(reproduction: Reproduction) -> dict[tuple[str, str], tuple[float, float, float]]:
     """(terrain, quantity) -> (one for all, per terrain, held out) RMSE of the causal bound."""
     return {
-        (b.name, b.quantity): (b.joint_rmse, b.own_rmse, b.held_out_rmse)
-        for b in reproduction.bounds
-        if b.memory == DEFAULT_MEMORY
+        key: (b.joint_rmse, b.own_rmse, b.held_out_rmse)
+        for key, b in reproduction.bounds_at(DEFAULT_MEMORY).items()
     }
 
 
