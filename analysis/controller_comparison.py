@@ -95,8 +95,22 @@ def target_rows(
                 met &= gain >= threshold
                 cells.append(f"{gain:+.1f}% (>= {threshold:g}%)")
             status = result.statuses[f"{terrain}/{name}"]
-            rows.append((terrain, name, status, *cells, "met" if met else "NOT met"))
+            rows.append((terrain, name, status, *cells, targets_verdict(result, name, met)))
     return rows
+
+
+def targets_verdict(result: ExperimentResult, name: str, met: bool) -> str:
+    """ "met" only when the targets are met and the run and every run it is measured
+    against crossed the terrain; else "NOT met", with the status of any that did not."""
+    runs = (name, *dict.fromkeys(against for _, against, _ in TARGETS))
+    short = [
+        f"{run} {status}"
+        for run in runs
+        if (status := result.statuses[f"{result.terrain}/{run}"]) != "completed"
+    ]
+    if short:
+        return "NOT met: " + ", ".join(short)
+    return "met" if met else "NOT met"
 
 
 def effort_rows(runs: list[RunRecord]) -> list[tuple[str, ...]]:

@@ -59,6 +59,7 @@ class Cell:
     v_z_ratio: float  # [-]
     z_excess: float = math.nan  # [m] z RMSE minus the baseline's
     stalled: int = 0  # runs whose wheels stopped short of the terrain's end
+    completed: int = 0  # runs that crossed the terrain (sim.run_status)
 
 
 def _pair(run: dict, base: dict | None, quantity: str) -> tuple[float, float]:
@@ -115,6 +116,7 @@ def study_cells(rows: list[dict], baseline: str = "baseline") -> list[Cell]:
                 _mean(v_z),
                 _mean(excess),
                 sum(run["status"] == "stalled" for run in members),
+                sum(bool(run["completed"]) for run in members),
             )
         )
     return sorted(

@@ -183,19 +183,24 @@ def harmful_cells(cells: list[Cell], controller: str, shown: int = 10) -> list[t
 
 
 def envelope_sentence(cells: list[Cell]) -> str:
-    """One sentence: which controllers kept DIABLO up over the envelope's runs."""
+    """One sentence: how many of the envelope's runs each controller completed (crossed
+    the terrain), and which fell."""
     rows = envelope_rows(cells)
-    upright = [row[0] for row in rows if row[3] == "0"]
-    fallen = [f"{row[0]} ({row[3]} of {row[2]} runs)" for row in rows if row[3] != "0"]
     runs = max((int(row[2]) for row in rows), default=0)
     envelope = (
         f"curbs, potholes and drop-offs up to {100 * EDGE_SLOW:g} cm at up to "
         f"{SLOW_SPEED:g} m/s and {100 * EDGE_FAST:g} cm above, ramps up to "
         f"{math.degrees(RAMP_ANGLE):g} deg, every rugged and sine cell"
     )
-    text = f"Inside the robustness envelope ({envelope}; {runs} runs per controller), "
-    if not fallen:
-        return text + f"no shipped controller fell: {', '.join(upright)}."
-    if not upright:
-        return text + f"every controller fell somewhere: {', '.join(fallen)}."
-    return text + f"{', '.join(upright)} never fell; {', '.join(fallen)} did."
+    completed = []
+    for controller in dict.fromkeys(cell.controller for cell in cells):
+        inside = [c for c in cells if c.controller == controller and in_envelope(c)]
+        total = sum(c.runs for c in inside)
+        done = sum(c.completed for c in inside)
+        fell = sum(c.fell for c in inside)
+        stalled = sum(c.stalled for c in inside)
+        completed.append(f"{controller} {done} of {total} ({stalled} stalled, {fell} fell)")
+    return (
+        f"Inside the robustness envelope ({envelope}; {runs} runs per controller), the runs "
+        f"that crossed their terrain (completed): {'; '.join(completed)}."
+    )

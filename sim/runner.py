@@ -7,16 +7,10 @@ head height is taken as a reference), then the speed command ramps up
 smoothly (a half cosine, peak acceleration ``acceleration``) and holds
 until the robot should be ``run_out`` past the end of the terrain.
 
-Its status: ``completed`` when it ran its whole duration and, if it drove,
-its wheel axle passed the terrain's end; when it drove but the axle never
-got there, ``stalled`` if the axle moved less than ``STALL_SHARE`` of the
-commanded speed's distance over the last ``STALL_WINDOW`` (terrain the
-wheels cannot climb), else ``stopped-short`` (still driving when its time
-ran out: too slow, or too short a duration); ``fell`` (pitch past
-``max_pitch``, or a corner of the body box below the terrain, checked every
-``FALL_CHECK_PERIOD`` steps) or ``diverged`` (a non-finite state) end it early; ``interrupted``
-by Ctrl-C. The log is kept whatever the status. Runs are deterministic for
-a seed.
+Its status (``completed``, ``stalled``, ``stopped-short``, ``fell``,
+``diverged``, ``interrupted``) is defined in :mod:`sim.run_status`; the body
+box is checked against the terrain every ``FALL_CHECK_PERIOD`` steps. The
+log is kept whatever the status. Runs are deterministic for a seed.
 
 The log's channels: the simulator's truth (``TRUTH``, the ground-truth side
 that never reaches the controller), then the channels the controller
@@ -48,15 +42,12 @@ from wbr_dyn.terrain.kinds import Terrain
 from .backends import SimulatorBackend, create_backend
 from .backends.ground import highest_ground
 from .provenance import LOGGED_PACKAGES, git_revision, package_versions
+from .run_status import body_down, drive_status
 from .scenario import RunParameters, ScenarioParameters, prepare_run
 from .sensors import Sensors
 
 # The body box is checked against the terrain every this many steps [-].
 FALL_CHECK_PERIOD = 10
-# A run that did not cross its terrain stalled if its axle moved less than this
-# share of the commanded speed's distance over the last window [-], [s].
-STALL_SHARE = 0.1
-STALL_WINDOW = 1.0
 
 # The simulator's truth, recorded at every step, with its width (1 = a plain
 # series; "joints" = one column per actuated joint), in the order of a row.
@@ -273,7 +264,8 @@ class Simulation:
             return None
         pitch = math.atan2(-r[6], r[8])
         if abs(pitch) > scenario.max_pitch or (
-            self.steps % FALL_CHECK_PERIOD == 0 and self._body_below_ground(head_position, r)
+            self.steps % FALL_CHECK_PERIOD == 0
+            and self._body_below_ground(head_position, r, left_centre, right_centre)
         ):
             self.status = "fell"
         return (
@@ -306,8 +298,14 @@ class Simulation:
         else:
             self.backend.hold(*held)
 
-    def _body_below_ground(self, position: tuple[float, ...], rotation: tuple[float, ...]) -> bool:
-        """A corner of the body box below the terrain.
+    def _body_below_ground(
+        self,
+        position: tuple[float, ...],
+        rotation: tuple[float, ...],
+        left_wheel: tuple[float, ...],
+        right_wheel: tuple[float, ...],
+    ) -> bool:
+        """The body box down on the terrain (``run_status.body_down``).
 
         The corners' heights in plain floats first: while the lowest is above
         the highest ground anywhere (nearly always), the terrain is not asked.
@@ -318,21 +316,16 @@ class Simulation:
             return False
         matrix = np.asarray(rotation).reshape(3, 3)
         corners = np.asarray(position) + self._corners @ matrix.T
-        return bool(np.any(corners[:, 2] < self.terrain.height(corners[:, 0], corners[:, 1])))
-
-
-def stalled(channels: dict[str, np.ndarray], speed: float) -> bool:
-    """True if the axle moved less than ``STALL_SHARE`` x ``speed`` x ``STALL_WINDOW``
-    [m] over the run's last ``STALL_WINDOW`` [s]."""
-    time, wheels = channels["time"], channels["wheel_position"]
-    start = int(np.searchsorted(time, time[-1] - STALL_WINDOW))
-    axle = 0.5 * (wheels[:, 0] + wheels[:, 3])
-    return abs(float(axle[-1] - axle[start])) < STALL_SHARE * abs(speed) * STALL_WINDOW
-
-
-def crossed(log_axle_x: float, terrain: Terrain) -> bool:
-    """The wheel axle at ``log_axle_x`` [m] is past the terrain's last feature."""
-    return log_axle_x > terrain.length
+        terrain = self.terrain
+        wheels = terrain.height(
+            np.array([left_wheel[0], right_wheel[0]]), np.array([left_wheel[1], right_wheel[1]])
+        )
+        return body_down(
+            corners[:, 2],
+            terrain.height(corners[:, 0], corners[:, 1]),
+            float(np.max(wheels)),
+            math.acos(min(max(r8, -1.0), 1.0)),
+        )
 
 
 def log_bytes(params: RunParameters, terrain: Terrain, row_width: int) -> int:
@@ -399,10 +392,14 @@ def run(
     recorded = np.frombuffer(rows, dtype=np.float64).reshape(-1, width)
     channels = _channels(robot, terrain, recorded, simulation.widths)
     status = simulation.status
-    if status == "completed" and params.scenario.speed > 0.0 and len(recorded):
-        wheels = channels["wheel_position"][-1]
-        if not crossed(0.5 * (wheels[0] + wheels[3]), terrain):
-            status = "stalled" if stalled(channels, params.scenario.speed) else "stopped-short"
+    if status == "completed":
+        wheels = channels["wheel_position"]
+        status = drive_status(
+            channels["time"],
+            0.5 * (wheels[:, 0] + wheels[:, 3]),
+            channels["speed_command"],
+            terrain,
+        )
     metadata = {
         "controller": controller,
         "controller_channels": dict(simulation.controller.log_channels),

@@ -63,12 +63,12 @@ def test_schedule_interpolates_between_grid_points(robot):
     schedule = GainSchedule(robot, BalanceParameters())
     lengths = schedule.lengths
     middle = 0.5 * (lengths[3] + lengths[4])
-    gains, feedforward = schedule.at(middle)
+    gains, feedforward, _ = schedule.at(middle)
     np.testing.assert_allclose(gains, 0.5 * (schedule.gains[3] + schedule.gains[4]), rtol=1e-12)
     np.testing.assert_allclose(
         feedforward, 0.5 * (schedule.feedforwards[3] + schedule.feedforwards[4]), rtol=1e-12
     )
-    below, _ = schedule.at(0.0)
+    below, _, _ = schedule.at(0.0)
     np.testing.assert_allclose(below, schedule.gains[0])
 
 
@@ -132,7 +132,7 @@ def test_a_speed_ramp_asks_for_the_feedforward_torque(upkie):
     acceleration, dt = 0.2, 1e-3  # [m/s^2], [s]
     first = controller.step(_standing_input(upkie, speed_command=0.0), dt)
     second = controller.step(_standing_input(upkie, speed_command=acceleration * dt), dt)
-    gains, (lean_per, torque_per) = controller.schedule.at(upkie.nominal_leg_length())
+    gains, (lean_per, torque_per), _ = controller.schedule.at(upkie.nominal_leg_length())
     k_x, k_lean, k_speed, _ = gains
     expected = acceleration * (torque_per + k_lean * lean_per + k_speed * dt + k_x * dt * dt)
     total = sum(second.wheel_torque) - sum(first.wheel_torque)

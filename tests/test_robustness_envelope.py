@@ -12,11 +12,28 @@ from analysis.robustness_envelope import (
 )
 
 
-def _cell(family, severity, speed, controller="hybrid-suspension", fell=0, z=1.0, v_z=0.5):
+def _cell(
+    family, severity, speed, controller="hybrid-suspension", fell=0, z=1.0, v_z=0.5, stalled=0
+):
     terrain = f"{family}[size={severity}]"
     excess = 0.004 * (z - 1.0)  # [m] against a 4 mm baseline RMSE
+    completed = 3 - fell - stalled
     return Cell(
-        controller, family, "", terrain, severity, speed, 3, fell, 0.01, 0.02, z, v_z, excess
+        controller,
+        family,
+        "",
+        terrain,
+        severity,
+        speed,
+        3,
+        fell,
+        0.01,
+        0.02,
+        z,
+        v_z,
+        excess,
+        stalled,
+        completed,
     )
 
 
@@ -54,7 +71,12 @@ def test_envelope_rows_count_falls_inside_and_name_where_each_envelope_ends():
     )
     assert rows["baseline"][3:] == ("0", "0", "-", "none")
     sentence = envelope_sentence(cells)
-    assert "baseline never fell; hybrid-suspension (3 of 9 runs) did." in sentence
+    assert "hybrid-suspension 6 of 9 (0 stalled, 3 fell); baseline 3 of 3" in sentence
+
+
+def test_envelope_sentence_counts_a_stalled_run_as_not_completed():
+    cells = [_cell("curb", 0.03, 0.2, controller="baseline", stalled=2)]
+    assert "baseline 1 of 3 (2 stalled, 0 fell)" in envelope_sentence(cells)
 
 
 def test_harm_rule_met_only_with_every_z_within_and_enough_v_z_better():

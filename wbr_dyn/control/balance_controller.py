@@ -39,7 +39,7 @@ from the planar leg model.
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -52,6 +52,7 @@ from ..model.static_stance import balanced_stance
 from ..model.wheeled_inverted_pendulum import pendulum_parameters
 from ..validation import require_positive
 from . import design_rules
+from .curb_push import REFUSALS, CurbPush, PushParameters
 from .lqr import lqr_gain
 
 
@@ -73,10 +74,12 @@ class BalanceParameters:
     yaw_damping_ratio: float = 0.7  # [-]
     roll_gain: float = 1.0  # [-]
     schedule_step: float = 0.01  # [m] leg-length grid of the LQR schedule
+    push: PushParameters = field(default_factory=PushParameters)  # through obstacles
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
-            require_positive(name, value)
+            if name != "push":
+                require_positive(name, value)
 
     @classmethod
     def for_robot(cls, robot: RobotModel) -> "BalanceParameters":
@@ -88,6 +91,11 @@ class BalanceParameters:
             max_speed_error=0.3 * math.sqrt(scale),
             max_wheel_torque=robot.parameters.wheel_effort_limit,
             position_error_limit=0.3 * scale,
+            push=PushParameters(
+                threshold=0.05 * scale,
+                rate=design_rules.push_rate(robot),
+                max_torque=design_rules.PUSH_TORQUE_SHARE * design_rules.wheel_torque(robot),
+            ),
         )
 
 
@@ -118,6 +126,8 @@ class BalanceOutput:
     pitch: float  # [rad] body pitch about +y
     speed: float  # [m/s] wheel odometry
     lean_rate: float = 0.0  # [rad/s] thetad
+    push_torque: float = 0.0  # [N m] tau_p of the push (curb_push), both wheels
+    refusal: float = 0.0  # the push's refusal (curb_push.REFUSALS), 0 while it has not
 
 
 class GainSchedule:
@@ -136,34 +146,39 @@ class GainSchedule:
             ]
         )
         effort = np.array([[params.max_wheel_torque**-2]])
-        gains, feedforwards = [], []
+        gains, feedforwards, gravity_torques = [], [], []
         for length in self.lengths:
-            a, b = pendulum_parameters(robot, float(length)).linear_model()
+            pendulum = pendulum_parameters(robot, float(length))
+            a, b = pendulum.linear_model()
+            gravity_torques.append(pendulum.pendulum_mass * pendulum.gravity * pendulum.com_height)
             gains.append(lqr_gain(a, b, weights, effort)[0])
             steady = np.array([[a[2, 1], b[2, 0]], [a[3, 1], b[3, 0]]])
             feedforwards.append(np.linalg.solve(steady, [1.0, 0.0]))
         self.gains = np.array(gains)  # (n, 4)
         # (theta_ref [rad], tau_ref [N m]) per unit of the reference's acceleration
         self.feedforwards = np.array(feedforwards)  # (n, 2)
+        self.gravity_torques = np.array(gravity_torques)  # M g l [N m], (n,)
         self._first = float(self.lengths[0])
         self._step = float(self.lengths[1] - self.lengths[0])
         self._last_index = len(self.lengths) - 2
         # Plain floats for the per-step interpolation.
         self._rows = [
-            tuple(map(float, (*g, *w))) for g, w in zip(self.gains, self.feedforwards, strict=True)
+            tuple(map(float, (*g, *w, m)))
+            for g, w, m in zip(self.gains, self.feedforwards, self.gravity_torques, strict=True)
         ]
 
-    def at(self, leg_length: float) -> tuple[tuple[float, ...], tuple[float, float]]:
-        """(K, (theta_ref [rad], tau_ref [N m]) per m/s^2) interpolated at ``leg_length``
-        [m], clamped to the grid."""
+    def at(self, leg_length: float) -> tuple[tuple[float, ...], tuple[float, float], float]:
+        """(K, (theta_ref [rad], tau_ref [N m]) per m/s^2, M g l [N m]) interpolated at
+        ``leg_length`` [m], clamped to the grid."""
         u = (leg_length - self._first) / self._step
         index = min(max(int(u), 0), self._last_index)
         f = min(max(u - index, 0.0), 1.0)
-        a0, a1, a2, a3, al, at = self._rows[index]
-        b0, b1, b2, b3, bl, bt = self._rows[index + 1]
+        a0, a1, a2, a3, al, at, am = self._rows[index]
+        b0, b1, b2, b3, bl, bt, bm = self._rows[index + 1]
         return (
             (a0 + f * (b0 - a0), a1 + f * (b1 - a1), a2 + f * (b2 - a2), a3 + f * (b3 - a3)),
             (al + f * (bl - al), at + f * (bt - at)),
+            am + f * (bm - am),
         )
 
 
@@ -184,6 +199,7 @@ class BalanceController:
         self._gravity = robot.parameters.gravity
         self._wheel_radius = robot.parameters.wheel_radius
         self._half_track = robot.parameters.half_track
+        self.push = CurbPush(params.push, robot.parameters.weight, self._wheel_radius)
         c_x, c_z = self._body_com
         pitch_inertia = float(body.inertia[1, 1] + body.mass * (c_x * c_x + c_z * c_z))
         w, zeta = params.pitch_bandwidth, params.pitch_damping_ratio
@@ -207,6 +223,9 @@ class BalanceController:
         self.position_reference = 0.0  # [m]
         self.heading_reference: float | None = None  # [rad]
         self._speed_command: float | None = None  # [m/s] the last period's
+        self._followed_command = 0.0  # [m/s] the command the LQR follows
+        self._catching_up = False  # ramping back to the operator's after a wait
+        self.push.reset()
 
     def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
         """One control period of ``dt`` [s]."""
@@ -259,7 +278,9 @@ class BalanceController:
             left_spin + right_spin + 2.0 * pitch_rate - left_dq1 - left_dq2 - right_dq1 - right_dq2
         )
         leg_length = math.hypot(axle_x, axle_z)
-        gains, (lean_per_acceleration, torque_per_acceleration) = self.schedule.at(leg_length)
+        gains, (lean_per_acceleration, torque_per_acceleration), gravity_torque = self.schedule.at(
+            leg_length
+        )
         com_x, com_z, com_vx, com_vz = self.carried_com.from_jacobians(
             (a11, a12, a21, a22), (b11, b12, b21, b22), left_dq1, left_dq2, right_dq1, right_dq2
         )
@@ -274,25 +295,45 @@ class BalanceController:
         if self._x_origin is None:
             self._x_origin = position
             self.heading_reference = heading
-        self.position_reference += sensed.speed_command * dt
+        push = self.push
+        command = sensed.speed_command
+        direction = float((command > 0.0) - (command < 0.0))
+        error = position - self._x_origin - self.position_reference
+        held = push.held(error, direction)
+        # Held back, the reference waits at the obstacle and the push climbs it; refused,
+        # the robot stops. Either brings the command down to zero, and a release back up
+        # to the operator's, at the push's stop_deceleration.
+        push.slipped(speed - self._followed_command, direction)
+        waiting = held or bool(push.refused)
+        speed_command = self._followed(command, waiting, params.push.stop_deceleration * dt)
+        if not held:
+            self.position_reference += speed_command * dt
         error = position - self._x_origin - self.position_reference
         limit = params.position_error_limit
         error = min(max(error, -limit), limit)
+        if push.refused:  # and let go of the error the obstacle held back
+            error *= max(1.0 - dt / params.push.decay_time, 0.0)
         self.position_reference = position - self._x_origin - error
         previous = self._speed_command
-        acceleration = 0.0 if previous is None else (sensed.speed_command - previous) / dt
-        self._speed_command = sensed.speed_command
+        acceleration = 0.0 if previous is None else (speed_command - previous) / dt
+        self._speed_command = speed_command
         lean_reference = lean_per_acceleration * acceleration
         max_lean = params.max_lean
         if abs(lean_reference) > max_lean:
             acceleration *= max_lean / abs(lean_reference)
             lean_reference = math.copysign(max_lean, lean_reference)
+        push_torque, push_lean = push.step(held, direction, gravity_torque, dt)
+        lean_reference += push_lean
         k_x, k_lean, k_speed, k_rate = gains
-        total = torque_per_acceleration * acceleration - (
-            k_x * error
-            + k_lean * (lean - lean_reference)
-            + k_speed * (speed - sensed.speed_command)
-            + k_rate * lean_rate
+        total = (
+            push_torque
+            + torque_per_acceleration * acceleration
+            - (
+                k_x * error
+                + k_lean * (lean - lean_reference)
+                + k_speed * (speed - speed_command)
+                + k_rate * lean_rate
+            )
         )
         self.heading_reference += sensed.yaw_rate_command * dt
         heading_error = math.remainder(self.heading_reference - heading, math.tau)
@@ -318,8 +359,25 @@ class BalanceController:
             pitch=pitch,
             speed=speed,
             lean_rate=lean_rate,
+            push_torque=push_torque,
+            refusal=REFUSALS.get(push.refused, 0.0),
         )
         return self.last_output
+
+    def _followed(self, command: float, waiting: bool, change: float) -> float:
+        """[m/s] the speed command the LQR follows: the operator's ``command``, or, while
+        ``waiting`` and until caught up again after it, a ramp of ``change`` [m/s] a
+        period towards zero and back."""
+        followed = self._followed_command
+        if waiting or self._catching_up:
+            target = 0.0 if waiting else command
+            step = min(max(target - followed, -change), change)
+            followed += step
+            self._catching_up = waiting or followed != command
+        else:
+            followed = command
+        self._followed_command = followed
+        return followed
 
 
 def _yaw_inertia(robot: RobotModel, leg_length: float) -> float:

@@ -26,6 +26,10 @@ with s = r / r_DIABLO (``wbr_dyn.terrain.scaling``), times with sqrt(s).
   position and speed errors scaled (0.2 m, 0.3 m/s).
 - Airborne: the wheel brake's time constant ``BRAKE_TIME`` on the wheel's
   axial inertia (0.30 N m s/rad).
+- Push through obstacles (``curb_push``): at most ``PUSH_TORQUE_SHARE`` of
+  both wheels' continuous torque (16 N m), growing at ``PUSH_RATE`` times
+  W r a second (9.8 N m/s) while the wheels are held back past a scaled
+  threshold (0.05 m).
 """
 
 import math
@@ -44,6 +48,8 @@ INTEGRAL_FORCE_SHARE = 0.8  # [-] of the carried weight
 LQR_FORCE_SHARE = 0.66  # [-] of the carried weight
 TYRE_DEFLECTION = 0.0035  # [m] the robot's weight on both tyres compresses them this much
 BRAKE_TIME = 0.042  # [s] the airborne wheel brake's time constant
+PUSH_TORQUE_SHARE = 0.8  # [-] of both wheels' continuous torque
+PUSH_RATE = 0.5  # [1/s] of W r
 
 
 def per_leg_mass(robot: RobotModel) -> float:
@@ -93,3 +99,16 @@ def tyre_stiffness(robot: RobotModel) -> float:
 def brake_damping(robot: RobotModel) -> float:
     """[N m s/rad] per wheel, for the airborne mode's brake."""
     return robot.parameters.wheel_axial_inertia / BRAKE_TIME
+
+
+def wheel_torque(robot: RobotModel) -> float:
+    """[N m] both wheels' motors together, continuous (their URDF effort without one)."""
+    effort = robot.parameters.wheel_effort_limit
+    continuous = robot.description.wheel_continuous_torque
+    return 2.0 * (min(continuous, effort) if continuous > 0.0 else effort)
+
+
+def push_rate(robot: RobotModel) -> float:
+    """[N m/s] the push's growth while the wheels are held back."""
+    params = robot.parameters
+    return PUSH_RATE * params.weight * params.wheel_radius

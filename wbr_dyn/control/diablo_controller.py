@@ -50,6 +50,8 @@ LOG_CHANNELS = {
     "normal_force_estimate": 2,  # [N] ground on wheel, from the leg and the wheel's inertia
     "airborne": 1,  # 1 while the airborne mode is on
     "stiff_blend": 1,  # [-] a suspension's blend towards stiff legs (travel_guard)
+    "push_torque": 1,  # [N m] the balance's push through an obstacle (curb_push), both wheels
+    "push_refusal": 1,  # why the push refused (curb_push.REFUSALS), 0 while it has not
 }
 
 
@@ -266,5 +268,7 @@ class DiabloController:
                 *height.normal_force_z,
                 1.0 if airborne else 0.0,
                 height.stiff_blend,
+                balance.push_torque,
+                balance.refusal,
             ),
         )

@@ -1,0 +1,93 @@
+"""The balance's push through an obstacle (``curb_push``), on hand-made inputs."""
+
+import math
+
+import pytest
+
+from wbr_dyn.control.curb_push import REFUSALS, CurbPush, PushParameters
+from wbr_dyn.exceptions import ParameterError
+
+DT = 0.001  # [s]
+GRAVITY_TORQUE = 30.0  # M g l [N m]
+
+
+def _push(**fields):
+    # W r mu / sqrt(1 + mu^2) = 100 x 0.1 x 0.6 = 6 N m with mu = 0.75
+    params = PushParameters(**{"enabled": True, "friction": 0.75, **fields})
+    return CurbPush(params, weight=100.0, wheel_radius=0.1)
+
+
+def _run(push, seconds, held=True, direction=1.0):
+    out = (0.0, 0.0)
+    for _ in range(round(seconds / DT)):
+        out = push.step(held, direction, GRAVITY_TORQUE, DT)
+    return out
+
+
+def test_held_only_past_the_threshold_against_the_command():
+    push = _push(threshold=0.05)
+    assert push.held(-0.06, 1.0)
+    assert not push.held(-0.04, 1.0)
+    assert not push.held(-0.06, 0.0)  # no command: nothing to push for
+    assert push.held(0.06, -1.0)  # reversing, held back from behind
+    assert not push.held(0.06, 1.0)  # ahead of the reference
+    assert not CurbPush(PushParameters(), 100.0, 0.1).held(-1.0, 1.0)  # off by default
+
+
+def test_push_ramps_at_its_rate_with_the_lean_that_holds_it():
+    torque, lean = _run(_push(rate=5.0, max_torque=100.0, friction=10.0), 1.0)
+    assert torque == pytest.approx(5.0)
+    assert lean == pytest.approx(math.asin(5.0 / GRAVITY_TORQUE))
+
+
+def test_clamp_is_the_least_of_motors_lean_and_friction():
+    assert _push(max_torque=16.0, max_lean=0.5).limit(GRAVITY_TORQUE) == pytest.approx(
+        (6.0, "friction")
+    )
+    assert _push(max_torque=4.0).limit(GRAVITY_TORQUE) == (4.0, "torque")
+    lean = math.asin(0.1)  # 30 N m x 0.1 = 3 N m
+    assert _push(max_lean=lean).limit(GRAVITY_TORQUE) == pytest.approx((3.0, "lean"))
+
+
+def test_push_refuses_after_give_up_time_at_its_limit():
+    # rate 10 N m/s to the 6 N m friction clamp: within 90% of it from 0.54 s, refused
+    # 1.5 s later
+    push = _push(rate=10.0, give_up_time=1.5)
+    torque, _ = _run(push, 2.0)
+    assert torque == pytest.approx(6.0)
+    assert push.refused == ""
+    _run(push, 0.1)
+    assert push.refused == "friction"
+    assert REFUSALS[push.refused] == 3.0
+    before = push.torque
+    assert 0.0 < before < 6.0  # decaying since the refusal
+    torque, _ = _run(push, 0.5)  # refused: it decays, however held
+    assert torque == pytest.approx(before * (1.0 - DT / 0.5) ** 500, rel=1e-9)
+    _run(push, DT, direction=0.0)  # the operator stops: the refusal is lifted
+    assert push.refused == ""
+
+
+def test_push_decays_once_free():
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.3)
+    torque, _ = _run(push, 0.5, held=False)
+    assert torque == pytest.approx(3.0 * (1.0 - DT / 0.5) ** 500, rel=1e-9)
+
+
+def test_slip_refuses_only_while_pushing_and_past_the_slip_speed():
+    push = _push(slip_speed=1.0)
+    assert not push.slipped(2.0, 1.0)  # no push yet
+    _run(push, 0.1)
+    assert not push.slipped(0.9, 1.0)
+    assert not push.slipped(-2.0, 1.0)  # behind the command: no spin forward
+    assert push.slipped(1.1, 1.0)
+    assert push.refused == "friction"
+
+
+def test_parameters_are_validated():
+    with pytest.raises(ParameterError, match="max_lean"):
+        PushParameters(max_lean=2.0)
+    with pytest.raises(ParameterError, match="enabled"):
+        PushParameters(enabled=1)
+    with pytest.raises(ParameterError, match="threshold"):
+        PushParameters(threshold=0.0)

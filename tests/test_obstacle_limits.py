@@ -1,0 +1,120 @@
+"""The obstacle limits' formulas against hand-derived cases, and a robot's figures."""
+
+import math
+
+import pytest
+
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.actuators import ActuatorParameters
+from wbr_dyn.model.obstacle_limits import (
+    ObstacleLimits,
+    climb_torque,
+    contact_angle,
+    momentum_rise,
+    obstacle_limits,
+    pothole_edge_height,
+    pothole_reaches_bottom,
+)
+
+
+def _limits(**fields):
+    """A 100 N robot on 0.1 m wheels, M g l = 20 N m: the hand cases' numbers."""
+    values = {
+        "wheel_radius": 0.1,
+        "weight": 100.0,
+        "mass": 10.0,
+        "wheel_inertia": 0.0,
+        "gravity": 10.0,
+        "friction": 0.75,
+        "wheel_torque": 100.0,
+        "gravity_torque": 20.0,
+        "max_lean": 1.5,
+    }
+    values.update(fields)
+    return ObstacleLimits(**values)
+
+
+def test_friction_limit_is_where_the_weight_leaves_the_cone():
+    # mu = 0.75: cos(atan 0.75) = 0.8, so h = r (1 - 0.8) = 0.02 m
+    limits = _limits()
+    assert limits.curbs()["friction"] == pytest.approx(0.02)
+    assert limits.binding() == "friction"
+    assert limits.curb() == pytest.approx(0.02)
+    # mu = 1: h = r (1 - 1 / sqrt 2)
+    assert _limits(friction=1.0).curb() == pytest.approx(0.1 * (1.0 - 2.0**-0.5))
+
+
+def test_torque_on_a_curb_is_the_weights_moment_about_the_axle():
+    # h = 0.02 m on r = 0.1 m: sqrt(2 r h - h^2) = 0.06 m, 100 N x 0.06 m = 6 N m
+    assert _limits().curb_torque(0.02) == pytest.approx(6.0)
+    assert climb_torque(100.0, 0.1, contact_angle(0.02, 0.1)) == pytest.approx(6.0)
+    limits = _limits(friction=10.0, wheel_torque=6.0)
+    assert limits.binding() == "torque"
+    assert limits.curb() == pytest.approx(0.02)  # sin phi = 0.6, cos phi = 0.8
+
+
+def test_lean_limit_is_the_torque_the_carried_mass_holds():
+    # M g l sin(theta) = 20 x 0.3 = 6 N m: the 2 cm curb of the torque case
+    limits = _limits(friction=10.0, max_lean=math.asin(0.3))
+    assert limits.binding() == "lean"
+    assert limits.curb() == pytest.approx(0.02)
+    assert limits.curb_lean(0.02) == pytest.approx(math.asin(0.3))
+
+
+def test_no_curb_at_or_above_the_axle():
+    # friction 100 and motors that hold W r: the limit closes on the axle, never reaches it
+    limits = _limits(friction=100.0, wheel_torque=10.0)
+    assert limits.curbs()["torque"] == pytest.approx(0.1)
+    assert limits.curb() == pytest.approx(0.1 * (1.0 - 1.0 / math.sqrt(1.0 + 100.0**2)))
+    assert limits.curb() < 0.1
+    with pytest.raises(ParameterError, match="above the axle"):
+        contact_angle(0.11, 0.1)
+
+
+def test_ramp_limits():
+    assert math.degrees(_limits().ramp()) == pytest.approx(math.degrees(math.atan(0.75)))
+    # 100 N x 0.1 m x sin(alpha) <= 5 N m: 30 deg
+    assert math.degrees(_limits(friction=10.0, wheel_torque=5.0).ramp()) == pytest.approx(30.0)
+
+
+def test_momentum_adds_the_kinetic_energy_over_the_weight():
+    # 10 kg at 1 m/s, g = 10: 5 J / 100 N = 5 cm; spinning wheels of 0.01 kg m^2 on
+    # 0.1 m at 10 rad/s add 0.5 J
+    assert momentum_rise(10.0, 0.0, 0.1, 1.0, 10.0) == pytest.approx(0.05)
+    assert momentum_rise(10.0, 0.01, 0.1, 1.0, 10.0) == pytest.approx(0.055)
+    limits = _limits(wheel_inertia=0.01)
+    assert limits.momentum_curb(1.0) == pytest.approx(0.02 + 0.055)
+    assert limits.momentum_curb(10.0) == pytest.approx(0.1)  # at most the wheel's radius
+
+
+def test_pothole_far_edge():
+    # w = 0.12 m spans a 5 cm hole on r = 0.1 m: sunk 0.1 - sqrt(0.01 - 0.0036) = 0.02 m
+    assert pothole_edge_height(0.05, 0.12, 0.1) == pytest.approx(0.02)
+    assert not pothole_reaches_bottom(0.05, 0.12, 0.1)  # chord 2 sqrt(0.0075) = 0.173 m
+    # a 1 cm hole: the chord is 2 sqrt(0.0019) = 0.087 m, the wheel reaches its bottom
+    assert pothole_reaches_bottom(0.01, 0.12, 0.1)
+    assert pothole_edge_height(0.01, 0.12, 0.1) == pytest.approx(0.01)
+    assert pothole_edge_height(0.05, 0.3, 0.1) == pytest.approx(0.05)  # wider than the wheel
+    assert _limits().pothole_climbable(0.05, 0.12)  # 2 cm, at the friction limit
+    assert not _limits().pothole_climbable(0.05, 0.14)
+
+
+def test_diablo_friction_limit_is_2_74_cm(robot):
+    limits = obstacle_limits(robot, ActuatorParameters.of(robot), friction=1.0, max_lean=0.5)
+    assert limits.curb() == pytest.approx(0.0935 * (1.0 - 2.0**-0.5))
+    assert 100.0 * limits.curb() == pytest.approx(2.74, abs=0.005)
+    assert limits.binding() == "friction"
+    assert limits.wheel_torque == pytest.approx(20.0)  # two 10 N m continuous motors
+    assert limits.weight == pytest.approx(robot.parameters.total_mass * 9.81)
+    # the torque at the limit: W sqrt(2 r h - h^2), within the motors' 20 N m
+    height = limits.curb()
+    torque = limits.weight * math.sqrt(2.0 * 0.0935 * height - height**2)
+    assert limits.curb_torque(height) == pytest.approx(torque)
+    assert 13.0 < torque < 20.0
+
+
+def test_upkie_friction_limit(upkie):
+    limits = obstacle_limits(upkie, ActuatorParameters.of(upkie), friction=1.0, max_lean=0.5)
+    radius = upkie.parameters.wheel_radius
+    assert limits.curb() == pytest.approx(radius * (1.0 - 2.0**-0.5))
+    assert limits.binding() == "friction"
