@@ -28,12 +28,13 @@ def test_the_lqr_alone_stalls_at_a_2_cm_curb_at_0_2_m_s(simulator):
 def test_the_push_climbs_a_2_cm_curb_at_0_2_m_s(simulator, robot):
     log = run(CURB, "baseline", {"scenario.speed": 0.2, "world.simulator": simulator, **PUSH})
     assert log.status == "completed"
-    assert log["push_torque"].max() > 0.0  # it was the push that climbed
     assert log["push_refusal"].max() == 0.0
-    # it climbed before the push reached its friction clamp, W r mu / sqrt(1 + mu^2)
-    weight = robot.parameters.total_mass * 9.81
-    clamp = weight * robot.parameters.wheel_radius / math.sqrt(2.0)
-    assert log["push_torque"].max() < 0.9 * clamp
+    # the push rose to the quasi-static torque of the curb, W sqrt(2 r h - h^2), and
+    # climbed before it reached its friction clamp, W r mu / sqrt(1 + mu^2)
+    weight, radius, height = robot.parameters.total_mass * 9.81, 0.0935, 0.02
+    needed = weight * math.sqrt(2.0 * radius * height - height**2)
+    assert log["push_torque"].max() > 0.8 * needed
+    assert log["push_torque"].max() < weight * radius / math.sqrt(2.0)
 
 
 def test_a_run_never_told_to_drive_completes():
