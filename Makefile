@@ -42,6 +42,8 @@ reproduce: $(STAMP)
 # Every command whose summaries the docs show, then the copy into docs/results/.
 results: $(STAMP)
 	$(BIN)/wbr validate --out $(RESULTS)/validation.json
+	$(BIN)/wbr limits --out $(RESULTS)/limits.json
+	$(BIN)/wbr limits --urdf $(UPKIE) --out $(RESULTS)/upkie/limits.json
 	$(BIN)/wbr reproduce --out $(RESULTS)/reproduce
 	$(BIN)/wbr reproduce --simulator mujoco --out $(RESULTS)/mujoco/reproduce
 	$(BIN)/wbr engines --out $(RESULTS)/engines
@@ -74,10 +76,15 @@ results: $(STAMP)
 
 # The long studies (each resumes where it stopped), then the
 # copy of their summaries into docs/results/ with the rest.
-LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact robustness_target robustness_hybrid robustness_hybrid_stiff
+LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact robustness_target robustness_hybrid robustness_hybrid_stiff mobility mobility_mujoco
+# The mobility studies' maps against the obstacle limits.
+MOBILITY := mobility mobility_mujoco
 studies: $(STAMP)
 	for study in $(LONG_STUDIES); do \
 		$(BIN)/wbr study studies/$$study.toml --out $(RESULTS)/studies/$$study || exit 1; \
+	done
+	for study in $(MOBILITY); do \
+		$(BIN)/wbr mobility $(RESULTS)/studies/$$study --out $(RESULTS)/mobility/$$study || exit 1; \
 	done
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 

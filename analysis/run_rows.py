@@ -5,7 +5,11 @@ P2P of the head's height and vertical velocity errors) against every
 reference of :mod:`.references`, over the measured window of
 :mod:`.metrics`; and what a run costs and risks, with no reference: the
 largest pitch [rad], the legs' travel [m] (peak to peak of their mean length
-in the window), the peak knee torque [N m], and the time it ended [s]. A run
+in the window), the peak knee torque [N m], the time it ended [s], where its
+wheel axle ended [m] (where a stalled run stalled), and the balance's push
+refusal (``wbr_dyn.control.curb_push.REFUSALS``; 0: none, NaN for a
+controller that logs no push). The window is the part of the terrain the
+axle crossed: a run that stalled is measured up to where it stalled. A run
 that never reached its terrain has no windowed figure: those rows are NaN,
 so that its table has the same rows as every other.
 """
@@ -28,6 +32,8 @@ RUN_FIGURES = {
     "travel": "m",
     "peak_knee_torque": "N m",
     "ended_at": "s",
+    "axle_x_end": "m",
+    "push_refusal": "-",
 }
 
 
@@ -66,7 +72,21 @@ def run_rows(log: RunLog, robot: RobotModel) -> list[dict[str, object]]:
         travel = float(np.ptp(log["leg_length"][mask].mean(axis=1)))
         torque = float(np.max(np.abs(log["joint_torques"][mask][:, knees])))
     ended = float(log.time[-1]) if len(log) else 0.0
-    figures = {"max_pitch": pitch, "travel": travel, "peak_knee_torque": torque, "ended_at": ended}
+    wheels = log["wheel_position"]
+    axle = float(0.5 * (wheels[-1, 0] + wheels[-1, 3])) if len(log) else math.nan
+    refusal = (
+        float(np.max(log["push_refusal"]))
+        if len(log) and "push_refusal" in log.channels
+        else math.nan
+    )
+    figures = {
+        "max_pitch": pitch,
+        "travel": travel,
+        "peak_knee_torque": torque,
+        "ended_at": ended,
+        "axle_x_end": axle,
+        "push_refusal": refusal,
+    }
     for quantity, unit in RUN_FIGURES.items():
         rows.append(_row(quantity, "value", "", unit, figures[quantity]))
     return rows

@@ -455,6 +455,115 @@ def transmissibility_command(
     click.echo(f"plot: {figure}")
 
 
+@main.command("limits")
+@_CONFIG
+@_SET
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path, dir_okay=False),
+    default=None,
+    help="Also write every figure to this JSON file.",
+)
+@robot_options
+def limits_command(
+    robot: RobotSource, config_path: Path | None, assignments: tuple[str, ...], out: Path | None
+) -> None:
+    """The curbs and ramps the robot can climb, from its model alone.
+
+    Quasi-static, both wheels: friction (world.friction), the wheel motors'
+    continuous torque (actuators.*) and the lean the balance's push allows
+    (controller.balance.push.max_lean); then the momentum bound per speed.
+    """
+    import json
+
+    from analysis.obstacle_report import (
+        LIMIT_HEADERS,
+        MOMENTUM_HEADERS,
+        limit_rows,
+        limits_record,
+        momentum_rows,
+    )
+    from analysis.result_files import write_atomically
+    from wbr_dyn.model.obstacle_limits import obstacle_limits
+
+    model = robot.load()
+    _, _, params = prepare_run("flat", "baseline", _overrides(config_path, assignments), model)
+    limits = obstacle_limits(
+        model,
+        params.actuators,
+        params.world.friction,
+        params.controller.balance.push.max_lean,
+        params.scenario.leg_length,
+    )
+    click.echo(f"{model.name}: friction {limits.friction:g}, wheels {limits.wheel_torque:g} N m")
+    click.echo(table(limit_rows(limits), LIMIT_HEADERS, "simple"))
+    click.echo()
+    click.echo(table(momentum_rows(limits), MOMENTUM_HEADERS, "simple"))
+    if out is not None:
+        record = {"robot": model.name, **limits_record(limits)}
+        path = write_atomically(out, lambda stream: json.dump(record, stream, indent=2))
+        click.echo(f"results: {path}")
+
+
+@main.command("mobility")
+@click.argument("study", type=click.Path(path_type=Path, file_okay=False))
+@_CONFIG
+@_SET
+@out_option(Path("results/mobility"), "Folder for cells.csv, limits.json and map.png.", True)
+@robot_options
+def mobility_command(
+    robot: RobotSource,
+    study: Path,
+    config_path: Path | None,
+    assignments: tuple[str, ...],
+    out: Path,
+) -> None:
+    """A mobility study's runs against the robot's obstacle limits: the map and its targets.
+
+    STUDY is the folder `wbr study studies/mobility.toml` wrote. The limits are
+    `wbr limits`' for the same robot and parameters.
+    """
+    import json
+
+    from analysis.mobility_map import (
+        STATUS_HEADERS,
+        map_figure,
+        mobility_cells,
+        mobility_verdict,
+        status_rows,
+        write_cells,
+    )
+    from analysis.obstacle_report import limits_record
+    from analysis.result_files import write_atomically
+    from analysis.study_report import load_study_files
+    from wbr_dyn.model.obstacle_limits import obstacle_limits
+
+    if not (study / "study.json").is_file():
+        raise BadInputError(f"{study} is not a study's folder (no study.json): run `wbr study`")
+    model = robot.load()
+    _, _, params = prepare_run("flat", "baseline", _overrides(config_path, assignments), model)
+    limits = obstacle_limits(
+        model,
+        params.actuators,
+        params.world.friction,
+        params.controller.balance.push.max_lean,
+        params.scenario.leg_length,
+    )
+    meta, _, rows = load_study_files(study)
+    cells = mobility_cells(rows, limits)
+    if not cells:
+        raise BadInputError(f"{study} holds no curb, pothole or ramp runs")
+    out.mkdir(parents=True, exist_ok=True)
+    write_cells(out / "cells.csv", cells)
+    record = {"robot": model.name, "study": meta["name"], **limits_record(limits)}
+    write_atomically(out / "limits.json", lambda stream: json.dump(record, stream, indent=2))
+    figure = map_figure(cells, limits, out / "map.png", f"{meta['name']} ({model.name})")
+    click.echo(table(status_rows(cells), STATUS_HEADERS, "simple"))
+    click.echo()
+    click.echo(mobility_verdict(cells))
+    click.echo(f"map: {figure}")
+
+
 @main.command("engines")
 @out_option(Path("results/engines"), "Folder for engines.json and the figure.", folder=True)
 @_WORKERS

@@ -130,3 +130,24 @@ def test_tune_k_refuses_a_foreign_log(tmp_path):
     result = run("tune-k", str(bad))
     assert result.exit_code == 2
     assert "corrupt or not an .npz" in result.output
+
+
+def test_limits_prints_diablos_friction_limit_and_writes_json(tmp_path):
+    import json
+
+    out = tmp_path / "limits.json"
+    result = run("limits", "--out", str(out))
+    assert result.exit_code == 0, result.output
+    assert "2.74" in result.output and "friction" in result.output
+    record = json.loads(out.read_text())
+    assert record["binding"] == "friction"
+    assert record["curb_m"] == pytest.approx(0.0935 * (1.0 - 2.0**-0.5))
+
+
+def test_limits_takes_the_worlds_friction():
+    # mu = 0.75: h = r (1 - 0.8) = 1.87 cm on DIABLO's 0.0935 m wheels
+    result = run("limits", "--set", "world.friction=0.75")
+    assert result.exit_code == 0, result.output
+    assert "1.87" in result.output
+    bad = run("limits", "--set", "world.friction=0")
+    assert bad.exit_code == 2 and "friction must be > 0" in bad.output

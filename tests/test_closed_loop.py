@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from sim.run_status import body_down
 from sim.runner import Simulation, run
 from sim.scenario import prepare_run
 from wbr_dyn.control.registry import controller_names
@@ -146,7 +147,8 @@ def test_bad_parameters_fail_before_the_run(overrides, message):
 
 
 def test_body_below_ground_against_the_terrain_at_every_corner():
-    """The cheap corner check agrees with the corners of the box against h(x, y)."""
+    """The cheap corner check agrees with ``body_down`` on the corners of the box against
+    h(x, y), the wheels under the body."""
     robot, terrain, params = prepare_run("slope", "baseline", {})
     simulation = Simulation(robot, terrain, params, "baseline")
     try:
@@ -159,8 +161,13 @@ def test_body_below_ground_against_the_terrain_at_every_corner():
             rotation = pin.exp3(rng.normal(0.0, 0.6, 3))
             position = (rng.uniform(0.0, 3.0), rng.uniform(-0.2, 0.2), rng.uniform(-0.1, 0.4))
             world = np.asarray(position) + corners @ rotation.T
-            expected = bool(np.any(world[:, 2] < terrain.height(world[:, 0], world[:, 1])))
-            assert simulation._body_below_ground(position, tuple(rotation.ravel())) == expected
+            wheels = ((position[0], 0.2, 0.0), (position[0] + 0.05, -0.2, 0.0))
+            ground = terrain.height(world[:, 0], world[:, 1])
+            wheel_ground = float(np.max(terrain.height([w[0] for w in wheels], [0.2, -0.2])))
+            tilt = math.acos(min(max(rotation[2, 2], -1.0), 1.0))
+            expected = body_down(world[:, 2], ground, wheel_ground, tilt)
+            found = simulation._body_below_ground(position, tuple(rotation.ravel()), *wheels)
+            assert found == expected
             verdicts.append(expected)
         assert 30 < sum(verdicts) < 270  # both answers are checked
     finally:

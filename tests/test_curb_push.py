@@ -24,14 +24,28 @@ def _run(push, seconds, held=True, direction=1.0):
     return out
 
 
-def test_held_only_past_the_threshold_against_the_command():
+def test_held_only_past_the_threshold_against_the_command_and_stopped():
+    assert _push(threshold=0.05).held(-0.06, 0.0, 1.0)
+    assert not _push(threshold=0.05).held(-0.04, 0.0, 1.0)
+    assert not _push(threshold=0.05).held(-0.06, 0.0, 0.0)  # no command: nothing to push for
+    assert _push(threshold=0.05).held(0.06, 0.0, -1.0)  # reversing, held back from behind
+    assert not _push(threshold=0.05).held(0.06, 0.0, 1.0)  # ahead of the reference
+    # lagging but rolling (a ramp): not held
+    assert not _push(threshold=0.05, stopped_speed=0.05).held(-0.06, 0.06, 1.0)
+    assert _push(threshold=0.05, stopped_speed=0.05).held(-0.06, 0.04, 1.0)
+    off = CurbPush(PushParameters(enabled=False), 100.0, 0.1)
+    assert not off.held(-1.0, 0.0, 1.0)
+
+
+def test_held_until_half_the_threshold_is_made_up():
     push = _push(threshold=0.05)
-    assert push.held(-0.06, 1.0)
-    assert not push.held(-0.04, 1.0)
-    assert not push.held(-0.06, 0.0)  # no command: nothing to push for
-    assert push.held(0.06, -1.0)  # reversing, held back from behind
-    assert not push.held(0.06, 1.0)  # ahead of the reference
-    assert not CurbPush(PushParameters(), 100.0, 0.1).held(-1.0, 1.0)  # off by default
+    assert push.held(-0.06, 0.0, 1.0)
+    assert push.held(-0.03, 0.3, 1.0)  # climbing: still held, whatever the speed
+    assert not push.held(-0.02, 0.3, 1.0)  # 2.5 cm made up: free
+    assert not push.held(-0.03, 0.3, 1.0)
+    rolled = _push(threshold=0.05, stopped_speed=0.05)
+    assert rolled.held(-0.06, 0.0, 1.0)
+    assert not rolled.held(-0.06, -0.06, 1.0)  # rolling back off the obstacle: free
 
 
 def test_push_ramps_at_its_rate_with_the_lean_that_holds_it():
@@ -74,13 +88,16 @@ def test_push_decays_once_free():
     assert torque == pytest.approx(3.0 * (1.0 - DT / 0.5) ** 500, rel=1e-9)
 
 
-def test_slip_refuses_only_while_pushing_and_past_the_slip_speed():
-    push = _push(slip_speed=1.0)
-    assert not push.slipped(2.0, 1.0)  # no push yet
+def test_slip_refuses_only_while_pushing_past_the_slip_speed_for_the_slip_time():
+    push = _push(slip_speed=1.0, slip_time=0.02)
+    assert not push.slipped(2.0, 1.0, 0.05)  # no push yet
     _run(push, 0.1)
-    assert not push.slipped(0.9, 1.0)
-    assert not push.slipped(-2.0, 1.0)  # behind the command: no spin forward
-    assert push.slipped(1.1, 1.0)
+    assert not push.slipped(0.9, 1.0, 0.05)
+    assert not push.slipped(-2.0, 1.0, 0.05)  # behind the command: no spin forward
+    assert not push.slipped(1.1, 1.0, 0.015)  # a bounce
+    assert not push.slipped(0.5, 1.0, 0.015)  # over: the time starts again
+    assert not push.slipped(1.1, 1.0, 0.015)
+    assert push.slipped(1.1, 1.0, 0.01)  # 25 ms past the slip speed
     assert push.refused == "friction"
 
 

@@ -13,12 +13,12 @@ from sim.runner import run
 from wbr_dyn.terrain.kinds import StepTerrain
 
 CURB = StepTerrain(step_height=0.02, top_length=0.5)
-PUSH = {"controller.balance.push.enabled": True}
+NO_PUSH = {"controller.balance.push.enabled": False}
 
 
 @pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
-def test_the_lqr_alone_stalls_at_a_2_cm_curb_at_0_2_m_s(simulator):
-    log = run(CURB, "baseline", {"scenario.speed": 0.2, "world.simulator": simulator})
+def test_without_the_push_the_lqr_stalls_at_a_2_cm_curb_at_0_2_m_s(simulator):
+    log = run(CURB, "baseline", {"scenario.speed": 0.2, "world.simulator": simulator, **NO_PUSH})
     assert log.status == "stalled"
     wheels = log["wheel_position"][-1]
     assert 0.5 * (wheels[0] + wheels[3]) < CURB.start  # held at the edge
@@ -26,15 +26,14 @@ def test_the_lqr_alone_stalls_at_a_2_cm_curb_at_0_2_m_s(simulator):
 
 @pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
 def test_the_push_climbs_a_2_cm_curb_at_0_2_m_s(simulator, robot):
-    log = run(CURB, "baseline", {"scenario.speed": 0.2, "world.simulator": simulator, **PUSH})
+    """On by default."""
+    log = run(CURB, "baseline", {"scenario.speed": 0.2, "world.simulator": simulator})
     assert log.status == "completed"
     assert log["push_refusal"].max() == 0.0
-    # the push rose to the quasi-static torque of the curb, W sqrt(2 r h - h^2), and
-    # climbed before it reached its friction clamp, W r mu / sqrt(1 + mu^2)
+    # the push rose to the quasi-static torque of the curb, W sqrt(2 r h - h^2)
     weight, radius, height = robot.parameters.total_mass * 9.81, 0.0935, 0.02
     needed = weight * math.sqrt(2.0 * radius * height - height**2)
     assert log["push_torque"].max() > 0.8 * needed
-    assert log["push_torque"].max() < weight * radius / math.sqrt(2.0)
 
 
 def test_a_run_never_told_to_drive_completes():

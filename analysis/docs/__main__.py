@@ -25,6 +25,7 @@ ROBOT_FILES = {
     "validation.json": "validation.json",
     "k_tuning/k_fit.json": "k_fit.json",
     "k_tuning_leg_weight/k_fit.json": "k_fit_leg_weight.json",
+    "limits.json": "limits.json",
 }
 # What it writes for the shipped robot alone.
 COLLECTED = {
@@ -60,11 +61,22 @@ LONG_STUDIES = (
     "robustness_target",
     "robustness_hybrid",
     "robustness_hybrid_stiff",
+    "mobility",
+    "mobility_mujoco",
 )
+# The mobility maps of the mobility studies (`wbr mobility`, `make studies`).
+MOBILITY_STUDIES = ("mobility", "mobility_mujoco")
 OPTIONAL = {
-    f"studies/{study}/{name}": f"studies/{study}/{name}"
-    for study in LONG_STUDIES
-    for name in ("study.json", "trials.json", "table.parquet")
+    **{
+        f"studies/{study}/{name}": f"studies/{study}/{name}"
+        for study in LONG_STUDIES
+        for name in ("study.json", "trials.json", "table.parquet")
+    },
+    **{
+        f"mobility/{study}/{name}": f"mobility/{study}/{name}"
+        for study in MOBILITY_STUDIES
+        for name in ("cells.csv", "limits.json", "map.png")
+    },
 }
 # Other robots, each in a folder of its name beside the shipped robot's files, and the
 # files the docs read of each: Upkie's all, DIABLO's Webots model its reproduction; the

@@ -5,6 +5,7 @@ from pathlib import Path
 from . import (  # noqa: F401  (register)
     engine_blocks,
     harm_blocks,
+    mobility_blocks,
     robot_blocks,
     study_blocks,
     target_blocks,

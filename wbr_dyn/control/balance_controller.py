@@ -52,7 +52,7 @@ from ..model.static_stance import balanced_stance
 from ..model.wheeled_inverted_pendulum import pendulum_parameters
 from ..validation import require_positive
 from . import design_rules
-from .curb_push import REFUSALS, CurbPush, PushParameters
+from .curb_push import REFUSALS, CurbPush, PushParameters, blocked_gains, blocked_torque
 from .lqr import lqr_gain
 
 
@@ -93,6 +93,9 @@ class BalanceParameters:
             position_error_limit=0.3 * scale,
             push=PushParameters(
                 threshold=0.05 * scale,
+                stopped_speed=0.05 * math.sqrt(scale),
+                slip_speed=1.0 * math.sqrt(scale),
+                blocked_frequency=8.0 / math.sqrt(scale),
                 rate=design_rules.push_rate(robot),
                 max_torque=design_rules.PUSH_TORQUE_SHARE * design_rules.wheel_torque(robot),
             ),
@@ -200,6 +203,11 @@ class BalanceController:
         self._wheel_radius = robot.parameters.wheel_radius
         self._half_track = robot.parameters.half_track
         self.push = CurbPush(params.push, robot.parameters.weight, self._wheel_radius)
+        nominal = pendulum_parameters(robot, robot.nominal_leg_length())
+        inertia = (
+            nominal.pendulum_mass * nominal.com_height**2 + nominal.pendulum_inertia
+        )  # [kg m^2] about the axle
+        self._blocked_inertia = inertia
         c_x, c_z = self._body_com
         pitch_inertia = float(body.inertia[1, 1] + body.mass * (c_x * c_x + c_z * c_z))
         w, zeta = params.pitch_bandwidth, params.pitch_damping_ratio
@@ -299,11 +307,11 @@ class BalanceController:
         command = sensed.speed_command
         direction = float((command > 0.0) - (command < 0.0))
         error = position - self._x_origin - self.position_reference
-        held = push.held(error, direction)
+        held = push.held(error, speed, direction)
         # Held back, the reference waits at the obstacle and the push climbs it; refused,
         # the robot stops. Either brings the command down to zero, and a release back up
         # to the operator's, at the push's stop_deceleration.
-        push.slipped(speed - self._followed_command, direction)
+        push.slipped(speed - self._followed_command, direction, dt)
         waiting = held or bool(push.refused)
         speed_command = self._followed(command, waiting, params.push.stop_deceleration * dt)
         if not held:
@@ -335,6 +343,19 @@ class BalanceController:
                 + k_rate * lean_rate
             )
         )
+        if push.blocked(speed):  # against the obstacle: hold the lean, read no wheel speed
+            total = blocked_torque(
+                push_torque,
+                push_lean,
+                lean,
+                lean_rate,
+                blocked_gains(
+                    gravity_torque,
+                    self._blocked_inertia,
+                    params.push.blocked_frequency,
+                    params.push.blocked_damping_ratio,
+                ),
+            )
         self.heading_reference += sensed.yaw_rate_command * dt
         heading_error = math.remainder(self.heading_reference - heading, math.tau)
         k_yaw, k_yaw_rate = self.yaw_gains

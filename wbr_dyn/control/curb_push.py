@@ -11,7 +11,8 @@ are held back, a torque tau_p on both wheels with the lean that holds it,
 ``wbr_dyn.model.obstacle_limits``) so that the LQR does not fight it:
 
 - **Held back**: the position error e (wheels behind their reference, in
-  the commanded direction) past ``threshold``. The reference waits where
+  the commanded direction) past ``threshold`` with the wheels all but
+  stopped (``stopped_speed``). The reference waits where
   it is, the command the LQR follows ramps to zero at ``stop_deceleration``
   (and back once free), and tau_p grows at ``rate``. Conditional
   integration: on open ground the error stays within the threshold and the
@@ -23,8 +24,9 @@ are held back, a torque tau_p on both wheels with the lean that holds it,
   W r mu / sqrt(1 + mu^2). The clamp that acts is the push's limit.
 - **Refusal**: within ``AT_LIMIT_SHARE`` of that clamp for ``give_up_time``
   (the obstacle is beyond what the motors, the lean or friction allow), or
-  the wheels' odometry ``slip_speed`` past the followed command while the
-  push acts (they spin on the edge: friction), the push refuses:
+  the wheels' odometry ``slip_speed`` past the followed command for
+  ``slip_time`` while the push acts (they spin on the edge: friction), the
+  push refuses:
   :attr:`CurbPush.refused` names the limit, tau_p decays, and the balance
   comes to a standstill where it is. The refusal holds until the
   operator's command stops.
@@ -40,6 +42,33 @@ from ..validation import require_nonnegative, require_positive
 REFUSALS = {"torque": 1.0, "lean": 2.0, "friction": 3.0}
 # [-] the share of its clamp past which the push is at its limit
 AT_LIMIT_SHARE = 0.9
+# [s] a refused push hands the wheels back to the LQR below this many seconds of its rate
+RELEASE_SHARE = 0.05
+
+
+def blocked_torque(
+    push_torque: float, push_lean: float, lean: float, lean_rate: float, gains: tuple
+) -> float:
+    """[N m] both wheels' torque that holds the lean against an obstacle: the push plus
+    a PD on the lean, tau = tau_p + k (theta - theta_p) + d thetad, ``gains`` = (k, d).
+
+    With the wheels held, the carried mass is an inverted pendulum on the axle,
+    I thetadd = M g l theta - tau; :func:`blocked_gains` place its mode. Unlike the
+    LQR it reads no wheel speed: a wheel that slips on the edge does not pull
+    the torque away from the lean.
+    """
+    stiffness, damping = gains
+    return push_torque + stiffness * (lean - push_lean) + damping * lean_rate
+
+
+def blocked_gains(gravity_torque: float, inertia: float, frequency: float, damping_ratio: float):
+    """(k [N m/rad], d [N m s/rad]) of :func:`blocked_torque`: the pendulum's mode at
+    ``frequency`` [rad/s] and ``damping_ratio``, k = M g l + I w^2, d = 2 zeta I w,
+    with ``gravity_torque`` M g l [N m] and ``inertia`` I [kg m^2] about the axle."""
+    return (
+        gravity_torque + inertia * frequency * frequency,
+        2.0 * damping_ratio * inertia * frequency,
+    )
 
 
 @dataclass(frozen=True)
@@ -51,8 +80,9 @@ class PushParameters:
     lean throws the robot about before it stops (docs/mobility.md).
     """
 
-    enabled: bool = False  # [-] push through obstacles at all
+    enabled: bool = True  # [-] push through obstacles at all
     threshold: float = 0.05  # [m] position error past which the wheels are held back
+    stopped_speed: float = 0.05  # [m/s] ... when they have all but stopped
     rate: float = 10.0  # [N m/s] the push's growth while the wheels are held back
     decay_time: float = 0.5  # [s] the push's decay once free
     max_torque: float = 16.0  # [N m] both wheels: the push's share of their motors
@@ -62,18 +92,25 @@ class PushParameters:
     # [m/s] the wheels' odometry this far past the followed command while they push:
     # they spin on the obstacle (slip), and the push refuses
     slip_speed: float = 1.0
+    slip_time: float = 0.02  # [s] ... for this long
     stop_deceleration: float = 0.5  # [m/s^2] the stop a refusal asks for
+    blocked_frequency: float = 8.0  # [rad/s] the lean's mode while the wheels are held
+    blocked_damping_ratio: float = 0.7  # [-]
 
     def __post_init__(self) -> None:
         if not isinstance(self.enabled, bool):
             raise ParameterError(f"enabled must be true or false, got {self.enabled!r}")
         for name in (
             "threshold",
+            "stopped_speed",
             "decay_time",
             "friction",
             "give_up_time",
             "stop_deceleration",
             "slip_speed",
+            "slip_time",
+            "blocked_frequency",
+            "blocked_damping_ratio",
         ):
             require_positive(name, getattr(self, name))
         require_nonnegative("rate", self.rate)
@@ -98,7 +135,9 @@ class CurbPush:
         """No push, no refusal."""
         self.torque = 0.0  # [N m] tau_p
         self.refused = ""  # the limit that made the push refuse; "" while it has not
+        self.holding = False  # the wheels are held back (hysteresis of :meth:`held`)
         self._at_limit = 0.0  # [s]
+        self._slipping = 0.0  # [s]
 
     def limit(self, gravity_torque: float) -> tuple[float, str]:
         """(the clamp [N m], the condition that sets it) with the carried mass's
@@ -111,23 +150,47 @@ class CurbPush:
         )
         return min(candidates)
 
-    def held(self, error: float, direction: float) -> bool:
-        """True while the wheels are held back: the error ``error`` [m] past the
-        threshold against the command's ``direction`` (its sign, 0: none)."""
+    def held(self, error: float, speed: float, direction: float) -> bool:
+        """Whether the wheels are held back: from when they are ``threshold`` behind
+        their reference (``error`` [m]) and all but stopped (``speed`` [m/s] below
+        ``stopped_speed`` in the command's ``direction``, its sign, 0: none) until they
+        have made up half of it (the reference waits), or roll back off the obstacle
+        faster than ``stopped_speed``. Wheels that lag but roll (a ramp, a wave) are
+        not held."""
         params = self.parameters
-        return (
-            params.enabled
-            and direction != 0.0
-            and not self.refused
-            and -direction * error > params.threshold
+        behind = -direction * error
+        if not params.enabled or direction == 0.0 or self.refused:
+            self.holding = False
+        elif self.holding:  # until made up, or rolling back off the obstacle
+            self.holding = (
+                behind > 0.5 * params.threshold and direction * speed > -params.stopped_speed
+            )
+        else:
+            self.holding = behind > params.threshold and direction * speed < params.stopped_speed
+        return self.holding
+
+    def blocked(self, speed: float) -> bool:
+        """The balance holds the lean against the obstacle (:func:`blocked_torque`): while
+        held back, and after a refusal while the wheels stand (``speed`` [m/s] within
+        ``stopped_speed``) until the push has decayed to ``RELEASE_SHARE`` of its
+        rate's second."""
+        params = self.parameters
+        return self.holding or (
+            bool(self.refused) and abs(self.torque) > RELEASE_SHARE * params.rate
         )
 
-    def slipped(self, speed_error: float, direction: float) -> bool:
+    def slipped(self, speed_error: float, direction: float, dt: float) -> bool:
         """Note a slip, and refuse: the wheels' odometry ``speed_error`` [m/s] past the
-        followed command in the push's ``direction`` by more than ``slip_speed`` while
-        the push acts. True if the push refused for it now."""
-        slip = direction * speed_error > self.parameters.slip_speed
+        followed command in the push's ``direction`` by more than ``slip_speed`` for
+        ``slip_time`` while the push acts (a wheel's bounce on the edge is shorter).
+        True if the push refused for it now."""
+        params = self.parameters
+        slip = direction * speed_error > params.slip_speed
         if self.refused or self.torque == 0.0 or not slip:
+            self._slipping = 0.0
+            return False
+        self._slipping += dt
+        if self._slipping < params.slip_time:
             return False
         self.refused = "friction"
         return True
@@ -154,7 +217,7 @@ class CurbPush:
         if abs(self.torque) >= clamp:
             self.torque = math.copysign(clamp, self.torque)
         # At the limit: within AT_LIMIT_SHARE of it (the hold toggles as the wheels creep).
-        if abs(self.torque) >= AT_LIMIT_SHARE * clamp:
+        if held and abs(self.torque) >= AT_LIMIT_SHARE * clamp:
             self._at_limit += dt
             if self._at_limit >= params.give_up_time and not self.refused:
                 self.refused = name
