@@ -29,7 +29,8 @@ CONTROLLERS = [
 
 
 def _check_crossing(log, name):
-    """The run crossed terrain ``name``: completed, and its wheel axle past the terrain's end."""
+    """The run crossed terrain ``name``: completed, its wheel axle past the terrain's end,
+    upright, with the legs in range and the balance's push idle."""
     assert log.status == "completed", (name, log.status, log.time[-1])
     wheels = log["wheel_position"][-1]
     assert 0.5 * (wheels[0] + wheels[3]) > load_terrain(name).length, (name, wheels)
@@ -37,6 +38,9 @@ def _check_crossing(log, name):
     lengths = log["leg_length"]
     assert lengths.min() > 0.12 and lengths.max() < 0.27
     assert np.all(np.isfinite(log["joint_torques"]))
+    # the wheels never stop behind their reference: the balance's push never acts, and
+    # the paper's experiments are the LQR's alone
+    assert log["push_torque"].max() == 0.0
 
 
 def test_the_crossing_tests_cover_every_shipped_controller():

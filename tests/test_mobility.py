@@ -1,8 +1,9 @@
-"""Curbs within the friction limit, with and without the balance's push, in both engines;
-the statuses of runs that do not drive or meet a wall.
+"""Curbs just under and over DIABLO's friction limit, with the balance's push, in both
+engines; the LQR alone at a curb; the statuses of runs that do not drive or meet a wall.
 
 DIABLO's quasi-static curb limit with mu = 1 is 2.74 cm
-(``tests/test_obstacle_limits.py``); 2 cm is 73% of it.
+(``tests/test_obstacle_limits.py``): 2.5 cm is 91% of it, 5 cm 183% (the engines climb more than the quasi-static limit:
+MuJoCo climbs 4 cm).
 """
 
 import math
@@ -10,30 +11,40 @@ import math
 import pytest
 
 from sim.runner import run
+from wbr_dyn.control.curb_push import REFUSALS
 from wbr_dyn.terrain.kinds import StepTerrain
 
-CURB = StepTerrain(step_height=0.02, top_length=0.5)
-NO_PUSH = {"controller.balance.push.enabled": False}
+SLOW = {"scenario.speed": 0.2}
 
 
-@pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
-def test_without_the_push_the_lqr_stalls_at_a_2_cm_curb_at_0_2_m_s(simulator):
-    log = run(CURB, "baseline", {"scenario.speed": 0.2, "world.simulator": simulator, **NO_PUSH})
+def _curb(height):
+    return StepTerrain(step_height=height, top_length=0.5)
+
+
+def test_without_the_push_the_lqr_stalls_at_a_1_cm_curb_at_0_2_m_s():
+    log = run(_curb(0.01), "baseline", {**SLOW, "controller.balance.push.enabled": False})
     assert log.status == "stalled"
     wheels = log["wheel_position"][-1]
-    assert 0.5 * (wheels[0] + wheels[3]) < CURB.start  # held at the edge
+    assert 0.5 * (wheels[0] + wheels[3]) < 1.0  # held at the edge
 
 
 @pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
-def test_the_push_climbs_a_2_cm_curb_at_0_2_m_s(simulator, robot):
-    """On by default."""
-    log = run(CURB, "baseline", {"scenario.speed": 0.2, "world.simulator": simulator})
+def test_the_push_climbs_a_curb_just_under_the_limit(simulator, robot):
+    log = run(_curb(0.025), "baseline", {**SLOW, "world.simulator": simulator})
     assert log.status == "completed"
     assert log["push_refusal"].max() == 0.0
     # the push rose to the quasi-static torque of the curb, W sqrt(2 r h - h^2)
-    weight, radius, height = robot.parameters.total_mass * 9.81, 0.0935, 0.02
+    weight, radius, height = robot.parameters.total_mass * 9.81, 0.0935, 0.025
     needed = weight * math.sqrt(2.0 * radius * height - height**2)
     assert log["push_torque"].max() > 0.8 * needed
+
+
+@pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
+def test_the_push_refuses_a_curb_over_the_limit_and_stands(simulator):
+    log = run(_curb(0.05), "baseline", {**SLOW, "world.simulator": simulator})
+    assert log.status == "stalled"
+    assert log["push_refusal"].max() in REFUSALS.values()
+    assert abs(log["pitch"]).max() < 0.1  # no fall, no rocking
 
 
 def test_a_run_never_told_to_drive_completes():
@@ -42,6 +53,5 @@ def test_a_run_never_told_to_drive_completes():
 
 
 def test_a_wall_stalls_the_robot_without_a_fall():
-    wall = StepTerrain(step_height=0.25, top_length=0.5)
-    log = run(wall, "baseline", {"scenario.speed": 0.2})
+    log = run(_curb(0.25), "baseline", SLOW)
     assert log.status == "stalled"

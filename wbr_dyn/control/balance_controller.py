@@ -12,6 +12,9 @@ After DIABLO's own controller (the paper's reference [liu2024]):
   B[2:] tau_ref = (a_ref, 0), the lean clipped to ``max_lean``, so the
   robot leans into a speed change instead of lagging until the position
   error builds it.
+- **Push** (wheels, common mode): where the wheels stop behind their
+  reference (a curb), integral action that climbs it or refuses it
+  (``curb_push``); on open ground the LQR alone.
 - **Body pitch** (hips, common mode): PD holding the body level, with the
   body's gravity torque as feedforward. The gains place the body's pitch mode
   (its inertia about the hip axis, from the model) at ``pitch_bandwidth``.
