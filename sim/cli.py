@@ -1,6 +1,7 @@
 """The ``wbr`` command line: one group, bad input answered in one line."""
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 from tqdm import tqdm
@@ -27,6 +28,10 @@ from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 from .scenario import prepare_run
 from .study.command import study_command
 from .world_parameters import SIMULATORS
+
+if TYPE_CHECKING:
+    from wbr_dyn.model.obstacle_limits import ObstacleLimits
+    from wbr_dyn.model.robot_model import RobotModel
 
 
 class BadInputError(click.ClickException):
@@ -455,6 +460,21 @@ def transmissibility_command(
     click.echo(f"plot: {figure}")
 
 
+def _obstacle_limits(model: "RobotModel", overrides: dict[str, object]) -> "ObstacleLimits":
+    """The robot's obstacle limits with a baseline run's parameters and ``overrides``:
+    world.friction, the actuators and the balance push's lean."""
+    from wbr_dyn.model.obstacle_limits import obstacle_limits
+
+    _, _, params = prepare_run("flat", "baseline", overrides, model)
+    return obstacle_limits(
+        model,
+        params.actuators,
+        params.world.friction,
+        params.controller.balance.push.max_lean,
+        params.scenario.leg_length,
+    )
+
+
 @main.command("limits")
 @_CONFIG
 @_SET
@@ -484,17 +504,9 @@ def limits_command(
         momentum_rows,
     )
     from analysis.result_files import write_atomically
-    from wbr_dyn.model.obstacle_limits import obstacle_limits
 
     model = robot.load()
-    _, _, params = prepare_run("flat", "baseline", _overrides(config_path, assignments), model)
-    limits = obstacle_limits(
-        model,
-        params.actuators,
-        params.world.friction,
-        params.controller.balance.push.max_lean,
-        params.scenario.leg_length,
-    )
+    limits = _obstacle_limits(model, _overrides(config_path, assignments))
     click.echo(f"{model.name}: friction {limits.friction:g}, wheels {limits.wheel_torque:g} N m")
     click.echo(table(limit_rows(limits), LIMIT_HEADERS, "simple"))
     click.echo()
@@ -536,19 +548,11 @@ def mobility_command(
     from analysis.obstacle_report import limits_record
     from analysis.result_files import write_atomically
     from analysis.study_report import load_study_files
-    from wbr_dyn.model.obstacle_limits import obstacle_limits
 
     if not (study / "study.json").is_file():
         raise BadInputError(f"{study} is not a study's folder (no study.json): run `wbr study`")
     model = robot.load()
-    _, _, params = prepare_run("flat", "baseline", _overrides(config_path, assignments), model)
-    limits = obstacle_limits(
-        model,
-        params.actuators,
-        params.world.friction,
-        params.controller.balance.push.max_lean,
-        params.scenario.leg_length,
-    )
+    limits = _obstacle_limits(model, _overrides(config_path, assignments))
     meta, _, rows = load_study_files(study)
     cells = mobility_cells(rows, limits)
     if not cells:

@@ -43,9 +43,11 @@ def test_no_fall_in_the_worst_cells_of_the_envelope(controller, cell):
 def test_the_travel_guard_keeps_the_recommended_suspension_up_on_a_curb_under_one_wheel():
     """The same cell with the guard off: the soft legs run to the end stop and
     the robot falls; with it on, the legs stiffen (the spring's blend rises
-    past a quarter) and it drives on."""
+    past a quarter) and it drives on. The balance's push off: where the curb
+    stops the wheel it saves the unguarded robot too, and the guard is
+    measured alone."""
     terrain, speed = CELLS["curb-4cm-one-wheel"]
-    overrides = {**SHORT, "scenario.speed": speed}
+    overrides = {**SHORT, "scenario.speed": speed, "controller.balance.push.enabled": False}
     guarded = run(terrain, RECOMMENDED, overrides)
     assert guarded.status in UPRIGHT
     assert guarded["stiff_blend"].max() > 0.25
