@@ -5,7 +5,8 @@ curb, a pothole or a ramp at one speed. Its *load* is the obstacle over the
 robot's quasi-static limit (``wbr_dyn.model.obstacle_limits``): the curb's
 height over the curb limit; for a pothole, the curb its far edge is
 (:func:`~wbr_dyn.model.obstacle_limits.pothole_edge_height`: the depth, or
-less for a hole the wheel spans) over the same limit; the ramp's angle over
+less for a hole the wheel spans, its width taken between the top corners of
+its edges) over the same limit; the ramp's angle over
 the ramp limit. The targets:
 
 - **cross**: every cell at or below ``CROSS_LOAD`` completed (crossed its
@@ -19,9 +20,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wbr_dyn.model.obstacle_limits import ObstacleLimits, pothole_edge_height
+from wbr_dyn.terrain.kinds import StepTerrain
 
 from .robustness_summary import label_fields, runs_by_key, terrain_family
 
+# StepTerrain's defaults, for a label that leaves them out
+TOP_LENGTH, EDGE_WIDTH = str(StepTerrain.top_length), str(StepTerrain.edge_width)
 CROSS_LOAD = 0.9  # [-] of the limit: every cell at or below it must cross
 NO_FALL_LOAD = 2.0  # [-] of the curb limit: no curb cell at or below it may fall
 FAMILIES = ("curb", "pothole", "ramp")
@@ -56,7 +60,7 @@ class MobilityCell:
     terrain: str  # the study's label
     speed: float  # [m/s]
     severity: float  # [m] height or depth, [rad] angle
-    width: float  # [m] a pothole's, NaN otherwise
+    width: float  # [m] a pothole's between its edges' top corners, NaN otherwise
     load: float  # [-] the obstacle over its limit
     status: str
     axle_x_end: float  # [m] where the run ended
@@ -78,8 +82,10 @@ def mobility_cells(rows: list[dict], limits: ObstacleLimits) -> list[MobilityCel
         else:
             severity = abs(float(fields["step_height"]))
             edge = severity
-            if family == "pothole":
-                width = float(fields.get("top_length", "0.8"))
+            if family == "pothole":  # its width between the top corners of its edges
+                width = float(fields.get("top_length", TOP_LENGTH)) + 2.0 * float(
+                    fields.get("edge_width", EDGE_WIDTH)
+                )
                 edge = pothole_edge_height(severity, width, limits.wheel_radius)
             load = edge / limits.curb()
         values = run["values"]
@@ -117,21 +123,28 @@ def _describe(cell: MobilityCell) -> str:
     return f"{where} ({cell.status})"
 
 
-def mobility_verdict(cells: list[MobilityCell], shown: int = 4) -> str:
-    """The two targets, with the count and the first failures of each."""
+def mobility_verdict(cells: list[MobilityCell], shown: int = 3) -> str:
+    """The two targets, with the counts per family and the first failures."""
     short, fell = target_failures(cells)
-    crossing = [c for c in cells if c.load <= CROSS_LOAD]
+    counts = []
+    for family in FAMILIES:
+        mine = [c for c in cells if c.family == family and c.load <= CROSS_LOAD]
+        done = sum(c.status == "completed" for c in mine)
+        counts.append(f"{family}s {done} of {len(mine)}")
     curbs = [c for c in cells if c.family == "curb" and c.load <= NO_FALL_LOAD]
-    parts = [
-        f"Of the {len(crossing)} runs at or below {CROSS_LOAD:.0%} of the quasi-static "
-        f"limit, {len(crossing) - len(short)} crossed (target: all): "
+    crossing = (
+        f"At or below {CROSS_LOAD:.0%} of the quasi-static limit, the runs that crossed: "
+        + ", ".join(counts)
+        + " (target: all): "
         + ("met." if not short else "NOT met; " + "; ".join(map(_describe, short[:shown])))
-        + (f"; and {len(short) - shown} more." if len(short) > shown else ""),
+        + (f"; and {len(short) - shown} more." if len(short) > shown else "")
+    )
+    falls = (
         f"Of the {len(curbs)} curb runs up to {NO_FALL_LOAD:g}x the limit, {len(fell)} fell "
         "(target: none): "
-        + ("met." if not fell else "NOT met; " + "; ".join(map(_describe, fell[:shown])) + "."),
-    ]
-    return " ".join(parts)
+        + ("met." if not fell else "NOT met; " + "; ".join(map(_describe, fell[:shown])) + ".")
+    )
+    return f"{crossing} {falls}"
 
 
 def status_rows(cells: list[MobilityCell]) -> list[tuple[str, ...]]:

@@ -38,8 +38,9 @@ def _rows(terrain, status, controller="baseline", speed=0.2, axle=0.9, refusal=0
 def test_loads_of_curbs_potholes_and_ramps():
     rows = [
         *_rows("step[step_height=0.018]", "completed"),
-        # a 5 cm hole 0.12 m wide: the wheel spans it, its far edge a 2 cm curb
-        *_rows("step[step_height=-0.05,top_length=0.12]", "completed"),
+        # a 5 cm hole 0.1 m wide at the bottom, 0.12 m between its 1 cm edges' top
+        # corners: the wheel spans it, its far edge a 2 cm curb
+        *_rows("step[step_height=-0.05,top_length=0.1]", "completed"),
         *_rows(f"slope[angle={0.5 * math.atan(0.75)},ramp_length=1]", "completed"),
         *_rows("rugged[bump_height=0.01]", "completed"),  # not a mobility family
     ]
@@ -60,7 +61,8 @@ def test_targets_count_stalled_runs_as_not_crossed_and_falls_up_to_twice_the_lim
         *_rows("step[step_height=0.05]", "fell"),  # 2.5x: outside the no-fall target
     ]
     verdict = mobility_verdict(mobility_cells(rows, LIMITS))
-    assert "Of the 2 runs at or below 90% of the quasi-static limit, 1 crossed" in verdict
+    assert "the runs that crossed: curbs 1 of 2, potholes 0 of 0, ramps 0 of 0" in verdict
+    assert "(target: all): NOT met" in verdict
     assert "stalled at x = 0.95 m" in verdict
     assert "Of the 4 curb runs up to 2x the limit, 1 fell (target: none): NOT met" in verdict
 
