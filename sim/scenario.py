@@ -41,9 +41,6 @@ class ScenarioParameters:
     stop_time: float = 0.0
     run_out: float = 0.5  # [m] driven past the terrain's end
     duration: float = 0.0  # [s] 0: until the run-out is reached
-    # [s] added to that computed duration: the time a run may stop on the way (at an
-    # obstacle the balance pushes through) and still cross; 0 for a drive that never stops
-    pause_time: float = 0.0
     max_pitch: float = 1.0  # [rad] past it the robot has fallen
     seed: int = 0
     # Disturbances (fault scenarios): a push on the body's CoM, in the world frame,
@@ -77,7 +74,6 @@ class ScenarioParameters:
         require_nonnegative("stop_time", self.stop_time)
         require_nonnegative("run_out", self.run_out)
         require_nonnegative("duration", self.duration)
-        require_nonnegative("pause_time", self.pause_time)
         require_positive("max_pitch", self.max_pitch)
         if len(self.push_force) != 3 or not all(math.isfinite(f) for f in self.push_force):
             raise ParameterError(
@@ -160,12 +156,7 @@ class ScenarioParameters:
         distance = terrain.length + self.run_out
         ramp = self.ramp_time()
         ramp_distance = 0.5 * self.speed * ramp
-        return (
-            self.drive_time
-            + ramp
-            + max(distance - ramp_distance, 0.0) / self.speed
-            + self.pause_time
-        )
+        return self.drive_time + ramp + max(distance - ramp_distance, 0.0) / self.speed
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,6 @@
 """Each run status (``sim.run_status``) on hand-built channels."""
 
 import numpy as np
-import pytest
 
 from sim.run_status import FALL_TILT, STALL_SHARE, body_down, drive_status, stalled
 from wbr_dyn.terrain.kinds import StepTerrain
@@ -54,16 +53,3 @@ def test_a_body_on_the_ground_under_its_wheels_has_fallen():
     corners = np.array([-0.01, 0.2, -0.01, 0.2])
     assert body_down(corners, np.zeros(4), wheel_ground=0.0, tilt=0.0)
     assert not body_down(corners + 0.02, np.zeros(4), wheel_ground=0.0, tilt=1.0)
-
-
-def test_a_runs_duration_is_its_drive_plus_the_pause_it_may_take():
-    from sim.scenario import ScenarioParameters
-
-    # 0.5 m/s after a half-cosine ramp of pi 0.5 / (2 x 0.5) s covering half its
-    # speed's distance; 1.52 m of terrain and 0.5 m of run-out
-    terrain = StepTerrain(step_height=0.03, top_length=0.5)
-    ramp = np.pi * 0.5 / (2.0 * 0.5)
-    expected = 1.5 + ramp + (2.02 - 0.25 * ramp) / 0.5
-    assert ScenarioParameters().duration_for(terrain) == pytest.approx(expected)
-    paused = ScenarioParameters(pause_time=5.0).duration_for(terrain)
-    assert paused == pytest.approx(expected + 5.0)
