@@ -2,9 +2,16 @@
 
 import math
 
+import numpy as np
 import pytest
 
-from wbr_dyn.control.curb_push import REFUSALS, CurbPush, PushParameters
+from wbr_dyn.control.curb_push import (
+    REFUSALS,
+    CurbPush,
+    PushParameters,
+    blocked_gains,
+    blocked_torque,
+)
 from wbr_dyn.exceptions import ParameterError
 
 DT = 0.001  # [s]
@@ -108,3 +115,25 @@ def test_parameters_are_validated():
         PushParameters(enabled=1)
     with pytest.raises(ParameterError, match="threshold"):
         PushParameters(threshold=0.0)
+
+
+def test_blocked_gains_place_the_held_pendulums_mode():
+    # I thetadd = M g l theta - tau with tau = k theta + d thetad (tau_p = theta_p = 0):
+    # I s^2 + d s + (k - M g l) = 0 must have its roots at w (-zeta +- j sqrt(1 - zeta^2))
+    gravity_torque, inertia, frequency, zeta = 30.0, 0.64, 8.0, 0.7
+    k, d = blocked_gains(gravity_torque, inertia, frequency, zeta)
+    roots = np.roots([inertia, d, k - gravity_torque])
+    assert np.abs(roots) == pytest.approx([frequency, frequency])
+    assert -roots.real / np.abs(roots) == pytest.approx([zeta, zeta])
+    assert blocked_torque(5.0, 0.1, 0.1, 0.0, (k, d)) == pytest.approx(5.0)  # on the lean
+
+
+def test_blocked_after_a_refusal_until_the_push_has_decayed():
+    push = _push(rate=10.0)
+    assert push.held(-0.06, 0.0, 1.0) and push.blocked
+    _run(push, 0.5)
+    push.refused = "lean"
+    assert not push.held(-0.06, 0.0, 1.0)  # refused: no longer held
+    assert push.blocked  # but the lean is still being let down
+    _run(push, 5.0)  # decayed below 0.05 s of its rate
+    assert not push.blocked

@@ -346,7 +346,7 @@ class BalanceController:
                 + k_rate * lean_rate
             )
         )
-        if push.blocked(speed):  # against the obstacle: hold the lean, read no wheel speed
+        if push.blocked:  # against the obstacle: hold the lean, read no wheel speed
             total = blocked_torque(
                 push_torque,
                 push_lean,

@@ -75,9 +75,8 @@ def blocked_gains(gravity_torque: float, inertia: float, frequency: float, dampi
 class PushParameters:
     """The push's thresholds and limits (``controller.balance.push.*``).
 
-    Off by default: it climbs curbs the LQR alone stalls at, but past the
-    friction limit the wheels can slip on the edge, and a slip at the push's
-    lean throws the robot about before it stops (docs/mobility.md).
+    On by default; it acts only where the wheels stop behind their reference,
+    so on open ground the balance is the LQR alone (docs/mobility.md).
     """
 
     enabled: bool = True  # [-] push through obstacles at all
@@ -169,14 +168,13 @@ class CurbPush:
             self.holding = behind > params.threshold and direction * speed < params.stopped_speed
         return self.holding
 
-    def blocked(self, speed: float) -> bool:
+    @property
+    def blocked(self) -> bool:
         """The balance holds the lean against the obstacle (:func:`blocked_torque`): while
-        held back, and after a refusal while the wheels stand (``speed`` [m/s] within
-        ``stopped_speed``) until the push has decayed to ``RELEASE_SHARE`` of its
-        rate's second."""
-        params = self.parameters
+        held back, and after a refusal until the push has decayed to ``RELEASE_SHARE``
+        of its rate's second."""
         return self.holding or (
-            bool(self.refused) and abs(self.torque) > RELEASE_SHARE * params.rate
+            bool(self.refused) and abs(self.torque) > RELEASE_SHARE * self.parameters.rate
         )
 
     def slipped(self, speed_error: float, direction: float, dt: float) -> bool:
