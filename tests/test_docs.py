@@ -91,7 +91,7 @@ def test_docs_check_exits_0_on_the_committed_docs(capsys):
 
 def test_readme_starts_with_the_two_commands_and_stays_short():
     text = README.read_text()
-    assert len(text.splitlines()) < 250
+    assert len(text.splitlines()) <= 200
     first_block = text.split("```")[1]
     commands = [line.split("#")[0].strip() for line in first_block.splitlines()[1:] if line]
     assert commands == ["make reproduce", "make test"]
