@@ -76,9 +76,9 @@ results: $(STAMP)
 
 # The long studies (each resumes where it stopped), then the
 # copy of their summaries into docs/results/ with the rest.
-LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact robustness_target robustness_hybrid robustness_hybrid_stiff mobility mobility_mujoco
+LONG_STUDIES := admittance_best admittance_best_world robustness robustness_load guard_impact robustness_target robustness_hybrid robustness_hybrid_stiff mobility mobility_mujoco mobility_upkie
 # The mobility studies' maps against the obstacle limits.
-MOBILITY := mobility mobility_mujoco
+MOBILITY := mobility mobility_mujoco mobility_upkie
 studies: $(STAMP)
 	for study in $(LONG_STUDIES); do \
 		$(BIN)/wbr study studies/$$study.toml --out $(RESULTS)/studies/$$study || exit 1; \

@@ -533,7 +533,7 @@ def mobility_command(
     """A mobility study's runs against the robot's obstacle limits: the map and its targets.
 
     STUDY is the folder `wbr study studies/mobility.toml` wrote. The limits are
-    `wbr limits`' for the same robot and parameters.
+    `wbr limits`' for the study's robot (or the one given) and these parameters.
     """
     import json
 
@@ -549,11 +549,20 @@ def mobility_command(
     from analysis.result_files import write_atomically
     from analysis.study_report import load_study_files
 
+    from .study.study_file import recorded_robot
+
     if not (study / "study.json").is_file():
         raise BadInputError(f"{study} is not a study's folder (no study.json): run `wbr study`")
+    meta, _, rows = load_study_files(study)
+    if robot == RobotSource():  # none given: the study's own
+        recorded = recorded_robot(str(meta.get("study_text", "")))
+        if recorded is None:
+            raise BadInputError(
+                f"{study}'s study file names its robot by a URDF path: give it with --urdf"
+            )
+        robot = recorded
     model = robot.load()
     limits = _obstacle_limits(model, _overrides(config_path, assignments))
-    meta, _, rows = load_study_files(study)
     cells = mobility_cells(rows, limits)
     if not cells:
         raise BadInputError(f"{study} holds no curb, pothole or ramp runs")

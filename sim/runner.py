@@ -5,7 +5,8 @@ solution), stands for ``stand_time`` (the shipped stabilizers switch on
 after their ``start_delay``, so their static adjustment is done before the
 head height is taken as a reference), then the speed command ramps up
 smoothly (a half cosine, peak acceleration ``acceleration``) and holds
-until the robot should be ``run_out`` past the end of the terrain.
+until the robot should be ``run_out`` past the end of the terrain (with
+``scenario.extra_time`` > 0, up to that much longer, ending on arrival there).
 
 Its status (``completed``, ``stalled``, ``stopped-short``, ``fell``,
 ``diverged``, ``interrupted``) is defined in :mod:`sim.run_status`; the body
@@ -163,6 +164,9 @@ class Simulation:
         self.time = 0.0
         self.steps = 0
         self.status = "completed"
+        # [m] the axle's x that ends the run on arrival (scenario.extra_time), or inf
+        self._arrival_x = scenario.arrival_x(terrain) if scenario.ends_on_arrival() else math.inf
+        self.arrived = False
 
     @property
     def physics_seconds(self) -> float:
@@ -268,6 +272,8 @@ class Simulation:
             and self._body_below_ground(head_position, r, left_centre, right_centre)
         ):
             self.status = "fell"
+        elif 0.5 * (left_centre[0] + right_centre[0]) > self._arrival_x:
+            self.arrived = True
         return (
             self.time,
             speed_command,
@@ -381,7 +387,7 @@ def run(
             row = simulation.step()
             if row is not None:
                 rows.extend(row)
-            if simulation.status != "completed":
+            if simulation.status != "completed" or simulation.arrived:
                 break
             if progress is not None and k % 100 == 0:
                 progress(k, steps)

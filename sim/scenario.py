@@ -41,6 +41,12 @@ class ScenarioParameters:
     stop_time: float = 0.0
     run_out: float = 0.5  # [m] driven past the terrain's end
     duration: float = 0.0  # [s] 0: until the run-out is reached
+    # [s] time a drive may take beyond its time at the commanded speed, to push over or
+    # out of an obstacle or climb slower than commanded; with it (> 0) the drive ends on
+    # arrival, once the wheel axle is run_out past the terrain's end, so it never drives
+    # further than one without it; 0: the drive lasts its time at the commanded speed.
+    # A run of a given duration lasts that duration.
+    extra_time: float = 0.0
     max_pitch: float = 1.0  # [rad] past it the robot has fallen
     seed: int = 0
     # Disturbances (fault scenarios): a push on the body's CoM, in the world frame,
@@ -74,6 +80,7 @@ class ScenarioParameters:
         require_nonnegative("stop_time", self.stop_time)
         require_nonnegative("run_out", self.run_out)
         require_nonnegative("duration", self.duration)
+        require_nonnegative("extra_time", self.extra_time)
         require_positive("max_pitch", self.max_pitch)
         if len(self.push_force) != 3 or not all(math.isfinite(f) for f in self.push_force):
             raise ParameterError(
@@ -148,15 +155,25 @@ class ScenarioParameters:
         return command
 
     def duration_for(self, terrain: Terrain) -> float:
-        """[s] the run lasts on ``terrain``."""
+        """[s] the run lasts at most on ``terrain``: ``duration``, or the drive to
+        :meth:`arrival_x` at the commanded speed plus ``extra_time``."""
         if self.duration > 0.0:
             return self.duration
         if self.speed == 0.0:
             return self.drive_time + 10.0
-        distance = terrain.length + self.run_out
         ramp = self.ramp_time()
         ramp_distance = 0.5 * self.speed * ramp
-        return self.drive_time + ramp + max(distance - ramp_distance, 0.0) / self.speed
+        drive = max(self.arrival_x(terrain) - ramp_distance, 0.0) / self.speed
+        return self.drive_time + ramp + drive + self.extra_time
+
+    def arrival_x(self, terrain: Terrain) -> float:
+        """[m] the axle's x past which the drive has arrived: ``run_out`` past the end."""
+        return terrain.length + self.run_out
+
+    def ends_on_arrival(self) -> bool:
+        """True if the run ends once the axle passes :meth:`arrival_x`: a drive with
+        ``extra_time`` > 0 and no given ``duration``."""
+        return self.extra_time > 0.0 and self.speed > 0.0 and self.duration == 0.0
 
 
 @dataclass(frozen=True)

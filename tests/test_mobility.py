@@ -11,6 +11,7 @@ import math
 import pytest
 
 from sim.runner import run
+from sim.scenario import ScenarioParameters
 from wbr_dyn.control.curb_push import REFUSALS
 from wbr_dyn.terrain.kinds import StepTerrain
 
@@ -55,3 +56,23 @@ def test_a_run_never_told_to_drive_completes():
 def test_a_wall_stalls_the_robot_without_a_fall():
     log = run(_curb(0.25), "baseline", SLOW)
     assert log.status == "stalled"
+
+
+def test_with_extra_time_a_drive_ends_on_arrival_and_no_further():
+    overrides = {"scenario.speed": 1.0, "scenario.extra_time": 5.0}
+    terrain = _curb(0.01)
+    log = run(terrain, "baseline", overrides)
+    axle_x = 0.5 * (log["wheel_position"][:, 0] + log["wheel_position"][:, 3])
+    arrival = terrain.length + 0.5  # scenario.run_out's default
+    assert log.status == "completed"
+    assert axle_x[-1] > arrival >= axle_x[-2]  # the step it arrived, not a step later
+    # well before its longest: the drive at 1 m/s plus the 5 s to spare
+    assert log["time"][-1] < ScenarioParameters(speed=1.0, extra_time=5.0).duration_for(terrain)
+
+
+def test_with_extra_time_a_run_held_at_a_wall_lasts_its_drive_and_the_extra_time():
+    terrain = _curb(0.25)
+    log = run(terrain, "baseline", {**SLOW, "scenario.extra_time": 2.0})
+    drive = ScenarioParameters(speed=0.2).duration_for(terrain)
+    assert log.status == "stalled"
+    assert log["time"][-1] == pytest.approx(drive + 2.0, abs=2e-3)

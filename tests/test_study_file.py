@@ -13,11 +13,12 @@ from analysis.docs.study_blocks import hybrid_best_against_shipped
 from sim.study.objective import Objective, objective_from
 from sim.study.parameter_space import parameter_spec
 from sim.study.run_spec import RunSpec
-from sim.study.study_file import load_study
+from sim.study.study_file import load_study, recorded_robot
 from sim.study.study_runner import check_study
 from sim.study.terrain_cases import terrain_cases
 from wbr_dyn.control.skyhook import SkyhookParameters
 from wbr_dyn.exceptions import ParameterError, TerrainError
+from wbr_dyn.model.robot_source import RobotSource
 
 MINIMAL = """
 controllers = ["hybrid-suspension"]
@@ -222,3 +223,26 @@ def test_the_hybrid_studys_best_is_the_shipped_gains_and_scores_as_its_default()
     assert point[0]["objective"] == default[0]["objective"]
     compared = hybrid_best_against_shipped(trials)
     assert len(compared) == 4 and all(equal for *_, equal in compared), compared
+
+
+def test_a_study_names_an_installed_description_packages_robot(tmp_path):
+    upkie_description = pytest.importorskip("upkie_description")
+    study = _study(tmp_path, 'robot = "python:upkie_description"\n' + MINIMAL)
+    assert Path(study.robot.urdf) == Path(upkie_description.URDF_PATH).resolve()
+    assert recorded_robot(study.path.read_text()) == study.robot
+    # a URDF path's folder is not recorded, so the study's text alone cannot find it
+    assert recorded_robot('robot = "urdf/upkie.urdf"\n' + MINIMAL) is None
+    assert recorded_robot(MINIMAL) == RobotSource()
+
+
+@pytest.mark.parametrize(
+    ("robot", "message"),
+    [
+        ("python:no_such_description", "no Python package 'no_such_description'"),
+        ("python:json", "no URDF_PATH naming a file"),
+        ("", "robot must be a URDF path or python:MODULE"),
+    ],
+)
+def test_a_bad_python_robot_is_refused_with_what_was_wrong(tmp_path, robot, message):
+    with pytest.raises(ParameterError, match=message):
+        _study(tmp_path, f'robot = "{robot}"\n' + MINIMAL)

@@ -9,7 +9,9 @@
     speeds = [0.5]                    # [m/s]; default: the scenario's, scaled to the robot
     seeds = [0]                       # sensor-noise seeds
     keep_logs = true                  # false: result rows only (large studies)
-    robot = "urdf/upkie.urdf"         # optional, relative to the study file
+    robot = "urdf/upkie.urdf"         # optional, relative to the study file, or
+                                      # "python:upkie_description": a description
+                                      # package's URDF_PATH
     simulator = "pybullet"            # optional: world.simulator
 
     [fixed]                           # set on every run, by --set name
@@ -35,6 +37,7 @@
     seed = 0
 """
 
+import importlib
 import math
 import tomllib
 from dataclasses import dataclass
@@ -48,6 +51,9 @@ from ..world_parameters import SIMULATORS
 from .objective import Objective, objective_from
 from .parameter_space import ParameterSpec, parameter_spec
 from .terrain_cases import TerrainCase, terrain_cases
+
+# A study's robot from an installed description package: python:MODULE
+PYTHON_ROBOT = "python:"
 
 MODES = ("grid", "random", "optimize")
 SAMPLERS = ("tpe", "random", "qmc")
@@ -165,9 +171,7 @@ def load_study(path: Path) -> Study:
     keep_logs = data.get("keep_logs", True)
     if not isinstance(keep_logs, bool):
         raise ParameterError(f"{where}: keep_logs must be true or false, got {keep_logs!r}")
-    robot = (
-        RobotSource(str((folder / data["robot"]).resolve())) if "robot" in data else RobotSource()
-    )
+    robot = _robot(data["robot"], folder, where) if "robot" in data else RobotSource()
     objective = objective_from(dict(_table(data, "objective", where)), where)
     if objective.relative_to and objective.relative_to in controllers:
         raise ParameterError(
@@ -225,3 +229,38 @@ def _table(data: dict, key: str, where: str) -> list[tuple[str, object]]:
     if not isinstance(table, dict):
         raise ParameterError(f"{where}: [{key}] must be a table, got {table!r}")
     return list(table.items())
+
+
+def _robot(value: object, folder: Path, where: str) -> RobotSource:
+    """A study's ``robot``: a URDF path relative to the study file, or
+    ``python:MODULE``, an installed description package's ``URDF_PATH`` (the
+    convention of ``upkie_description`` and ``robot_descriptions``)."""
+    if not isinstance(value, str) or not value:
+        raise ParameterError(f"{where}: robot must be a URDF path or python:MODULE, got {value!r}")
+    if not value.startswith(PYTHON_ROBOT):
+        return RobotSource(str((folder / value).resolve()))
+    module_name = value.removeprefix(PYTHON_ROBOT)
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as error:
+        raise ParameterError(
+            f"{where}: robot {value!r}: no Python package {module_name!r} is installed ({error})"
+        ) from None
+    urdf = getattr(module, "URDF_PATH", None)
+    if not isinstance(urdf, str | Path) or not Path(urdf).is_file():
+        raise ParameterError(
+            f"{where}: robot {value!r}: the package has no URDF_PATH naming a file, got {urdf!r}"
+        )
+    return RobotSource(str(Path(urdf).resolve()))
+
+
+def recorded_robot(study_text: str) -> RobotSource | None:
+    """The robot a study ran, from its file's text as ``study.json`` records it: the
+    shipped DIABLO, a ``python:MODULE`` package's, or None for a URDF path (relative
+    to a study file that is no longer known)."""
+    value = tomllib.loads(study_text).get("robot")
+    if value is None:
+        return RobotSource()
+    if isinstance(value, str) and value.startswith(PYTHON_ROBOT):
+        return _robot(value, Path("."), "the study's robot")
+    return None
