@@ -18,6 +18,7 @@ from wbr_dyn.model.wsdip import WsdipModel
 from wbr_dyn.paths import shipped_robots
 from wbr_dyn.run_log import RunLog
 
+from .output_paths import check_output
 from .replay import ReplayOptions, serve, write_html
 from .tables import table
 from .validation_report import (
@@ -30,6 +31,12 @@ from .validation_report import (
     validation_document,
 )
 from .wsdip_plot import plot_transmissibility
+
+
+class BadInputError(click.ClickException):
+    """Bad input: exit status 2 and a one-line message, no traceback."""
+
+    exit_code = 2
 
 
 def robot_options(function: Callable[..., object]) -> Callable[..., object]:
@@ -87,7 +94,14 @@ def robot_options(function: Callable[..., object]) -> Callable[..., object]:
 def out_option(default: Path, help_text: str, folder: bool = False) -> object:
     """An ``--out PATH`` option: a file, or a ``folder`` (an existing file is refused)."""
     kind = click.Path(path_type=Path, file_okay=not folder, dir_okay=folder)
-    return click.option("--out", type=kind, default=default, show_default=True, help=help_text)
+    return click.option(
+        "--out",
+        type=kind,
+        default=default,
+        show_default=True,
+        help=help_text,
+        callback=check_output(folder),
+    )
 
 
 @click.command()
@@ -105,6 +119,7 @@ def out_option(default: Path, help_text: str, folder: bool = False) -> object:
     type=click.Path(path_type=Path, dir_okay=False),
     default=None,
     help="Also write every figure checked to this JSON file.",
+    callback=check_output(),
 )
 def validate(robot: RobotSource, samples: int, seed: int, out: Path | None) -> None:
     """Check the 2-DoF planar leg model against the full Pinocchio model.
@@ -185,8 +200,9 @@ def wsdip(robot: RobotSource, out: Path) -> None:
 @click.option(
     "--html",
     "html_path",
-    type=click.Path(path_type=Path),
+    type=click.Path(path_type=Path, dir_okay=False),
     default=None,
+    callback=check_output(),
     help="Write a self-contained offline HTML animation instead of serving it.",
 )
 @click.option(
@@ -276,8 +292,8 @@ study_argument = click.argument(
 )
 
 
-def _no_logged_runs(folder: Path) -> click.ClickException:
-    return click.ClickException(
+def _no_logged_runs(folder: Path) -> BadInputError:
+    return BadInputError(
         f"{folder} holds no completed baseline run with its log inside the envelope: "
         "run a baseline study with keep_logs = true (studies/robustness_logs.toml)"
     )
@@ -372,7 +388,7 @@ def hold_bound_command(logs: tuple[Path, ...], out: Path) -> None:
     records = []
     for path in logs:
         if not path.is_file():
-            raise click.ClickException(f"{path}: no such run log")
+            raise BadInputError(f"{path}: no such run log")
         log = RunLog.load(path)
         robot = RobotSource.of_log(log.metadata).load()
         records.append(hold_record(path.stem, log, robot.parameters.wheel_radius))

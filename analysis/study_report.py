@@ -35,7 +35,21 @@ def load_study_files(folder: Path) -> tuple[dict, list[dict], list[dict]]:
     folder = Path(folder)
     meta = json.loads((folder / "study.json").read_text(encoding="utf-8"))
     trials = json.loads((folder / "trials.json").read_text(encoding="utf-8"))["trials"]
+    for trial in trials:
+        trial["objective"] = _number(trial, "objective")
+        for run in trial["runs"]:
+            run["value"] = _number(run, "value")
     return meta, trials, read_study_table(folder)
+
+
+def _number(record: dict, name: str) -> float:
+    """A number of trials.json, where standard JSON writes a non-finite one as null with
+    a ``NAME_status`` saying why (``sim.study.trials.json_value``): inf when infinite."""
+    value = record.get(name)
+    if value is not None:
+        return float(value)
+    status = str(record.get(f"{name}_status", "undefined"))
+    return math.inf if status.startswith("infinite") else math.nan
 
 
 def best_trials(trials: list[dict]) -> dict[str, dict]:

@@ -1,5 +1,7 @@
 """The ``wbr`` command line: one group, bad input answered in one line."""
 
+import os
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -7,6 +9,7 @@ import click
 from tqdm import tqdm
 
 from analysis.cli import (
+    BadInputError,
     closed_chain,
     harm_bound_command,
     harm_front_command,
@@ -17,6 +20,7 @@ from analysis.cli import (
     validate,
     wsdip,
 )
+from analysis.output_paths import check_output
 from analysis.run_summary import summarize
 from analysis.tables import table
 from wbr_dyn.control.registry import controller_names, controller_spec, load_plugin
@@ -34,12 +38,6 @@ if TYPE_CHECKING:
     from wbr_dyn.model.robot_model import RobotModel
 
 
-class BadInputError(click.ClickException):
-    """Bad input: exit status 2 and a one-line message, no traceback."""
-
-    exit_code = 2
-
-
 class WbrGroup(click.Group):
     """A click group that turns library errors on bad input into exit status 2."""
 
@@ -48,6 +46,9 @@ class WbrGroup(click.Group):
             return super().invoke(ctx)
         except WbrDynError as exc:
             raise BadInputError(str(exc)) from None
+        except OSError as exc:  # a path the system refuses: say which, and why
+            where = f": {exc.filename}" if exc.filename else ""
+            raise BadInputError(f"{exc.strerror or exc}{where}") from None
         except click.UsageError as exc:  # a bad option of a command: one line, no usage text
             name = exc.ctx.command_path if exc.ctx is not None else ctx.command_path
             raise BadInputError(f"{name}: {exc.format_message()}") from None
@@ -78,6 +79,11 @@ main.add_command(harm_front_command)
 main.add_command(harm_bound_command)
 main.add_command(hold_bound_command)
 main.add_command(study_command)
+
+
+def _has_display() -> bool:
+    """A graphical session to open a window in (X11 or Wayland)."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:
@@ -201,6 +207,11 @@ def run_command(
     """Run one closed-loop scenario and save its log."""
     if out.suffix != ".npz":
         raise BadInputError(f"--out must name a .npz file (a run log), got {str(out)!r}")
+    if gui and sys.platform.startswith("linux") and not _has_display():
+        raise BadInputError(
+            "--gui needs a display, and neither DISPLAY nor WAYLAND_DISPLAY is set: run "
+            "without --gui and watch the log with `wbr replay`"
+        )
     overrides: dict[str, object] = {}
     chosen: object = terrain
     model = robot.load()
@@ -357,6 +368,7 @@ def compare_command(
     "--report",
     type=click.Path(path_type=Path, file_okay=False),
     default=Path("results/k_tuning"),
+    callback=check_output(folder=True),
     show_default=True,
     help="Folder for the figures and the fit's summary (k_fit.json).",
 )
@@ -483,6 +495,7 @@ def _obstacle_limits(model: "RobotModel", overrides: dict[str, object]) -> "Obst
     type=click.Path(path_type=Path, dir_okay=False),
     default=None,
     help="Also write every figure to this JSON file.",
+    callback=check_output(),
 )
 @robot_options
 def limits_command(

@@ -7,6 +7,7 @@ finite torques) instead of reaching the motors.
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from sim.cli import main
 from sim.runner import Simulation, run
 from sim.scenario import prepare_run
 
+REPOSITORY = Path(__file__).resolve().parents[1]
 GOOD_URDF_FREE = '<robot name="x"><link name="body"/></robot>'
 
 
@@ -47,7 +49,20 @@ CASES = {
         "must be > 0",
     ),
     "zero parameter": (["run", "--set", "controller.stabilizer.height.stiffness=0"], "must be > 0"),
-    "NaN parameter": (["run", "--set", "controller.stabilizer.height.damping=nan"], "expected a"),
+    "NaN parameter": (
+        ["run", "--set", "controller.stabilizer.height.damping=nan"],
+        "expected a finite number",
+    ),
+    "infinite parameter": (["run", "--set", "scenario.speed=inf"], "expected a finite number"),
+    "text for an integer": (["run", "--set", "scenario.seed=x"], "expected an integer"),
+    "unknown parameter, misspelt": (
+        ["run", "--set", "scenario.sped=1"],
+        "did you mean scenario.speed",
+    ),
+    "unknown config table": (
+        ["run", "--config", "{unknown_table}"],
+        "unknown parameter 'nothing.at_all'; the top level has: actuators, controller",
+    ),
     "NaN parameter in a config file": (["run", "--config", "{nan_toml}"], "damping"),
     "unknown terrain": (["run", "--terrain", "moon"], "unknown terrain 'moon'"),
     "unknown scenario": (["run", "--scenario", "moonwalk"], "moonwalk"),
@@ -73,6 +88,46 @@ CASES = {
     "corrupt log": (["replay", "--html", "{tmp}/out.html", "{corrupt}"], "corrupt or not an .npz"),
     "foreign log": (["replay", "--html", "{tmp}/out.html", "{foreign}"], "not a wbr-dyn run log"),
 }
+CASES.update(
+    {
+        "hold-bound on a missing log": (["hold-bound", "{tmp}/nothere.npz"], "no such run log"),
+        "harm-bound on a folder that is no study": (["harm-bound", "{tmp}"], "no study table"),
+        "harm-bound on a study without baseline logs": (
+            ["harm-bound", "{logless_study}"],
+            "holds no completed baseline run with its log",
+        ),
+        "harm-front on a study without baseline logs": (
+            ["harm-front", "{logless_study}"],
+            "holds no completed baseline run with its log",
+        ),
+        "--gui with no display": (["run", "--gui", "--duration", "1"], "--gui needs a display"),
+    }
+)
+# Every command's outputs under a file: refused before any work, in one line.
+UNDER_A_FILE = "cannot be created: {existing} is a file"
+OUTPUTS = {
+    "run": ["run", "--duration", "1", "--out", "{existing}/x.npz"],
+    "validate": ["validate", "--out", "{existing}/v.json"],
+    "closed-chain": ["closed-chain", "--out", "{existing}/c.json"],
+    "replay --html": ["replay", "{foreign}", "--html", "{existing}/r.html"],
+    "study": ["study", "{smoke}", "--out", "{existing}/s"],
+    "compare": ["compare", "--out", "{existing}/c"],
+    "reproduce": ["reproduce", "--out", "{existing}/r"],
+    "tune-k --out": ["tune-k", "--out", "{existing}/k.toml"],
+    "tune-k --report": ["tune-k", "--report", "{existing}/k"],
+    "transmissibility": ["transmissibility", "--out", "{existing}/t"],
+    "engines": ["engines", "--out", "{existing}/e"],
+    "faults": ["faults", "--out", "{existing}/f"],
+    "mobility": ["mobility", "{tmp}", "--out", "{existing}/m"],
+    "limits": ["limits", "--out", "{existing}/l.json"],
+    "wsdip": ["wsdip", "--out", "{existing}/w.png"],
+    "harm-front": ["harm-front", "{tmp}", "--out", "{existing}/h"],
+    "harm-bound": ["harm-bound", "{tmp}", "--out", "{existing}/h"],
+    "hold-bound": ["hold-bound", "{foreign}", "--out", "{existing}/h.csv"],
+}
+CASES.update(
+    {f"{name}: output under a file": (args, UNDER_A_FILE) for name, args in OUTPUTS.items()}
+)
 
 
 @pytest.fixture
@@ -81,6 +136,7 @@ def files(tmp_path):
         "tmp": str(tmp_path),
         "bad_xml": _write(tmp_path, "bad.urdf", "<robot"),
         "no_joints": _write(tmp_path, "joints.urdf", GOOD_URDF_FREE),
+        "unknown_table": _write(tmp_path, "unknown.toml", "[nothing]\nat_all = 1\n"),
         "nan_toml": _write(tmp_path, "nan.toml", "[controller.stabilizer.height]\ndamping = nan\n"),
         "bad_field": _write(tmp_path, "field.toml", 'kind = "slope"\nangle = "steep"\n'),
         "bad_toml": _write(tmp_path, "bad.toml", 'kind = "slope\n'),
@@ -88,6 +144,9 @@ def files(tmp_path):
         "corrupt": _write(tmp_path, "corrupt.npz", b"PK\x03\x04 truncated"),
         "foreign": _foreign_npz(tmp_path),
         "existing": _write(tmp_path, "results.md", "# an existing file\n"),
+        "smoke": str(REPOSITORY / "studies" / "smoke.toml"),
+        # a committed study whose runs kept no logs
+        "logless_study": str(REPOSITORY / "docs" / "results" / "studies" / "mobility"),
     }
 
 
@@ -98,11 +157,12 @@ def test_bad_input_exits_2_with_one_line_and_no_log(kind, files, tmp_path):
     log = tmp_path / "run.npz"
     if args[0] == "run" and "--out" not in args:
         args += ["--out", str(log)]
-    result = CliRunner().invoke(main, args)
+    no_display = {"DISPLAY": None, "WAYLAND_DISPLAY": None}
+    result = CliRunner(env=no_display).invoke(main, args)
     assert result.exit_code == 2, (kind, result.output)
     lines = [line for line in result.output.splitlines() if line.strip()]
     assert len(lines) == 1, (kind, result.output)
-    assert message in lines[0], (kind, lines[0])
+    assert message.format(**files) in lines[0], (kind, lines[0])
     assert "Traceback" not in result.output
     assert not log.exists() and not list(tmp_path.glob("*.tmp*"))
 

@@ -7,15 +7,19 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+import pyarrow
+import pyarrow.parquet
 import pytest
 
 from analysis.docs.study_blocks import hybrid_best_against_shipped
+from analysis.study_report import load_study_files
 from sim.study.objective import Objective, objective_from
 from sim.study.parameter_space import parameter_spec
 from sim.study.run_spec import RunSpec
 from sim.study.study_file import load_study, recorded_robot
 from sim.study.study_runner import check_study
 from sim.study.terrain_cases import terrain_cases
+from sim.study.trials import json_value
 from wbr_dyn.control.skyhook import SkyhookParameters
 from wbr_dyn.exceptions import ParameterError, TerrainError
 from wbr_dyn.model.robot_source import RobotSource
@@ -190,6 +194,27 @@ def test_a_run_that_fell_or_failed_makes_its_trial_infinite():
     assert objective.run_value(_result(0.001, outcome="failed"), _result(0.004)) == math.inf
     assert objective.run_value(_result(0.001), _result(0.004, outcome="failed")) == math.inf
     assert objective.combine([0.5, math.inf]) == math.inf
+
+
+def test_trials_json_writes_an_infinite_objective_as_null_with_why_and_reads_it_back(tmp_path):
+    records = [
+        {
+            "set": "train",
+            "runs": [{"key": "a", **json_value("value", v)}],
+            **json_value("objective", v),
+        }
+        for v in (math.inf, math.nan, 0.5)
+    ]
+    text = json.dumps({"trials": records}, allow_nan=False)  # standard JSON: no Infinity
+    assert records[0]["objective_status"] == "infinite: a run did not complete"
+    run = records[1]["runs"][0]
+    assert run["value"] is None and run["value_status"].startswith("undefined")
+    (tmp_path / "study.json").write_text("{}")
+    (tmp_path / "trials.json").write_text(text)
+    pyarrow.parquet.write_table(pyarrow.table({"key": ["a"]}), tmp_path / "table.parquet")
+    _, trials, _ = load_study_files(tmp_path)
+    assert trials[0]["objective"] == math.inf and trials[0]["runs"][0]["value"] == math.inf
+    assert math.isnan(trials[1]["objective"]) and trials[2]["objective"] == 0.5
 
 
 ROOT = Path(__file__).parents[1]

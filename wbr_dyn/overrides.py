@@ -8,6 +8,7 @@ its type, checked against the field's.
 """
 
 import dataclasses
+import difflib
 import math
 import tomllib
 from pathlib import Path
@@ -27,18 +28,33 @@ def field_names(tree: object, prefix: str = "") -> list[str]:
     return names
 
 
+def _expected(current: object) -> str:
+    """What a value for a field now holding ``current`` must be, in words."""
+    if isinstance(current, bool):
+        return "true or false"
+    if isinstance(current, int):
+        return "an integer"
+    if isinstance(current, float):
+        return "a finite number"
+    if isinstance(current, tuple):
+        return "comma-separated values"
+    return f"a {type(current).__name__}"
+
+
 def _parse(name: str, text: object, current: object) -> object:
     if not isinstance(text, str):
         if isinstance(current, bool) != isinstance(text, bool):
-            raise ParameterError(f"{name} must be {type(current).__name__}, got {text!r}")
-        if isinstance(current, float) and isinstance(text, int):
+            raise ParameterError(f"{name} must be {_expected(current)}, got {text!r}")
+        if isinstance(current, float) and isinstance(text, int | float):
+            if not math.isfinite(text):
+                raise ParameterError(f"{name} must be a finite number, got {text!r}")
             return float(text)
         if isinstance(current, tuple) and isinstance(text, list):
             return (
                 tuple(_parse(name, item, current[0]) for item in text) if current else tuple(text)
             )
         if type(text) is not type(current) and current is not None:
-            raise ParameterError(f"{name} must be {type(current).__name__}, got {text!r}")
+            raise ParameterError(f"{name} must be {_expected(current)}, got {text!r}")
         return text
     try:
         if isinstance(current, bool):
@@ -57,7 +73,7 @@ def _parse(name: str, text: object, current: object) -> object:
             parts = [part for part in text.split(",") if part.strip()]
             return tuple(_parse(name, part, current[0] if current else 0.0) for part in parts)
     except ValueError:
-        raise ParameterError(f"{name}={text!r}: expected a {type(current).__name__}") from None
+        raise ParameterError(f"{name}={text!r}: expected {_expected(current)}") from None
     return text
 
 
@@ -75,7 +91,7 @@ def _set(tree: object, path: list[str], value: object, full_name: str) -> object
     head = path[0]
     if head not in names:
         raise ParameterError(
-            f"unknown parameter {full_name!r}; allowed: {', '.join(field_names(tree))}"
+            f"unknown parameter {full_name!r}; {_suggestions(tree, path, full_name)}"
         )
     current = getattr(tree, head)
     if len(path) == 1:
@@ -88,6 +104,18 @@ def _set(tree: object, path: list[str], value: object, full_name: str) -> object
         return dataclasses.replace(tree, **{head: new})
     except (TypeError, ValueError) as exc:
         raise ParameterError(f"{full_name}={value!r}: {exc}") from None
+
+
+def _suggestions(tree: object, path: list[str], full_name: str) -> str:
+    """The close matches of an unknown dotted name among ``tree``'s, or, with none, the
+    names at the level where it went wrong (a short line, never the whole tree)."""
+    rest = ".".join(path)
+    prefix = full_name[: len(full_name) - len(rest)]
+    close = difflib.get_close_matches(rest, field_names(tree), n=5, cutoff=0.6)
+    if close:
+        return "did you mean " + ", ".join(prefix + name for name in close)
+    level = sorted(item.name for item in dataclasses.fields(tree))  # type: ignore[arg-type]
+    return f"{prefix[:-1] or 'the top level'} has: " + ", ".join(level)
 
 
 def parse_assignments(assignments: list[str]) -> dict[str, str]:

@@ -4,6 +4,8 @@ from pathlib import Path
 
 import click
 
+from analysis.output_paths import check_output
+
 from .study_file import load_study
 from .study_runner import run_study
 
@@ -14,6 +16,7 @@ from .study_runner import run_study
     "--out",
     type=click.Path(path_type=Path, file_okay=False),
     default=None,
+    callback=check_output(folder=True),
     help="The study's folder (default: results/studies/<name>); a second invocation "
     "skips the runs it finds done there.",
 )

@@ -61,12 +61,31 @@ class Trial:
             "controller": self.controller,
             "parameters": self.parameters,
             "set": self.terrain_set,
-            "objective": self.objective,
+            **json_value("objective", self.objective),
             "runs": [
-                {"key": key, "reference": ref, "value": self.values.get(key, math.nan)}
+                {
+                    "key": key,
+                    "reference": ref,
+                    **json_value("value", self.values.get(key, math.nan)),
+                }
                 for key, ref in self.runs
             ],
         }
+
+
+# Why a trial's objective or a run's value is not a number, in trials.json (standard
+# JSON has no infinity): by the objective's conventions (objective.py).
+NOT_A_NUMBER = {"infinite": "a run did not complete", "undefined": "its reference is zero"}
+
+
+def json_value(name: str, value: float) -> dict[str, object]:
+    """``{name: value}``, or, for a value that is not finite, ``{name: None,
+    name + "_status": why}`` (:data:`NOT_A_NUMBER`); ``analysis.study_report`` reads
+    it back."""
+    if math.isfinite(value):
+        return {name: value}
+    kind = "undefined" if math.isnan(value) else "infinite"
+    return {name: None, f"{name}_status": f"{kind}: {NOT_A_NUMBER[kind]}"}
 
 
 def trial_specs(
