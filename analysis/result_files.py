@@ -7,13 +7,13 @@ table rendered from the file equals one rendered from memory.
 
 import csv
 import dataclasses
-import os
-import tempfile
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import IO, TypeVar
 
 import numpy as np
+
+from wbr_dyn.atomic_file import atomic_file
 
 Record = TypeVar("Record")
 
@@ -65,15 +65,9 @@ def read_csv(path: Path) -> list[dict[str, str]]:
 
 
 def write_atomically(path: Path, write: Callable[[IO[str]], object]) -> Path:
-    """Call ``write`` on a temporary file beside ``path``, then rename it to ``path``."""
+    """Call ``write`` on a temporary file beside ``path``, then rename it to ``path``
+    (``wbr_dyn.atomic_file``)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "w", newline="", encoding="utf-8") as stream:
-            write(stream)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    with atomic_file(path) as stream:
+        write(stream)
     return path

@@ -164,7 +164,7 @@ def test_bad_input_exits_2_with_one_line_and_no_log(kind, files, tmp_path):
     assert len(lines) == 1, (kind, result.output)
     assert message.format(**files) in lines[0], (kind, lines[0])
     assert "Traceback" not in result.output
-    assert not log.exists() and not list(tmp_path.glob("*.tmp*"))
+    assert not log.exists() and not list(tmp_path.glob(".*"))  # no hidden temporary
 
 
 def test_nan_sensor_values_never_reach_the_motors():

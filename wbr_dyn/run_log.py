@@ -10,14 +10,13 @@ Loading checks the schema and the shapes; a corrupt or foreign file gives a
 """
 
 import json
-import os
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .atomic_file import atomic_file
 from .exceptions import RunLogError
 
 SCHEMA = "wbr-dyn/run-log"
@@ -91,16 +90,8 @@ class RunLog:
         }
         arrays = {name: np.asarray(values) for name, values in self.channels.items()}
         arrays[_METADATA_KEY] = np.array(json.dumps(document, default=str))
-        handle, temporary = tempfile.mkstemp(
-            dir=path.parent, prefix=f".{path.stem}.", suffix=".npz"
-        )
-        try:
-            with os.fdopen(handle, "wb") as stream:
-                np.savez(stream, **arrays)
-            os.replace(temporary, path)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
+        with atomic_file(path, binary=True) as stream:
+            np.savez(stream, **arrays)
         return path
 
     @classmethod
