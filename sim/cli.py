@@ -29,6 +29,7 @@ from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.overrides import load_config, parse_assignments
 from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
+from .console import INTERRUPTED, deferred_interrupt
 from .scenario import prepare_run
 from .study.command import study_command
 from .world_parameters import SIMULATORS
@@ -242,7 +243,14 @@ def run_command(
             bar.refresh()
 
         log = run(resolved, controller, overrides, robot=model, progress=progress, gui=gui)
-    path = log.save(out)
+    try:
+        with deferred_interrupt():  # a log being saved is finished first
+            path = log.save(out)
+    except KeyboardInterrupt:
+        click.echo(
+            f"wbr run: interrupted (Ctrl-C) while saving; the log was finished: {out}", err=True
+        )
+        raise SystemExit(INTERRUPTED) from None
     summary = summarize(log)
     click.echo(f"status: {summary.status} after {summary.duration:.2f} s")
     click.echo(f"distance: {summary.distance:.2f} m")
@@ -250,7 +258,7 @@ def run_command(
     click.echo(f"max |pitch|: {summary.max_pitch:.3f} rad")
     click.echo(f"log: {path}")
     if log.status == "interrupted":
-        raise SystemExit(130)  # the shell's code for Ctrl-C, after the log is saved
+        raise SystemExit(INTERRUPTED)  # after the part that ran is saved
 
 
 @main.command("reproduce")
@@ -638,5 +646,7 @@ def faults_command(
     click.echo(f"report: {report}")
 
 
-if __name__ == "__main__":
-    main()
+if __name__ == "__main__":  # python -m sim.cli: as the wbr script (sim.console)
+    from sim.console import main as console_main
+
+    console_main()

@@ -20,6 +20,7 @@ from sim.cli import main
 from sim.study.run_task import RUNS
 from sim.study.study_file import load_study
 from sim.study.study_runner import run_study
+from wbr_dyn.run_log import RunLog
 
 ROOT = Path(__file__).parents[1]
 SMOKE = ROOT / "studies" / "smoke.toml"
@@ -84,6 +85,20 @@ def test_a_second_invocation_runs_nothing_and_rebuilds_the_same_table(smoke_on_c
     assert meta["ran"] == 0 and meta["cached"] == meta["runs"]
     assert {path.name: path.read_bytes() for path in (copy / RUNS).iterdir()} == before
     assert _values(copy).keys() == _values(out).keys()
+
+
+def test_a_rerun_runs_again_a_run_whose_log_was_truncated_and_says_so(smoke_on_cluster, tmp_path):
+    out, _ = smoke_on_cluster
+    copy = tmp_path / "truncated"
+    shutil.copytree(out, copy)
+    victim = sorted((copy / RUNS).glob("*.npz"))[0]
+    whole = victim.read_bytes()
+    victim.write_bytes(whole[: len(whole) // 2])  # a copy cut short, a disk that filled
+    _, meta = run_study(load_study(SMOKE), copy, workers=1, show_progress=False)
+    assert meta["ran"] == 1 and meta["cached"] == meta["runs"] - 1
+    assert len(meta["corrupt"]) == 1 and meta["corrupt"][0].startswith(victim.stem)
+    assert f"of the {len(whole)} B written" in meta["corrupt"][0]
+    assert RunLog.load(victim).status == "completed"  # whole again
 
 
 BROKEN = """
@@ -187,7 +202,7 @@ def _results(folder: Path) -> dict[str, bytes]:
 
 def test_a_driver_killed_mid_study_loses_no_finished_run_and_reruns_none(tmp_path):
     out = tmp_path / "out"
-    command = [sys.executable, "-m", "sim.cli", "study", str(SMOKE), "--out", str(out)]
+    command = [sys.executable, "-m", "sim.console", "study", str(SMOKE), "--out", str(out)]
     driver = subprocess.Popen(
         [*command, "--workers", "2"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
     )

@@ -19,7 +19,7 @@ from sim.study.run_spec import RunSpec
 from sim.study.study_file import load_study, recorded_robot
 from sim.study.study_runner import check_study
 from sim.study.terrain_cases import terrain_cases
-from sim.study.trials import json_value
+from sim.study.trials import json_trial
 from wbr_dyn.control.skyhook import SkyhookParameters
 from wbr_dyn.exceptions import ParameterError, TerrainError
 from wbr_dyn.model.robot_source import RobotSource
@@ -198,11 +198,7 @@ def test_a_run_that_fell_or_failed_makes_its_trial_infinite():
 
 def test_trials_json_writes_an_infinite_objective_as_null_with_why_and_reads_it_back(tmp_path):
     records = [
-        {
-            "set": "train",
-            "runs": [{"key": "a", **json_value("value", v)}],
-            **json_value("objective", v),
-        }
+        json_trial({"set": "train", "objective": v, "runs": [{"key": "a", "value": v}]})
         for v in (math.inf, math.nan, 0.5)
     ]
     text = json.dumps({"trials": records}, allow_nan=False)  # standard JSON: no Infinity

@@ -44,5 +44,11 @@ def study_command(
         f"{meta['runs']} runs: {meta['ran']} run, {meta['cached']} found done, "
         f"{meta['failed']} failed; {meta['wall_time']:.1f} s"
     )
+    corrupt = list(meta.get("corrupt", []))
+    if corrupt:
+        click.echo(
+            f"{len(corrupt)} found done had a log that was not the one written, and ran "
+            f"again (study.json lists them): {corrupt[0]}"
+        )
     click.echo(f"table: {folder / 'table.parquet'} (and table.csv)")
     click.echo(f"report: {report}")

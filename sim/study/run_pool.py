@@ -18,7 +18,7 @@ from tqdm import tqdm
 
 from .executors import ATTEMPTS, Retrying
 from .run_spec import RunSpec
-from .run_task import RUNS, execute_run, read_result, spec_record, write_result
+from .run_task import RUNS, execute_run, log_problem, read_result, spec_record, write_result
 
 
 @dataclass
@@ -28,6 +28,8 @@ class PoolCounts:
     cached: int = 0  # found finished on disk
     ran: int = 0  # finished by this invocation
     failed: int = 0  # failed twice
+    # found finished on disk but with a log that is not the one written: run again
+    corrupt: list[str] = field(default_factory=list)
     keys_ran: list[str] = field(default_factory=list)
 
 
@@ -63,10 +65,13 @@ class RunPool:
             return key
         stored = read_result(self.folder / RUNS / f"{key}.json")
         if stored is not None and stored.get("outcome") == "ok":
-            self.results[key] = stored
-            self.counts.cached += 1
-            self._ready.append(key)
-            return key
+            problem = log_problem(self.folder, stored)
+            if not problem:
+                self.results[key] = stored
+                self.counts.cached += 1
+                self._ready.append(key)
+                return key
+            self.counts.corrupt.append(f"{key}: {problem}")
         self._flight[key] = spec
         folder = str(self.folder)
         self.executor.submit(key, execute_run, spec, key, folder, self.keep_logs, self.plugins)

@@ -7,9 +7,11 @@ paths and rows, goes back to the driver.
 
 A result file ``runs/<key>.json`` holds the run's spec, its status, its rows
 (:func:`analysis.run_rows.run_rows`), its log's file name, the attempts it
-took, and the time spent simulating and writing.
+took, the time spent simulating and writing, and the log's size and SHA-256, so
+that a rerun re-runs a run whose log was truncated or changed (:func:`log_problem`).
 """
 
+import hashlib
 import json
 import time
 from pathlib import Path
@@ -53,9 +55,10 @@ def execute_run(
     measured = time.perf_counter()
     runs = Path(folder) / RUNS
     runs.mkdir(parents=True, exist_ok=True)
-    log_name = ""
+    log_name, log_check = "", {}
     if keep_log:
-        log_name = log.save(runs / f"{key}.npz").name
+        saved = log.save(runs / f"{key}.npz")
+        log_name, log_check = saved.name, file_check(saved)
     result = {
         "key": key,
         **spec_record(spec),
@@ -63,6 +66,7 @@ def execute_run(
         "status": log.status,
         "error": "",
         "log": log_name,
+        **log_check,
         "rows": rows,
         "simulation_time": simulated - started,  # [s] the robot loaded and the run
         "rows_time": measured - simulated,  # [s]
@@ -70,6 +74,34 @@ def execute_run(
     }
     write_result(runs / f"{key}.json", result)
     return result
+
+
+def file_check(path: Path) -> dict[str, object]:
+    """What a finished log is, for :func:`log_problem` to verify before a rerun trusts
+    it: its size [B] and SHA-256."""
+    return {"log_bytes": path.stat().st_size, "log_sha256": _sha256(path)}
+
+
+def log_problem(folder: Path, result: dict[str, object]) -> str:
+    """Why the log a result names is not the one it wrote (missing, truncated or
+    changed), or "" if it is, or if the result names none."""
+    name = str(result.get("log") or "")
+    if not name:
+        return ""
+    path = Path(folder) / RUNS / name
+    if not path.is_file():
+        return f"its log {name} is missing"
+    size = path.stat().st_size
+    if "log_bytes" in result and size != result["log_bytes"]:
+        return f"its log {name} has {size} B of the {result['log_bytes']} B written"
+    if "log_sha256" in result and _sha256(path) != result["log_sha256"]:
+        return f"its log {name} changed since it was written"
+    return ""
+
+
+def _sha256(path: Path) -> str:
+    with open(path, "rb") as stream:
+        return hashlib.file_digest(stream, "sha256").hexdigest()
 
 
 def write_result(path: Path, result: dict[str, object]) -> None:

@@ -26,7 +26,7 @@ from .run_spec import STUDY_PACKAGES, code_version
 from .run_task import write_result
 from .search import make_search
 from .study_file import Study
-from .trials import DEFAULT, Trial, trial_specs
+from .trials import DEFAULT, Trial, json_trial, trial_specs
 
 
 def check_study(study: Study) -> None:
@@ -104,10 +104,12 @@ def run_study(
             "cached": counts.cached,
             "failed": counts.failed,
             "retried": pool.retried,
+            # found done, but their logs were not the ones written: run again, and why
+            "corrupt": counts.corrupt,
         }
     )
     records = [trial.record() for trial in trials]
-    write_result(out / "trials.json", {"trials": records})
+    write_result(out / "trials.json", {"trials": [json_trial(record) for record in records]})
     write_result(out / "study.json", meta)
     write_study_table(out, study.name, list(pool.results.values()), records)
     report = write_study_report(out)

@@ -54,20 +54,16 @@ class Trial:
         return self.objective
 
     def record(self) -> dict[str, object]:
-        """The trial as plain data (``trials.json``)."""
+        """The trial as plain data (``trials.json`` through :func:`json_trial`)."""
         return {
             "number": self.number,
             "label": self.label,
             "controller": self.controller,
             "parameters": self.parameters,
             "set": self.terrain_set,
-            **json_value("objective", self.objective),
+            "objective": self.objective,
             "runs": [
-                {
-                    "key": key,
-                    "reference": ref,
-                    **json_value("value", self.values.get(key, math.nan)),
-                }
+                {"key": key, "reference": ref, "value": self.values.get(key, math.nan)}
                 for key, ref in self.runs
             ],
         }
@@ -76,6 +72,20 @@ class Trial:
 # Why a trial's objective or a run's value is not a number, in trials.json (standard
 # JSON has no infinity): by the objective's conventions (objective.py).
 NOT_A_NUMBER = {"infinite": "a run did not complete", "undefined": "its reference is zero"}
+
+
+def json_trial(record: dict) -> dict:
+    """A trial's :meth:`Trial.record` for ``trials.json``, its numbers by
+    :func:`json_value`."""
+    objective = record["objective"]
+    return {
+        **{k: v for k, v in record.items() if k not in ("objective", "runs")},
+        **json_value("objective", objective),
+        "runs": [
+            {k: v for k, v in run.items() if k != "value"} | json_value("value", run["value"])
+            for run in record["runs"]
+        ],
+    }
 
 
 def json_value(name: str, value: float) -> dict[str, object]:

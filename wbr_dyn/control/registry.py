@@ -154,6 +154,11 @@ def load_plugin(source: str) -> None:
             importlib.import_module(source)
     except ParameterError:
         raise
+    except SystemExit as exc:  # a plugin's sys.exit() must not end the command quietly
+        raise ParameterError(
+            f"plugin {source!r} called sys.exit({exc.code!r}) while loading; a plugin "
+            "registers controllers and returns"
+        ) from None
     except Exception as exc:
         raise ParameterError(
             f"plugin {source!r} failed to load: {type(exc).__name__}: {exc}"

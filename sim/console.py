@@ -1,0 +1,57 @@
+"""The ``wbr`` console script, and the one convention for Ctrl-C across its commands.
+
+Ctrl-C at any moment, the imports included, ends a command with exit status
+130 (the shell's for SIGINT) and one line on stderr saying what was kept,
+never a traceback. Every file a command writes is written whole or not at
+all (``wbr_dyn.atomic_file``), so what is on disk after Ctrl-C is complete:
+a study keeps its finished runs, and ``wbr run`` saves the part it ran
+(status ``interrupted``). A save in progress is finished first
+(:func:`deferred_interrupt`). Only the standard library is imported here, so
+that the handler is in place before the seconds of importing the toolkit.
+"""
+
+import signal
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+INTERRUPTED = 130  # [-] exit status after Ctrl-C
+KEPT = "every file written so far is complete, and none is half-written"
+
+
+@contextmanager
+def deferred_interrupt() -> Iterator[None]:
+    """Hold Ctrl-C until the block is done (a save finishes), then raise it."""
+    received: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda number, frame: received.append(number))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if received:
+        raise KeyboardInterrupt
+
+
+def main() -> None:
+    """Run the ``wbr`` group (``sim.cli``) with the exit statuses of its docs: 0, 1 for a
+    check that failed, 2 for bad input, 130 for Ctrl-C."""
+    try:
+        import click
+
+        from .cli import main as group
+
+        try:
+            result = group.main(standalone_mode=False)
+        except click.ClickException as error:
+            error.show()
+            sys.exit(error.exit_code)
+        except click.Abort:  # click's name for Ctrl-C inside a command
+            raise KeyboardInterrupt from None
+        sys.exit(result if isinstance(result, int) and not isinstance(result, bool) else 0)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"wbr: interrupted (Ctrl-C); {KEPT}\n")
+        sys.exit(INTERRUPTED)
+
+
+if __name__ == "__main__":
+    main()
