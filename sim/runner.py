@@ -41,7 +41,7 @@ from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import Terrain
 
 from .backends import SimulatorBackend, create_backend
-from .backends.ground import highest_ground
+from .backends.ground import check_ground_size, highest_ground
 from .provenance import LOGGED_PACKAGES, git_revision, package_versions
 from .run_status import body_down, drive_status
 from .scenario import RunParameters, ScenarioParameters, prepare_run
@@ -357,10 +357,12 @@ def check_log_size(params: RunParameters, terrain: Terrain, row_width: int) -> N
 
 def check_run(robot: RobotModel, terrain: Terrain, params: RunParameters, controller: str) -> None:
     """What can be known before the engine starts: the controller builds, its log
-    channels are valid, and the log fits ``log.max_bytes``."""
+    channels are valid, the log fits ``log.max_bytes`` and the ground
+    ``world.max_ground_samples``."""
     built = make_controller(controller, robot, params.controller)
     widths = log_widths(len(robot.joint_names()), dict(built.log_channels))
     check_log_size(params, terrain, sum(widths.values()))
+    check_ground_size(terrain, params.world)
 
 
 def run(

@@ -88,6 +88,10 @@ class WorldParameters:
     heightfield_spacing: float = 0.01  # [m] along x (the sampling of the box profile too)
     box_tolerance: float = 1e-4  # [m] largest height error of the box pieces off the samples
     heightfield_width: float = 1.2  # [m] across y, centred on the path
+    # [-] the most heights the ground may hold (samples along x times rows across y): a
+    # 1.66 km profile at 1 cm on three rows. PyBullet's height field takes about 1.4 kB a
+    # height, so this bounds a run's ground below 1 GB (tests/test_terrain_memory.py)
+    max_ground_samples: int = 500_000
     # [-] a payload unknown to the controllers, as a share of the body link's mass
     # (negative: lighter); see sim.backends.simulation_urdf
     payload_share: float = 0.0
@@ -105,6 +109,7 @@ class WorldParameters:
         require_positive("heightfield_spacing", self.heightfield_spacing)
         require_nonnegative("box_tolerance", self.box_tolerance)
         require_positive("heightfield_width", self.heightfield_width)
+        _require_count("max_ground_samples", self.max_ground_samples)
         if not -0.9 <= self.payload_share <= 10.0:
             raise ParameterError(
                 f"payload_share must be in [-0.9, 10] (of the body's mass), "

@@ -39,7 +39,9 @@ def test_slope_is_ten_degrees_up_one_metre_flat_and_down():
     )
     np.testing.assert_allclose(slope.height(x), [0, 0, rise / 2, rise, rise, rise], atol=1e-12)
     assert slope.height(slope.length + 1.0) == 0.0
-    assert slope.max_slope() == pytest.approx(math.tan(math.radians(10.0)), rel=1e-6)
+    along = np.arange(0.0, slope.length + 1.0, 1e-3)  # the steepest finite difference
+    steepest = np.max(np.abs(np.diff(slope.height(along)))) / 1e-3
+    assert steepest == pytest.approx(math.tan(math.radians(10.0)), rel=1e-6)
 
 
 def test_sine_is_one_minus_cosine_with_peak_to_peak_amplitude():

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain.kinds import FlatTerrain, Terrain
 
 from ..world_parameters import WorldParameters
@@ -105,10 +106,45 @@ def piece_boxes(xs: np.ndarray, zs: np.ndarray, width: float) -> tuple[GroundBox
     return tuple(boxes)
 
 
+def ground_samples(terrain: Terrain, params: WorldParameters) -> int:
+    """[-] the heights the largest ground of ``terrain`` holds: its samples along x at
+    ``heightfield_spacing``, times its rows across y as a height field."""
+    if isinstance(terrain, FlatTerrain):
+        return 0
+    columns = math.ceil((terrain.length + 4.0) / params.heightfield_spacing) + 1
+    return columns * _rows(terrain, params)
+
+
+def check_ground_size(terrain: Terrain, params: WorldParameters) -> None:
+    """A :class:`ParameterError` for a ground of more than ``max_ground_samples``
+    heights, before any is sampled."""
+    needed = ground_samples(terrain, params)
+    if needed > params.max_ground_samples:
+        raise ParameterError(
+            f"the ground of this {terrain.kind} terrain ({terrain.length:g} m long, sampled "
+            f"every world.heightfield_spacing = {params.heightfield_spacing:g} m) holds "
+            f"{needed} heights, more than world.max_ground_samples = "
+            f"{params.max_ground_samples}: shorten the terrain or raise either parameter"
+        )
+
+
+def _rows(terrain: Terrain, params: WorldParameters) -> int:
+    """Rows across y: 5 cm apart on a height grid, three for a profile (exact, and 35%
+    cheaper to collide with than a fine grid)."""
+    return len(_row_positions(terrain, params))
+
+
+def _row_positions(terrain: Terrain, params: WorldParameters) -> np.ndarray:
+    dy = 0.05 if terrain.varies_across_y else params.heightfield_width / 2
+    half = params.heightfield_width / 2
+    return np.arange(-half, half + dy / 2, dy)
+
+
 def build_ground(terrain: Terrain, params: WorldParameters) -> Ground:
     """The ground of ``terrain`` (see the module's description)."""
     if isinstance(terrain, FlatTerrain):
         return Ground("plane")
+    check_ground_size(terrain, params)
     dx = params.heightfield_spacing
     x = np.arange(-1.0, terrain.length + 3.0 + dx, dx)
     if params.ground_shape == "boxes" and not terrain.varies_across_y:
@@ -116,13 +152,14 @@ def build_ground(terrain: Terrain, params: WorldParameters) -> Ground:
         xs, zs = profile_pieces(x, heights, params.box_tolerance)
         if len(xs) - 1 <= params.max_boxes:
             return Ground("boxes", boxes=piece_boxes(xs, zs, params.heightfield_width))
-    # A profile is exact with three rows across y (and 35% cheaper to collide
-    # with than a fine grid); a height grid gets 5 cm rows.
-    dy = 0.05 if terrain.varies_across_y else params.heightfield_width / 2
-    y = np.arange(-params.heightfield_width / 2, params.heightfield_width / 2 + dy / 2, dy)
+    y = _row_positions(terrain, params)
     grid_x, grid_y = np.meshgrid(x, y)
     heights = np.asarray(terrain.height(grid_x, grid_y), dtype=float)
     return Ground("heightfield", field=HeightField(x, y, heights))
+
+
+# [-] columns of samples highest_ground takes at a time (a bounded block of memory)
+HIGHEST_CHUNK = 20_000
 
 
 def highest_ground(terrain: Terrain, width: float) -> float:
@@ -133,6 +170,9 @@ def highest_ground(terrain: Terrain, width: float) -> float:
     slope times 5 mm.
     """
     x = np.arange(-1.0, terrain.length + 3.0, 0.01)
-    y = np.arange(-0.5 * width, 0.5 * width + 0.005, 0.01)
-    grid_x, grid_y = np.meshgrid(x, y)
-    return max(float(np.max(terrain.height(grid_x, grid_y))), 0.0) + 0.01
+    y = np.arange(-0.5 * width, 0.5 * width + 0.005, 0.01) if terrain.varies_across_y else [0.0]
+    highest = 0.0
+    for start in range(0, len(x), HIGHEST_CHUNK):  # a bounded block of samples at a time
+        grid_x, grid_y = np.meshgrid(x[start : start + HIGHEST_CHUNK], y)
+        highest = max(highest, float(np.max(terrain.height(grid_x, grid_y))))
+    return highest + 0.01

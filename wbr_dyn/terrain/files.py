@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from ..exceptions import ParameterError, TerrainError
-from .kinds import TERRAIN_KINDS, GridTerrain, SampledTerrain, Terrain
+from .kinds import MAX_SAMPLES, TERRAIN_KINDS, GridTerrain, SampledTerrain, Terrain
 
 
 def terrain_names() -> list[str]:
@@ -131,14 +131,27 @@ def _data_file(path: Path, table: dict[str, object]) -> Path:
 
 
 def _read_csv(path: Path) -> np.ndarray:
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise TerrainError(
+            f"terrain file {path} has {size / 2**20:.0f} MiB; a terrain file may have at most "
+            f"{MAX_FILE_BYTES / 2**20:.0f} MiB (wbr_dyn.terrain.files.MAX_FILE_BYTES), "
+            f"{MAX_SAMPLES} samples: resample it coarser"
+        )
     try:
         with path.open(encoding="utf-8") as handle:
             lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
         if lines and not _is_numeric(lines[0]):
             lines = lines[1:]  # a header
+        if not lines:
+            raise TerrainError(f"terrain file {path} holds no data rows (x, z values)")
         return np.atleast_2d(np.loadtxt(lines, delimiter=",", ndmin=2))
     except (ValueError, UnicodeDecodeError) as exc:
         raise TerrainError(f"malformed CSV in terrain file {path}: {exc}") from None
+
+
+# [B] the largest terrain file read: a CSV of MAX_SAMPLES rows of two numbers, with room
+MAX_FILE_BYTES = 64 * 2**20
 
 
 def _is_numeric(line: str) -> bool:

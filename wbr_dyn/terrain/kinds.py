@@ -18,6 +18,31 @@ import numpy as np
 from ..exceptions import ParameterError
 from ..validation import require_nonnegative, require_positive
 
+# The most a terrain may be: its length [m] and the values it holds. The longest log
+# the default log.max_bytes allows is about 2000 s, 3.2 km at DIABLO's top speed of
+# 1.6 m/s: a run never reaches ground further on. A million values is 8 MB, and a
+# million rugged knots at the paper's 0.15 m span 150 km.
+MAX_LENGTH = 10_000.0  # [m]
+MAX_SAMPLES = 1_000_000  # [-]
+
+
+def check_size(terrain: "Terrain") -> None:
+    """A :class:`ParameterError` for a terrain longer than ``MAX_LENGTH`` or holding more
+    than ``MAX_SAMPLES`` values (the memory a run's ground takes grows with both)."""
+    if not terrain.length <= MAX_LENGTH:
+        raise ParameterError(
+            f"a {terrain.kind} terrain {terrain.length:g} m long is more than a run can drive; "
+            f"a terrain may be at most MAX_LENGTH = {MAX_LENGTH:g} m long "
+            "(wbr_dyn.terrain.kinds): shorten its start, extent, cycles or lengths"
+        )
+    samples = terrain.samples()
+    if samples > MAX_SAMPLES:
+        raise ParameterError(
+            f"a {terrain.kind} terrain of {samples} values holds more than MAX_SAMPLES = "
+            f"{MAX_SAMPLES} (wbr_dyn.terrain.kinds): coarsen it (a rugged terrain's spacing, "
+            "a profile's or grid's samples)"
+        )
+
 
 def _along(x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
     """x broadcast against y, for profiles that do not vary across y."""
@@ -50,10 +75,9 @@ class Terrain:
         """False for the profiles: the same height under both wheels."""
         return False
 
-    def max_slope(self) -> float:
-        """Largest |dh/dx| [-], sampled at 1 mm."""
-        x = np.arange(0.0, self.length + 1.0, 1e-3)
-        return float(np.max(np.abs(np.diff(self.height(x)) / 1e-3)))
+    def samples(self) -> int:
+        """[-] the values the terrain holds (knots, samples, grid heights); 0: a formula."""
+        return 0
 
 
 @dataclass(frozen=True)
@@ -83,6 +107,7 @@ class SlopeTerrain(Terrain):
             )
         require_positive("ramp_length", self.ramp_length)
         require_nonnegative("top_length", self.top_length)
+        check_size(self)
 
     @property
     def rise(self) -> float:
@@ -121,6 +146,7 @@ class SineTerrain(Terrain):
         require_positive("wavelength", self.wavelength)
         if not isinstance(self.cycles, int) or self.cycles < 1:
             raise ParameterError(f"cycles must be an integer >= 1, got {self.cycles!r}")
+        check_size(self)
 
     @property
     def length(self) -> float:
@@ -158,6 +184,7 @@ class RuggedTerrain(Terrain):
             raise ParameterError(
                 f"extent {self.extent} m must span at least two spacings ({2 * self.spacing} m)"
             )
+        check_size(self)
 
     @property
     def length(self) -> float:
@@ -165,11 +192,14 @@ class RuggedTerrain(Terrain):
 
     @functools.cached_property
     def _knots(self) -> tuple[np.ndarray, np.ndarray]:
-        count = math.floor(self.extent / self.spacing + 1e-9) + 1
+        count = self.samples()
         x = self.start + self.spacing * np.arange(count)
         z = np.random.default_rng(self.seed).uniform(0.0, self.bump_height, count)
         z[0] = z[-1] = 0.0
         return x, z
+
+    def samples(self) -> int:
+        return math.floor(self.extent / self.spacing + 1e-9) + 1
 
     def knots(self) -> tuple[np.ndarray, np.ndarray]:
         """Knot positions [m] and heights [m] (computed once)."""
@@ -231,6 +261,7 @@ class StepTerrain(Terrain):
         require_positive("top_length", self.top_length)
         require_positive("edge_width", self.edge_width)
         _require_side(self.side)
+        check_size(self)
 
     @property
     def length(self) -> float:
@@ -268,6 +299,7 @@ class LedgeTerrain(Terrain):
         require_positive("run_out", self.run_out)
         require_positive("edge_width", self.edge_width)
         _require_side(self.side)
+        check_size(self)
 
     @property
     def length(self) -> float:
@@ -308,10 +340,14 @@ class SampledTerrain(Terrain):
             raise ParameterError("sampled terrain heights and positions must be finite")
         if np.any(np.diff(x) <= 0.0):
             raise ParameterError("sampled terrain positions x must be strictly increasing")
+        check_size(self)
 
     @property
     def length(self) -> float:
         return float(self.x[-1])
+
+    def samples(self) -> int:
+        return len(self.x)
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
         heights = np.interp(np.asarray(x, dtype=float), self.x, self.z)
@@ -344,10 +380,14 @@ class GridTerrain(Terrain):
             raise ParameterError("grid heights must be finite")
         require_positive("grid spacing dx", self.spacing[0])
         require_positive("grid spacing dy", self.spacing[1])
+        check_size(self)
 
     @property
     def length(self) -> float:
         return self.origin[0] + (len(self.heights[0]) - 1) * self.spacing[0]
+
+    def samples(self) -> int:
+        return len(self.heights) * len(self.heights[0])
 
     @property
     def varies_across_y(self) -> bool:
