@@ -36,7 +36,6 @@ Contact settings (``world.mujoco.*``), and why:
 
 import math
 import tempfile
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import mujoco
@@ -62,15 +61,7 @@ def _wheel_only_urdf(
         path, turning = simulation_urdf(
             robot, params.wheel_shape, Path(folder), params.payload_share
         )
-        root = ET.fromstring(path.read_text(encoding="utf-8"))
-    wheels = {name for names in turning.values() for name in names}
-    for link in root.iter("link"):
-        for element in list(link):
-            if element.tag == "visual" or (
-                element.tag == "collision" and link.get("name") not in wheels
-            ):
-                link.remove(element)
-    return ET.tostring(root, encoding="unicode"), turning
+        return path.read_text(encoding="utf-8"), turning
 
 
 def _contact(geom: mujoco.MjsGeom, params: WorldParameters) -> None:

@@ -152,7 +152,7 @@ def create_world(
         )
     with tempfile.TemporaryDirectory() as folder:
         path, turning = simulation_urdf(
-            robot, params.wheel_shape, Path(folder), params.payload_share
+            robot, params.wheel_shape, Path(folder), params.payload_share, visuals=gui
         )
         loaded = load_pybullet_robot(client, path)
     wheel_links = {

@@ -6,9 +6,11 @@ From the robot's URDF and its roles (:class:`~wbr_dyn.model.robot_model.RobotMod
   that radius (``wheel_shape = "sphere"``, the default; see ``world``), and
   the wheel's other collision shapes (hubs, rotors inside the tyre) are
   dropped, so each wheel touches the ground with one shape;
-- ``package://NAME/...`` mesh paths become absolute paths (found below the
-  URDF's package folders), since the prepared file is written to a
-  temporary folder;
+- only the wheels keep collision shapes, and the visual shapes are dropped
+  unless a window shows them; the meshes left become absolute paths (a
+  ``package://NAME/...`` one found below the URDF's package folders), since
+  the prepared file is written to a temporary folder, and a missing one is
+  named before an engine loads it;
 - with a payload (``world.payload_share``), the body link's mass and
   rotational inertia are times (1 + share), its centre of mass where it was:
   a load the controllers, which read the robot's own URDF, do not know of.
@@ -46,19 +48,33 @@ def wheel_links(root: ET.Element, wheel_joint: str) -> list[str]:
     return links
 
 
-def _resolve_packages(root: ET.Element, urdf_path: Path) -> None:
-    """``package://NAME/rest`` -> the first existing NAME/rest below the URDF's package
-    folders (``wbr_dyn.paths.package_folders``, as Pinocchio is given them)."""
+def _resolve_meshes(root: ET.Element, urdf_path: Path) -> None:
+    """Every mesh the engine will load as an absolute path: ``package://NAME/rest`` the
+    first existing NAME/rest below the URDF's package folders
+    (``wbr_dyn.paths.package_folders``, as Pinocchio is given them), a relative path
+    from the URDF's folder. A :class:`UrdfError` names a mesh that is not there,
+    before an engine is asked to load it."""
     folders = package_folders(urdf_path)
-    for mesh in root.iter("mesh"):
-        filename = mesh.get("filename", "")
-        if not filename.startswith("package://"):
-            continue
-        relative = filename[len("package://") :]
-        found = next(
-            (folder / relative for folder in folders if (folder / relative).is_file()), None
-        )
-        if found is not None:
+    for link in root.iter("link"):
+        for element in link:
+            mesh = element.find("geometry/mesh")
+            if mesh is None:
+                continue
+            filename = mesh.get("filename", "")
+            if filename.startswith("package://"):
+                relative = filename[len("package://") :]
+                candidates = [folder / relative for folder in folders]
+            else:
+                plain = Path(filename.removeprefix("file://"))
+                candidates = [plain if plain.is_absolute() else urdf_path.parent / plain]
+            found = next((path for path in candidates if path.is_file()), None)
+            if found is None:
+                raise UrdfError(
+                    f"{urdf_path}: link {link.get('name')!r} has a {element.tag} mesh "
+                    f"{filename!r} that is not there (looked for {candidates[0]}"
+                    f"{' and above' if len(candidates) > 1 else ''}): put the robot's "
+                    "meshes where its URDF names them"
+                )
             mesh.set("filename", str(found))
 
 
@@ -77,9 +93,18 @@ def _add_payload(body: ET.Element, share: float, source: Path) -> None:
 
 
 def simulation_urdf(
-    robot: RobotModel, shape: str, folder: Path, payload_share: float = 0.0
+    robot: RobotModel,
+    shape: str,
+    folder: Path,
+    payload_share: float = 0.0,
+    visuals: bool = False,
 ) -> tuple[Path, dict[str, list[str]]]:
-    """(the prepared URDF in ``folder``, per side the links that turn with the wheel)."""
+    """(the prepared URDF in ``folder``, per side the links that turn with the wheel).
+
+    Only the wheels keep collision shapes (nothing else of the robot touches the
+    ground in either engine), and the visual shapes only with ``visuals`` (a
+    window to look at): a mesh the run never uses need not be there.
+    """
     source = robot.urdf_path
     root = ET.fromstring(source.read_text(encoding="utf-8"))
     links = {element.get("name"): element for element in root.iter("link")}
@@ -109,7 +134,14 @@ def simulation_urdf(
                 f"{source}: expected one collision cylinder of the wheel's radius {radius} m "
                 f"on the {side} wheel ({', '.join(turning[side])}), found {swapped}"
             )
-    _resolve_packages(root, source)
+    wheels = {name for names in turning.values() for name in names}
+    for name, link in links.items():
+        for element in list(link):
+            if (element.tag == "visual" and not visuals) or (
+                element.tag == "collision" and name not in wheels
+            ):
+                link.remove(element)
+    _resolve_meshes(root, source)
     path = folder / source.name
     path.write_text(ET.tostring(root, encoding="unicode"), encoding="utf-8")
     return path, turning

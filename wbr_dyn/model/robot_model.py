@@ -345,7 +345,8 @@ def _wheel_radius(
     except (ValueError, RuntimeError) as exc:
         raise UrdfError(
             f"{structure.path}: cannot read the collision shapes for the wheel radius ({exc}); "
-            "state wheel_radius in the robot description"
+            "put the mesh where the URDF names it, or state wheel_radius in the robot "
+            "description"
         ) from None
     axis = _local_axis(data, leg.wheel_joint_id)
     radii = [
