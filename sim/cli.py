@@ -1,5 +1,6 @@
 """The ``wbr`` command line: one group, bad input answered in one line."""
 
+import math
 import os
 import sys
 from pathlib import Path
@@ -175,7 +176,12 @@ def controllers_command() -> None:
     help="A registered controller (`wbr controllers` lists them).",
 )
 @click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
-@click.option("--duration", type=float, default=None, help="[s]; default: until past the terrain.")
+@click.option(
+    "--duration",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="[s] > 0; default: until past the terrain.",
+)
 @click.option("--seed", type=int, default=None, help="Sensor-noise seed, >= 0 (default 0).")
 @out_option(Path("run.npz"), "Where to save the run log (.npz).")
 @_CONFIG
@@ -414,13 +420,16 @@ def tune_k_command(
     click.echo(text)
 
 
-def _floats(text: str) -> tuple[float, ...]:
+def _floats(text: str, option: str) -> tuple[float, ...]:
+    """The positive finite numbers of ``option``'s comma-separated ``text``."""
     try:
         values = tuple(float(part) for part in text.split(",") if part.strip())
     except ValueError:
-        raise click.BadParameter(f"expected numbers separated by commas, got {text!r}") from None
-    if not values or any(not value > 0.0 for value in values):
-        raise click.BadParameter(f"expected positive numbers, got {text!r}")
+        raise BadInputError(
+            f"{option}: expected numbers separated by commas, got {text!r}"
+        ) from None
+    if not values or any(not 0.0 < value < math.inf for value in values):
+        raise BadInputError(f"{option}: expected finite positive numbers, got {text!r}")
     return values
 
 
@@ -467,7 +476,7 @@ def transmissibility_command(
         raise BadInputError(f"amplitude must be > 0 m, got {amplitude!r}")
     figure, text = transmissibility(
         names,
-        _floats(frequencies),
+        _floats(frequencies, "--frequencies"),
         speed,
         amplitude,
         out,

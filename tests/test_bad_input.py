@@ -78,6 +78,7 @@ CASES = {
     "malformed terrain file (CSV)": (["run", "--terrain", "{bad_csv}"], "bad.csv"),
     "out-of-range speed": (["run", "--speed", "5"], "speed must be within"),
     "negative duration": (["run", "--duration", "-1"], "duration"),
+    "zero duration": (["run", "--duration", "0"], "'--duration': 0.0 is not in the range x>0"),
     "negative seed": (["run", "--seed", "-5"], "seed must be an integer >= 0, got -5"),
     "a log the memory cannot hold": (["run", "--duration", "100000"], "the log holds at most"),
     "report folder that is a file": (
@@ -101,6 +102,73 @@ CASES.update(
             "holds no completed baseline run with its log",
         ),
         "--gui with no display": (["run", "--gui", "--duration", "1"], "--gui needs a display"),
+    }
+)
+# At least three bad inputs per command (with its output under a file, below): missing
+# and malformed inputs, wrong types, unknown names.
+CASES.update(
+    {
+        "validate: unknown robot": (["validate", "--robot", "moon"], "unknown robot 'moon'"),
+        "validate: zero samples": (["validate", "--samples", "0"], "'--samples'"),
+        "closed-chain: output that is a folder": (["closed-chain", "--out", "{tmp}"], "is a"),
+        "closed-chain: unwritable output": (
+            ["closed-chain", "--out", "/proc/closed_chain.json"],
+            "not writable",
+        ),
+        "replay: missing log": (["replay", "{tmp}/absent.npz"], "run log not found"),
+        "study: missing study file": (["study", "{tmp}/absent.toml"], "absent.toml"),
+        "study: malformed study file": (["study", "{bad_toml}"], "bad.toml"),
+        "study: zero workers": (["study", "{smoke}", "--workers", "0"], "'--workers'"),
+        "compare: unknown controller": (
+            ["compare", "--terrain", "slope", "--controllers", "magic"],
+            "unknown controller 'magic'",
+        ),
+        "compare: unknown terrain": (["compare", "--terrain", "moon"], "unknown terrain 'moon'"),
+        "compare: NaN speed": (
+            ["compare", "--terrain", "slope", "--speed", "nan"],
+            "scenario.speed must be a finite number, got nan",
+        ),
+        "reproduce: unknown controller": (
+            ["reproduce", "--controllers", "magic"],
+            "unknown controller 'magic'",
+        ),
+        "reproduce: zero workers": (["reproduce", "--workers", "0"], "'--workers'"),
+        "tune-k: missing log": (["tune-k", "{tmp}/absent.npz"], "absent.npz"),
+        "tune-k: negative ridge": (["tune-k", "--ridge", "-1"], "'--ridge'"),
+        "transmissibility: bad frequencies": (
+            ["transmissibility", "--frequencies", "a,b"],
+            "--frequencies: expected numbers separated by commas",
+        ),
+        "transmissibility: unknown controller": (
+            ["transmissibility", "--controllers", "magic"],
+            "unknown controller 'magic'",
+        ),
+        "engines: zero workers": (["engines", "--workers", "0"], "'--workers'"),
+        "engines: text for workers": (["engines", "--workers", "two"], "'--workers'"),
+        "faults: unknown controller": (["faults", "--controller", "magic"], "unknown controller"),
+        "faults: unknown robot": (["faults", "--robot", "moon"], "unknown robot"),
+        "mobility: not a study": (["mobility", "{tmp}"], "is not a study's folder"),
+        "mobility: missing folder": (["mobility", "{tmp}/absent"], "absent"),
+        "limits: unknown parameter": (["limits", "--set", "world.frction=1"], "did you mean"),
+        "limits: NaN friction": (["limits", "--set", "world.friction=nan"], "finite number"),
+        "wsdip: missing URDF": (["wsdip", "--urdf", "{tmp}/absent.urdf"], "URDF file not found"),
+        "wsdip: unknown robot": (["wsdip", "--robot", "moon"], "unknown robot"),
+        "harm-front: missing folder": (["harm-front", "{tmp}/absent"], "absent"),
+        "harm-bound: missing folder": (["harm-bound", "{tmp}/absent"], "absent"),
+        "hold-bound: a foreign log": (["hold-bound", "{foreign}"], "not a wbr-dyn run log"),
+        "hold-bound: a corrupt log": (["hold-bound", "{corrupt}"], "corrupt or not an .npz"),
+        "controllers: missing plugin": (
+            ["--plugin", "{tmp}/absent.py", "controllers"],
+            "plugin file not found",
+        ),
+        "controllers: a plugin that exits": (
+            ["--plugin", "{exiting_plugin}", "controllers"],
+            "called sys.exit(0) while loading",
+        ),
+        "controllers: a plugin that raises": (
+            ["--plugin", "{bad_toml}", "controllers"],
+            "failed to load",
+        ),
     }
 )
 # Every command's outputs under a file: refused before any work, in one line.
@@ -136,6 +204,7 @@ def files(tmp_path):
         "tmp": str(tmp_path),
         "bad_xml": _write(tmp_path, "bad.urdf", "<robot"),
         "no_joints": _write(tmp_path, "joints.urdf", GOOD_URDF_FREE),
+        "exiting_plugin": _write(tmp_path, "exiting.py", "import sys\nsys.exit(0)\n"),
         "unknown_table": _write(tmp_path, "unknown.toml", "[nothing]\nat_all = 1\n"),
         "nan_toml": _write(tmp_path, "nan.toml", "[controller.stabilizer.height]\ndamping = nan\n"),
         "bad_field": _write(tmp_path, "field.toml", 'kind = "slope"\nangle = "steep"\n'),
@@ -211,3 +280,13 @@ def test_ctrl_c_keeps_the_run_so_far(tmp_path, monkeypatch):
     result = CliRunner().invoke(main, ["run", "--duration", "2", "--out", str(out)])
     assert result.exit_code == 130
     assert "status: interrupted" in result.output and out.is_file()
+
+
+def test_every_command_has_at_least_three_bad_inputs_in_the_catalogue():
+    def command(args):
+        return next(arg for arg in args if not arg.startswith("-") and "{" not in arg)
+
+    counts = {name: 0 for name in main.commands}
+    for args, _ in CASES.values():
+        counts[command(args)] += 1
+    assert {name: n for name, n in counts.items() if n < 3} == {}
