@@ -30,11 +30,13 @@ install: $(STAMP)
 install-browser:
 	command -v chromium >/dev/null || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium)
 
+# The suite on every core (pytest-xdist), a test file to a worker (their fixtures are
+# built once per worker).
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist loadfile
 
 test-slow: $(STAMP)
-	$(BIN)/python -m pytest -m slow
+	$(BIN)/python -m pytest -n auto --dist loadfile -m slow
 
 reproduce: $(STAMP)
 	$(BIN)/wbr reproduce --out results

@@ -63,9 +63,10 @@ LONG_STUDIES = (
     "robustness_hybrid_stiff",
     "mobility",
     "mobility_mujoco",
+    "mobility_upkie",
 )
 # The mobility maps of the mobility studies (`wbr mobility`, `make studies`).
-MOBILITY_STUDIES = ("mobility", "mobility_mujoco")
+MOBILITY_STUDIES = ("mobility", "mobility_mujoco", "mobility_upkie")
 OPTIONAL = {
     **{
         f"studies/{study}/{name}": f"studies/{study}/{name}"
