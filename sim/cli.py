@@ -242,6 +242,7 @@ def run_command(
         desc=f"{controller} on {scenario_name or terrain}",
         leave=False,
         delay=1.0,  # nothing on screen before the first second: errors stay one line
+        disable=None,  # and none where stderr is not a terminal (a log, a pipe)
     ) as bar:
 
         def progress(done: int, total: int) -> None:

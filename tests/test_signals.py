@@ -4,6 +4,7 @@ complete (``sim.console``). SIGKILL while saving is in ``tests/test_atomic_file.
 """
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -19,26 +20,49 @@ ROOT = Path(__file__).resolve().parents[1]
 WBR = [sys.executable, "-m", "sim.console"]
 
 
-def _interrupt(args, when, cwd):
-    """Run ``wbr args``, send SIGINT once ``when()`` is true; (exit code, stderr lines)."""
+def _interrupt(args, when, cwd, pids=None):
+    """Run ``wbr args``, send SIGINT once ``when()`` is true; (exit code, stderr lines).
+    The process's id goes into ``pids``, for ``when`` to look at."""
     process = subprocess.Popen(
         [*WBR, *args], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
     )
+    if pids is not None:
+        pids.append(process.pid)
     deadline = time.monotonic() + 120.0
     while not when() and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.02)
     assert process.poll() is None, "the command ended before it could be interrupted"
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
-    lines = [line for line in stderr.splitlines() if line.strip() and "%|" not in line]
-    return process.returncode, [line for line in lines if "build time" not in line]
+    return process.returncode, _lines(stderr)
 
 
+def _lines(stderr):
+    """What a terminal shows of ``stderr``: its lines, a progress bar's carriage returns
+    splitting them too, without the bars and PyBullet's banner."""
+    shown = [line.strip() for line in re.split(r"[\r\n]", stderr)]
+    return [line for line in shown if line and "%|" not in line and "build time" not in line]
+
+
+def _handles_sigint(pid):
+    """True once Python in process ``pid`` catches SIGINT (Linux: its SigCgt mask)."""
+    status = Path(f"/proc/{pid}/status").read_text()
+    caught = next(line for line in status.splitlines() if line.startswith("SigCgt:"))
+    return bool(int(caught.split()[1], 16) & (1 << (signal.SIGINT - 1)))
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").is_file(), reason="needs Linux's /proc")
 def test_ctrl_c_while_importing_exits_130_in_one_line(tmp_path):
-    started = time.monotonic()
-    code, lines = _interrupt(
-        ["run", "--out", str(tmp_path / "run.npz")], lambda: time.monotonic() > started + 0.4, ROOT
-    )
+    pids, caught = [], []
+
+    def importing():
+        """1 s into the toolkit's imports (2 to 4 s long): Python catches SIGINT, and
+        its own start-up is behind."""
+        if not caught and pids and _handles_sigint(pids[0]):
+            caught.append(time.monotonic())
+        return bool(caught) and time.monotonic() > caught[0] + 1.0
+
+    code, lines = _interrupt(["run", "--out", str(tmp_path / "run.npz")], importing, ROOT, pids)
     assert code == INTERRUPTED
     assert len(lines) <= 1 and not any("Traceback" in line for line in lines)
     log = tmp_path / "run.npz"
@@ -82,3 +106,46 @@ def test_ctrl_c_while_saving_is_held_until_the_save_is_done():
         time.sleep(0.05)  # the signal has arrived: nothing raised inside
         done.append("saved")
     assert done == ["saved"]
+
+
+SLOW_SAVE = """
+import pathlib, sys, time
+import numpy as np
+import wbr_dyn.run_log as run_log
+from sim.console import main
+
+ready = pathlib.Path(sys.argv[1])
+savez = np.savez
+
+
+def slow_savez(stream, **arrays):  # a save that takes a second, and says it started
+    ready.write_text("saving")
+    time.sleep(1.0)
+    savez(stream, **arrays)
+
+
+run_log.np.savez = slow_savez
+sys.argv = ["wbr", *sys.argv[2:]]
+main()
+"""
+
+
+def test_ctrl_c_while_saving_finishes_the_log_and_exits_130_in_one_line(tmp_path):
+    log, ready = tmp_path / "run.npz", tmp_path / "ready"
+    process = subprocess.Popen(
+        [sys.executable, "-c", SLOW_SAVE, str(ready), "run", "--duration", "1", "--out", str(log)],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120.0
+    while not ready.exists() and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=60)
+    lines = _lines(stderr)
+    assert process.returncode == INTERRUPTED
+    assert lines == [f"wbr run: interrupted (Ctrl-C) while saving; the log was finished: {log}"]
+    assert RunLog.load(log).status == "completed"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ready", "run.npz"]

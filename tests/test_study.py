@@ -221,6 +221,7 @@ def test_a_driver_killed_mid_study_loses_no_finished_run_and_reruns_none(tmp_pat
         name.removesuffix(".json") for name in kept
     }  # ...none rerun
     assert all(_results(out)[name] == content for name, content in kept.items())
+    assert not list((out / RUNS).glob(".*"))  # what the killed writers left is gone
     trials = json.loads((out / "trials.json").read_text())["trials"]
     keys = {run["key"] for trial in trials for run in trial["runs"]}
     assert keys == {row["key"] for row in read_study_table(out)}  # the table is complete
