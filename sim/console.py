@@ -10,6 +10,7 @@ a study keeps its finished runs, and ``wbr run`` saves the part it ran
 that the handler is in place before the seconds of importing the toolkit.
 """
 
+import os
 import signal
 import sys
 from collections.abc import Iterator
@@ -50,7 +51,17 @@ def main() -> None:
         sys.exit(result if isinstance(result, int) and not isinstance(result, bool) else 0)
     except KeyboardInterrupt:
         sys.stderr.write(f"wbr: interrupted (Ctrl-C); {KEPT}\n")
-        sys.exit(INTERRUPTED)
+        _exit_now(INTERRUPTED)
+
+
+def _exit_now(code: int) -> None:
+    """Exit with ``code`` at once, the blocks the interrupt unwound having run. The
+    interpreter's own shutdown is skipped: after a KeyboardInterrupt it may end the
+    process by SIGINT instead (status -2, measured once in a dozen interrupts
+    during the imports)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 if __name__ == "__main__":
