@@ -5,6 +5,7 @@ import functools
 import json
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import click
 import numpy as np
@@ -91,7 +92,9 @@ def robot_options(function: Callable[..., object]) -> Callable[..., object]:
     return command
 
 
-def out_option(default: Path, help_text: str, folder: bool = False) -> object:
+def out_option(
+    default: Path, help_text: str, folder: bool = False
+) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """An ``--out PATH`` option: a file, or a ``folder`` (an existing file is refused)."""
     kind = click.Path(path_type=Path, file_okay=not folder, dir_okay=folder)
     return click.option(

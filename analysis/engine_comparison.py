@@ -16,7 +16,9 @@ one JSON file (``engines.json``), and the figure of both runs.
 
 import dataclasses
 import json
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -71,8 +73,8 @@ def difference(a: RunLog, b: RunLog) -> dict[str, float]:
 
 
 def engine_check_results(
-    stance: list[object], runs: dict[str, dict[str, RunLog]], stop_time: float
-) -> dict[str, object]:
+    stance: Sequence[object], runs: dict[str, dict[str, RunLog]], stop_time: float
+) -> dict[str, Any]:
     """The JSON tree: ``stance`` checks, per run and engine a summary, per run the
     difference of the first two engines (``runs``: run name -> engine -> log)."""
     summaries: dict[str, dict[str, object]] = {}

@@ -38,6 +38,7 @@ from .world_parameters import SIMULATORS
 if TYPE_CHECKING:
     from wbr_dyn.model.obstacle_limits import ObstacleLimits
     from wbr_dyn.model.robot_model import RobotModel
+    from wbr_dyn.terrain.kinds import Terrain
 
 
 class WbrGroup(click.Group):
@@ -220,7 +221,7 @@ def run_command(
             "without --gui and watch the log with `wbr replay`"
         )
     overrides: dict[str, object] = {}
-    chosen: object = terrain
+    chosen: Terrain | str | Path = terrain
     model = robot.load()
     if scenario_name is not None:
         from .fault_scenarios import scenario

@@ -15,7 +15,7 @@ import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from tqdm import tqdm
 
@@ -165,7 +165,7 @@ def run_on(
     temporary = None
     if folder is None:
         temporary = Path(tempfile.mkdtemp(prefix="wbr-runs-"))
-    target = Path(folder or temporary)
+    target = Path(folder) if folder is not None else cast(Path, temporary)
     target.mkdir(parents=True, exist_ok=True)
     plugins = loaded_plugins()
     by_key = {experiment.key: experiment for experiment in experiments}
@@ -179,7 +179,7 @@ def run_on(
         while len(paths) + len(failures) < len(by_key):
             key, value, error = executor.next_done()
             if error is None:
-                paths[key], measured = value
+                paths[key], measured = cast(tuple[str, dict | None], value)
                 if measured is not None:
                     metrics[key] = measured
             else:

@@ -8,6 +8,7 @@ platforms) by s = r / r_DIABLO, pushes as a share of the robot's weight, the
 derated motors' torque as a share of the knee's standing torque.
 """
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,7 +33,7 @@ class FaultScenario:
 
     description: str
     terrain: "str | Terrain"
-    overrides: dict[str, object] = field(default_factory=dict)
+    overrides: Mapping[str, object] = field(default_factory=dict)
 
 
 def curb_under_one_wheel(height: float = 0.03, scale: float = 1.0) -> GridTerrain:

@@ -26,6 +26,7 @@ import platform
 from array import array
 from collections.abc import Callable
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import pinocchio as pin
@@ -77,7 +78,9 @@ DERIVED = {
 
 def truth_widths(joints: int) -> dict[str, int]:
     """``TRUTH`` with the joint channels' width resolved."""
-    return {name: joints if width == "joints" else width for name, width in TRUTH.items()}
+    return {
+        name: joints if width == "joints" else cast(int, width) for name, width in TRUTH.items()
+    }
 
 
 def log_widths(joints: int, controller_channels: dict[str, int]) -> dict[str, int]:
@@ -411,7 +414,7 @@ def run(
     metadata = {
         "controller": controller,
         "controller_channels": dict(simulation.controller.log_channels),
-        "terrain": {"kind": terrain.kind, **_plain(dataclasses.asdict(terrain))},
+        "terrain": {"kind": terrain.kind, **cast(dict, _plain(dataclasses.asdict(terrain)))},
         "parameters": _plain(dataclasses.asdict(params)),
         "overrides": {k: str(v) for k, v in (overrides or {}).items()},
         "seed": params.scenario.seed,

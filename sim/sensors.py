@@ -139,8 +139,8 @@ class Sensors:
                 tuple(noisy[n : 2 * n]),
                 tuple(noisy[2 * n : 3 * n]),
                 _perturb(orientation, (noise[sensed], noise[sensed + 1], noise[sensed + 2])),
-                tuple(noisy[3 * n : 3 * n + 3]),
-                tuple(noisy[3 * n + 3 : sensed]),
+                tuple(noisy[3 * n : 3 * n + 3]),  # type: ignore[arg-type]  # 3 values
+                tuple(noisy[3 * n + 3 : sensed]),  # type: ignore[arg-type]  # 3 values
             )
         )
         while len(queue) > self.parameters.delay_steps + 1:
@@ -157,7 +157,7 @@ def _perturb(
     """``quaternion`` turned by the small rotation vector ``rotation`` [rad] (body frame)."""
     angle = math.sqrt(rotation[0] ** 2 + rotation[1] ** 2 + rotation[2] ** 2)
     if angle == 0.0:
-        return tuple(quaternion)
+        return (quaternion[0], quaternion[1], quaternion[2], quaternion[3])
     scale = math.sin(0.5 * angle) / angle
     dx, dy, dz = rotation[0] * scale, rotation[1] * scale, rotation[2] * scale
     dw = math.cos(0.5 * angle)

@@ -1,6 +1,7 @@
 """``wbr tune-k``: fit k1, k2 on recorded runs, or on runs it records itself."""
 
 from pathlib import Path
+from typing import cast
 
 from analysis.full_model_comparison import force_signals
 from analysis.k_fit_results import (
@@ -71,7 +72,7 @@ def tune_k(
     robot = robots.pop().load()
     signals = {
         name: force_signals(
-            log, robot, terrain_from_record(log.metadata["terrain"]), stride, leg_weight
+            log, robot, terrain_from_record(cast(dict, log.metadata["terrain"])), stride, leg_weight
         )
         for name, log in logs.items()
     }

@@ -13,7 +13,7 @@ from wbr_dyn.validation import require_nonnegative, require_positive
 SIMULATORS = ("pybullet", "mujoco")
 
 
-def _require_choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
+def _require_choice(name: str, value: object, allowed: tuple[object, ...]) -> None:
     if value not in allowed:
         raise ParameterError(
             f"{name} must be one of {', '.join(repr(a) for a in allowed)}, got {value!r}"

@@ -12,8 +12,11 @@ import difflib
 import math
 import tomllib
 from pathlib import Path
+from typing import Any, TypeVar, cast
 
 from .exceptions import ParameterError
+
+Tree = TypeVar("Tree")  # a tree of frozen dataclasses
 
 
 def field_names(tree: object, prefix: str = "") -> list[str]:
@@ -77,10 +80,10 @@ def _parse(name: str, text: object, current: object) -> object:
     return text
 
 
-def apply_overrides(tree: object, overrides: dict[str, object]) -> object:
+def apply_overrides(tree: Tree, overrides: dict[str, object]) -> Tree:
     """A copy of ``tree`` with the dotted names in ``overrides`` set."""
     for name, value in overrides.items():
-        tree = _set(tree, name.split("."), value, name)
+        tree = cast(Tree, _set(tree, name.split("."), value, name))
     return tree
 
 
@@ -101,7 +104,7 @@ def _set(tree: object, path: list[str], value: object, full_name: str) -> object
     else:
         new = _set(current, path[1:], value, full_name)
     try:
-        return dataclasses.replace(tree, **{head: new})
+        return dataclasses.replace(cast(Any, tree), **{head: new})
     except (TypeError, ValueError) as exc:
         raise ParameterError(f"{full_name}={value!r}: {exc}") from None
 

@@ -68,7 +68,8 @@ class RunLog:
     def engine(self) -> str:
         """The physics engine's name as people write it ("PyBullet", "MuJoCo"), from the
         metadata; "simulator" when the log does not say."""
-        name = self.metadata.get("simulator", {}).get("engine", "")
+        simulator = self.metadata.get("simulator")
+        name = simulator.get("engine", "") if isinstance(simulator, dict) else ""
         return ENGINE_NAMES.get(name, "simulator")
 
     def __len__(self) -> int:
@@ -91,7 +92,7 @@ class RunLog:
         arrays = {name: np.asarray(values) for name, values in self.channels.items()}
         arrays[_METADATA_KEY] = np.array(json.dumps(document, default=str))
         with atomic_file(path, binary=True) as stream:
-            np.savez(stream, **arrays)
+            np.savez(stream, **arrays)  # type: ignore[arg-type]  # numpy's stub: allow_pickle
         return path
 
     @classmethod

@@ -58,6 +58,12 @@ class Ground:
     boxes: tuple[GroundBox, ...] = ()
     field: HeightField | None = None
 
+    def height_field(self) -> HeightField:
+        """The height field of a "heightfield" ground."""
+        if self.field is None:
+            raise ValueError(f"a {self.kind} ground has no height field")
+        return self.field
+
 
 def profile_pieces(
     x: np.ndarray, z: np.ndarray, tolerance: float = 0.0
@@ -97,12 +103,12 @@ def piece_boxes(xs: np.ndarray, zs: np.ndarray, width: float) -> tuple[GroundBox
     for x0, z0, x1, z1 in zip(xs[:-1], zs[:-1], xs[1:], zs[1:], strict=True):
         angle = math.atan2(z1 - z0, x1 - x0)
         centre = (
-            0.5 * (x0 + x1) + math.sin(angle) * half_thickness,
+            float(0.5 * (x0 + x1) + math.sin(angle) * half_thickness),
             0.0,
-            0.5 * (z0 + z1) - math.cos(angle) * half_thickness,
+            float(0.5 * (z0 + z1) - math.cos(angle) * half_thickness),
         )
         extents = (0.5 * math.hypot(x1 - x0, z1 - z0), 0.5 * width, half_thickness)
-        boxes.append(GroundBox(extents, tuple(map(float, centre)), -angle))
+        boxes.append(GroundBox(extents, centre, -angle))
     return tuple(boxes)
 
 

@@ -90,7 +90,7 @@ def _add_ground(spec: mujoco.MjSpec, ground: Ground, params: WorldParameters) ->
                 )
             )
     else:
-        field = ground.field
+        field = ground.height_field()
         x, y, heights = field.x, field.y, field.heights
         low, high = float(heights.min()), float(heights.max())
         relief = max(high - low, 1e-6)

@@ -107,7 +107,7 @@ def _ground_bodies(client: int, ground: Ground) -> tuple[int, ...]:
             )
             bodies.append(p.createMultiBody(0, shape, physicsClientId=client))
         return tuple(bodies)
-    field = ground.field
+    field = ground.height_field()
     x, y, heights = field.x, field.y, field.heights
     offset = 0.5 * (heights.max() + heights.min())
     shape = p.createCollisionShape(

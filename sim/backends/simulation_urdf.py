@@ -33,7 +33,7 @@ def wheel_links(root: ET.Element, wheel_joint: str) -> list[str]:
     """The links that turn with the wheel: the joint's child and what is fixed to it."""
     joints = list(root.iter("joint"))
     child = next(
-        (j.find("child").get("link") for j in joints if j.get("name") == wheel_joint), None
+        (_child(j, "child").get("link") for j in joints if j.get("name") == wheel_joint), None
     )
     if child is None:
         raise UrdfError(f"no wheel joint {wheel_joint!r} in the URDF")
@@ -41,8 +41,8 @@ def wheel_links(root: ET.Element, wheel_joint: str) -> list[str]:
     while frontier:
         parent = frontier.pop()
         for joint in joints:
-            if joint.get("type") == "fixed" and joint.find("parent").get("link") == parent:
-                name = joint.find("child").get("link")
+            if joint.get("type") == "fixed" and _child(joint, "parent").get("link") == parent:
+                name = str(_child(joint, "child").get("link"))
                 links.append(name)
                 frontier.append(name)
     return links
@@ -78,6 +78,14 @@ def _resolve_meshes(root: ET.Element, urdf_path: Path) -> None:
             mesh.set("filename", str(found))
 
 
+def _child(element: ET.Element, tag: str) -> ET.Element:
+    """``element``'s child ``tag``, which the URDF's structure check has found there."""
+    child = element.find(tag)
+    if child is None:
+        raise UrdfError(f"a URDF <{element.tag}> without its <{tag}>")
+    return child
+
+
 def _add_payload(body: ET.Element, share: float, source: Path) -> None:
     """The body link's mass and inertia times (1 + ``share``)."""
     inertial = body.find("inertial")
@@ -85,8 +93,8 @@ def _add_payload(body: ET.Element, share: float, source: Path) -> None:
     if mass is None:
         raise UrdfError(f"{source}: the body link {body.get('name')!r} has no mass for a payload")
     factor = 1.0 + share
-    mass.set("value", repr(float(mass.get("value")) * factor))
-    inertia = inertial.find("inertia")
+    mass.set("value", repr(float(mass.get("value", "nan")) * factor))
+    inertia = _child(body, "inertial").find("inertia")
     if inertia is not None:
         for name in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
             inertia.set(name, repr(float(inertia.get(name, "0")) * factor))
@@ -107,7 +115,7 @@ def simulation_urdf(
     """
     source = robot.urdf_path
     root = ET.fromstring(source.read_text(encoding="utf-8"))
-    links = {element.get("name"): element for element in root.iter("link")}
+    links = {str(element.get("name")): element for element in root.iter("link")}
     if payload_share != 0.0:
         _add_payload(links[robot.description.body], payload_share, source)
     radius = robot.parameters.wheel_radius
@@ -123,7 +131,7 @@ def simulation_urdf(
                 if cylinder is not None and math.isclose(
                     float(cylinder.get("radius", "nan")), radius, rel_tol=1e-9
                 ):
-                    geometry = collision.find("geometry")
+                    geometry = _child(collision, "geometry")
                     geometry.remove(cylinder)
                     ET.SubElement(geometry, "sphere", radius=repr(radius))
                     swapped += 1

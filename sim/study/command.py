@@ -1,6 +1,7 @@
 """``wbr study STUDY.toml``: run a study (see :mod:`sim.study.study_file`)."""
 
 from pathlib import Path
+from typing import cast
 
 import click
 
@@ -44,7 +45,7 @@ def study_command(
         f"{meta['runs']} runs: {meta['ran']} run, {meta['cached']} found done, "
         f"{meta['failed']} failed; {meta['wall_time']:.1f} s"
     )
-    corrupt = list(meta.get("corrupt", []))
+    corrupt = cast(list[str], meta.get("corrupt", []))
     if corrupt:
         click.echo(
             f"{len(corrupt)} found done had a log that was not the one written, and ran "

@@ -85,7 +85,7 @@ class DaskExecutor:
             ) from None
         self._client.run(warm_up)
         self._done = as_completed()
-        self._tags: dict[str, str] = {}
+        self._tags: dict[object, str] = {}
 
     def submit(self, tag: str, function: Callable, *args: object) -> None:
         future = self._client.submit(function, *args, pure=False)

@@ -14,7 +14,9 @@ the robot on one terrain is no gain.
 """
 
 import math
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -23,7 +25,11 @@ from analysis.references import PRIMARY_REFERENCE, REFERENCES
 from analysis.run_rows import RUN_FIGURES
 from wbr_dyn.exceptions import ParameterError
 
-AGGREGATES = {"mean": np.mean, "median": np.median, "max": np.max}
+AGGREGATES: dict[str, Callable[[list[float]], float]] = {
+    "mean": np.mean,
+    "median": np.median,
+    "max": np.max,
+}
 
 
 @dataclass(frozen=True)
@@ -115,7 +121,7 @@ def objective_from(table: dict[str, object], where: str) -> Objective:
             f"allowed: {', '.join(sorted(names))}"
         )
     if isinstance(table.get("quantity"), list):
-        table = {**table, "quantity": tuple(table["quantity"])}
+        table = {**table, "quantity": tuple(cast(list, table["quantity"]))}
     elif table.get("quantity") in RUN_FIGURES:
         table = {"metric": "value", "reference": "", **table}
     try:
@@ -124,7 +130,7 @@ def objective_from(table: dict[str, object], where: str) -> Objective:
         raise ParameterError(f"{where}: {exc}") from None
 
 
-def _choose(name: str, value: object, allowed: tuple[str, ...]) -> None:
+def _choose(name: str, value: object, allowed: Collection[str]) -> None:
     if value not in allowed:
         raise ParameterError(
             f"objective.{name} {value!r} is unknown; allowed: {', '.join(allowed)}"

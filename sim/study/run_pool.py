@@ -13,12 +13,16 @@ import traceback
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tqdm import tqdm
 
 from .executors import ATTEMPTS, Retrying
 from .run_spec import RunSpec
 from .run_task import RUNS, execute_run, log_problem, read_result, spec_record, write_result
+
+if TYPE_CHECKING:
+    from .executors import DaskExecutor, SerialExecutor
 
 
 @dataclass
@@ -38,7 +42,7 @@ class RunPool:
 
     def __init__(
         self,
-        executor: object,
+        executor: "SerialExecutor | DaskExecutor",
         folder: Path,
         code: str,
         keep_logs: bool = True,

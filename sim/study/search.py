@@ -121,10 +121,10 @@ class OptunaSearch(Search):
             found.append((label, dict(trial.params)))
         wanted = self.study.search.trials - self._complete() - len(self._asked)
         for _ in range(max(0, min(wanted, self.in_flight - len(self._asked)))):
-            trial = self.optuna.ask()
-            values = {spec.name: spec.suggest(trial) for spec in self.study.parameters}
-            label = f"optuna {trial.number}"
-            self._asked[label] = trial.number
+            asked = self.optuna.ask()
+            values = {spec.name: spec.suggest(asked) for spec in self.study.parameters}
+            label = f"optuna {asked.number}"
+            self._asked[label] = asked.number
             found.append((label, values))
         return found
 

@@ -42,6 +42,7 @@ import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from wbr_dyn.control.registry import controller_spec
 from wbr_dyn.exceptions import ParameterError
@@ -180,7 +181,7 @@ def load_study(path: Path) -> Study:
         )
     if objective.relative_to:
         controller_spec(objective.relative_to)
-    search = dict(_table(data, "search", where))
+    search: dict[str, Any] = dict(_table(data, "search", where))
     try:
         settings = SearchSettings(**search)
     except TypeError:
@@ -218,7 +219,7 @@ def _list(data: dict, key: str, kind: type, where: str) -> list | None:
             value = float(value)
         if not isinstance(value, kind) or isinstance(value, bool):
             raise ParameterError(f"{where}: {key} holds {kind.__name__} values, got {value!r}")
-        if kind is float and not math.isfinite(value):
+        if isinstance(value, float) and not math.isfinite(value):
             raise ParameterError(f"{where}: {key} holds finite numbers, got {value!r}")
         checked.append(value)
     return checked

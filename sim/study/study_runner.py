@@ -13,6 +13,7 @@
 import platform
 import time
 from pathlib import Path
+from typing import cast
 
 from analysis.study_report import best_trials, write_study_report
 from analysis.study_table import write_study_table
@@ -34,7 +35,7 @@ def check_study(study: Study) -> None:
     reference), and every varied parameter at each of its choices or range ends."""
     robot = study.robot.load()
     case = study.train[0]
-    checks = [(controller, {}) for controller in study.controllers]
+    checks: list[tuple[str, dict[str, object]]] = [(c, {}) for c in study.controllers]
     for spec in study.parameters:
         if spec.kind == "choices":
             values = spec.choices
@@ -44,7 +45,7 @@ def check_study(study: Study) -> None:
             values = (spec.low, spec.high)
         for value in values:
             if spec.integer:
-                value = round(value)
+                value = round(cast(float, value))
             checks += [(controller, {spec.name: value}) for controller in study.controllers]
     if study.objective.relative_to:
         checks.append((study.objective.relative_to, {}))
@@ -71,7 +72,7 @@ def run_study(
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     code = code_version()
-    meta = {
+    meta: dict[str, object] = {
         "name": study.name,
         "study_file": study.path.name,
         "study_text": study.path.read_text(encoding="utf-8"),
@@ -156,11 +157,11 @@ def _evaluate_train(study: Study, pool: RunPool, out: Path, workers: int) -> lis
 
 def _evaluate_holdout(study: Study, pool: RunPool, train: list[Trial]) -> list[Trial]:
     """Each controller's default and best training trial on the holdout terrains."""
-    trials = []
+    trials: list[Trial] = []
     best = best_trials([trial.record() for trial in train])
     for controller in study.controllers:
         top = best[controller]
-        chosen = [(DEFAULT, {})]
+        chosen: list[tuple[str, dict[str, object]]] = [(DEFAULT, {})]
         if top["label"] != DEFAULT:
             chosen.append((f"best ({top['label']})", top["parameters"]))
         for label, parameters in chosen:

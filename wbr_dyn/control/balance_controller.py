@@ -232,7 +232,7 @@ class BalanceController:
         self.last_output = BalanceOutput((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0, 0.0, 0.0)
         self._x_origin: float | None = None
         self.position_reference = 0.0  # [m]
-        self.heading_reference: float | None = None  # [rad]
+        self.heading_reference = 0.0  # [rad] set at the first step
         self._speed_command: float | None = None  # [m/s] the last period's
         self._followed_command = 0.0  # [m/s] the command the LQR follows
         self._catching_up = False  # ramping back to the operator's after a wait

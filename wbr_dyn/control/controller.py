@@ -50,7 +50,9 @@ class Command:
 class Controller(Protocol):
     """reset() and step(observation, dt) -> Command; see the module doc."""
 
-    log_channels: Mapping[str, int]  # name -> width (1 for a plain series), in log order
+    @property
+    def log_channels(self) -> Mapping[str, int]:
+        """Name -> width (1 for a plain series), in log order."""
 
     def reset(self) -> None:
         """Back to the initial state."""

@@ -141,7 +141,7 @@ def suspension_transfer_function(
     unsprung = np.polyadd(
         np.polymul([unsprung_mass, 0.0, tyre_stiffness, 0.0], filter_), coupled
     )  # s (tau s + 1) (m_u s^2 + k_t) + s (tau s + 1) (P + Q LP)
-    denominator = np.polysub(np.polymul(sprung, unsprung), np.polymul(coupled, direct))
+    denominator: np.ndarray = np.polysub(np.polymul(sprung, unsprung), np.polymul(coupled, direct))
     # Both sides carry s (tau s + 1) twice; the numerator gets it once more.
     numerator = tyre_stiffness * np.polymul(coupled, np.polymul([1.0, 0.0], filter_))
     return numerator, denominator
@@ -222,8 +222,11 @@ class SuspensionStabilizer:
 
     def reset(self) -> None:
         """Head at rest, filters empty."""
-        for part in (*self._legs, *self._sensing, self._velocity):
-            part.reset()
+        for leg in self._legs:
+            leg.reset()
+        for sensing in self._sensing:
+            sensing.reset()
+        self._velocity.reset()
         if self._guard is not None:
             self._guard.reset()
         self._integral = 0.0  # [N] per leg, k_i / 2 times the integrated common travel

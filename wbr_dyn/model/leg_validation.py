@@ -180,7 +180,7 @@ def validate_planar_leg(
                     )
                 ).max(),
             )
-        finite_difference = {}
+        finite_difference: dict[str, np.ndarray] = {}
         for sign in (1.0, -1.0):
             shifted = pin.integrate(model, q, sign * step * v)
             pin.computeJointJacobians(model, data, shifted)

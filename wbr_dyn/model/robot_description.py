@@ -37,6 +37,7 @@ could not be found.
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -178,7 +179,7 @@ def _read_file(path: Path, structure: UrdfStructure) -> RobotDescription:
     )
 
 
-def _actuators(table: object, path: Path) -> dict[str, object]:
+def _actuators(table: object, path: Path) -> dict[str, Any]:
     """The ``[actuators]`` table's settings, checked."""
     if not isinstance(table, dict):
         raise UrdfError(f"robot description {path}: [actuators] must be a table, got {table!r}")
@@ -188,7 +189,7 @@ def _actuators(table: object, path: Path) -> dict[str, object]:
             f"robot description {path}: [actuators] has unknown keys {unknown}; "
             f"allowed: {list(_ACTUATOR_KEYS)}"
         )
-    settings: dict[str, object] = {}
+    settings: dict[str, Any] = {}
     if "torque_speed" in table:
         if not isinstance(table["torque_speed"], bool):
             raise UrdfError(

@@ -43,7 +43,7 @@ def read_urdf_structure(path: Path) -> UrdfStructure:
         raise UrdfError(f"cannot read URDF {path}: {exc}") from None
     if root.tag != "robot":
         raise UrdfError(f"{path} is not a URDF: root element <{root.tag}>, expected <robot>")
-    links = {link.get("name"): link for link in root.iter("link") if link.get("name")}
+    links = {str(link.get("name")): link for link in root.iter("link") if link.get("name")}
     joints = [joint for joint in root.iter("joint") if joint.get("name")]
     children = {child.get("link") for joint in joints for child in joint.iter("child")}
     roots = sorted(name for name in links if name not in children)
@@ -56,7 +56,7 @@ def read_urdf_structure(path: Path) -> UrdfStructure:
         xml_text,
         roots[0],
         tuple(links),
-        {joint.get("name"): joint.get("type", "") for joint in joints},
+        {str(joint.get("name")): joint.get("type", "") for joint in joints},
     )
 
 

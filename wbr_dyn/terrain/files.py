@@ -33,6 +33,7 @@ import dataclasses
 import math
 import tomllib
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -56,7 +57,7 @@ def build_terrain(
         )
     cls = TERRAIN_KINDS[kind]
     fields = {field.name: field for field in dataclasses.fields(cls)}
-    values: dict[str, object] = {}
+    values: dict[str, Any] = {}
     for name, value in (parameters or {}).items():
         if name not in fields:
             raise TerrainError(
@@ -205,10 +206,10 @@ def terrain_from_record(record: dict[str, object]) -> Terrain:
         raise TerrainError(f"run log names an unknown terrain kind {kind!r}")
     cls = kinds[kind]
     names = {field.name for field in dataclasses.fields(cls)}
-    values = {}
+    values: dict[str, Any] = {}
     for name, value in record.items():
         if name in names:
-            values[name] = tuple(map(tuple, value)) if name == "heights" else value
+            values[name] = tuple(map(tuple, cast(Any, value))) if name == "heights" else value
             if isinstance(value, list) and name != "heights":
                 values[name] = tuple(value)
     try:
