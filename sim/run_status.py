@@ -1,9 +1,9 @@
 """A run's status, each defined here and only here.
 
-- ``completed``: the run lasted its whole duration and, if it was told to
-  drive (a non-zero speed command at some step), its wheel axle ended past
-  the terrain's end (:func:`crossed`). A run never told to drive completes
-  where it stands.
+- ``completed``: the run lasted its whole duration, or arrived
+  (``scenario.extra_time``), and, if it was told to drive (a non-zero speed
+  command at some step), its wheel axle ended past the terrain's end
+  (:func:`crossed`). A run never told to drive completes where it stands.
 - ``stalled``: told to drive, it did not cross, and in its last
   ``STALL_WINDOW`` [s] its axle got, in the commanded direction, less than
   ``STALL_SHARE`` of the distance the commanded speed covers in that time

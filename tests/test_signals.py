@@ -69,18 +69,45 @@ def test_ctrl_c_while_importing_exits_130_in_one_line(tmp_path):
     assert not log.exists() or RunLog.load(log).status == "interrupted"
 
 
+STEPPING = """
+import pathlib, sys
+import sim.runner
+from sim.console import main
+
+ready, step = pathlib.Path(sys.argv[1]), sim.runner.Simulation.step
+
+
+def stepping(self):  # says once that the simulation has run a second
+    if self.steps == 1000:
+        ready.write_text("stepping")
+    return step(self)
+
+
+sim.runner.Simulation.step = stepping
+sys.argv = ["wbr", *sys.argv[2:]]
+main()
+"""
+
+
 def test_ctrl_c_while_simulating_keeps_the_part_that_ran(tmp_path):
-    log = tmp_path / "run.npz"
-    started = time.monotonic()
-    code, lines = _interrupt(
-        ["run", "--duration", "300", "--out", str(log)],
-        lambda: time.monotonic() > started + 8.0,
-        ROOT,
+    log, ready = tmp_path / "run.npz", tmp_path / "ready"
+    process = subprocess.Popen(
+        [sys.executable, "-c", STEPPING, str(ready), "run", "--duration", "300", "--out", str(log)],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
     )
-    assert code == INTERRUPTED and not any("Traceback" in line for line in lines)
+    deadline = time.monotonic() + 120.0
+    while not ready.exists() and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == INTERRUPTED
+    assert not any("Traceback" in line for line in _lines(stderr))
     kept = RunLog.load(log)  # complete, with every step that ran
-    assert kept.status == "interrupted" and 0.0 < kept["time"][-1] < 300.0
-    assert not list(tmp_path.glob(".*"))
+    assert kept.status == "interrupted" and 1.0 <= kept["time"][-1] < 300.0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ready", "run.npz"]
 
 
 def test_ctrl_c_during_a_study_keeps_its_finished_runs_whole(tmp_path):
