@@ -16,8 +16,10 @@ from click.testing import CliRunner
 from sim.cli import main
 from sim.runner import Simulation, run
 from sim.scenario import prepare_run
+from wbr_dyn.paths import default_urdf_path
 
 REPOSITORY = Path(__file__).resolve().parents[1]
+DIABLO_ROLES = default_urdf_path().with_suffix(".toml")
 GOOD_URDF_FREE = '<robot name="x"><link name="body"/></robot>'
 
 
@@ -28,6 +30,21 @@ def _write(tmp_path, name, content):
     else:
         path.write_text(content)
     return str(path)
+
+
+def _sparse(path, size):
+    """A file of ``size`` bytes that takes no room on disk (a hole)."""
+    with open(path, "wb") as stream:
+        stream.truncate(size)
+    return str(path)
+
+
+def _with_wheel_mesh():
+    """DIABLO's URDF whose wheel carries a collision mesh that is not there, as a
+    robot's own URDF with its meshes left behind would (cylinder wheels keep it)."""
+    mesh = '<collision><geometry><mesh filename="meshes/gone.stl"/></geometry></collision>'
+    text = default_urdf_path().read_text()
+    return text.replace('<link name="left_wheel">', '<link name="left_wheel">' + mesh, 1)
 
 
 def _foreign_npz(tmp_path):
@@ -76,6 +93,16 @@ CASES = {
     "malformed terrain file (field)": (["run", "--terrain", "{bad_field}"], "angle"),
     "malformed terrain file (TOML)": (["run", "--terrain", "{bad_toml}"], "bad.toml"),
     "malformed terrain file (CSV)": (["run", "--terrain", "{bad_csv}"], "bad.csv"),
+    "empty CSV terrain": (["run", "--terrain", "{empty_csv}"], "holds no data rows"),
+    "header-only CSV terrain": (["run", "--terrain", "{header_csv}"], "holds no data rows"),
+    "oversized terrain file": (
+        ["run", "--terrain", "{huge_csv}"],
+        "a terrain file may have at most",
+    ),
+    "missing collision mesh, MuJoCo": (
+        ["run", "--simulator", "mujoco", "--urdf", "{mesh_urdf}", "--description", "{mesh_roles}"],
+        "Mesh meshes/gone.stl could not be found.); put the mesh where the URDF names it",
+    ),
     "out-of-range speed": (["run", "--speed", "5"], "speed must be within"),
     "negative duration": (["run", "--duration", "-1"], "duration"),
     "zero duration": (["run", "--duration", "0"], "'--duration': 0.0 is not in the range x>0"),
@@ -205,6 +232,13 @@ def files(tmp_path):
         "bad_xml": _write(tmp_path, "bad.urdf", "<robot"),
         "no_joints": _write(tmp_path, "joints.urdf", GOOD_URDF_FREE),
         "exiting_plugin": _write(tmp_path, "exiting.py", "import sys\nsys.exit(0)\n"),
+        "empty_csv": _write(tmp_path, "empty.csv", ""),
+        "header_csv": _write(tmp_path, "header.csv", "x,z\n"),
+        "huge_csv": _sparse(tmp_path / "huge.csv", 65 * 2**20),
+        "mesh_urdf": _write(tmp_path, "mesh.urdf", _with_wheel_mesh()),
+        "mesh_roles": _write(
+            tmp_path, "mesh.toml", "wheel_radius = 0.0935\n" + DIABLO_ROLES.read_text()
+        ),
         "unknown_table": _write(tmp_path, "unknown.toml", "[nothing]\nat_all = 1\n"),
         "nan_toml": _write(tmp_path, "nan.toml", "[controller.stabilizer.height]\ndamping = nan\n"),
         "bad_field": _write(tmp_path, "field.toml", 'kind = "slope"\nangle = "steep"\n'),

@@ -165,7 +165,13 @@ class RobotModel:
         fall shows as one of these below the ground.
         """
         xml = self.urdf_path.read_text(encoding="utf-8")
-        geometry = pin.buildGeomFromUrdfString(self.model, xml, pin.COLLISION)
+        try:
+            geometry = pin.buildGeomFromUrdfString(self.model, xml, pin.COLLISION)
+        except (ValueError, RuntimeError) as exc:
+            raise UrdfError(
+                f"{self.urdf_path}: cannot read the collision shapes for the body's box "
+                f"({exc}); put the mesh where the URDF names it"
+            ) from None
         signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
         corners = []
         for item in geometry.geometryObjects:
