@@ -137,7 +137,7 @@ def mobility_verdict(cells: list[MobilityCell], shown: int = 3) -> str:
         + ", ".join(counts)
         + " (target: all): "
         + ("met." if not short else "NOT met; " + "; ".join(map(_describe, short[:shown])))
-        + (f"; and {len(short) - shown} more." if len(short) > shown else "")
+        + (f"; and {len(short) - shown} more." if len(short) > shown else "." if short else "")
     )
     falls = (
         f"Of the {len(curbs)} curb runs up to {NO_FALL_LOAD:g}x the limit, {len(fell)} fell "

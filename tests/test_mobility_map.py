@@ -63,7 +63,7 @@ def test_targets_count_stalled_runs_as_not_crossed_and_falls_up_to_twice_the_lim
     verdict = mobility_verdict(mobility_cells(rows, LIMITS))
     assert "the runs that crossed: curbs 1 of 2, potholes 0 of 0, ramps 0 of 0" in verdict
     assert "(target: all): NOT met" in verdict
-    assert "stalled at x = 0.95 m" in verdict
+    assert "stalled at x = 0.95 m). Of the 4" in verdict  # one short run, its sentence ended
     assert "Of the 4 curb runs up to 2x the limit, 1 fell (target: none): NOT met" in verdict
 
 
