@@ -3,6 +3,7 @@ against hand-derived cases (no simulation)."""
 
 import json
 import math
+import re
 import textwrap
 from pathlib import Path
 
@@ -64,6 +65,55 @@ def test_bad_study_files_are_refused_with_what_was_wrong(tmp_path, text, message
     with pytest.raises(
         ParameterError, match=".*" + message.replace("[", r"\[").replace("]", r"\]")
     ):
+        _study(tmp_path, text)
+
+
+SKYHOOK = "controller.skyhook.passive_damping"
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            MINIMAL.replace(
+                '"flat"', '{ kind = "rugged", seed = ' + str(list(range(400))) + " }"
+            ).replace(
+                "[terrains]",
+                "[parameters]\n"
+                + f'"{SKYHOOK}" = {{ low = 10.0, high = 900.0, count = 300 }}\n[terrains]',
+            ),
+            "the study asks for 120000 runs; a study may have at most MAX_RUNS = 100000",
+        ),
+        (
+            MINIMAL.replace(
+                '"flat"',
+                '{ kind = "rugged", seed = [0, 1], extent = '
+                + str([3.0 + i for i in range(400)])
+                + ", bump_height = "
+                + str([0.01 + 0.0001 * i for i in range(300)])
+                + " }",
+            ),
+            "make 240000 terrains; a study may have at most MAX_RUNS = 100000",
+        ),
+        (
+            MINIMAL.replace(
+                "[terrains]",
+                "[parameters]\n"
+                + f'"{SKYHOOK}" = {{ low = 1.0, high = 2.0, count = 1000000000 }}'
+                + "\n[terrains]",
+            ),
+            "count = 1000000000 is more than a study's MAX_RUNS = 100000 runs",
+        ),
+        (
+            'mode = "random"\n' + MINIMAL + "[search]\ntrials = 1000000000000\n"
+            f'[parameters]\n"{SKYHOOK}" = [150.0, 300.0]\n',
+            "search.trials = 1000000000000 is more than a study's MAX_RUNS = 100000 runs",
+        ),
+    ],
+    ids=["grid of runs", "terrain family", "range count", "search trials"],
+)
+def test_a_study_too_large_is_refused_before_it_is_expanded(tmp_path, text, message):
+    with pytest.raises(ParameterError, match=re.escape(message)):
         _study(tmp_path, text)
 
 

@@ -20,6 +20,8 @@ import numpy as np
 
 from wbr_dyn.exceptions import ParameterError
 
+from .limits import MAX_RUNS
+
 _KEYS = {"low", "high", "count", "log", "integer", "mean", "std"}
 
 
@@ -118,6 +120,10 @@ def parameter_spec(name: str, value: object, where: str) -> ParameterSpec:
     count = value.get("count", 0)
     if not isinstance(count, int) or isinstance(count, bool) or count < 0 or count == 1:
         raise ParameterError(f"{where}: {name}.count must be an integer >= 2, got {count!r}")
+    if count > MAX_RUNS:
+        raise ParameterError(
+            f"{where}: {name}.count = {count} is more than a study's MAX_RUNS = {MAX_RUNS} runs"
+        )
     return ParameterSpec(name, low=low, high=high, count=count, **flags)
 
 

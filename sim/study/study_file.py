@@ -49,6 +49,7 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_source import RobotSource
 
 from ..world_parameters import SIMULATORS
+from .limits import MAX_RUNS
 from .objective import Objective, objective_from
 from .parameter_space import ParameterSpec, parameter_spec
 from .terrain_cases import TerrainCase, terrain_cases
@@ -87,6 +88,10 @@ class SearchSettings:
     def __post_init__(self) -> None:
         if not isinstance(self.trials, int) or isinstance(self.trials, bool) or self.trials < 1:
             raise ParameterError(f"search.trials must be an integer >= 1, got {self.trials!r}")
+        if self.trials > MAX_RUNS:
+            raise ParameterError(
+                f"search.trials = {self.trials} is more than a study's MAX_RUNS = {MAX_RUNS} runs"
+            )
         if self.sampler not in SAMPLERS:
             raise ParameterError(
                 f"search.sampler {self.sampler!r} is unknown; allowed: {', '.join(SAMPLERS)}"
@@ -188,6 +193,7 @@ def load_study(path: Path) -> Study:
         raise ParameterError(
             f"{where}: [search] takes trials, sampler, seed; got {sorted(search)}"
         ) from None
+    _check_size(where, mode, controllers, speeds, seeds, parameters, train, holdout, settings)
     return Study(
         name=str(data.get("name", path.stem)),
         path=path.resolve(),
@@ -265,3 +271,30 @@ def recorded_robot(study_text: str) -> RobotSource | None:
     if isinstance(value, str) and value.startswith(PYTHON_ROBOT):
         return _robot(value, Path("."), "the study's robot")
     return None
+
+
+def _check_size(
+    where: str,
+    mode: str,
+    controllers: tuple,
+    speeds: tuple,
+    seeds: tuple,
+    parameters: tuple,
+    train: tuple,
+    holdout: tuple,
+    search: "SearchSettings",
+) -> None:
+    """A :class:`ParameterError` for a study of more than ``MAX_RUNS`` runs, counted
+    before any is expanded: each trial (a grid point, or a draw, and the defaults) runs
+    every training terrain at every speed and seed, for each controller."""
+    if mode == "grid":
+        trials = math.prod(len(spec.grid_values()) for spec in parameters) if parameters else 1
+    else:
+        trials = search.trials + 1
+    runs = len(controllers) * len(speeds) * len(seeds) * (trials * len(train) + 2 * len(holdout))
+    if runs > MAX_RUNS:
+        raise ParameterError(
+            f"{where}: the study asks for {runs} runs; a study may have at most MAX_RUNS = "
+            f"{MAX_RUNS} (sim.study.limits): split it"
+        )
+

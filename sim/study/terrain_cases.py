@@ -17,12 +17,15 @@ so that a run's key changes when its terrain does.
 
 import hashlib
 import itertools
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain.files import build_terrain, load_terrain, terrain_names
 from wbr_dyn.terrain.kinds import Terrain
+
+from .limits import MAX_RUNS
 
 
 @dataclass(frozen=True)
@@ -79,6 +82,12 @@ def _cases(entry: object, folder: Path, where: str) -> list[TerrainCase]:
     varied = {name: value for name, value in fixed.items() if isinstance(value, list)}
     if any(not values for values in varied.values()):
         raise ParameterError(f"{where}: terrain {kind!r} has an empty list of values")
+    combinations = math.prod(len(values) for values in varied.values())
+    if combinations > MAX_RUNS:
+        raise ParameterError(
+            f"{where}: terrain {kind!r}'s lists make {combinations} terrains; a study may "
+            f"have at most MAX_RUNS = {MAX_RUNS} runs (sim.study.limits): split it"
+        )
     cases = []
     for combination in itertools.product(*varied.values()):
         parameters = {**fixed, **dict(zip(varied, combination, strict=True))}
