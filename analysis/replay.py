@@ -42,6 +42,7 @@ from wbr_dyn.terrain.files import terrain_from_record
 from wbr_dyn.terrain.kinds import Terrain
 
 from .full_model_comparison import configurations
+from .result_files import write_atomically
 
 FORCE_SCALE = 1000.0  # [N] per metre of arrow
 CAMERA_OFFSET = (-0.45, -1.1, 0.35)  # [m] camera from its aim, world frame (behind, right, up)
@@ -309,6 +310,11 @@ def _quiet_visualizer() -> meshcat.Visualizer:
 
 
 def _stop(vis: meshcat.Visualizer) -> None:
+    """Close our end at once (nothing left to linger over, whatever Ctrl-C interrupted),
+    then stop the server."""
+    socket = getattr(vis.window, "zmq_socket", None)
+    if socket is not None:
+        socket.close(linger=0)
     process = getattr(vis.window, "server_proc", None)
     if process is not None:
         process.terminate()
@@ -326,12 +332,7 @@ def write_html(
         html = vis.static_html()
     finally:
         _stop(vis)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.name}.tmp")
-    temporary.write_text(html, encoding="utf-8")
-    temporary.replace(path)
-    return path
+    return write_atomically(Path(path), lambda stream: stream.write(html))
 
 
 def serve(
