@@ -30,13 +30,12 @@ install: $(STAMP)
 install-browser:
 	command -v chromium >/dev/null || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium)
 
-# The suite on every core (pytest-xdist), a test file to a worker (their fixtures are
-# built once per worker).
+# The suite on every core (pytest-xdist; idle workers take queued tests from busy ones).
 test: $(STAMP)
-	$(BIN)/python -m pytest -n auto --dist loadfile
+	$(BIN)/python -m pytest -n auto --dist worksteal
 
 test-slow: $(STAMP)
-	$(BIN)/python -m pytest -n auto --dist loadfile -m slow
+	$(BIN)/python -m pytest -n auto --dist worksteal -m slow
 
 reproduce: $(STAMP)
 	$(BIN)/wbr reproduce --out results

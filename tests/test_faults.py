@@ -67,6 +67,8 @@ def test_run_a_scenario_and_refuse_an_unknown_one(tmp_path):
     assert not (tmp_path / "x.npz").exists()
 
 
+@pytest.mark.slow  # the whole catalogue with both detectors, about 50 s; CI runs the
+# scenarios' own tests above
 def test_faults_table(tmp_path):
     result = CliRunner().invoke(main, ["faults", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output

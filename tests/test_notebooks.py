@@ -24,7 +24,15 @@ def test_notebook_is_stored_without_outputs(name):
             assert cell["outputs"] == [] and cell["execution_count"] is None
 
 
-@pytest.mark.parametrize("name", NAMES)
+# The paper's reproduction notebook runs every experiment (about 35 s even short):
+# behind the slow marker; CI runs the other three, and tests/test_reproduce.py the
+# reproduction itself.
+EXECUTED = [
+    pytest.param(name, marks=pytest.mark.slow) if name.startswith("01_") else name for name in NAMES
+]
+
+
+@pytest.mark.parametrize("name", EXECUTED)
 def test_notebook_executes(name, tmp_path, monkeypatch):
     monkeypatch.setenv("WBR_NOTEBOOK_SHORT", "1")
     notebook = nbformat.read(NOTEBOOKS / name, as_version=4)
