@@ -89,10 +89,11 @@ main()
 """
 
 
-def test_ctrl_c_while_simulating_keeps_the_part_that_ran(tmp_path):
-    log, ready = tmp_path / "run.npz", tmp_path / "ready"
+def _interrupt_when_marked(script, ready, args):
+    """Run ``wbr args`` through the wrapper ``script``, which writes the file ``ready``
+    when the stage to interrupt has come; SIGINT then: (exit code, stderr lines)."""
     process = subprocess.Popen(
-        [sys.executable, "-c", STEPPING, str(ready), "run", "--duration", "300", "--out", str(log)],
+        [sys.executable, "-c", script, str(ready), *args],
         cwd=ROOT,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
@@ -103,8 +104,16 @@ def test_ctrl_c_while_simulating_keeps_the_part_that_ran(tmp_path):
         time.sleep(0.02)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
-    assert process.returncode == INTERRUPTED
-    assert not any("Traceback" in line for line in _lines(stderr))
+    return process.returncode, _lines(stderr)
+
+
+def test_ctrl_c_while_simulating_keeps_the_part_that_ran(tmp_path):
+    log, ready = tmp_path / "run.npz", tmp_path / "ready"
+    code, lines = _interrupt_when_marked(
+        STEPPING, ready, ["run", "--duration", "300", "--out", str(log)]
+    )
+    assert code == INTERRUPTED
+    assert not any("Traceback" in line for line in lines)
     kept = RunLog.load(log)  # complete, with every step that ran
     assert kept.status == "interrupted" and 1.0 <= kept["time"][-1] < 300.0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ready", "run.npz"]
@@ -159,20 +168,10 @@ main()
 
 def test_ctrl_c_while_saving_finishes_the_log_and_exits_130_in_one_line(tmp_path):
     log, ready = tmp_path / "run.npz", tmp_path / "ready"
-    process = subprocess.Popen(
-        [sys.executable, "-c", SLOW_SAVE, str(ready), "run", "--duration", "1", "--out", str(log)],
-        cwd=ROOT,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
+    code, lines = _interrupt_when_marked(
+        SLOW_SAVE, ready, ["run", "--duration", "1", "--out", str(log)]
     )
-    deadline = time.monotonic() + 120.0
-    while not ready.exists() and time.monotonic() < deadline and process.poll() is None:
-        time.sleep(0.02)
-    process.send_signal(signal.SIGINT)
-    _, stderr = process.communicate(timeout=60)
-    lines = _lines(stderr)
-    assert process.returncode == INTERRUPTED
+    assert code == INTERRUPTED
     assert lines == [f"wbr run: interrupted (Ctrl-C) while saving; the log was finished: {log}"]
     assert RunLog.load(log).status == "completed"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ready", "run.npz"]
