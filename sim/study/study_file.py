@@ -297,4 +297,3 @@ def _check_size(
             f"{where}: the study asks for {runs} runs; a study may have at most MAX_RUNS = "
             f"{MAX_RUNS} (sim.study.limits): split it"
         )
-
