@@ -21,6 +21,12 @@ from wbr_dyn.run_log import RunLog
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
+def _default_sigint():
+    """In the child: Ctrl-C as in a terminal, even where this test runs with SIGINT
+    ignored (a shell's background job), which the child would inherit."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory):
     folder = tmp_path_factory.mktemp("runs")
@@ -226,6 +232,7 @@ def test_ctrl_c_stops_the_live_viewer_and_its_server(logs):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_default_sigint,
     )
     try:
         line = process.stdout.readline()

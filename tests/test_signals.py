@@ -20,11 +20,22 @@ ROOT = Path(__file__).resolve().parents[1]
 WBR = [sys.executable, "-m", "sim.console"]
 
 
+def _default_sigint():
+    """In the child: Ctrl-C as in a terminal, even where this test runs with SIGINT
+    ignored (a shell's background job), which the child would inherit."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupt(args, when, cwd, pids=None):
     """Run ``wbr args``, send SIGINT once ``when()`` is true; (exit code, stderr lines).
     The process's id goes into ``pids``, for ``when`` to look at."""
     process = subprocess.Popen(
-        [*WBR, *args], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+        [*WBR, *args],
+        cwd=cwd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_default_sigint,
     )
     if pids is not None:
         pids.append(process.pid)
@@ -98,6 +109,7 @@ def _interrupt_when_marked(script, ready, args):
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_default_sigint,
     )
     deadline = time.monotonic() + 120.0
     while not ready.exists() and time.monotonic() < deadline and process.poll() is None:
