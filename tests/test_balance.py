@@ -111,6 +111,7 @@ def _standing_input(robot, wheel_velocity: float = 0.0, speed_command: float = 0
     stance = balanced_stance(robot, robot.nominal_leg_length())
     left = robot.leg_configuration(stance.q, "left")
     right = robot.leg_configuration(stance.q, "right")
+    rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
     return BalanceInput(
         hip_angles=(left[0], right[0]),
         knee_angles=(left[1], right[1]),
@@ -118,8 +119,9 @@ def _standing_input(robot, wheel_velocity: float = 0.0, speed_command: float = 0
         knee_velocities=(0.0, 0.0),
         wheel_angles=(0.0, 0.0),
         wheel_velocities=(wheel_velocity, wheel_velocity),
-        rotation=tuple(pin.Quaternion(stance.q[3:7]).toRotationMatrix().reshape(-1)),
+        rotation=tuple(rotation.reshape(-1)),
         angular_velocity=(0.0, 0.0, 0.0),
+        linear_acceleration=tuple(rotation.T @ [0.0, 0.0, robot.parameters.gravity]),
         speed_command=speed_command,
     )
 
@@ -183,6 +185,7 @@ def test_lean_and_its_rate_against_pinocchio(any_robot):
             wheel_velocities=(0.0, 0.0),
             rotation=tuple(rotation.reshape(-1)),
             angular_velocity=(0.0, pitch_rate, 0.0),
+            linear_acceleration=tuple(rotation.T @ [0.0, 0.0, robot.parameters.gravity]),
         ),
         1e-3,
     )
@@ -205,3 +208,70 @@ def test_hip_feedforward_is_the_static_stances_hip_torque(request, name):
     # Each half to 1e-4: the statics leave the split free (Upkie's legs differ by grams).
     assert sum(output.hip_torque) == pytest.approx(sum(expected), rel=1e-9)
     assert output.hip_torque == pytest.approx(expected, rel=1e-4)
+
+
+def _moving_input(robot, pitch, pitch_rate, dq, spin):
+    """Standing angles, a pitched body at ``pitch_rate``, both legs at ``dq`` = (dq1,
+    dq2), wheels at ``spin`` [rad/s] and the accelerometer at rest (gravity only)."""
+    stance = balanced_stance(robot, robot.nominal_leg_length())
+    q1, q2 = robot.leg_configuration(stance.q, "left")
+    rotation = pin.rpy.rpyToMatrix(0.0, pitch, 0.0)
+    return BalanceInput(
+        hip_angles=(q1, q1),
+        knee_angles=(q2, q2),
+        hip_velocities=(dq[0], dq[0]),
+        knee_velocities=(dq[1], dq[1]),
+        wheel_angles=(0.0, 0.0),
+        wheel_velocities=(spin, spin),
+        rotation=tuple(rotation.reshape(-1)),
+        angular_velocity=(0.0, pitch_rate, 0.0),
+        linear_acceleration=tuple(rotation.T @ [0.0, 0.0, robot.parameters.gravity]),
+    )
+
+
+def test_odometry_moved_to_the_imu_by_the_legs_kinematics_against_finite_differences(
+    any_robot,
+):
+    """The IMU at rest, the body pitching and the legs swinging: the wheels roll at the
+    axle's world-x rate relative to the IMU, (d/dt) [R_y(theta) (axle - imu)]_x, taken
+    here by central differences of the planar leg's positions. The estimator reads no
+    disagreement, so the lever and the legs' rates move odometry to the IMU exactly."""
+    robot = any_robot
+    stance = balanced_stance(robot, robot.nominal_leg_length())
+    q1, q2 = robot.leg_configuration(stance.q, "left")
+    pitch, pitch_rate, dq = 0.05, 0.3, (1.0, 0.5)
+    hips = robot.hips_in_body()
+    imu = robot.model.frames[robot.imu_frame_id].placement.translation - hips
+
+    def relative_x(t: float) -> float:
+        x, z = robot.planar_leg.wheel_position(q1 + dq[0] * t, q2 + dq[1] * t)
+        theta = pitch + pitch_rate * t
+        return math.cos(theta) * (x - imu[0]) + math.sin(theta) * (z - imu[2])
+
+    h = 1e-5
+    axle_speed = (relative_x(h) - relative_x(-h)) / (2 * h)  # [m/s] the IMU at rest
+    radius = robot.parameters.wheel_radius
+    spin = axle_speed / radius - pitch_rate + dq[0] + dq[1]
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    for _ in range(3):
+        output = controller.step(_moving_input(robot, pitch, pitch_rate, dq, spin), 1e-3)
+    assert abs(axle_speed) > 0.05
+    assert controller.ground_speed.slip == pytest.approx(0.0, abs=1e-7)
+    assert output.speed == pytest.approx(axle_speed, rel=1e-9)
+
+
+def test_a_wheel_spin_reads_the_imus_speed_not_the_wheels(any_robot):
+    """Still and level with the accelerometer at rest, the wheels spin at 2 m/s: the
+    LQR reads the robot's speed (0), and below the slip speed odometry bit for bit."""
+    robot = any_robot
+    radius = robot.parameters.wheel_radius
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    controller.step(_moving_input(robot, 0.0, 0.0, (0.0, 0.0), 0.0), 1e-3)
+    for _ in range(50):
+        output = controller.step(_moving_input(robot, 0.0, 0.0, (0.0, 0.0), 2.0 / radius), 1e-3)
+        assert output.speed == pytest.approx(0.0, abs=1e-9)
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    crawl = 0.2 / radius  # [rad/s] 0.2 m/s from the start: no disagreement
+    for _ in range(50):
+        output = controller.step(_moving_input(robot, 0.0, 0.0, (0.0, 0.0), crawl), 1e-3)
+        assert output.speed == radius * crawl

@@ -137,3 +137,18 @@ def test_blocked_after_a_refusal_until_the_push_has_decayed():
     assert push.blocked  # but the lean is still being let down
     _run(push, 5.0)  # decayed below 0.05 s of its rate
     assert not push.blocked
+
+
+def test_wheels_that_roll_after_a_refusal_are_not_blocked():
+    """The lean's hold reads no wheel speed: past a refusal, wheels rolling faster than
+    stopped_speed (the robot got over after all) go back to the LQR, which stops them."""
+    push = _push(rate=10.0, stopped_speed=0.05)
+    assert push.held(-0.06, 0.0, 1.0)
+    _run(push, 0.5)
+    push.refused = "friction"
+    push.held(-0.06, 0.04, 1.0)  # refused, the wheels still all but stopped
+    assert push.blocked
+    push.held(-0.06, 0.06, 1.0)  # refused, rolling on
+    assert not push.blocked
+    push.held(-0.06, -0.06, 1.0)  # rolling back off the obstacle
+    assert not push.blocked

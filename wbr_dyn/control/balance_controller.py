@@ -31,10 +31,14 @@ After DIABLO's own controller (the paper's reference [liu2024]):
   it, does not turn the robot off its course.
 - **Roll** (leg lengths, differential): a leg-length offset that levels the
   body, ``roll_gain`` times the geometric correction (track / 2) sin(roll).
+- **Speed** (what the LQR and the push read): the wheels' odometry, or while
+  they slip the IMU's (``estimation.ground_speed``: the accelerometer beside the
+  odometry), so a wheel that spins free at an edge is not taken for the robot's
+  speed; the odometry's run ahead in a slip is taken off the position.
 
 A NaN or infinite input holds the last output. Inputs are the robot's own
 sensors: joint encoders (the paper's angle convention for hips and knees,
-the URDF's for wheels), the IMU orientation and gyro. The lean theta is the
+the URDF's for wheels), the IMU orientation, gyro and accelerometer. The lean theta is the
 angle of the line from the axle to the
 carried mass's CoM; that CoM's place in the body frame follows the legs'
 measured angles (``carried_com``: a heavy leg's swing moves it), the axle
@@ -47,6 +51,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from ..estimation.ground_speed import GroundSpeed, GroundSpeedParameters
 from ..model.carried_com import CarriedCom
 from ..model.orientation import Rotation
 from ..model.planar_leg import PlanarLeg
@@ -78,10 +83,12 @@ class BalanceParameters:
     roll_gain: float = 1.0  # [-]
     schedule_step: float = 0.01  # [m] leg-length grid of the LQR schedule
     push: PushParameters = field(default_factory=PushParameters)  # through obstacles
+    # the speed the LQR and the push read: odometry, or the IMU's while the wheels slip
+    ground_speed: GroundSpeedParameters = field(default_factory=GroundSpeedParameters)
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
-            if name != "push":
+            if name not in ("push", "ground_speed"):
                 require_positive(name, value)
 
     @classmethod
@@ -102,6 +109,7 @@ class BalanceParameters:
                 rate=design_rules.push_rate(robot),
                 max_torque=design_rules.PUSH_TORQUE_SHARE * design_rules.wheel_torque(robot),
             ),
+            ground_speed=GroundSpeedParameters(slip_speed=0.5 * math.sqrt(scale)),
         )
 
 
@@ -117,6 +125,7 @@ class BalanceInput:
     wheel_velocities: tuple[float, float]  # [rad/s]
     rotation: Rotation  # body to world, row-major (from the IMU's orientation)
     angular_velocity: tuple[float, float, float]  # [rad/s] gyro, body frame
+    linear_acceleration: tuple[float, float, float]  # [m/s^2] accelerometer, body, +g up at rest
     speed_command: float = 0.0  # [m/s]
     yaw_rate_command: float = 0.0  # [rad/s]
 
@@ -130,7 +139,7 @@ class BalanceOutput:
     leg_length_offset: tuple[float, float]
     lean: float  # [rad] theta, for logs
     pitch: float  # [rad] body pitch about +y
-    speed: float  # [m/s] wheel odometry
+    speed: float  # [m/s] the axle's, as the LQR read it (odometry, the IMU's in a slip)
     lean_rate: float = 0.0  # [rad/s] thetad
     push_torque: float = 0.0  # [N m] tau_p of the push (curb_push), both wheels
     refusal: float = 0.0  # the push's refusal (curb_push.REFUSALS), 0 while it has not
@@ -202,6 +211,9 @@ class BalanceController:
         self._body_mass = float(body.mass)
         # The body's CoM from the hips' axis, about which the hips hold it.
         self._body_com = (float(body.lever[0] - hips[0]), float(body.lever[2] - hips[2]))
+        imu = model.frames[robot.imu_frame_id].placement.translation  # fixed to the body
+        self._imu = (float(imu[0] - hips[0]), float(imu[2] - hips[2]))  # from the hips
+        self.ground_speed = GroundSpeed(params.ground_speed)
         self._gravity = robot.parameters.gravity
         self._wheel_radius = robot.parameters.wheel_radius
         self._half_track = robot.parameters.half_track
@@ -236,12 +248,14 @@ class BalanceController:
         self._speed_command: float | None = None  # [m/s] the last period's
         self._followed_command = 0.0  # [m/s] the command the LQR follows
         self._catching_up = False  # ramping back to the operator's after a wait
+        self._slip_distance = 0.0  # [m] the odometry's run ahead of the robot in slips
         self.push.reset()
+        self.ground_speed.reset()
 
     def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
         """One control period of ``dt`` [s]."""
         require_positive("dt", dt)
-        r00, _, _, r10, _, _, r20, r21, r22 = sensed.rotation
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = sensed.rotation
         pitch = math.atan2(-r20, r22)
         roll = math.atan2(r21, r22)
         heading = math.atan2(r10, r00)
@@ -301,8 +315,18 @@ class BalanceController:
             d_x * d_x + d_z * d_z
         )
         params = self.parameters
-        position = self._wheel_radius * wheel_angle
-        speed = self._wheel_radius * wheel_rate
+        odometry_speed = self._wheel_radius * wheel_rate
+        speed = self._ground_speed(
+            odometry_speed,
+            (axle_x, axle_z, axle_vx, axle_vz),
+            pitch,
+            pitch_rate,
+            (r00, r01, r02, r10, r11, r12),
+            sensed.linear_acceleration,
+            dt,
+        )
+        self._slip_distance += (odometry_speed - speed) * dt
+        position = self._wheel_radius * wheel_angle - self._slip_distance
         if self._x_origin is None:
             self._x_origin = position
             self.heading_reference = heading
@@ -314,7 +338,7 @@ class BalanceController:
         # Held back, the reference waits at the obstacle and the push climbs it; refused,
         # the robot stops. Either brings the command down to zero, and a release back up
         # to the operator's, at the push's stop_deceleration.
-        push.slipped(speed - self._followed_command, direction, dt)
+        push.slipped(self.ground_speed.slip, direction, dt)
         waiting = held or bool(push.refused)
         speed_command = self._followed(command, waiting, params.push.stop_deceleration * dt)
         if not held:
@@ -387,6 +411,46 @@ class BalanceController:
             refusal=REFUSALS.get(push.refused, 0.0),
         )
         return self.last_output
+
+    def _ground_speed(
+        self,
+        odometry_speed: float,
+        axle: tuple[float, float, float, float],
+        pitch: float,
+        pitch_rate: float,
+        rotation_rows: tuple[float, float, float, float, float, float],
+        specific_force: tuple[float, float, float],
+        dt: float,
+    ) -> float:
+        """[m/s] the axle's forward speed: ``odometry_speed``, or while the wheels slip
+        the IMU's (:mod:`~wbr_dyn.estimation.ground_speed`), at the IMU and moved to the
+        axle by the legs' kinematics: with d the axle from the IMU in the body (x, z),
+        its world-x rate is cos(theta) (d_x' + theta' d_z) + sin(theta) (d_z' - theta' d_x).
+
+        Args:
+            odometry_speed: r times the wheels' rolling rate [m/s].
+            axle: the axle (x, z) [m] and its rate [m/s] from the hips, body frame.
+            pitch: theta [rad]; pitch_rate: theta' [rad/s].
+            rotation_rows: the IMU's orientation's first two rows (body to world).
+            specific_force: the accelerometer [m/s^2], body frame.
+            dt: the period [s].
+        """
+        axle_x, axle_z, axle_vx, axle_vz = axle
+        d_x, d_z = axle_x - self._imu[0], axle_z - self._imu[1]
+        cos_pitch, sin_pitch = math.cos(pitch), math.sin(pitch)
+        relative = cos_pitch * (axle_vx + pitch_rate * d_z) + sin_pitch * (
+            axle_vz - pitch_rate * d_x
+        )
+        r00, r01, r02, r10, r11, r12 = rotation_rows
+        f_x, f_y, f_z = specific_force
+        heading = math.hypot(r00, r10)  # the body x axis's horizontal part
+        forward = (
+            r00 * (r00 * f_x + r01 * f_y + r02 * f_z) + r10 * (r10 * f_x + r11 * f_y + r12 * f_z)
+        ) / heading  # gravity is vertical: the horizontal specific force is acceleration
+        estimate = self.ground_speed.step(odometry_speed - relative, forward, dt)
+        if not self.ground_speed.slipping:
+            return odometry_speed
+        return estimate + relative
 
     def _followed(self, command: float, waiting: bool, change: float) -> float:
         """[m/s] the speed command the LQR follows: the operator's ``command``, or, while

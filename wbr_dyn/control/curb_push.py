@@ -24,11 +24,12 @@ are held back, a torque tau_p on both wheels with the lean that holds it,
   W r mu / sqrt(1 + mu^2). The clamp that acts is the push's limit.
 - **Refusal**: within ``AT_LIMIT_SHARE`` of that clamp for ``give_up_time``
   (the obstacle is beyond what the motors, the lean or friction allow), or
-  the wheels' odometry ``slip_speed`` past the followed command for
-  ``slip_time`` while the push acts (they spin on the edge: friction), the
-  push refuses:
+  the wheels' odometry ``slip_speed`` past the robot's speed (the IMU's,
+  ``estimation.ground_speed``) for ``slip_time`` while the push acts (they
+  spin on the edge: friction), the push refuses:
   :attr:`CurbPush.refused` names the limit, tau_p decays, and the balance
-  comes to a standstill where it is. The refusal holds until the
+  comes to a standstill where it is (the lean held while the wheels stay
+  stopped, the LQR's once they roll). The refusal holds until the
   operator's command stops.
 """
 
@@ -88,7 +89,7 @@ class PushParameters:
     max_lean: float = 0.5  # [rad] the most the push leans the carried mass
     friction: float = 1.0  # [-] the ground friction the push assumes
     give_up_time: float = 1.5  # [s] at its limit before the push refuses
-    # [m/s] the wheels' odometry this far past the followed command while they push:
+    # [m/s] the wheels' odometry this far past the robot's speed while they push:
     # they spin on the obstacle (slip), and the push refuses
     slip_speed: float = 1.0
     slip_time: float = 0.02  # [s] ... for this long
@@ -135,6 +136,7 @@ class CurbPush:
         self.torque = 0.0  # [N m] tau_p
         self.refused = ""  # the limit that made the push refuse; "" while it has not
         self.holding = False  # the wheels are held back (hysteresis of :meth:`held`)
+        self.rolling = False  # the wheels roll faster than stopped_speed (:meth:`held`)
         self._at_limit = 0.0  # [s]
         self._slipping = 0.0  # [s]
 
@@ -158,6 +160,7 @@ class CurbPush:
         not held."""
         params = self.parameters
         behind = -direction * error
+        self.rolling = abs(speed) > params.stopped_speed
         if not params.enabled or direction == 0.0 or self.refused:
             self.holding = False
         elif self.holding:  # until made up, or rolling back off the obstacle
@@ -171,15 +174,18 @@ class CurbPush:
     @property
     def blocked(self) -> bool:
         """The balance holds the lean against the obstacle (:func:`blocked_torque`): while
-        held back, and after a refusal until the push has decayed to ``RELEASE_SHARE``
-        of its rate's second."""
+        held back, and after a refusal, while the wheels stay stopped, until the push has
+        decayed to ``RELEASE_SHARE`` of its rate's second. Wheels that roll after a refusal
+        are the LQR's to stop: the lean's hold reads no speed and would let them run."""
         return self.holding or (
-            bool(self.refused) and abs(self.torque) > RELEASE_SHARE * self.parameters.rate
+            bool(self.refused)
+            and not self.rolling
+            and abs(self.torque) > RELEASE_SHARE * self.parameters.rate
         )
 
     def slipped(self, speed_error: float, direction: float, dt: float) -> bool:
         """Note a slip, and refuse: the wheels' odometry ``speed_error`` [m/s] past the
-        followed command in the push's ``direction`` by more than ``slip_speed`` for
+        robot's speed in the push's ``direction`` by more than ``slip_speed`` for
         ``slip_time`` while the push acts (a wheel's bounce on the edge is shorter).
         True if the push refused for it now."""
         params = self.parameters

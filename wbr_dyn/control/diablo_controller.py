@@ -205,6 +205,7 @@ class DiabloController:
                 wheel_velocities=(lw_sign * velocities[lw], rw_sign * velocities[rw]),
                 rotation=rotation,
                 angular_velocity=observation.angular_velocity,
+                linear_acceleration=observation.linear_acceleration,
                 speed_command=observation.speed_command,
                 yaw_rate_command=observation.yaw_rate_command,
             ),
