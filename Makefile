@@ -49,7 +49,7 @@ results: $(STAMP)
 	$(BIN)/wbr reproduce --simulator mujoco --out $(RESULTS)/mujoco/reproduce
 	$(BIN)/wbr engines --out $(RESULTS)/engines
 	$(BIN)/wbr closed-chain $(CHAIN_LOGS) --out $(RESULTS)/closed_chain.json
-	$(BIN)/wbr hold-bound $(foreach t,slope rugged sine,$(RESULTS)/reproduce/logs/$(t)__baseline.npz) --out $(RESULTS)/hold_bound.csv
+	$(BIN)/wbr research hold-bound $(foreach t,slope rugged sine,$(RESULTS)/reproduce/logs/$(t)__baseline.npz) --out $(RESULTS)/hold_bound.csv
 	$(BIN)/wbr transmissibility --out $(RESULTS)/transmissibility
 	for controller in $(SHIPPED); do \
 		$(BIN)/wbr faults --controller $$controller --out $(RESULTS)/faults/$$controller || exit 1; \
@@ -71,8 +71,8 @@ results: $(STAMP)
 	$(BIN)/wbr study studies/hold_time_ideal_imu.toml --out $(RESULTS)/studies/hold_time_ideal_imu
 	$(BIN)/wbr study studies/hold_calibration.toml --out $(RESULTS)/studies/hold_calibration
 	$(BIN)/wbr study studies/robustness_logs.toml --out $(RESULTS)/studies/robustness_logs
-	$(BIN)/wbr harm-front $(RESULTS)/studies/robustness_logs --out $(RESULTS)/harm_front
-	$(BIN)/wbr harm-bound $(RESULTS)/studies/robustness_logs --out $(RESULTS)/harm_bound
+	$(BIN)/wbr research harm-front $(RESULTS)/studies/robustness_logs --out $(RESULTS)/harm_front
+	$(BIN)/wbr research harm-bound $(RESULTS)/studies/robustness_logs --out $(RESULTS)/harm_bound
 	$(BIN)/python -m analysis.docs collect $(RESULTS)
 
 # The long studies (each resumes where it stopped), then the

@@ -55,6 +55,7 @@ from wbr_dyn.run_log import RunLog
 
 from .causal_bound import DEFAULT_MEMORY, DEFAULT_RATE, _delays
 from .harm_held_out import KEYS, HeldOutSchedule, held_out_ratios, held_out_schedules
+from .harm_system import HarmSystem
 from .metrics import logged_window
 from .quadratic_program import Quadratic, constrained_minimum, mean_quadratic, ratio
 from .references import PRIMARY_REFERENCE
@@ -65,20 +66,6 @@ from .robustness_summary import runs_by_key
 from .study_table import TABLE, read_study_table
 
 RUNS = "runs"  # the study's folder of logs (sim.study.run_task)
-
-
-@dataclass(frozen=True)
-class HarmSystem:
-    """One envelope cell's squared ratios as quadratics in the taps."""
-
-    terrain: str
-    family: str
-    speed: float  # [m/s]
-    baseline_z: float  # [m] the simulated baseline's RMSE, the rule's denominators
-    baseline_v_z: float  # [m/s]
-    z: Quadratic
-    v_z: Quadratic
-    rate: float = DEFAULT_RATE  # [Hz] of the taps; their count over it is the memory
 
 
 @dataclass(frozen=True)

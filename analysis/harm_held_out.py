@@ -19,18 +19,15 @@ linear stabilizer scheduled that way, not a design.
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .harm_system import HarmSystem
 from .quadratic_program import constrained_minimum, mean_quadratic, ratio
 from .robustness_cells import BETTER_RATIO, HARM_MARGIN
 
-if TYPE_CHECKING:
-    from .harm_bound import HarmSystem
-
 # The schedule keys of held_out_schedules, by name.
-KEYS: dict[str, Callable[["HarmSystem"], object]] = {
+KEYS: dict[str, Callable[[HarmSystem], object]] = {
     "family": lambda s: s.family,
     "family and speed": lambda s: (s.family, s.speed),
 }
@@ -49,7 +46,7 @@ class HeldOutSchedule:
 
 def held_out_ratios(
     systems: list["HarmSystem"],
-    key: Callable[["HarmSystem"], object],
+    key: Callable[[HarmSystem], object],
     cap: float,
     rigid: np.ndarray,
 ) -> list[tuple[float, float]]:

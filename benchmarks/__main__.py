@@ -12,6 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import (
+    bench_cli,
     bench_closed_loop,
     bench_head_stabilizer,
     bench_planar_leg,
@@ -21,6 +22,7 @@ from . import (
 )
 
 BENCHMARKS = {
+    "cli": bench_cli.run,
     "closed_loop": bench_closed_loop.run,
     "head_stabilizer": bench_head_stabilizer.run,
     "planar_leg": bench_planar_leg.run,

@@ -2,7 +2,8 @@
 
 A fresh virtual environment in a temporary folder, the project installed
 into it as ``make`` does (``pip install -e .[dev]``, pip's download cache as it
-is), then ``wbr reproduce`` and the test suite run from it. Sizes are of the
+is), then ``wbr reproduce`` and the test suite run from it as ``make test`` runs it
+(on every core). Sizes are of the
 environment and of the report folder.
 """
 
@@ -49,7 +50,9 @@ def run() -> dict[str, object]:
         results = Path(folder) / "results"
         reproduce, _ = _timed([str(venv / "bin" / "wbr"), "reproduce", "--out", str(results)], ROOT)
         tests, code = _timed(
-            [str(python), "-m", "pytest", "-q", "-p", "no:cacheprovider"], ROOT, check=False
+            [str(python), "-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "auto"],
+            ROOT,
+            check=False,
         )
         return {
             "install_seconds": install,

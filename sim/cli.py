@@ -1,4 +1,12 @@
-"""The ``wbr`` command line: one group, bad input answered in one line."""
+"""The ``wbr`` command line: one group, its commands in sections, bad input in one line.
+
+Only click and light modules are imported at the top, and each command imports
+what it runs inside its body, so that ``wbr --help`` and ``wbr run --help``
+answer at once (``benchmarks/``). The options the commands share are
+:mod:`analysis.cli_options`'.
+"""
+
+from __future__ import annotations
 
 import math
 import os
@@ -7,38 +15,56 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
-from tqdm import tqdm
 
-from analysis.cli import (
+from analysis.cli import closed_chain, replay, validate, wsdip
+from analysis.cli_options import (
     BadInputError,
-    closed_chain,
-    harm_bound_command,
-    harm_front_command,
-    hold_bound_command,
+    config_option,
+    controllers_option,
     out_option,
-    replay,
+    parameter_overrides,
     robot_options,
-    validate,
-    wsdip,
+    scheduler_option,
+    set_option,
+    workers_option,
 )
 from analysis.output_paths import check_output
-from analysis.run_summary import summarize
-from analysis.tables import table
-from wbr_dyn.control.registry import controller_names, controller_spec, load_plugin
+from analysis.research_cli import research
 from wbr_dyn.exceptions import WbrDynError
-from wbr_dyn.model.robot_source import RobotSource
-from wbr_dyn.overrides import load_config, parse_assignments
-from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
-from .console import INTERRUPTED, deferred_interrupt
-from .scenario import prepare_run
+from .interrupts import INTERRUPTED, deferred_interrupt
 from .study.command import study_command
 from .world_parameters import SIMULATORS
 
 if TYPE_CHECKING:
     from wbr_dyn.model.obstacle_limits import ObstacleLimits
     from wbr_dyn.model.robot_model import RobotModel
+    from wbr_dyn.model.robot_source import RobotSource
     from wbr_dyn.terrain.kinds import Terrain
+
+# The sections of ``wbr --help``, each command in one (a test holds every command to it).
+SECTIONS = {
+    "Run and study": (
+        "run",
+        "compare",
+        "reproduce",
+        "study",
+        "mobility",
+        "faults",
+        "replay",
+        "controllers",
+    ),
+    "Model and tuning": (
+        "validate",
+        "tune-k",
+        "limits",
+        "wsdip",
+        "transmissibility",
+        "closed-chain",
+        "engines",
+    ),
+    "Research": ("research",),
+}
 
 
 class WbrGroup(click.Group):
@@ -56,6 +82,18 @@ class WbrGroup(click.Group):
             name = exc.ctx.command_path if exc.ctx is not None else ctx.command_path
             raise BadInputError(f"{name}: {exc.format_message()}") from None
 
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """The commands by :data:`SECTIONS`, each with its one-line help."""
+        column = max(len(name) for name in self.commands)
+        width = formatter.width - 6 - column
+        for title, names in SECTIONS.items():
+            rows = [
+                (name.ljust(column), self.commands[name].get_short_help_str(width))
+                for name in names
+            ]
+            with formatter.section(title):
+                formatter.write_dl(rows)
+
 
 @click.group(cls=WbrGroup)
 @click.version_option(package_name="wbr-dyn")
@@ -70,17 +108,18 @@ class WbrGroup(click.Group):
 )
 def main(plugins: tuple[str, ...]) -> None:
     """wbr-dyn: head stabilization for wheeled bipedal robots."""
-    for plugin in plugins:
-        load_plugin(plugin)
+    if plugins:
+        from wbr_dyn.control.registry import load_plugin
+
+        for plugin in plugins:
+            load_plugin(plugin)
 
 
 main.add_command(validate)
 main.add_command(wsdip)
 main.add_command(replay)
 main.add_command(closed_chain)
-main.add_command(harm_front_command)
-main.add_command(harm_bound_command)
-main.add_command(hold_bound_command)
+main.add_command(research)
 main.add_command(study_command)
 
 
@@ -89,14 +128,10 @@ def _has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-def _overrides(config_path: Path | None, assignments: tuple[str, ...]) -> dict[str, object]:
-    overrides: dict[str, object] = load_config(config_path) if config_path else {}
-    overrides.update(parse_assignments(list(assignments)))
-    return overrides
-
-
 def _controllers(text: str | None) -> tuple[str, ...] | None:
     """Comma-separated controller names, each checked against the registry."""
+    from wbr_dyn.control.registry import controller_names, controller_spec
+
     if text is None:
         return None
     names = tuple(name.strip() for name in text.split(",") if name.strip())
@@ -109,30 +144,6 @@ def _controllers(text: str | None) -> tuple[str, ...] | None:
     return names
 
 
-_CONFIG = click.option(
-    "--config",
-    "config_path",
-    type=click.Path(path_type=Path),
-    default=None,
-    help="TOML file of parameters (tables follow the dotted names of --set).",
-)
-_SET = click.option(
-    "--set",
-    "assignments",
-    multiple=True,
-    metavar="NAME=VALUE",
-    help="Set a parameter, e.g. controller.stabilizer.admittance.stiffness=1500.",
-)
-_WORKERS = click.option(
-    "--workers", type=click.IntRange(min=1), default=None, help="Parallel runs (default: cores)."
-)
-_SCHEDULER = click.option(
-    "--scheduler",
-    default=None,
-    metavar="ADDRESS",
-    help="Run on a Dask cluster by its scheduler's address (default: a LocalCluster of "
-    "--workers here).",
-)
 _SIMULATOR = click.option(
     "--simulator",
     type=click.Choice(SIMULATORS),
@@ -146,19 +157,12 @@ def _engine(overrides: dict[str, object], simulator: str | None) -> dict[str, ob
     return overrides if simulator is None else {**overrides, "world.simulator": simulator}
 
 
-_CONTROLLERS = click.option(
-    "--controllers",
-    "controller_list",
-    default=None,
-    metavar="NAME,...",
-    help="Controllers to run, comma-separated (default: every registered one; "
-    "`wbr controllers` lists them).",
-)
-
-
 @main.command("controllers")
 def controllers_command() -> None:
     """List the registered controllers (shipped, installed and plugins)."""
+    from analysis.tables import table
+    from wbr_dyn.control.registry import controller_names, controller_spec
+
     rows = [(name, controller_spec(name).description) for name in controller_names()]
     click.echo(table(rows, ("controller", "what it is"), "simple"))
 
@@ -185,8 +189,8 @@ def controllers_command() -> None:
 )
 @click.option("--seed", type=int, default=None, help="Sensor-noise seed, >= 0 (default 0).")
 @out_option(Path("run.npz"), "Where to save the run log (.npz).")
-@_CONFIG
-@_SET
+@config_option
+@set_option
 @click.option(
     "--scenario",
     "scenario_name",
@@ -220,6 +224,12 @@ def run_command(
             "--gui needs a display, and neither DISPLAY nor WAYLAND_DISPLAY is set: run "
             "without --gui and watch the log with `wbr replay`"
         )
+    from tqdm import tqdm
+
+    from analysis.run_summary import summarize
+
+    from .scenario import prepare_run
+
     overrides: dict[str, object] = {}
     chosen: Terrain | str | Path = terrain
     model = robot.load()
@@ -229,7 +239,7 @@ def run_command(
         entry = scenario(scenario_name, model)
         overrides.update(entry.overrides)
         chosen = entry.terrain
-    overrides.update(_engine(_overrides(config_path, assignments), simulator))
+    overrides.update(_engine(parameter_overrides(config_path, assignments), simulator))
     for name, value in (("speed", speed), ("duration", duration), ("seed", seed)):
         if value is not None:
             overrides[f"scenario.{name}"] = value
@@ -274,11 +284,11 @@ def run_command(
 @click.option(
     "--sweep/--no-sweep", default=True, show_default=True, help="Also sweep m and k1, k2."
 )
-@_CONTROLLERS
-@_WORKERS
-@_SCHEDULER
-@_CONFIG
-@_SET
+@controllers_option
+@workers_option
+@scheduler_option
+@config_option
+@set_option
 @_SIMULATOR
 @robot_options
 def reproduce_command(
@@ -297,7 +307,7 @@ def reproduce_command(
 
     report, console = reproduce(
         out,
-        _engine(_overrides(config_path, assignments), simulator),
+        _engine(parameter_overrides(config_path, assignments), simulator),
         workers,
         sweep,
         controllers=_controllers(controller_list),
@@ -319,11 +329,11 @@ def reproduce_command(
 )
 @click.option("--speed", type=float, default=None, help="Forward speed [m/s] (default 0.5).")
 @out_option(Path("results/compare"), "Report folder.", folder=True)
-@_CONTROLLERS
-@_WORKERS
-@_SCHEDULER
-@_CONFIG
-@_SET
+@controllers_option
+@workers_option
+@scheduler_option
+@config_option
+@set_option
 @_SIMULATOR
 @robot_options
 def compare_command(
@@ -341,7 +351,7 @@ def compare_command(
     """Every controller on each terrain, with one report."""
     from .reproduce import compare
 
-    overrides = _engine(_overrides(config_path, assignments), simulator)
+    overrides = _engine(parameter_overrides(config_path, assignments), simulator)
     if speed is not None:
         overrides["scenario.speed"] = speed
     report, console = compare(
@@ -357,7 +367,7 @@ def compare_command(
     click.echo(f"report: {report}")
 
 
-@main.command("tune-k")
+@main.command("tune-k", short_help="Fit k1, k2 of eq. (6) on run logs.")
 @click.argument("logs", nargs=-1, type=click.Path(path_type=Path))
 @click.option(
     "--truth",
@@ -388,9 +398,11 @@ def compare_command(
     show_default=True,
     help="Folder for the figures and the fit's summary (k_fit.json).",
 )
-@_WORKERS
-@_SCHEDULER
+@workers_option
+@scheduler_option
 @_SIMULATOR
+@config_option
+@set_option
 @robot_options
 def tune_k_command(
     robot: RobotSource,
@@ -403,6 +415,8 @@ def tune_k_command(
     out: Path,
     report: Path,
     workers: int | None,
+    config_path: Path | None,
+    assignments: tuple[str, ...],
 ) -> None:
     """Fit k1, k2 of eq. (6) on run logs (default: record the paper's terrains at two speeds).
 
@@ -412,11 +426,19 @@ def tune_k_command(
 
     from .tune_k import record_runs, tune_k
 
+    if logs and (config_path or assignments or simulator):
+        raise BadInputError(
+            "--config, --set and --simulator set the runs tune-k records; the LOGS given "
+            "were run already (give either)"
+        )
     if logs:
         runs = {str(path): RunLog.load(path) for path in logs}
     else:
         runs = record_runs(
-            workers, robot=robot, overrides=_engine({}, simulator), scheduler=scheduler
+            workers,
+            robot=robot,
+            overrides=_engine(parameter_overrides(config_path, assignments), simulator),
+            scheduler=scheduler,
         )
     _, text = tune_k(runs, truth, out, report, ridge, leg_weight=leg_weight)
     click.echo(text)
@@ -436,7 +458,7 @@ def _floats(text: str, option: str) -> tuple[float, ...]:
 
 
 @main.command("transmissibility")
-@_CONTROLLERS
+@controllers_option
 @click.option("--frequencies", default="0.5,1,2,3,5", show_default=True, help="[Hz]")
 @click.option(
     "--speed", type=float, default=None, help="[m/s] (default: 0.5, scaled to the robot's wheels)."
@@ -449,9 +471,11 @@ def _floats(text: str, option: str) -> tuple[float, ...]:
     "peak slope stays below 0.2.",
 )
 @out_option(Path("results/transmissibility"), "Folder for the plot and the table.", folder=True)
-@_WORKERS
-@_SCHEDULER
+@workers_option
+@scheduler_option
 @_SIMULATOR
+@config_option
+@set_option
 @robot_options
 def transmissibility_command(
     robot: RobotSource,
@@ -463,8 +487,14 @@ def transmissibility_command(
     amplitude: float | None,
     out: Path,
     workers: int | None,
+    config_path: Path | None,
+    assignments: tuple[str, ...],
 ) -> None:
     """Head/terrain amplitude per frequency for each controller, over the models' prediction."""
+    from wbr_dyn.control.registry import controller_names
+    from wbr_dyn.terrain.scaling import scale_for, scaled_speed
+
+    from .scenario import prepare_run
     from .transmissibility import transmissibility
 
     model = robot.load()
@@ -472,8 +502,9 @@ def transmissibility_command(
     speed = scaled_speed(0.5, scale) if speed is None else speed
     amplitude = 0.02 * scale if amplitude is None else amplitude
     names = _controllers(controller_list) or controller_names()
-    for name in names:
-        prepare_run("flat", name, {"scenario.speed": speed}, model)
+    overrides = _engine(parameter_overrides(config_path, assignments), simulator)
+    for name in names:  # bad names and values: before any run
+        prepare_run("flat", name, {**overrides, "scenario.speed": speed}, model)
     if not amplitude > 0.0:
         raise BadInputError(f"amplitude must be > 0 m, got {amplitude!r}")
     figure, text = transmissibility(
@@ -484,17 +515,19 @@ def transmissibility_command(
         out,
         workers,
         robot_source=robot,
-        overrides=_engine({}, simulator),
+        overrides=overrides,
         scheduler=scheduler,
     )
     click.echo(text)
     click.echo(f"plot: {figure}")
 
 
-def _obstacle_limits(model: "RobotModel", overrides: dict[str, object]) -> "ObstacleLimits":
+def _obstacle_limits(model: RobotModel, overrides: dict[str, object]) -> ObstacleLimits:
     """The robot's obstacle limits with a baseline run's parameters and ``overrides``:
     world.friction, the actuators and the balance push's lean."""
     from wbr_dyn.model.obstacle_limits import obstacle_limits
+
+    from .scenario import prepare_run
 
     _, _, params = prepare_run("flat", "baseline", overrides, model)
     return obstacle_limits(
@@ -507,8 +540,8 @@ def _obstacle_limits(model: "RobotModel", overrides: dict[str, object]) -> "Obst
 
 
 @main.command("limits")
-@_CONFIG
-@_SET
+@config_option
+@set_option
 @click.option(
     "--out",
     type=click.Path(path_type=Path, dir_okay=False),
@@ -536,9 +569,10 @@ def limits_command(
         momentum_rows,
     )
     from analysis.result_files import write_atomically
+    from analysis.tables import table
 
     model = robot.load()
-    limits = _obstacle_limits(model, _overrides(config_path, assignments))
+    limits = _obstacle_limits(model, parameter_overrides(config_path, assignments))
     click.echo(f"{model.name}: friction {limits.friction:g}, wheels {limits.wheel_torque:g} N m")
     click.echo(table(limit_rows(limits), LIMIT_HEADERS, "simple"))
     click.echo()
@@ -551,8 +585,8 @@ def limits_command(
 
 @main.command("mobility")
 @click.argument("study", type=click.Path(path_type=Path, file_okay=False))
-@_CONFIG
-@_SET
+@config_option
+@set_option
 @out_option(Path("results/mobility"), "Folder for cells.csv, limits.json and map.png.", True)
 @robot_options
 def mobility_command(
@@ -580,6 +614,8 @@ def mobility_command(
     from analysis.obstacle_report import limits_record
     from analysis.result_files import write_atomically
     from analysis.study_report import load_study_files
+    from analysis.tables import table
+    from wbr_dyn.model.robot_source import RobotSource
 
     from .study.study_file import recorded_robot
 
@@ -594,7 +630,7 @@ def mobility_command(
             )
         robot = recorded
     model = robot.load()
-    limits = _obstacle_limits(model, _overrides(config_path, assignments))
+    limits = _obstacle_limits(model, parameter_overrides(config_path, assignments))
     cells = mobility_cells(rows, limits)
     if not cells:
         raise BadInputError(f"{study} holds no curb, pothole or ramp runs")
@@ -611,7 +647,7 @@ def mobility_command(
 
 @main.command("engines")
 @out_option(Path("results/engines"), "Folder for engines.json and the figure.", folder=True)
-@_WORKERS
+@workers_option
 def engines_command(out: Path, workers: int | None) -> None:
     """PyBullet and MuJoCo against Pinocchio's static stance and each other (drop, stop)."""
     from .engine_check import engine_check
@@ -629,9 +665,11 @@ def engines_command(out: Path, workers: int | None) -> None:
     help="A registered controller (`wbr controllers` lists them).",
 )
 @out_option(Path("results/faults"), "Report folder.", folder=True)
-@_WORKERS
-@_SCHEDULER
+@workers_option
+@scheduler_option
 @_SIMULATOR
+@config_option
+@set_option
 @robot_options
 def faults_command(
     robot: RobotSource,
@@ -640,24 +678,25 @@ def faults_command(
     controller: str,
     out: Path,
     workers: int | None,
+    config_path: Path | None,
+    assignments: tuple[str, ...],
 ) -> None:
     """Run the fault catalogue with both contact detectors; survival and detection."""
+    from wbr_dyn.control.registry import controller_spec
+
     from .faults import faults
+    from .scenario import prepare_run
 
     controller_spec(controller)
+    overrides = _engine(parameter_overrides(config_path, assignments), simulator)
+    prepare_run("flat", controller, overrides, robot.load())  # bad names: before any run
     report, table_text = faults(
         controller,
         out,
         workers,
         robot=robot,
-        overrides=_engine({}, simulator),
+        overrides=overrides,
         scheduler=scheduler,
     )
     click.echo(table_text)
     click.echo(f"report: {report}")
-
-
-if __name__ == "__main__":  # python -m sim.cli: as the wbr script (sim.console)
-    from sim.console import main as console_main
-
-    console_main()

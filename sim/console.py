@@ -6,31 +6,14 @@ never a traceback. Every file a command writes is written whole or not at
 all (``wbr_dyn.atomic_file``), so what is on disk after Ctrl-C is complete:
 a study keeps its finished runs, and ``wbr run`` saves the part it ran
 (status ``interrupted``). A save in progress is finished first
-(:func:`deferred_interrupt`). Only the standard library is imported here, so
-that the handler is in place before the seconds of importing the toolkit.
+(:func:`sim.interrupts.deferred_interrupt`). Only the standard library is
+imported here, so that the handler is in place before the toolkit's imports.
 """
 
 import os
-import signal
 import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 
-INTERRUPTED = 130  # [-] exit status after Ctrl-C
-KEPT = "every file written so far is complete, and none is half-written"
-
-
-@contextmanager
-def deferred_interrupt() -> Iterator[None]:
-    """Hold Ctrl-C until the block is done (a save finishes), then raise it."""
-    received: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda number, frame: received.append(number))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if received:
-        raise KeyboardInterrupt
+from .interrupts import INTERRUPTED, KEPT
 
 
 def main() -> None:

@@ -9,6 +9,7 @@ finite torques) instead of reaching the motors.
 import math
 from pathlib import Path
 
+import click
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -118,14 +119,20 @@ CASES = {
 }
 CASES.update(
     {
-        "hold-bound on a missing log": (["hold-bound", "{tmp}/nothere.npz"], "no such run log"),
-        "harm-bound on a folder that is no study": (["harm-bound", "{tmp}"], "no study table"),
+        "hold-bound on a missing log": (
+            ["research", "hold-bound", "{tmp}/nothere.npz"],
+            "no such run log",
+        ),
+        "harm-bound on a folder that is no study": (
+            ["research", "harm-bound", "{tmp}"],
+            "no study table",
+        ),
         "harm-bound on a study without baseline logs": (
-            ["harm-bound", "{logless_study}"],
+            ["research", "harm-bound", "{logless_study}"],
             "holds no completed baseline run with its log",
         ),
         "harm-front on a study without baseline logs": (
-            ["harm-front", "{logless_study}"],
+            ["research", "harm-front", "{logless_study}"],
             "holds no completed baseline run with its log",
         ),
         "--gui with no display": (["run", "--gui", "--duration", "1"], "--gui needs a display"),
@@ -162,6 +169,18 @@ CASES.update(
         "reproduce: zero workers": (["reproduce", "--workers", "0"], "'--workers'"),
         "tune-k: missing log": (["tune-k", "{tmp}/absent.npz"], "absent.npz"),
         "tune-k: negative ridge": (["tune-k", "--ridge", "-1"], "'--ridge'"),
+        "tune-k: --set beside logs run already": (
+            ["tune-k", "{foreign}", "--set", "world.friction=0.5"],
+            "were run already",
+        ),
+        "faults: unknown parameter": (
+            ["faults", "--set", "world.nonsense=1"],
+            "unknown parameter",
+        ),
+        "transmissibility: unknown parameter": (
+            ["transmissibility", "--set", "controller.nonsense=1"],
+            "unknown parameter",
+        ),
         "transmissibility: bad frequencies": (
             ["transmissibility", "--frequencies", "a,b"],
             "--frequencies: expected numbers separated by commas",
@@ -180,10 +199,16 @@ CASES.update(
         "limits: NaN friction": (["limits", "--set", "world.friction=nan"], "finite number"),
         "wsdip: missing URDF": (["wsdip", "--urdf", "{tmp}/absent.urdf"], "URDF file not found"),
         "wsdip: unknown robot": (["wsdip", "--robot", "moon"], "unknown robot"),
-        "harm-front: missing folder": (["harm-front", "{tmp}/absent"], "absent"),
-        "harm-bound: missing folder": (["harm-bound", "{tmp}/absent"], "absent"),
-        "hold-bound: a foreign log": (["hold-bound", "{foreign}"], "not a wbr-dyn run log"),
-        "hold-bound: a corrupt log": (["hold-bound", "{corrupt}"], "corrupt or not an .npz"),
+        "harm-front: missing folder": (["research", "harm-front", "{tmp}/absent"], "absent"),
+        "harm-bound: missing folder": (["research", "harm-bound", "{tmp}/absent"], "absent"),
+        "hold-bound: a foreign log": (
+            ["research", "hold-bound", "{foreign}"],
+            "not a wbr-dyn run log",
+        ),
+        "hold-bound: a corrupt log": (
+            ["research", "hold-bound", "{corrupt}"],
+            "corrupt or not an .npz",
+        ),
         "controllers: missing plugin": (
             ["--plugin", "{tmp}/absent.py", "controllers"],
             "plugin file not found",
@@ -216,9 +241,9 @@ OUTPUTS = {
     "mobility": ["mobility", "{tmp}", "--out", "{existing}/m"],
     "limits": ["limits", "--out", "{existing}/l.json"],
     "wsdip": ["wsdip", "--out", "{existing}/w.png"],
-    "harm-front": ["harm-front", "{tmp}", "--out", "{existing}/h"],
-    "harm-bound": ["harm-bound", "{tmp}", "--out", "{existing}/h"],
-    "hold-bound": ["hold-bound", "{foreign}", "--out", "{existing}/h.csv"],
+    "harm-front": ["research", "harm-front", "{tmp}", "--out", "{existing}/h"],
+    "harm-bound": ["research", "harm-bound", "{tmp}", "--out", "{existing}/h"],
+    "hold-bound": ["research", "hold-bound", "{foreign}", "--out", "{existing}/h.csv"],
 }
 CASES.update(
     {f"{name}: output under a file": (args, UNDER_A_FILE) for name, args in OUTPUTS.items()}
@@ -317,10 +342,15 @@ def test_ctrl_c_keeps_the_run_so_far(tmp_path, monkeypatch):
 
 
 def test_every_command_has_at_least_three_bad_inputs_in_the_catalogue():
-    def command(args):
-        return next(arg for arg in args if not arg.startswith("-") and "{" not in arg)
+    """Every command, a group's by its own name (``wbr research harm-bound``)."""
 
-    counts = {name: 0 for name in main.commands}
+    def command(args):
+        words = [arg for arg in args if not arg.startswith("-") and "{" not in arg]
+        return words[1] if words[0] in groups else words[0]
+
+    groups = {name: c for name, c in main.commands.items() if isinstance(c, click.Group)}
+    counts = {name: 0 for name in main.commands if name not in groups}
+    counts.update({name: 0 for group in groups.values() for name in group.commands})
     for args, _ in CASES.values():
         counts[command(args)] += 1
     assert {name: n for name, n in counts.items() if n < 3} == {}

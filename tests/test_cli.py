@@ -151,3 +151,36 @@ def test_limits_takes_the_worlds_friction():
     assert "1.87" in result.output
     bad = run("limits", "--set", "world.friction=0")
     assert bad.exit_code == 2 and "friction must be > 0" in bad.output
+
+
+def test_help_lists_every_command_once_in_its_section():
+    """``wbr --help`` shows the commands in sections (``sim.cli.SECTIONS``): each command
+    in exactly one, and each section's title in the help."""
+    from sim.cli import SECTIONS
+
+    listed = [name for names in SECTIONS.values() for name in names]
+    assert sorted(listed) == sorted(main.commands)
+    result = CliRunner().invoke(main, ["--help"])
+    assert result.exit_code == 0
+    for title, names in SECTIONS.items():
+        assert f"{title}:" in result.output
+        section = result.output.split(f"{title}:")[1]
+        for name in names:
+            assert f"\n  {name} " in section
+
+
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["research", "--help"]])
+def test_help_imports_no_numerics_nor_engines(args):
+    """The help is quick because it imports only click and light modules: numpy,
+    Pinocchio, matplotlib, scipy and the engines stay unloaded (timed in benchmarks/)."""
+    heavy = ("numpy", "pinocchio", "matplotlib", "scipy", "pybullet", "mujoco", "meshcat")
+    code = (
+        "import sys\n"
+        "from sim.cli import main\n"
+        f"main.main({args!r}, standalone_mode=False)\n"
+        f"print(sorted(m for m in {heavy!r} if m in sys.modules))\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    assert result.stdout.strip().splitlines()[-1] == "[]"

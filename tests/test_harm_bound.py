@@ -5,8 +5,9 @@ import pytest
 from click.testing import CliRunner
 from scipy import optimize
 
-from analysis.harm_bound import HarmSystem, harm_bound
+from analysis.harm_bound import harm_bound
 from analysis.harm_held_out import KEYS, held_out_ratios, held_out_schedules
+from analysis.harm_system import HarmSystem
 from analysis.quadratic_program import Quadratic, constrained_minimum
 from sim.cli import main
 from wbr_dyn.exceptions import ParameterError
@@ -127,7 +128,7 @@ def test_rigid_legs_outside_the_margin_are_refused():
 
 
 def test_the_command_answers_a_folder_without_a_study_in_one_line(tmp_path):
-    result = CliRunner().invoke(main, ["harm-bound", str(tmp_path)])
+    result = CliRunner().invoke(main, ["research", "harm-bound", str(tmp_path)])
     assert result.exit_code != 0
     assert "no study table" in result.output
 

@@ -91,6 +91,8 @@ def test_the_model_baseline_is_its_own_reference_and_the_front_counts_the_cells(
 
 
 def test_harm_front_without_a_study_is_a_clear_error(tmp_path):
-    result = CliRunner().invoke(main, ["harm-front", str(tmp_path), "--out", str(tmp_path / "o")])
+    result = CliRunner().invoke(
+        main, ["research", "harm-front", str(tmp_path), "--out", str(tmp_path / "o")]
+    )
     assert result.exit_code == 2
     assert "holds no study table" in result.output

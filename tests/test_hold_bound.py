@@ -60,6 +60,6 @@ def test_the_floor_rises_with_the_noise_and_with_the_bias_left_unknown():
 
 
 def test_the_command_answers_a_missing_log_in_one_line(tmp_path):
-    result = CliRunner().invoke(main, ["hold-bound", str(tmp_path / "none.npz")])
+    result = CliRunner().invoke(main, ["research", "hold-bound", str(tmp_path / "none.npz")])
     assert result.exit_code != 0
     assert "none.npz" in result.output

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from sim.console import INTERRUPTED, deferred_interrupt
+from sim.interrupts import INTERRUPTED, deferred_interrupt
 from wbr_dyn.run_log import RunLog
 
 ROOT = Path(__file__).resolve().parents[1]

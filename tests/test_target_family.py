@@ -3,7 +3,8 @@
 import pytest
 
 from analysis.reproduction_results import BoundRecord, Reproduction
-from analysis.target_family import FAMILY_VARIANT, family_ratios, family_rows, family_verdict
+from analysis.target_family import FAMILY_VARIANT
+from analysis.target_family_report import family_ratios, family_rows, family_verdict
 from analysis.target_prediction import PredictionRecord
 
 

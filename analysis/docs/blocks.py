@@ -619,6 +619,23 @@ def _reproduce(sources: Sources, _: str) -> str:
     return text
 
 
+@block("performance.cli", BENCH)
+def _cli(sources: Sources, _: str) -> str:
+    cli = sources.benchmarks.get("cli")
+    if not cli:
+        raise ParameterError("benchmarks/results.json has no 'cli' entry; `make bench` writes it")
+    rows = [
+        (
+            f"`{command}`",
+            f"{entry['median_seconds']:.2f} s",
+            f"{entry['best_seconds']:.2f} s",
+            f"{entry['target_seconds']:g} s: {'met' if entry['met'] else 'NOT met'}",
+        )
+        for command, entry in (("wbr --help", cli["help"]), ("wbr run --help", cli["run_help"]))
+    ]
+    return table(rows, ("command", "median", "best", "target"))
+
+
 @block("readme.setup", BENCH)
 def _readme_setup(sources: Sources, _: str) -> str:
     setup = sources.benchmarks.get("setup")

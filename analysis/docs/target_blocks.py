@@ -5,7 +5,7 @@ from ..hold_bound import HoldRecord
 from ..paper_tables import CLAIMS
 from ..result_files import read_records
 from ..tables import table
-from ..target_family import family_headers, family_rows, family_verdict
+from ..target_family_report import family_headers, family_rows, family_verdict
 from ..target_report import (
     BOUND_TARGET,
     HOLD_CONTROLLER,
@@ -93,8 +93,8 @@ def _verdict(sources: Sources, folder: str) -> str:
 
 
 FRONT_SOURCE = (
-    "`docs/results/harm_front/front.csv`, `wbr harm-front` on `studies/robustness_logs.toml`'s "
-    "baseline runs (`make results`)"
+    "`docs/results/harm_front/front.csv`, `wbr research harm-front` on "
+    "`studies/robustness_logs.toml`'s baseline runs (`make results`)"
 )
 
 
@@ -146,7 +146,7 @@ def _front_verdict(sources: Sources, _: str) -> str:
 
 
 HOLD_SOURCE = (
-    "`docs/results/hold_bound.csv`, `wbr hold-bound` on `wbr reproduce`'s baseline runs "
+    "`docs/results/hold_bound.csv`, `wbr research hold-bound` on `wbr reproduce`'s baseline runs "
     "(`make results`)"
 )
 

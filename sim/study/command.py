@@ -5,10 +5,8 @@ from typing import cast
 
 import click
 
+from analysis.cli_options import scheduler_option, workers_option
 from analysis.output_paths import check_output
-
-from .study_file import load_study
-from .study_runner import run_study
 
 
 @click.command("study")
@@ -19,25 +17,21 @@ from .study_runner import run_study
     default=None,
     callback=check_output(folder=True),
     help="The study's folder (default: results/studies/<name>); a second invocation "
-    "skips the runs it finds done there.",
+    "skips the runs it finds done there (a Dask cluster's workers must see it at the "
+    "same path).",
 )
-@click.option(
-    "--scheduler",
-    default=None,
-    metavar="ADDRESS",
-    help="A Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a LocalCluster here). "
-    "Its workers must see --out at the same path.",
-)
-@click.option(
-    "--workers",
-    type=click.IntRange(min=1),
-    default=None,
-    help="LocalCluster workers (default: cores); 1 runs serially in this process.",
-)
+@scheduler_option
+@workers_option
 def study_command(
     study_file: Path, out: Path | None, scheduler: str | None, workers: int | None
 ) -> None:
-    """Run a study: sweeps, random draws or Optuna tuning over terrains, seeds, parameters."""
+    """Run a study: sweeps, random draws or Optuna tuning over terrains, seeds, parameters.
+
+    With --workers 1 it runs serially in this process.
+    """
+    from .study_file import load_study
+    from .study_runner import run_study
+
     study = load_study(study_file)
     folder = out or Path("results") / "studies" / study.name
     report, meta = run_study(study, folder, scheduler, workers)

@@ -81,7 +81,10 @@ def _discover() -> None:
     if _discovered:
         return
     _discovered = True  # before the imports: they register, which comes back here
-    from . import shipped_controllers  # noqa: F401 (registers on import)
+    from .shipped_controllers import SHIPPED
+
+    for name, build, defaults, description in SHIPPED:
+        register_controller(name, build, defaults, description)
 
     for entry in metadata.entry_points(group=ENTRY_POINT_GROUP):
         try:

@@ -1,4 +1,4 @@
-"""The controllers wbr-dyn ships, registered by name.
+"""The controllers wbr-dyn ships, by name (the registry registers ``SHIPPED`` first).
 
 - ``baseline``: DIABLO's own: balance plus the height controller holding
   the nominal leg length (the paper's baseline);
@@ -23,59 +23,61 @@ with the same balance; their parameters are one
 """
 
 from .diablo_controller import DiabloController, DiabloControllerParameters
-from .registry import register_controller
 from .skyhook import SkyhookParameters
 from .suspension import SuspensionSettings
 from .target_stabilizer import TargetParameters
 
 RECOMMENDED = "hybrid-suspension"
 
-register_controller(
-    "baseline",
-    DiabloController,
-    lambda robot: DiabloControllerParameters.for_robot(robot),
-    "DIABLO's balance and height controller, nominal leg length (the paper's baseline)",
-)
-register_controller(
-    "admittance",
-    DiabloController,
-    lambda robot: DiabloControllerParameters.for_robot(robot, admittance_enabled=True),
-    "the paper's method: admittance on the estimated contact force (eqs. 5-17)",
-)
-register_controller(
-    "skyhook",
-    DiabloController,
-    lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="skyhook"),
-    "Karnopp's skyhook suspension on the legs",
-)
-register_controller(
-    "lqr-suspension",
-    DiabloController,
-    lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="lqr-suspension"),
-    "LQR of the two-mass W-SDIP as a leg suspension",
-)
-register_controller(
-    "hybrid-suspension",
-    DiabloController,
-    lambda robot: DiabloControllerParameters.for_robot(
-        robot,
-        height_channel="skyhook",
-        skyhook=SkyhookParameters.hybrid(SuspensionSettings.for_robot(robot)),
+# (name, build, default parameters of a robot, description) per shipped controller
+SHIPPED = (
+    (
+        "baseline",
+        DiabloController,
+        lambda robot: DiabloControllerParameters.for_robot(robot),
+        "DIABLO's balance and height controller, nominal leg length (the paper's baseline)",
     ),
-    "the skyhook's law with passive and skyhook damping mixed",
-)
-register_controller(
-    "wiener-target",
-    DiabloController,
-    lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="target"),
-    "the legs follow a head target, the best causal filter of the wheels' path for a "
-    "terrain spectrum (intent follow)",
-)
-register_controller(
-    "wiener-hold",
-    DiabloController,
-    lambda robot: DiabloControllerParameters.for_robot(
-        robot, height_channel="target", target=TargetParameters.for_robot(robot, intent="hold")
+    (
+        "admittance",
+        DiabloController,
+        lambda robot: DiabloControllerParameters.for_robot(robot, admittance_enabled=True),
+        "the paper's method: admittance on the estimated contact force (eqs. 5-17)",
     ),
-    "the target stabilizer with intent hold: the head keeps its world height",
+    (
+        "skyhook",
+        DiabloController,
+        lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="skyhook"),
+        "Karnopp's skyhook suspension on the legs",
+    ),
+    (
+        "lqr-suspension",
+        DiabloController,
+        lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="lqr-suspension"),
+        "LQR of the two-mass W-SDIP as a leg suspension",
+    ),
+    (
+        "hybrid-suspension",
+        DiabloController,
+        lambda robot: DiabloControllerParameters.for_robot(
+            robot,
+            height_channel="skyhook",
+            skyhook=SkyhookParameters.hybrid(SuspensionSettings.for_robot(robot)),
+        ),
+        "the skyhook's law with passive and skyhook damping mixed",
+    ),
+    (
+        "wiener-target",
+        DiabloController,
+        lambda robot: DiabloControllerParameters.for_robot(robot, height_channel="target"),
+        "the legs follow a head target, the best causal filter of the wheels' path for a "
+        "terrain spectrum (intent follow)",
+    ),
+    (
+        "wiener-hold",
+        DiabloController,
+        lambda robot: DiabloControllerParameters.for_robot(
+            robot, height_channel="target", target=TargetParameters.for_robot(robot, intent="hold")
+        ),
+        "the target stabilizer with intent hold: the head keeps its world height",
+    ),
 )
