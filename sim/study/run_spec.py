@@ -3,8 +3,9 @@
 The key is a hash of everything the run's outcome depends on: its terrain
 (a file by content), its controller, every parameter it sets, its seed and
 speed, its robot (the URDF's and description's contents), and the code
-version (:func:`code_version`). Running a study again finds a run's results
-under the same key and skips it; any change to any of these gives a new key.
+version (:func:`code_version`: the code a run executes, not the reports').
+Running a study again finds a run's results under the same key and skips it;
+any change to any of these gives a new key.
 """
 
 import hashlib
@@ -12,18 +13,19 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import analysis
 import wbr_dyn
 from wbr_dyn.model.robot_source import RobotSource
 
 from ..provenance import package_versions
+from .source_closure import run_sources
 from .terrain_cases import TerrainCase
 
 # packages whose versions change a run's numbers, part of the code version
 PHYSICS_PACKAGES = ("pin", "pybullet", "mujoco", "numpy", "scipy")
 # every package a study's results are stated with
 STUDY_PACKAGES = (*PHYSICS_PACKAGES, "dask", "distributed", "optuna", "pyarrow")
-_SOURCE_SUFFIXES = {".py", ".toml", ".urdf", ".csv", ".obj", ".stl"}
+# the robot files' suffixes (the shipped URDFs, their roles and motors, their meshes)
+_ROBOT_SUFFIXES = {".toml", ".urdf", ".csv", ".obj", ".stl"}
 
 
 @dataclass(frozen=True)
@@ -66,21 +68,20 @@ def _robot_content(robot: RobotSource) -> list[str]:
     ]
 
 
-def code_version() -> str:
-    """SHA-256 of the library's, the simulators' and the analysis' sources, the shipped
-    robots, and the physics packages' versions: taken once, on the study's driver."""
+def code_version(root: Path | None = None) -> str:
+    """SHA-256 of the sources a run executes (:func:`~.source_closure.run_sources`), the
+    shipped robots' files and the physics packages' versions: taken once, on the study's
+    driver. ``root``: the folder holding the packages (default: this checkout's or
+    installation's)."""
+    root = root or Path(wbr_dyn.__file__).parents[1]
     digest = hashlib.sha256()
-    roots = [
-        Path(wbr_dyn.__file__).parent,
-        Path(__file__).parents[1],
-        Path(analysis.__file__).parent,
-    ]
-    urdf = Path(wbr_dyn.__file__).parents[1] / "urdf"
-    if urdf.is_dir():  # a source checkout; an installed wheel carries it in wbr_dyn/urdf
-        roots.append(urdf)
-    for root in roots:
-        for path in sorted(root.rglob("*")):
-            if path.suffix in _SOURCE_SUFFIXES and "__pycache__" not in path.parts:
+    for path in run_sources(root):
+        digest.update(str(path.relative_to(root)).encode())
+        digest.update(path.read_bytes())
+    robots = [root / "urdf", root / "wbr_dyn" / "urdf"]  # a checkout's, a wheel's
+    for folder in (folder for folder in robots if folder.is_dir()):
+        for path in sorted(folder.rglob("*")):
+            if path.suffix in _ROBOT_SUFFIXES:
                 digest.update(str(path.relative_to(root)).encode())
                 digest.update(path.read_bytes())
     for name, number in package_versions(PHYSICS_PACKAGES).items():
