@@ -11,7 +11,8 @@
   against a wall, or rolling back from it, has not advanced.
 - ``stopped-short``: told to drive, it did not cross, and it was still
   advancing when its time ran out (too slow, or too short a duration).
-- ``fell``: the body's pitch past ``max_pitch``, or a corner of the body box
+- ``fell``: the body's pitch past ``max_pitch`` either way (:func:`pitched_over`),
+  or a corner of the body box
   below the terrain while the body is tilted past ``FALL_TILT`` or the
   corner is below the ground the wheels stand on (:func:`body_down`). A
   level body that touches a wall beside it has not fallen.
@@ -62,6 +63,11 @@ def drive_status(
         return "completed"
     speed = float(speed_command[np.flatnonzero(speed_command)[-1]])
     return "stalled" if stalled(time, axle_x, speed) else "stopped-short"
+
+
+def pitched_over(pitch: float, max_pitch: float) -> bool:
+    """The body's ``pitch`` [rad] past ``max_pitch`` [rad], forward or backward."""
+    return abs(pitch) > max_pitch
 
 
 def body_down(

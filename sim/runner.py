@@ -44,7 +44,7 @@ from wbr_dyn.terrain.kinds import Terrain
 from .backends import SimulatorBackend, create_backend
 from .backends.ground import check_ground_size, highest_ground
 from .provenance import LOGGED_PACKAGES, git_revision, package_versions
-from .run_status import body_down, drive_status
+from .run_status import body_down, drive_status, pitched_over
 from .scenario import RunParameters, ScenarioParameters, prepare_run
 from .sensors import Sensors
 
@@ -270,7 +270,7 @@ class Simulation:
             self.status = "diverged"
             return None
         pitch = math.atan2(-r[6], r[8])
-        if abs(pitch) > scenario.max_pitch or (
+        if pitched_over(pitch, scenario.max_pitch) or (
             self.steps % FALL_CHECK_PERIOD == 0
             and self._body_below_ground(head_position, r, left_centre, right_centre)
         ):

@@ -241,11 +241,57 @@ def test_a_bad_actuators_table_is_refused(modified_urdf, tmp_path, table, messag
 
 @pytest.mark.parametrize("controller", ["admittance", "hybrid-suspension"])
 def test_the_height_loop_is_told_the_motors_limits(robot, upkie, controller):
-    """The height controller saturates at the hip and knee motors' continuous torque:
-    DIABLO's 53 N m (its description), Upkie's URDF effort (none given)."""
+    """The height controller saturates at the knee motor's continuous torque: DIABLO's
+    53 N m (its description), Upkie's URDF effort (none given)."""
     from wbr_dyn.control.registry import default_parameters
 
     height = default_parameters(controller, robot).stabilizer.height
-    assert height.hip_effort_limit == height.knee_effort_limit == 53.0
+    assert height.knee_effort_limit == 53.0
     effort = upkie.parameters.knee_effort_limit
     assert default_parameters(controller, upkie).stabilizer.height.knee_effort_limit == effort
+
+
+def _by_hand(motor: MotorLimits, torque: float, omega: float) -> float:
+    """``torque`` clipped to the module doc's torque-speed line and cap at ``omega``."""
+    ratio = omega / motor.no_load_speed
+    high = min(max(motor.peak_torque * (1.0 - ratio), 0.0), motor.peak_torque)
+    low = max(min(-motor.peak_torque * (1.0 + ratio), 0.0), -motor.peak_torque)
+    high, low = min(high, motor.continuous_torque), max(low, -motor.continuous_torque)
+    return min(max(torque, low), high)
+
+
+def test_clip_is_each_motor_on_its_own_line_over_random_requests(robot):
+    """20000 random torque requests at random speeds, many within the fast path's box:
+    clip() gives what each motor gives by hand (module doc): the wheel's motor at the
+    wheel's speed plus c times the knee's, then the knee's motor asked for
+    tau_knee - c tau_wheel; the hip's on its own."""
+    params = ActuatorParameters.of(robot)
+    model = actuator_model(robot, params)
+    motors = motor_limits(robot, params)
+    couplings = wheel_couplings(robot, params)
+    names = robot.joint_names()
+    legs = [
+        (
+            names.index(robot.description.legs[side].hip),
+            names.index(robot.description.legs[side].knee),
+            names.index(robot.description.legs[side].wheel),
+            couplings[side],
+        )
+        for side in robot.legs
+    ]
+    rng = np.random.default_rng(0)
+    peaks = np.array([m.peak_torque for m in motors])
+    no_load = np.array([m.no_load_speed for m in motors])
+    mismatched = 0
+    for k in range(20000):
+        scale = 0.6 if k % 2 else 1.2  # half of them near the fast path's box
+        torques = tuple(rng.uniform(-scale, scale, len(motors)) * peaks)
+        speeds = tuple(rng.uniform(-scale, scale, len(motors)) * no_load)
+        expected = list(torques)
+        for hip, knee, wheel, c in legs:
+            expected[hip] = _by_hand(motors[hip], torques[hip], speeds[hip])
+            wheel_torque = _by_hand(motors[wheel], torques[wheel], speeds[wheel] + c * speeds[knee])
+            motor = _by_hand(motors[knee], torques[knee] - c * wheel_torque, speeds[knee])
+            expected[wheel], expected[knee] = wheel_torque, motor + c * wheel_torque
+        mismatched += not np.allclose(model.clip(torques, speeds), expected, rtol=0, atol=1e-9)
+    assert mismatched == 0

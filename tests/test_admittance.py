@@ -120,16 +120,21 @@ def test_impulse_response_decays():
         assert abs(admittance.delta) < 1e-3 * peak
 
 
-def test_saturation_keeps_the_reference_in_range_without_windup():
+@pytest.mark.parametrize(("force", "limit"), [(-5000.0, 0.15), (5000.0, 0.25)])
+def test_saturation_keeps_the_reference_in_range_without_windup(force, limit):
+    """A force far past what the legs can follow, pulling (shorter) or pushing
+    (longer): the reference sits at that side's limit and, released, leaves it at once
+    (no integrator wound up behind it)."""
     params = AdmittanceParameters(min_leg_length=0.15, max_leg_length=0.25)
     admittance = DiscreteAdmittance(params)
-    references = [admittance.step(-5000.0, 0.2) for _ in range(2000)]
-    assert min(references) == pytest.approx(0.15)
+    references = [admittance.step(force, 0.2) for _ in range(2000)]
+    reached = min(references) if force < 0 else max(references)
+    assert reached == pytest.approx(limit)
     assert all(0.15 - 1e-12 <= r <= 0.25 + 1e-12 for r in references)
-    # Released, it leaves the limit at once: no integrator wound up behind it.
     released = [admittance.step(0.0, 0.2) for _ in range(5)]
-    assert released[0] > 0.15
-    assert all(later >= earlier for earlier, later in itertools.pairwise(released))
+    inward = -1.0 if force > 0 else 1.0  # back towards the nominal 0.2 m
+    assert inward * (released[0] - limit) > 0.0
+    assert all(inward * (later - earlier) >= 0 for earlier, later in itertools.pairwise(released))
 
 
 def test_rate_and_acceleration_are_the_backward_differences():

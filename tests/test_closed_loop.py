@@ -4,6 +4,8 @@ The short form (seed 0) runs in CI; ``make test-slow`` runs seeds 0-4.
 """
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import pinocchio as pin
@@ -12,7 +14,8 @@ import pytest
 from sim.run_status import body_down
 from sim.runner import Simulation, run
 from sim.scenario import prepare_run
-from wbr_dyn.control.registry import controller_names
+from wbr_dyn.control.controller import Command
+from wbr_dyn.control.registry import controller_names, register_controller
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain.files import load_terrain
 
@@ -118,6 +121,44 @@ def test_a_fall_ends_the_run_and_keeps_the_log():
     assert log.status == "fell"
     assert 0.0 < log.time[-1] < 5.0
     assert len(log["pitch"]) == len(log)
+
+
+@dataclass(frozen=True)
+class _TiltParameters:
+    hip_torque: float = 0.0  # [N m] on each hip
+
+
+class _Tilt:
+    """Every joint limp but the hips, at a constant torque: the body pitches over."""
+
+    log_channels: ClassVar[dict[str, int]] = {}
+
+    def __init__(self, robot, params: _TiltParameters) -> None:
+        self._hips = [robot.columns(side)[0] for side in ("left", "right")]
+        self._joints = len(robot.joint_names())
+        self._torque = params.hip_torque
+
+    def reset(self) -> None:
+        pass
+
+    def step(self, observation, dt):
+        torques = [0.0] * self._joints
+        for column in self._hips:
+            torques[column] = self._torque
+        return Command(tuple(torques))
+
+
+@pytest.mark.parametrize("hip_torque", [3.0, -3.0])
+def test_a_pitch_past_max_pitch_ends_the_run_that_step_forward_or_backward(hip_torque):
+    """The hips' torque pitches the limp robot over, one way or the other: the run ends
+    as a fall on the step its pitch passes max_pitch, before the body reaches the
+    ground."""
+    register_controller("tilt", _Tilt, lambda robot: _TiltParameters(hip_torque))
+    log = run("flat", "tilt", {"scenario.duration": 3.0, "scenario.max_pitch": 0.3})
+    pitch = log["pitch"].ravel()
+    assert log.status == "fell"
+    assert math.copysign(1.0, pitch[-1]) == math.copysign(1.0, hip_torque)
+    assert abs(pitch[-1]) > 0.3 >= abs(pitch[-2])
 
 
 def test_logs_ground_truth_beside_the_estimates(robot):

@@ -67,6 +67,16 @@ def test_band_edge_decides_between_stance_and_platform():
     assert not table_i_on_ground(G, band + 1e-6, RAW)
 
 
+def test_the_default_head_band_is_standard_gravity_plus_or_minus_2():
+    """With the defaults (g = 9.81 m/s^2, band 2 m/s^2) a still wheel is on the ground
+    with the head's specific force just inside [7.81, 11.81] and off just outside."""
+    defaults = ContactDetectionParameters()
+    for edge in (9.81 - 2.0, 9.81 + 2.0):
+        inward = 1e-6 if edge < 9.81 else -1e-6
+        assert table_i_on_ground(edge + inward, 0.0, defaults)
+        assert not table_i_on_ground(edge - inward, 0.0, defaults)
+
+
 def test_off_ground_is_confirmed_after_the_confirm_time():
     params = ContactDetectionParameters(filter_cutoff=0.0, off_ground_confirm_time=0.010)
     detector = ContactDetector(params)

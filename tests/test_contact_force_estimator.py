@@ -105,11 +105,18 @@ def test_first_sample_invalid_returns_zero():
     assert not est.valid
 
 
-def test_output_is_clipped():
+def test_output_is_clipped_on_both_sides():
+    """A knee torque of +-50 N m on a nearly straight leg asks for forces far past
+    max_force, one each way: both the support force and F_z end at +-max_force."""
     est = estimator(max_force=100.0)
     q1, q2 = -0.3, 0.06  # nearly straight: large force from modest torques
-    assert est.step(q1, q2, 0.0, 50.0, 0.0, 0.0, 1.0, 0.0) in (-100.0, 100.0)
-    assert abs(est.support_force_z) == 100.0
+    supports, contacts = [], []
+    for knee in (50.0, -50.0):
+        contacts.append(est.step(q1, q2, 0.0, knee, 0.0, 0.0, 1.0, 0.0))
+        supports.append(est.support_force_z)
+    assert sorted(supports) == [-100.0, 100.0]
+    assert sorted(contacts) == [-100.0, 100.0]
+    assert supports == [-c for c in contacts]  # no acceleration: F_z = -support
 
 
 @pytest.mark.parametrize(

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from analysis.metrics import error_metrics, head_metrics, improvement, measured_window
-from analysis.references import head_reference, wheel_envelope
+from analysis.references import drive_start, head_reference, settled_head_height, wheel_envelope
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain.kinds import FlatTerrain, SlopeTerrain, StepTerrain
+from wbr_dyn.terrain.kinds import FlatTerrain, SineTerrain, SlopeTerrain, StepTerrain
 
 R = 0.0935
 
@@ -101,3 +101,57 @@ def test_terrain_reference_follows_the_rise_and_lowpass_smooths_it():
     # Zero phase means non-causal: the filtered reference starts rising a
     # little before the ramp, never more than a millimetre here at the start.
     assert smooth.height[0] == pytest.approx(0.3, abs=1e-3)
+
+
+def test_the_settled_height_is_the_mean_over_the_last_fifth_of_a_second_before_the_drive():
+    """The head rises 1 cm/s while the robot stands, the drive starts at 1 s: the mean
+    over [0.8, 1.0] s is 0.3 + 0.01 x 0.9 m (and over any other window it differs)."""
+    count = 2000
+    time = np.arange(count) * 0.001
+    heights = 0.3 + 0.01 * np.minimum(time, 1.0)
+    command = np.where(time >= 1.0, 0.5, 0.0)
+    log = synthetic_log(heights, np.zeros(count), np.zeros(count), command)
+    assert settled_head_height(log) == pytest.approx(0.309, abs=1e-6)
+
+
+def test_the_terrain_reference_starts_at_the_settled_height_where_the_drive_starts():
+    """The axle rolled 0.2 m up a ramp while settling: the reference is the settled
+    height at the drive's start, not at the log's first sample."""
+    slope = SlopeTerrain(start=0.0, ramp_length=3.0)
+    count = 3000
+    x = np.concatenate([np.linspace(0.3, 0.5, 1000), np.linspace(0.5, 1.5, 2000)])
+    command = np.concatenate([np.zeros(1000), np.full(2000, 0.5)])
+    log = synthetic_log(np.full(count, 0.3), np.zeros(count), x, command)
+    start = drive_start(log)
+    rigid = head_reference(log, slope, R, "terrain")
+    assert rigid.height[start] == pytest.approx(0.3, abs=1e-12)
+    ends = wheel_envelope(slope, np.array([0.5, 1.5]), R)
+    assert rigid.height[-1] - 0.3 == pytest.approx(ends[1] - ends[0], abs=1e-9)
+
+
+def test_the_lowpass_reference_is_zero_phase_with_the_squared_butterworth_gain():
+    """A sine terrain under the wheel at f0 = 0.25 Hz, half the cutoff: the low-pass
+    reference is in phase with the rigid one (a forward-backward filter) and its
+    amplitude is the squared gain of the second-order Butterworth filter,
+    |H(f0)|^2 = 1 / (1 + (f0 / fc)^4) = 16 / 17."""
+    wave = SineTerrain(amplitude=0.01, wavelength=2.0, cycles=10, start=1.0)
+    speed = 0.5  # [m/s]: f0 = 0.25 Hz
+    rate = 1000.0  # [Hz]
+    time = np.arange(0.0, 46.0, 1.0 / rate)
+    x = speed * np.maximum(time - 1.0, 0.0)
+    command = np.where(time >= 1.0, speed, 0.0)
+    log = synthetic_log(np.full(len(time), 0.3), np.zeros(len(time)), x, command)
+    rigid = head_reference(log, wave, R, "terrain").height
+    smooth = head_reference(log, wave, R, "lowpass").height
+    middle = (x > wave.start + 3 * wave.wavelength) & (x < wave.start + 7 * wave.wavelength)
+    f0 = speed / wave.wavelength
+    basis = np.column_stack(
+        [np.cos(2 * np.pi * f0 * time[middle]), np.sin(2 * np.pi * f0 * time[middle]),
+         np.ones(middle.sum())]
+    )  # fmt: skip
+    (a_in, b_in, _), *_ = np.linalg.lstsq(basis, rigid[middle], rcond=None)
+    (a_out, b_out, _), *_ = np.linalg.lstsq(basis, smooth[middle], rcond=None)
+    gain = math.hypot(a_out, b_out) / math.hypot(a_in, b_in)
+    lag = math.atan2(b_out, a_out) - math.atan2(b_in, a_in)
+    assert gain == pytest.approx(16 / 17, abs=2e-3)
+    assert abs(lag) < 2e-3  # [rad]; a one-way filter lags 0.75 rad here

@@ -2,7 +2,15 @@
 
 import numpy as np
 
-from sim.run_status import FALL_TILT, STALL_SHARE, body_down, drive_status, stalled
+from sim.run_status import (
+    FALL_TILT,
+    STALL_SHARE,
+    body_down,
+    crossed,
+    drive_status,
+    pitched_over,
+    stalled,
+)
 from wbr_dyn.terrain.kinds import StepTerrain
 
 TIME = np.arange(0.0, 3.0, 0.001)  # [s]
@@ -53,3 +61,18 @@ def test_a_body_on_the_ground_under_its_wheels_has_fallen():
     corners = np.array([-0.01, 0.2, -0.01, 0.2])
     assert body_down(corners, np.zeros(4), wheel_ground=0.0, tilt=0.0)
     assert not body_down(corners + 0.02, np.zeros(4), wheel_ground=0.0, tilt=1.0)
+
+
+def test_crossed_on_both_sides_of_the_terrains_end():
+    """Past the last feature by a millimetre crosses; a millimetre short does not."""
+    terrain = StepTerrain(step_height=0.03, top_length=0.5)
+    assert crossed(terrain.length + 1e-3, terrain)
+    assert not crossed(terrain.length - 1e-3, terrain)
+    command = np.full_like(TIME, 0.5)
+    short = drive_status(TIME, terrain.length - 1e-3 + _axle(0.0), command, terrain)
+    assert short == "stalled"
+
+
+def test_a_pitch_past_max_pitch_either_way_is_a_fall():
+    assert pitched_over(0.81, 0.8) and pitched_over(-0.81, 0.8)
+    assert not pitched_over(0.79, 0.8) and not pitched_over(-0.79, 0.8)

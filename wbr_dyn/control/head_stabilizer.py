@@ -145,7 +145,7 @@ class HeadStabilizerParameters:
         - eq. (16)-(17) masses: half the mass the legs carry, per leg;
         - the height and admittance gains and the force detector's thresholds
           by the rules of :mod:`~wbr_dyn.control.design_rules`;
-        - torque limits the hip and knee motors' continuous torques (the robot
+        - the knee's torque limit its motor's continuous torque (the robot
           description's, else the URDF's effort); the admittance keeps L' in the
           knees' working range of leg lengths.
         """
@@ -153,7 +153,6 @@ class HeadStabilizerParameters:
         motors = motor_limits(robot, ActuatorParameters.of(robot))
         names = robot.joint_names()
         roles = robot.description.legs["left"]
-        hip_limit = motors[names.index(roles.hip)].continuous_torque
         knee_limit = motors[names.index(roles.knee)].continuous_torque
         k1, k2 = analytic_wheel_coupling(robot)
         shortest, longest = robot.leg_length_range()
@@ -168,7 +167,6 @@ class HeadStabilizerParameters:
                 gravity_compensation_mass=per_leg,
                 stiffness=kp,
                 damping=kd,
-                hip_effort_limit=hip_limit,
                 knee_effort_limit=knee_limit,
                 gravity=params.gravity,
             ),

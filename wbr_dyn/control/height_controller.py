@@ -14,7 +14,9 @@ Per leg, with L the leg length |OC| of the planar model:
   force along the leg is indeed carried by the knee alone; a vertical force
   would load the hip too.
 - m_g g compensates the carried weight (the paper's m_H g).
-- Torques are saturated at the actuator limits.
+- The knee's torque is saturated at its motor's limit. The hip's is J's first
+  column against a force along u, zero up to rounding, so no limit can act on
+  it and it has none.
 - A NaN or infinite input holds the last finite torques (zero before the
   first), so a bad sample never reaches the motors.
 
@@ -42,7 +44,6 @@ class HeightControllerParameters:
     gravity_compensation_mass: float  # m_g [kg] per leg
     stiffness: float = 3000.0  # kp [N/m]
     damping: float = 200.0  # kd [N s/m]
-    hip_effort_limit: float = 90.0  # [N m]
     knee_effort_limit: float = 90.0  # [N m]
     gravity: float = 9.81  # [m/s^2]
 
@@ -51,7 +52,6 @@ class HeightControllerParameters:
         require_nonnegative("gravity_compensation_mass", self.gravity_compensation_mass)
         require_positive("stiffness kp", self.stiffness)
         require_nonnegative("damping kd", self.damping)
-        require_positive("hip_effort_limit", self.hip_effort_limit)
         require_positive("knee_effort_limit", self.knee_effort_limit)
         require_positive("gravity", self.gravity)
 
@@ -110,11 +110,10 @@ class HeightController:
         self.leg_force = force  # [N] dF + m_g g, along u
         scale = force / length if length > 0.0 else 0.0
         f_x, f_z = x * scale, z * scale
-        hip_limit, knee_limit = params.hip_effort_limit, params.knee_effort_limit
-        tau_hip = j11 * f_x + j21 * f_z
+        knee_limit = params.knee_effort_limit
         tau_knee = j12 * f_x + j22 * f_z
         self.last_torques = (
-            min(max(tau_hip, -hip_limit), hip_limit),
+            j11 * f_x + j21 * f_z,  # zero up to rounding (module doc)
             min(max(tau_knee, -knee_limit), knee_limit),
         )
         return self.last_torques

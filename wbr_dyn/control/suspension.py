@@ -187,7 +187,6 @@ class SuspensionStabilizer:
             gravity_compensation_mass=height.gravity_compensation_mass,
             stiffness=spring,
             damping=damping,
-            hip_effort_limit=height.hip_effort_limit,
             knee_effort_limit=height.knee_effort_limit,
             gravity=height.gravity,
         )
