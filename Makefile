@@ -16,7 +16,7 @@ NOISE_FREE := --config configs/noise_free_sensors.toml
 # Upkie's published model (the upkie_description test dependency), beside DIABLO.
 UPKIE = "$$($(BIN)/python -c 'import upkie_description; print(upkie_description.URDF_PATH)')"
 
-.PHONY: install install-browser test test-slow reproduce results studies docs docs-check bench lint format clean
+.PHONY: install install-browser test test-slow reproduce results studies docs docs-check bench mutate lint format clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -98,6 +98,10 @@ docs-check: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks --out benchmarks/results.json
+
+# Mutation testing (not in CI): MODULES='wbr_dyn.estimation.*' to run some only.
+mutate: $(STAMP)
+	$(BIN)/python -m benchmarks.mutation $(MODULES)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -235,7 +235,8 @@ def test_odometry_moved_to_the_imu_by_the_legs_kinematics_against_finite_differe
     """The IMU at rest, the body pitching and the legs swinging: the wheels roll at the
     axle's world-x rate relative to the IMU, (d/dt) [R_y(theta) (axle - imu)]_x, taken
     here by central differences of the planar leg's positions. The estimator reads no
-    disagreement, so the lever and the legs' rates move odometry to the IMU exactly."""
+    disagreement from rest on, so the lever and the legs' rates move odometry to the
+    IMU exactly."""
     robot = any_robot
     stance = balanced_stance(robot, robot.nominal_leg_length())
     q1, q2 = robot.leg_configuration(stance.q, "left")
@@ -253,7 +254,8 @@ def test_odometry_moved_to_the_imu_by_the_legs_kinematics_against_finite_differe
     radius = robot.parameters.wheel_radius
     spin = axle_speed / radius - pitch_rate + dq[0] + dq[1]
     controller = BalanceController(robot, BalanceParameters.for_robot(robot))
-    for _ in range(3):
+    controller.step(_moving_input(robot, pitch, 0.0, (0.0, 0.0), 0.0), 1e-3)  # at rest
+    for _ in range(2):  # then moving, the IMU still at rest: v_hat stays 0
         output = controller.step(_moving_input(robot, pitch, pitch_rate, dq, spin), 1e-3)
     assert abs(axle_speed) > 0.05
     assert controller.ground_speed.slip == pytest.approx(0.0, abs=1e-7)

@@ -76,3 +76,12 @@ def test_crossed_on_both_sides_of_the_terrains_end():
 def test_a_pitch_past_max_pitch_either_way_is_a_fall():
     assert pitched_over(0.81, 0.8) and pitched_over(-0.81, 0.8)
     assert not pitched_over(0.79, 0.8) and not pitched_over(-0.79, 0.8)
+
+
+def test_a_robot_that_drove_far_then_stopped_has_stalled():
+    """1 m in the first two seconds, then standing for the last one: its advance in the
+    window is zero, whatever it did before."""
+    axle = np.clip(TIME, 0.0, 2.0) * 0.5
+    assert stalled(TIME, axle, 0.5)
+    terrain = StepTerrain(step_height=0.03, top_length=0.5)
+    assert drive_status(TIME, axle, np.full_like(TIME, 0.5), terrain) == "stalled"

@@ -9,6 +9,7 @@ from . import (  # noqa: F401  (register)
     robot_blocks,
     study_blocks,
     target_blocks,
+    testing_blocks,
 )
 from .blocks import Sources, render
 from .markers import rewrite

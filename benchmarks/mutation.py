@@ -1,0 +1,124 @@
+"""``make mutate``: mutation testing of the modules that compute physics, metrics,
+references and run outcomes, and each module's score in a result file.
+
+mutmut (``[tool.mutmut]`` in ``pyproject.toml`` names the modules) changes one
+thing at a time in a copy of the packages (``mutants/``, a sign, a comparison,
+a constant, an argument) and runs the tests that reach the changed function;
+a mutant the tests still pass on survived. The score of a module is the share
+of its mutants killed (a test failed, or timed out), over those checked:
+
+    score = (killed + timeout) / (killed + timeout + survived + no tests).
+
+Each survivor is listed with its change, and with its verdict from
+``tests/mutation_verdicts.toml`` where one is given (``equivalent``: no
+behaviour changes; ``gap``: a test is owed). Not part of CI: it takes tens of
+minutes on two cores.
+"""
+
+import argparse
+import json
+import subprocess
+import sys
+import tomllib
+from collections import Counter
+from datetime import UTC, datetime
+from importlib import metadata
+from pathlib import Path
+
+from mutmut.stats import status_by_exit_code
+
+ROOT = Path(__file__).resolve().parent.parent
+MUTANTS = ROOT / "mutants"
+VERDICTS = ROOT / "tests" / "mutation_verdicts.toml"
+KILLED = ("killed", "timeout", "caught by type check")
+CHECKED = (*KILLED, "survived", "no tests")
+
+
+def _mutmut(*arguments: str) -> subprocess.CompletedProcess[str]:
+    script = Path(sys.executable).with_name("mutmut")
+    return subprocess.run(
+        [str(script), *arguments], cwd=ROOT, capture_output=True, text=True, check=False
+    )
+
+
+def _module(meta: Path) -> str:
+    """The dotted module a ``mutants/.../name.py.meta`` file records."""
+    relative = meta.relative_to(MUTANTS).with_suffix("").with_suffix("")
+    return ".".join(relative.parts)
+
+
+def _change(name: str) -> str:
+    """The lines mutant ``name`` changes, as ``-old`` / ``+new``."""
+    shown = _mutmut("show", name).stdout.splitlines()
+    return "\n".join(
+        line.strip() for line in shown if line[:1] in "+-" and not line.startswith(("+++", "---"))
+    )
+
+
+def collect() -> dict[str, object]:
+    """Each module's counts and score, and each survivor with its change and verdict."""
+    verdicts = tomllib.loads(VERDICTS.read_text()) if VERDICTS.is_file() else {}
+    modules: dict[str, dict[str, object]] = {}
+    survivors = []
+    for meta in sorted(MUTANTS.rglob("*.meta")):
+        codes = json.loads(meta.read_text())["exit_code_by_key"]
+        if not codes:
+            continue
+        statuses = {name: status_by_exit_code[code] for name, code in codes.items()}
+        counts = Counter(statuses.values())
+        checked = sum(counts[status] for status in CHECKED)
+        killed = sum(counts[status] for status in KILLED)
+        modules[_module(meta)] = {
+            "mutants": len(codes),
+            **{status: counts[status] for status in CHECKED},
+            "score": killed / checked if checked else None,
+        }
+        for name in sorted(n for n, s in statuses.items() if s in ("survived", "no tests")):
+            verdict = verdicts.get(name, {})
+            survivors.append(
+                {
+                    "name": name,
+                    "status": statuses[name],
+                    "change": _change(name),
+                    "verdict": verdict.get("verdict", ""),
+                    "why": verdict.get("why", ""),
+                }
+            )
+    return {
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "tool": f"mutmut {metadata.version('mutmut')}",
+        "modules": modules,
+        "survivors": survivors,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument(
+        "patterns",
+        nargs="*",
+        help="mutant names to run, with * (e.g. 'wbr_dyn.estimation.*'; default: all)",
+    )
+    parser.add_argument("--workers", type=int, default=2, help="parallel mutants")
+    parser.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "mutation.json")
+    args = parser.parse_args()
+    done = _mutmut("run", "--max-children", str(args.workers), *args.patterns)
+    if done.returncode != 0:
+        sys.exit(f"mutmut run failed ({done.returncode}):\n{done.stdout[-2000:]}{done.stderr}")
+    record = collect()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    temporary = args.out.with_suffix(".tmp")
+    temporary.write_text(json.dumps(record, indent=1) + "\n")
+    temporary.replace(args.out)
+    for module, entry in record["modules"].items():  # type: ignore[union-attr]
+        score = entry["score"]
+        print(
+            f"{module}: {entry['mutants']} mutants, score {score:.0%}"
+            if score is not None
+            else module
+        )
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,32 @@
+"""``make mutate``'s report (``benchmarks/mutation.py``) on a hand-made mutmut result: the
+counts by mutmut's own exit-code statuses, the score, and the survivors' verdicts."""
+
+import json
+
+import pytest
+
+from benchmarks import mutation
+
+
+def test_counts_score_and_verdicts_of_a_hand_made_result(tmp_path, monkeypatch):
+    mutants = tmp_path / "mutants"
+    (mutants / "wbr_dyn" / "estimation").mkdir(parents=True)
+    codes = {f"m{k}": 1 for k in range(6)} | {"m6": 36, "m7": 0, "m8": 33, "m9": 34}
+    (mutants / "wbr_dyn" / "estimation" / "ground_speed.py.meta").write_text(
+        json.dumps({"exit_code_by_key": codes})
+    )
+    verdicts = tmp_path / "verdicts.toml"
+    verdicts.write_text('[m7]\nverdict = "equivalent"\nwhy = "a float never equals it"\n')
+    monkeypatch.setattr(mutation, "MUTANTS", mutants)
+    monkeypatch.setattr(mutation, "VERDICTS", verdicts)
+    monkeypatch.setattr(mutation, "_change", lambda name: f"-a\n+{name}")
+    record = mutation.collect()
+    entry = record["modules"]["wbr_dyn.estimation.ground_speed"]
+    # 6 killed (exit 1), 1 timeout (36), 1 survived (0), 1 no tests (33), 1 skipped (34)
+    assert (entry["killed"], entry["timeout"], entry["survived"], entry["no tests"]) == (6, 1, 1, 1)
+    assert entry["mutants"] == 10
+    assert entry["score"] == pytest.approx(7 / 9)
+    survivors = {s["name"]: s for s in record["survivors"]}
+    assert set(survivors) == {"m7", "m8"}
+    assert survivors["m7"]["verdict"] == "equivalent" and survivors["m8"]["verdict"] == ""
+    assert survivors["m8"]["status"] == "no tests"
