@@ -45,8 +45,8 @@ results: $(STAMP)
 	$(BIN)/wbr validate --out $(RESULTS)/validation.json
 	$(BIN)/wbr limits --out $(RESULTS)/limits.json
 	$(BIN)/wbr limits --urdf $(UPKIE) --out $(RESULTS)/upkie/limits.json
-	$(BIN)/wbr reproduce --out $(RESULTS)/reproduce
-	$(BIN)/wbr reproduce --simulator mujoco --out $(RESULTS)/mujoco/reproduce
+	$(BIN)/wbr reproduce --research --out $(RESULTS)/reproduce
+	$(BIN)/wbr reproduce --research --simulator mujoco --out $(RESULTS)/mujoco/reproduce
 	$(BIN)/wbr engines --out $(RESULTS)/engines
 	$(BIN)/wbr closed-chain $(CHAIN_LOGS) --out $(RESULTS)/closed_chain.json
 	$(BIN)/wbr research hold-bound $(foreach t,slope rugged sine,$(RESULTS)/reproduce/logs/$(t)__baseline.npz) --out $(RESULTS)/hold_bound.csv
@@ -57,15 +57,15 @@ results: $(STAMP)
 	$(BIN)/wbr tune-k --out $(RESULTS)/k_gains.toml --report $(RESULTS)/k_tuning
 	$(BIN)/wbr tune-k --leg-weight --out $(RESULTS)/k_gains_leg_weight.toml --report $(RESULTS)/k_tuning_leg_weight
 	$(BIN)/wbr validate --urdf urdf/diablo_webots.urdf --out $(RESULTS)/diablo_webots/validation.json
-	$(BIN)/wbr reproduce --urdf urdf/diablo_webots.urdf --out $(RESULTS)/diablo_webots/reproduce
+	$(BIN)/wbr reproduce --research --urdf urdf/diablo_webots.urdf --out $(RESULTS)/diablo_webots/reproduce
 	$(BIN)/wbr validate --urdf $(UPKIE) --out $(RESULTS)/upkie/validation.json
-	$(BIN)/wbr reproduce --urdf $(UPKIE) --out $(RESULTS)/upkie/reproduce
+	$(BIN)/wbr reproduce --research --urdf $(UPKIE) --out $(RESULTS)/upkie/reproduce
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --out $(RESULTS)/upkie/k_gains.toml --report $(RESULTS)/upkie/k_tuning
 	$(BIN)/wbr tune-k --urdf $(UPKIE) --leg-weight --out $(RESULTS)/upkie/k_gains_leg_weight.toml --report $(RESULTS)/upkie/k_tuning_leg_weight
 	$(BIN)/wbr study studies/smoke.toml --out $(RESULTS)/studies/smoke
 	$(BIN)/wbr study studies/hybrid_gains.toml --out $(RESULTS)/studies/hybrid_gains
 	$(BIN)/wbr compare $(foreach t,$(HOLDOUT),--terrain $(t)) --controllers wiener-target,wiener-hold --out $(RESULTS)/target_holdout
-	$(BIN)/wbr reproduce --no-sweep --controllers baseline,admittance,wiener-target,wiener-hold $(NOISE_FREE) --out $(RESULTS)/noise_free_sensors/reproduce
+	$(BIN)/wbr reproduce --research --no-sweep --controllers baseline,admittance,wiener-target,wiener-hold $(NOISE_FREE) --out $(RESULTS)/noise_free_sensors/reproduce
 	$(BIN)/wbr compare $(foreach t,$(HOLDOUT),--terrain $(t)) --controllers wiener-target,wiener-hold $(NOISE_FREE) --out $(RESULTS)/noise_free_holdout
 	$(BIN)/wbr study studies/hold_time.toml --out $(RESULTS)/studies/hold_time
 	$(BIN)/wbr study studies/hold_time_ideal_imu.toml --out $(RESULTS)/studies/hold_time_ideal_imu

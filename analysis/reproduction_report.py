@@ -279,6 +279,7 @@ def write_report(
     logs_saved: bool = False,
     known: dict[str, dict[str, HeadMetrics]] | None = None,
     mapper: Mapper = serial_map,
+    research: bool = False,
 ) -> tuple[Path, str]:
     """Write ``report.md``, the result files, figures, replays and logs to ``out``.
 
@@ -286,7 +287,8 @@ def write_report(
     time; ``logs_saved``: the runs saved their logs in ``out/logs`` as they
     ended; ``known``: the metrics the runs' tasks measured, by run key;
     ``mapper``: how the figures and replays are made, one task per terrain and
-    part (:func:`terrain_output`; default: here, one after the other).
+    part (:func:`terrain_output`; default: here, one after the other);
+    ``research``: the research sections too (:func:`.reproduction_results.measure`).
     Returns the report's path and the console text.
     """
     out = Path(out)
@@ -305,7 +307,7 @@ def write_report(
         )
     job = describe_job(logs, robot, command)
     figures = terrain_figures(measured, out, mapper)
-    reproduction = measure(logs, robot, job, known)
+    reproduction = measure(logs, robot, job, known, research=research)
     if started is not None:
         job["wall_time"] = time.perf_counter() - started
     reproduction.save(out)

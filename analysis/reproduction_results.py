@@ -229,9 +229,11 @@ def measure(
     robot: RobotModel,
     job: dict[str, object] | None = None,
     known: dict[str, dict[str, HeadMetrics]] | None = None,
+    research: bool = False,
 ) -> Reproduction:
     """The job's tables from its logs (the measurable ones are measured; ``known``: the
-    metrics the runs' tasks measured, by run key)."""
+    metrics the runs' tasks measured, by run key; ``research``: the target design's
+    family too, :mod:`.target_family`)."""
     measured, _ = split_measurable(logs)
     if not measured:
         raise RunLogError(
@@ -274,7 +276,9 @@ def measure(
                 robot,
                 PRIMARY_REFERENCE,
             )
-            predictions += prediction_records(name, inputs) + family_records(name, inputs)
+            predictions += prediction_records(name, inputs)
+            if research:
+                predictions += family_records(name, inputs)
     results = evaluate(measured, radius, known)
     return Reproduction(results, runs, bounds, wsdip_gains(robot), job or {}, predictions)
 

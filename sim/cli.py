@@ -284,6 +284,12 @@ def run_command(
 @click.option(
     "--sweep/--no-sweep", default=True, show_default=True, help="Also sweep m and k1, k2."
 )
+@click.option(
+    "--research",
+    is_flag=True,
+    help="Also the research sections: the target design's family against the causal "
+    "bound (make results asks for them).",
+)
 @controllers_option
 @workers_option
 @scheduler_option
@@ -297,6 +303,7 @@ def reproduce_command(
     scheduler: str | None,
     out: Path,
     sweep: bool,
+    research: bool,
     controller_list: str | None,
     workers: int | None,
     config_path: Path | None,
@@ -313,6 +320,7 @@ def reproduce_command(
         controllers=_controllers(controller_list),
         robot=robot,
         scheduler=scheduler,
+        research=research,
     )
     click.echo(console)
     click.echo(f"report: {report}")

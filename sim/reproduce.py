@@ -72,11 +72,13 @@ def reproduce(
     controllers: tuple[str, ...] | None = None,
     robot: RobotSource | None = None,
     scheduler: str | None = None,
+    research: bool = False,
 ) -> tuple[Path, str]:
     """Experiments 1-3 for every controller (and the sweep); the report in ``out``.
 
     For a robot other than DIABLO the paper's terrains and speed are scaled to
-    its wheels (``wbr_dyn.terrain.scaling``).
+    its wheels (``wbr_dyn.terrain.scaling``). ``research``: the research sections
+    of the report too (the target design's family, ``make results``).
     """
     robot = robot or RobotSource()
     selected = terrains or PAPER_TERRAINS
@@ -87,7 +89,12 @@ def reproduce(
         experiments += sweep_experiments(overrides, selected, robot)
     _check(experiments)
     report = functools.partial(
-        write_report, robot=robot.load(), out=out, started=STARTED, logs_saved=True
+        write_report,
+        robot=robot.load(),
+        out=out,
+        started=STARTED,
+        logs_saved=True,
+        research=research,
     )
     return _report_on_executor(
         experiments, workers, scheduler, show_progress, Path(out) / "logs", report

@@ -9,7 +9,8 @@ import pytest
 from click.testing import CliRunner
 
 from analysis.reproduction_report import write_report
-from analysis.reproduction_results import Reproduction, evaluate
+from analysis.reproduction_results import Reproduction, evaluate, measure
+from analysis.target_family import FAMILY_VARIANT
 from sim.cli import main
 from sim.reproduce import compare, reproduce
 from sim.runner import run
@@ -60,6 +61,11 @@ def test_reproduce_writes_the_report_folder(tmp_path):
         for reference, metrics in by_reference.items():
             assert saved[key][reference].z == pytest.approx(metrics.z, rel=1e-12)
             assert saved[key][reference].v_z == pytest.approx(metrics.v_z, rel=1e-12)
+    # the research sections only when asked for: the target design's family
+    variants = {record.variant for record in Reproduction.load(tmp_path).predictions}
+    assert variants and not any(v.startswith(FAMILY_VARIANT) for v in variants)
+    researched = measure(logs, load_robot_model(), research=True).predictions
+    assert any(record.variant.startswith(FAMILY_VARIANT) for record in researched)
 
 
 def test_compare_on_a_users_terrain_file(tmp_path):
