@@ -1,6 +1,6 @@
 """A controller written outside the package, registered and run through ``wbr``.
 
-The example of the docs (``docs/examples/crouching_baseline.py``) is loaded as a
+The example (``examples/crouching_baseline.py``) is loaded as a
 plugin, as a user loads theirs; the registry's refusals are checked beside it.
 """
 
@@ -14,7 +14,7 @@ from click.testing import CliRunner
 from sim.cli import main
 from wbr_dyn.run_log import RunLog
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "docs" / "examples" / "crouching_baseline.py"
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "crouching_baseline.py"
 
 
 def wbr(*args, env=None):

@@ -1,6 +1,6 @@
 """A controller of your own, in one file: DIABLO's baseline that crouches as it drives.
 
-Run it with ``wbr --plugin docs/examples/crouching_baseline.py run --controller
+Run it with ``wbr --plugin examples/crouching_baseline.py run --controller
 crouching-baseline`` (or set ``WBR_PLUGINS``); ``wbr controllers`` lists it.
 Its parameter is set like any other: ``--set controller.crouch=0.04``.
 """
@@ -48,5 +48,5 @@ register_controller(
     "crouching-baseline",
     CrouchingBaseline,
     lambda robot: CrouchParameters(),
-    "example: the baseline, crouching as it drives (docs/examples)",
+    "example: the baseline, crouching as it drives (examples/)",
 )
