@@ -17,7 +17,7 @@ def test_every_example_has_a_test():
     tested = {
         "validate_your_urdf.py",
         "tune_k.py",
-        "crouching_baseline.py",  # tests/test_custom_controller.py
+        "crouching_baseline.py",  # tests/wbr_dyn/control/test_custom_controller.py
         "run_a_study.py",
         "replay_a_run.py",
         "compare_engines.py",

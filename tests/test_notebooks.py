@@ -25,7 +25,7 @@ def test_notebook_is_stored_without_outputs(name):
 
 
 # The paper's reproduction notebook runs every experiment (about 35 s even short):
-# behind the slow marker; CI runs the other three, and tests/test_reproduce.py the
+# behind the slow marker; CI runs the other three, and tests/sim/test_reproduce.py the
 # reproduction itself.
 EXECUTED = [
     pytest.param(name, marks=pytest.mark.slow) if name.startswith("01_") else name for name in NAMES

@@ -143,7 +143,7 @@ def test_upkie_normal_force_estimate_with_the_leg_weight_against_pybullet(upkie)
     assert truth - estimate > 0.1 * weight  # the massless legs miss their weight
 
 
-@pytest.mark.slow  # about 25 s; CI runs tune-k's own tests (tests/test_cli.py)
+@pytest.mark.slow  # about 25 s; CI runs tune-k's own tests (tests/sim/test_cli.py)
 def test_tune_k_on_upkie_against_full_dynamics(tmp_path, upkie, upkie_urdf):
     """With the legs' weight subtracted the fit's RMSE through the leg is within 2%
     of the weight on every run and its k within three jackknife errors of (1, 1)."""

@@ -672,7 +672,7 @@ def _readme_setup(sources: Sources, _: str) -> str:
 # -- the custom controller example ---------------------------------------------------------
 
 
-@block("example", "the file itself, which `tests/test_custom_controller.py` runs")
+@block("example", "the file itself, which `tests/wbr_dyn/control/test_custom_controller.py` runs")
 def _example(sources: Sources, relative: str) -> str:
     text = sources.path(relative).read_text(encoding="utf-8")
     return f"`{relative}`:\n\n```python\n{text.rstrip()}\n```"

@@ -74,7 +74,7 @@ class World:
         contact forces = dp/dt + m g): as reported, boxes give a mean force
         of (-5.9, 0, 206.9) N against (1.4, 0, 208.8) N needed; with the sign
         flipped they match to 0.03 N, as the plane and heightfield do as
-        reported (``tests/test_closed_loop.py``).
+        reported (``tests/sim/test_closed_loop.py``).
         """
         return -1.0 if self.ground_shape == "boxes" else 1.0
 

@@ -40,7 +40,7 @@ parallelogram in (tau_knee, tau_wheel). A serial leg, its wheel motor on the
 shank (``wheel_stator = "shank"``, the default), has c = 0: every joint its
 own motor's box. (Had the serial thigh been link 1, the hip and knee would
 couple instead: tau_knee = tau_4 - tau_1.) :func:`serial_torques` and
-:func:`motor_torques` are the map; ``tests/test_actuators.py`` checks it on a
+:func:`motor_torques` are the map; ``tests/wbr_dyn/model/test_actuators.py`` checks it on a
 closed-chain Pinocchio model of the leg.
 """
 

@@ -1,6 +1,6 @@
 """Ctrl-C (SIGINT) at each stage of a command, in a subprocess as a user's terminal
 sends it: exit status 130, one line on stderr and no traceback, and what is on disk
-complete (``sim.console``). SIGKILL while saving is in ``tests/test_atomic_file.py``.
+complete (``sim.console``). SIGKILL while saving is in ``tests/wbr_dyn/test_atomic_file.py``.
 """
 
 import os
@@ -16,7 +16,7 @@ import pytest
 from sim.interrupts import INTERRUPTED, deferred_interrupt
 from wbr_dyn.run_log import RunLog
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 WBR = [sys.executable, "-m", "sim.console"]
 
 

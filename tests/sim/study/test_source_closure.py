@@ -10,7 +10,7 @@ import pytest
 from sim.study.run_spec import code_version
 from sim.study.source_closure import run_sources
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,7 @@
 engines; the LQR alone at a curb; the statuses of runs that do not drive or meet a wall.
 
 DIABLO's quasi-static curb limit with mu = 1 is 2.74 cm
-(``tests/test_obstacle_limits.py``): 2.5 cm is 91% of it, 5 cm 183% (the engines
+(``tests/wbr_dyn/model/test_obstacle_limits.py``): 2.5 cm is 91% of it, 5 cm 183% (the engines
 climb more than the quasi-static limit: MuJoCo climbs 4 cm).
 """
 

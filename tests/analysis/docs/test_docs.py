@@ -14,7 +14,7 @@ from analysis.docs.pages import build_pages, page_paths
 from sim.cli import main as wbr
 from wbr_dyn.exceptions import ParameterError
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 README = ROOT / "README.md"
 
 
@@ -28,7 +28,7 @@ def test_every_committed_table_equals_what_the_script_writes():
 def test_the_check_fails_when_a_result_file_changes(tmp_path):
     """A copy of the checkout whose reproduction says otherwise: the check reports
     the pages that show it, and `build` brings them back in line."""
-    for relative in ("README.md", "docs", "benchmarks/results.json"):
+    for relative in ("README.md", "docs", "examples", "benchmarks/results.json"):
         source = ROOT / relative
         target = tmp_path / relative
         target.parent.mkdir(parents=True, exist_ok=True)

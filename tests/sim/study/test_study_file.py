@@ -263,7 +263,7 @@ def test_trials_json_writes_an_infinite_objective_as_null_with_why_and_reads_it_
     assert math.isnan(trials[1]["objective"]) and trials[2]["objective"] == 0.5
 
 
-ROOT = Path(__file__).parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "studies").glob("*.toml")), ids=lambda p: p.stem)

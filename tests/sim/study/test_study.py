@@ -22,7 +22,7 @@ from sim.study.study_file import load_study
 from sim.study.study_runner import run_study
 from wbr_dyn.run_log import RunLog
 
-ROOT = Path(__file__).parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 SMOKE = ROOT / "studies" / "smoke.toml"
 
 

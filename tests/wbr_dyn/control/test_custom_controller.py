@@ -14,7 +14,7 @@ from click.testing import CliRunner
 from sim.cli import main
 from wbr_dyn.run_log import RunLog
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "crouching_baseline.py"
+EXAMPLE = Path(__file__).resolve().parents[3] / "examples" / "crouching_baseline.py"
 
 
 def wbr(*args, env=None):

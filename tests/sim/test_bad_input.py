@@ -19,7 +19,7 @@ from sim.runner import Simulation, run
 from sim.scenario import prepare_run
 from wbr_dyn.paths import default_urdf_path
 
-REPOSITORY = Path(__file__).resolve().parents[1]
+REPOSITORY = Path(__file__).resolve().parents[2]
 DIABLO_ROLES = default_urdf_path().with_suffix(".toml")
 GOOD_URDF_FREE = '<robot name="x"><link name="body"/></robot>'
 

@@ -151,7 +151,7 @@ def test_wheel_columns_name_the_wheel_joints(robot):
     assert (left, right) == tuple(robot.legs[side].wheel_v_index - 6 for side in ("left", "right"))
 
 
-REFERENCE_FILE = Path(__file__).resolve().parents[2] / "shared" / "reference" / "diablo.md"
+REFERENCE_FILE = Path(__file__).resolve().parents[4] / "shared" / "reference" / "diablo.md"
 
 
 @pytest.mark.skipif(not REFERENCE_FILE.is_file(), reason="no ../shared/reference/diablo.md here")
