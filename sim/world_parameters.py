@@ -90,7 +90,8 @@ class WorldParameters:
     heightfield_width: float = 1.2  # [m] across y, centred on the path
     # [-] the most heights the ground may hold (samples along x times rows across y): a
     # 1.66 km profile at 1 cm on three rows. PyBullet's height field takes about 1.4 kB a
-    # height, so this bounds a run's ground below 1 GB (tests/wbr_dyn/terrain/test_terrain_memory.py)
+    # height, so this bounds a run's ground below 1 GB
+    # (tests/wbr_dyn/terrain/test_terrain_memory.py)
     max_ground_samples: int = 500_000
     # [-] a payload unknown to the controllers, as a share of the body link's mass
     # (negative: lighter); see sim.backends.simulation_urdf

@@ -12,8 +12,8 @@ from analysis.mobility_map import mobility_cells, mobility_verdict, read_cells, 
 from sim.cli import main
 from wbr_dyn.model.obstacle_limits import ObstacleLimits
 
-# r = 0.1 m, mu = 0.75: the curb limit is 2 cm (tests/wbr_dyn/model/test_obstacle_limits.py), the ramp
-# limit atan(0.75)
+# r = 0.1 m, mu = 0.75: the curb limit is 2 cm (tests/wbr_dyn/model/test_obstacle_limits.py),
+# the ramp limit atan(0.75)
 LIMITS = ObstacleLimits(0.1, 100.0, 10.0, 0.0, 10.0, 0.75, 100.0, 20.0, 1.5)
 
 

@@ -19,6 +19,8 @@ from wbr_dyn.control.registry import controller_names, register_controller
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.terrain.files import load_terrain
 
+pytestmark = pytest.mark.simulation
+
 PAPER_TERRAINS = ["slope", "rugged", "sine"]
 CONTROLLERS = [
     "baseline",

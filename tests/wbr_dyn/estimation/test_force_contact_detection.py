@@ -71,6 +71,7 @@ def test_force_detector_finds_no_lift_off_driving_the_paper_terrains_all(terrain
     _force_detector_never_lifts_off(terrain, controller)
 
 
+@pytest.mark.simulation
 @pytest.mark.parametrize("terrain", ["slope", "rugged"])
 def test_table_i_reports_false_lift_offs_where_there_are_none(terrain):
     """The paper's rules, on the same drive: the simulator in contact throughout, Table I

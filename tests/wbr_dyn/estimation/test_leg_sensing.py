@@ -87,6 +87,7 @@ def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips(robot
     assert out.leg_length_offset == (0.0, 0.0)
 
 
+@pytest.mark.simulation
 @pytest.mark.parametrize("name", ["picked-up", "platform", "dropped"])
 def test_lifted_set_down_or_dropped_the_robot_lands_on_still_wheels(robot, name):
     entry = scenario(name)

@@ -164,6 +164,7 @@ def test_the_parallelogram_drives_the_serial_joints_as_the_actuator_model_says(r
         )
 
 
+@pytest.mark.simulation
 def test_a_run_applies_the_motors_bounds_at_the_joints_true_speeds():
     """Every applied torque is one the motors can give at that state: clipping it again
     changes nothing, and each motor's own torque (tau_1 = tau_knee - c tau_wheel) is
@@ -185,6 +186,7 @@ def test_a_run_applies_the_motors_bounds_at_the_joints_true_speeds():
         assert low - 1e-9 <= torques[wheel] <= high + 1e-9
 
 
+@pytest.mark.simulation
 def test_the_torque_saturation_fault_changes_the_run():
     """Derated leg motors, the controller unaware: the knee motors saturate at the derated
     torque on the rugged ground's bumps, where the healthy motors give more, and the head
