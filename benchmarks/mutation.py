@@ -62,8 +62,8 @@ def collect() -> dict[str, object]:
     survivors = []
     for meta in sorted(MUTANTS.rglob("*.meta")):
         codes = json.loads(meta.read_text())["exit_code_by_key"]
-        if not codes:
-            continue
+        if not any(code is not None for code in codes.values()):
+            continue  # not run
         statuses = {name: status_by_exit_code[code] for name, code in codes.items()}
         counts = Counter(statuses.values())
         checked = sum(counts[status] for status in CHECKED)
@@ -71,6 +71,7 @@ def collect() -> dict[str, object]:
         modules[_module(meta)] = {
             "mutants": len(codes),
             **{status: counts[status] for status in CHECKED},
+            "not checked": counts["not checked"],  # a run stopped before them
             "score": killed / checked if checked else None,
         }
         for name in sorted(n for n, s in statuses.items() if s in ("survived", "no tests")):
@@ -101,10 +102,14 @@ def main() -> None:
     )
     parser.add_argument("--workers", type=int, default=2, help="parallel mutants")
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "mutation.json")
+    parser.add_argument(
+        "--report-only", action="store_true", help="report what mutants/ holds, run nothing"
+    )
     args = parser.parse_args()
-    done = _mutmut("run", "--max-children", str(args.workers), *args.patterns)
-    if done.returncode != 0:
-        sys.exit(f"mutmut run failed ({done.returncode}):\n{done.stdout[-2000:]}{done.stderr}")
+    if not args.report_only:
+        done = _mutmut("run", "--max-children", str(args.workers), *args.patterns)
+        if done.returncode != 0:
+            sys.exit(f"mutmut run failed ({done.returncode}):\n{done.stdout[-2000:]}{done.stderr}")
     record = collect()
     args.out.parent.mkdir(parents=True, exist_ok=True)
     temporary = args.out.with_suffix(".tmp")

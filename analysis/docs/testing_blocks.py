@@ -23,7 +23,8 @@ def _scores(sources: Sources, _: str) -> str:
         rows.append(
             (
                 f"`{module}`",
-                str(entry["mutants"]),
+                str(entry["mutants"])
+                + (f" ({entry['not checked']} not run)" if entry.get("not checked") else ""),
                 str(entry["killed"] + entry["timeout"] + entry["caught by type check"]),
                 str(entry["survived"]),
                 str(entry["no tests"]),
