@@ -14,6 +14,8 @@ import pytest
 from sim.runner import run
 from wbr_dyn.control.registry import controller_names
 from wbr_dyn.control.shipped_controllers import RECOMMENDED
+from wbr_dyn.control.travel_guard import TravelGuardParameters
+from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.terrain.kinds import LedgeTerrain, StepTerrain
 
 SHIPPED = controller_names()  # every registered one: the shipped controllers here
@@ -40,21 +42,32 @@ def test_no_fall_in_the_worst_cells_of_the_envelope(controller, cell):
     assert log.status in UPRIGHT, f"{controller} {log.status} on {cell} at {speed} m/s"
 
 
-def test_the_travel_guard_keeps_the_recommended_suspension_up_on_a_curb_under_one_wheel():
-    """The same cell with the guard off: the soft legs run to the end stop and
-    the robot falls; with it on, the legs stiffen (the spring's blend rises
-    past a quarter) and it drives on. The balance's push off: where the curb
-    stops the wheel it saves the unguarded robot too, and the guard is
-    measured alone."""
+def test_the_travel_guard_keeps_the_recommended_suspensions_legs_off_their_end_stop():
+    """A 4 cm curb under one wheel with the guard off: the soft legs run to their end
+    stop (within a millimetre of it). With the guard on, the legs stiffen (the spring's
+    blend past a quarter) and stay further from the stop than the guard's hard margin.
+    The balance's push off: where the curb stops the wheel it holds the legs too, and
+    the guard is measured alone."""
     terrain, speed = CELLS["curb-4cm-one-wheel"]
     overrides = {**SHORT, "scenario.speed": speed, "controller.balance.push.enabled": False}
-    guarded = run(terrain, RECOMMENDED, overrides)
+    robot = load_robot_model()
+    shortest, longest = robot.leg_length_range()
+
+    def margin(log) -> float:  # [m] the nearest any leg came to an end stop
+        lengths = log["leg_length"]
+        return float(min(lengths.min() - shortest, longest - lengths.max()))
+
+    guarded = run(terrain, RECOMMENDED, overrides, robot)
     assert guarded.status in UPRIGHT
     assert guarded["stiff_blend"].max() > 0.25
+    assert margin(guarded) > TravelGuardParameters().hard_margin
     unguarded = run(
-        terrain, RECOMMENDED, {**overrides, "controller.skyhook.settings.guard.enabled": False}
+        terrain,
+        RECOMMENDED,
+        {**overrides, "controller.skyhook.settings.guard.enabled": False},
+        robot,
     )
-    assert unguarded.status == "fell"
+    assert abs(margin(unguarded)) < 1e-3
 
 
 def test_the_hold_intent_on_a_curb_under_one_wheel_with_noise_seed_1():

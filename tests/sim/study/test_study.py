@@ -92,13 +92,15 @@ def test_a_rerun_runs_again_a_run_whose_log_was_truncated_and_says_so(smoke_on_c
     copy = tmp_path / "truncated"
     shutil.copytree(out, copy)
     victim = sorted((copy / RUNS).glob("*.npz"))[0]
+    written = RunLog.load(victim)
     whole = victim.read_bytes()
     victim.write_bytes(whole[: len(whole) // 2])  # a copy cut short, a disk that filled
     _, meta = run_study(load_study(SMOKE), copy, workers=1, show_progress=False)
     assert meta["ran"] == 1 and meta["cached"] == meta["runs"] - 1
     assert len(meta["corrupt"]) == 1 and meta["corrupt"][0].startswith(victim.stem)
     assert f"of the {len(whole)} B written" in meta["corrupt"][0]
-    assert RunLog.load(victim).status == "completed"  # whole again
+    again = RunLog.load(victim)  # whole again: the same run
+    assert (again.status, len(again)) == (written.status, len(written))
 
 
 BROKEN = """
