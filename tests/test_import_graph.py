@@ -2,13 +2,13 @@
 ones inside functions too): the layering the README states, in its words, and no
 circles."""
 
-import ast
 from pathlib import Path
 
 import pytest
 
+from sim.study.source_closure import PACKAGES, imported, module_files
+
 ROOT = Path(__file__).resolve().parent.parent
-PACKAGES = ("wbr_dyn", "sim", "analysis")
 ENGINES = ("pybullet", "mujoco")
 # The README's sentence, which the tests below hold the imports to.
 LAYERING = (
@@ -18,40 +18,13 @@ LAYERING = (
 )
 
 
-def _module_name(path: Path) -> str:
-    parts = list(path.relative_to(ROOT).with_suffix("").parts)
-    if parts[-1] == "__init__":
-        parts.pop()
-    return ".".join(parts)
-
-
-def _imports(path: Path, module: str) -> set[str]:
-    """Every module ``module`` (at ``path``) imports, relative imports resolved."""
-    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
-    found: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-        if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")[: len(package.split(".")) - node.level + 1]
-                prefix = ".".join(base)
-                target = f"{prefix}.{node.module}" if node.module else prefix
-            else:
-                target = node.module or ""
-            found.add(target)
-            found.update(f"{target}.{alias.name}" for alias in node.names)
-    return found
-
-
 def _scan() -> tuple[dict[str, set[str]], dict[str, set[str]]]:
-    """(each module's imports among the packages, each module's other top-level imports)."""
-    files = {
-        _module_name(path): path for package in PACKAGES for path in (ROOT / package).rglob("*.py")
-    }
+    """(each module's imports among the packages, each module's other top-level imports),
+    read by the same parser as the study cache key's (``sim.study.source_closure``)."""
+    files = module_files(ROOT)
     graph, external = {}, {}
     for module, path in files.items():
-        names = _imports(path, module)
+        names = imported(module, path)
         graph[module] = {name for name in names if name in files} - {module}
         external[module] = {name.split(".")[0] for name in names} - set(PACKAGES)
     return graph, external

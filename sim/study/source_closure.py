@@ -16,7 +16,7 @@ LIBRARY = "wbr_dyn"
 PACKAGES = ("wbr_dyn", "sim", "analysis")
 
 
-def _module_files(root: Path) -> dict[str, Path]:
+def module_files(root: Path) -> dict[str, Path]:
     """Every module of the packages under ``root``, by dotted name."""
     files = {}
     for package in PACKAGES:
@@ -28,7 +28,7 @@ def _module_files(root: Path) -> dict[str, Path]:
     return files
 
 
-def _imported(module: str, path: Path) -> set[str]:
+def imported(module: str, path: Path) -> set[str]:
     """The dotted names ``module`` imports anywhere in its file, relative ones resolved
     (``from a import b`` gives a and a.b: b may be a module)."""
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
@@ -52,7 +52,7 @@ def run_sources(root: Path) -> list[Path]:
     """The files under ``root`` (the folder holding the packages) a run executes, sorted:
     every module of the library, and the closure of :data:`ENTRY`'s imports, each
     module's packages' ``__init__`` included (importing a module runs them)."""
-    files = _module_files(root)
+    files = module_files(root)
     seen: set[str] = set()
     todo = [ENTRY, *(name for name in files if name.split(".")[0] == LIBRARY)]
     while todo:
@@ -62,5 +62,5 @@ def run_sources(root: Path) -> list[Path]:
         seen.add(module)
         parts = module.split(".")
         todo.extend(".".join(parts[:end]) for end in range(1, len(parts)))
-        todo.extend(_imported(module, files[module]))
+        todo.extend(imported(module, files[module]))
     return sorted(files[name] for name in seen)
