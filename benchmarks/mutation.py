@@ -85,8 +85,10 @@ def collect() -> dict[str, object]:
                     "why": verdict.get("why", ""),
                 }
             )
+    metas = list(MUTANTS.rglob("*.meta"))
+    ran = max((meta.stat().st_mtime for meta in metas), default=0.0)  # the run's last result
     return {
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "date": datetime.fromtimestamp(ran, UTC).isoformat(timespec="seconds"),
         "tool": f"mutmut {metadata.version('mutmut')}",
         "modules": modules,
         "survivors": survivors,
