@@ -14,10 +14,16 @@ the robot lands on spinning wheels. While airborne:
   instead of carrying the body's (no gravity compensation), so they hang at
   the nominal length and do not kick the wheels down at lift-off;
 - **touchdown**: the balance controller restarts from the state it lands in
-  (odometry origin and heading reset), so there is no jump of its references.
+  (odometry origin and heading reset), so there is no jump of its references;
+  its ground-speed estimate carries on (a wheel that spun in the air would
+  make a fresh one from odometry wrong).
 
-Airborne is entered when the force detector of ``leg_sensing`` says both
-wheels are off the ground, and left as soon as either touches down again.
+Airborne is entered when the force detector of ``leg_sensing`` has said both
+wheels are off the ground for ``lift_off_time``, and left as soon as either
+touches down again. The wait tells a flight from an unloading: wheels braked
+hard against a curb's edge unload for a few milliseconds, and a balance
+handed to the brake there lets the body fall; a fall of 1 cm lasts
+sqrt(2 h / g) = 45 ms, so a real flight is caught within its first 30 ms.
 """
 
 from dataclasses import dataclass
@@ -34,33 +40,43 @@ class AirborneParameters:
 
     enabled: bool = True
     wheel_damping: float = 0.3  # [N m s/rad] per wheel
+    lift_off_time: float = 0.03  # [s] both wheels off this long: a flight (module doc)
 
     def __post_init__(self) -> None:
         require_nonnegative("wheel_damping", self.wheel_damping)
+        require_nonnegative("lift_off_time", self.lift_off_time)
 
 
 class AirborneMonitor:
-    """update(force_on_ground) -> "lift-off", "touchdown" or "" for one step."""
+    """update(force_on_ground, dt) -> "lift-off", "touchdown" or "" for one step."""
 
-    __slots__ = ("airborne", "enabled")
+    __slots__ = ("_off_time", "airborne", "enabled", "lift_off_time")
 
     def __init__(self, parameters: AirborneParameters) -> None:
         self.enabled = parameters.enabled
+        self.lift_off_time = parameters.lift_off_time
         self.reset()
 
     def reset(self) -> None:
         """On the ground."""
         self.airborne = False
+        self._off_time = 0.0  # [s] both wheels off, on the ground still
 
-    def update(self, force_on_ground: tuple[bool, bool]) -> str:
-        """The event this step's verdicts cause."""
+    def update(self, force_on_ground: tuple[bool, bool], dt: float) -> str:
+        """The event this step's verdicts cause, ``dt`` [s] after the last."""
         if not self.enabled:
             return ""
         left, right = force_on_ground
-        if not self.airborne and not left and not right:
-            self.airborne = True
+        if not self.airborne:
+            if left or right:
+                self._off_time = 0.0
+                return ""
+            self._off_time += dt
+            if self._off_time < self.lift_off_time - 1e-12:
+                return ""
+            self.airborne, self._off_time = True, 0.0
             return "lift-off"
-        if self.airborne and (left or right):
+        if left or right:
             self.airborne = False
             return "touchdown"
         return ""

@@ -239,8 +239,9 @@ class BalanceController:
         self.yaw_gains = (ratio * yaw_inertia * w * w, ratio * yaw_inertia * 2.0 * zeta * w)
         self.reset()
 
-    def reset(self) -> None:
-        """Forget the odometry origin, the references and the last output."""
+    def reset(self, keep_speed: bool = False) -> None:
+        """Forget the odometry origin, the references and the last output; and the
+        ground-speed estimate unless ``keep_speed`` (a touchdown: ``airborne``)."""
         self.last_output = BalanceOutput((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0, 0.0, 0.0)
         self._x_origin: float | None = None
         self.position_reference = 0.0  # [m]
@@ -250,7 +251,8 @@ class BalanceController:
         self._catching_up = False  # ramping back to the operator's after a wait
         self._slip_distance = 0.0  # [m] the odometry's run ahead of the robot in slips
         self.push.reset()
-        self.ground_speed.reset()
+        if not keep_speed:
+            self.ground_speed.reset()
 
     def step(self, sensed: BalanceInput, dt: float) -> BalanceOutput:
         """One control period of ``dt`` [s]."""

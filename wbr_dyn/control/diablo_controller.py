@@ -239,8 +239,8 @@ class DiabloController:
             ),
             dt,
         )
-        if self.airborne.update(height.force_on_ground) == "touchdown":
-            self.balance.reset()
+        if self.airborne.update(height.force_on_ground, dt) == "touchdown":
+            self.balance.reset(keep_speed=True)
         hip_torque, knee_torque, wheel_torque = (
             height.hip_torque,
             height.knee_torque,

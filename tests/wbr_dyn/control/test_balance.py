@@ -277,3 +277,18 @@ def test_a_wheel_spin_reads_the_imus_speed_not_the_wheels(any_robot):
     for _ in range(50):
         output = controller.step(_moving_input(robot, 0.0, 0.0, (0.0, 0.0), crawl), 1e-3)
         assert output.speed == radius * crawl
+
+
+def test_a_touchdown_reset_keeps_the_speed_estimate_and_a_full_reset_forgets_it(any_robot):
+    """Still, the wheels spin at 2 m/s (a flight's spin): after reset(keep_speed=True)
+    the LQR still reads the robot's speed (0), after reset() the spinning odometry."""
+    robot = any_robot
+    radius = robot.parameters.wheel_radius
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    controller.step(_moving_input(robot, 0.0, 0.0, (0.0, 0.0), 0.0), 1e-3)
+    spinning = _moving_input(robot, 0.0, 0.0, (0.0, 0.0), 2.0 / radius)
+    controller.step(spinning, 1e-3)
+    controller.reset(keep_speed=True)
+    assert controller.step(spinning, 1e-3).speed == pytest.approx(0.0, abs=1e-9)
+    controller.reset()
+    assert controller.step(spinning, 1e-3).speed == pytest.approx(2.0, rel=1e-9)

@@ -65,14 +65,21 @@ def test_in_the_air_the_estimate_is_zero_whatever_the_leg_does(robot):
     assert not sensing.force_on_ground
 
 
-def test_airborne_enters_with_both_wheels_off_and_leaves_at_the_first_touchdown():
-    monitor = AirborneMonitor(AirborneParameters())
-    assert monitor.update((False, True)) == "" and not monitor.airborne  # one wheel: a curb
-    assert monitor.update((False, False)) == "lift-off" and monitor.airborne
-    assert monitor.update((False, False)) == ""
-    assert monitor.update((True, False)) == "touchdown" and not monitor.airborne
+def test_airborne_enters_after_both_wheels_are_off_for_lift_off_time_and_leaves_at_a_touchdown():
+    dt = 0.001  # [s]
+    monitor = AirborneMonitor(AirborneParameters(lift_off_time=0.003))
+    assert monitor.update((False, True), dt) == "" and not monitor.airborne  # one wheel: a curb
+    assert monitor.update((False, False), dt) == ""  # 1 ms of the 3 ms
+    assert monitor.update((False, False), dt) == ""  # 2 ms
+    assert monitor.update((True, False), dt) == ""  # an unloading, not a flight: starts over
+    assert monitor.update((False, False), dt) == "" and monitor.update((False, False), dt) == ""
+    assert monitor.update((False, False), dt) == "lift-off" and monitor.airborne  # 3 ms
+    assert monitor.update((False, False), dt) == ""
+    assert monitor.update((True, False), dt) == "touchdown" and not monitor.airborne
+    at_once = AirborneMonitor(AirborneParameters(lift_off_time=0.0))
+    assert at_once.update((False, False), dt) == "lift-off"
     off = AirborneMonitor(AirborneParameters(enabled=False))
-    assert off.update((False, False)) == "" and not off.airborne
+    assert off.update((False, False), 1.0) == "" and not off.airborne
 
 
 def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips(robot):
@@ -95,7 +102,10 @@ def test_lifted_set_down_or_dropped_the_robot_lands_on_still_wheels(robot, name)
     assert log.status == "completed"
     airborne = np.ravel(log["airborne"]) > 0.5
     truly_off = log["contact_true"].max(axis=1) < 0.5
-    assert np.mean(airborne[truly_off]) > 0.9  # the mode covers the flight
+    # The mode covers the flight past its first lift_off_time (the wait for a flight).
+    off_since = np.cumsum(truly_off) * (log.time[1] - log.time[0])
+    wait = AirborneParameters().lift_off_time
+    assert np.mean(airborne[truly_off & (off_since > wait + 0.005)]) > 0.9
     wheels = list(robot.wheel_columns())
     # No runaway (unbraked, they spin up to their 100 rad/s limit): the brake
     # takes the spin the lift-off left to below 2 rad/s within 0.3 s.
