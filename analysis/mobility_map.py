@@ -123,8 +123,12 @@ def _describe(cell: MobilityCell) -> str:
     return f"{where} ({cell.status})"
 
 
-def mobility_verdict(cells: list[MobilityCell], shown: int = 3) -> str:
-    """The two targets, with the counts per family and the first failures."""
+def mobility_verdict(
+    cells: list[MobilityCell], impact_stop_speed: float = math.inf, shown: int = 3
+) -> str:
+    """The two targets, with the counts per family and the first failures; the falls
+    at speeds above ``impact_stop_speed`` [m/s] (``ObstacleLimits.impact_stop_speed``)
+    are counted apart: there a curb that stops the wheels throws any controller."""
     short, fell = target_failures(cells)
     counts = []
     for family in FAMILIES:
@@ -144,6 +148,12 @@ def mobility_verdict(cells: list[MobilityCell], shown: int = 3) -> str:
         "(target: none): "
         + ("met." if not fell else "NOT met; " + "; ".join(map(_describe, fell[:shown])) + ".")
     )
+    fast = sum(c.speed > impact_stop_speed for c in fell)
+    if fast:
+        falls += (
+            f" Of the falls, {fast} at speeds above {impact_stop_speed:.2f} m/s, the fastest "
+            "impact with a curb that stops the wheels the robot survives standing."
+        )
     return f"{crossing} {falls}"
 
 

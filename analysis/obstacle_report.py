@@ -54,4 +54,5 @@ def limits_record(limits: ObstacleLimits, speeds: tuple[float, ...] = SPEEDS) ->
         "ramp_rad": limits.ramp(),
         "ramp_by_condition_rad": limits.angles(),
         "momentum_curb_m": {f"{v:g}": limits.momentum_curb(v) for v in speeds},
+        "impact_stop_speed_m_s": limits.impact_stop_speed(),
     }

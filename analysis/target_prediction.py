@@ -32,6 +32,7 @@ from wbr_dyn.control.registry import default_parameters
 from wbr_dyn.control.target_stabilizer import TargetParameters
 from wbr_dyn.control.wiener_target import LegServo, TargetDesign, design_taps
 from wbr_dyn.model.robot_model import RobotModel
+from wbr_dyn.model.standing_range import standing_leg_range
 from wbr_dyn.overrides import apply_overrides
 from wbr_dyn.run_log import RunLog
 
@@ -117,7 +118,7 @@ def prediction_setting(
 def travel_around(log: RunLog, robot: RobotModel, margin: float) -> tuple[float, float]:
     """(least, most) Delta L [m] around the median of the run's leg length command that
     keeps the legs ``margin`` [m] inside their range."""
-    shortest, longest = robot.leg_length_range()
+    shortest, longest = standing_leg_range(robot)
     nominal = float(np.median(log["leg_length_command"][:, 0]))
     return shortest + margin - nominal, longest - margin - nominal
 

@@ -565,7 +565,8 @@ def limits_command(
 
     Quasi-static, both wheels: friction (world.friction), the wheel motors'
     continuous torque (actuators.*) and the lean the balance's push allows
-    (controller.balance.push.max_lean); then the momentum bound per speed.
+    (controller.balance.push.max_lean); then the momentum bound per speed, and the
+    fastest blind impact with a curb the wheels do not climb that the robot survives.
     """
     import json
 
@@ -585,6 +586,10 @@ def limits_command(
     click.echo(table(limit_rows(limits), LIMIT_HEADERS, "simple"))
     click.echo()
     click.echo(table(momentum_rows(limits), MOMENTUM_HEADERS, "simple"))
+    click.echo(
+        "a curb that stops the wheels dead is survived standing up to "
+        f"{limits.impact_stop_speed():.2f} m/s (the wheels' torque stops the body's pitch)"
+    )
     if out is not None:
         record = {"robot": model.name, **limits_record(limits)}
         path = write_atomically(out, lambda stream: json.dump(record, stream, indent=2))
@@ -649,7 +654,7 @@ def mobility_command(
     figure = map_figure(cells, limits, out / "map.png", f"{meta['name']} ({model.name})")
     click.echo(table(status_rows(cells), STATUS_HEADERS, "simple"))
     click.echo()
-    click.echo(mobility_verdict(cells))
+    click.echo(mobility_verdict(cells, limits.impact_stop_speed()))
     click.echo(f"map: {figure}")
 
 

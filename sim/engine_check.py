@@ -22,6 +22,7 @@ import numpy as np
 from analysis.engine_comparison import engine_check_results, plot_engine_runs, write_engine_check
 from analysis.tables import table
 from wbr_dyn.model.robot_model import RobotModel, load_robot_model
+from wbr_dyn.model.standing_range import standing_leg_range
 from wbr_dyn.model.static_stance import balanced_stance
 from wbr_dyn.paths import default_urdf_path
 from wbr_dyn.run_log import RunLog
@@ -57,7 +58,7 @@ class StanceCheck:
 
 def stance_leg_lengths(robot: RobotModel) -> tuple[float, ...]:
     """[m] the checked leg lengths: ``STANCE_FRACTIONS`` of the nominal, within reach."""
-    low, high = robot.leg_length_range()
+    low, high = standing_leg_range(robot)
     nominal = robot.nominal_leg_length()
     return tuple(float(np.clip(f * nominal, low, high)) for f in STANCE_FRACTIONS)
 

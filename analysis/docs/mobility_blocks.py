@@ -24,6 +24,7 @@ LIMIT_HEADERS = (
     "lean there [rad]",
     "ramp limit [deg]",
     "curb with momentum at 0.1 / 0.2 / 0.5 / 1 m/s, upper bound [cm]",
+    "impact survived [m/s]",
 )
 
 
@@ -39,6 +40,7 @@ def _limits_row(record: dict) -> tuple[str, ...]:
         f"{record['curb_lean_rad']:.2f}",
         f"{math.degrees(record['ramp_rad']):.1f}",
         " / ".join(f"{100.0 * momentum[v]:.2f}" for v in ("0.1", "0.2", "0.5", "1")),
+        f"{record['impact_stop_speed_m_s']:.2f}",
     )
 
 
@@ -57,7 +59,10 @@ def _cells(sources: Sources, study: str):
 
 @block("mobility.verdict", MAP_SOURCE)
 def _verdict(sources: Sources, study: str) -> str:
-    return mobility_verdict(_cells(sources, study))
+    record = json.loads(
+        sources.path(sources.results / "mobility" / study / "limits.json").read_text("utf-8")
+    )
+    return mobility_verdict(_cells(sources, study), record["impact_stop_speed_m_s"])
 
 
 @block("mobility.statuses", MAP_SOURCE)

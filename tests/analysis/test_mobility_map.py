@@ -14,7 +14,7 @@ from wbr_dyn.model.obstacle_limits import ObstacleLimits
 
 # r = 0.1 m, mu = 0.75: the curb limit is 2 cm (tests/wbr_dyn/model/test_obstacle_limits.py),
 # the ramp limit atan(0.75)
-LIMITS = ObstacleLimits(0.1, 100.0, 10.0, 0.0, 10.0, 0.75, 100.0, 20.0, 1.5)
+LIMITS = ObstacleLimits(0.1, 100.0, 10.0, 0.0, 10.0, 0.75, 100.0, 20.0, 1.5, 0.2, 0.4)
 
 
 def _rows(terrain, status, controller="baseline", speed=0.2, axle=0.9, refusal=0.0):
@@ -65,6 +65,18 @@ def test_targets_count_stalled_runs_as_not_crossed_and_falls_up_to_twice_the_lim
     assert "(target: all): NOT met" in verdict
     assert "stalled at x = 0.95 m). Of the 4" in verdict  # one short run, its sentence ended
     assert "Of the 4 curb runs up to 2x the limit, 1 fell (target: none): NOT met" in verdict
+
+
+def test_falls_above_the_impact_stop_speed_are_counted_apart():
+    rows = [
+        *_rows("step[step_height=0.03]", "fell", speed=0.2),
+        *_rows("step[step_height=0.03]", "fell", speed=1.0),
+        *_rows("step[step_height=0.038]", "fell", speed=1.0),
+    ]
+    verdict = mobility_verdict(mobility_cells(rows, LIMITS), 0.5)
+    assert "3 fell (target: none): NOT met" in verdict
+    assert "Of the falls, 2 at speeds above 0.50 m/s" in verdict
+    assert "Of the falls" not in mobility_verdict(mobility_cells(rows, LIMITS))  # no bound given
 
 
 def test_targets_met():

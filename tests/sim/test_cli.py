@@ -142,6 +142,7 @@ def test_limits_prints_diablos_friction_limit_and_writes_json(tmp_path):
     record = json.loads(out.read_text())
     assert record["binding"] == "friction"
     assert record["curb_m"] == pytest.approx(0.0935 * (1.0 - 2.0**-0.5))
+    assert f"up to {record['impact_stop_speed_m_s']:.2f} m/s" in result.output
 
 
 def test_limits_takes_the_worlds_friction():

@@ -76,3 +76,21 @@ def test_with_extra_time_a_run_held_at_a_wall_lasts_its_drive_and_the_extra_time
     drive = ScenarioParameters(speed=0.2).duration_for(terrain)
     assert log.status == "stalled"
     assert log["time"][-1] == pytest.approx(drive + 2.0, abs=2e-3)
+
+
+@pytest.mark.simulation
+def test_upkie_holding_its_head_up_a_15_deg_ramp_keeps_its_hips_off_their_stops(upkie):
+    """wiener-hold keeps the head's world height by shortening the legs up the ramp; over
+    the knee's range alone Upkie's hips (+-1.26 rad) met their stops and the body pitched
+    over. Within the standing range they keep clear of the stops."""
+    from wbr_dyn.model.standing_range import HIP_MARGIN
+    from wbr_dyn.terrain.kinds import SlopeTerrain
+
+    ramp = SlopeTerrain(angle=0.2618, ramp_length=0.5, top_length=0.5)
+    log = run(ramp, "wiener-hold", {"scenario.speed": 0.5}, robot=upkie)
+    assert log.status == "completed"
+    lower, upper = upkie.parameters.hip_lower, upkie.parameters.hip_upper
+    for side in ("left", "right"):
+        leg = upkie.legs[side]
+        q1 = leg.hip_sign * log["joint_positions"][:, upkie.columns(side)[0]] + leg.hip_offset
+        assert q1.min() > lower + 0.5 * HIP_MARGIN and q1.max() < upper - 0.5 * HIP_MARGIN

@@ -21,6 +21,7 @@ from ..model.actuators import ActuatorParameters, actuator_model
 from ..model.leg_weight import LegWeight
 from ..model.orientation import rotation_from_quaternion
 from ..model.robot_model import RobotModel
+from ..model.standing_range import standing_leg_range
 from ..model.urdf_structure import LEG_SIDES
 from . import design_rules
 from .airborne import AirborneMonitor, AirborneParameters, hanging_torques
@@ -127,14 +128,14 @@ class DiabloController:
                 robot.planar_leg,
                 parameters.target,
                 parameters.stabilizer,
-                robot.leg_length_range(),
+                standing_leg_range(robot),
                 design_rules.wheel_static_load(robot),
                 weights,
             )
         else:
             law = parameters.suspension_law(robot)
             self.stabilizer = SuspensionStabilizer(
-                robot.planar_leg, law, parameters.stabilizer, weights, robot.leg_length_range()
+                robot.planar_leg, law, parameters.stabilizer, weights, standing_leg_range(robot)
             )
         offset = 6  # joint torques and sensors skip the free flyer's velocity block
         self._slots = []

@@ -45,6 +45,7 @@ from ..model.actuators import ActuatorParameters, motor_limits
 from ..model.leg_weight import LegWeight
 from ..model.planar_leg import PlanarLeg
 from ..model.robot_model import RobotModel
+from ..model.standing_range import standing_leg_range
 from ..validation import require_nonnegative
 from . import design_rules
 from .admittance import AdmittanceParameters, DiscreteAdmittance
@@ -155,7 +156,7 @@ class HeadStabilizerParameters:
         roles = robot.description.legs["left"]
         knee_limit = motors[names.index(roles.knee)].continuous_torque
         k1, k2 = analytic_wheel_coupling(robot)
-        shortest, longest = robot.leg_length_range()
+        shortest, longest = standing_leg_range(robot)
         kp, kd = design_rules.height_gains(robot)
         stiffness, damping, inertia = design_rules.admittance_gains(robot)
         off_force, on_force = design_rules.contact_thresholds(robot)

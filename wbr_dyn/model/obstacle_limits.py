@@ -31,6 +31,18 @@ wheels' spin, E = m v^2 / 2 + I_w (v / r)^2 / 2, lifts it at most E / W
 higher than it could climb from standstill: an upper bound, since the
 impact at the edge loses part of E.
 
+**A blind impact** at speed v with a curb that stops the wheels dead (one
+they do not climb): the carried mass keeps its angular momentum about the
+axle, M v l = I_a omega_0 with I_a = I_p + M l^2 (I_p about its CoM), and
+pitches forward over the stopped wheels. The wheels' motors, their torque
+tau reacting on it, stop that pitch only if its kinetic energy
+(M v l)^2 / (2 I_a) is at most the work they do before gravity's torque
+outgrows theirs, at sin theta_m = tau / (M g l) (pi / 2 if tau >= M g l):
+E_m = tau theta_m - M g l (1 - cos theta_m). So the fastest impact the
+robot survives standing is v_stop = sqrt(2 I_a E_m) / (M l); faster, no
+controller that reacts at the curb keeps it up (the wheels may still climb
+with momentum, which the bound does not count on).
+
 **A pothole** of depth d and width w: a wheel that spans it rests on both
 edges, sunk s = r - sqrt(r^2 - (w / 2)^2) below them; it reaches the bottom
 only when w >= 2 sqrt(2 r d - d^2). Its far edge is then a curb of height
@@ -108,6 +120,23 @@ def momentum_rise(
     return energy / (mass * gravity)
 
 
+def impact_stop_speed(
+    gravity_torque: float, gravity: float, com_height: float, axle_inertia: float, torque: float
+) -> float:
+    """[m/s] v_stop of the module doc: the fastest impact with a curb that stops the
+    wheels dead after which the wheels' ``torque`` [N m] (both) still stop the carried
+    mass's pitch. ``gravity_torque`` M g l [N m], ``com_height`` l [m], ``axle_inertia``
+    I_a [kg m^2] of the carried mass about the axle."""
+    require_positive("gravity_torque", gravity_torque)
+    require_positive("com_height", com_height)
+    require_positive("axle_inertia", axle_inertia)
+    require_nonnegative("torque", torque)
+    held = math.asin(min(torque / gravity_torque, 1.0))  # theta_m [rad]
+    work = torque * held - gravity_torque * (1.0 - math.cos(held))  # E_m [J]
+    momentum_arm = gravity_torque / gravity  # M l [kg m]
+    return math.sqrt(2.0 * axle_inertia * work) / momentum_arm
+
+
 def pothole_edge_height(depth: float, width: float, wheel_radius: float) -> float:
     """[m] the curb a pothole's far edge is for a wheel of radius r: the sink
     r - sqrt(r^2 - (w / 2)^2) of a wheel spanning the hole, else the depth."""
@@ -143,9 +172,20 @@ class ObstacleLimits:
     wheel_torque: float  # [N m] both wheels' motors, continuous
     gravity_torque: float  # M g l [N m] of the carried mass
     max_lean: float  # [rad] the lean the balance allows
+    com_height: float  # l [m] axle to the carried mass's CoM
+    axle_inertia: float  # I_a [kg m^2] the carried mass's pitch inertia about the axle
 
     def __post_init__(self) -> None:
-        for name in ("wheel_radius", "weight", "mass", "gravity", "friction", "gravity_torque"):
+        for name in (
+            "wheel_radius",
+            "weight",
+            "mass",
+            "gravity",
+            "friction",
+            "gravity_torque",
+            "com_height",
+            "axle_inertia",
+        ):
             require_positive(name, getattr(self, name))
         require_nonnegative("wheel_inertia", self.wheel_inertia)
         require_nonnegative("wheel_torque", self.wheel_torque)
@@ -198,6 +238,13 @@ class ObstacleLimits:
         rise = momentum_rise(self.mass, self.wheel_inertia, self.wheel_radius, speed, self.gravity)
         return min(self.curb() + rise, self.wheel_radius)
 
+    def impact_stop_speed(self) -> float:
+        """[m/s] the fastest impact with a curb that stops the wheels dead that the
+        robot survives standing (:func:`impact_stop_speed`)."""
+        return impact_stop_speed(
+            self.gravity_torque, self.gravity, self.com_height, self.axle_inertia, self.wheel_torque
+        )
+
     def pothole_climbable(self, depth: float, width: float) -> bool:
         """True if the pothole's far edge (:func:`pothole_edge_height`) is within
         :meth:`curb`."""
@@ -230,4 +277,6 @@ def obstacle_limits(
         wheel_torque=sum(motors[i].continuous_torque for i in wheels),
         gravity_torque=pendulum.pendulum_mass * pendulum.gravity * pendulum.com_height,
         max_lean=max_lean,
+        com_height=pendulum.com_height,
+        axle_inertia=pendulum.pendulum_inertia + pendulum.pendulum_mass * pendulum.com_height**2,
     )

@@ -22,7 +22,7 @@ and ``wbr_<side>_wheel`` (the axle, turning with the wheel).
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -79,6 +79,10 @@ class RobotModel:
     parameters: RobotParameters
     planar_leg: PlanarLeg
     description: RobotDescription
+    # figures derived from the model once, by the modules that compute them
+    # (``standing_range``); not part of the model's identity, and a copy made by
+    # dataclasses.replace starts empty
+    derived: dict[str, object] = field(default_factory=dict, init=False, compare=False, repr=False)
 
     @property
     def name(self) -> str:
@@ -153,7 +157,8 @@ class RobotModel:
         return low, high
 
     def leg_length_range(self) -> tuple[float, float]:
-        """(shortest, longest) leg [m] over the knee's working range."""
+        """(shortest, longest) leg [m] over the knee's working range (the hip's range
+        as well: :func:`~wbr_dyn.model.standing_range.standing_leg_range`)."""
         lengths = [self.planar_leg.leg_length(q2) for q2 in self.knee_range()]
         return min(lengths), max(lengths)
 

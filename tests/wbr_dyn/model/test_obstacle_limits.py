@@ -3,6 +3,7 @@
 import math
 
 import pytest
+from scipy.integrate import solve_ivp
 
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.actuators import ActuatorParameters
@@ -10,6 +11,7 @@ from wbr_dyn.model.obstacle_limits import (
     ObstacleLimits,
     climb_torque,
     contact_angle,
+    impact_stop_speed,
     momentum_rise,
     obstacle_limits,
     pothole_edge_height,
@@ -18,7 +20,8 @@ from wbr_dyn.model.obstacle_limits import (
 
 
 def _limits(**fields):
-    """A 100 N robot on 0.1 m wheels, M g l = 20 N m: the hand cases' numbers."""
+    """A 100 N robot on 0.1 m wheels, M g l = 20 N m (M = 10 kg at l = 0.2 m, a point
+    mass: I_a = M l^2 = 0.4 kg m^2): the hand cases' numbers."""
     values = {
         "wheel_radius": 0.1,
         "weight": 100.0,
@@ -29,6 +32,8 @@ def _limits(**fields):
         "wheel_torque": 100.0,
         "gravity_torque": 20.0,
         "max_lean": 1.5,
+        "com_height": 0.2,
+        "axle_inertia": 0.4,
     }
     values.update(fields)
     return ObstacleLimits(**values)
@@ -85,6 +90,52 @@ def test_momentum_adds_the_kinetic_energy_over_the_weight():
     limits = _limits(wheel_inertia=0.01)
     assert limits.momentum_curb(1.0) == pytest.approx(0.02 + 0.055)
     assert limits.momentum_curb(10.0) == pytest.approx(0.1)  # at most the wheel's radius
+
+
+def test_impact_stop_speed_by_hand():
+    # tau = 10 N m of M g l = 20: theta_m = pi / 6, E_m = 10 pi / 6 - 20 (1 - sqrt(3) / 2);
+    # v_stop = sqrt(2 x 0.4 x E_m) / (M l = 2 kg m)
+    work = 10.0 * math.pi / 6.0 - 20.0 * (1.0 - math.sqrt(3.0) / 2.0)
+    assert impact_stop_speed(20.0, 10.0, 0.2, 0.4, 10.0) == pytest.approx(
+        math.sqrt(0.8 * work) / 2.0, rel=1e-12
+    )
+    assert _limits(wheel_torque=10.0).impact_stop_speed() == pytest.approx(
+        math.sqrt(0.8 * work) / 2.0, rel=1e-12
+    )
+    # motors that outgrow gravity hold it to horizontal: E_m = 30 pi / 2 - 20
+    assert impact_stop_speed(20.0, 10.0, 0.2, 0.4, 30.0) == pytest.approx(
+        math.sqrt(0.8 * (15.0 * math.pi - 20.0)) / 2.0, rel=1e-12
+    )
+    assert impact_stop_speed(20.0, 10.0, 0.2, 0.4, 0.0) == 0.0  # no motors: any impact throws it
+
+
+@pytest.mark.parametrize(("share", "stops"), [(0.98, True), (1.02, False)])
+def test_impact_stop_speed_against_the_pendulums_motion_by_scipy(share, stops):
+    """I_a theta'' = M g l sin(theta) - tau from theta = 0 at omega_0 = M v l / I_a
+    (I_p = 0.1 kg m^2 about the CoM): just under v_stop the pitch turns back before
+    theta_m, just over it passes theta_m and falls past the horizontal."""
+    mgl, g, arm, torque = 20.0, 10.0, 0.2, 10.0
+    inertia = 0.1 + (mgl / (g * arm)) * arm**2  # I_p + M arm^2
+    speed = share * impact_stop_speed(mgl, g, arm, inertia, torque)
+    held = math.asin(torque / mgl)
+
+    def turned_back(_t, y):
+        return y[1]
+
+    turned_back.terminal = True
+    solution = solve_ivp(
+        lambda _t, y: [y[1], (mgl * math.sin(y[0]) - torque) / inertia],
+        (0.0, 5.0),
+        [0.0, (mgl / g) * speed / inertia],
+        events=turned_back,
+        rtol=1e-10,
+        atol=1e-12,
+    )
+    peak = solution.y[0].max()
+    if stops:  # the pitch rate reached zero short of theta_m
+        assert solution.status == 1 and peak < held
+    else:  # past theta_m gravity wins: over the horizontal
+        assert peak > 0.5 * math.pi
 
 
 def test_pothole_far_edge():
