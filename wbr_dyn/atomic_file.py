@@ -43,8 +43,11 @@ def _alive(pid: int) -> bool:
 
 
 def remove_stale_partials(folder: Path) -> list[Path]:
-    """Remove the temporary files in ``folder`` whose writer on this host is gone;
-    the removed paths."""
+    """Remove the temporary files in ``folder`` whose writer on this host is gone.
+
+    Returns:
+        The removed paths.
+    """
     pattern = re.compile(rf"^\..+\.{re.escape(host_tag())}\.(\d+)\.[^.]+{re.escape(PARTIAL)}$")
     removed = []
     for candidate in Path(folder).glob(f".*{PARTIAL}"):
@@ -57,9 +60,11 @@ def remove_stale_partials(folder: Path) -> list[Path]:
 
 @contextmanager
 def atomic_file(path: Path | str, binary: bool = False) -> Iterator[IO]:
-    """A stream to write ``path`` through: on a clean exit the file appears whole, with
-    the permissions ``open`` gives; on an exception or Ctrl-C there is none, and the
-    path keeps what it held before."""
+    """A stream to write ``path`` through.
+
+    On a clean exit the file appears whole, with the permissions ``open`` gives; on an exception or
+    Ctrl-C there is none, and the path keeps what it held before.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_partials(path.parent)

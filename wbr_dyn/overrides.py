@@ -110,8 +110,11 @@ def _set(tree: object, path: list[str], value: object, full_name: str) -> object
 
 
 def _suggestions(tree: object, path: list[str], full_name: str) -> str:
-    """The close matches of an unknown dotted name among ``tree``'s, or, with none, the
-    names at the level where it went wrong (a short line, never the whole tree)."""
+    """The close matches of an unknown dotted name among ``tree``'s.
+
+    With none, the names at the level where it went wrong (a short line, never the
+    whole tree).
+    """
     rest = ".".join(path)
     prefix = full_name[: len(full_name) - len(rest)]
     close = difflib.get_close_matches(rest, field_names(tree), n=5, cutoff=0.6)

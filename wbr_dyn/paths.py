@@ -28,7 +28,9 @@ def shipped_robots() -> dict[str, Path]:
 
 
 def package_folders(urdf_path: Path) -> list[Path]:
-    """The folders a URDF's ``package://NAME/rest`` paths are looked up in, nearest
-    first: its parents, so that NAME/rest lies below one of them (a ROS package's
-    layout, and a Python description package's)."""
+    """The folders a URDF's ``package://NAME/rest`` paths are looked up in, nearest first.
+
+    Its parents, so that NAME/rest lies below one of them (a ROS package's layout,
+    and a Python description package's).
+    """
     return list(Path(urdf_path).resolve().parents)

@@ -61,13 +61,15 @@ class RunLog:
 
     @property
     def time(self) -> np.ndarray:
-        """[s]"""
+        """The samples' times [s]."""
         return self.channels["time"]
 
     @property
     def engine(self) -> str:
-        """The physics engine's name as people write it ("PyBullet", "MuJoCo"), from the
-        metadata; "simulator" when the log does not say."""
+        """The physics engine's name as people write it ("PyBullet", "MuJoCo").
+
+        From the metadata; "simulator" when the log does not say.
+        """
         simulator = self.metadata.get("simulator")
         name = simulator.get("engine", "") if isinstance(simulator, dict) else ""
         return ENGINE_NAMES.get(name, "simulator")
@@ -76,9 +78,11 @@ class RunLog:
         return len(self.time)
 
     def save(self, path: Path | str) -> Path:
-        """Write atomically to ``path`` (.npz), uncompressed: zlib saves only about a
-        quarter of a run's bytes for many times the writing time, which a study
-        pays on every run (``benchmarks/bench_study.py`` measures it)."""
+        """Write atomically to ``path`` (.npz), uncompressed.
+
+        Zlib saves only about a quarter of a run's bytes for many times the writing time, which a
+        study pays on every run (``benchmarks/bench_study.py`` measures it).
+        """
         path = Path(path)
         if path.suffix != ".npz":
             raise RunLogError(f"run logs are .npz files, got {path}")
@@ -130,6 +134,8 @@ class RunLog:
 
 
 def log_file_name(key: str) -> str:
-    """A run key (``terrain/controller[/variant]``) as a log's file name: ``/`` as
-    ``__``, no ``=``, ``.npz``."""
+    """A run key (``terrain/controller[/variant]``) as a log's file name.
+
+    ``/`` as ``__``, no ``=``, ``.npz``.
+    """
     return key.replace("/", "__").replace("=", "") + ".npz"

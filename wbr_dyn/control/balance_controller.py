@@ -93,8 +93,10 @@ class BalanceParameters:
 
     @classmethod
     def for_robot(cls, robot: RobotModel) -> "BalanceParameters":
-        """The defaults for ``robot`` (:mod:`~wbr_dyn.control.design_rules`): the largest
-        wheel torque its wheels' effort limit, position and speed errors scaled."""
+        """The defaults for ``robot`` (:mod:`~wbr_dyn.control.design_rules`).
+
+        The largest wheel torque its wheels' effort limit, position and speed errors scaled.
+        """
         scale = design_rules.length_scale(robot)
         return cls(
             max_position_error=0.2 * scale,
@@ -183,8 +185,11 @@ class GainSchedule:
         ]
 
     def at(self, leg_length: float) -> tuple[tuple[float, ...], tuple[float, float], float]:
-        """(K, (theta_ref [rad], tau_ref [N m]) per m/s^2, M g l [N m]) interpolated at
-        ``leg_length`` [m], clamped to the grid."""
+        """The gains at ``leg_length`` [m], interpolated and clamped to the grid.
+
+        Returns:
+            (K, (theta_ref [rad], tau_ref [N m]) per m/s^2, M g l [N m]).
+        """
         u = (leg_length - self._first) / self._step
         index = min(max(int(u), 0), self._last_index)
         f = min(max(u - index, 0.0), 1.0)
@@ -240,8 +245,10 @@ class BalanceController:
         self.reset()
 
     def reset(self, keep_speed: bool = False) -> None:
-        """Forget the odometry origin, the references and the last output; and the
-        ground-speed estimate unless ``keep_speed`` (a touchdown: ``airborne``)."""
+        """Forget the odometry origin, the references and the last output.
+
+        And the ground-speed estimate unless ``keep_speed`` (a touchdown: ``airborne``).
+        """
         self.last_output = BalanceOutput((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0, 0.0, 0.0)
         self._x_origin: float | None = None
         self.position_reference = 0.0  # [m]
@@ -424,15 +431,18 @@ class BalanceController:
         specific_force: tuple[float, float, float],
         dt: float,
     ) -> float:
-        """[m/s] the axle's forward speed: ``odometry_speed``, or while the wheels slip
-        the IMU's (:mod:`~wbr_dyn.estimation.ground_speed`), at the IMU and moved to the
-        axle by the legs' kinematics: with d the axle from the IMU in the body (x, z),
-        its world-x rate is cos(theta) (d_x' + theta' d_z) + sin(theta) (d_z' - theta' d_x).
+        """[m/s] the axle's forward speed.
+
+        ``odometry_speed``, or while the wheels slip the IMU's
+        (:mod:`~wbr_dyn.estimation.ground_speed`), at the IMU and moved to the axle by the legs'
+        kinematics: with d the axle from the IMU in the body (x, z), its world-x rate is cos(theta)
+        (d_x' + theta' d_z) + sin(theta) (d_z' - theta' d_x).
 
         Args:
             odometry_speed: r times the wheels' rolling rate [m/s].
             axle: the axle (x, z) [m] and its rate [m/s] from the hips, body frame.
-            pitch: theta [rad]; pitch_rate: theta' [rad/s].
+            pitch: theta [rad].
+            pitch_rate: theta' [rad/s].
             rotation_rows: the IMU's orientation's first two rows (body to world).
             specific_force: the accelerometer [m/s^2], body frame.
             dt: the period [s].
@@ -455,9 +465,11 @@ class BalanceController:
         return estimate + relative
 
     def _followed(self, command: float, waiting: bool, change: float) -> float:
-        """[m/s] the speed command the LQR follows: the operator's ``command``, or, while
-        ``waiting`` and until caught up again after it, a ramp of ``change`` [m/s] a
-        period towards zero and back."""
+        """[m/s] the speed command the LQR follows.
+
+        The operator's ``command``, or, while ``waiting`` and until caught up again after it, a ramp
+        of ``change`` [m/s] a period towards zero and back.
+        """
         followed = self._followed_command
         if waiting or self._catching_up:
             target = 0.0 if waiting else command

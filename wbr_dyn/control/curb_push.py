@@ -50,8 +50,10 @@ RELEASE_SHARE = 0.05
 def blocked_torque(
     push_torque: float, push_lean: float, lean: float, lean_rate: float, gains: tuple
 ) -> float:
-    """[N m] both wheels' torque that holds the lean against an obstacle: the push plus
-    a PD on the lean, tau = tau_p + k (theta - theta_p) + d thetad, ``gains`` = (k, d).
+    """[N m] both wheels' torque that holds the lean against an obstacle.
+
+    The push plus a PD on the lean, tau = tau_p + k (theta - theta_p) + d thetad, with
+    ``gains`` = (k, d).
 
     With the wheels held, the carried mass is an inverted pendulum on the axle,
     I thetadd = M g l theta - tau; :func:`blocked_gains` place its mode. Unlike the
@@ -63,9 +65,11 @@ def blocked_torque(
 
 
 def blocked_gains(gravity_torque: float, inertia: float, frequency: float, damping_ratio: float):
-    """(k [N m/rad], d [N m s/rad]) of :func:`blocked_torque`: the pendulum's mode at
-    ``frequency`` [rad/s] and ``damping_ratio``, k = M g l + I w^2, d = 2 zeta I w,
-    with ``gravity_torque`` M g l [N m] and ``inertia`` I [kg m^2] about the axle."""
+    """(k [N m/rad], d [N m s/rad]) of :func:`blocked_torque`.
+
+    The pendulum's mode at ``frequency`` [rad/s] and ``damping_ratio``, k = M g l + I w^2, d = 2
+    zeta I w, with ``gravity_torque`` M g l [N m] and ``inertia`` I [kg m^2] about the axle.
+    """
     return (
         gravity_torque + inertia * frequency * frequency,
         2.0 * damping_ratio * inertia * frequency,
@@ -120,8 +124,10 @@ class PushParameters:
 
 
 class CurbPush:
-    """reset() and step(error, direction, dt) -> (tau_p [N m], theta_p [rad]); see the
-    module doc."""
+    """reset() and step(error, direction, dt) -> (tau_p [N m], theta_p [rad]).
+
+    See the module doc.
+    """
 
     def __init__(self, params: PushParameters, weight: float, wheel_radius: float) -> None:
         """``weight``: W [N] of the whole robot; ``wheel_radius``: r [m]."""
@@ -141,8 +147,11 @@ class CurbPush:
         self._slipping = 0.0  # [s]
 
     def limit(self, gravity_torque: float) -> tuple[float, str]:
-        """(the clamp [N m], the condition that sets it) with the carried mass's
-        ``gravity_torque`` M g l [N m]."""
+        """The push's clamp with the carried mass's ``gravity_torque`` M g l [N m].
+
+        Returns:
+            (the clamp [N m], the condition that sets it).
+        """
         params = self.parameters
         candidates = (
             (params.max_torque, "torque"),
@@ -152,12 +161,13 @@ class CurbPush:
         return min(candidates)
 
     def held(self, error: float, speed: float, direction: float) -> bool:
-        """Whether the wheels are held back: from when they are ``threshold`` behind
-        their reference (``error`` [m]) and all but stopped (``speed`` [m/s] below
-        ``stopped_speed`` in the command's ``direction``, its sign, 0: none) until they
-        have made up half of it (the reference waits), or roll back off the obstacle
-        faster than ``stopped_speed``. Wheels that lag but roll (a ramp, a wave) are
-        not held."""
+        """Whether the wheels are held back.
+
+        From when they are ``threshold`` behind their reference (``error`` [m]) and all but stopped
+        (``speed`` [m/s] below ``stopped_speed`` in the command's ``direction``, its sign, 0: none)
+        until they have made up half of it (the reference waits), or roll back off the obstacle
+        faster than ``stopped_speed``. Wheels that lag but roll (a ramp, a wave) are not held.
+        """
         params = self.parameters
         behind = -direction * error
         self.rolling = abs(speed) > params.stopped_speed
@@ -173,10 +183,12 @@ class CurbPush:
 
     @property
     def blocked(self) -> bool:
-        """The balance holds the lean against the obstacle (:func:`blocked_torque`): while
-        held back, and after a refusal, while the wheels stay stopped, until the push has
-        decayed to ``RELEASE_SHARE`` of its rate's second. Wheels that roll after a refusal
-        are the LQR's to stop: the lean's hold reads no speed and would let them run."""
+        """The balance holds the lean against the obstacle (:func:`blocked_torque`).
+
+        While held back, and after a refusal, while the wheels stay stopped, until the push has
+        decayed to ``RELEASE_SHARE`` of its rate's second. Wheels that roll after a refusal are the
+        LQR's to stop: the lean's hold reads no speed and would let them run.
+        """
         return self.holding or (
             bool(self.refused)
             and not self.rolling
@@ -184,10 +196,12 @@ class CurbPush:
         )
 
     def slipped(self, speed_error: float, direction: float, dt: float) -> bool:
-        """Note a slip, and refuse: the wheels' odometry ``speed_error`` [m/s] past the
-        robot's speed in the push's ``direction`` by more than ``slip_speed`` for
-        ``slip_time`` while the push acts (a wheel's bounce on the edge is shorter).
-        True if the push refused for it now."""
+        """Note a slip, and refuse.
+
+        The wheels' odometry ``speed_error`` [m/s] past the robot's speed in the push's
+        ``direction`` by more than ``slip_speed`` for ``slip_time`` while the push acts (a wheel's
+        bounce on the edge is shorter). True if the push refused for it now.
+        """
         params = self.parameters
         slip = direction * speed_error > params.slip_speed
         if self.refused or self.torque == 0.0 or not slip:

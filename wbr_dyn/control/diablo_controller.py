@@ -85,8 +85,10 @@ class DiabloControllerParameters:
         admittance_enabled: bool = False,
         **fields: object,
     ) -> "DiabloControllerParameters":
-        """Defaults read off ``robot`` (:mod:`~wbr_dyn.control.design_rules`); keyword
-        arguments replace fields."""
+        """Defaults read off ``robot`` (:mod:`~wbr_dyn.control.design_rules`).
+
+        Keyword arguments replace fields.
+        """
         defaults: dict[str, object] = {
             "stabilizer": HeadStabilizerParameters.for_robot(
                 robot, admittance_enabled=admittance_enabled

@@ -131,8 +131,11 @@ class HeadStabilizerParameters:
 
     @property
     def hanging_force(self) -> float:
-        """[N] per leg along the leg in the air: hold the wheel up instead of carrying
-        the body, -(m_g + m_w) g (the gravity compensation taken back)."""
+        """[N] per leg along the leg in the air.
+
+        Hold the wheel up instead of carrying the body, -(m_g + m_w) g (the gravity compensation
+        taken back).
+        """
         height = self.height
         return -(height.gravity_compensation_mass + self.force_contact.wheel_mass) * height.gravity
 
@@ -187,8 +190,10 @@ class HeadStabilizerParameters:
         return cls(**defaults)  # type: ignore[arg-type]
 
     def leg_sensing(self, leg: PlanarLeg, leg_weight: LegWeight | None = None) -> LegSensing:
-        """One leg's detectors and estimator with these parameters (``leg_weight``:
-        the leg's links, used when ``estimator.leg_weight``)."""
+        """One leg's detectors and estimator with these parameters.
+
+        ``leg_weight``: the leg's links, used when ``estimator.leg_weight``.
+        """
         return LegSensing(
             leg,
             self.estimator,
@@ -288,8 +293,10 @@ class HeadStabilizer:
         command_length: float,
         command_rate: float,
     ) -> HeadStabilizerCommand:
-        """:meth:`step` with the leg length command L_d [m] and its rate [m/s] given in place
-        of the observation's (a stabilizer that sets its own target on top of it)."""
+        """:meth:`step` with the leg length command L_d [m] and its rate [m/s] given.
+
+        They replace the observation's: for a stabilizer that sets its own target on top.
+        """
         period = self.parameters.admittance.sampling_time
         if not abs(dt - period) <= SAMPLING_TIME_TOLERANCE * period:
             raise ParameterError(

@@ -45,9 +45,11 @@ class LqrSuspensionParameters:
 
     @classmethod
     def for_robot(cls, robot: RobotModel) -> "LqrSuspensionParameters":
-        """The defaults for ``robot`` (:mod:`~wbr_dyn.control.design_rules`): lengths and
-        speeds of the weights scaled, the leg force a share of the carried weight, the
-        tyres from the robot's weight."""
+        """The defaults for ``robot`` (:mod:`~wbr_dyn.control.design_rules`).
+
+        Lengths and speeds of the weights scaled, the leg force a share of the carried weight, the
+        tyres from the robot's weight.
+        """
         scale = design_rules.length_scale(robot)
         weights = SuspensionWeights(
             head_velocity=0.05 * math.sqrt(scale),

@@ -44,7 +44,8 @@ towards the stiff legs and back, the spring (beta_s) and the dampers
 
 Same sensors, torque limits and controller interface as the paper's
 stabilizer; no knowledge of the terrain. The paper's estimator and detector
-still run, so the logs carry the same signals."""
+still run, so the logs carry the same signals.
+"""
 
 import math
 from dataclasses import dataclass, field
@@ -154,8 +155,10 @@ def suspension_response(
     unsprung_mass: float = 0.0,
     tyre_stiffness: float = math.inf,
 ) -> np.ndarray:
-    """Terrain-to-head Z_s / Z_g of the law at ``frequencies`` [Hz], complex
-    (:func:`suspension_transfer_function`)."""
+    """Terrain-to-head Z_s / Z_g of the law at ``frequencies`` [Hz], complex.
+
+    From :func:`suspension_transfer_function`.
+    """
     omega = 2.0 * math.pi * np.atleast_1d(np.asarray(frequencies, dtype=float))
     system = suspension_transfer_function(law, sprung_mass, unsprung_mass, tyre_stiffness)
     return signal.freqs(*system, worN=omega)[1]
@@ -172,11 +175,13 @@ class SuspensionStabilizer:
         leg_weights: tuple[LegWeight, LegWeight] | None = None,
         leg_length_range: tuple[float, float] | None = None,
     ) -> None:
-        """``paper``: the paper's stabilizer parameters, for the height gains, mass,
-        limits, sensing, and the start delay (its ``start_delay``); ``leg_weights``:
-        (left, right) links, for an estimator that subtracts them;
-        ``leg_length_range``: (shortest, longest) leg [m] between the knee's end
-        stops, for the travel guard (None: no guard)."""
+        """``paper``.
+
+        The paper's stabilizer parameters, for the height gains, mass, limits, sensing, and the
+        start delay (its ``start_delay``); ``leg_weights``: (left, right) links, for an estimator
+        that subtracts them; ``leg_length_range``: (shortest, longest) leg [m] between the knee's
+        end stops, for the travel guard (None: no guard).
+        """
         height = paper.height
         self.law = law
         self.start_delay = paper.start_delay  # [s] stiff (DIABLO's) legs until then

@@ -99,8 +99,11 @@ class TargetParameters:
 
     @classmethod
     def for_robot(cls, robot: RobotModel, **fields: object) -> "TargetParameters":
-        """The defaults for ``robot``: the design's speeds scaled with sqrt(s) and the
-        travel margin with s, s = r / r_DIABLO (:mod:`~wbr_dyn.control.design_rules`)."""
+        """The defaults for ``robot``.
+
+        The design's speeds scaled with sqrt(s) and the travel margin with s, s = r / r_DIABLO
+        (:mod:`~wbr_dyn.control.design_rules`).
+        """
         scale = design_rules.length_scale(robot)
         spectrum = TerrainSpectrum()
         speeds = tuple(math.sqrt(scale) * u for u in spectrum.speeds)
@@ -148,9 +151,12 @@ class TargetStabilizer:
         wheel_load: float,
         leg_weights: tuple[LegWeight, LegWeight] | None = None,
     ) -> None:
-        """``paper``: the baseline's parameters (height gains, sensing, ``start_delay``);
-        ``leg_length_range``: (shortest, longest) leg [m] between the knee's end stops;
-        ``wheel_load``: a wheel's static load [N], for the impacts."""
+        """``paper``.
+
+        The baseline's parameters (height gains, sensing, ``start_delay``); ``leg_length_range``:
+        (shortest, longest) leg [m] between the knee's end stops; ``wheel_load``: a wheel's static
+        load [N], for the impacts.
+        """
         self.parameters = parameters
         self.start_delay = paper.start_delay
         self._baseline = HeadStabilizer(leg, replace(paper, admittance_enabled=False), leg_weights)
@@ -189,8 +195,10 @@ class TargetStabilizer:
         return shortest + margin - nominal, longest - margin - nominal
 
     def _guarded(self, observation: HeadStabilizerObservation, dt: float) -> float:
-        """The travel guard's blend [-] after this period, from the legs' lengths and rates
-        (a leg with a non-finite sample counts as far from its stops)."""
+        """The travel guard's blend [-] after this period, from the legs' lengths and rates.
+
+        A leg with a non-finite sample counts as far from its stops.
+        """
         lengths, rates = [], []
         for sensors in observation.legs:
             q2, dq2 = sensors.knee_angle, sensors.knee_velocity

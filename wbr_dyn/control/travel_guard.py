@@ -1,5 +1,6 @@
-"""A soft suspension's self-protection: stiff legs near the end stops, a stiff damper
-after impacts.
+"""A soft suspension's self-protection.
+
+Stiff legs near the end stops, a stiff damper after impacts.
 
 A soft suspension lets the legs travel far from their nominal length. At a
 knee's end stop the joint limit, not the controller, stops the body, with a
@@ -7,14 +8,14 @@ shock the head feels in full; near full extension the knee also loses its
 authority over the leg's length. The guard blends the suspension's common
 mode towards DIABLO's stiff legs, spring and damper apart:
 
-    u = (1 - beta_s) u_spring,soft + beta_s u_spring,stiff
-      + (1 - beta_d) u_damper,soft + beta_d u_damper,stiff,
+u = (1 - beta_s) u_spring,soft + beta_s u_spring,stiff
+  + (1 - beta_d) u_damper,soft + beta_d u_damper,stiff,
 
 with the spring's blend from the travel left,
 
-    beta_s = clip((m_soft - m) / (m_soft - m_hard), 0, 1),
-    m = min over legs of (margin to the nearer end stop
-                          - the leg's rate towards it x t_preview),
+beta_s = clip((m_soft - m) / (m_soft - m_hard), 0, 1),
+m = min over legs of (margin to the nearer end stop
+                      - the leg's rate towards it x t_preview),
 
 the margin looked ahead by ``preview_time`` at the leg's current rate, so
 that a leg closing fast on its stop stiffens earlier; and the damper's
@@ -95,8 +96,11 @@ class TravelGuard:
         leg_length_range: tuple[float, float],
         static_load: float,
     ) -> None:
-        """``leg_length_range``: (shortest, longest) leg [m] between the end stops;
-        ``static_load``: a wheel's share of the carried weight [N]."""
+        """``leg_length_range``.
+
+        (shortest, longest) leg [m] between the end stops; ``static_load``: a wheel's share of the
+        carried weight [N].
+        """
         shortest, longest = leg_length_range
         if not shortest < longest:
             raise ParameterError(
@@ -141,8 +145,10 @@ class TravelGuard:
         normal_forces: Sequence[float],
         dt: float,
     ) -> tuple[float, float]:
-        """(beta_s, beta_d) after one period of ``dt`` [s]: legs' lengths [m] and
-        rates [m/s], wheels' estimated normal forces [N]."""
+        """(beta_s, beta_d) after one period of ``dt`` [s].
+
+        Legs' lengths [m] and rates [m/s], wheels' estimated normal forces [N].
+        """
         params = self.params
         if not params.enabled:
             self.blend = self.damping_blend = 0.0

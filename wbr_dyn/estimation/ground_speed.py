@@ -39,8 +39,10 @@ class GroundSpeedParameters:
 
 
 class GroundSpeed:
-    """reset() and step(odometry_speed, acceleration, dt) -> speed [m/s]; see the
-    module doc."""
+    """reset() and step(odometry_speed, acceleration, dt) -> speed [m/s].
+
+    See the module doc.
+    """
 
     def __init__(self, params: GroundSpeedParameters | None = None) -> None:
         self.parameters = params or GroundSpeedParameters()

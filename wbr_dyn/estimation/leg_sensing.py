@@ -53,9 +53,11 @@ class LegSensing:
         use_force_detector: bool = False,
         leg_weight: LegWeight | None = None,
     ) -> None:
-        """``use_force_detector``: the force detector's verdict gates the admittance
-        instead of Table I's; ``leg_weight``: this leg's links, for an estimator
-        that subtracts their weight."""
+        """``use_force_detector``.
+
+        The force detector's verdict gates the admittance instead of Table I's; ``leg_weight``: this
+        leg's links, for an estimator that subtracts their weight.
+        """
         self._leg = leg
         self.detector = ContactDetector(contact)
         self.force_detector = ForceContactDetector(force_contact)
@@ -65,6 +67,7 @@ class LegSensing:
         self.reset()
 
     def reset(self) -> None:
+        """On the ground, with no force estimate and no previous sample."""
         self.detector.reset()
         self.force_detector.reset()
         self.estimator.reset()

@@ -58,8 +58,11 @@ from .robot_model import RobotModel
 
 @dataclass(frozen=True)
 class MotorLimits:
-    """One motor: peak torque [N m] at standstill, continuous torque [N m], no-load speed
-    [rad/s] (infinite: no torque-speed line)."""
+    """One motor.
+
+    Peak torque [N m] at standstill, continuous torque [N m], no-load speed [rad/s] (infinite: no
+    torque-speed line).
+    """
 
     peak_torque: float
     continuous_torque: float
@@ -116,8 +119,11 @@ class ActuatorParameters:
 
 
 def wheel_couplings(robot: RobotModel, params: ActuatorParameters) -> dict[str, float]:
-    """Per side, c of the module doc: the wheel and knee axes' dot product when the
-    wheel motor turns with the thigh, 0 when with the shank."""
+    """Per side, c of the module doc.
+
+    The wheel and knee axes' dot product when the wheel motor turns with the thigh, 0 when with the
+    shank.
+    """
     if params.wheel_stator == "shank":
         return {side: 0.0 for side in robot.legs}
     model = robot.model
@@ -148,9 +154,11 @@ def motor_torques(
 
 
 def motor_limits(robot: RobotModel, params: ActuatorParameters) -> tuple[MotorLimits, ...]:
-    """Each actuated joint's motor, in the robot's joint order: peak torque the URDF's
-    effort, no-load speed its velocity limit (with ``torque_speed``), continuous torque
-    ``params``' for its kind (0: the effort)."""
+    """Each actuated joint's motor, in the robot's joint order.
+
+    Peak torque the URDF's effort, no-load speed its velocity limit (with ``torque_speed``),
+    continuous torque ``params``' for its kind (0: the effort).
+    """
     model = robot.model
     wheels = {model.names[leg.wheel_joint_id] for leg in robot.legs.values()}
     motors = []
@@ -164,8 +172,10 @@ def motor_limits(robot: RobotModel, params: ActuatorParameters) -> tuple[MotorLi
 
 
 class ActuatorModel:
-    """Every actuated joint's motor, in the robot's joint order, and each leg's wheel
-    coupling; :meth:`clip` is the step's: the serial torques the motors can give."""
+    """Every actuated joint's motor, in the robot's joint order, and each leg's coupling.
+
+    :meth:`clip` is the step's: the serial torques the motors can give.
+    """
 
     __slots__ = ("_legs", "_limits", "_safe_speeds", "_safe_torques", "motors")
 
@@ -174,9 +184,12 @@ class ActuatorModel:
         motors: tuple[MotorLimits, ...],
         legs: tuple[tuple[int, int, float], ...] = (),
     ) -> None:
-        """``motors``: one per actuated joint (:func:`motor_limits` gives a robot's);
-        ``legs``: per leg (knee index, wheel index, coupling c) of the coupled ones
-        (:func:`actuator_model` gives a robot's)."""
+        """``motors``.
+
+        One per actuated joint (:func:`motor_limits` gives a robot's); ``legs``: per leg (knee
+        index, wheel index, coupling c) of the coupled ones (:func:`actuator_model` gives a
+        robot's).
+        """
         if not motors:
             raise ParameterError("an actuator model needs at least one motor")
         self.motors = motors
@@ -195,9 +208,11 @@ class ActuatorModel:
         self._safe_speeds = tuple(speeds)  # [rad/s]
 
     def clip(self, torques: tuple[float, ...], speeds: tuple[float, ...]) -> tuple[float, ...]:
-        """The serial ``torques`` [N m] the motors give when asked for them at the joints'
-        ``speeds`` [rad/s]: each leg's wheel motor first, then its knee motor asked for
-        the knee's torque less the wheel's share (module doc)."""
+        """The serial ``torques`` [N m] the motors give at the joints' ``speeds`` [rad/s].
+
+        Each leg's wheel motor first, then its knee motor asked for the knee's torque
+        less the wheel's share (module doc).
+        """
         if all(map(le, map(abs, torques), self._safe_torques)) and all(
             map(le, map(abs, speeds), self._safe_speeds)
         ):
@@ -219,8 +234,10 @@ class ActuatorModel:
 
 
 def _bounds(peak: float, cap: float, inverse: float, omega: float) -> tuple[float, float]:
-    """(low, high) [N m] of the module doc: peak and continuous torque, 1 / no-load speed,
-    the motor's speed."""
+    """(low, high) [N m] of the module doc.
+
+    Peak and continuous torque, 1 / no-load speed, the motor's speed.
+    """
     ratio = omega * inverse
     high = min(max(peak * (1.0 - ratio), 0.0), peak, cap)
     low = max(min(-peak * (1.0 + ratio), 0.0), -peak, -cap)

@@ -126,8 +126,10 @@ class CarriedCom:
         right_dq1: float,
         right_dq2: float,
     ) -> tuple[float, float, float, float]:
-        """:meth:`at` from each leg's Jacobian (eq. 3, row-major) and joint rates
-        (unrolled: the balance calls it every control period)."""
+        """:meth:`at` from each leg's Jacobian (eq. 3, row-major) and joint rates.
+
+        Unrolled: the balance calls it every control period.
+        """
         x0, xa, xb, xc, xd, xe, xf, xg, xh = self._x
         z0, za, zb, zc, zd, ze, zf, zg, zh = self._z
         a11, a12, a21, a22 = left

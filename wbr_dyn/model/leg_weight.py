@@ -48,8 +48,10 @@ class LegWeight:
         return self.torques_at(self._leg.jacobian(q1, q2), body_x_axis_z, body_z_axis_z)
 
     def torques_at(self, jacobian, body_x_axis_z, body_z_axis_z):  # floats or arrays alike
-        """:meth:`torques` from the leg's Jacobian (j11, j12, j21, j22), eq. (3):
-        plain floats, or arrays of samples."""
+        """:meth:`torques` from the leg's Jacobian (j11, j12, j21, j22), eq. (3).
+
+        Plain floats, or arrays of samples.
+        """
         (p11x, p11z), (p12x, p12z), (p21x, p21z), (p22x, p22z) = self._coefficients
         j11, j12, j21, j22 = jacobian
         # dc/dq1 and dc/dq2 through the Jacobian's own derivatives (module doc).

@@ -86,22 +86,28 @@ def friction_angle(friction: float) -> float:
 
 
 def torque_angle(weight: float, wheel_radius: float, torque: float) -> float:
-    """The largest contact angle [rad] a wheel torque ``torque`` [N m] holds under
-    ``weight`` [N]: sin phi = tau / (W r), pi / 2 when tau >= W r."""
+    """The largest contact angle [rad] a wheel ``torque`` [N m] holds under ``weight`` [N].
+
+    sin phi = tau / (W r), pi / 2 when tau >= W r.
+    """
     require_positive("weight", weight)
     require_nonnegative("torque", torque)
     return math.asin(min(torque / (weight * wheel_radius), 1.0))
 
 
 def climb_torque(weight: float, wheel_radius: float, contact_angle_rad: float) -> float:
-    """[N m] both wheels must hold at contact angle phi: W r sin(phi) (on a curb of
-    height h, W sqrt(2 r h - h^2))."""
+    """[N m] both wheels must hold at contact angle phi.
+
+    W r sin(phi) (on a curb of height h, W sqrt(2 r h - h^2)).
+    """
     return weight * wheel_radius * math.sin(contact_angle_rad)
 
 
 def lean_torque(gravity_torque: float, lean: float) -> float:
-    """[N m] the carried mass holds leaning by ``lean`` [rad]: M g l sin(theta), with
-    ``gravity_torque`` = M g l [N m]."""
+    """[N m] the carried mass holds leaning by ``lean`` [rad].
+
+    M g l sin(theta), with ``gravity_torque`` = M g l [N m].
+    """
     return gravity_torque * math.sin(lean)
 
 
@@ -114,8 +120,10 @@ def lean_for_torque(gravity_torque: float, torque: float) -> float:
 def momentum_rise(
     mass: float, wheel_inertia: float, wheel_radius: float, speed: float, gravity: float
 ) -> float:
-    """[m] the most the kinetic energy at ``speed`` [m/s] lifts the robot: E / (m g),
-    E = m v^2 / 2 + I_w (v / r)^2 / 2 (``wheel_inertia``: both wheels' axial inertia)."""
+    """[m] the most the kinetic energy at ``speed`` [m/s] lifts the robot.
+
+    E / (m g), E = m v^2 / 2 + I_w (v / r)^2 / 2 (``wheel_inertia``: both wheels' axial inertia).
+    """
     energy = 0.5 * mass * speed**2 + 0.5 * wheel_inertia * (speed / wheel_radius) ** 2
     return energy / (mass * gravity)
 
@@ -123,10 +131,12 @@ def momentum_rise(
 def impact_stop_speed(
     gravity_torque: float, gravity: float, com_height: float, axle_inertia: float, torque: float
 ) -> float:
-    """[m/s] v_stop of the module doc: the fastest impact with a curb that stops the
-    wheels dead after which the wheels' ``torque`` [N m] (both) still stop the carried
-    mass's pitch. ``gravity_torque`` M g l [N m], ``com_height`` l [m], ``axle_inertia``
-    I_a [kg m^2] of the carried mass about the axle."""
+    """[m/s] v_stop of the module doc.
+
+    The fastest impact with a curb that stops the wheels dead after which the wheels' ``torque`` [N
+    m] (both) still stop the carried mass's pitch. ``gravity_torque`` M g l [N m], ``com_height`` l
+    [m], ``axle_inertia`` I_a [kg m^2] of the carried mass about the axle.
+    """
     require_positive("gravity_torque", gravity_torque)
     require_positive("com_height", com_height)
     require_positive("axle_inertia", axle_inertia)
@@ -138,8 +148,10 @@ def impact_stop_speed(
 
 
 def pothole_edge_height(depth: float, width: float, wheel_radius: float) -> float:
-    """[m] the curb a pothole's far edge is for a wheel of radius r: the sink
-    r - sqrt(r^2 - (w / 2)^2) of a wheel spanning the hole, else the depth."""
+    """[m] the curb a pothole's far edge is for a wheel of radius r.
+
+    The sink r - sqrt(r^2 - (w / 2)^2) of a wheel spanning the hole, else the depth.
+    """
     require_positive("depth", depth)
     require_positive("width", width)
     require_positive("wheel_radius", wheel_radius)
@@ -233,21 +245,24 @@ class ObstacleLimits:
         return self.contact_angle()
 
     def momentum_curb(self, speed: float) -> float:
-        """[m] upper bound of the curb climbed at ``speed`` [m/s]: the standstill limit
-        plus :func:`momentum_rise`, at most the wheel's radius."""
+        """[m] upper bound of the curb climbed at ``speed`` [m/s].
+
+        The standstill limit plus :func:`momentum_rise`, at most the wheel's radius.
+        """
         rise = momentum_rise(self.mass, self.wheel_inertia, self.wheel_radius, speed, self.gravity)
         return min(self.curb() + rise, self.wheel_radius)
 
     def impact_stop_speed(self) -> float:
-        """[m/s] the fastest impact with a curb that stops the wheels dead that the
-        robot survives standing (:func:`impact_stop_speed`)."""
+        """[m/s] the fastest impact with a curb that stops the wheels that the robot survives.
+
+        :func:`impact_stop_speed` with the robot's figures.
+        """
         return impact_stop_speed(
             self.gravity_torque, self.gravity, self.com_height, self.axle_inertia, self.wheel_torque
         )
 
     def pothole_climbable(self, depth: float, width: float) -> bool:
-        """True if the pothole's far edge (:func:`pothole_edge_height`) is within
-        :meth:`curb`."""
+        """True if the pothole's far edge (:func:`pothole_edge_height`) is within :meth:`curb`."""
         return pothole_edge_height(depth, width, self.wheel_radius) <= self.curb()
 
 
@@ -258,9 +273,18 @@ def obstacle_limits(
     max_lean: float,
     leg_length: float | None = None,
 ) -> ObstacleLimits:
-    """The limits of ``robot`` with the motors of ``actuators``, ground friction
-    ``friction`` [-] and the balance's ``max_lean`` [rad], standing at ``leg_length``
-    [m] (its nominal one by default)."""
+    """The obstacle limits of ``robot``.
+
+    Args:
+        robot: the robot's model.
+        actuators: its motors.
+        friction: the ground's friction coefficient [-].
+        max_lean: the lean the balance allows [rad].
+        leg_length: the leg length it stands at [m] (None: its nominal one).
+
+    Returns:
+        The limits, with every input they were computed from.
+    """
     length = robot.nominal_leg_length() if leg_length is None else leg_length
     pendulum = pendulum_parameters(robot, length)
     params = robot.parameters

@@ -130,8 +130,10 @@ class PlanarLeg:
         return self.leg_length_and_rate(q2, dq2)[1]
 
     def leg_length_and_rate(self, q2: float, dq2: float) -> tuple[float, float]:
-        """(|OC| [m], d|OC|/dt [m/s]) of :meth:`leg_length` and :meth:`leg_length_rate`,
-        the length computed once."""
+        """(|OC| [m], d|OC|/dt [m/s]) of :meth:`leg_length` and :meth:`leg_length_rate`.
+
+        The length is computed once.
+        """
         length = self.leg_length(q2)
         if length == 0.0:
             return length, 0.0

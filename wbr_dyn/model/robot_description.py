@@ -90,8 +90,11 @@ def description_path(urdf_path: Path) -> Path:
 def load_description(
     structure: UrdfStructure, model: pin.Model, path: Path | None = None
 ) -> RobotDescription:
-    """The roles from ``path`` (default: :func:`description_path`, when it exists),
-    else from the kinematic tree; every role checked against the model."""
+    """The roles from ``path`` (default.
+
+    :func:`description_path`, when it exists), else from the kinematic tree; every role checked
+    against the model.
+    """
     chosen = Path(path) if path is not None else description_path(structure.path)
     if path is not None and not chosen.is_file():
         raise UrdfError(f"robot description not found: {chosen}")

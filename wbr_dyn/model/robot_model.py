@@ -86,6 +86,7 @@ class RobotModel:
 
     @property
     def name(self) -> str:
+        """The robot's name, from its description ("diablo", "upkie")."""
         return self.description.name
 
     def leg_configuration(self, q: np.ndarray, side: str) -> tuple[float, float]:
@@ -140,8 +141,11 @@ class RobotModel:
         )
 
     def knee_range(self) -> tuple[float, float]:
-        """[rad] the knee's working range: its joint range on the standing branch, at least
-        ``KNEE_MARGIN`` from the straight and the folded leg."""
+        """[rad] the knee's working range.
+
+        Its joint range on the standing branch, at least ``KNEE_MARGIN`` from the straight and the
+        folded leg.
+        """
         leg, params = self.planar_leg, self.parameters
         if leg.knee_sign > 0:
             low = max(params.knee_lower, KNEE_MARGIN)
@@ -157,8 +161,10 @@ class RobotModel:
         return low, high
 
     def leg_length_range(self) -> tuple[float, float]:
-        """(shortest, longest) leg [m] over the knee's working range (the hip's range
-        as well: :func:`~wbr_dyn.model.standing_range.standing_leg_range`)."""
+        """(shortest, longest) leg [m] over the knee's working range.
+
+        With the hip's range as well: :func:`~wbr_dyn.model.standing_range.standing_leg_range`.
+        """
         lengths = [self.planar_leg.leg_length(q2) for q2 in self.knee_range()]
         return min(lengths), max(lengths)
 
@@ -202,8 +208,10 @@ class RobotModel:
         return np.vstack(corners)
 
     def hips_in_body(self) -> np.ndarray:
-        """[m] the midpoint of the two hips' {O} in the body frame: the origin of the
-        planar legs' plane (the ``wbr_<side>_hip`` frames are fixed to the body)."""
+        """[m] the midpoint of the two hips' {O} in the body frame.
+
+        The origin of the planar legs' plane (the ``wbr_<side>_hip`` frames are fixed to the body).
+        """
         return np.mean(
             [
                 self.model.frames[leg.hip_frame_id].placement.translation
@@ -213,8 +221,10 @@ class RobotModel:
         )
 
     def nominal_leg_length(self) -> float:
-        """[m] the leg at a right-angle knee, where its Jacobian is best conditioned
-        (|sin q2| = 1), clipped to the knee's range."""
+        """[m] the leg at a right-angle knee, clipped to the knee's range.
+
+        There its Jacobian is best conditioned (|sin q2| = 1).
+        """
         shortest, longest = self.leg_length_range()
         return min(max(self.planar_leg.leg_length(0.5 * math.pi), shortest), longest)
 
@@ -349,8 +359,10 @@ def _local_axis(data: pin.Data, joint: int) -> np.ndarray:
 def _wheel_radius(
     model: pin.Model, data: pin.Data, structure: UrdfStructure, leg: LegIndices
 ) -> float:
-    """[m] the radius of the wheel's collision cylinder: the largest cylinder that moves
-    with the wheel joint about its own axis (the joint's axis)."""
+    """[m] the radius of the wheel's collision cylinder.
+
+    The largest cylinder that moves with the wheel joint about its own axis (the joint's axis).
+    """
     try:
         geometry = pin.buildGeomFromUrdfString(model, structure.xml_text, pin.COLLISION)
     except (ValueError, RuntimeError) as exc:

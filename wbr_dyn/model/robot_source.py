@@ -15,8 +15,10 @@ from .robot_model import RobotModel, load_robot_model
 
 @dataclass(frozen=True)
 class RobotSource:
-    """A URDF path (None: the shipped DIABLO) and its description's path (None: beside it
-    or from the tree)."""
+    """A URDF path (None.
+
+    The shipped DIABLO) and its description's path (None: beside it or from the tree).
+    """
 
     urdf: str | None = None
     description: str | None = None
@@ -35,8 +37,10 @@ class RobotSource:
 
     @classmethod
     def of_log(cls, metadata: dict) -> "RobotSource":
-        """The robot a run log was run with, from its metadata (``robot``, or the
-        ``urdf`` alone of logs that predate it)."""
+        """The robot a run log was run with, from its metadata.
+
+        Its ``robot``, or the ``urdf`` alone of logs that have no ``robot``.
+        """
         record = metadata.get("robot") or {"urdf": metadata.get("urdf")}
         return cls(record.get("urdf"), record.get("description"))
 

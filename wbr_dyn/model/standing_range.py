@@ -29,8 +29,10 @@ SAMPLES = 17
 
 
 def hip_margin(robot: RobotModel, leg_length: float) -> float:
-    """[rad] how far inside its joint range, less ``HIP_MARGIN``, the balanced stance
-    at ``leg_length`` [m] puts the left hip (negative: beyond it)."""
+    """[rad] how far inside its joint range the balanced stance puts the left hip.
+
+    At ``leg_length`` [m], less ``HIP_MARGIN``; negative: beyond it.
+    """
     stance = balanced_stance(robot, leg_length)
     q1, _ = robot.leg_configuration(stance.q, "left")
     params = robot.parameters
@@ -38,11 +40,14 @@ def hip_margin(robot: RobotModel, leg_length: float) -> float:
 
 
 def standing_leg_range(robot: RobotModel) -> tuple[float, float]:
-    """(shortest, longest) leg [m] the robot stands at with the knee in its working
-    range and the balanced stance's hip ``HIP_MARGIN`` inside its joint range.
+    """(shortest, longest) leg [m] the robot stands at (module doc).
 
-    Computed once per robot (kept in ``robot.derived``). Raises ParameterError if
-    no length of the knee's range qualifies.
+    The knee in its working range and the balanced stance's hip ``HIP_MARGIN``
+    inside its joint range. Computed once per robot (kept in ``robot.derived``).
+
+    Raises:
+        ParameterError: no length of the knee's range qualifies, or the ones that
+            do are not one interval.
     """
     cached = robot.derived.get("standing_leg_range")
     if isinstance(cached, tuple):
@@ -75,6 +80,8 @@ def standing_leg_range(robot: RobotModel) -> tuple[float, float]:
 
 
 def _crossing(robot: RobotModel, a: float, b: float) -> float:
-    """[m] the leg length between ``a`` and ``b`` (margins of opposite signs) where
-    :func:`hip_margin` is zero."""
+    """[m] the leg length between ``a`` and ``b`` where :func:`hip_margin` is zero.
+
+    Their margins have opposite signs.
+    """
     return float(brentq(lambda x: hip_margin(robot, x), a, b, xtol=1e-6))

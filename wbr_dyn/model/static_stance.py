@@ -180,8 +180,11 @@ class StaticForceComparison:
 
     @property
     def passed(self) -> bool:
-        """The massless-leg estimate within the links' weight, and the one that
-        subtracts it exact to ``EXACT_TOLERANCE``."""
+        """Both estimates agree with the full model.
+
+        The massless-leg one within the links' weight, the one that subtracts it
+        to ``EXACT_TOLERANCE``.
+        """
         return abs(self.error) <= self.tolerance and abs(self.leg_weight_error) <= EXACT_TOLERANCE
 
 

@@ -27,8 +27,12 @@ MAX_SAMPLES = 1_000_000  # [-]
 
 
 def check_size(terrain: "Terrain") -> None:
-    """A :class:`ParameterError` for a terrain longer than ``MAX_LENGTH`` or holding more
-    than ``MAX_SAMPLES`` values (the memory a run's ground takes grows with both)."""
+    """Refuse a terrain too large to run.
+
+    Raises:
+        ParameterError: the terrain is longer than ``MAX_LENGTH`` or holds more
+            than ``MAX_SAMPLES`` values (the memory a run's ground takes grows with both).
+    """
     if not terrain.length <= MAX_LENGTH:
         raise ParameterError(
             f"a {terrain.kind} terrain {terrain.length:g} m long is more than a run can drive; "
@@ -116,9 +120,11 @@ class SlopeTerrain(Terrain):
 
     @property
     def length(self) -> float:
+        """[m] the start, both ramps and the top."""
         return self.start + 2.0 * self.ramp_length + self.top_length
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        """[m] up the first ramp, flat on top, down the second."""
         s = _along(x, y) - self.start
         up = np.clip(s, 0.0, self.ramp_length)
         down = np.clip(s - self.ramp_length - self.top_length, 0.0, self.ramp_length)
@@ -150,9 +156,11 @@ class SineTerrain(Terrain):
 
     @property
     def length(self) -> float:
+        """[m] the start and ``cycles`` wavelengths."""
         return self.start + self.cycles * self.wavelength
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        """[m] the class doc's h, 0 outside the cycles."""
         s = _along(x, y) - self.start
         inside = (s > 0.0) & (s < self.cycles * self.wavelength)
         wave = 0.5 * self.amplitude * (1.0 - np.cos(2.0 * math.pi * s / self.wavelength))
@@ -188,6 +196,7 @@ class RuggedTerrain(Terrain):
 
     @property
     def length(self) -> float:
+        """[m] the start and the extent."""
         return self.start + self.extent
 
     @functools.cached_property
@@ -199,6 +208,7 @@ class RuggedTerrain(Terrain):
         return x, z
 
     def samples(self) -> int:
+        """[-] the knots: one per spacing over the extent, both ends included."""
         return math.floor(self.extent / self.spacing + 1e-9) + 1
 
     def knots(self) -> tuple[np.ndarray, np.ndarray]:
@@ -206,6 +216,7 @@ class RuggedTerrain(Terrain):
         return self._knots
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        """[m] linear between the knots, 0 outside them."""
         knot_x, knot_z = self.knots()
         return np.interp(_along(x, y), knot_x, knot_z, left=0.0, right=0.0)
 
@@ -265,13 +276,16 @@ class StepTerrain(Terrain):
 
     @property
     def length(self) -> float:
+        """[m] the start, both edges and the top."""
         return self.start + 2.0 * self.edge_width + self.top_length
 
     @property
     def varies_across_y(self) -> bool:
+        """True for a step under one wheel (``side`` not both)."""
         return self.side != "both"
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        """[m] up the first edge, ``step_height`` on top, down the second; on ``side``."""
         s = _along(x, y) - self.start
         up = np.clip(s / self.edge_width, 0.0, 1.0)
         down = np.clip((s - self.edge_width - self.top_length) / self.edge_width, 0.0, 1.0)
@@ -303,13 +317,16 @@ class LedgeTerrain(Terrain):
 
     @property
     def length(self) -> float:
+        """[m] the start, the edge and the run-out beyond it."""
         return self.start + self.edge_width + self.run_out
 
     @property
     def varies_across_y(self) -> bool:
+        """True for a ledge under one wheel (``side`` not both)."""
         return self.side != "both"
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        """[m] ``ledge_height`` past the edge, on ``side``."""
         edge = np.clip((_along(x, y) - self.start) / self.edge_width, 0.0, 1.0)
         return self.ledge_height * edge * _across(y, self.side)
 
@@ -344,12 +361,15 @@ class SampledTerrain(Terrain):
 
     @property
     def length(self) -> float:
+        """[m] the last sample's x."""
         return float(self.x[-1])
 
     def samples(self) -> int:
+        """[-] the profile's samples."""
         return len(self.x)
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        """[m] linear between the samples, the same across y."""
         heights = np.interp(np.asarray(x, dtype=float), self.x, self.z)
         return np.broadcast_to(heights, np.broadcast(np.asarray(x), np.asarray(y)).shape).copy()
 
@@ -384,16 +404,20 @@ class GridTerrain(Terrain):
 
     @property
     def length(self) -> float:
+        """[m] the grid's last column's x."""
         return self.origin[0] + (len(self.heights[0]) - 1) * self.spacing[0]
 
     def samples(self) -> int:
+        """[-] the grid's heights."""
         return len(self.heights) * len(self.heights[0])
 
     @property
     def varies_across_y(self) -> bool:
+        """True: a grid holds heights across y."""
         return True
 
     def height(self, x: np.ndarray | float, y: np.ndarray | float = 0.0) -> np.ndarray:
+        """[m] bilinear between the grid's heights, the nearest edge's outside."""
         grid = np.asarray(self.heights, dtype=float)
         rows, cols = grid.shape
         u = np.clip((np.asarray(x, dtype=float) - self.origin[0]) / self.spacing[0], 0.0, cols - 1)
