@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
+from typing_extensions import override
 
 from analysis.cli import closed_chain, replay, validate, wsdip
 from analysis.cli_options import (
@@ -70,6 +71,7 @@ SECTIONS = {
 class WbrGroup(click.Group):
     """A click group that turns library errors on bad input into exit status 2."""
 
+    @override
     def invoke(self, ctx: click.Context) -> object:
         try:
             return super().invoke(ctx)
@@ -531,8 +533,10 @@ def transmissibility_command(
 
 
 def _obstacle_limits(model: RobotModel, overrides: dict[str, object]) -> ObstacleLimits:
-    """The robot's obstacle limits with a baseline run's parameters and ``overrides``:
-    world.friction, the actuators and the balance push's lean."""
+    """The robot's obstacle limits with a baseline run's parameters and ``overrides``.
+
+    They set world.friction, the actuators and the balance push's lean.
+    """
     from wbr_dyn.model.obstacle_limits import obstacle_limits
 
     from .scenario import prepare_run

@@ -17,8 +17,10 @@ from .interrupts import INTERRUPTED, KEPT
 
 
 def main() -> None:
-    """Run the ``wbr`` group (``sim.cli``) with the exit statuses of its docs: 0, 1 for a
-    check that failed, 2 for bad input, 130 for Ctrl-C."""
+    """Run the ``wbr`` group (``sim.cli``) with the exit statuses of its docs.
+
+    0, 1 for a check that failed, 2 for bad input, 130 for Ctrl-C.
+    """
     try:
         import click
 
@@ -38,10 +40,12 @@ def main() -> None:
 
 
 def _exit_now(code: int) -> None:
-    """Exit with ``code`` at once, the blocks the interrupt unwound having run. The
-    interpreter's own shutdown is skipped: after a KeyboardInterrupt it may end the
+    """Exit with ``code`` at once, the blocks the interrupt unwound having run.
+
+    The interpreter's own shutdown is skipped: after a KeyboardInterrupt it may end the
     process by SIGINT instead (status -2, measured once in a dozen interrupts
-    during the imports)."""
+    during the imports).
+    """
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(code)

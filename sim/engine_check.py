@@ -132,8 +132,10 @@ def engine_runs(workers: int | None = None, show_progress: bool = True) -> dict[
 def engine_check(
     out: Path, workers: int | None = None, robot: RobotModel | None = None
 ) -> tuple[Path, str]:
-    """Every check, written to ``out/engines.json`` and ``out/engines.png``; (the JSON's
-    path, a console summary)."""
+    """Every check, written to ``out/engines.json`` and ``out/engines.png``.
+
+    (the JSON's path, a console summary).
+    """
     robot = robot or load_robot_model(default_urdf_path())
     stance = stance_checks(robot)
     logs = engine_runs(workers)

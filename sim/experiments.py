@@ -52,6 +52,7 @@ class Experiment:
 
     @property
     def key(self) -> str:
+        """The run's name: its terrain and controller, and its variant if any."""
         suffix = f"/{self.variant}" if self.variant else ""
         name = self.terrain.kind if isinstance(self.terrain, Terrain) else self.terrain
         return f"{name}/{self.controller}{suffix}"
@@ -108,8 +109,11 @@ def sweep_experiments(
 def _run_one(
     experiment: Experiment, path: str, plugins: tuple[str, ...], measure: bool
 ) -> tuple[str, dict[str, "HeadMetrics"] | None]:
-    """On a worker: run the experiment, save its log to ``path``; the path and, with
-    ``measure``, the run's metrics (None for a run that did not reach its terrain)."""
+    """On a worker.
+
+    Run the experiment, save its log to ``path``; the path and, with ``measure``, the run's metrics
+    (None for a run that did not reach its terrain).
+    """
     from analysis.reproduction_results import run_metrics
 
     from .runner import run
@@ -134,8 +138,9 @@ def run_experiments(
     folder: Path | None = None,
     scheduler: str | None = None,
 ) -> dict[str, RunLog]:
-    """Run every experiment on the study engine's executor, ``workers`` at a time
-    (default: one per core; 1: serially here), or on the Dask ``scheduler``.
+    """Run every experiment on the study engine's executor, or on the Dask ``scheduler``.
+
+    ``workers`` at a time (default: one per core; 1: serially here).
 
     Each run saves its log as it ends, in ``folder`` (default: a temporary
     folder, removed once the logs are read back) under its ``log_name``. A run
@@ -159,9 +164,11 @@ def run_on(
     folder: Path | None = None,
     measure: bool = False,
 ) -> tuple[dict[str, RunLog], dict[str, dict[str, "HeadMetrics"]]]:
-    """:func:`run_experiments` on an open ``executor`` (left open); with ``measure``
-    each run's task measures it too: (the logs, the metrics by key of the runs that
-    reached their terrain)."""
+    """:func:`run_experiments` on an open ``executor`` (left open).
+
+    With ``measure`` each run's task measures it too: (the logs, the metrics by key of the runs that
+    reached their terrain).
+    """
     temporary = None
     if folder is None:
         temporary = Path(tempfile.mkdtemp(prefix="wbr-runs-"))

@@ -37,8 +37,10 @@ class FaultScenario:
 
 
 def curb_under_one_wheel(height: float = 0.03, scale: float = 1.0) -> GridTerrain:
-    """A curb of ``height`` [m] under the left wheel only, 1 m long and 1 m ahead
-    (times ``scale``)."""
+    """A curb of ``height`` [m] under the left wheel only.
+
+    1 m long and 1 m ahead (times ``scale``).
+    """
     x = np.arange(0.0, 4.0 * scale + 1e-9, 0.01)
     y = np.arange(-0.6, 0.6 + 1e-9, 0.05)
     grid = np.zeros((len(y), len(x)))

@@ -30,7 +30,8 @@ def faults(
 ) -> tuple[Path, str]:
     """Run the catalogue; a table of survival and detection per scenario and detector.
 
-    ``overrides`` apply to every run, under each scenario's own."""
+    ``overrides`` apply to every run, under each scenario's own.
+    """
     robot = robot or RobotSource()
     model = robot.load()
     catalogue = fault_scenarios(model)

@@ -44,8 +44,10 @@ def _report_on_executor(
     folder: Path | None,
     report: Callable[..., tuple[Path, str]],
 ) -> tuple[Path, str]:
-    """The runs (each measured by its task), then ``report(logs, known=, mapper=)`` with
-    the figures and replays on the same executor."""
+    """The runs, each measured by its task, then the report.
+
+    ``report(logs, known=, mapper=)`` makes the figures and replays on the same executor.
+    """
     count = min(workers or os.cpu_count() or 1, max(len(experiments), 1))
     executor = Retrying(make_executor(scheduler, count))
     try:
@@ -111,9 +113,11 @@ def compare(
     robot: RobotSource | None = None,
     scheduler: str | None = None,
 ) -> tuple[Path, str]:
-    """Every controller (default: every registered one) on each terrain (names or files),
-    one report; a file's terrain is named by its stem, and the causal bound is fitted
-    over all of them."""
+    """Every controller (default.
+
+    Every registered one) on each terrain (names or files), one report; a file's terrain is named by
+    its stem, and the causal bound is fitted over all of them.
+    """
     robot = robot or RobotSource()
     selected = (terrains,) if isinstance(terrains, str) else tuple(terrains)
     stems = [Path(terrain).stem for terrain in selected]

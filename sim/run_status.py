@@ -42,9 +42,12 @@ def crossed(axle_x: float, terrain: Terrain) -> bool:
 
 
 def stalled(time: np.ndarray, axle_x: np.ndarray, speed: float) -> bool:
-    """True if in the last ``STALL_WINDOW`` [s] the axle (``axle_x`` [m] at ``time``
-    [s]) got less than ``STALL_SHARE`` x |speed| x ``STALL_WINDOW`` [m] further, in the
-    direction of ``speed`` [m/s], than the furthest it had been before."""
+    """True if the axle stopped making way in the last ``STALL_WINDOW`` [s].
+
+    It got less than ``STALL_SHARE`` x |speed| x ``STALL_WINDOW`` [m] further, in the
+    direction of ``speed`` [m/s], than the furthest it had been before (``axle_x`` [m]
+    at ``time`` [s]).
+    """
     start = int(np.searchsorted(time, time[-1] - STALL_WINDOW))
     along = math.copysign(1.0, speed) * np.asarray(axle_x, dtype=float)
     advance = float(np.max(along[start:]) - np.max(along[: start + 1]))
@@ -54,9 +57,11 @@ def stalled(time: np.ndarray, axle_x: np.ndarray, speed: float) -> bool:
 def drive_status(
     time: np.ndarray, axle_x: np.ndarray, speed_command: np.ndarray, terrain: Terrain
 ) -> str:
-    """The status of a run that lasted its whole duration: ``completed``, ``stalled`` or
-    ``stopped-short`` (module doc), from its channels ``time`` [s], ``axle_x`` [m] and
-    ``speed_command`` [m/s]."""
+    """The status of a run that lasted its whole duration.
+
+    ``completed``, ``stalled`` or ``stopped-short`` (module doc), from its channels ``time`` [s],
+    ``axle_x`` [m] and ``speed_command`` [m/s].
+    """
     if not len(time) or not np.any(speed_command != 0.0):
         return "completed"
     if crossed(float(axle_x[-1]), terrain):

@@ -204,6 +204,7 @@ class Simulation:
         self.controller.reset()
 
     def close(self) -> None:
+        """Close the engine."""
         self.backend.close()
 
     def step(self) -> tuple[float, ...] | None:
@@ -359,9 +360,11 @@ def check_log_size(params: RunParameters, terrain: Terrain, row_width: int) -> N
 
 
 def check_run(robot: RobotModel, terrain: Terrain, params: RunParameters, controller: str) -> None:
-    """What can be known before the engine starts: the controller builds, its log
-    channels are valid, the log fits ``log.max_bytes`` and the ground
-    ``world.max_ground_samples``."""
+    """What can be known before the engine starts.
+
+    The controller builds, its log channels are valid, the log fits ``log.max_bytes`` and the ground
+    ``world.max_ground_samples``.
+    """
     built = make_controller(controller, robot, params.controller)
     widths = log_widths(len(robot.joint_names()), dict(built.log_channels))
     check_log_size(params, terrain, sum(widths.values()))

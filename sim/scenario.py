@@ -155,8 +155,10 @@ class ScenarioParameters:
         return command
 
     def duration_for(self, terrain: Terrain) -> float:
-        """[s] the run lasts at most on ``terrain``: ``duration``, or the drive to
-        :meth:`arrival_x` at the commanded speed plus ``extra_time``."""
+        """[s] the run lasts at most on ``terrain``.
+
+        ``duration``, or the drive to :meth:`arrival_x` at the commanded speed plus ``extra_time``.
+        """
         if self.duration > 0.0:
             return self.duration
         if self.speed == 0.0:
@@ -171,8 +173,10 @@ class ScenarioParameters:
         return terrain.length + self.run_out
 
     def ends_on_arrival(self) -> bool:
-        """True if the run ends once the axle passes :meth:`arrival_x`: a drive with
-        ``extra_time`` > 0 and no given ``duration``."""
+        """True if the run ends once the axle passes :meth:`arrival_x`.
+
+        A drive with ``extra_time`` > 0 and no given ``duration``.
+        """
         return self.extra_time > 0.0 and self.speed > 0.0 and self.duration == 0.0
 
 
@@ -208,8 +212,7 @@ class RunParameters:
 
     @classmethod
     def defaults(cls, robot: RobotModel, controller: str = "baseline") -> "RunParameters":
-        """The defaults of a run of the registered controller ``controller``, with the
-        robot's own motors."""
+        """The defaults of a run of the registered ``controller``, with the robot's own motors."""
         return cls(
             controller=default_parameters(controller, robot),
             actuators=ActuatorParameters.of(robot),

@@ -112,8 +112,11 @@ class Sensors:
         speed_command: float = 0.0,
         leg_length_command: float = 0.2,
     ) -> Observation:
-        """The observation the controller gets now: the sensors ``delay_steps``
-        periods old, the operator's commands (speed [m/s], leg length [m]) current."""
+        """The observation the controller gets now.
+
+        The sensors ``delay_steps`` periods old, the operator's commands (speed [m/s], leg length
+        [m]) current.
+        """
         noise = self._noise()
         n = self._joints
         sensed = 3 * n + 6

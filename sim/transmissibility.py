@@ -53,8 +53,10 @@ def transmissibility(
     overrides: dict[str, object] | None = None,
     scheduler: str | None = None,
 ) -> tuple[Path, str]:
-    """Run every controller over every frequency (``overrides`` on every run); the Bode
-    plot and a table."""
+    """Run every controller over every frequency (``overrides`` on every run).
+
+    The Bode plot and a table.
+    """
     robot_source = robot_source or RobotSource()
     robot = robot_source.load()
     terrains = {f: _terrain(f, speed, amplitude) for f in frequencies}

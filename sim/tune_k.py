@@ -34,8 +34,10 @@ def record_runs(
     overrides: dict[str, object] | None = None,
     scheduler: str | None = None,
 ) -> dict[str, RunLog]:
-    """The baseline on the paper's terrains at two speeds (scaled to the robot's wheels),
-    with ``overrides`` on every run."""
+    """The baseline on the paper's terrains at two speeds, ``overrides`` on every run.
+
+    The speeds are scaled to the robot's wheels.
+    """
     robot = robot or RobotSource()
     scale = scale_for(robot.load().parameters.wheel_radius)
     experiments = [

@@ -68,8 +68,7 @@ class Ground:
 def profile_pieces(
     x: np.ndarray, z: np.ndarray, tolerance: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The corners (x, z) of straight pieces through samples (x, z), none off by more than
-    ``tolerance`` [m].
+    """The corners (x, z) of straight pieces through samples (x, z), within ``tolerance`` [m].
 
     Greedy: each piece runs from its first sample as far as every sample in
     between stays within ``tolerance`` of the chord (vertically), plus 1e-9 m
@@ -113,8 +112,10 @@ def piece_boxes(xs: np.ndarray, zs: np.ndarray, width: float) -> tuple[GroundBox
 
 
 def ground_samples(terrain: Terrain, params: WorldParameters) -> int:
-    """[-] the heights the largest ground of ``terrain`` holds: its samples along x at
-    ``heightfield_spacing``, times its rows across y as a height field."""
+    """[-] the heights the largest ground of ``terrain`` holds.
+
+    Its samples along x at ``heightfield_spacing``, times its rows across y as a height field.
+    """
     if isinstance(terrain, FlatTerrain):
         return 0
     columns = math.ceil((terrain.length + 4.0) / params.heightfield_spacing) + 1
@@ -122,8 +123,11 @@ def ground_samples(terrain: Terrain, params: WorldParameters) -> int:
 
 
 def check_ground_size(terrain: Terrain, params: WorldParameters) -> None:
-    """A :class:`ParameterError` for a ground of more than ``max_ground_samples``
-    heights, before any is sampled."""
+    """Refuse a ground of more than ``max_ground_samples`` heights, before any is sampled.
+
+    Raises:
+        ParameterError: the ground would hold more heights than that.
+    """
     needed = ground_samples(terrain, params)
     if needed > params.max_ground_samples:
         raise ParameterError(
@@ -135,8 +139,11 @@ def check_ground_size(terrain: Terrain, params: WorldParameters) -> None:
 
 
 def _rows(terrain: Terrain, params: WorldParameters) -> int:
-    """Rows across y: 5 cm apart on a height grid, three for a profile (exact, and 35%
-    cheaper to collide with than a fine grid)."""
+    """Rows across y.
+
+    5 cm apart on a height grid, three for a profile (exact, and 35% cheaper to collide with than a
+    fine grid).
+    """
     return len(_row_positions(terrain, params))
 
 

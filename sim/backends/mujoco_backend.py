@@ -17,6 +17,7 @@ import time
 
 import mujoco
 import numpy as np
+from typing_extensions import override
 
 from wbr_dyn.exceptions import ParameterError, UrdfError
 from wbr_dyn.model.robot_model import RobotModel
@@ -80,6 +81,7 @@ class MujocoBackend(SimulatorBackend):
         self._direct_forces = params.mujoco.cone == "elliptic"
         self._buffer = np.zeros(6)
 
+    @override
     def place(
         self, base_position: Vector3, base_orientation: Quaternion, joint_positions: list[float]
     ) -> None:
@@ -90,6 +92,7 @@ class MujocoBackend(SimulatorBackend):
         data.qpos[self._qpos_joints] = joint_positions
         mujoco.mj_forward(model, data)
 
+    @override
     def state(self) -> TrueState:
         data = self.data
         qpos, qvel = data.qpos.tolist(), data.qvel.tolist()
@@ -109,6 +112,7 @@ class MujocoBackend(SimulatorBackend):
             ),
         )
 
+    @override
     def step(self, joint_torques: tuple[float, ...]) -> None:
         model, data = self.model, self.data
         data.ctrl[:] = joint_torques
@@ -185,18 +189,22 @@ class MujocoBackend(SimulatorBackend):
                 point[base + 2] /= total
         return WheelContacts(normal, touch, force, point)
 
+    @override
     def contacts(self) -> WheelContacts:
         return self._contacts
 
+    @override
     def wheel_centres(self) -> tuple[Vector3, Vector3]:
         xpos = self.data.xpos
         left, right = self._wheel_bodies
         return tuple(xpos[left].tolist()), tuple(xpos[right].tolist())
 
+    @override
     def push(self, force: Vector3) -> None:
         self.data.xfrc_applied[self._base, :3] = force
         self._pushed = True
 
+    @override
     def hold(self, forward: float, up: float) -> None:
         data = self.data
         if not self._holding:
@@ -206,6 +214,7 @@ class MujocoBackend(SimulatorBackend):
             self._holding = True
         data.mocap_pos[self._hand_mocap] = self._hand_origin + np.array((forward, 0.0, up))
 
+    @override
     def release(self) -> None:
         if self._holding:
             self.data.eq_active[0] = 0
@@ -216,8 +225,10 @@ class MujocoBackend(SimulatorBackend):
 
 
 def ground_error(backend: MujocoBackend, terrain: Terrain, x: np.ndarray, y: np.ndarray) -> float:
-    """Largest |z - h(x, y)| [m] of the ground MuJoCo's rays hit, straight down at each
-    (x, y): the ground the wheels meet against the terrain's height function."""
+    """Largest |z - h(x, y)| [m] of the ground MuJoCo's rays hit, straight down at each (x, y).
+
+    The ground the wheels meet, against the terrain's height function.
+    """
     groups = np.zeros(6, dtype=np.uint8)
     groups[GROUND_GROUP] = 1
     down = np.array([0.0, 0.0, -1.0])

@@ -55,8 +55,11 @@ _GROUND_BITS = 1  # ground: contype 1, conaffinity 0; wheels: contype 0, conaffi
 def _wheel_only_urdf(
     robot: RobotModel, params: WorldParameters
 ) -> tuple[str, dict[str, list[str]]]:
-    """(the simulation URDF's text with only the wheels' collision shapes, per side the
-    links that turn with the wheel)."""
+    """The simulation URDF's text with only the wheels' collision shapes.
+
+    Returns:
+        (that text, per side the links that turn with the wheel).
+    """
     with tempfile.TemporaryDirectory() as folder:
         path, turning = simulation_urdf(
             robot, params.wheel_shape, Path(folder), params.payload_share
@@ -126,8 +129,10 @@ def wheel_geom_prefix(side: str) -> str:
 def build_model(
     robot: RobotModel, ground: Ground, params: WorldParameters
 ) -> tuple[mujoco.MjModel, list[str]]:
-    """(the compiled model, the names of the ground's geoms); the wheels' geoms' names
-    begin with :func:`wheel_geom_prefix`."""
+    """(the compiled model, the names of the ground's geoms).
+
+    The wheels' geoms' names begin with :func:`wheel_geom_prefix`.
+    """
     text, turning = _wheel_only_urdf(robot, params)
     try:
         spec = mujoco.MjSpec.from_string(text)

@@ -4,6 +4,7 @@ import time
 from importlib import metadata
 
 import pybullet as p
+from typing_extensions import override
 
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.terrain.kinds import Terrain
@@ -48,6 +49,7 @@ class PyBulletBackend(SimulatorBackend):
         self._hand: int | None = None
         self._hand_origin: Vector3 = (0.0, 0.0, 0.0)
 
+    @override
     def place(
         self, base_position: Vector3, base_orientation: Quaternion, joint_positions: list[float]
     ) -> None:
@@ -57,6 +59,7 @@ class PyBulletBackend(SimulatorBackend):
             p.resetJointState(body, index, angle, 0.0, physicsClientId=client)
         p.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=client)
 
+    @override
     def state(self) -> TrueState:
         client, body = self._client, self._body
         fields = tuple(
@@ -74,6 +77,7 @@ class PyBulletBackend(SimulatorBackend):
         )
         return TrueState(fields[0], fields[1], position, orientation, velocity, angular)
 
+    @override
     def step(self, joint_torques: tuple[float, ...]) -> None:
         client, body = self._client, self._body
         p.setJointMotorControlArray(
@@ -87,6 +91,7 @@ class PyBulletBackend(SimulatorBackend):
         p.stepSimulation(physicsClientId=client)
         self.physics_seconds += time.perf_counter() - start
 
+    @override
     def contacts(self) -> WheelContacts:
         normal = [0.0, 0.0]
         touch = [0.0, 0.0]
@@ -117,13 +122,16 @@ class PyBulletBackend(SimulatorBackend):
                     point[base + axis] /= normal[side]
         return WheelContacts(normal, touch, force, point)
 
+    @override
     def wheel_centres(self) -> tuple[Vector3, Vector3]:
         states = p.getLinkStates(self._body, self._wheel_centres, physicsClientId=self._client)
         return states[0][4], states[1][4]
 
+    @override
     def push(self, force: Vector3) -> None:
         self._push = force
 
+    @override
     def hold(self, forward: float, up: float) -> None:
         client, body = self._client, self._body
         if self._hand is None:
@@ -146,10 +154,12 @@ class PyBulletBackend(SimulatorBackend):
             self._hand, (x + forward, y, z + up), maxForce=_HAND_FORCE, physicsClientId=client
         )
 
+    @override
     def release(self) -> None:
         if self._hand is not None:
             p.removeConstraint(self._hand, physicsClientId=self._client)
             self._hand = None
 
+    @override
     def close(self) -> None:
         self.world.close()

@@ -49,11 +49,13 @@ def wheel_links(root: ET.Element, wheel_joint: str) -> list[str]:
 
 
 def _resolve_meshes(root: ET.Element, urdf_path: Path) -> None:
-    """Every mesh the engine will load as an absolute path: ``package://NAME/rest`` the
-    first existing NAME/rest below the URDF's package folders
-    (``wbr_dyn.paths.package_folders``, as Pinocchio is given them), a relative path
-    from the URDF's folder. A :class:`UrdfError` names a mesh that is not there,
-    before an engine is asked to load it."""
+    """Every mesh the engine will load as an absolute path.
+
+    ``package://NAME/rest`` the first existing NAME/rest below the URDF's package folders
+    (``wbr_dyn.paths.package_folders``, as Pinocchio is given them), a relative path from the URDF's
+    folder. A :class:`UrdfError` names a mesh that is not there, before an engine is asked to load
+    it.
+    """
     folders = package_folders(urdf_path)
     for link in root.iter("link"):
         for element in link:

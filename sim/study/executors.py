@@ -1,5 +1,7 @@
-"""Where tasks run: Dask (a LocalCluster on this machine's cores, or a scheduler's
-cluster by its address), or serially in this process.
+"""Where tasks run.
+
+Dask (a LocalCluster on this machine's cores, or a scheduler's cluster by its address), or serially
+in this process.
 
 Both give the same three calls: :meth:`submit` a task under a tag,
 :meth:`next_done` for the next finished one (its tag, its value or the
@@ -29,12 +31,15 @@ class SerialExecutor:
 
     @property
     def workers(self) -> int:
+        """How many tasks run at once."""
         return 1
 
     def submit(self, tag: str, function: Callable, *args: object) -> None:
+        """Queue ``function(*args)`` under ``tag``."""
         self._queue.append((tag, function, args))
 
     def next_done(self) -> tuple[str, object, BaseException | None]:
+        """(tag, result, error) of a task that has finished: its result, or what it raised."""
         tag, function, args = self._queue.popleft()
         try:
             return tag, function(*args), None
@@ -42,12 +47,16 @@ class SerialExecutor:
             return tag, None, exc
 
     def close(self) -> None:
+        """Drop the tasks not run and release the workers."""
         self._queue.clear()
 
 
 def warm_up() -> None:
-    """On each worker as the executor starts: import what a run's task needs (the
-    runner, the engines, the metrics), once per worker rather than in its first run."""
+    """On each worker as the executor starts.
+
+    Import what a run's task needs (the runner, the engines, the metrics), once per worker rather
+    than in its first run.
+    """
     import analysis.reproduction_results
     import analysis.run_rows  # noqa: F401
     import sim.runner  # noqa: F401
@@ -88,11 +97,13 @@ class DaskExecutor:
         self._tags: dict[object, str] = {}
 
     def submit(self, tag: str, function: Callable, *args: object) -> None:
+        """Queue ``function(*args)`` under ``tag``."""
         future = self._client.submit(function, *args, pure=False)
         self._tags[future.key] = tag
         self._done.add(future)
 
     def next_done(self) -> tuple[str, object, BaseException | None]:
+        """(tag, result, error) of a task that has finished: its result, or what it raised."""
         future = next(self._done)
         tag = self._tags.pop(future.key)
         try:
@@ -103,6 +114,7 @@ class DaskExecutor:
             future.release()
 
     def close(self) -> None:
+        """Drop the tasks not run and release the workers."""
         self._client.close()
         if self._cluster is not None:
             self._cluster.close()
@@ -112,8 +124,10 @@ ATTEMPTS = 2  # a task's first try and its one retry
 
 
 class Retrying:
-    """An executor whose tasks are each submitted once more when they raise (or their
-    worker dies); :meth:`next_done` gives a task's second error as its result."""
+    """An executor whose tasks are each submitted once more when they raise.
+
+    Or when their worker dies; :meth:`next_done` gives a task's second error as its result.
+    """
 
     def __init__(self, executor: "SerialExecutor | DaskExecutor") -> None:
         self.executor = executor
@@ -124,11 +138,13 @@ class Retrying:
         self._attempts: dict[str, int] = {}
 
     def submit(self, tag: str, function: Callable, *args: object) -> None:
+        """Queue ``function(*args)`` under ``tag``."""
         self._tasks[tag] = (function, args)
         self._attempts[tag] = 1
         self.executor.submit(tag, function, *args)
 
     def next_done(self) -> tuple[str, object, BaseException | None]:
+        """(tag, result, error) of a task that has finished: its result, or what it raised."""
         while True:
             tag, value, error = self.executor.next_done()
             if error is not None and self._attempts[tag] < ATTEMPTS:
@@ -141,12 +157,15 @@ class Retrying:
             return tag, value, error
 
     def close(self) -> None:
+        """Drop the tasks not run and release the workers."""
         self.executor.close()
 
 
 def map_tasks(executor: Retrying, function: Callable, tasks: list[tuple]) -> list:
-    """``function(*task)`` for each task on ``executor``, side by side: the values in the
-    tasks' order; a task's second error is raised once every task has ended."""
+    """``function(*task)`` for each task on ``executor``, side by side.
+
+    The values in the tasks' order; a task's second error is raised once every task has ended.
+    """
     for index, task in enumerate(tasks):
         executor.submit(f"map {index}", function, *task)
     values, errors = {}, []

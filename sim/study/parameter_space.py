@@ -27,8 +27,10 @@ _KEYS = {"low", "high", "count", "log", "integer", "mean", "std"}
 
 @dataclass(frozen=True)
 class ParameterSpec:
-    """One varied parameter: ``choices``, or [low, high] (with ``count`` for a grid),
-    or a normal distribution (mean, std)."""
+    """One varied parameter.
+
+    ``choices``, or [low, high] (with ``count`` for a grid), or a normal distribution (mean, std).
+    """
 
     name: str
     choices: tuple[object, ...] = ()

@@ -90,6 +90,7 @@ class RunPool:
 
     @property
     def pending(self) -> int:
+        """Runs submitted and not finished."""
         return len(self._flight)
 
     def completed(self) -> Iterator[str]:
@@ -130,4 +131,5 @@ class RunPool:
         return result
 
     def close(self) -> None:
+        """Close the progress bar."""
         self._bar.close()

@@ -69,10 +69,12 @@ def _robot_content(robot: RobotSource) -> list[str]:
 
 
 def code_version(root: Path | None = None) -> str:
-    """SHA-256 of the sources a run executes (:func:`~.source_closure.run_sources`), the
-    shipped robots' files and the physics packages' versions: taken once, on the study's
-    driver. ``root``: the folder holding the packages (default: this checkout's or
-    installation's)."""
+    """SHA-256 of what a run executes, taken once, on the study's driver.
+
+    The sources (:func:`~.source_closure.run_sources`), the shipped robots' files and the
+    physics packages' versions. ``root``: the folder holding the packages (default: this
+    checkout's or installation's).
+    """
     root = root or Path(wbr_dyn.__file__).parents[1]
     digest = hashlib.sha256()
     for path in run_sources(root):

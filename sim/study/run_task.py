@@ -77,14 +77,18 @@ def execute_run(
 
 
 def file_check(path: Path) -> dict[str, object]:
-    """What a finished log is, for :func:`log_problem` to verify before a rerun trusts
-    it: its size [B] and SHA-256."""
+    """What a finished log is: its size [B] and SHA-256.
+
+    For :func:`log_problem` to verify before a rerun trusts it.
+    """
     return {"log_bytes": path.stat().st_size, "log_sha256": _sha256(path)}
 
 
 def log_problem(folder: Path, result: dict[str, object]) -> str:
-    """Why the log a result names is not the one it wrote (missing, truncated or
-    changed), or "" if it is, or if the result names none."""
+    """Why the log a result names is not the one it wrote (missing, truncated or changed).
+
+    "" if it is, or if the result names none.
+    """
     name = str(result.get("log") or "")
     if not name:
         return ""

@@ -16,6 +16,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+from typing_extensions import override
 
 from .study_file import Study
 
@@ -41,12 +42,14 @@ class Search:
 
     @property
     def finished(self) -> bool:
+        """True when the search will propose nothing more."""
         return True
 
 
 class GridSearch(Search):
     """Every combination of the parameters' grid values."""
 
+    @override
     def proposals(self) -> list[tuple[str, dict[str, object]]]:
         specs = self.study.parameters
         if not specs:
@@ -61,6 +64,7 @@ class GridSearch(Search):
 class RandomSearch(Search):
     """``search.trials`` independent draws (seeded: the same draws every invocation)."""
 
+    @override
     def proposals(self) -> list[tuple[str, dict[str, object]]]:
         rng = np.random.default_rng(self.study.search.seed)
         return [
@@ -103,6 +107,7 @@ class OptunaSearch(Search):
             if trial.state == complete
         ]
 
+    @override
     def told(self) -> list[tuple[str, dict[str, object]]]:
         return list(self._told)
 
@@ -112,6 +117,7 @@ class OptunaSearch(Search):
         states = (optuna.trial.TrialState.COMPLETE,)
         return len(self.optuna.get_trials(deepcopy=False, states=states))
 
+    @override
     def proposals(self) -> list[tuple[str, dict[str, object]]]:
         found = []
         while self._stale:  # asked by a driver that was killed before it told
@@ -128,11 +134,13 @@ class OptunaSearch(Search):
             found.append((label, values))
         return found
 
+    @override
     def tell(self, label: str, objective: float) -> None:
         number = self._asked.pop(label)
         self.optuna.tell(number, objective if not math.isnan(objective) else math.inf)
 
     @property
+    @override
     def finished(self) -> bool:
         return not self._asked and self._complete() >= self.study.search.trials
 

@@ -29,8 +29,10 @@ def module_files(root: Path) -> dict[str, Path]:
 
 
 def imported(module: str, path: Path) -> set[str]:
-    """The dotted names ``module`` imports anywhere in its file, relative ones resolved
-    (``from a import b`` gives a and a.b: b may be a module)."""
+    """The dotted names ``module`` imports anywhere in its file, relative ones resolved.
+
+    ``from a import b`` gives a and a.b: b may be a module.
+    """
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     names: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
@@ -49,9 +51,11 @@ def imported(module: str, path: Path) -> set[str]:
 
 
 def run_sources(root: Path) -> list[Path]:
-    """The files under ``root`` (the folder holding the packages) a run executes, sorted:
-    every module of the library, and the closure of :data:`ENTRY`'s imports, each
-    module's packages' ``__init__`` included (importing a module runs them)."""
+    """The files under ``root`` (the folder holding the packages) a run executes, sorted.
+
+    Every module of the library, and the closure of :data:`ENTRY`'s imports, each
+    module's packages' ``__init__`` included (importing a module runs them).
+    """
     files = module_files(root)
     seen: set[str] = set()
     todo = [ENTRY, *(name for name in files if name.split(".")[0] == LIBRARY)]

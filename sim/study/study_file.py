@@ -239,9 +239,11 @@ def _table(data: dict, key: str, where: str) -> list[tuple[str, object]]:
 
 
 def _robot(value: object, folder: Path, where: str) -> RobotSource:
-    """A study's ``robot``: a URDF path relative to the study file, or
-    ``python:MODULE``, an installed description package's ``URDF_PATH`` (the
-    convention of ``upkie_description`` and ``robot_descriptions``)."""
+    """A study's ``robot``.
+
+    A URDF path relative to the study file, or ``python:MODULE``, an installed description package's
+    ``URDF_PATH`` (the convention of ``upkie_description`` and ``robot_descriptions``).
+    """
     if not isinstance(value, str) or not value:
         raise ParameterError(f"{where}: robot must be a URDF path or python:MODULE, got {value!r}")
     if not value.startswith(PYTHON_ROBOT):
@@ -262,9 +264,11 @@ def _robot(value: object, folder: Path, where: str) -> RobotSource:
 
 
 def recorded_robot(study_text: str) -> RobotSource | None:
-    """The robot a study ran, from its file's text as ``study.json`` records it: the
-    shipped DIABLO, a ``python:MODULE`` package's, or None for a URDF path (relative
-    to a study file that is no longer known)."""
+    """The robot a study ran, from its file's text as ``study.json`` records it.
+
+    The shipped DIABLO, a ``python:MODULE`` package's, or None for a URDF path (relative to a study
+    file that is no longer known).
+    """
     value = tomllib.loads(study_text).get("robot")
     if value is None:
         return RobotSource()
@@ -284,9 +288,14 @@ def _check_size(
     holdout: tuple,
     search: "SearchSettings",
 ) -> None:
-    """A :class:`ParameterError` for a study of more than ``MAX_RUNS`` runs, counted
-    before any is expanded: each trial (a grid point, or a draw, and the defaults) runs
-    every training terrain at every speed and seed, for each controller."""
+    """Refuse a study of more than ``MAX_RUNS`` runs, counted before any is expanded.
+
+    Each trial (a grid point, or a draw, and the defaults) runs every training terrain
+    at every speed and seed, for each controller.
+
+    Raises:
+        ParameterError: the study holds more runs than that.
+    """
     if mode == "grid":
         trials = math.prod(len(spec.grid_values()) for spec in parameters) if parameters else 1
     else:

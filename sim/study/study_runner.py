@@ -31,8 +31,11 @@ from .trials import DEFAULT, Trial, json_trial, trial_specs
 
 
 def check_study(study: Study) -> None:
-    """Before any run starts: every controller with the fixed parameters (and the
-    reference), and every varied parameter at each of its choices or range ends."""
+    """Before any run starts.
+
+    Every controller with the fixed parameters (and the reference), and every varied parameter at
+    each of its choices or range ends.
+    """
     robot = study.robot.load()
     case = study.train[0]
     checks: list[tuple[str, dict[str, object]]] = [(c, {}) for c in study.controllers]
@@ -65,8 +68,11 @@ def run_study(
     show_progress: bool = True,
     executor: "SerialExecutor | DaskExecutor | None" = None,
 ) -> tuple[Path, dict[str, object]]:
-    """Run the study into ``out`` (on ``executor``, default: :func:`make_executor`'s for
-    ``scheduler`` and ``workers``, closed at the end); the report's path and the counts."""
+    """Run the study into ``out`` (on ``executor``, default.
+
+    :func:`make_executor`'s for ``scheduler`` and ``workers``, closed at the end); the report's path
+    and the counts.
+    """
     check_study(study)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

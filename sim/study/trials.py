@@ -41,6 +41,7 @@ class Trial:
             self.runs.append((pool.request(spec), reference))
 
     def ready(self, pool: RunPool) -> bool:
+        """True once every run of the trial, and its reference run, has a result."""
         return all(
             key in pool.results and (ref is None or ref in pool.results) for key, ref in self.runs
         )
@@ -75,8 +76,7 @@ NOT_A_NUMBER = {"infinite": "a run did not complete", "undefined": "its referenc
 
 
 def json_trial(record: dict) -> dict:
-    """A trial's :meth:`Trial.record` for ``trials.json``, its numbers by
-    :func:`json_value`."""
+    """A trial's :meth:`Trial.record` for ``trials.json``, its numbers by :func:`json_value`."""
     objective = record["objective"]
     return {
         **{k: v for k, v in record.items() if k not in ("objective", "runs")},
@@ -89,9 +89,11 @@ def json_trial(record: dict) -> dict:
 
 
 def json_value(name: str, value: float) -> dict[str, object]:
-    """``{name: value}``, or, for a value that is not finite, ``{name: None,
-    name + "_status": why}`` (:data:`NOT_A_NUMBER`); ``analysis.study_report`` reads
-    it back."""
+    """``{name.
+
+    Value}``, or, for a value that is not finite, ``{name: None, name + "_status": why}``
+    (:data:`NOT_A_NUMBER`); ``analysis.study_report`` reads it back.
+    """
     if math.isfinite(value):
         return {name: value}
     kind = "undefined" if math.isnan(value) else "infinite"
