@@ -27,8 +27,10 @@ class BadInputError(click.ClickException):
 
 
 def robot_options(function: Callable[..., object]) -> Callable[..., object]:
-    """``--robot NAME`` or ``--urdf FILE [--description FILE]``, handed to the command as
-    ``robot`` (a :class:`~wbr_dyn.model.robot_source.RobotSource`)."""
+    """``--robot NAME`` or ``--urdf FILE [--description FILE]``.
+
+    Handed to the command as ``robot`` (a :class:`~wbr_dyn.model.robot_source.RobotSource`).
+    """
 
     @functools.wraps(function)
     def command(

@@ -83,4 +83,5 @@ def write_comparisons(comparisons: list[ChainComparison], path: Path) -> Path:
 
 
 def read_comparisons(path: Path) -> list[ChainComparison]:
+    """The comparisons :func:`write_comparisons` wrote to ``path``."""
     return [ChainComparison(**row) for row in json.loads(Path(path).read_text(encoding="utf-8"))]

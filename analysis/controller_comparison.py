@@ -100,8 +100,11 @@ def target_rows(
 
 
 def targets_verdict(result: ExperimentResult, name: str, met: bool) -> str:
-    """ "met" only when the targets are met and the run and every run it is measured
-    against crossed the terrain; else "NOT met", with the status of any that did not."""
+    """The verdict: "met" only when the targets are met by runs that crossed the terrain.
+
+    The run and every run it is measured against must have crossed; else "NOT met", with the
+    status of any that did not.
+    """
     runs = (name, *dict.fromkeys(against for _, against, _ in TARGETS))
     short = [
         f"{run} {status}"

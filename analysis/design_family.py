@@ -18,9 +18,12 @@ WEIGHT_SCALES = (1.0 / 3.0, 1.0, 3.0)  # [-] of each spectrum's balanced lambda
 
 
 def design_family(shipped: TargetDesign) -> dict[str, TargetDesign]:
-    """By label, the designs around ``shipped``: each spectrum of ``WAVINESSES`` and
-    each of the shipped spectrum with a grade of ``GRADES``, with each spectrum's
-    balanced lambda times ``WEIGHT_SCALES``; the shipped design's own among them."""
+    """By label, the designs around ``shipped``.
+
+    Each spectrum of ``WAVINESSES`` and each of the shipped spectrum with a grade of ``GRADES``,
+    with each spectrum's balanced lambda times ``WEIGHT_SCALES``; the shipped design's own among
+    them.
+    """
     spectra = [dataclasses.replace(shipped.spectrum, waviness=w) for w in WAVINESSES]
     spectra += [dataclasses.replace(shipped.spectrum, grade=g) for g in GRADES]
     designs = {}

@@ -46,8 +46,11 @@ def drop_summary(log: RunLog) -> dict[str, float]:
 
 
 def coast_summary(log: RunLog, stop_time: float) -> dict[str, float]:
-    """Top speed [m/s], head x at the stop command and the distance rolled after it [m],
-    the largest |pitch| [rad]."""
+    """The drop-and-stop run's figures.
+
+    Top speed [m/s], head x at the stop command and the distance rolled after it [m], the
+    largest |pitch| [rad].
+    """
     x = log["head_position"][:, 0]
     stop = int(np.searchsorted(log.time, stop_time))
     return {
@@ -59,8 +62,10 @@ def coast_summary(log: RunLog, stop_time: float) -> dict[str, float]:
 
 
 def difference(a: RunLog, b: RunLog) -> dict[str, float]:
-    """The two runs' head height [m] and forward speed [m/s]: RMS and largest difference
-    over the samples both have."""
+    """The two runs' head height [m] and forward speed [m/s].
+
+    RMS and largest difference over the samples both have.
+    """
     n = min(len(a), len(b))
     dz = a["head_position"][:n, 2] - b["head_position"][:n, 2]
     dv = a["head_velocity"][:n, 0] - b["head_velocity"][:n, 0]
@@ -75,8 +80,11 @@ def difference(a: RunLog, b: RunLog) -> dict[str, float]:
 def engine_check_results(
     stance: Sequence[object], runs: dict[str, dict[str, RunLog]], stop_time: float
 ) -> dict[str, Any]:
-    """The JSON tree: ``stance`` checks, per run and engine a summary, per run the
-    difference of the first two engines (``runs``: run name -> engine -> log)."""
+    """The JSON tree.
+
+    ``stance`` checks, per run and engine a summary, per run the difference of the first two engines
+    (``runs``: run name -> engine -> log).
+    """
     summaries: dict[str, dict[str, object]] = {}
     differences = {}
     for name, logs in runs.items():

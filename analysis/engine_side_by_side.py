@@ -56,8 +56,10 @@ UNDETECTED = "no-detection"  # the sweep's admittance whose detector never calls
 
 
 def _gains(reproduction: Reproduction, terrain: str, controller: str) -> dict[str, float]:
-    """Improvement [%] over the baseline per "quantity metric" (``controller`` may name a
-    variant: ``admittance/no-detection``)."""
+    """Improvement [%] over the baseline per "quantity metric".
+
+    ``controller`` may name a variant: ``admittance/no-detection``.
+    """
     result = reproduction.experiments[terrain]
     baseline = result.metrics[f"{terrain}/baseline"][PRIMARY_REFERENCE]
     mine = result.metrics[f"{terrain}/{controller}"][PRIMARY_REFERENCE]
@@ -127,10 +129,12 @@ def _run(reproduction: Reproduction, key: str) -> RunRecord | None:
 
 
 def false_lift_offs(run: RunRecord) -> float:
-    """[-] share of the samples the detector called off the ground while both wheels
-    touched. With d the share detected on the ground, t the share truly on it and a the
-    share where the two agree, that is P(detected off, truly on) = ((1 - a) + (t - d)) / 2:
-    1 - a holds both kinds of disagreement, t - d their difference."""
+    """[-] share of the samples the detector called off the ground while both wheels touched.
+
+    With d the share detected on the ground, t the share truly on it and a the share where
+    the two agree, that is P(detected off, truly on) = ((1 - a) + (t - d)) / 2: 1 - a holds
+    both kinds of disagreement, t - d their difference.
+    """
     return 0.5 * ((1.0 - run.agreement) + (run.true_contact - run.detected_on_ground))
 
 
@@ -155,8 +159,10 @@ def contact_rows(pybullet: Reproduction, mujoco: Reproduction) -> list[tuple[str
 def _undetected(
     pybullet: Reproduction, mujoco: Reproduction, terrain: str, controller: str
 ) -> tuple[dict[str, float], dict[str, float]] | None:
-    """Both engines' improvements of ``controller`` run without contact detection, if
-    the reproductions ran it (the sweep's admittance variant)."""
+    """Both engines' improvements of ``controller`` run without contact detection.
+
+    If the reproductions ran it (the sweep's admittance variant).
+    """
     key = f"{controller}/{UNDETECTED}"
     if any(f"{terrain}/{key}" not in r.experiments[terrain].metrics for r in (pybullet, mujoco)):
         return None
@@ -166,9 +172,11 @@ def _undetected(
 def disagreement_rows(
     pybullet: Reproduction, mujoco: Reproduction, threshold: float = DISAGREEMENT
 ) -> list[tuple[str, ...]]:
-    """Every improvement over the baseline on which the engines differ by more than
-    ``threshold`` points, with the runs' leg travel and contact noise in each engine and
-    the same improvement without contact detection, where it was run."""
+    """Every improvement over the baseline on which the engines differ by more than ``threshold``.
+
+    With the runs' leg travel and contact noise in each engine, and the same improvement
+    without contact detection where it was run.
+    """
     rows = []
     for terrain in pybullet.experiments:
         if terrain not in mujoco.experiments:
@@ -202,8 +210,12 @@ def disagreement_rows(
 def explained_by_detection(
     pybullet: Reproduction, mujoco: Reproduction, threshold: float = DISAGREEMENT
 ) -> tuple[int, int]:
-    """(disagreements that vanish without contact detection, disagreements of controllers
-    that were also run without it): the engines agree within ``threshold`` there."""
+    """The disagreements that contact detection explains.
+
+    Returns:
+        (disagreements that vanish without contact detection, disagreements of controllers
+        that were also run without it): the engines agree within ``threshold`` there.
+    """
     vanish = total = 0
     for terrain in pybullet.experiments:
         for controller in shared_controllers(pybullet, mujoco, terrain):

@@ -39,6 +39,7 @@ MAX_LAG = 0.05  # [s] searched for the lag between two signals
 
 
 def lowpass(values: np.ndarray, cutoff: float, rate: float) -> np.ndarray:
+    """``values`` through a zero-phase 2nd-order Butterworth at ``cutoff`` [Hz], ``rate`` [Hz]."""
     sos = signal.butter(2, cutoff, fs=rate, output="sos")
     return signal.sosfiltfilt(sos, values, axis=0)
 
@@ -145,8 +146,11 @@ class ForceSignals:
 def force_signals(
     log: RunLog, robot: RobotModel, terrain: Terrain, stride: int = 1, leg_weight: bool = False
 ) -> ForceSignals:
-    """All signals of the module doc; the full-model solve on every ``stride``-th sample;
-    ``leg_weight``: the estimate's terms with the leg links' weight subtracted."""
+    """All signals of the module doc.
+
+    The full-model solve on every ``stride``-th sample; ``leg_weight``: the estimate's terms with
+    the leg links' weight subtracted.
+    """
     rate = _rate(log)
     params = robot.parameters
     q, v = configurations(log, robot)

@@ -122,9 +122,12 @@ def harm_signals(
     memory: float = DEFAULT_MEMORY,
     rate: float = DEFAULT_RATE,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
-    """(delays of w, delays of w', r, r') over the measured window of a run at ``rate``,
-    the wheels' path being the ``terrain`` reference; None when the run never
-    reached its terrain."""
+    """The regressors of a run at ``rate`` over its measured window.
+
+    Returns:
+        (delays of w, delays of w', r, r'), the wheels' path being the ``terrain``
+        reference; None when the run never reached its terrain.
+    """
     found = logged_window(log, robot.parameters.wheel_radius, ("terrain", PRIMARY_REFERENCE))
     if found is None:
         return None
@@ -143,9 +146,10 @@ def harm_signals(
 def harm_systems(
     folder: Path, robot: RobotModel, memory: float = DEFAULT_MEMORY, rate: float = DEFAULT_RATE
 ) -> list[HarmSystem]:
-    """Every run of the baseline study in ``folder`` (its table and logs) inside the
-    envelope that completed, with the baseline's z and v_z RMSE (primary reference)
-    above zero, as a cell of its own."""
+    """Every completed baseline run of the study in ``folder`` inside the envelope, as a cell.
+
+    From its table and logs, with the baseline's z and v_z RMSE (primary reference) above zero.
+    """
     if not (Path(folder) / TABLE).is_file():
         raise ParameterError(
             f"{folder} holds no study table ({TABLE}); run `wbr study` with a baseline study "
@@ -190,8 +194,10 @@ def harm_systems(
 
 
 def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
-    """The module's figures for every cell of ``systems`` (one filter length and rate)
-    and the no-harm filter's."""
+    """The module's figures for every cell of ``systems``, and the no-harm filter's.
+
+    One filter length and rate.
+    """
     if not systems:
         raise ParameterError("harm_bound needs at least one cell")
     size, rate = len(systems[0].z.linear), systems[0].rate
@@ -256,8 +262,10 @@ def harm_bound(systems: list[HarmSystem]) -> tuple[list[HarmCell], HarmBound]:
 def _scheduled(
     systems: list[HarmSystem], envelope: np.ndarray, cap: float, rigid: np.ndarray
 ) -> dict[str, np.ndarray]:
-    """Per family, its own no-harm filter's taps, or ``envelope``'s where those make
-    more of its cells better (the module doc)."""
+    """Per family, its own no-harm filter's taps, or ``envelope``'s if those do better.
+
+    ``envelope``'s where they make more of the family's cells better (the module doc).
+    """
     chosen = {}
     for family in dict.fromkeys(s.family for s in systems):
         mine = [s for s in systems if s.family == family]

@@ -70,8 +70,11 @@ class FrontPoint:
 def _model_rmse(
     log: RunLog, robot: RobotModel, designs: dict[str, TargetDesign]
 ) -> dict[str, tuple[float, float]] | None:
-    """Per design and ``MODEL_BASELINE``: the model's (z, v_z) RMSE on the run's wheel
-    path, primary reference; None when the run never reached its terrain."""
+    """Per design and ``MODEL_BASELINE``.
+
+    The model's (z, v_z) RMSE on the run's wheel path, primary reference; None when the run never
+    reached its terrain.
+    """
     found = logged_window(log, robot.parameters.wheel_radius, ("terrain", PRIMARY_REFERENCE))
     if found is None:
         return None
@@ -89,10 +92,11 @@ def _model_rmse(
 def model_rows(
     rows: list[dict], folder: Path, robot: RobotModel, designs: dict[str, TargetDesign]
 ) -> list[dict]:
-    """Table rows of each design and of ``MODEL_BASELINE`` as a controller named by its
-    label, for every baseline run that completed and left a log: the run's z and v_z
-    RMSE rows (primary reference) with the model's values, nothing else the model
-    does not give."""
+    """Table rows of each design and of ``MODEL_BASELINE`` as a controller named by its label.
+
+    For every baseline run that completed and left a log: the run's z and v_z RMSE rows
+    (primary reference) with the model's values, nothing else the model does not give.
+    """
     runs = runs_by_key(rows)
     figures = {("z", "RMSE", PRIMARY_REFERENCE), ("v_z", "RMSE", PRIMARY_REFERENCE)}
     by_key: dict[str, list[dict]] = {}
@@ -116,8 +120,10 @@ def model_rows(
 
 
 def model_cells(folder: Path, robot: RobotModel, designs: dict[str, TargetDesign]) -> list[Cell]:
-    """The stress-matrix cells of each of ``designs`` (and of ``MODEL_BASELINE``) from the
-    model on the baseline runs of the study in ``folder``, ratios model against model."""
+    """The stress-matrix cells of each of ``designs`` (and of ``MODEL_BASELINE``) from the model.
+
+    On the baseline runs of the study in ``folder``, ratios model against model.
+    """
     if not (Path(folder) / TABLE).is_file():
         raise ParameterError(
             f"{folder} holds no study table ({TABLE}); run `wbr study` with a baseline study "
@@ -128,8 +134,10 @@ def model_cells(folder: Path, robot: RobotModel, designs: dict[str, TargetDesign
 
 
 def harm_front(folder: Path, robot: RobotModel) -> list[FrontPoint]:
-    """Every design of :func:`design_family`'s do-no-harm shares over the envelope of the
-    baseline study in ``folder`` (its table and its logs)."""
+    """Every design of :func:`design_family`'s do-no-harm shares over the envelope.
+
+    Of the baseline study in ``folder`` (its table and its logs).
+    """
     shipped = TargetParameters.for_robot(robot).design
     designs = design_family(shipped)
     cells = model_cells(folder, robot, designs)

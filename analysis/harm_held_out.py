@@ -50,9 +50,11 @@ def held_out_ratios(
     cap: float,
     rigid: np.ndarray,
 ) -> list[tuple[float, float]]:
-    """Per cell of ``systems``, its (z, v_z)
-    ratios under its group's no-harm filter fitted on the group's other cells with z
-    held to ``cap``; (NaN, NaN) for a cell alone in its group."""
+    """Per cell of ``systems``, its (z, v_z) ratios under its group's held-out no-harm filter.
+
+    The filter is fitted on the group's other cells with z held to ``cap``; (NaN, NaN) for a
+    cell alone in its group.
+    """
     found = []
     for system in systems:
         others = [s for s in systems if key(s) == key(system) and s is not system]
@@ -82,8 +84,10 @@ def schedule_shares(key: str, cap: float, ratios: list[tuple[float, float]]) -> 
 def held_out_schedules(
     systems: list["HarmSystem"], rigid: np.ndarray, family: list[tuple[float, float]]
 ) -> list[HeldOutSchedule]:
-    """Every key of ``KEYS`` at the rule's cap and at the rigid legs' worst z ratio;
-    ``family`` is the family schedule's ratios at the rule's cap, already computed."""
+    """Every key of ``KEYS`` at the rule's cap and at the rigid legs' worst z ratio.
+
+    ``family`` is the family schedule's ratios at the rule's cap, already computed.
+    """
     tight = max(ratio(s.z, rigid) for s in systems)
     schedules = []
     for name, key in KEYS.items():

@@ -74,10 +74,12 @@ def hold_fit(
     rate: float = DEFAULT_RATE,
     bias: float = 0.0,
 ) -> HoldFit:
-    """The module's filter for one run: ``time`` [s], the wheels' ``path`` [m] and the
-    measured ``window`` (bool) per sample, the drive's ``start`` index, the noise
-    sigma_s [m/s^2] of one sample at ``rate`` [Hz] and the bias's uncertainty sigma_b
-    [m/s^2]."""
+    """The module's filter for one run.
+
+    ``time`` [s], the wheels' ``path`` [m] and the measured ``window`` (bool) per sample, the
+    drive's ``start`` index, the noise sigma_s [m/s^2] of one sample at ``rate`` [Hz] and the bias's
+    uncertainty sigma_b [m/s^2].
+    """
     if not (rate > 0.0 and noise >= 0.0 and bias >= 0.0):
         raise ParameterError(
             f"rate must be > 0 and noise and bias >= 0, got {rate!r} Hz, {noise!r}, {bias!r}"
@@ -102,8 +104,10 @@ def hold_fit(
 
 
 def hold_record(name: str, log: RunLog, radius: float, rate: float = DEFAULT_RATE) -> HoldRecord:
-    """The floor of a logged run with the accelerometer noise its log records, beside the
-    run's own world-frame z RMSE over the measured window."""
+    """The floor of a logged run with the accelerometer noise its log records.
+
+    Beside the run's own world-frame z RMSE over the measured window.
+    """
     found = logged_window(log, radius, ("terrain", "world"))
     if found is None:
         raise ParameterError(f"{name}: the run never reached its terrain")

@@ -81,6 +81,7 @@ def k_document(
 
 
 def write_document(document: dict, path: Path) -> Path:
+    """Write ``document`` as JSON to ``path``; the path."""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
     return path

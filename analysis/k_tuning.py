@@ -82,8 +82,11 @@ def fit_k(
     prior: tuple[float, float] = (1.0, 1.0),
     leg_weight: bool = False,
 ) -> KFit:
-    """Least-squares k1, k2 over all ``runs`` (module doc); ``leg_weight`` says which
-    estimator the runs' terms are of (recorded in the fit and its gains file)."""
+    """Least-squares k1, k2 over all ``runs`` (module doc).
+
+    ``leg_weight`` says which estimator the runs' terms are of (recorded in the fit and its gains
+    file).
+    """
     if not runs:
         raise ParameterError("fitting k1, k2 needs at least one run")
     if ridge < 0.0:

@@ -39,6 +39,7 @@ class HeadMetrics:
     v_z: dict[str, float]
 
     def value(self, quantity: str, metric: str) -> float:
+        """The ``metric`` of ``quantity`` ("z" or "v_z")."""
         return getattr(self, quantity)[metric]
 
 
@@ -90,8 +91,10 @@ def metrics_against(log: RunLog, mask: np.ndarray, reference: HeadReference) -> 
 def logged_window(
     log: RunLog, radius: float, names: tuple[str, ...]
 ) -> tuple[np.ndarray, dict[str, HeadReference]] | None:
-    """The measured window and the references ``names`` of a run on the terrain its log
-    records (wheel radius ``radius`` [m]); None when the run never reached it."""
+    """The measured window and the references ``names`` of a run on the terrain its log records.
+
+    Wheel radius ``radius`` [m]; None when the run never reached its terrain.
+    """
     terrain = terrain_from_record(log.metadata["terrain"])
     try:
         window = measured_window(log, terrain)

@@ -107,8 +107,12 @@ def mobility_cells(rows: list[dict], limits: ObstacleLimits) -> list[MobilityCel
 
 
 def target_failures(cells: list[MobilityCell]) -> tuple[list[MobilityCell], list[MobilityCell]]:
-    """(cells at or below ``CROSS_LOAD`` that did not complete, curb cells at or below
-    ``NO_FALL_LOAD`` that fell)."""
+    """The cells that miss each target.
+
+    Returns:
+        (cells at or below ``CROSS_LOAD`` that did not complete, curb cells at or below
+        ``NO_FALL_LOAD`` that fell).
+    """
     short = [c for c in cells if c.load <= CROSS_LOAD and c.status != "completed"]
     fell = [
         c for c in cells if c.family == "curb" and c.load <= NO_FALL_LOAD and c.status == "fell"
@@ -126,9 +130,11 @@ def _describe(cell: MobilityCell) -> str:
 def mobility_verdict(
     cells: list[MobilityCell], impact_stop_speed: float = math.inf, shown: int = 3
 ) -> str:
-    """The two targets, with the counts per family and the first failures; the falls
-    at speeds above ``impact_stop_speed`` [m/s] (``ObstacleLimits.impact_stop_speed``)
-    are counted apart: there a curb that stops the wheels throws any controller."""
+    """The two targets, with the counts per family and the first failures.
+
+    The falls at speeds above ``impact_stop_speed`` [m/s] (``ObstacleLimits.impact_stop_speed``) are
+    counted apart: there a curb that stops the wheels throws any controller.
+    """
     short, fell = target_failures(cells)
     counts = []
     for family in FAMILIES:
@@ -158,8 +164,10 @@ def mobility_verdict(
 
 
 def status_rows(cells: list[MobilityCell]) -> list[tuple[str, ...]]:
-    """Per controller and family: runs, completed, stalled, stopped short, fell; and the
-    stalled runs the push refused."""
+    """Per controller and family.
+
+    Runs, completed, stalled, stopped short, fell; and the stalled runs the push refused.
+    """
     rows = []
     for controller in dict.fromkeys(c.controller for c in cells):
         for family in FAMILIES:
@@ -227,8 +235,11 @@ def read_cells(path: Path) -> list[MobilityCell]:
 
 
 def map_figure(cells: list[MobilityCell], limits: ObstacleLimits, path: Path, title: str) -> Path:
-    """A panel per family: each run at its load (x) and speed (y, the controllers side
-    by side), coloured by status; the limit at load 1, the momentum bound dashed."""
+    """A panel per family.
+
+    Each run at its load (x) and speed (y, the controllers side by side), coloured by status; the
+    limit at load 1, the momentum bound dashed.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

@@ -1,5 +1,6 @@
-"""Output paths checked before any work starts: a command that would simulate for
-minutes and then fail to save refuses at once, in one line.
+"""Output paths checked before any work starts.
+
+A command that would simulate for minutes and then fail to save refuses at once, in one line.
 
 A file output's folder, or a folder output itself, must be creatable (its
 nearest existing ancestor a writable folder) and must not be a file; a file
@@ -14,8 +15,10 @@ import click
 
 
 def output_problem(path: Path, folder: bool) -> str | None:
-    """What keeps ``path`` from being written as a file (or, with ``folder``, filled
-    as a folder), or None if nothing does."""
+    """What keeps ``path`` from being written as a file, or None if nothing does.
+
+    With ``folder``: from being filled as a folder.
+    """
     path = Path(path)
     if path.exists():
         if folder and not path.is_dir():
@@ -35,9 +38,11 @@ def output_problem(path: Path, folder: bool) -> str | None:
 
 
 def _writable(folder: Path) -> bool:
-    """True if a file can be created in ``folder``: tried, with a temporary file that is
-    removed at once (permission bits do not tell for root, nor for read-only or
-    special file systems)."""
+    """True if a file can be created in ``folder``.
+
+    Tried, with a temporary file that is removed at once (permission bits do not tell for root, nor
+    for read-only or special file systems).
+    """
     try:
         with tempfile.TemporaryFile(dir=folder):
             return True
@@ -46,8 +51,10 @@ def _writable(folder: Path) -> bool:
 
 
 def check_output(folder: bool = False):
-    """A click callback refusing an output path that :func:`output_problem` finds
-    unwritable, before the command runs (a usage error: exit 2, one line)."""
+    """A click callback refusing an output path that :func:`output_problem` finds unwritable.
+
+    Before the command runs: a usage error, exit 2, one line.
+    """
 
     def callback(ctx: click.Context, param: click.Parameter, value: Path | None) -> Path | None:
         if value is None:

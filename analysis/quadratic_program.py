@@ -30,6 +30,7 @@ class Quadratic:
     constant: float
 
     def __call__(self, taps: np.ndarray) -> float:
+        """q(h) at ``taps``."""
         return float(taps @ self.gram @ taps - 2.0 * self.linear @ taps + self.constant)
 
 
@@ -97,8 +98,10 @@ def constrained_minimum(
 def _towards(
     taps: np.ndarray, feasible: np.ndarray, worst: Callable[[np.ndarray], float], cap: float
 ) -> np.ndarray:
-    """``taps`` if every constraint holds there, else the nearest point towards
-    ``feasible`` where they all do (bisection)."""
+    """``taps`` if every constraint holds there, else the nearest such point towards ``feasible``.
+
+    Found by bisection.
+    """
     if worst(taps) <= cap:
         return taps
     low, high = 0.0, 1.0  # share of the way towards the feasible point
@@ -114,10 +117,11 @@ def _towards(
 def _polished(
     objective: Quadratic, constraints: list[Quadratic], cap: float, start: np.ndarray
 ) -> np.ndarray:
-    """SLSQP's minimum from ``start``, for where the dual leaves a gap: a singular
-    objective whose constraints are all slack at the optimum, whose dual maximum
-    sits at mu -> 0 where the inner minimiser is not unique."""
+    """SLSQP's minimum from ``start``, for where the dual leaves a gap.
 
+    A singular objective whose constraints are all slack at the optimum, whose dual maximum sits at
+    mu -> 0 where the inner minimiser is not unique.
+    """
     found = optimize.minimize(
         objective,
         start,

@@ -152,8 +152,7 @@ def _is_mesh(obj: pin.GeometryObject) -> bool:
 
 
 def scene_geometry(robot: RobotModel) -> tuple[pin.GeometryModel, str]:
-    """The shapes a replay draws, and which of the URDF's they are ("visual" or
-    "collision").
+    """The shapes a replay draws, and which of the URDF's they are ("visual" or "collision").
 
     The visual shapes (package:// paths resolved in the folders above the URDF)
     unless their mesh files pass ``MESH_BYTES_LIMIT`` together and the collision
@@ -310,8 +309,10 @@ def _quiet_visualizer() -> meshcat.Visualizer:
 
 
 def _stop(vis: meshcat.Visualizer) -> None:
-    """Close our end at once (nothing left to linger over, whatever Ctrl-C interrupted),
-    then stop the server."""
+    """Close our end at once, then stop the server.
+
+    Nothing is left to linger over, whatever Ctrl-C interrupted.
+    """
     socket = getattr(vis.window, "zmq_socket", None)
     if socket is not None:
         socket.close(linger=0)

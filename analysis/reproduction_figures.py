@@ -28,8 +28,10 @@ def serial_map(function: Callable[..., str], tasks: list[tuple]) -> list[str]:
 
 
 def terrain_output(part: str, terrain: str, paths: dict[str, str], out: str) -> str:
-    """One of ``FIGURE_PARTS`` for a terrain, from its runs' logs (``paths``: controller
-    -> log file), written below ``out``: the file's name."""
+    """One of ``FIGURE_PARTS`` for a terrain, from its runs' logs (``paths``.
+
+    Controller -> log file), written below ``out``: the file's name.
+    """
     logs = {controller: RunLog.load(path) for controller, path in paths.items()}
     baseline = logs["baseline"]
     robot = RobotSource.of_log(baseline.metadata).load()

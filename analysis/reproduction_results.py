@@ -88,14 +88,17 @@ class RunRecord:
 
     @property
     def terrain(self) -> str:
+        """The run's terrain, from its key."""
         return self.key.split("/")[0]
 
     @property
     def controller(self) -> str:
+        """The run's controller, from its key."""
         return self.key.split("/")[1]
 
     @property
     def variant(self) -> str:
+        """The run's variant ("m=0.5"), "" for none."""
         return self.key.split("/", 2)[2] if self.key.count("/") == 2 else ""
 
 
@@ -206,8 +209,10 @@ def evaluate(
     radius: float,
     known: dict[str, dict[str, HeadMetrics]] | None = None,
 ) -> dict[str, ExperimentResult]:
-    """Metrics of every run against every reference, grouped by terrain; a run's
-    ``known`` metrics (measured by its task) are taken as they are."""
+    """Metrics of every run against every reference, grouped by terrain.
+
+    A run's ``known`` metrics (measured by its task) are taken as they are.
+    """
     known = known or {}
     grouped: dict[str, dict[str, RunLog]] = {}
     for key, log in logs.items():
@@ -231,9 +236,11 @@ def measure(
     known: dict[str, dict[str, HeadMetrics]] | None = None,
     research: bool = False,
 ) -> Reproduction:
-    """The job's tables from its logs (the measurable ones are measured; ``known``: the
-    metrics the runs' tasks measured, by run key; ``research``: the target design's
-    family too, :mod:`.target_family`)."""
+    """The job's tables from its logs (the measurable ones are measured.
+
+    ``known``: the metrics the runs' tasks measured, by run key; ``research``: the target design's
+    family too, :mod:`.target_family`).
+    """
     measured, _ = split_measurable(logs)
     if not measured:
         raise RunLogError(
@@ -307,8 +314,10 @@ def wsdip_gains(robot: RobotModel) -> list[tuple[str, float, float]]:
 
 
 def excitation(terrain: Terrain, speed: float) -> float | None:
-    """[Hz] the frequency a terrain's features pass under the wheel at ``speed``, if it
-    has one: a sine's wavelength, rugged ground's knot spacing."""
+    """[Hz] the frequency a terrain's features pass under the wheel at ``speed``, if it has one.
+
+    A sine's wavelength, rugged ground's knot spacing.
+    """
     if terrain.kind == "sine":
         return speed / terrain.wavelength
     if terrain.kind == "rugged":
@@ -385,9 +394,11 @@ def _gains(log: RunLog) -> dict[str, float]:
 
 
 def force_error(log: RunLog, mask: np.ndarray, wheel_weight: float) -> float:
-    """[N] per wheel, RMS over ``mask`` of the estimator's F_z + ``wheel_weight`` against
-    the engine's normal force, both through the same zero-phase low-pass (FORCE_CUTOFF):
-    what the estimate misses of the contact force, not the contact's own noise."""
+    """[N] per wheel, RMS of what the estimate misses of the contact force over ``mask``.
+
+    The estimator's F_z + ``wheel_weight`` against the engine's normal force, both through
+    the same zero-phase low-pass (FORCE_CUTOFF): not the contact's own noise.
+    """
     if "support_force_estimate" not in log.channels:
         return math.nan
     rate = 1.0 / float(np.median(np.diff(log.time)))
@@ -397,8 +408,11 @@ def force_error(log: RunLog, mask: np.ndarray, wheel_weight: float) -> float:
 
 
 def contact_noise(log: RunLog, mask: np.ndarray) -> float:
-    """[N] per wheel, RMS over ``mask`` of the engine's normal force less its zero-phase
-    low-pass (FORCE_CUTOFF): the contact's own noise, far above what a leg follows."""
+    """[N] per wheel, RMS over ``mask`` of the contact's own noise.
+
+    The engine's normal force less its zero-phase low-pass (FORCE_CUTOFF), far above what a
+    leg follows.
+    """
     rate = 1.0 / float(np.median(np.diff(log.time)))
     force = log["contact_force_true"]
     return float(np.sqrt(np.mean((force - lowpass(force, FORCE_CUTOFF, rate))[mask] ** 2)))
@@ -453,8 +467,10 @@ def bound_records(
     quantity: str,
     memory: float,
 ) -> list[BoundRecord]:
-    """The causal bound from each terrain's baseline run (``paths``: its ``terrain`` and
-    primary references); none where a window is too short."""
+    """The causal bound from each terrain's baseline run (``paths``.
+
+    Its ``terrain`` and primary references); none where a window is too short.
+    """
     signals = []
     for name, terrain in terrains.items():
         log = logs[f"{name}/baseline"]

@@ -106,8 +106,10 @@ def harm_bound_command(study_folder: Path, robot: RobotSource, out: Path) -> Non
 )
 @out_option(Path("hold_bound.csv"), "Where to write the table.")
 def hold_bound_command(logs: tuple[Path, ...], out: Path) -> None:
-    """The hold's floor: the best causal linear estimate of the wheels' world height from
-    the accelerometer, with the noise each run's log records and perfect actuation.
+    """The hold's floor.
+
+    The best causal linear estimate of the wheels' world height from the accelerometer, with the
+    noise each run's log records and perfect actuation.
 
     Give the baseline's runs (`wbr reproduce` keeps them in its logs/ folder): each
     run's own world-frame z RMSE stands beside its floor.

@@ -45,8 +45,10 @@ def write_records(path: Path, records: Iterable[object], kind: type) -> Path:
 
 
 def read_records(path: Path, kind: type[Record]) -> list[Record]:
-    """What :func:`write_records` wrote, each cell back to its field's type
-    (``str``, ``float``, ``int`` or ``bool``)."""
+    """What :func:`write_records` wrote, each cell back to its field's type.
+
+    ``str``, ``float``, ``int`` or ``bool``.
+    """
     parsers = {str: str, float: float, int: int, bool: lambda text: text == "True"}
     fields = dataclasses.fields(kind)
     try:
@@ -65,8 +67,10 @@ def read_csv(path: Path) -> list[dict[str, str]]:
 
 
 def write_atomically(path: Path, write: Callable[[IO[str]], object]) -> Path:
-    """Call ``write`` on a temporary file beside ``path``, then rename it to ``path``
-    (``wbr_dyn.atomic_file``)."""
+    """Call ``write`` on a temporary file beside ``path``, then rename it to ``path``.
+
+    Through ``wbr_dyn.atomic_file``.
+    """
     path = Path(path)
     with atomic_file(path) as stream:
         write(stream)

@@ -1,5 +1,6 @@
-"""A stress-matrix study's cells: each controller on each terrain and speed, against
-the baseline on the same terrain, speed and seed.
+"""A stress-matrix study's cells.
+
+Each controller on each terrain and speed, against the baseline on the same terrain, speed and seed.
 
 A cell is a controller with one trial's parameters (a study's varied
 parameters: a payload, a bias) on one terrain at one speed, over the
@@ -136,9 +137,11 @@ def _largest(values: list[float]) -> float:
 
 
 def cell_summary_rows(cells: list[Cell]) -> list[tuple[str, ...]]:
-    """Per controller, family and parameters (``CELL_SUMMARY_HEADERS``): the share of
-    runs that fell, the worst pitch and travel, the median ratios, and the shares of
-    cells harmless and better (of the cells whose ratios are defined)."""
+    """Per controller, family and parameters (``CELL_SUMMARY_HEADERS``).
+
+    The share of runs that fell, the worst pitch and travel, the median ratios, and the shares of
+    cells harmless and better (of the cells whose ratios are defined).
+    """
     grouped: dict[tuple[str, str, str], list[Cell]] = {}
     for cell in cells:
         grouped.setdefault((cell.controller, cell.family, cell.parameters), []).append(cell)

@@ -1,5 +1,6 @@
-"""The robustness envelope: where no shipped controller may fall, and where the
-recommended suspension must do no harm.
+"""The robustness envelope.
+
+Where no shipped controller may fall, and where the recommended suspension must do no harm.
 
 A stress-matrix cell (:class:`~analysis.robustness_cells.Cell`) is inside the
 envelope when
@@ -77,9 +78,11 @@ def _mildest(cells: list[Cell]) -> Cell | None:
 
 
 def envelope_rows(cells: list[Cell], shown: int = 3) -> list[tuple[str, ...]]:
-    """Per controller (``ENVELOPE_HEADERS``): its envelope cells and runs, how many
-    runs fell and stalled inside, the mildest ``shown`` cells it fell in, and the mildest cell
-    outside the envelope it fell in (where its envelope ends)."""
+    """Per controller (``ENVELOPE_HEADERS``).
+
+    Its envelope cells and runs, how many runs fell and stalled inside, the mildest ``shown`` cells
+    it fell in, and the mildest cell outside the envelope it fell in (where its envelope ends).
+    """
     table = []
     for controller in dict.fromkeys(cell.controller for cell in cells):
         mine = [cell for cell in cells if cell.controller == controller]
@@ -107,8 +110,10 @@ def envelope_rows(cells: list[Cell], shown: int = 3) -> list[tuple[str, ...]]:
 
 
 def harm_rows(cells: list[Cell], controller: str) -> list[tuple[str, ...]]:
-    """The do-no-harm rule for ``controller`` over the envelope (``HARM_HEADERS``),
-    a row per trial's parameters."""
+    """The do-no-harm rule for ``controller`` over the envelope, a row per trial's parameters.
+
+    Columns: ``HARM_HEADERS``.
+    """
     mine = [cell for cell in cells if cell.controller == controller]
     return [
         _harm_row(controller, parameters, [cell for cell in mine if cell.parameters == parameters])
@@ -117,9 +122,12 @@ def harm_rows(cells: list[Cell], controller: str) -> list[tuple[str, ...]]:
 
 
 def harm_shares(cells: list[Cell]) -> tuple[list[Cell], list[Cell], float, float]:
-    """(envelope cells, those with a ratio, share harmless, share better) of ``cells``
-    (one controller's, one trial's): the do-no-harm rule's figures (NaN shares
-    without a ratio)."""
+    """The do-no-harm rule's figures of ``cells`` (one controller's, one trial's).
+
+    Returns:
+        (envelope cells, those with a ratio, share harmless, share better), NaN shares
+        without a ratio.
+    """
     inside = [cell for cell in cells if in_envelope(cell)]
     rated = [cell for cell in inside if math.isfinite(cell.z_ratio + cell.v_z_ratio)]
     if not rated:
@@ -157,9 +165,11 @@ def _harm_row(controller: str, parameters: str, cells: list[Cell]) -> tuple[str,
 
 
 def harmful_cells(cells: list[Cell], controller: str, shown: int = 10) -> list[tuple[str, ...]]:
-    """The envelope's cells where ``controller`` (its shipped parameters) has a z
-    ratio above ``HARM_MARGIN``,
-    the worst first: (family, cell, z ratio, z excess [mm], v_z ratio)."""
+    """The envelope's cells where ``controller`` has a z ratio above ``HARM_MARGIN``.
+
+    With its shipped parameters, the worst first: (family, cell, z ratio, z excess [mm],
+    v_z ratio).
+    """
     harmful = [
         cell
         for cell in cells
@@ -183,8 +193,10 @@ def harmful_cells(cells: list[Cell], controller: str, shown: int = 10) -> list[t
 
 
 def envelope_sentence(cells: list[Cell]) -> str:
-    """One sentence: how many of the envelope's runs each controller completed (crossed
-    the terrain), and which fell."""
+    """One sentence.
+
+    How many of the envelope's runs each controller completed (crossed the terrain), and which fell.
+    """
     rows = envelope_rows(cells)
     runs = max((int(row[2]) for row in rows), default=0)
     envelope = (

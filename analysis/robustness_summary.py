@@ -66,9 +66,12 @@ def terrain_family(label: str) -> str:
 
 
 def runs_by_key(rows: list[dict]) -> dict[str, dict]:
-    """Per run key of a study's table: where it ran (controller, terrain, speed, seed,
-    the trial's ``parameters``), how it ended (``status``, ``outcome``, ``completed``,
-    ``fell``) and its ``values`` by (quantity, metric, reference)."""
+    """Per run key of a study's table.
+
+    Where it ran (controller, terrain, speed, seed, the trial's ``parameters``), how it ended
+    (``status``, ``outcome``, ``completed``, ``fell``) and its ``values`` by (quantity, metric,
+    reference).
+    """
     runs: dict[str, dict] = {}
     for row in rows:
         run = runs.setdefault(
@@ -129,8 +132,10 @@ def family_rows(rows: list[dict]) -> list[tuple[str, ...]]:
 
 
 def _severity_and_speed(run: dict) -> tuple[float, float]:
-    """The size of a run's terrain along its family's severity axis (``SEVERITY``),
-    then its speed: the mildest cell a controller fell in comes first."""
+    """The size of a run's terrain along its family's severity axis, then its speed.
+
+    ``SEVERITY`` gives the axis: the mildest cell a controller fell in comes first.
+    """
     kind, fields = label_fields(run["terrain"])
     size = abs(float(fields.get(SEVERITY.get(kind, ""), "0")))
     return (size, run["speed"])

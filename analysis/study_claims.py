@@ -37,8 +37,10 @@ def _values(rows: list[dict]) -> dict[str, dict[tuple[str, str, str], float]]:
 def trial_improvements(
     trial: dict, rows: list[dict]
 ) -> dict[str, dict[str, dict[tuple[str, str], float]]]:
-    """Per terrain and reference, each claimed metric's improvement [%] (NaN: a run or
-    its baseline did not complete)."""
+    """Per terrain and reference, each claimed metric's improvement [%] (NaN.
+
+    A run or its baseline did not complete).
+    """
     values = _values(rows)
     terrain_of = {row["key"]: row["terrain"] for row in rows}
     gathered: dict[str, dict[str, dict[tuple[str, str], list[float]]]] = {}
@@ -69,8 +71,11 @@ def meets_claims(improvements: dict[tuple[str, str], float]) -> bool:
 
 
 def claim_rows(trials: list[dict], rows: list[dict], controller: str) -> list[tuple[str, ...]]:
-    """The controller's default and best, on train and holdout: per terrain and reference,
-    the improvement over the baseline in each claimed metric, and whether it meets them."""
+    """The controller's default and best, on train and holdout.
+
+    Per terrain and reference, the improvement over the baseline in each claimed metric, and whether
+    it meets them.
+    """
     best = best_trials(trials)[controller]
     chosen = {DEFAULT_LABEL, best["label"], f"best ({best['label']})"}
     table = []

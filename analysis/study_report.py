@@ -43,8 +43,11 @@ def load_study_files(folder: Path) -> tuple[dict, list[dict], list[dict]]:
 
 
 def _number(record: dict, name: str) -> float:
-    """A number of trials.json, where standard JSON writes a non-finite one as null with
-    a ``NAME_status`` saying why (``sim.study.trials.json_value``): inf when infinite."""
+    """A number of trials.json: inf when infinite.
+
+    Standard JSON writes a non-finite number as null with a ``NAME_status`` saying why
+    (``sim.study.trials.json_value``).
+    """
     value = record.get(name)
     if value is not None:
         return float(value)
@@ -200,8 +203,11 @@ def write_study_report(folder: Path) -> Path:
 
 
 def robustness_section(rows: list[dict], figures: Path) -> list[str]:
-    """With the baseline among the studied controllers: how the runs ended, each cell
-    against the baseline (:mod:`.robustness_cells`), and the maps per family."""
+    """With the baseline among the studied controllers.
+
+    How the runs ended, each cell against the baseline (:mod:`.robustness_cells`), and the maps per
+    family.
+    """
     if not any(row["controller"] == "baseline" and row["role"] == "studied" for row in rows):
         return []
     studied = [row for row in rows if row["role"] == "studied"]

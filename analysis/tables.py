@@ -6,6 +6,8 @@ from tabulate import tabulate
 
 
 def table(rows: Sequence[tuple[str, ...]], headers: tuple[str, ...], style: str = "github") -> str:
-    """``rows`` under ``headers``, cells as given (no number parsing); ``style``
-    "github" (Markdown) or "simple" (console)."""
+    """``rows`` under ``headers``, cells as given (no number parsing).
+
+    ``style`` "github" (Markdown) or "simple" (console).
+    """
     return tabulate(rows, headers=headers, tablefmt=style, disable_numparse=True)

@@ -31,8 +31,10 @@ IDEAL = "ideal_both"  # the model variant every design of the family is rated in
 
 
 def family_records(name: str, inputs: PredictionInputs) -> list[PredictionRecord]:
-    """Per design of the family around the ``wiener-target`` run's, its ``IDEAL`` model
-    RMSE on terrain ``name``."""
+    """Per design of the family around the ``wiener-target`` run's, its ``IDEAL`` model RMSE.
+
+    On terrain ``name``.
+    """
     parameters, servo, travel = prediction_setting(inputs.target_log, inputs.robot)
     records = []
     for label, design in design_family(parameters.design).items():

@@ -17,8 +17,11 @@ if TYPE_CHECKING:
 
 
 def family_ratios(reproduction: Reproduction) -> dict[str, dict[str, tuple[float, float]]]:
-    """Per design label, per terrain: its (z, v_z) RMSE over the causal bound (one
-    filter for all terrains, ``DEFAULT_MEMORY``); terrains without a bound left out."""
+    """Per design label, per terrain.
+
+    Its (z, v_z) RMSE over the causal bound (one filter for all terrains, ``DEFAULT_MEMORY``);
+    terrains without a bound left out.
+    """
     bounds = {key: b.joint_rmse for key, b in reproduction.bounds_at(DEFAULT_MEMORY).items()}
     found: dict[str, dict[str, tuple[float, float]]] = {}
     for record in reproduction.predictions:

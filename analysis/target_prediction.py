@@ -87,8 +87,10 @@ def predicted_head(
     wheel_path: np.ndarray,
     travel: tuple[float, float] = (-math.inf, math.inf),
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(grid [s], head height [m]) of the model over ``wheel_path`` [m] sampled at ``time``,
-    on a grid of the design's sampling time; Delta L clipped to ``travel`` [m]."""
+    """(grid [s], head height [m]) of the model over ``wheel_path`` [m] sampled at ``time``.
+
+    On a grid of the design's sampling time; Delta L clipped to ``travel`` [m].
+    """
     step = design.sampling_time
     grid = np.arange(time[0], time[-1], step)
     path = np.interp(grid, time, wheel_path)
@@ -108,16 +110,21 @@ def predicted_head(
 def prediction_setting(
     target_log: RunLog, robot: RobotModel
 ) -> tuple[TargetParameters, LegServo, tuple[float, float]]:
-    """The ``wiener-target`` run's design parameters, its leg servo, and the travel [m]
-    Delta L may use around the legs' median command, inside the travel margin."""
+    """The ``wiener-target`` run's design parameters, its leg servo, and the travel [m].
+
+    The travel is what Delta L may use around the legs' median command, inside the travel
+    margin.
+    """
     parameters, paper = target_parameters(target_log, robot)
     travel = travel_around(target_log, robot, parameters.travel_margin)
     return parameters, parameters.servo(paper), travel
 
 
 def travel_around(log: RunLog, robot: RobotModel, margin: float) -> tuple[float, float]:
-    """(least, most) Delta L [m] around the median of the run's leg length command that
-    keeps the legs ``margin`` [m] inside their range."""
+    """(least, most) Delta L [m] around the median of the run's leg length command.
+
+    They keep the legs ``margin`` [m] inside their range.
+    """
     shortest, longest = standing_leg_range(robot)
     nominal = float(np.median(log["leg_length_command"][:, 0]))
     return shortest + margin - nominal, longest - margin - nominal
@@ -132,8 +139,10 @@ def head_rmse(
     window: np.ndarray,
     travel: tuple[float, float],
 ) -> tuple[float, float]:
-    """The model's (z [m], v_z [m/s]) RMSE against reference ``primary`` over ``window``,
-    on the ``terrain`` reference's wheel path, both of ``paths`` sampled at ``time``."""
+    """The model's (z [m], v_z [m/s]) RMSE against reference ``primary`` over ``window``.
+
+    On the ``terrain`` reference's wheel path, both of ``paths`` sampled at ``time``.
+    """
     grid, head = predicted_head(design, servo, time, paths["terrain"].height, travel)
     reference = np.interp(grid, time, paths[primary].height)
     reference_rate = np.interp(grid, time, paths[primary].velocity)
@@ -147,9 +156,11 @@ def head_rmse(
 
 @dataclass(frozen=True)
 class PredictionInputs:
-    """What the model takes of one terrain's runs: its ``wiener-target`` run (for its
-    parameters and leg command), the baseline's run with its ``terrain`` and
-    ``primary`` references (``paths``) and its measured samples (``window``)."""
+    """What the model takes of one terrain's runs.
+
+    Its ``wiener-target`` run (for its parameters and leg command), the baseline's run with its
+    ``terrain`` and ``primary`` references (``paths``) and its measured samples (``window``).
+    """
 
     target_log: RunLog
     baseline_log: RunLog

@@ -141,8 +141,10 @@ def world_rows(reproduction: Reproduction) -> list[tuple[str, ...]]:
 
 
 def target_section(reproduction: Reproduction) -> tuple[list[str], list[str]]:
-    """The report's section on the target stabilizer: (Markdown, console) lines; empty
-    without its runs."""
+    """The report's section on the target stabilizer.
+
+    (Markdown, console) lines; empty without its runs.
+    """
     predictions = prediction_rows(reproduction)
     world = world_rows(reproduction)
     if not predictions and not world:
@@ -189,9 +191,11 @@ def verdict(
     where: str = "paper terrains",
     hold: bool = True,
 ) -> str:
-    """Sentences: the target stabilizer's ratios to the bound per terrain against
-    ``target``, and (``hold``) on how many terrains the hold intent meets the world
-    claims."""
+    """Sentences.
+
+    The target stabilizer's ratios to the bound per terrain against ``target``, and (``hold``) on
+    how many terrains the hold intent meets the world claims.
+    """
     bounds = _bounds(reproduction)
     found: dict[str, list[float]] = {}
     for terrain, result in reproduction.experiments.items():

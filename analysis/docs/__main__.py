@@ -124,6 +124,7 @@ def collect(folder: Path, root: Path = ROOT) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``python -m analysis.docs build|check|collect``; the exit status."""
     parser = argparse.ArgumentParser(prog="python -m analysis.docs", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
     commands.add_parser("build", help="rewrite the generated blocks")

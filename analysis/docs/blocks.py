@@ -63,8 +63,11 @@ REPRODUCTION = "`wbr reproduce` (`make results`)"
 
 
 class Sources:
-    """The result files under a checkout's root, each read once: the shipped robot's in
-    ``docs/results/``, another robot's in ``docs/results/<name>/`` (:meth:`robot`)."""
+    """The result files under a checkout's root, each read once.
+
+    The shipped robot's in ``docs/results/``, another robot's in ``docs/results/<name>/``
+    (:meth:`robot`).
+    """
 
     def __init__(self, root: Path, results: Path = RESULTS) -> None:
         self.root = Path(root)
@@ -78,11 +81,14 @@ class Sources:
         return self._robots[name]
 
     def engine(self, name: str) -> "Sources":
-        """The shipped robot's result files from engine ``name`` other than PyBullet
-        (``docs/results/<engine>/``)."""
+        """The shipped robot's result files from engine ``name`` other than PyBullet.
+
+        They are in ``docs/results/<engine>/``.
+        """
         return self.robot(name)
 
     def path(self, relative: Path | str) -> Path:
+        """``root / relative``, refused with a one-line error when it does not exist."""
         path = self.root / relative
         if not path.exists():
             raise ParameterError(
@@ -92,14 +98,17 @@ class Sources:
 
     @cached_property
     def reproduction(self) -> Reproduction:
+        """The PyBullet reproduction's result files."""
         return Reproduction.load(self.path(self.results / "reproduction"))
 
     @cached_property
     def transmissibility(self) -> list[TransmissibilityRecord]:
+        """The transmissibility records."""
         return read_transmissibility(self.path(self.results / "transmissibility.csv"))
 
     @cached_property
     def faults(self) -> list[FaultRecord]:
+        """Every controller's fault records."""
         records = []
         for path in sorted(self.path(self.results / "faults").glob("*.csv")):
             records += read_fault_records(path)
@@ -107,22 +116,27 @@ class Sources:
 
     @cached_property
     def validation(self) -> dict:
+        """``validation.json``: the planar leg against Pinocchio."""
         return self._json("validation.json")
 
     @cached_property
     def closed_chain(self) -> list[dict]:
+        """``closed_chain.json``: the serial legs against the parallelogram."""
         return self._json("closed_chain.json")
 
     @cached_property
     def engines(self) -> dict:
+        """``engines.json``: the engine check."""
         return self._json("engines.json")
 
     @cached_property
     def k_fit(self) -> dict:
+        """``k_fit.json``: k1, k2 fitted against full dynamics."""
         return self._json("k_fit.json")
 
     @cached_property
     def k_fit_leg_weight(self) -> dict:
+        """``k_fit_leg_weight.json``: the same with the legs' weight subtracted."""
         return self._json("k_fit_leg_weight.json")
 
     def _json(self, name: str) -> dict:
@@ -130,6 +144,7 @@ class Sources:
 
     @cached_property
     def benchmarks(self) -> dict:
+        """``benchmarks/results.json``."""
         return json.loads(self.path(BENCHMARKS).read_text(encoding="utf-8"))
 
 
@@ -138,6 +153,8 @@ BLOCKS: dict[str, tuple[Renderer, str]] = {}  # name -> (renderer, where its num
 
 
 def block(name: str, source: str) -> Callable[[Renderer], Renderer]:
+    """Register a renderer as the generated block ``name``, its numbers from ``source``."""
+
     def register(function: Renderer) -> Renderer:
         BLOCKS[name] = (function, source)
         return function
@@ -445,8 +462,10 @@ def _inert_faults(records: list[FaultRecord]) -> dict[str, str]:
 
 @block("faults.detection", FAULTS)
 def _detection(sources: Sources, _: str) -> str:
-    """Per detector and scenario, over every controller: the worst accuracy, latency and
-    false lift-offs."""
+    """Per detector and scenario, over every controller.
+
+    The worst accuracy, latency and false lift-offs.
+    """
     records = sources.faults
     rows = []
     for detector in ("table-i", "force"):

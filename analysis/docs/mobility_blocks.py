@@ -1,5 +1,8 @@
-"""The generated blocks of ``docs/mobility.md``: the obstacle limits (``wbr limits``) and
-the mobility maps (``wbr mobility`` on ``studies/mobility*.toml``)."""
+"""The generated blocks of ``docs/mobility.md``.
+
+The obstacle limits (``wbr limits``) and the mobility maps (``wbr mobility`` on
+``studies/mobility*.toml``).
+"""
 
 import json
 import math

@@ -35,8 +35,10 @@ FIGURES = (
 
 
 def _pair(sources: Sources, other: str) -> tuple[tuple[str, Sources], tuple[str, Sources]]:
-    """The shipped robot's and ``other``'s results, each labelled by its robot's name; a
-    folder without a validation (the shipped robot run another way) by its own name."""
+    """The shipped robot's and ``other``'s results, each labelled by its robot's name.
+
+    A folder without a validation (the shipped robot run another way) by its own name.
+    """
     mine = sources.robot(other)
     validated = (mine.root / mine.results / "validation.json").is_file()
     return (
@@ -117,8 +119,10 @@ def _k_fit(sources: Sources, other: str) -> str:
 
 @block("robots.controllers", RUNS)
 def _controllers(sources: Sources, argument: str) -> str:
-    """Per controller: head z and v_z RMSE on one terrain, each robot, and the change
-    from that robot's baseline."""
+    """Per controller.
+
+    Head z and v_z RMSE on one terrain, each robot, and the change from that robot's baseline.
+    """
     other, _, terrain = argument.partition("@")
     robots = _pair(sources, other)
     rows = []

@@ -1,5 +1,8 @@
-"""The generated blocks of ``docs/studies.md``: each shipped study's results, the engine's
-scaling, and the hybrid suspension's gains against the search that chose them."""
+"""The generated blocks of ``docs/studies.md``.
+
+Each shipped study's results, the engine's scaling, and the hybrid suspension's gains against the
+search that chose them.
+"""
 
 import math
 
@@ -135,8 +138,11 @@ def _no_harm(sources: Sources, name: str) -> str:
 
 
 def hybrid_best_against_shipped(trials: list[dict]) -> list[tuple[str, object, object, bool]]:
-    """Each searched parameter: the search's best proposal (the default trial aside, which
-    ties with it when they are the same gains), ``SkyhookParameters.hybrid()``'s, equal?"""
+    """Each searched parameter.
+
+    The search's best proposal (the default trial aside, which ties with it when they are the same
+    gains), ``SkyhookParameters.hybrid()``'s, equal?
+    """
     best = best_trials([trial for trial in trials if trial["parameters"]])["hybrid-suspension"]
     shipped = SkyhookParameters.hybrid()
     rows = []

@@ -1,5 +1,8 @@
-"""The generated blocks of ``docs/testing.md``: the mutation score of each module and
-the mutants that survived, from ``docs/results/mutation.json`` (``make mutate``)."""
+"""The generated blocks of ``docs/testing.md``.
+
+The mutation score of each module and the mutants that survived, from ``docs/results/mutation.json``
+(``make mutate``).
+"""
 
 import json
 
