@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import click
 
 from .cli_options import out_option, robot_options
-from .output_paths import check_output
+from .output.output_paths import check_output
 
 if TYPE_CHECKING:
     from wbr_dyn.model.robot_source import RobotSource
@@ -47,8 +47,7 @@ def validate(robot: RobotSource, samples: int, seed: int, out: Path | None) -> N
     from wbr_dyn.model.leg_validation import LegValidationTolerances, validate_planar_leg
     from wbr_dyn.model.static_stance import compare_static_estimates
 
-    from .tables import table
-    from .validation_report import (
+    from .model_checks.validation_report import (
         KINEMATICS_HEADERS,
         STATIC_HEADERS,
         kinematics_rows,
@@ -57,6 +56,7 @@ def validate(robot: RobotSource, samples: int, seed: int, out: Path | None) -> N
         static_rows,
         validation_document,
     )
+    from .output.tables import table
 
     model = robot.load()
     tolerances = LegValidationTolerances()
@@ -104,8 +104,8 @@ def wsdip(robot: RobotSource, out: Path) -> None:
     from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
     from wbr_dyn.model.wsdip import WsdipModel
 
-    from .tables import table
-    from .wsdip_plot import plot_transmissibility
+    from .model_checks.wsdip_plot import plot_transmissibility
+    from .output.tables import table
 
     model = robot.load()
     carried = model.parameters.supported_mass
@@ -177,7 +177,7 @@ def replay(
     from wbr_dyn.model.robot_source import RobotSource
     from wbr_dyn.run_log import RunLog
 
-    from .replay import ReplayOptions, serve, write_html
+    from .replay.replay import ReplayOptions, serve, write_html
 
     logs = {str(log_path): RunLog.load(log_path)}
     if compare_path is not None:
@@ -211,8 +211,8 @@ def closed_chain(log_paths: tuple[Path, ...], out: Path) -> None:
     from wbr_dyn.model.robot_source import RobotSource
     from wbr_dyn.run_log import RunLog
 
-    from .closed_chain_comparison import compare_run, write_comparisons
-    from .tables import table
+    from .model_checks.closed_chain_comparison import compare_run, write_comparisons
+    from .output.tables import table
 
     comparisons = []
     for path in log_paths:

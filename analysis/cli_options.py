@@ -15,7 +15,7 @@ import click
 
 from wbr_dyn.paths import shipped_robots
 
-from .output_paths import check_output
+from .output.output_paths import check_output
 
 Decorator = Callable[[Callable[..., Any]], Callable[..., Any]]
 

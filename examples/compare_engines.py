@@ -9,7 +9,7 @@ controller rather than of one engine's contact model (docs/engines.md).
 
 import argparse
 
-from analysis.metrics import head_metrics
+from analysis.measure.metrics import head_metrics
 from sim.runner import run
 from wbr_dyn.model.robot_model import load_robot_model
 from wbr_dyn.terrain.files import terrain_from_record

@@ -9,7 +9,7 @@ any browser, offline, or a live viewer on loopback.
 import argparse
 from pathlib import Path
 
-from analysis.replay import ReplayOptions, serve, write_html
+from analysis.replay.replay import ReplayOptions, serve, write_html
 from sim.runner import run
 from wbr_dyn.model.robot_model import load_robot_model
 

@@ -29,8 +29,8 @@ from analysis.cli_options import (
     set_option,
     workers_option,
 )
-from analysis.output_paths import check_output
-from analysis.research_cli import research
+from analysis.output.output_paths import check_output
+from analysis.research.research_cli import research
 from wbr_dyn.exceptions import WbrDynError
 
 from .interrupts import INTERRUPTED, deferred_interrupt
@@ -162,7 +162,7 @@ def _engine(overrides: dict[str, object], simulator: str | None) -> dict[str, ob
 @main.command("controllers")
 def controllers_command() -> None:
     """List the registered controllers (shipped, installed and plugins)."""
-    from analysis.tables import table
+    from analysis.output.tables import table
     from wbr_dyn.control.registry import controller_names, controller_spec
 
     rows = [(name, controller_spec(name).description) for name in controller_names()]
@@ -228,7 +228,7 @@ def run_command(
         )
     from tqdm import tqdm
 
-    from analysis.run_summary import summarize
+    from analysis.measure.run_summary import summarize
 
     from .scenario import prepare_run
 
@@ -574,15 +574,15 @@ def limits_command(
     """
     import json
 
-    from analysis.obstacle_report import (
+    from analysis.model_checks.obstacle_report import (
         LIMIT_HEADERS,
         MOMENTUM_HEADERS,
         limit_rows,
         limits_record,
         momentum_rows,
     )
-    from analysis.result_files import write_atomically
-    from analysis.tables import table
+    from analysis.output.result_files import write_atomically
+    from analysis.output.tables import table
 
     model = robot.load()
     limits = _obstacle_limits(model, parameter_overrides(config_path, assignments))
@@ -620,7 +620,10 @@ def mobility_command(
     """
     import json
 
-    from analysis.mobility_map import (
+    from analysis.model_checks.obstacle_report import limits_record
+    from analysis.output.result_files import write_atomically
+    from analysis.output.tables import table
+    from analysis.studies.mobility_map import (
         STATUS_HEADERS,
         map_figure,
         mobility_cells,
@@ -628,10 +631,7 @@ def mobility_command(
         status_rows,
         write_cells,
     )
-    from analysis.obstacle_report import limits_record
-    from analysis.result_files import write_atomically
-    from analysis.study_report import load_study_files
-    from analysis.tables import table
+    from analysis.studies.study_report import load_study_files
     from wbr_dyn.model.robot_source import RobotSource
 
     from .study.study_file import recorded_robot

@@ -10,7 +10,7 @@
 - A coast-down: the baseline driving to 0.5 m/s on flat ground, then
   commanded back to a stop.
 
-The drop and the coast-down run in both engines; ``analysis.engine_comparison``
+The drop and the coast-down run in both engines; ``analysis.engines.engine_comparison``
 compares their logs.
 """
 
@@ -19,8 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis.engine_comparison import engine_check_results, plot_engine_runs, write_engine_check
-from analysis.tables import table
+from analysis.engines.engine_comparison import (
+    engine_check_results,
+    plot_engine_runs,
+    write_engine_check,
+)
+from analysis.output.tables import table
 from wbr_dyn.model.robot_model import RobotModel, load_robot_model
 from wbr_dyn.model.standing_range import standing_leg_range
 from wbr_dyn.model.static_stance import balanced_stance

@@ -28,7 +28,7 @@ from wbr_dyn.terrain.kinds import Terrain
 from .study.executors import Retrying, make_executor
 
 if TYPE_CHECKING:
-    from analysis.metrics import HeadMetrics
+    from analysis.measure.metrics import HeadMetrics
 
 PAPER_TERRAINS = ("slope", "rugged", "sine")
 SWEEP_MASS_RATIOS = (0.5, 1.0)  # m / m_carried beside the default (the head link's mass)
@@ -114,7 +114,7 @@ def _run_one(
     Run the experiment, save its log to ``path``; the path and, with ``measure``, the run's metrics
     (None for a run that did not reach its terrain).
     """
-    from analysis.reproduction_results import run_metrics
+    from analysis.reproduction.reproduction_results import run_metrics
 
     from .runner import run
 

@@ -8,9 +8,14 @@ detector goes to ``figures/``, every log to ``logs/``.
 
 from pathlib import Path
 
-from analysis.fault_figures import plot_fault_run
-from analysis.fault_results import FAULT_HEADERS, fault_record, fault_rows, write_fault_records
-from analysis.tables import table
+from analysis.faults.fault_figures import plot_fault_run
+from analysis.faults.fault_results import (
+    FAULT_HEADERS,
+    fault_record,
+    fault_rows,
+    write_fault_records,
+)
+from analysis.output.tables import table
 from wbr_dyn.model.robot_source import RobotSource
 
 from .experiments import PAPER_TERRAINS, Experiment, run_experiments

@@ -10,8 +10,8 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
-from analysis.reproduction_figures import Mapper
-from analysis.reproduction_report import write_report
+from analysis.reproduction.reproduction_figures import Mapper
+from analysis.reproduction.reproduction_report import write_report
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_source import RobotSource
 from wbr_dyn.run_log import RunLog

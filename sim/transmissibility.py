@@ -9,8 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis.tables import table
-from analysis.transmissibility import (
+from analysis.model_checks.transmissibility import (
     TRANSMISSIBILITY_HEADERS,
     TransmissibilityPoint,
     TransmissibilityRecord,
@@ -19,6 +18,7 @@ from analysis.transmissibility import (
     transmissibility_rows,
     write_transmissibility,
 )
+from analysis.output.tables import table
 from wbr_dyn.control.diablo_controller import DiabloControllerParameters
 from wbr_dyn.control.registry import default_parameters
 from wbr_dyn.control.suspension import suspension_response

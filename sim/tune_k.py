@@ -3,8 +3,8 @@
 from pathlib import Path
 from typing import cast
 
-from analysis.full_model_comparison import force_signals
-from analysis.k_fit_results import (
+from analysis.model_checks.full_model_comparison import force_signals
+from analysis.model_checks.k_fit_results import (
     PAIR_HEADERS,
     RUN_HEADERS,
     k_document,
@@ -13,8 +13,8 @@ from analysis.k_fit_results import (
     run_rows,
     write_document,
 )
-from analysis.k_tuning import KFit, fit_k, plot_landscape, plot_signals, write_gains
-from analysis.tables import table
+from analysis.model_checks.k_tuning import KFit, fit_k, plot_landscape, plot_signals, write_gains
+from analysis.output.tables import table
 from wbr_dyn.estimation.contact_force_estimator import analytic_wheel_coupling
 from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.model.robot_source import RobotSource

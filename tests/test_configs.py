@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis.reproduction_report import setup_sentence
+from analysis.reproduction.reproduction_report import setup_sentence
 from sim.scenario import RunParameters
 from sim.sensors import SensorParameters
 from wbr_dyn.overrides import apply_overrides, load_config

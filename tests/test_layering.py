@@ -34,7 +34,7 @@ LIBRARY_FORBIDDEN = ("sim", "analysis", "pybullet", "mujoco", "matplotlib", "mes
         ("wbr_dyn.terrain.files", (*LIBRARY_FORBIDDEN, "wbr_dyn.control", "wbr_dyn.model")),
         ("wbr_dyn.estimation.leg_sensing", (*LIBRARY_FORBIDDEN, "wbr_dyn.control")),
         ("wbr_dyn.estimation.head_velocity_filter", (*LIBRARY_FORBIDDEN, "wbr_dyn.control")),
-        ("analysis.reproduction_report", ("pybullet", "mujoco", "sim")),
+        ("analysis.reproduction.reproduction_report", ("pybullet", "mujoco", "sim")),
         ("analysis.cli", ("pybullet", "mujoco", "sim")),
     ],
 )

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from wbr_dyn.exceptions import WbrDynError
 
-from ..reproduction_results import FILES
+from ..reproduction.reproduction_results import FILES
 from .blocks import RESULTS, Sources
 from .pages import build_pages, page_paths
 
@@ -105,7 +105,7 @@ def collect(folder: Path, root: Path = ROOT) -> list[Path]:
     for robot, files in OTHER_ROBOTS.items():
         pairs.update({f"{robot}/{a}": f"{robot}/{b}" for a, b in files.items()})
     optional = dict(OPTIONAL)
-    for study in LONG_STUDIES:  # a stress matrix's maps (analysis.robustness_maps)
+    for study in LONG_STUDIES:  # a stress matrix's maps (analysis.studies.robustness_maps)
         for found in sorted((folder / "studies" / study / "figures").glob("map_*.png")):
             name = str(found.relative_to(folder))
             optional[name] = name

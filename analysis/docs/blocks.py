@@ -14,7 +14,24 @@ from pathlib import Path
 
 from wbr_dyn.exceptions import ParameterError
 
-from ..controller_comparison import (
+from ..faults.fault_results import FAULT_HEADERS, FaultRecord, fault_rows, read_fault_records
+from ..measure.metrics import improvement
+from ..measure.references import PRIMARY_REFERENCE, REFERENCES
+from ..model_checks.k_fit_results import PAIR_HEADERS, RUN_HEADERS, k_sentence, pair_rows, run_rows
+from ..model_checks.transmissibility import (
+    TRANSMISSIBILITY_HEADERS,
+    TransmissibilityRecord,
+    read_transmissibility,
+    transmissibility_rows,
+)
+from ..model_checks.validation_report import (
+    KINEMATICS_HEADERS,
+    STATIC_HEADERS,
+    kinematics_rows,
+    static_rows,
+)
+from ..output.tables import table
+from ..reproduction.controller_comparison import (
     BOUND_HEADERS,
     EFFORT_HEADERS,
     TARGET_HEADERS,
@@ -26,12 +43,8 @@ from ..controller_comparison import (
     target_rows,
     target_sentence,
 )
-from ..fault_results import FAULT_HEADERS, FaultRecord, fault_rows, read_fault_records
-from ..k_fit_results import PAIR_HEADERS, RUN_HEADERS, k_sentence, pair_rows, run_rows
-from ..metrics import improvement
-from ..paper_tables import EXPERIMENTS
-from ..references import PRIMARY_REFERENCE, REFERENCES
-from ..reproduction_report import (
+from ..reproduction.paper_tables import EXPERIMENTS
+from ..reproduction.reproduction_report import (
     CLAIM_HEADERS,
     CONTACT_HEADERS,
     PAPER_HEADERS,
@@ -47,15 +60,7 @@ from ..reproduction_report import (
     sweep_rows,
     wsdip_rows,
 )
-from ..reproduction_results import Reproduction
-from ..tables import table
-from ..transmissibility import (
-    TRANSMISSIBILITY_HEADERS,
-    TransmissibilityRecord,
-    read_transmissibility,
-    transmissibility_rows,
-)
-from ..validation_report import KINEMATICS_HEADERS, STATIC_HEADERS, kinematics_rows, static_rows
+from ..reproduction.reproduction_results import Reproduction
 
 RESULTS = Path("docs") / "results"
 BENCHMARKS = Path("benchmarks") / "results.json"

@@ -1,6 +1,6 @@
 """The generated blocks of ``docs/engines.md``: PyBullet and MuJoCo side by side."""
 
-from ..engine_side_by_side import (
+from ..engines.engine_side_by_side import (
     CLAIMS_HEADERS,
     CONTACT_HEADERS,
     DISAGREEMENT,
@@ -14,8 +14,8 @@ from ..engine_side_by_side import (
     shared_controllers,
     side_by_side_rows,
 )
-from ..paper_tables import EXPERIMENTS
-from ..tables import table
+from ..output.tables import table
+from ..reproduction.paper_tables import EXPERIMENTS
 from .blocks import REPRODUCTION, Sources, block
 
 CHECK = "`docs/results/engines.json`, `wbr engines` (`make results`)"

@@ -1,12 +1,12 @@
-"""The generated blocks of the do-no-harm rule's limit (:mod:`analysis.harm_bound`)."""
+"""The generated blocks of the do-no-harm rule's limit (:mod:`analysis.research.harm_bound`)."""
 
 import json
 import math
 
-from ..harm_bound import HarmCell
-from ..result_files import read_records
-from ..robustness_cells import BETTER_RATIO, HARM_MARGIN
-from ..tables import table
+from ..output.result_files import read_records
+from ..output.tables import table
+from ..research.harm_bound import HarmCell
+from ..studies.robustness_cells import BETTER_RATIO, HARM_MARGIN
 from .blocks import Sources, block
 
 SOURCE = (

@@ -7,8 +7,8 @@ The obstacle limits (``wbr limits``) and the mobility maps (``wbr mobility`` on
 import json
 import math
 
-from ..mobility_map import STATUS_HEADERS, mobility_verdict, read_cells, status_rows
-from ..tables import table
+from ..output.tables import table
+from ..studies.mobility_map import STATUS_HEADERS, mobility_verdict, read_cells, status_rows
 from .blocks import Sources, block
 
 LIMITS_SOURCE = (

@@ -7,12 +7,17 @@ other pages.
 
 from wbr_dyn.terrain.scaling import scale_for, scaled_speed
 
-from ..k_fit_results import k_sentence
-from ..metrics import improvement
-from ..references import PRIMARY_REFERENCE
-from ..reproduction_report import CLAIM_HEADERS, claim_rows
-from ..tables import table
-from ..validation_report import KINEMATICS_HEADERS, STATIC_HEADERS, kinematics_rows, static_rows
+from ..measure.metrics import improvement
+from ..measure.references import PRIMARY_REFERENCE
+from ..model_checks.k_fit_results import k_sentence
+from ..model_checks.validation_report import (
+    KINEMATICS_HEADERS,
+    STATIC_HEADERS,
+    kinematics_rows,
+    static_rows,
+)
+from ..output.tables import table
+from ..reproduction.reproduction_report import CLAIM_HEADERS, claim_rows
 from .blocks import REPRODUCTION, Sources, block
 
 VALIDATION = "`docs/results/<robot>/validation.json`, `wbr validate --out` (`make results`)"

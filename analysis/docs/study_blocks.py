@@ -9,8 +9,9 @@ import math
 from wbr_dyn.control.shipped_controllers import RECOMMENDED
 from wbr_dyn.control.skyhook import SkyhookParameters
 
-from ..robustness_cells import CELL_SUMMARY_HEADERS, cell_summary_rows, study_cells
-from ..robustness_envelope import (
+from ..output.tables import table
+from ..studies.robustness_cells import CELL_SUMMARY_HEADERS, cell_summary_rows, study_cells
+from ..studies.robustness_envelope import (
     ENVELOPE_HEADERS,
     HARM_HEADERS,
     envelope_rows,
@@ -18,10 +19,10 @@ from ..robustness_envelope import (
     harm_rows,
     harmful_cells,
 )
-from ..robustness_summary import FAMILY_HEADERS, family_rows
-from ..study_claims import HEADERS as CLAIM_HEADERS
-from ..study_claims import claim_rows
-from ..study_report import (
+from ..studies.robustness_summary import FAMILY_HEADERS, family_rows
+from ..studies.study_claims import HEADERS as CLAIM_HEADERS
+from ..studies.study_claims import claim_rows
+from ..studies.study_report import (
     SUMMARY_HEADERS,
     best_trials,
     load_study_files,
@@ -29,7 +30,6 @@ from ..study_report import (
     terrain_rows,
     top_rows,
 )
-from ..tables import table
 from .blocks import BENCH, Sources, block
 
 STUDIES = "docs/results/studies"

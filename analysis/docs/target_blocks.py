@@ -1,12 +1,12 @@
 """The generated blocks of ``docs/stabilizer.md``: the target stabilizer against the limit."""
 
-from ..harm_front import FrontPoint
-from ..hold_bound import HoldRecord
-from ..paper_tables import CLAIMS
-from ..result_files import read_records
-from ..tables import table
-from ..target_family_report import family_headers, family_rows, family_verdict
-from ..target_report import (
+from ..output.result_files import read_records
+from ..output.tables import table
+from ..reproduction.paper_tables import CLAIMS
+from ..research.harm_front import FrontPoint
+from ..research.hold_bound import HoldRecord
+from ..research.target_family_report import family_headers, family_rows, family_verdict
+from ..research.target_report import (
     BOUND_TARGET,
     HOLD_CONTROLLER,
     HOLDOUT_TARGET,

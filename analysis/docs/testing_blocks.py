@@ -6,7 +6,7 @@ The mutation score of each module and the mutants that survived, from ``docs/res
 
 import json
 
-from ..tables import table
+from ..output.tables import table
 from .blocks import RESULTS, Sources, block
 
 MUTATION = "`docs/results/mutation.json`, `make mutate`"

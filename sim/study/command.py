@@ -6,7 +6,7 @@ from typing import cast
 import click
 
 from analysis.cli_options import scheduler_option, workers_option
-from analysis.output_paths import check_output
+from analysis.output.output_paths import check_output
 
 
 @click.command("study")

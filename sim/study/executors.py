@@ -57,8 +57,6 @@ def warm_up() -> None:
     Import what a run's task needs (the runner, the engines, the metrics), once per worker rather
     than in its first run.
     """
-    import analysis.reproduction_results
-    import analysis.run_rows  # noqa: F401
     import sim.runner  # noqa: F401
 
 

@@ -1,7 +1,7 @@
 """What a study minimises: one metric of each run, relative to a reference run, aggregated.
 
 A run's value is its ``quantity``'s ``metric`` against ``reference``
-(:mod:`analysis.run_rows`), divided by the same figure of the
+(:mod:`analysis.measure.run_rows`), divided by the same figure of the
 ``relative_to`` controller's run on the same terrain, speed and seed (run
 with the study's fixed parameters only), or taken as it is when
 ``relative_to`` is empty. With several quantities (``quantity = ["z",
@@ -20,9 +20,9 @@ from typing import cast
 
 import numpy as np
 
-from analysis.metrics import METRICS, QUANTITIES
-from analysis.references import PRIMARY_REFERENCE, REFERENCES
-from analysis.run_rows import RUN_FIGURES
+from analysis.measure.metrics import METRICS, QUANTITIES
+from analysis.measure.references import PRIMARY_REFERENCE, REFERENCES
+from analysis.measure.run_rows import RUN_FIGURES
 from wbr_dyn.exceptions import ParameterError
 
 AGGREGATES: dict[str, Callable[[list[float]], float]] = {

@@ -6,7 +6,7 @@ disk always has its log beside it. Only the result, a small dictionary of
 paths and rows, goes back to the driver.
 
 A result file ``runs/<key>.json`` holds the run's spec, its status, its rows
-(:func:`analysis.run_rows.run_rows`), its log's file name, the attempts it
+(:func:`analysis.measure.run_rows.run_rows`), its log's file name, the attempts it
 took, the time spent simulating and writing, and the log's size and SHA-256, so
 that a rerun re-runs a run whose log was truncated or changed (:func:`log_problem`).
 """
@@ -16,7 +16,7 @@ import json
 import time
 from pathlib import Path
 
-from analysis.result_files import write_atomically
+from analysis.output.result_files import write_atomically
 from wbr_dyn.control.registry import load_plugin
 
 from .run_spec import RunSpec
@@ -41,7 +41,7 @@ def execute_run(
     spec: RunSpec, key: str, folder: str, keep_log: bool, plugins: tuple[str, ...] = ()
 ) -> dict[str, object]:
     """Run ``spec``, write ``folder/runs/<key>.npz`` (if ``keep_log``) and ``<key>.json``."""
-    from analysis.run_rows import run_rows
+    from analysis.measure.run_rows import run_rows
 
     from ..runner import run
 

@@ -7,7 +7,7 @@
 3. Files in the study's folder: ``runs/`` (a log and a result per run, as
    each finishes), ``trials.json``, ``table.parquet`` and ``table.csv`` (a
    row per run and metric), ``study.json`` (what ran, with which code), and
-   the report (:mod:`analysis.study_report`).
+   the report (:mod:`analysis.studies.study_report`).
 """
 
 import platform
@@ -15,8 +15,8 @@ import time
 from pathlib import Path
 from typing import cast
 
-from analysis.study_report import best_trials, write_study_report
-from analysis.study_table import write_study_table
+from analysis.studies.study_report import best_trials, write_study_report
+from analysis.studies.study_table import write_study_table
 from wbr_dyn.control.registry import loaded_plugins
 
 from ..provenance import git_revision, package_versions

@@ -92,7 +92,7 @@ def json_value(name: str, value: float) -> dict[str, object]:
     """``{name.
 
     Value}``, or, for a value that is not finite, ``{name: None, name + "_status": why}``
-    (:data:`NOT_A_NUMBER`); ``analysis.study_report`` reads it back.
+    (:data:`NOT_A_NUMBER`); ``analysis.studies.study_report`` reads it back.
     """
     if math.isfinite(value):
         return {name: value}

@@ -5,8 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from analysis.metrics import error_metrics, head_metrics, improvement, measured_window
-from analysis.references import drive_start, head_reference, settled_head_height, wheel_envelope
+from analysis.measure.metrics import error_metrics, head_metrics, improvement, measured_window
+from analysis.measure.references import (
+    drive_start,
+    head_reference,
+    settled_head_height,
+    wheel_envelope,
+)
 from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import FlatTerrain, SineTerrain, SlopeTerrain, StepTerrain
 

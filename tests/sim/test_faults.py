@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from analysis.contact_metrics import contact_metrics
-from analysis.fault_results import read_fault_records
+from analysis.faults.fault_results import read_fault_records
+from analysis.measure.contact_metrics import contact_metrics
 from sim.cli import main
 from sim.fault_scenarios import PUSH_SHARE, curb_under_one_wheel, fault_scenarios
 from sim.runner import run

@@ -8,9 +8,9 @@ import time
 import pytest
 from click.testing import CliRunner
 
-from analysis.reproduction_report import write_report
-from analysis.reproduction_results import Reproduction, evaluate, measure
-from analysis.target_family import FAMILY_VARIANT
+from analysis.reproduction.reproduction_report import write_report
+from analysis.reproduction.reproduction_results import Reproduction, evaluate, measure
+from analysis.research.target_family import FAMILY_VARIANT
 from sim.cli import main
 from sim.reproduce import compare, reproduce
 from sim.runner import run

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from analysis.references import wheel_envelope
-from analysis.transmissibility import measured_ratio, read_transmissibility
+from analysis.measure.references import wheel_envelope
+from analysis.model_checks.transmissibility import measured_ratio, read_transmissibility
 from sim.cli import main
 from sim.transmissibility import transmissibility
 from wbr_dyn.run_log import RunLog

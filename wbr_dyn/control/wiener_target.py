@@ -4,7 +4,7 @@ A stabilizer without terrain preview knows the wheels' path w only up to
 now. The head's reference r is w through a zero-phase low-pass R (the
 primary reference: follow slow terrain, reject fast), so the best head any
 causal controller can give is a causal filter of w, and the bound of
-``analysis/causal_bound.py`` is that filter fitted to given runs. Here the
+``analysis/research/causal_bound.py`` is that filter fitted to given runs. Here the
 filter is designed instead, for terrain given by its spectrum, as a Wiener
 (H2) problem that includes the legs and the estimator:
 
@@ -49,7 +49,7 @@ from scipy import linalg, signal
 from ..exceptions import ParameterError
 from ..validation import require_nonnegative, require_positive
 
-REFERENCE_CUTOFF = 0.5  # [Hz] the primary reference's low-pass (analysis.references)
+REFERENCE_CUTOFF = 0.5  # [Hz] the primary reference's low-pass (analysis.measure.references)
 NOMINAL_SPATIAL_FREQUENCY = 0.1  # n_0 [cycles/m] of ISO 8608
 BRIDGED_ROLL_OFF = 2.0  # [-] the wheel path's extra fall above ISO 8608's band
 _FFT_OVERSAMPLING = 32  # FFT length over the filter's taps, for the covariances

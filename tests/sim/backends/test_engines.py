@@ -10,8 +10,8 @@ import pinocchio as pin
 import pytest
 from click.testing import CliRunner
 
-from analysis.engine_comparison import coast_summary, difference, drop_summary
-from analysis.full_model_comparison import configurations
+from analysis.engines.engine_comparison import coast_summary, difference, drop_summary
+from analysis.model_checks.full_model_comparison import configurations
 from sim.backends.ground import build_ground
 from sim.backends.mujoco_backend import MujocoBackend, ground_error
 from sim.cli import main

@@ -37,9 +37,9 @@ def _edited(root: Path, relative: str) -> str:
     "relative",
     [
         "analysis/docs/blocks.py",
-        "analysis/study_report.py",
-        "analysis/mobility_map.py",
-        "analysis/research_cli.py",
+        "analysis/studies/study_report.py",
+        "analysis/studies/mobility_map.py",
+        "analysis/research/research_cli.py",
         "sim/cli.py",
         "sim/study/study_runner.py",
     ],
@@ -57,8 +57,8 @@ def test_editing_report_cli_or_docs_code_keeps_the_cache(checkout, relative):
         "sim/backends/mujoco_backend.py",
         "sim/backends/pybullet_backend.py",
         "sim/sensors.py",
-        "analysis/run_rows.py",
-        "analysis/metrics.py",
+        "analysis/measure/run_rows.py",
+        "analysis/measure/metrics.py",
         "urdf/diablo.urdf",
     ],
 )
@@ -73,6 +73,6 @@ def test_the_run_closure_reaches_the_runner_both_engines_and_every_controller():
         "sim/backends/pybullet_backend.py",
         "sim/backends/mujoco_backend.py",
         "wbr_dyn/control/shipped_controllers.py",
-        "analysis/run_rows.py",
+        "analysis/measure/run_rows.py",
     } <= names
     assert not any(name.startswith("analysis/docs/") for name in names)

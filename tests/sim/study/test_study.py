@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from analysis.study_report import best_trials
-from analysis.study_table import read_study_table
+from analysis.studies.study_report import best_trials
+from analysis.studies.study_table import read_study_table
 from sim.cli import main
 from sim.study.run_task import RUNS
 from sim.study.study_file import load_study

@@ -13,7 +13,7 @@ import pyarrow.parquet
 import pytest
 
 from analysis.docs.study_blocks import hybrid_best_against_shipped
-from analysis.study_report import load_study_files
+from analysis.studies.study_report import load_study_files
 from sim.study.objective import Objective, objective_from
 from sim.study.parameter_space import parameter_spec
 from sim.study.run_spec import RunSpec

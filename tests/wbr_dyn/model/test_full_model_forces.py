@@ -4,8 +4,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from analysis.full_model_comparison import ForceSignals, compare, estimate_terms
-from analysis.k_tuning import fit_k, write_gains
+from analysis.model_checks.full_model_comparison import ForceSignals, compare, estimate_terms
+from analysis.model_checks.k_tuning import fit_k, write_gains
 from wbr_dyn.estimation.contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
 from wbr_dyn.model.full_model_forces import ContactForceSolver
 from wbr_dyn.model.static_stance import balanced_stance

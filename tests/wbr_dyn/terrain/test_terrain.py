@@ -6,7 +6,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from analysis.references import wheel_envelope
+from analysis.measure.references import wheel_envelope
 from sim.backends.ground import profile_pieces
 from sim.backends.pybullet_world import create_world, ground_error
 from sim.world_parameters import WorldParameters

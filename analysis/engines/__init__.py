@@ -1,0 +1,1 @@
+"""The engines against each other: the engine check and the reproductions side by side."""

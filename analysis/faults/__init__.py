@@ -1,0 +1,1 @@
+"""Fault scenarios' results and figures."""

@@ -1,0 +1,1 @@
+"""Replaying a run's log in meshcat."""
