@@ -120,3 +120,29 @@ def test_no_import_circles():
 def test_the_readme_states_the_layering_these_tests_enforce():
     readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
     assert LAYERING in readme
+
+
+def test_the_user_facing_modules_load_no_research_module():
+    """Every module outside ``analysis.research`` and the docs generator (``analysis.docs``,
+    which renders the research pages too) imported in a fresh interpreter: of the research
+    room only the ``wbr research`` group's module is loaded (it imports its commands'
+    modules when one runs); the rest is imported only when research is asked for
+    (``wbr reproduce --research``, ``wbr research ...``)."""
+    import subprocess
+    import sys
+
+    modules = sorted(
+        m
+        for m in GRAPH
+        if not _in(m, "analysis.research") and not _in(m, "analysis.docs") and m != "sim.__main__"
+    )
+    code = (
+        "import importlib, sys\n"
+        f"for name in {modules!r}:\n"
+        "    importlib.import_module(name)\n"
+        "print(sorted(m for m in sys.modules if m.startswith('analysis.research.')))\n"
+    )
+    loaded = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout.strip()
+    assert loaded == "['analysis.research.research_cli']"

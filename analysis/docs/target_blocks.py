@@ -3,10 +3,7 @@
 from ..output.result_files import read_records
 from ..output.tables import table
 from ..reproduction.paper_tables import CLAIMS
-from ..research.harm_front import FrontPoint
-from ..research.hold_bound import HoldRecord
-from ..research.target_family_report import family_headers, family_rows, family_verdict
-from ..research.target_report import (
+from ..reproduction.target_report import (
     BOUND_TARGET,
     HOLD_CONTROLLER,
     HOLDOUT_TARGET,
@@ -17,6 +14,9 @@ from ..research.target_report import (
     verdict,
     world_rows,
 )
+from ..research.harm_front import FrontPoint
+from ..research.hold_bound import HoldRecord
+from ..research.target_family_report import family_headers, family_rows, family_verdict
 from .blocks import REPRODUCTION, Sources, block
 
 SOURCE = (

@@ -2,17 +2,17 @@
 
 The controllers beyond the paper are held to targets of their own
 (``TARGETS``), on each terrain, on the primary reference.
-:mod:`analysis.research.causal_bound` says how much of them any causal linear
+:mod:`analysis.bounds.causal_bound` says how much of them any causal linear
 controller can reach. The tables take the result files' contents
 (:mod:`.reproduction_results`).
 """
 
 import math
 
+from ..bounds.causal_bound import DEFAULT_MEMORY
 from ..measure.metrics import METRICS, QUANTITIES, improvement
 from ..measure.references import PRIMARY_REFERENCE
 from ..output.tables import table
-from ..research.causal_bound import DEFAULT_MEMORY
 from .reproduction_results import MEMORIES, BoundRecord, ExperimentResult, Reproduction, RunRecord
 
 # (quantity, against, threshold [%]): z and v_z RMSE against the baseline, z RMSE
@@ -174,7 +174,7 @@ BOUND_TEXT = (
     "terrain the wheels have not reached. A controller without preview makes, at best, the "
     "head's height a causal filter of the wheels' path. The best such filter (least squares over "
     "the runs, {memory:g} s of memory, perfect actuation; "
-    "`analysis/research/causal_bound.py`) bounds the RMSE any causal linear controller can "
+    "`analysis/bounds/causal_bound.py`) bounds the RMSE any causal linear controller can "
     "reach here, whatever the robot's dynamics (fitted for "
     "z and for v_z separately). The last column, not a bound, applies the filter fitted on "
     "the other terrains to each: how one filter that has not seen the terrain does there:"

@@ -17,7 +17,6 @@ from wbr_dyn.run_log import RunLog, log_file_name
 from ..measure.metrics import METRICS, QUANTITIES, WINDOW_MARGIN, HeadMetrics, improvement
 from ..measure.references import DEFAULT_CUTOFF, PRIMARY_REFERENCE, REFERENCES
 from ..output.tables import table
-from ..research.target_report import target_section
 from .controller_comparison import suspension_section
 from .paper_tables import CLAIMS, EXPERIMENTS, PAPER
 from .reproduction_figures import Mapper, serial_map, terrain_figures
@@ -29,6 +28,7 @@ from .reproduction_results import (
     measure,
     split_measurable,
 )
+from .target_report import target_section
 
 PAPER_HEADERS = (
     "metric",

@@ -34,14 +34,13 @@ from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.files import terrain_from_record
 from wbr_dyn.terrain.kinds import Terrain
 
+from ..bounds.causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_bounds
+from ..bounds.target_prediction import CONTROLLER as TARGET_CONTROLLER
+from ..bounds.target_prediction import PredictionInputs, PredictionRecord, prediction_records
 from ..measure.metrics import METRICS, QUANTITIES, HeadMetrics, measured_window, metrics_against
 from ..measure.references import PRIMARY_REFERENCE, HeadReference, head_references
 from ..model_checks.full_model_comparison import FORCE_CUTOFF, lowpass
 from ..output.result_files import read_csv, read_records, write_atomically, write_csv, write_records
-from ..research.causal_bound import DEFAULT_MEMORY, BoundSignals, CausalBound, causal_bounds
-from ..research.target_family import family_records
-from ..research.target_prediction import CONTROLLER as TARGET_CONTROLLER
-from ..research.target_prediction import PredictionInputs, PredictionRecord, prediction_records
 
 FILES = ("metrics.csv", "runs.csv", "bounds.csv", "wsdip.csv", "predictions.csv", "job.json")
 MEMORIES = (0.5, 1.0, 2.0, 4.0)  # [s] the bound's sensitivity to the filter's memory
@@ -284,7 +283,9 @@ def measure(
                 PRIMARY_REFERENCE,
             )
             predictions += prediction_records(name, inputs)
-            if research:
+            if research:  # the research room, imported only when asked for
+                from ..research.target_family import family_records
+
                 predictions += family_records(name, inputs)
     results = evaluate(measured, radius, known)
     return Reproduction(results, runs, bounds, wsdip_gains(robot), job or {}, predictions)

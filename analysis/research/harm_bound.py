@@ -53,6 +53,7 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
 
+from ..bounds.causal_bound import DEFAULT_MEMORY, DEFAULT_RATE, _delays
 from ..measure.metrics import logged_window
 from ..measure.references import PRIMARY_REFERENCE
 from ..output.result_files import write_atomically
@@ -60,7 +61,6 @@ from ..studies.robustness_cells import BETTER_RATIO, HARM_MARGIN, study_cells
 from ..studies.robustness_envelope import BETTER_SHARE, in_envelope
 from ..studies.robustness_summary import runs_by_key
 from ..studies.study_table import TABLE, read_study_table
-from .causal_bound import DEFAULT_MEMORY, DEFAULT_RATE, _delays
 from .harm_held_out import KEYS, HeldOutSchedule, held_out_ratios, held_out_schedules
 from .harm_system import HarmSystem
 from .quadratic_program import Quadratic, constrained_minimum, mean_quadratic, ratio

@@ -11,7 +11,7 @@ where the whole family stands.
 
 A study of the baseline with its logs kept (``studies/robustness_logs.toml``)
 gives each cell's wheel path and its measured window. The design's model
-(:func:`~analysis.research.target_prediction.predicted_head`: the washouts, the
+(:func:`~analysis.bounds.target_prediction.predicted_head`: the washouts, the
 filter, the leg servo; Delta L inside the travel margin) gives the head
 each design of ``design_family`` would give there, with no simulator, and
 the same model with Delta L held at zero gives the baseline's rigid legs
@@ -38,6 +38,7 @@ from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
 
+from ..bounds.target_prediction import head_rmse, travel_around
 from ..measure.metrics import logged_window
 from ..measure.references import PRIMARY_REFERENCE
 from ..studies.robustness_cells import Cell, study_cells
@@ -45,7 +46,6 @@ from ..studies.robustness_envelope import harm_met, harm_shares
 from ..studies.robustness_summary import runs_by_key
 from ..studies.study_table import TABLE, read_study_table
 from .design_family import design_family
-from .target_prediction import head_rmse, travel_around
 
 BASELINE = "baseline"
 MODEL_BASELINE = "baseline (model)"  # the model's rigid legs: Delta L = 0

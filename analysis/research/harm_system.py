@@ -6,7 +6,7 @@
 
 from dataclasses import dataclass
 
-from .causal_bound import DEFAULT_RATE
+from ..bounds.causal_bound import DEFAULT_RATE
 from .quadratic_program import Quadratic
 
 

@@ -18,13 +18,13 @@ Here the family's records; :mod:`.target_family_report` ranks them against the
 bound.
 """
 
-from .design_family import design_family
-from .target_prediction import (
+from ..bounds.target_prediction import (
     PredictionInputs,
     PredictionRecord,
     ideal_variant,
     prediction_setting,
 )
+from .design_family import design_family
 
 FAMILY_VARIANT = "family: "  # PredictionRecord.variant's prefix, the design's label after it
 IDEAL = "ideal_both"  # the model variant every design of the family is rated in

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ..bounds.causal_bound import DEFAULT_MEMORY
 from ..measure.metrics import QUANTITIES
-from .causal_bound import DEFAULT_MEMORY
 from .target_family import FAMILY_VARIANT
 
 if TYPE_CHECKING:

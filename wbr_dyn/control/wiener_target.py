@@ -4,7 +4,7 @@ A stabilizer without terrain preview knows the wheels' path w only up to
 now. The head's reference r is w through a zero-phase low-pass R (the
 primary reference: follow slow terrain, reject fast), so the best head any
 causal controller can give is a causal filter of w, and the bound of
-``analysis/research/causal_bound.py`` is that filter fitted to given runs. Here the
+``analysis/bounds/causal_bound.py`` is that filter fitted to given runs. Here the
 filter is designed instead, for terrain given by its spectrum, as a Wiener
 (H2) problem that includes the legs and the estimator:
 

@@ -2,10 +2,10 @@
 
 import pytest
 
+from analysis.bounds.target_prediction import PredictionRecord
 from analysis.reproduction.reproduction_results import BoundRecord, Reproduction
 from analysis.research.target_family import FAMILY_VARIANT
 from analysis.research.target_family_report import family_ratios, family_rows, family_verdict
-from analysis.research.target_prediction import PredictionRecord
 
 
 def _bounds() -> list[BoundRecord]:

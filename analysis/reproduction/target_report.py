@@ -12,13 +12,13 @@ Three tables from the result files (:mod:`.reproduction_results`):
 
 import math
 
+from ..bounds.causal_bound import DEFAULT_MEMORY
+from ..bounds.target_prediction import CONTROLLER, VARIANTS
 from ..measure.metrics import QUANTITIES, improvement
 from ..measure.references import PRIMARY_REFERENCE
 from ..output.tables import table
-from ..reproduction.controller_comparison import controllers_of
-from ..reproduction.reproduction_results import ExperimentResult, Reproduction
-from .causal_bound import DEFAULT_MEMORY
-from .target_prediction import CONTROLLER, VARIANTS
+from .controller_comparison import controllers_of
+from .reproduction_results import ExperimentResult, Reproduction
 
 BOUND_TARGET = 1.15  # [-] the stabilizer's RMSE over the bound, on each paper terrain
 HOLDOUT_TARGET = 1.3  # [-] the same on terrain it was not designed on

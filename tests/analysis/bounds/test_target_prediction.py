@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from analysis.research.target_prediction import predicted_head
+from analysis.bounds.target_prediction import predicted_head
 from wbr_dyn.control.wiener_target import LegServo, TargetDesign, design_taps, target_response
 
 SERVO = LegServo(7.7, 2994.0, 200.0)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from analysis.research.causal_bound import BoundSignals, causal_bounds
+from analysis.bounds.causal_bound import BoundSignals, causal_bounds
 from wbr_dyn import ParameterError
 
 RATE = 100.0
