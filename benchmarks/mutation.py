@@ -11,8 +11,9 @@ of its mutants killed (a test failed, or timed out), over those checked:
 
 Each survivor is listed with its change, and with its verdict from
 ``tests/mutation_verdicts.toml`` where one is given (``equivalent``: no
-behaviour changes; ``gap``: a test is owed). Not part of CI: it takes tens of
-minutes on two cores.
+behaviour changes; ``gap``: a test is owed). Not part of CI: it takes hours on two
+cores, so it runs in parts (``patterns``): a run rewrites its modules' entries in the
+result file, each dated, and keeps the others' as an earlier run left them.
 """
 
 import argparse
@@ -87,11 +88,39 @@ def collect() -> dict[str, object]:
             )
     metas = list(MUTANTS.rglob("*.meta"))
     ran = max((meta.stat().st_mtime for meta in metas), default=0.0)  # the run's last result
+    date = datetime.fromtimestamp(ran, UTC).isoformat(timespec="seconds")
+    tool = f"mutmut {metadata.version('mutmut')}"
+    for entry in modules.values():
+        entry["date"], entry["tool"] = date, tool
+    return {"modules": modules, "survivors": survivors}
+
+
+def _of(name: str, module: str) -> bool:
+    return name.startswith(module + ".")
+
+
+def merged(previous: dict[str, object], record: dict[str, object]) -> dict[str, object]:
+    """``record`` over ``previous``: its modules' entries and survivors replace theirs, and
+    the modules it did not run keep theirs (dated by their own run; a file written
+    before entries were dated gives them its own date and tool)."""
+    fresh: dict = record["modules"]  # type: ignore[assignment]
+    kept = {}
+    for module, entry in previous.get("modules", {}).items():  # type: ignore[union-attr]
+        if module not in fresh:
+            entry.setdefault("date", previous.get("date", ""))
+            entry.setdefault("tool", previous.get("tool", ""))
+            kept[module] = entry
+    survivors = [
+        s
+        for s in previous.get("survivors", [])  # type: ignore[union-attr]
+        if any(_of(s["name"], module) for module in kept)
+    ]
     return {
-        "date": datetime.fromtimestamp(ran, UTC).isoformat(timespec="seconds"),
-        "tool": f"mutmut {metadata.version('mutmut')}",
-        "modules": modules,
-        "survivors": survivors,
+        "modules": dict(sorted({**kept, **fresh}.items())),
+        "survivors": sorted(
+            survivors + record["survivors"],  # type: ignore[operator]
+            key=lambda s: s["name"],
+        ),
     }
 
 
@@ -113,6 +142,8 @@ def main() -> None:
         if done.returncode != 0:
             sys.exit(f"mutmut run failed ({done.returncode}):\n{done.stdout[-2000:]}{done.stderr}")
     record = collect()
+    if args.out.is_file():
+        record = merged(json.loads(args.out.read_text()), record)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     temporary = args.out.with_suffix(".tmp")
     temporary.write_text(json.dumps(record, indent=1) + "\n")

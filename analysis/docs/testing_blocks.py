@@ -33,10 +33,20 @@ def _scores(sources: Sources, _: str) -> str:
                 str(entry["no tests"]),
                 "" if score is None else f"{score:.0%}",
                 "" if score is None else ("met" if score >= TARGET else "NOT met"),
+                f"{entry['date'][:10]}, {entry['tool']}",
             )
         )
-    headers = ("module", "mutants", "killed", "survived", "no test reaches it", "score", "90%")
-    return f"{record['tool']}, run on {record['date'][:10]}.\n\n" + table(rows, headers)
+    headers = (
+        "module",
+        "mutants",
+        "killed",
+        "survived",
+        "no test reaches it",
+        "score",
+        "90%",
+        "run",
+    )
+    return table(rows, headers)
 
 
 @block("testing.survivors", MUTATION)
