@@ -12,6 +12,7 @@ from wbr_dyn.control.airborne import AirborneMonitor, AirborneParameters, hangin
 from wbr_dyn.control.balance_controller import BalanceOutput
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.static_stance import balanced_stance
 
 DT = 0.001
@@ -68,30 +69,44 @@ def test_in_the_air_the_estimate_is_zero_whatever_the_leg_does(robot):
 def test_airborne_enters_after_both_wheels_are_off_for_lift_off_time_and_leaves_at_a_touchdown():
     dt = 0.001  # [s]
     monitor = AirborneMonitor(AirborneParameters(lift_off_time=0.003))
-    assert monitor.update((False, True), dt) == "" and not monitor.airborne  # one wheel: a curb
+    assert monitor.airborne is False
+    assert monitor.update((False, True), dt) == "" and monitor.airborne is False  # one: a curb
     assert monitor.update((False, False), dt) == ""  # 1 ms of the 3 ms
     assert monitor.update((False, False), dt) == ""  # 2 ms
     assert monitor.update((True, False), dt) == ""  # an unloading, not a flight: starts over
     assert monitor.update((False, False), dt) == "" and monitor.update((False, False), dt) == ""
-    assert monitor.update((False, False), dt) == "lift-off" and monitor.airborne  # 3 ms
+    assert monitor.update((False, False), dt) == "lift-off" and monitor.airborne is True  # 3 ms
     assert monitor.update((False, False), dt) == ""
-    assert monitor.update((True, False), dt) == "touchdown" and not monitor.airborne
+    assert monitor.update((True, False), dt) == "touchdown" and monitor.airborne is False
+    # after a touchdown the wait starts over: one step off is not a flight
+    assert monitor.update((False, False), dt) == "" and monitor.airborne is False
+    monitor.update((False, False), dt)
+    monitor.reset()  # on the ground, the wait from zero
+    assert monitor.airborne is False and monitor.update((False, False), dt) == ""
     at_once = AirborneMonitor(AirborneParameters(lift_off_time=0.0))
     assert at_once.update((False, False), dt) == "lift-off"
     off = AirborneMonitor(AirborneParameters(enabled=False))
     assert off.update((False, False), 1.0) == "" and not off.airborne
 
 
+@pytest.mark.parametrize("name", ["wheel_damping", "lift_off_time"])
+def test_airborne_parameters_refuse_a_negative_value_by_its_name(name):
+    with pytest.raises(ParameterError, match=rf"^{name} must be"):
+        AirborneParameters(**{name: -0.1})
+
+
 def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips(robot):
-    last = BalanceOutput((1.0, 1.0), (5.0, 5.0), (0.01, -0.01), 0.1, 0.2, 0.3)
+    last = BalanceOutput((1.0, 1.0), (5.0, 5.0), (0.01, -0.01), 0.1, 0.2, 0.3, 0.4)
     under = LegSensors(-0.7, 1.4, 0.0, 0.0, 0.0, 0.0, 0.0)  # q1 = -q2 / 2: straight below
-    forward = LegSensors(-0.6, 1.4, 0.0, 0.0, 0.0, 0.0, 0.0)
+    forward = LegSensors(-0.6, 1.4, 0.5, 0.0, 0.0, 0.0, 0.0)  # and swinging at 0.5 rad/s
     out = hanging_torques(AirborneParameters(wheel_damping=0.5), robot.planar_leg,
                           (under, forward), (10.0, -4.0), (30.0, 2.0), last)  # fmt: skip
     assert out.wheel_torque == pytest.approx((-5.0, 2.0))
     assert out.hip_torque[0] == pytest.approx(0.0)
-    assert out.hip_torque[1] == pytest.approx(-30.0 * 0.1)
+    assert out.hip_torque[1] == pytest.approx(-30.0 * 0.1 - 2.0 * 0.5)  # PD: -k angle - d rate
     assert out.leg_length_offset == (0.0, 0.0)
+    # the balance's own figures pass through for its log
+    assert (out.lean, out.pitch, out.speed, out.lean_rate) == (0.1, 0.2, 0.3, 0.4)
 
 
 @pytest.mark.simulation

@@ -11,11 +11,14 @@ from wbr_dyn.model.obstacle_limits import (
     ObstacleLimits,
     climb_torque,
     contact_angle,
+    friction_angle,
     impact_stop_speed,
+    lean_for_torque,
     momentum_rise,
     obstacle_limits,
     pothole_edge_height,
     pothole_reaches_bottom,
+    torque_angle,
 )
 
 
@@ -169,3 +172,94 @@ def test_upkie_friction_limit(upkie):
     radius = upkie.parameters.wheel_radius
     assert limits.curb() == pytest.approx(radius * (1.0 - 2.0**-0.5))
     assert limits.binding() == "friction"
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: contact_angle(0.01, 0.0), "wheel_radius"),
+        (lambda: contact_angle(-0.01, 0.1), "curb_height"),
+        (lambda: friction_angle(0.0), "friction"),
+        (lambda: torque_angle(0.0, 0.1, 1.0), "weight"),
+        (lambda: torque_angle(100.0, 0.1, -1.0), "torque"),
+        (lambda: impact_stop_speed(0.0, 10.0, 0.2, 0.4, 10.0), "gravity_torque"),
+        (lambda: impact_stop_speed(20.0, 10.0, 0.0, 0.4, 10.0), "com_height"),
+        (lambda: impact_stop_speed(20.0, 10.0, 0.2, 0.0, 10.0), "axle_inertia"),
+        (lambda: impact_stop_speed(20.0, 10.0, 0.2, 0.4, -1.0), "torque"),
+        (lambda: pothole_edge_height(0.0, 0.1, 0.1), "depth"),
+        (lambda: pothole_edge_height(0.01, 0.0, 0.1), "width"),
+        (lambda: pothole_edge_height(0.01, 0.1, 0.0), "wheel_radius"),
+        (lambda: _limits(wheel_radius=0.0), "wheel_radius"),
+        (lambda: _limits(wheel_inertia=-1.0), "wheel_inertia"),
+        (lambda: _limits(wheel_torque=-1.0), "wheel_torque"),
+    ],
+)
+def test_a_bad_input_is_refused_by_its_name(call, name):
+    with pytest.raises(ParameterError, match=rf"^{name} must be"):
+        call()
+
+
+@pytest.mark.parametrize("lean", [0.0, 0.5 * math.pi, 2.0])
+def test_the_allowed_lean_is_strictly_between_0_and_a_right_angle(lean):
+    with pytest.raises(ParameterError, match="max_lean must be in"):
+        _limits(max_lean=lean)
+
+
+def test_edges_of_the_formulas_by_hand():
+    assert contact_angle(0.1, 0.1) == pytest.approx(0.5 * math.pi)  # a curb at the axle
+    # the lean holding M g l itself is a right angle; past it, none (NaN)
+    assert lean_for_torque(20.0, 20.0) == pytest.approx(0.5 * math.pi)
+    assert math.isnan(lean_for_torque(20.0, 30.0))
+    # 10 kg at 2 m/s, g = 10: 20 J / 100 N = 0.2 m
+    assert momentum_rise(10.0, 0.0, 0.1, 2.0, 10.0) == pytest.approx(0.2)
+    # a hole as wide as the wheel and deeper than its radius: the wheel drops to its bottom
+    assert pothole_edge_height(0.15, 0.2, 0.1) == pytest.approx(0.15)
+    # r = 5/8, d = 1/4: 2 r d - d^2 = 1/4, the chord exactly 1 m; and 1 cm on 0.1 m: 0.0872 m
+    assert pothole_reaches_bottom(0.25, 1.0, 0.625)
+    assert pothole_reaches_bottom(0.01, 0.088, 0.1) and not pothole_reaches_bottom(0.01, 0.087, 0.1)
+    # a far edge exactly at the curb limit is climbable
+    limits = _limits()
+    assert limits.pothole_climbable(limits.curb(), 0.3)
+
+
+def test_the_robots_figures_against_pinocchio_at_its_balanced_stance(any_robot):
+    """Summed body by body from Pinocchio's inertias: the carried mass (all but the
+    wheels), its CoM above the axle, its pitch inertia about the axle without the body's
+    own rotation (the hip loop holds the body level, as in the balance's pendulum), and
+    both wheels' inertia about their axes."""
+    import numpy as np
+    import pinocchio as pin
+
+    from wbr_dyn.model.robot_description import joint_axis
+    from wbr_dyn.model.static_stance import balanced_stance
+
+    robot = any_robot
+    model, data = robot.model, robot.model.createData()
+    pin.forwardKinematics(model, data, balanced_stance(robot, robot.nominal_leg_length()).q)
+    wheels = {leg.wheel_joint_id for leg in robot.legs.values()}
+    axle = np.mean([data.oMi[j].translation for j in wheels], axis=0)
+    mass, moment, pitch, wheel_inertia = 0.0, np.zeros(3), 0.0, 0.0
+    for joint in range(1, model.njoints):
+        inertia, placement = model.inertias[joint], data.oMi[joint]
+        rotational = placement.rotation @ inertia.inertia @ placement.rotation.T
+        if joint in wheels:
+            axis = joint_axis(model, data, joint)
+            wheel_inertia += axis @ rotational @ axis
+            continue
+        offset = placement.act(inertia.lever) - axle
+        mass += inertia.mass
+        moment += inertia.mass * offset
+        pitch += inertia.mass * (offset[0] ** 2 + offset[2] ** 2)
+        if joint != 1:  # the body translates with the pendulum, its rotation held
+            pitch += rotational[1, 1]
+    height = float(np.hypot(*(moment / mass)[[0, 2]]))
+    gravity = robot.parameters.gravity
+    shorter = obstacle_limits(
+        robot, ActuatorParameters.of(robot), 1.0, 0.5, leg_length=0.9 * robot.nominal_leg_length()
+    )
+    limits = obstacle_limits(robot, ActuatorParameters.of(robot), friction=1.0, max_lean=0.5)
+    assert limits.com_height == pytest.approx(height, rel=1e-9)
+    assert limits.gravity_torque == pytest.approx(mass * gravity * height, rel=1e-9)
+    assert limits.axle_inertia == pytest.approx(pitch, rel=1e-9)
+    assert limits.wheel_inertia == pytest.approx(wheel_inertia, rel=1e-9)
+    assert shorter.com_height < limits.com_height  # the leg length given is the one used
