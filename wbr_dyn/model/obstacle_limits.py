@@ -33,8 +33,9 @@ impact at the edge loses part of E.
 
 **A blind impact** at speed v with a curb that stops the wheels dead (one
 they do not climb): the carried mass keeps its angular momentum about the
-axle, M v l = I_a omega_0 with I_a = I_p + M l^2 (I_p about its CoM), and
-pitches forward over the stopped wheels. The wheels' motors, their torque
+axle, M v l = I_a omega_0 with I_a = I_p + M l^2 (I_p about its CoM, the
+body's own rotation left out as in the balance's pendulum: the hip loop holds
+the body level), and pitches forward over the stopped wheels. The wheels' motors, their torque
 tau reacting on it, stop that pitch only if its kinetic energy
 (M v l)^2 / (2 I_a) is at most the work they do before gravity's torque
 outgrows theirs, at sin theta_m = tau / (M g l) (pi / 2 if tau >= M g l):
