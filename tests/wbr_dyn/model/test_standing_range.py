@@ -44,6 +44,18 @@ def test_upkies_hip_stop_cuts_the_short_end_where_the_stance_meets_it(upkie):
     assert _hip(upkie, knee_shortest) < lower  # the knee's range alone: beyond the stop
 
 
+def test_the_nearer_stop_sets_the_margin_with_an_asymmetric_hip_range(upkie):
+    """Hips from -1.26 to 1.0 rad: the lower stop still cuts the short end (the stance's
+    hip is negative there), as far inside it as with Upkie's own +-1.26 rad."""
+    lopsided = dataclasses.replace(
+        upkie, parameters=dataclasses.replace(upkie.parameters, hip_upper=1.0)
+    )
+    shortest, _ = standing_leg_range(lopsided)
+    assert _hip(lopsided, shortest) == pytest.approx(
+        upkie.parameters.hip_lower + HIP_MARGIN, abs=1e-7
+    )
+
+
 def test_computed_once_per_robot(upkie):
     upkie = _fresh(upkie)
     first = standing_leg_range(upkie)
@@ -82,7 +94,8 @@ def test_cuts_at_the_margins_zeros_on_hand_built_margins(upkie, monkeypatch, low
     def at(index):
         return shortest + index * step
 
-    def margin(_robot, length):
+    def margin(asked, length):
+        assert asked is robot  # the robot's own margins, at both ends
         below = 1.0 if low_cut is None else length - at(low_cut)
         above = 1.0 if high_cut is None else at(high_cut) - length
         return min(below, above)
