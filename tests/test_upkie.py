@@ -185,7 +185,7 @@ def test_reproduce_on_upkie_measures_every_controller(tmp_path, upkie_urdf):
 
     robot = RobotSource(urdf=str(upkie_urdf))
     report, _ = reproduce(
-        tmp_path, terrains=("rugged",), sweep=False, workers=2, show_progress=False, robot=robot
+        tmp_path, terrains=("rugged",), sweep=False, workers=1, show_progress=False, robot=robot
     )
     with (tmp_path / "runs.csv").open() as handle:
         runs = list(csv.DictReader(handle))

@@ -25,9 +25,16 @@ def require_nonnegative(name: str, value: float) -> None:
         raise ParameterError(f"{name} must be >= 0, got {value!r}")
 
 
-def require_interval(name: str, lower: float, upper: float) -> None:
-    """Raise :class:`ParameterError` unless ``lower < upper``, both finite."""
-    require_finite(f"{name} lower bound", lower)
-    require_finite(f"{name} upper bound", upper)
+def require_interval(lower_name: str, lower: float, upper_name: str, upper: float) -> None:
+    """Raise :class:`ParameterError` unless ``lower < upper``, both finite.
+
+    Args:
+        lower_name: The lower bound's parameter name, for the message.
+        lower: The lower bound.
+        upper_name: The upper bound's parameter name.
+        upper: The upper bound.
+    """
+    require_finite(lower_name, lower)
+    require_finite(upper_name, upper)
     if not lower < upper:
-        raise ParameterError(f"{name} needs lower < upper, got [{lower!r}, {upper!r}]")
+        raise ParameterError(f"{lower_name} must be below {upper_name}, got [{lower!r}, {upper!r}]")

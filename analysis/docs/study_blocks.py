@@ -106,6 +106,11 @@ def _envelope(sources: Sources, name: str) -> str:
     return envelope_sentence(cells) + "\n\n" + table(envelope_rows(cells), ENVELOPE_HEADERS)
 
 
+@block("readme.envelope", SOURCE)
+def _readme_envelope(sources: Sources, name: str) -> str:
+    return envelope_sentence(_all_cells(sources, name))
+
+
 @block("readme.robustness", SOURCE)
 def _readme_robustness(sources: Sources, name: str) -> str:
     cells = _all_cells(sources, name)

@@ -46,9 +46,7 @@ class HeadMetrics:
 def measured_window(log: RunLog, terrain: Terrain) -> np.ndarray:
     """Boolean mask of the samples inside the measured window."""
     x = axle_position(log)
-    start = getattr(terrain, "start", 0.0)
-    if terrain.kind in ("sampled", "grid"):
-        start = 0.0
+    start = 0.0 if terrain.kind in ("sampled", "grid") else terrain.start
     mask = (x >= start - WINDOW_MARGIN) & (x <= terrain.length + WINDOW_MARGIN)
     if not mask.any():
         raise RunLogError(

@@ -166,7 +166,16 @@ def force_signals(
     forces = np.zeros((len(samples), 2, 3))
     residual = np.zeros(len(samples))
     offsets = np.stack(
-        [wheel_contact(terrain, wheels[samples, i, 0], params.wheel_radius) for i in range(2)], 1
+        [
+            wheel_contact(
+                terrain,
+                wheels[samples, i, 0],
+                params.wheel_radius,
+                float(np.median(wheels[samples, i, 1])),  # the wheel's side, for one-side steps
+            )
+            for i in range(2)
+        ],
+        1,
     )
     for row, k in enumerate(samples):
         points = wheels[k].copy()

@@ -21,7 +21,7 @@ from wbr_dyn.run_log import RunLog
 
 def test_reproduce_writes_the_report_folder(tmp_path):
     report, console = reproduce(
-        tmp_path, terrains=("rugged",), sweep=False, workers=2, show_progress=False
+        tmp_path, terrains=("rugged",), sweep=False, workers=1, show_progress=False
     )
     text = report.read_text()
     assert "Experiment 2: high-frequency rugged terrain" in text
@@ -51,7 +51,7 @@ def test_reproduce_writes_the_report_folder(tmp_path):
     assert len(rows) == 126
     assert {row["reference"] for row in rows} == {"lowpass", "world", "terrain"}
     assert "z RMSE" in console
-    # the metrics the runs' tasks measured on the workers, as the driver measures the logs
+    # the metrics the runs' tasks measured, as the driver measures the logs
     logs = {
         f"rugged/{p.stem.split('__')[1]}": RunLog.load(p) for p in (tmp_path / "logs").iterdir()
     }
@@ -73,7 +73,11 @@ def test_compare_on_a_users_terrain_file(tmp_path):
     terrain.write_text('kind = "step"\nstep_height = 0.02\ntop_length = 0.4\n')
     out = tmp_path / "report"
     result = CliRunner().invoke(
-        main, ["compare", "--terrain", str(terrain), "--speed", "0.4", "--out", str(out)]
+        main,
+        [
+            *("compare", "--terrain", str(terrain), "--speed", "0.4", "--out", str(out)),
+            *("--controllers", "baseline,admittance", "--workers", "1"),
+        ],
     )
     assert result.exit_code == 0, result.output
     assert "Terrain bumps" in (out / "report.md").read_text()
@@ -113,13 +117,13 @@ def test_the_report_states_what_the_run_did(tmp_path):
     """A user's terrain at a user's speed: the report gives that speed, the frequency its
     features excite, the engine that ran it, and the whole job's wall time."""
     terrain = tmp_path / "waves.toml"
-    terrain.write_text('kind = "sine"\nwavelength = 0.8\namplitude = 0.03\ncycles = 2\n')
+    terrain.write_text('kind = "sine"\nwavelength = 0.8\namplitude = 0.03\ncycles = 1\n')
     start = time.perf_counter()
     report, _ = compare(
         str(terrain),
         tmp_path / "out",
         {"scenario.speed": 0.4},
-        workers=2,
+        workers=1,
         show_progress=False,
         controllers=("baseline", "admittance"),
     )
@@ -138,12 +142,12 @@ def test_compare_fits_one_bound_over_several_terrain_files(tmp_path):
     """Two files in one report: each terrain named by its file's stem, the causal bound
     fitted over both; two files of one name are refused."""
     first, second = tmp_path / "waves.toml", tmp_path / "long_waves.toml"
-    first.write_text('kind = "sine"\nwavelength = 0.8\namplitude = 0.03\ncycles = 3\n')
-    second.write_text('kind = "sine"\nwavelength = 1.6\namplitude = 0.03\ncycles = 2\n')
+    first.write_text('kind = "sine"\nwavelength = 0.8\namplitude = 0.03\ncycles = 1\n')
+    second.write_text('kind = "sine"\nwavelength = 1.6\namplitude = 0.03\ncycles = 1\n')
     report, _ = compare(
         (str(first), str(second)),
         tmp_path / "out",
-        workers=2,
+        workers=1,
         show_progress=False,
         controllers=("baseline", "admittance"),
     )

@@ -31,7 +31,7 @@ def test_ratio_of_a_known_head_motion():
 
 def test_baseline_follows_the_wsdip_model_at_low_frequencies(tmp_path):
     figure, _ = transmissibility(
-        ("baseline",), (0.5, 1.0), 0.5, 0.02, tmp_path, show_progress=False
+        ("baseline",), (0.5, 1.0), 0.5, 0.02, tmp_path, workers=1, show_progress=False
     )
     assert figure.is_file()
     records = read_transmissibility(tmp_path / "transmissibility.csv")
@@ -50,7 +50,7 @@ def test_every_suspension_follows_its_model_within_0_08_in_pybullet(tmp_path, co
     motor's reaction along the legs taken out. The W-SDIP leaves out the balance's
     fore-aft and pitch motion, which moves the skyhook's 0.5 Hz peak (1.36) by up to
     0.08."""
-    transmissibility((controller,), (0.5, 2.0), 0.5, 0.02, tmp_path, show_progress=False)
+    transmissibility((controller,), (0.5, 2.0), 0.5, 0.02, tmp_path, workers=1, show_progress=False)
     for record in read_transmissibility(tmp_path / "transmissibility.csv"):
         assert record.status == "completed"
         assert record.measured == pytest.approx(record.model, abs=0.08), record

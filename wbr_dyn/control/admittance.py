@@ -57,7 +57,9 @@ class AdmittanceParameters:
         require_positive("inertia M", self.inertia)
         require_finite("gain k_ad", self.gain)
         require_positive("sampling_time T", self.sampling_time)
-        require_interval("leg length limits", self.min_leg_length, self.max_leg_length)
+        require_interval(
+            "min_leg_length", self.min_leg_length, "max_leg_length", self.max_leg_length
+        )
         if self.min_leg_length <= 0.0:
             raise ParameterError(f"min_leg_length must be > 0, got {self.min_leg_length!r}")
 

@@ -106,8 +106,7 @@ def wheel_reaction_along_leg(
     except SingularLegError:
         return 0.0
     x, z = leg.wheel_position(q1, q2)
-    length = math.hypot(x, z)
-    return (x * f_x + z * f_z) / length if length > 0.0 else 0.0
+    return (x * f_x + z * f_z) / math.hypot(x, z)  # > 0: a folded leg is singular
 
 
 class LegForceEstimator:

@@ -42,8 +42,8 @@ class RobotParameters:
                 require_finite(field.name, getattr(self, field.name))
             else:
                 require_positive(field.name, getattr(self, field.name))
-        require_interval("hip range", self.hip_lower, self.hip_upper)
-        require_interval("knee range", self.knee_lower, self.knee_upper)
+        require_interval("hip_lower", self.hip_lower, "hip_upper", self.hip_upper)
+        require_interval("knee_lower", self.knee_lower, "knee_upper", self.knee_upper)
 
     @property
     def weight(self) -> float:

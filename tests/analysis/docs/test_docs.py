@@ -18,13 +18,6 @@ ROOT = Path(__file__).resolve().parents[3]
 README = ROOT / "README.md"
 
 
-def test_every_committed_table_equals_what_the_script_writes():
-    """`make docs` would change nothing: no page is stale against its result files."""
-    pages = build_pages(Sources(ROOT), page_paths(ROOT))
-    stale = [str(path.relative_to(ROOT)) for path, (old, new) in pages.items() if old != new]
-    assert not stale, f"stale generated blocks in {stale}: run `make docs`"
-
-
 def test_the_check_fails_when_a_result_file_changes(tmp_path):
     """A copy of the checkout whose reproduction says otherwise: the check reports
     the pages that show it, and `build` brings them back in line."""
@@ -84,8 +77,10 @@ def test_missing_result_files_say_which_command_writes_them(tmp_path):
         render(Sources(tmp_path), "force_model.kinematics")
 
 
-def test_docs_check_exits_0_on_the_committed_docs(capsys):
-    assert docs_main(["check"]) == 0
+def test_docs_check_finds_no_stale_block_in_the_committed_docs(capsys):
+    """`make docs` would change nothing: every generated block equals what its result
+    files give (the check names the stale ones: run `make docs`)."""
+    assert docs_main(["check"]) == 0, capsys.readouterr().out
     assert capsys.readouterr().out == ""
 
 

@@ -5,15 +5,30 @@ import math
 import numpy as np
 import pytest
 
-from analysis.measure.metrics import error_metrics, head_metrics, improvement, measured_window
+from analysis.measure.metrics import (
+    WINDOW_MARGIN,
+    error_metrics,
+    head_metrics,
+    improvement,
+    measured_window,
+)
 from analysis.measure.references import (
     drive_start,
     head_reference,
     settled_head_height,
+    wheel_contact,
     wheel_envelope,
 )
+from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.run_log import RunLog
-from wbr_dyn.terrain.kinds import FlatTerrain, SineTerrain, SlopeTerrain, StepTerrain
+from wbr_dyn.terrain.kinds import (
+    FlatTerrain,
+    GridTerrain,
+    SampledTerrain,
+    SineTerrain,
+    SlopeTerrain,
+    StepTerrain,
+)
 
 R = 0.0935
 
@@ -160,3 +175,131 @@ def test_the_lowpass_reference_is_zero_phase_with_the_squared_butterworth_gain()
     lag = math.atan2(b_out, a_out) - math.atan2(b_in, a_in)
     assert gain == pytest.approx(16 / 17, abs=2e-3)
     assert abs(lag) < 2e-3  # [rad]; a one-way filter lags 0.75 rad here
+
+
+def _slope_drive(speed=0.5):
+    """A rigid robot (head 0.3 m over a still axle for 1 s, then ``speed``) over the
+    default slope, its head following the terrain reference exactly."""
+    slope = SlopeTerrain()
+    time = np.arange(0.0, 8.0, 0.001)
+    x = speed * np.maximum(time - 1.0, 0.0)
+    command = np.where(time >= 1.0, speed, 0.0)
+    flat = synthetic_log(np.full(len(time), 0.3), np.zeros(len(time)), x, command)
+    rigid = head_reference(flat, slope, R, "terrain")
+    return slope, synthetic_log(rigid.height, rigid.velocity, x, command), time, x
+
+
+@pytest.mark.parametrize("name", ["world", "terrain", "lowpass"])
+def test_each_reference_is_named_and_its_velocity_integrates_to_its_height(name):
+    """The velocity is the height's time derivative: its integral over the run is the
+    height's change (trapezoid rule, to its error on a 1 ms grid)."""
+    slope, log, time, _ = _slope_drive()
+    reference = head_reference(log, slope, R, name)
+    assert reference.name == name
+    change = reference.height - reference.height[0]
+    integral = np.concatenate([[0.0], np.cumsum(np.diff(time) * 0.5 * (
+        reference.velocity[1:] + reference.velocity[:-1]))])  # fmt: skip
+    np.testing.assert_allclose(integral, change, atol=2e-4)
+
+
+def test_the_terrain_reference_rises_at_the_speed_times_the_ramps_slope():
+    slope, log, _, x = _slope_drive(speed=0.5)
+    reference = head_reference(log, slope, R, "terrain")
+    on_ramp = (x > slope.start + 0.1) & (x < slope.start + slope.ramp_length - 0.1)
+    np.testing.assert_allclose(reference.velocity[on_ramp], 0.5 * math.tan(slope.angle), rtol=1e-3)
+
+
+def test_a_head_that_follows_a_reference_has_no_error_against_it_and_some_against_others():
+    """The head follows the terrain reference: zero z and v_z errors against it; against
+    the world (a constant) its z error peaks at the slope's rise."""
+    slope, log, _, _ = _slope_drive()
+    own = head_metrics(log, slope, R, "terrain")
+    assert own.reference == "terrain"
+    assert max(own.z.values()) == pytest.approx(0.0, abs=1e-12)
+    assert max(own.v_z.values()) == pytest.approx(0.0, abs=1e-12)
+    world = head_metrics(log, slope, R, "world")
+    assert world.reference == "world"
+    assert world.z["P2P"] == pytest.approx(slope.rise, rel=1e-3)
+    assert head_metrics(log, slope, R).reference == "lowpass"
+
+
+def test_the_metrics_window_runs_from_the_first_to_the_last_measured_sample():
+    slope, log, time, x = _slope_drive()
+    inside = (x >= slope.start - 0.3) & (x <= slope.length + 0.3)
+    window = head_metrics(log, slope, R, "world").window
+    assert window == (time[inside][0], time[inside][-1])
+
+
+def test_the_window_holds_the_samples_exactly_at_its_margins():
+    """Axle positions exactly at start - margin and at end + margin are inside."""
+    terrain = FlatTerrain(start=1.0)
+    edges = [terrain.start - WINDOW_MARGIN, terrain.length + WINDOW_MARGIN]
+    x = np.array([0.0, edges[0], 1.0, edges[1], 5.0])
+    log = synthetic_log(np.full(5, 0.3), np.zeros(5), x, np.full(5, 0.5))
+    assert measured_window(log, terrain).tolist() == [False, True, True, True, False]
+
+
+@pytest.mark.parametrize(
+    "terrain",
+    [
+        SampledTerrain(x=(0.0, 2.0), z=(0.0, 0.1), start=1.5),
+        GridTerrain(heights=((0.0, 0.1), (0.0, 0.1)), spacing=(2.0, 2.0), start=1.5),
+    ],
+    ids=["sampled", "grid"],
+)
+def test_a_users_terrain_is_measured_from_its_first_sample_whatever_its_start(terrain):
+    """A sampled or grid terrain's ``start`` is unused: the window opens at x = -margin."""
+    x = np.array([-0.4, -0.2, 1.0])
+    log = synthetic_log(np.full(3, 0.3), np.zeros(3), x, np.full(3, 0.5))
+    assert measured_window(log, terrain).tolist() == [False, True, True]
+
+
+def test_the_improvement_over_a_zero_baseline_is_not_a_number():
+    assert math.isnan(improvement(0.0, 0.01))
+    assert improvement(0.02, 0.03) == pytest.approx(-50.0)
+
+
+def test_a_log_never_driven_starts_its_drive_at_its_last_sample():
+    log = synthetic_log(np.full(7, 0.3), np.zeros(7), np.zeros(7), np.zeros(7))
+    assert drive_start(log) == 6
+
+
+def test_an_unknown_reference_or_a_cutoff_not_above_zero_is_refused():
+    slope, log, _, _ = _slope_drive()
+    with pytest.raises(ParameterError, match="unknown reference 'ground'; allowed: lowpass"):
+        head_reference(log, slope, R, "ground")
+    for cutoff in (0.0, -1.0):
+        with pytest.raises(ParameterError, match=f"cutoff must be > 0 Hz, got {cutoff}"):
+            head_reference(log, slope, R, "lowpass", cutoff)
+
+
+def test_a_lower_cutoff_smooths_the_lowpass_reference_further():
+    """The slope's rise through 0.1 Hz rather than the default 0.5 Hz: a slower rise."""
+    slope, log, _, _ = _slope_drive()
+    default = head_reference(log, slope, R, "lowpass")
+    slower = head_reference(log, slope, R, "lowpass", 0.1)
+    assert np.max(np.abs(slower.velocity)) < 0.5 * np.max(np.abs(default.velocity))
+
+
+def test_a_step_under_the_left_wheel_only_lifts_the_envelope_on_the_left():
+    """At the centre line (the default y) a one-side step is flat ground (radius); under
+    the left wheel (y = 0.2 m) the envelope is on the curb."""
+    step = StepTerrain(step_height=0.03, side="left")
+    x = np.array([step.start + 0.3])
+    assert wheel_envelope(step, x, R)[0] == pytest.approx(R, abs=1e-12)
+    assert wheel_envelope(step, x, R, 0.2)[0] == pytest.approx(0.03 + R, abs=1e-9)
+    assert wheel_contact(step, x, R)[0] == pytest.approx(0.0, abs=2 * R / 1000)
+    assert wheel_envelope(step, x, R, -0.2)[0] == pytest.approx(R, abs=1e-12)
+
+
+def test_the_envelope_holds_behind_the_start_point_too():
+    """Axle positions all behind x = 0 (a negative grid): a user's curb there has the
+    envelope of the same curb ahead, at the same offsets."""
+    edge = (0.0, 1.0, 1.01, 3.0)
+    behind = SampledTerrain(x=tuple(e - 3.0 for e in edge), z=(0.0, 0.0, 0.03, 0.03))
+    ahead = SampledTerrain(x=tuple(e + 1.0 for e in edge), z=(0.0, 0.0, 0.03, 0.03))
+    offsets = np.linspace(-0.2, 0.2, 41)
+    np.testing.assert_allclose(
+        wheel_envelope(behind, -2.0 + offsets, R), wheel_envelope(ahead, 2.0 + offsets, R),
+        atol=1e-9,
+    )  # fmt: skip

@@ -202,9 +202,28 @@ def _results(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in runs.glob("*.json")} if runs.is_dir() else {}
 
 
+# Eleven short runs on flat ground (the default and ten limits): enough left to kill the
+# driver once three are done.
+KILLED = """
+controllers = ["baseline"]
+[fixed]
+"scenario.duration" = 1.0
+"scenario.stand_time" = 0.5
+[parameters]
+"controller.balance.position_error_limit" = [0.1, 0.15, 0.2, 0.25, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6]
+[terrains]
+train = ["flat"]
+[objective]
+relative_to = ""
+quantity = "max_pitch"
+"""
+
+
 def test_a_driver_killed_mid_study_loses_no_finished_run_and_reruns_none(tmp_path):
+    study = tmp_path / "study.toml"
+    study.write_text(textwrap.dedent(KILLED))
     out = tmp_path / "out"
-    command = [sys.executable, "-m", "sim.console", "study", str(SMOKE), "--out", str(out)]
+    command = [sys.executable, "-m", "sim.console", "study", str(study), "--out", str(out)]
     driver = subprocess.Popen(
         [*command, "--workers", "2"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
     )
@@ -217,7 +236,7 @@ def test_a_driver_killed_mid_study_loses_no_finished_run_and_reruns_none(tmp_pat
     time.sleep(3.0)  # the workers end with their driver
     kept = _results(out)
     assert len(kept) >= 3 and not (out / "table.parquet").exists()
-    _, meta = run_study(load_study(SMOKE), out, workers=2, show_progress=False)
+    _, meta = run_study(load_study(study), out, workers=1, show_progress=False)
     assert meta["cached"] == len(kept)  # every finished run found...
     assert not set(meta["keys_ran"]) & {
         name.removesuffix(".json") for name in kept

@@ -165,7 +165,10 @@ def test_reset_forgets_the_past():
         ({"inertia": math.nan}, "inertia M must be a finite number, got nan"),
         ({"sampling_time": 0.0}, "sampling_time T must be > 0, got 0.0"),
         ({"gain": math.inf}, "gain k_ad must be a finite number, got inf"),
-        ({"min_leg_length": 0.3, "max_leg_length": 0.2}, r"lower < upper, got \[0.3, 0.2\]"),
+        (
+            {"min_leg_length": 0.3, "max_leg_length": 0.2},
+            r"min_leg_length must be below max_leg_length, got \[0.3, 0.2\]",
+        ),
         ({"min_leg_length": -0.1}, "min_leg_length must be > 0, got -0.1"),
     ],
 )

@@ -80,3 +80,21 @@ def test_table_i_reports_false_lift_offs_where_there_are_none(terrain):
     assert table.status == "completed"
     assert table["contact_true"].min() == 1.0
     assert np.count_nonzero(np.diff(table["contact_estimated"].min(axis=1)) < 0) >= 1
+
+
+def test_a_force_exactly_at_a_threshold_changes_nothing():
+    """The off threshold is strict (below 25 N), and so is the on threshold (above 50 N)."""
+    detector = ForceContactDetector(RAW)
+    assert all(detector.step(RAW.off_force, DT) for _ in range(50))
+    for _ in range(10):
+        detector.step(0.0, DT)
+    assert not any(detector.step(RAW.on_force, DT) for _ in range(50))
+
+
+def test_a_touch_down_right_after_a_lift_off_waits_its_whole_confirm_time():
+    """The time pending restarts from zero at each change of verdict."""
+    detector = ForceContactDetector(RAW)
+    states = [detector.step(0.0, DT) for _ in range(5)]
+    assert states[-1] is False and states[:-1] == [True] * 4  # 5 ms
+    back = [detector.step(80.0, DT) for _ in range(10)]
+    assert back == [False] * 9 + [True]  # 10 ms, counted from the lift-off

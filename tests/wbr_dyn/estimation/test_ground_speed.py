@@ -81,3 +81,54 @@ def test_reset_starts_again_from_odometry():
 def test_parameters_must_be_positive(name, value):
     with pytest.raises(ParameterError, match=name):
         GroundSpeedParameters(**{name: value})
+
+
+# The thresholds' edges, on numbers exact in binary floating point (no acceleration, so
+# the slip is exactly v_odo - v_hat): slip_speed 0.5 m/s, half of it 0.25 m/s.
+EDGES = GroundSpeedParameters(time_constant=0.2, slip_speed=0.5, max_slip_time=0.5)
+
+
+def test_the_slip_reads_zero_after_the_first_step_and_after_a_reset():
+    """The first step takes odometry as it is: no slip yet, whatever the reset left."""
+    estimate = GroundSpeed(EDGES)
+    assert estimate.slip == 0.0 and estimate.slipping is False
+    estimate.step(3.0, 0.0, 0.25)
+    assert estimate.slip == 0.0
+    estimate.step(0.0, 0.0, 0.25)  # 3 m/s off: a slip
+    assert estimate.slip == -3.0 and estimate.slipping
+    estimate.reset()
+    assert estimate.slip == 0.0 and estimate.slipping is False
+
+
+def test_odometry_exactly_slip_speed_off_is_not_a_slip():
+    estimate = GroundSpeed(EDGES)
+    estimate.step(0.0, 0.0, 0.001)
+    estimate.step(0.5, 0.0, 0.001)
+    assert not estimate.slipping
+
+
+def test_a_slip_ends_at_exactly_half_the_slip_speed():
+    estimate = GroundSpeed(EDGES)
+    estimate.step(0.0, 0.0, 0.001)
+    estimate.step(1.0, 0.0, 0.001)
+    assert estimate.slipping and estimate.speed == 0.0  # the wheels are not trusted
+    estimate.step(0.25, 0.0, 0.001)
+    assert not estimate.slipping
+
+
+def test_a_slip_lasting_exactly_max_slip_time_takes_odometry_again():
+    """0.25 s steps: the slip's time reaches 0.5 s exactly at the third step."""
+    estimate = GroundSpeed(EDGES)
+    estimate.step(0.0, 0.0, 0.25)
+    estimate.step(2.0, 0.0, 0.25)  # the slip starts, its time at 0
+    estimate.step(2.0, 0.0, 0.25)  # 0.25 s
+    assert estimate.slipping and estimate.speed == 0.0
+    assert estimate.step(2.0, 0.0, 0.25) == 2.0  # 0.5 s: odometry again
+    assert not estimate.slipping
+
+
+def test_a_step_longer_than_the_time_constant_lands_on_odometry_without_overshoot():
+    """dt >= tau: the pull's gain min(dt / tau, 1) is 1, v_hat = v_odo."""
+    estimate = GroundSpeed(EDGES)
+    estimate.step(0.0, 0.0, 0.001)
+    assert estimate.step(0.3, 0.0, 0.4) == 0.3

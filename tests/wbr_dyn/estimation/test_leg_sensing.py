@@ -11,8 +11,13 @@ from sim.runner import run
 from wbr_dyn.control.airborne import AirborneMonitor, AirborneParameters, hanging_torques
 from wbr_dyn.control.balance_controller import BalanceOutput
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.estimation.contact_detection import ContactDetectionParameters
+from wbr_dyn.estimation.contact_force_estimator import ForceEstimatorParameters
+from wbr_dyn.estimation.force_contact_detection import ForceContactParameters
+from wbr_dyn.estimation.leg_sensing import LegSensing
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.planar_leg import PlanarLeg
 from wbr_dyn.model.static_stance import balanced_stance
 
 DT = 0.001
@@ -142,3 +147,90 @@ def test_lifted_set_down_or_dropped_the_robot_lands_on_still_wheels(robot, name)
     for k in touchdowns:
         assert np.max(steps[k - 5 : k + 20]) < 1e-3
     assert np.max(np.abs(log["pitch"])) < 0.1
+
+
+# A hand-checkable leg: DIABLO-like links, standing bent (q2 = 1.2 rad, far from the
+# straight leg's singularity), joint torques zero so the support through the leg is 0.
+HAND_LEG = PlanarLeg(0.14, 0.14)
+G = 9.81  # [m/s^2]
+IMMEDIATE = ForceContactParameters(filter_cutoff=0.0, off_confirm_time=0.0, on_confirm_time=0.0)
+
+
+def _hand_sensing(force_contact=IMMEDIATE, **options):
+    return LegSensing(
+        HAND_LEG,
+        ForceEstimatorParameters(mass=20.0),
+        ContactDetectionParameters(),
+        force_contact,
+        **options,
+    )
+
+
+def _still(q2=1.2, dq1=0.0, dq2=0.0):
+    return LegSensors(0.3, q2, dq1, dq2, 0.0, 0.0, 0.0)
+
+
+def test_table_i_gates_the_admittance_unless_the_force_detector_is_asked_for():
+    """A leg at rest (Table I: on the ground) carrying no force (the force detector: off):
+    by default the verdict returned is Table I's, and the force detector's when asked."""
+    table = _hand_sensing()
+    force = _hand_sensing(use_force_detector=True)
+    for _ in range(30):
+        on_table, _ = table.sense(_still(), ImuReading(G), DT)
+        on_force, _ = force.sense(_still(), ImuReading(G), DT)
+    assert on_table and not table.force_on_ground
+    assert not on_force and not force.force_on_ground
+
+
+def test_the_normal_force_adds_the_wheels_weight_and_meets_the_given_thresholds():
+    """N = P + m_w (s_z + a_z): no support and a still wheel of 2 kg, N = 2 g = 19.62 N,
+    above an off threshold of 10 N (on the ground), below the default 25 N."""
+    low = ForceContactParameters(
+        off_force=10.0, on_force=15.0, filter_cutoff=0.0, wheel_mass=2.0, off_confirm_time=0.0
+    )
+    sensing = _hand_sensing(low)
+    sensing.sense(_still(), ImuReading(G), DT)
+    assert sensing.normal_force_z == pytest.approx(2.0 * G, rel=1e-12)
+    assert sensing.force_on_ground
+    default = _hand_sensing(ForceContactParameters(wheel_mass=2.0, off_confirm_time=0.0))
+    for _ in range(100):
+        default.sense(_still(), ImuReading(G), DT)
+    assert not default.force_on_ground
+
+
+def test_reset_forgets_the_normal_force_and_stands_on_the_ground():
+    sensing = _hand_sensing(ForceContactParameters(filter_cutoff=0.0, wheel_mass=2.0))
+    for _ in range(10):
+        sensing.sense(_still(), ImuReading(G), DT)
+    assert sensing.normal_force_z != 0.0 and not sensing.force_on_ground
+    sensing.reset()
+    assert sensing.normal_force_z == 0.0 and sensing.force_on_ground is True
+
+
+def test_the_wheels_acceleration_uses_backward_differences_and_none_at_the_first_sample():
+    """First sample: no previous velocity, so no joint acceleration; a still leg's
+    a_z is 0. Next: ddq = (dq - dq_prev) / dt in the planar leg's eq. (4)."""
+    sensing = _hand_sensing()
+    _, first = sensing.sense(_still(), ImuReading(G), DT)
+    assert first == 0.0
+    _, second = sensing.sense(_still(dq1=0.5, dq2=-0.8), ImuReading(G), DT)
+    expected = HAND_LEG.wheel_acceleration(0.3, 1.2, 0.5, -0.8, 0.5 / DT, -0.8 / DT)[1]
+    assert second == pytest.approx(expected, rel=1e-12) and abs(second) > 1.0
+
+
+def test_a_non_finite_joint_sample_gives_a_zero_acceleration_not_nan():
+    sensing = _hand_sensing()
+    sensing.sense(_still(), ImuReading(G), DT)
+    on_ground, a_z = sensing.sense(_still(dq1=math.nan), ImuReading(G), DT)
+    assert a_z == 0.0 and on_ground
+
+
+def test_a_singular_leg_holds_the_last_normal_force():
+    """The estimator cannot invert a straight leg (q2 = 0): the normal force keeps its last
+    valid value, though the accelerometer changed."""
+    sensing = _hand_sensing(ForceContactParameters(filter_cutoff=0.0, wheel_mass=2.0))
+    sensing.sense(_still(), ImuReading(G), DT)
+    held = sensing.normal_force_z
+    sensing.sense(_still(q2=0.0), ImuReading(G + 5.0), DT)
+    assert not sensing.estimator.valid
+    assert sensing.normal_force_z == held

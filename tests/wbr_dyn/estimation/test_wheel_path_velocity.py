@@ -116,3 +116,51 @@ def test_restart_empties_the_filters_and_keeps_the_calibrated_bias(leg):
     assert estimator.update(legs, ImuReading(G + 0.1, 0.0, 1.0), DT) == pytest.approx(
         0.0, abs=1e-12
     )
+
+
+def test_in_the_air_the_integrator_does_not_leak_hand_derived(leg):
+    """Free fall (s_z = 0) over still legs, two steps from rest: the first washout's input
+    is the integral itself, -g dt then -2 g dt in the air, -2 g dt + g dt^2 / tau on the
+    ground (the leak); each output is that step's change less dt / tau of the last one."""
+    still = _legs(leg, 0.2, 0.0)
+    falling = ImuReading(0.0, 0.0, 1.0)
+    dt = 0.1  # [s], long enough for the leak to show far above rounding
+    air = WheelPathVelocity(leg, TAU, G)
+    assert air.update(still, falling, dt, airborne=True) == pytest.approx(-G * dt, rel=1e-12)
+    second = air.update(still, falling, dt, airborne=True)
+    assert second == pytest.approx(-2 * G * dt + G * dt * dt / TAU, rel=1e-12)
+    ground = WheelPathVelocity(leg, TAU, G)
+    ground.update(still, falling, dt)
+    leaked = -2 * G * dt + G * dt * dt / TAU  # the integral after two steps
+    expected = -G * dt + (leaked + G * dt) + dt / TAU * G * dt
+    assert ground.update(still, falling, dt) == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_bias_is_the_least_squares_slope_once_three_samples_are_in(leg):
+    """Standing still with a 0.3 m/s^2 bias: y(t) = 0.3 t, the slope of three points is
+    exactly 0.3; with two it is not yet estimated (0)."""
+    still = _legs(leg, 0.2, 0.0)
+    estimator = WheelPathVelocity(leg, TAU, G)
+    biased = ImuReading(G + 0.3, 0.0, 1.0)
+    assert estimator.calibrate(still, biased, DT) == 0.0
+    assert estimator.calibrate(still, biased, DT) == 0.0
+    assert estimator.calibrate(still, biased, DT) == pytest.approx(0.3, rel=1e-9)
+
+
+def test_calibration_skips_a_sample_with_a_non_finite_leg(leg):
+    still = _legs(leg, 0.2, 0.0)
+    broken = (LegSensors(math.nan, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0), still[1])
+    estimator = WheelPathVelocity(leg, TAU, G)
+    biased = ImuReading(G + 0.3, 0.0, 1.0)
+    for _ in range(3):
+        estimator.calibrate(still, biased, DT)
+    assert estimator.calibrate(broken, biased, DT) == pytest.approx(0.3, rel=1e-9)
+    assert estimator.calibrate(still, biased, DT) == pytest.approx(0.3, rel=1e-9)
+
+
+def test_calibration_samples_at_one_instant_leave_the_bias_unestimated(leg):
+    """A zero period (repeated time stamps): the times have no spread, no slope is fitted."""
+    still = _legs(leg, 0.2, 0.0)
+    estimator = WheelPathVelocity(leg, TAU, G)
+    for _ in range(5):
+        assert estimator.calibrate(still, ImuReading(G + 0.3, 0.0, 1.0), 0.0) == 0.0
