@@ -99,14 +99,20 @@ def _of(name: str, module: str) -> bool:
     return name.startswith(module + ".")
 
 
+def _exists(module: str) -> bool:
+    """A module of the source tree still there (one renamed or removed has no score)."""
+    return (ROOT / (module.replace(".", "/") + ".py")).is_file()
+
+
 def merged(previous: dict[str, object], record: dict[str, object]) -> dict[str, object]:
     """``record`` over ``previous``: its modules' entries and survivors replace theirs, and
     the modules it did not run keep theirs (dated by their own run; a file written
-    before entries were dated gives them its own date and tool)."""
+    before entries were dated gives them its own date and tool), unless they are gone
+    from the source tree."""
     fresh: dict = record["modules"]  # type: ignore[assignment]
     kept = {}
     for module, entry in previous.get("modules", {}).items():  # type: ignore[union-attr]
-        if module not in fresh:
+        if module not in fresh and _exists(module):
             entry.setdefault("date", previous.get("date", ""))
             entry.setdefault("tool", previous.get("tool", ""))
             kept[module] = entry

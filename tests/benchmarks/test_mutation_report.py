@@ -32,23 +32,25 @@ def test_counts_score_and_verdicts_of_a_hand_made_result(tmp_path, monkeypatch):
     assert survivors["m8"]["status"] == "no tests"
 
 
-def test_a_partial_run_replaces_its_modules_and_keeps_the_others():
+def test_a_partial_run_replaces_its_modules_keeps_the_others_and_drops_the_gone():
+    x, y, gone = "wbr_dyn.estimation.ground_speed", "sim.run_status", "analysis.metrics"
     previous = {
         "date": "2026-12-18T19:09:46+00:00",
         "tool": "mutmut 3.10.0",
-        "modules": {"a.x": {"score": 0.8}, "a.y": {"score": 0.7}},
-        "survivors": [{"name": "a.x.f__mutmut_1"}, {"name": "a.y.g__mutmut_2"}],
+        "modules": {x: {"score": 0.8}, y: {"score": 0.7}, gone: {"score": 0.75}},
+        "survivors": [
+            {"name": f"{x}.f__mutmut_1"},
+            {"name": f"{y}.g__mutmut_2"},
+            {"name": f"{gone}.h__mutmut_3"},
+        ],
     }
     record = {
-        "modules": {"a.x": {"score": 0.95, "date": "2026-12-22T03:00:00+00:00", "tool": "t"}},
-        "survivors": [{"name": "a.x.f__mutmut_9"}],
+        "modules": {x: {"score": 0.95, "date": "2026-12-22T03:00:00+00:00", "tool": "t"}},
+        "survivors": [{"name": f"{x}.f__mutmut_9"}],
     }
     out = mutation.merged(previous, record)
-    assert out["modules"]["a.x"]["score"] == 0.95  # re-run: the new entry
+    assert out["modules"][x]["score"] == 0.95  # re-run: the new entry
     # not re-run: kept, dated by the file it came from
-    assert out["modules"]["a.y"] == {
-        "score": 0.7,
-        "date": previous["date"],
-        "tool": "mutmut 3.10.0",
-    }
-    assert [s["name"] for s in out["survivors"]] == ["a.x.f__mutmut_9", "a.y.g__mutmut_2"]
+    assert out["modules"][y] == {"score": 0.7, "date": previous["date"], "tool": "mutmut 3.10.0"}
+    assert gone not in out["modules"]  # no longer in the source tree (moved to analysis.measure)
+    assert [s["name"] for s in out["survivors"]] == [f"{y}.g__mutmut_2", f"{x}.f__mutmut_9"]

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from sim import run_status
 from sim.run_status import (
     FALL_TILT,
     STALL_SHARE,
@@ -85,3 +86,62 @@ def test_a_robot_that_drove_far_then_stopped_has_stalled():
     assert stalled(TIME, axle, 0.5)
     terrain = StepTerrain(step_height=0.03, top_length=0.5)
     assert drive_status(TIME, axle, np.full_like(TIME, 0.5), terrain) == "stalled"
+
+
+# A coarse clock (4 samples a second) puts each edge of the stall window on a sample.
+COARSE = np.arange(0.0, 3.01, 0.25)  # [s], 0 to 3 s; the window is [2, 3] s
+
+
+def _coarse(points: dict[float, float]) -> np.ndarray:
+    """The axle [m] at each COARSE sample: 0, then the given values from their time on."""
+    axle = np.zeros_like(COARSE)
+    for start, value in sorted(points.items()):
+        axle[start <= COARSE] = value
+    return axle
+
+
+def test_the_window_is_exactly_the_last_second():
+    """6 cm gained by the window's first sample (2 s), then standing: no advance in it
+    beyond the furthest before; gained at its second sample (2.25 s), an advance."""
+    assert stalled(COARSE, _coarse({2.0: 0.06}), 0.5)
+    assert not stalled(COARSE, _coarse({2.25: 0.06}), 0.5)
+
+
+def test_the_furthest_before_counts_up_to_the_windows_first_sample():
+    """Furthest at 1.75 s (10 cm), back to 0 at 2 s, 8 cm in the window: not beyond it."""
+    assert stalled(COARSE, _coarse({1.75: 0.1, 2.0: 0.0, 2.25: 0.08}), 0.5)
+
+
+def test_a_lurch_forward_inside_the_window_is_an_advance():
+    """10 cm beyond the furthest at the window's second sample, then back: it advanced."""
+    assert not stalled(COARSE, _coarse({2.25: 0.1, 2.5: 0.0}), 0.5)
+
+
+def test_a_run_that_crosses_at_its_last_sample_completed():
+    terrain = StepTerrain(step_height=0.03, top_length=0.5)
+    axle = _coarse({3.0: terrain.length + 0.01}) + np.where(COARSE < 3.0, 1.0, 0.0)
+    command = np.full_like(COARSE, 0.5)
+    assert drive_status(COARSE, axle, command, terrain) == "completed"
+
+
+def test_the_last_non_zero_command_sets_the_direction_and_the_threshold():
+    """Forward, then the last command reverses: backing 30 cm is advancing. A command
+    that ends on 1 cm/s asks for 1 mm in the window, and 1 cm is more."""
+    terrain = StepTerrain(step_height=0.03, top_length=0.5)
+    reverse = np.where(COARSE < 2.0, 0.5, -0.5)
+    backing = _coarse({0.0: 1.0, 2.5: 0.85, 3.0: 0.7})
+    assert drive_status(COARSE, backing, reverse, terrain) == "stopped-short"
+    slowing = np.where(COARSE < 2.75, 0.5, np.where(COARSE < 3.0, 0.01, 0.0))
+    creeping = _coarse({0.0: 1.0, 2.5: 1.01})
+    assert drive_status(COARSE, creeping, slowing, terrain) == "stopped-short"
+
+
+def test_the_threshold_is_the_share_of_the_distance_covered_in_a_window_of_any_length(
+    monkeypatch,
+):
+    """A 2 s window at 0.5 m/s: the commanded distance is 1 m, its tenth 10 cm; 8 cm in
+    the last 2 s is a stall, 12 cm is not."""
+    monkeypatch.setattr(run_status, "STALL_WINDOW", 2.0)
+    rising = np.clip(TIME - 1.0, 0.0, 2.0) / 2.0  # from 0 at 1 s to 1 at 3 s
+    assert stalled(TIME, 0.08 * rising, 0.5)
+    assert not stalled(TIME, 0.12 * rising, 0.5)

@@ -266,7 +266,8 @@ def test_a_log_never_driven_starts_its_drive_at_its_last_sample():
 
 def test_an_unknown_reference_or_a_cutoff_not_above_zero_is_refused():
     slope, log, _, _ = _slope_drive()
-    with pytest.raises(ParameterError, match="unknown reference 'ground'; allowed: lowpass"):
+    allowed = r"unknown reference 'ground'; allowed: lowpass, world, terrain$"
+    with pytest.raises(ParameterError, match=allowed):
         head_reference(log, slope, R, "ground")
     for cutoff in (0.0, -1.0):
         with pytest.raises(ParameterError, match=f"cutoff must be > 0 Hz, got {cutoff}"):
@@ -288,7 +289,9 @@ def test_a_step_under_the_left_wheel_only_lifts_the_envelope_on_the_left():
     x = np.array([step.start + 0.3])
     assert wheel_envelope(step, x, R)[0] == pytest.approx(R, abs=1e-12)
     assert wheel_envelope(step, x, R, 0.2)[0] == pytest.approx(0.03 + R, abs=1e-9)
-    assert wheel_contact(step, x, R)[0] == pytest.approx(0.0, abs=2 * R / 1000)
+    near = np.array([step.start + step.edge_width - 0.03])  # the left wheel: on the corner
+    assert wheel_contact(step, near, R)[0] == pytest.approx(0.0, abs=2 * R / 1000)
+    assert wheel_contact(step, near, R, 0.2)[0] == pytest.approx(0.03, abs=2 * R / 1000)
     assert wheel_envelope(step, x, R, -0.2)[0] == pytest.approx(R, abs=1e-12)
 
 
@@ -303,3 +306,23 @@ def test_the_envelope_holds_behind_the_start_point_too():
         wheel_envelope(behind, -2.0 + offsets, R), wheel_envelope(ahead, 2.0 + offsets, R),
         atol=1e-9,
     )  # fmt: skip
+
+
+def test_the_contact_moves_from_under_the_axle_to_the_curbs_corner_and_back():
+    """A wheel rolling up to a 3 cm curb, 5000 axle positions (more than one chunk of
+    the search): flat ground, contact under the axle (d = 0); within
+    sqrt(r^2 - (r - h)^2) of the curb's top corner, the contact is the corner
+    (d = x_corner - x); on the top, under the axle again. To the offsets' spacing."""
+    step = StepTerrain(step_height=0.03, top_length=0.8)
+    corner = step.start + step.edge_width
+    reach = math.sqrt(R**2 - (R - 0.03) ** 2)
+    x = np.linspace(step.start - 0.3, step.start + 0.5, 5000)
+    contact = wheel_contact(step, x, R)
+    spacing = 2 * R / 1000
+    flat = x < corner - reach - 0.005
+    on_corner = (x > corner - reach + 0.005) & (x < corner - 0.005)
+    on_top = x > corner + 0.005
+    assert flat.sum() > 2048 // 4 and on_corner.sum() > 100 and on_top.sum() > 2048
+    np.testing.assert_allclose(contact[flat], 0.0, atol=spacing)
+    np.testing.assert_allclose(contact[on_corner], corner - x[on_corner], atol=spacing)
+    np.testing.assert_allclose(contact[on_top], 0.0, atol=spacing)

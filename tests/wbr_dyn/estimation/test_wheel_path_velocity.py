@@ -164,3 +164,13 @@ def test_calibration_samples_at_one_instant_leave_the_bias_unestimated(leg):
     estimator = WheelPathVelocity(leg, TAU, G)
     for _ in range(5):
         assert estimator.calibrate(still, ImuReading(G + 0.3, 0.0, 1.0), 0.0) == 0.0
+
+
+def test_calibration_skips_a_sample_with_a_non_finite_accelerometer(leg):
+    still = _legs(leg, 0.2, 0.0)
+    estimator = WheelPathVelocity(leg, TAU, G)
+    biased = ImuReading(G + 0.3, 0.0, 1.0)
+    for _ in range(3):
+        estimator.calibrate(still, biased, DT)
+    assert estimator.calibrate(still, ImuReading(math.nan, 0.0, 1.0), DT) == pytest.approx(0.3)
+    assert estimator.calibrate(still, biased, DT) == pytest.approx(0.3, rel=1e-9)
