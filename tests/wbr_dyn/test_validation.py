@@ -3,6 +3,7 @@ by its own name when it is not a number (the message says what was wrong)."""
 
 import dataclasses
 import math
+import re
 from collections.abc import Iterator
 from typing import Any
 
@@ -81,7 +82,7 @@ def _trees(robot) -> Iterator[tuple[str, Any]]:
 def test_every_float_parameter_set_to_nan_is_refused_by_its_own_name(robot):
     """Every float field of the run's tree, the robot's parameters, every registered
     controller's tree and every built-in terrain: NaN raises a ParameterError whose
-    message holds the field's name."""
+    message holds the field's name as a word."""
     unnamed, accepted, count = [], [], 0
     for root, tree in _trees(robot):
         for obj, name, path in _float_fields(tree, root):
@@ -89,7 +90,7 @@ def test_every_float_parameter_set_to_nan_is_refused_by_its_own_name(robot):
             try:
                 dataclasses.replace(obj, **{name: math.nan})
             except ParameterError as error:
-                if name not in str(error):
+                if not re.search(rf"(?<!\w){name}(?!\w)", str(error)):
                     unnamed.append(f"{path}: {error}")
             else:
                 accepted.append(path)

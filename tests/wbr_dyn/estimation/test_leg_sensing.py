@@ -17,6 +17,7 @@ from wbr_dyn.estimation.force_contact_detection import ForceContactParameters
 from wbr_dyn.estimation.leg_sensing import LegSensing
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.leg_weight import LegWeight
 from wbr_dyn.model.planar_leg import PlanarLeg
 from wbr_dyn.model.static_stance import balanced_stance
 
@@ -189,7 +190,8 @@ def test_the_normal_force_adds_the_wheels_weight_and_meets_the_given_thresholds(
         off_force=10.0, on_force=15.0, filter_cutoff=0.0, wheel_mass=2.0, off_confirm_time=0.0
     )
     sensing = _hand_sensing(low)
-    sensing.sense(_still(), ImuReading(G), DT)
+    for _ in range(100):
+        sensing.sense(_still(), ImuReading(G), DT)
     assert sensing.normal_force_z == pytest.approx(2.0 * G, rel=1e-12)
     assert sensing.force_on_ground
     default = _hand_sensing(ForceContactParameters(wheel_mass=2.0, off_confirm_time=0.0))
@@ -234,3 +236,23 @@ def test_a_singular_leg_holds_the_last_normal_force():
     sensing.sense(_still(q2=0.0), ImuReading(G + 5.0), DT)
     assert not sensing.estimator.valid
     assert sensing.normal_force_z == held
+
+
+def test_an_estimator_that_subtracts_the_leg_weight_gets_the_legs_links(robot):
+    """Still joints, no torque: the support through the leg is minus the links' own
+    weight held at the joints (Pinocchio's gravity torques, model.leg_weight)."""
+    weight = LegWeight(robot, "left")
+    sensing = LegSensing(
+        robot.planar_leg,
+        ForceEstimatorParameters(mass=robot.parameters.supported_mass, leg_weight=True),
+        ContactDetectionParameters(),
+        IMMEDIATE,
+        leg_weight=weight,
+    )
+    q1, q2 = 0.3, 1.2
+    sensing.sense(LegSensors(q1, q2, 0.0, 0.0, 0.0, 0.0, 0.0), ImuReading(G), DT)
+    hip, knee = weight.torques(q1, q2, 0.0, 1.0)
+    _, f_z = robot.planar_leg.solve_jacobian_transpose(q1, q2, -hip, -knee)
+    assert sensing.estimator.valid
+    assert sensing.estimator.support_force_z == pytest.approx(-f_z, rel=1e-9)
+    assert abs(f_z) > 0.5
