@@ -183,3 +183,36 @@ def test_estimate_against_full_model_static_stance(robot, leg_length, push):
         if push:
             assert abs(tau_wheel) > 0.5
             assert np.hypot(*errors[1.0]) < np.hypot(*errors[0.0])
+
+
+def test_reset_forgets_every_force_and_holds_zero_until_the_next_valid_sample():
+    est = estimator()
+    est.step(-0.5, 1.2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
+    assert est.valid and est.axle_force_x != 0.0 and est.support_force_z != 0.0
+    est.reset()
+    assert (est.axle_force_x, est.axle_force_z, est.support_force_z) == (0.0, 0.0, 0.0)
+    assert est.contact_force_z == 0.0 and est.valid is False
+    assert est.step(-0.5, 0.0, 3.0, -10.0, 0.0, 0.0, 1.0, G) == 0.0  # straight: singular
+    assert est.valid is False and est.support_force_z == 0.0
+
+
+def test_the_singularity_threshold_is_the_parameters():
+    """|sin q2| = 0.3 passes the default 0.05 and is refused at 0.5."""
+    q2 = math.asin(0.3)
+    assert estimator().step(-0.5, q2, 3.0, -10.0, 0.0, 0.0, 1.0, G) != 0.0
+    strict = estimator(min_singularity_measure=0.5)
+    assert strict.step(-0.5, q2, 3.0, -10.0, 0.0, 0.0, 1.0, G) == 0.0
+    assert strict.valid is False
+
+
+def test_a_leg_weight_given_to_an_estimator_that_does_not_ask_for_it_is_ignored(robot):
+    """The paper's massless legs (leg_weight off): the estimate is the same with or
+    without the leg's links given."""
+    from wbr_dyn.model.leg_weight import LegWeight
+
+    parameters = ForceEstimatorParameters(mass=10.0)
+    bare = LegForceEstimator(robot.planar_leg, parameters)
+    given = LegForceEstimator(robot.planar_leg, parameters, LegWeight(robot, "left"))
+    inputs = (-0.5, 1.2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
+    assert given.step(*inputs) == bare.step(*inputs)
+    assert given.support_force_z == bare.support_force_z
