@@ -54,3 +54,16 @@ def test_a_partial_run_replaces_its_modules_keeps_the_others_and_drops_the_gone(
     assert out["modules"][y] == {"score": 0.7, "date": previous["date"], "tool": "mutmut 3.10.0"}
     assert gone not in out["modules"]  # no longer in the source tree (moved to analysis.measure)
     assert [s["name"] for s in out["survivors"]] == [f"{y}.g__mutmut_2", f"{x}.f__mutmut_9"]
+
+
+def test_every_committed_verdict_is_equivalent_or_gap_and_says_why():
+    """The verdicts file parses (TOML refuses a mutant judged twice), and each verdict
+    is one of the two, with its reason."""
+    import tomllib
+
+    verdicts = tomllib.loads(mutation.VERDICTS.read_text())
+    assert verdicts
+    for name, verdict in verdicts.items():
+        assert verdict["verdict"] in ("equivalent", "gap"), name
+        assert len(verdict["why"]) > 10, name
+        assert "__mutmut_" in name, name
