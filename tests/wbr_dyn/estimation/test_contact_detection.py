@@ -144,8 +144,20 @@ def test_non_finite_samples_hold_the_decision(bad):
 def test_reset_returns_to_the_ground():
     detector = ContactDetector(RAW)
     detector.step(G - 5.0, 0.0, DT)
+    assert detector.raw_on_ground is False
+    detector.step(math.nan, 0.0, DT)
     detector.reset()
+    assert detector.on_ground is True and detector.raw_on_ground is True
+    assert detector.last_sample_valid is True
     assert detector.on_ground and detector.step(G, 0.0, DT)
+
+
+def test_a_finite_sample_after_a_non_finite_one_is_valid_again():
+    detector = ContactDetector(RAW)
+    detector.step(math.nan, 0.0, DT)
+    assert detector.last_sample_valid is False
+    detector.step(G, 0.0, DT)
+    assert detector.last_sample_valid is True
 
 
 @pytest.mark.parametrize(

@@ -216,3 +216,10 @@ def test_a_leg_weight_given_to_an_estimator_that_does_not_ask_for_it_is_ignored(
     inputs = (-0.5, 1.2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
     assert given.step(*inputs) == bare.step(*inputs)
     assert given.support_force_z == bare.support_force_z
+
+
+def test_a_non_finite_sample_says_the_estimate_is_not_valid():
+    est = estimator()
+    est.step(-0.5, 1.2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
+    est.step(-0.5, 1.2, math.nan, -10.0, 0.0, 0.0, 1.0, G)
+    assert est.valid is False
