@@ -326,3 +326,6 @@ def test_the_contact_moves_from_under_the_axle_to_the_curbs_corner_and_back():
     np.testing.assert_allclose(contact[flat], 0.0, atol=spacing)
     np.testing.assert_allclose(contact[on_corner], corner - x[on_corner], atol=spacing)
     np.testing.assert_allclose(contact[on_top], 0.0, atol=spacing)
+    # every one of 5000 positions against the corner, the chunks' edges among them
+    against = np.linspace(corner - reach + 0.006, corner - 0.006, 5000)
+    np.testing.assert_allclose(wheel_contact(step, against, R), corner - against, atol=spacing)

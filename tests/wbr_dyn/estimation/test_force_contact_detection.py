@@ -45,6 +45,8 @@ def test_non_finite_samples_are_ignored(bad):
 def test_thresholds_must_leave_a_gap():
     with pytest.raises(ParameterError, match="hysteresis"):
         ForceContactParameters(off_force=40.0, on_force=30.0)
+    with pytest.raises(ParameterError, match="hysteresis"):
+        ForceContactParameters(off_force=30.0, on_force=30.0)
 
 
 SHIPPED = ("baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension")
