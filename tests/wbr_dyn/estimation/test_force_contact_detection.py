@@ -45,7 +45,8 @@ def test_non_finite_samples_are_ignored(bad):
 def test_thresholds_must_leave_a_gap():
     with pytest.raises(ParameterError, match="hysteresis"):
         ForceContactParameters(off_force=40.0, on_force=30.0)
-    with pytest.raises(ParameterError, match="hysteresis"):
+    refused = r"^off_force must be below on_force \(hysteresis\), got 30.0 and 30.0 N$"
+    with pytest.raises(ParameterError, match=refused):
         ForceContactParameters(off_force=30.0, on_force=30.0)
 
 
