@@ -174,6 +174,7 @@ def test_tune_k_on_upkie_against_full_dynamics(tmp_path, upkie, upkie_urdf):
     assert "leg_weight = true" in (tmp_path / "k.toml").read_text()
 
 
+@pytest.mark.slow  # about 18 s; CI runs its short form, three controllers crossing rugged ground
 def test_reproduce_on_upkie_measures_every_controller(tmp_path, upkie_urdf):
     """The job's short form (one terrain, no sweep) on Upkie: every run completed and
     measured, the report names Upkie's URDF and the scaled speed."""

@@ -41,7 +41,12 @@ def test_baseline_follows_the_wsdip_model_at_low_frequencies(tmp_path):
         assert record.measured == pytest.approx(record.model, rel=0.05), record
 
 
-SUSPENSIONS = ["skyhook", "lqr-suspension", "hybrid-suspension"]
+# CI's short form: the recommended hybrid suspension; make test-slow runs the other two.
+SUSPENSIONS = [
+    pytest.param("skyhook", marks=pytest.mark.slow),
+    pytest.param("lqr-suspension", marks=pytest.mark.slow),
+    "hybrid-suspension",
+]
 
 
 @pytest.mark.parametrize("controller", SUSPENSIONS)

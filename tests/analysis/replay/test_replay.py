@@ -207,6 +207,7 @@ def test_chromium_opens_on_the_robot_and_the_terrain(robot, logs, tmp_path):
 
 
 @chromium
+@pytest.mark.slow  # about 11 s; CI runs the first view's test above
 def test_chromium_camera_follows_the_robot_when_asked(robot, tmp_path):
     """6 s into a drive at 0.5 m/s the robot is 2 m on: leaving the still camera's
     view at its edge, whole in the middle of the following one."""
