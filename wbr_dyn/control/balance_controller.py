@@ -366,7 +366,10 @@ class BalanceController:
         if abs(lean_reference) > max_lean:
             acceleration *= max_lean / abs(lean_reference)
             lean_reference = math.copysign(max_lean, lean_reference)
-        push_torque, push_lean = push.step(held, direction, gravity_torque, dt)
+        applied_torque = sum(self.last_output.wheel_torque)
+        push_torque, push_lean = push.step(
+            held, direction, gravity_torque, (applied_torque, lean), dt
+        )
         lean_reference += push_lean
         k_x, k_lean, k_speed, k_rate = gains
         total = (

@@ -22,7 +22,14 @@ are held back, a torque tau_p on both wheels with the lean that holds it,
   ``max_torque``, the torque the lean ``max_lean`` holds, and the torque
   friction ``friction`` holds at the steepest contact it allows,
   W r mu / sqrt(1 + mu^2). The clamp that acts is the push's limit.
-- **Refusal**: within ``AT_LIMIT_SHARE`` of that clamp for ``give_up_time``
+- **What the robot does, not what the model says**: theta_p comes from the
+  model's M g l. A body heavier than the model (a payload) leans further
+  than theta_p to hold tau_p, and the wheels then apply more than tau_p
+  (held still, tau = M' g l sin(theta)). So tau_p also stops growing, and
+  counts as at its limit, when the wheels' applied torque reaches the
+  least of ``max_torque`` and the friction torque, or the measured lean
+  reaches ``max_lean``.
+- **Refusal**: within ``AT_LIMIT_SHARE`` of a limit for ``give_up_time``
   (the obstacle is beyond what the motors, the lean or friction allow), or
   the wheels' odometry ``slip_speed`` past the robot's speed (the IMU's,
   ``estimation.ground_speed``) for ``slip_time`` while the push acts (they
@@ -146,6 +153,14 @@ class CurbPush:
         self._at_limit = 0.0  # [s]
         self._slipping = 0.0  # [s]
 
+    def applied_limit(self) -> tuple[float, str]:
+        """The most both wheels may apply while they push [N m], and the limit that sets it.
+
+        The least of the motors' share ``max_torque`` and the friction torque: unlike
+        :meth:`limit` it does not depend on the model's mass.
+        """
+        return min((self.parameters.max_torque, "torque"), (self._friction_torque, "friction"))
+
     def limit(self, gravity_torque: float) -> tuple[float, str]:
         """The push's clamp with the carried mass's ``gravity_torque`` M g l [N m].
 
@@ -214,7 +229,12 @@ class CurbPush:
         return True
 
     def step(
-        self, held: bool, direction: float, gravity_torque: float, dt: float
+        self,
+        held: bool,
+        direction: float,
+        gravity_torque: float,
+        applied: tuple[float, float],
+        dt: float,
     ) -> tuple[float, float]:
         """One period of ``dt`` [s]: the push (tau_p [N m], theta_p [rad]).
 
@@ -222,20 +242,33 @@ class CurbPush:
             held: the wheels are held back (:meth:`held`).
             direction: the sign of the operator's speed command (0: none).
             gravity_torque: M g l [N m] of the carried mass at the present leg length.
+            applied: (both wheels' torque [N m] the balance applied last period, the measured
+                lean [rad]): tau_p stops growing at :meth:`applied_limit` or ``max_lean``.
             dt: the period [s].
         """
         params = self.parameters
         if self.refused and direction == 0.0:
             self.refused = ""  # the operator stopped: the next command may try again
+        applied_torque, lean = applied
+        applied_clamp, applied_name = self.applied_limit()
+        torque_share = abs(applied_torque) / applied_clamp if applied_clamp > 0.0 else math.inf
+        lean_share = abs(lean) / params.max_lean
+        room = torque_share < 1.0 and lean_share < 1.0
         if held and not self.refused:
-            self.torque += direction * params.rate * dt
+            if room:
+                self.torque += direction * params.rate * dt
         else:
             self.torque *= max(1.0 - dt / params.decay_time, 0.0)
         clamp, name = self.limit(gravity_torque)
         if abs(self.torque) >= clamp:
             self.torque = math.copysign(clamp, self.torque)
-        # At the limit: within AT_LIMIT_SHARE of it (the hold toggles as the wheels creep).
-        if held and abs(self.torque) >= AT_LIMIT_SHARE * clamp:
+        # The nearest limit, as a share of it (the hold toggles as the wheels creep).
+        share, name = max(
+            (abs(self.torque) / clamp if clamp > 0.0 else math.inf, name),
+            (torque_share, applied_name),
+            (lean_share, "lean"),
+        )
+        if held and share >= AT_LIMIT_SHARE:
             self._at_limit += dt
             if self._at_limit >= params.give_up_time and not self.refused:
                 self.refused = name

@@ -25,10 +25,26 @@ def _push(**fields):
 
 
 def _run(push, seconds, held=True, direction=1.0):
+    # the model's robot: held still, the wheels apply tau_p at the lean theta_p
     out = (0.0, 0.0)
     for _ in range(round(seconds / DT)):
-        out = push.step(held, direction, GRAVITY_TORQUE, DT)
+        out = push.step(held, direction, GRAVITY_TORQUE, out, DT)
     return out
+
+
+def _run_heavier(push, seconds, gravity_torque, applied=(0.0, 0.0)):
+    # a robot whose M' g l is not the model's: held still at the lean the PD settles to,
+    # M' g l sin(theta) = tau_p + k (theta - theta_p), the wheels apply M' g l sin(theta)
+    k, _ = blocked_gains(GRAVITY_TORQUE, 0.64, 8.0, 0.7)
+    torque = push.torque
+    for _ in range(round(seconds / DT)):
+        torque, lean_p = push.step(True, 1.0, GRAVITY_TORQUE, applied, DT)
+        lean = lean_p
+        for _ in range(50):  # Newton on M' g l sin(theta) - tau_p - k (theta - theta_p)
+            residual = gravity_torque * math.sin(lean) - torque - k * (lean - lean_p)
+            lean -= residual / (gravity_torque * math.cos(lean) - k)
+        applied = (gravity_torque * math.sin(lean), lean)
+    return torque, applied
 
 
 def test_held_only_past_the_threshold_against_the_command_and_stopped():
@@ -152,3 +168,39 @@ def test_wheels_that_roll_after_a_refusal_are_not_blocked():
     assert not push.blocked
     push.held(-0.06, -0.06, 1.0)  # rolling back off the obstacle
     assert not push.blocked
+
+
+def test_a_heavier_robot_stops_the_push_at_the_applied_torque_limit():
+    """With M' g l 30% over the model's, the wheels apply more than tau_p; the push stops
+    growing where the applied torque reaches the friction torque (6 N m), not tau_p."""
+    push = _push(rate=10.0, max_torque=100.0, give_up_time=100.0)
+    torque, (applied, _) = _run_heavier(push, 3.0, 1.3 * GRAVITY_TORQUE)
+    assert applied == pytest.approx(6.0, abs=0.02)
+    assert torque == pytest.approx(6.0 / 1.666, rel=0.02)  # tau_p: 1/1.67 of what is applied
+    assert push.applied_limit() == pytest.approx((6.0, "friction"))
+
+
+def test_a_heavier_robot_at_the_applied_limit_refuses_after_give_up_time():
+    push = _push(rate=10.0, max_torque=100.0, give_up_time=1.0)
+    # Held still, linearised: 39 theta = tau_p + 70.96 (theta - tau_p / 30), so the wheels
+    # apply 39 theta = 1.67 tau_p, 90% of 6 N m at tau_p = 3.24 N m, after 0.324 s.
+    _, applied = _run_heavier(push, 1.3, 1.3 * GRAVITY_TORQUE)
+    assert push.refused == ""  # 0.976 s at the limit
+    _run_heavier(push, 0.05, 1.3 * GRAVITY_TORQUE, applied)
+    assert push.refused == "friction"
+
+
+def test_the_measured_lean_stops_the_push_at_max_lean():
+    push = _push(rate=10.0, max_torque=100.0, friction=10.0, max_lean=0.3, give_up_time=0.5)
+    torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.31), DT)
+    assert torque == 0.0  # leaning past max_lean: no growth
+    torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.29), DT)
+    assert torque == pytest.approx(10.0 * DT)
+    for _ in range(round(0.5 / DT)):
+        push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.28), DT)  # 93% of max_lean
+    assert push.refused == "lean"
+
+
+def test_the_applied_torque_limit_is_the_least_of_motors_and_friction():
+    assert _push(max_torque=4.0).applied_limit() == (4.0, "torque")
+    assert _push(max_torque=16.0).applied_limit() == pytest.approx((6.0, "friction"))
