@@ -45,7 +45,7 @@ def robot_options(function: Callable[..., object]) -> Callable[..., object]:
         if robot_name is not None and urdf_path is not None:
             raise click.UsageError("give --robot or --urdf, not both")
         if robot_name is not None:
-            source = RobotSource.shipped(robot_name)
+            source = RobotSource.named(robot_name)
             source = dataclasses.replace(
                 source, description=str(description_path) if description_path else None
             )
@@ -75,7 +75,8 @@ def robot_options(function: Callable[..., object]) -> Callable[..., object]:
             "--robot",
             "robot_name",
             default=None,
-            help=f"A robot that ships with wbr-dyn: {', '.join(shipped_robots())}.",
+            help=f"A robot that ships with wbr-dyn ({', '.join(shipped_robots())}), "
+            "or python:MODULE, an installed description package (python:upkie_description).",
         ),
     ):
         command = option(command)

@@ -37,7 +37,6 @@
     seed = 0
 """
 
-import importlib
 import math
 import tomllib
 from dataclasses import dataclass
@@ -45,17 +44,14 @@ from pathlib import Path
 from typing import Any
 
 from wbr_dyn.control.registry import controller_spec
-from wbr_dyn.exceptions import ParameterError
-from wbr_dyn.model.robot_source import RobotSource
+from wbr_dyn.exceptions import ParameterError, UrdfError
+from wbr_dyn.model.robot_source import PYTHON_ROBOT, RobotSource
 
 from ..world_parameters import SIMULATORS
 from .limits import MAX_RUNS
 from .objective import Objective, objective_from
 from .parameter_space import ParameterSpec, parameter_spec
 from .terrain_cases import TerrainCase, terrain_cases
-
-# A study's robot from an installed description package: python:MODULE
-PYTHON_ROBOT = "python:"
 
 MODES = ("grid", "random", "optimize")
 SAMPLERS = ("tpe", "random", "qmc")
@@ -241,26 +237,17 @@ def _table(data: dict, key: str, where: str) -> list[tuple[str, object]]:
 def _robot(value: object, folder: Path, where: str) -> RobotSource:
     """A study's ``robot``.
 
-    A URDF path relative to the study file, or ``python:MODULE``, an installed description package's
-    ``URDF_PATH`` (the convention of ``upkie_description`` and ``robot_descriptions``).
+    A URDF path relative to the study file, or ``python:MODULE``
+    (:meth:`~wbr_dyn.model.robot_source.RobotSource.named`).
     """
     if not isinstance(value, str) or not value:
         raise ParameterError(f"{where}: robot must be a URDF path or python:MODULE, got {value!r}")
     if not value.startswith(PYTHON_ROBOT):
         return RobotSource(str((folder / value).resolve()))
-    module_name = value.removeprefix(PYTHON_ROBOT)
     try:
-        module = importlib.import_module(module_name)
-    except ImportError as error:
-        raise ParameterError(
-            f"{where}: robot {value!r}: no Python package {module_name!r} is installed ({error})"
-        ) from None
-    urdf = getattr(module, "URDF_PATH", None)
-    if not isinstance(urdf, str | Path) or not Path(urdf).is_file():
-        raise ParameterError(
-            f"{where}: robot {value!r}: the package has no URDF_PATH naming a file, got {urdf!r}"
-        )
-    return RobotSource(str(Path(urdf).resolve()))
+        return RobotSource.named(value)
+    except UrdfError as error:
+        raise ParameterError(f"{where}: {error}") from None
 
 
 def recorded_robot(study_text: str) -> RobotSource | None:

@@ -143,6 +143,10 @@ CASES.update(
 CASES.update(
     {
         "validate: unknown robot": (["validate", "--robot", "moon"], "unknown robot 'moon'"),
+        "validate: missing description package": (
+            ["validate", "--robot", "python:no_such_description"],
+            "no Python package 'no_such_description'",
+        ),
         "validate: zero samples": (["validate", "--samples", "0"], "'--samples'"),
         "closed-chain: output that is a folder": (["closed-chain", "--out", "{tmp}"], "is a"),
         "closed-chain: unwritable output": (
