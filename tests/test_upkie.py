@@ -126,21 +126,24 @@ def test_upkie_crosses_the_scaled_terrain(upkie, terrain, controller):
 
 
 def test_upkie_normal_force_estimate_with_the_leg_weight_against_pybullet(upkie):
-    """On the rugged ground: the estimator's wheel normal force against PyBullet's
-    contact force, mean over the drive, with the legs' weight subtracted and without."""
+    """On the rugged ground, mean over the drive, against PyBullet's contact force: the
+    ground's normal force N (the force detector's) takes the legs' weight off whatever the
+    paper's estimator is told; the estimator's support through the leg misses it unless
+    told (``leg_weight``)."""
     overrides = {"controller.stabilizer.estimator.leg_weight": True}
-    means = {}
+    weight = upkie.parameters.weight
+    wheel_weight = upkie.parameters.wheel_mass * upkie.parameters.gravity
     for leg_weight in (False, True):
         log = run("rugged", "admittance", overrides if leg_weight else {}, upkie)
         drive = log.time > 2.0
-        estimate = log["normal_force_estimate"][drive].mean()
         truth = log["contact_force_true"][drive].mean()
-        means[leg_weight] = (estimate, truth)
-    weight = upkie.parameters.weight
-    estimate, truth = means[True]
-    assert abs(estimate - truth) < 0.01 * weight
-    estimate, truth = means[False]
-    assert truth - estimate > 0.1 * weight  # the massless legs miss their weight
+        normal = log["normal_force_estimate"][drive].mean()
+        assert abs(normal - truth) < 0.01 * weight, leg_weight
+        support = log["support_force_estimate"][drive].mean() + wheel_weight
+        if leg_weight:
+            assert abs(support - truth) < 0.01 * weight
+        else:
+            assert truth - support > 0.1 * weight  # the massless legs miss their weight
 
 
 @pytest.mark.slow  # about 25 s; CI runs tune-k's own tests (tests/sim/test_cli.py)

@@ -41,6 +41,13 @@ Near a singular J (|sin q2| below ``min_singularity_measure``), or with a NaN
 or infinite input, the estimate is flagged invalid and the last valid one is
 held (zero before the first). F_z and the support force are clipped to
 +/- ``max_force``; the estimator never returns NaN or inf.
+
+Given the leg's links (a ``LegWeight``), the estimator also gives
+``links_support_force_z``: the support through the leg with the links'
+weight taken off whatever ``leg_weight`` says, -f_z + g_z with
+g = (J^T)^-1 tau_g (the solve is linear in tau). The paper's F_z stays as
+configured; the ground's normal force of ``leg_sensing`` reads this one,
+since a leg's links weigh on the knee whatever the paper's model assumes.
 """
 
 import math
@@ -118,11 +125,13 @@ class LegForceEstimator:
         "_k2",
         "_leg",
         "_leg_weight",
+        "_links",
         "_max_force",
         "_min_measure",
         "axle_force_x",
         "axle_force_z",
         "contact_force_z",
+        "links_support_force_z",
         "support_force_z",
         "valid",
     )
@@ -133,13 +142,17 @@ class LegForceEstimator:
         parameters: ForceEstimatorParameters,
         leg_weight: LegWeight | None = None,
     ) -> None:
-        """``leg_weight``: this leg's links, needed when ``parameters.leg_weight``."""
+        """``leg_weight``: this leg's links, needed when ``parameters.leg_weight``.
+
+        Given, they also give ``links_support_force_z`` (module doc).
+        """
         if parameters.leg_weight and leg_weight is None:
             raise ParameterError(
                 "the estimator's leg_weight is on but no LegWeight of the leg was given"
             )
         self._leg = leg
         self._leg_weight = leg_weight if parameters.leg_weight else None
+        self._links = leg_weight
         self._half_mass = 0.5 * parameters.mass
         self._k1 = parameters.k1
         self._k2 = parameters.k2
@@ -152,6 +165,7 @@ class LegForceEstimator:
         self.axle_force_x = 0.0  # [N] f in {O}
         self.axle_force_z = 0.0  # [N]
         self.support_force_z = 0.0  # [N] -f_z in the world, positive up
+        self.links_support_force_z = 0.0  # [N] the same with the links' weight off
         self.contact_force_z = 0.0  # [N] F_z of eq. (9)
         self.valid = False
 
@@ -174,12 +188,17 @@ class LegForceEstimator:
         if not math.isfinite(total):
             self.valid = False
             return self.contact_force_z
-        if self._leg_weight is not None:
-            hold_hip, hold_knee = self._leg_weight.torques(q1, q2, body_x_axis_z, body_z_axis_z)
-            tau1 -= hold_hip
-            tau2 -= hold_knee
+        leg, measure = self._leg, self._min_measure
         try:
-            f_x, f_z = self._leg.solve_jacobian_transpose(q1, q2, tau1, tau2, self._min_measure)
+            f_x, f_z = leg.solve_jacobian_transpose(q1, q2, tau1, tau2, measure)
+            links = 0.0  # [N] g_z of the module doc
+            if self._links is not None:
+                hold_hip, hold_knee = self._links.torques(q1, q2, body_x_axis_z, body_z_axis_z)
+                g_x, g_z = leg.solve_jacobian_transpose(q1, q2, hold_hip, hold_knee, measure)
+                links = body_x_axis_z * g_x + body_z_axis_z * g_z
+                if self._leg_weight is not None:
+                    f_x -= g_x
+                    f_z -= g_z
         except SingularLegError:  # straight or folded leg: hold the last estimate
             self.valid = False
             return self.contact_force_z
@@ -188,6 +207,8 @@ class LegForceEstimator:
         self.axle_force_x = f_x
         self.axle_force_z = f_z
         self.support_force_z = min(max(-vertical, -limit), limit)
+        links_vertical = vertical if self._leg_weight is not None else vertical - links
+        self.links_support_force_z = min(max(-links_vertical, -limit), limit)
         self.contact_force_z = min(
             max(vertical + self._half_mass * specific_force_z, -limit), limit
         )

@@ -8,7 +8,9 @@ force on the wheel from the wheel's own Newton equation,
 
     N = P + m_w (s_z + a_z,world),
 
-with P the support through the leg (the estimator's ``support_force_z``),
+with P the support through the leg (the estimator's ``support_force_z``,
+or ``links_support_force_z`` with the leg's links given: their weight on
+the knee is not the ground's),
 m_w the wheel's mass, s_z the head's vertical specific force and a_z,world
 the wheel's acceleration relative to the hip along the world vertical
 (body rotation rates neglected). On the ground N is the wheel's share of
@@ -56,7 +58,7 @@ class LegSensing:
         """``use_force_detector``.
 
         The force detector's verdict gates the admittance instead of Table I's; ``leg_weight``: this
-        leg's links, for an estimator that subtracts their weight.
+        leg's links, for the ground's normal force N and an estimator that subtracts their weight.
         """
         self._leg = leg
         self.detector = ContactDetector(contact)
@@ -104,7 +106,7 @@ class LegSensing:
             specific,
         )
         vertical = imu.body_x_axis_z * a_x + imu.body_z_axis_z * a_z
-        normal = estimator.support_force_z + self._wheel_mass * (specific + vertical)
+        normal = estimator.links_support_force_z + self._wheel_mass * (specific + vertical)
         if estimator.valid and math.isfinite(normal):
             self.normal_force_z = normal
             self.force_on_ground = self.force_detector.step(normal, dt)

@@ -41,6 +41,29 @@ def test_standing_the_estimate_is_pinocchios_contact_force(robot, leg_length):
     assert sensing.force_on_ground
 
 
+@pytest.mark.parametrize("leg_length", [0.14, 0.2, 0.26])
+def test_standing_with_the_legs_links_the_estimate_is_pinocchios_contact_force(robot, leg_length):
+    """Given the leg's links, N takes their weight off (the paper's estimator left as it is,
+    without ``leg_weight``): Pinocchio's static contact force to 1e-6 of the weight."""
+    stance = balanced_stance(robot, leg_length)
+    rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
+    q1, q2 = robot.leg_configuration(stance.q, "left")
+    hip, knee, wheel = stance.joint_torques["left"]
+    parameters = HeadStabilizerParameters.for_robot(robot)
+    assert not parameters.estimator.leg_weight
+    sensing = parameters.leg_sensing(robot.planar_leg, LegWeight(robot, "left"))
+    imu = ImuReading(robot.parameters.gravity, rotation[2, 0], rotation[2, 2])
+    for _ in range(3):
+        sensing.sense(LegSensors(q1, q2, 0.0, 0.0, hip, knee, wheel), imu, DT)
+    contact = stance.contact_forces["left"][2]
+    assert sensing.normal_force_z == pytest.approx(contact, abs=1e-6 * robot.parameters.weight)
+    without = (
+        sensing.estimator.support_force_z
+        + robot.parameters.wheel_mass * imu.vertical_specific_force
+    )
+    assert abs(without - contact) > 1e-3 * robot.parameters.weight  # the paper's massless legs
+
+
 def test_in_the_air_the_estimate_is_zero_whatever_the_leg_does(robot):
     """A massless leg swinging a point-mass wheel under a hanging body (hand-derived).
 
