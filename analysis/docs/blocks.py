@@ -332,7 +332,7 @@ def _controllers(sources: Sources, argument: str) -> str:
 
 @block("suspensions.targets", f"`docs/results/reproduction/metrics.csv`, {REPRODUCTION}")
 def _targets(sources: Sources, _: str) -> str:
-    rows = target_rows(sources.reproduction.experiments)
+    rows = target_rows(sources.reproduction.experiments, sources.reproduction.runs)
     return target_sentence() + "\n\n" + table(rows, TARGET_HEADERS)
 
 

@@ -47,14 +47,18 @@ def write_records(path: Path, records: Iterable[object], kind: type) -> Path:
 def read_records(path: Path, kind: type[Record]) -> list[Record]:
     """What :func:`write_records` wrote, each cell back to its field's type.
 
-    ``str``, ``float``, ``int`` or ``bool``.
+    ``str``, ``float``, ``int`` or ``bool``. A field with a default may be missing from the
+    file (written before the field was recorded): it reads as its default.
     """
     parsers = {str: str, float: float, int: int, bool: lambda text: text == "True"}
     fields = dataclasses.fields(kind)
+    rows = read_csv(path)
+    present = set(rows[0]) if rows else set()
+    required = [f for f in fields if f.default is dataclasses.MISSING or f.name in present]
     try:
         return [
-            kind(**{item.name: parsers[item.type](row[item.name]) for item in fields})
-            for row in read_csv(path)
+            kind(**{item.name: parsers[item.type](row[item.name]) for item in required})
+            for row in rows
         ]
     except KeyError as exc:
         raise ValueError(f"{path} lacks column {exc} of {kind.__name__}") from None

@@ -79,9 +79,21 @@ def target_sentence() -> str:
 
 
 def target_rows(
-    results: dict[str, ExperimentResult], reference: str = PRIMARY_REFERENCE
+    results: dict[str, ExperimentResult],
+    runs: list[RunRecord],
+    reference: str = PRIMARY_REFERENCE,
 ) -> list[tuple[str, ...]]:
-    """Each controller beyond the paper against ``TARGETS``, per terrain."""
+    """Each controller beyond the paper against ``TARGETS``, per terrain.
+
+    Args:
+        results: the experiments, by terrain.
+        runs: the runs' records, for where a run that did not cross ended.
+        reference: the head reference the RMSEs are taken against.
+
+    Returns:
+        A row per terrain and controller: status, each target's gain, the verdict.
+    """
+    ends = {run.key: run.axle_x_end for run in runs}
     rows = []
     for terrain, result in results.items():
         for name in controllers_of(result):
@@ -95,22 +107,38 @@ def target_rows(
                 met &= gain >= threshold
                 cells.append(f"{gain:+.1f}% (>= {threshold:g}%)")
             status = result.statuses[f"{terrain}/{name}"]
-            rows.append((terrain, name, status, *cells, targets_verdict(result, name, met)))
+            verdict = targets_verdict(result, name, met, ends)
+            rows.append((terrain, name, status, *cells, verdict))
     return rows
 
 
-def targets_verdict(result: ExperimentResult, name: str, met: bool) -> str:
+def targets_verdict(
+    result: ExperimentResult, name: str, met: bool, ends: dict[str, float] | None = None
+) -> str:
     """The verdict: "met" only when the targets are met by runs that crossed the terrain.
 
-    The run and every run it is measured against must have crossed; else "NOT met", with the
-    status of any that did not.
+    Args:
+        result: the terrain's experiment.
+        name: the controller held to the targets.
+        met: whether its gains meet every target.
+        ends: where each run's axle ended [m], by run key ("terrain/controller").
+
+    Returns:
+        "met", "NOT met", or "NOT met: " and the run, status and end of each that did not
+        cross, of the run and those it is measured against ("baseline stalled at x = 0.94 m").
     """
+    ends = ends or {}
     runs = (name, *dict.fromkeys(against for _, against, _ in TARGETS))
-    short = [
-        f"{run} {status}"
-        for run in runs
-        if (status := result.statuses[f"{result.terrain}/{run}"]) != "completed"
-    ]
+    short = []
+    for run in runs:
+        key = f"{result.terrain}/{run}"
+        status = result.statuses[key]
+        if status == "completed":
+            continue
+        end = ends.get(key, math.nan)
+        short.append(
+            f"{run} {status} at x = {end:.2f} m" if math.isfinite(end) else f"{run} {status}"
+        )
     if short:
         return "NOT met: " + ", ".join(short)
     return "met" if met else "NOT met"
@@ -221,7 +249,7 @@ def suspension_section(reproduction: Reproduction) -> tuple[list[str], list[str]
             "",
         ]
         console += [f"{terrain}, every controller:", table(primary, headers, "simple"), ""]
-    targets = target_rows(results)
+    targets = target_rows(results, reproduction.runs)
     lines += [
         "### Targets",
         "",

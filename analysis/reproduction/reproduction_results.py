@@ -84,6 +84,9 @@ class RunRecord:
     # [N] per wheel, RMS of the engine's normal force above FORCE_CUTOFF (raw less
     # low-passed): how rough the simulated contact is
     contact_noise_rms: float
+    # [m] where the axle's midpoint ended (world x): where a stall stopped; NaN in files
+    # written before it was recorded
+    axle_x_end: float = math.nan
 
     @property
     def terrain(self) -> str:
@@ -429,8 +432,10 @@ def _run(
 ) -> RunRecord:
     nan = math.nan
     ended = float(log.time[-1]) if len(log) else 0.0
+    wheels = log["wheel_position"]
+    axle_x = float(0.5 * (wheels[-1, 0] + wheels[-1, 3])) if len(log) else nan
     if not measured:
-        return RunRecord(key, log.status, ended, False, *([nan] * 11))
+        return RunRecord(key, log.status, ended, False, *([nan] * 11), axle_x)
     mask = measured_window(log, terrains[key.split("/")[0]])
     if "contact_estimated" in log.channels:
         estimated = log["contact_estimated"][mask].min(axis=1)  # both legs on the ground
@@ -458,6 +463,7 @@ def _run(
         float(np.sqrt(np.mean(torques**2))),
         force_error(log, mask, wheel_weight),
         contact_noise(log, mask),
+        axle_x,
     )
 
 
