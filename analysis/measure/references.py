@@ -28,7 +28,6 @@ slope's 2.6 s plateau.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from wbr_dyn.control.wiener_target import REFERENCE_CUTOFF
 from wbr_dyn.exceptions import ParameterError
@@ -152,6 +151,10 @@ def head_references(
         if "lowpass" in names:
             if not cutoff > 0.0:
                 raise ParameterError(f"low-pass cutoff must be > 0 Hz, got {cutoff!r}")
+            # scipy.signal takes a second to import: only where a low-pass is asked for, so
+            # that `wbr run`'s summary (the world reference) does not wait for it
+            from scipy import signal
+
             rate = 1.0 / float(np.median(np.diff(time)))
             sos = signal.butter(2, cutoff, fs=rate, output="sos")
             smooth = signal.sosfiltfilt(sos, height - base) + base

@@ -34,7 +34,6 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from ..validation import require_positive
 from .lqr import lqr_gain
@@ -121,6 +120,8 @@ def head_response(
     The head's height z_s = d + e + z_g (deviations), the disturbance
     w = s Z_g: Z_s / Z_g = 1 + s G(s), G = (C_d + C_e) (sI - A_cl)^-1 E.
     """
+    from scipy import signal  # a second to import: not on a run's way to its first step
+
     a_cl, e = closed_loop(model, gain)
     pick = np.zeros((1, 5))
     pick[0, 1] = pick[0, 3] = 1.0

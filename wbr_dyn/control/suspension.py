@@ -51,7 +51,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import signal
 
 from ..estimation.contact_force_estimator import wheel_reaction_along_leg
 from ..estimation.head_velocity_filter import HeadVelocityFilter
@@ -159,6 +158,8 @@ def suspension_response(
 
     From :func:`suspension_transfer_function`.
     """
+    from scipy import signal  # a second to import: not on a run's way to its first step
+
     omega = 2.0 * math.pi * np.atleast_1d(np.asarray(frequencies, dtype=float))
     system = suspension_transfer_function(law, sprung_mass, unsprung_mass, tyre_stiffness)
     return signal.freqs(*system, worN=omega)[1]

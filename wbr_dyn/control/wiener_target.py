@@ -44,7 +44,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import linalg, signal
+from scipy import linalg
 
 from ..exceptions import ParameterError
 from ..validation import require_nonnegative, require_positive
@@ -236,6 +236,10 @@ def target_response(
     design: TargetDesign, servo: LegServo, taps: np.ndarray, frequency: np.ndarray
 ) -> np.ndarray:
     """The model's head over terrain Z / W = T (1 + j omega E G) at ``frequency`` [Hz]."""
+    # scipy.signal takes a second to import: only here, so that a run of any other
+    # controller does not wait for it
+    from scipy import signal
+
     frequency = np.asarray(frequency, dtype=float)
     omega = 2.0 * math.pi * frequency
     filter_ = signal.freqz(taps, worN=omega * design.sampling_time)[1]

@@ -28,7 +28,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy import signal
 
 from ..validation import require_finite, require_nonnegative, require_positive
 
@@ -134,6 +133,8 @@ class WsdipModel:
 
     def frequency_response(self, frequencies: np.ndarray) -> np.ndarray:
         """Z_h / Z_g at ``frequencies`` [Hz], complex, from :meth:`transfer_function`."""
+        from scipy import signal  # a second to import: not on a run's way to its first step
+
         omega = 2.0 * math.pi * np.atleast_1d(np.asarray(frequencies, dtype=float))
         return signal.freqs(*self.transfer_function(), worN=omega)[1]
 
