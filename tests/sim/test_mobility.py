@@ -48,6 +48,15 @@ def test_the_push_refuses_a_curb_over_the_limit_and_stands(simulator):
     assert abs(log["pitch"]).max() < 0.1  # no fall, no rocking
 
 
+def test_a_body_heavier_than_the_model_at_a_curb_past_the_limit_does_not_fall():
+    """A payload of 30% of the body link's mass the controller does not know of, at a 3 cm curb
+    (1.1x the limit): the push stops on the torque the wheels apply and the lean they hold,
+    not on the model's mass, so the robot either climbs or stands, level."""
+    log = run(_curb(0.03), "baseline", {**SLOW, "world.payload_share": 0.3})
+    assert log.status in ("completed", "stalled")
+    assert abs(log["pitch"]).max() < 0.1
+
+
 def test_a_run_never_told_to_drive_completes():
     log = run("flat", "baseline", {"scenario.duration": 1.0})  # the drive starts at 1.5 s
     assert log.status == "completed"
