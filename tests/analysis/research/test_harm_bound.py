@@ -8,7 +8,7 @@ from scipy import optimize
 from analysis.research.harm_bound import harm_bound
 from analysis.research.harm_held_out import KEYS, held_out_ratios, held_out_schedules
 from analysis.research.harm_system import HarmSystem
-from analysis.research.quadratic_program import Quadratic, constrained_minimum
+from analysis.research.quadratic_program import Quadratic, SolverError, constrained_minimum
 from sim.cli import main
 from wbr_dyn.exceptions import ParameterError
 
@@ -39,6 +39,50 @@ def test_the_constrained_minimum_is_scipys_and_its_dual_bounds_it_from_below():
     assert max(q(taps) for q in constraints) <= cap
     assert lower <= value + 1e-9
     assert lower == pytest.approx(value, rel=1e-5)
+
+
+def test_with_many_caps_some_binding_the_minimum_is_scipys():
+    """8 taps, 40 caps, the cap at the 90th percentile of the caps' values at the unconstrained
+    minimiser: some bind. Against SLSQP on every cap at once."""
+    rng = np.random.default_rng(5)
+    objective = _random_quadratic(rng, 8)
+    constraints = [_random_quadratic(rng, 8) for _ in range(40)]
+    free = np.linalg.solve(objective.gram, objective.linear)
+    start = np.zeros(8)
+    cap = max(np.quantile([q(free) for q in constraints], 0.9), max(q(start) for q in constraints))
+    taps, value, lower = constrained_minimum(objective, constraints, cap, start)
+
+    def gradient(q, h):
+        return 2.0 * (q.gram @ h - q.linear)
+
+    reference = optimize.minimize(
+        objective,
+        start,
+        jac=lambda h: gradient(objective, h),
+        method="SLSQP",
+        constraints=[
+            {
+                "type": "ineq",
+                "fun": lambda h, q=q: cap - q(h),
+                "jac": lambda h, q=q: -gradient(q, h),
+            }
+            for q in constraints
+        ],
+        options={"ftol": 1e-12, "maxiter": 1000},
+    )
+    assert reference.success, reference.message
+    assert sum(q(reference.x) > cap - 1e-6 * cap for q in constraints) >= 1  # some bind
+    assert max(q(taps) for q in constraints) <= cap
+    assert value == pytest.approx(reference.fun, rel=1e-6)
+    assert lower <= value + 1e-9 and lower == pytest.approx(value, rel=1e-6)
+
+
+def test_an_unbounded_objective_is_refused_by_the_solver():
+    """min -2 h_1 with no cap binding (the cap holds everywhere): no minimum, Clarabel says so."""
+    objective = Quadratic(np.zeros((2, 2)), np.array([1.0, 0.0]), 0.0)
+    everywhere = Quadratic(np.zeros((2, 2)), np.zeros(2), 0.0)
+    with pytest.raises(SolverError, match="did not solve"):
+        constrained_minimum(objective, [everywhere], 1.0, np.zeros(2))
 
 
 def test_a_singular_objective_with_slack_constraints_reaches_its_minimum_hand_derived():
