@@ -55,6 +55,10 @@ def test_reproduce_writes_the_report_folder(tmp_path):
     logs = {
         f"rugged/{p.stem.split('__')[1]}": RunLog.load(p) for p in (tmp_path / "logs").iterdir()
     }
+    # the paper's rugged ground never holds the wheels back nor lifts them: the push and the
+    # airborne mode, beyond the paper, do not act in its experiment
+    for log in logs.values():
+        assert not log["push_torque"].any() and not log["airborne"].any()
     again = evaluate(logs, load_robot_model().parameters.wheel_radius)["rugged"].metrics
     saved = Reproduction.load(tmp_path).experiments["rugged"].metrics
     for key, by_reference in again.items():
