@@ -17,10 +17,9 @@ seeds gives each seed's run its own). Per cell:
 - **rigid**: h = delta, the wheels' path itself (rigid legs, perfectly servoed);
 - **the no-harm filter**: one filter for the whole envelope, the least mean of
   v_c^2 subject to z_c <= ``HARM_MARGIN`` in every cell, fitted on the
-  envelope itself: the convex problem goes to Clarabel
-  (:mod:`.quadratic_program`), whose dual objective bounds its optimum from
-  below, and its filter, moved towards the rigid one until every cell is
-  harmless, bounds it from above;
+  envelope itself: the convex problem is solved through its dual, whose value
+  bounds its optimum from below, and the dual's filter is moved towards the
+  rigid one until every cell is harmless, whose value bounds it from above;
 - **the scheduled filters**: one filter per terrain family, for a controller
   that knows which family it is on: each family's own no-harm filter (the
   same problem over its cells alone), or the whole envelope's where that

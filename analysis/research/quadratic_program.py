@@ -1,46 +1,24 @@
-"""Convex quadratically constrained quadratic programs in a filter's taps, through Clarabel.
+"""Convex quadratic programs in a filter's taps, solved through their duals.
 
 A squared RMSE ratio of a linear filter's output against a reference is a
 convex quadratic q(h) = h^T G h - 2 b^T h + c in its taps h. The do-no-harm
 rule's limits (:mod:`.harm_bound`, :mod:`.harm_held_out`) minimise one such
-quadratic subject to caps on others, q_k(h) <= cap.
-
-Each cap is a second-order cone. With G_k = R_k^T R_k (its eigenvalues'
-square roots times its eigenvectors, those above ``RANK_TOLERANCE`` of the
-largest) and d_k = R_k^-T b_k (b_k lies in the range of G_k, as a Gram
-matrix's cross term does),
-
-    q_k(h) = |R_k h - d_k|^2 - |d_k|^2 + c_k <= cap
-    <=>  (sqrt(cap - c_k + |d_k|^2), R_k h - d_k) in the second-order cone.
-
-Clarabel (an interior-point conic solver) solves the problem with a working
-set of the caps: from none, each solve adds the ``JOINING`` caps its
-solution breaks most, until it breaks none. The minimum
-over a subset of the caps is a lower bound of the full problem's, so the
-last solve's dual objective bounds the minimum from below; its point, moved
-towards a point that keeps every cap (by bisection) where round-off leaves
-it just outside one, bounds it from above.
+quadratic subject to caps on others.
 """
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import clarabel
 import numpy as np
-from scipy import sparse
+from scipy import linalg, optimize
 
-from wbr_dyn.exceptions import ParameterError, WbrDynError
+from wbr_dyn.exceptions import ParameterError
 
-RANK_TOLERANCE = 1e-12  # [-] a Gram matrix's eigenvalues below this share of its largest are 0
-VIOLATION = 1e-9  # [-] a cap broken by more than this share of it joins the working set
-JOINING = 2  # the most broken caps that join the working set at each solve
 _FEASIBLE_STEPS = 60  # bisection steps of the move towards the feasible point
-_SOLVED = ("Solved",)
-
-
-class SolverError(WbrDynError):
-    """Clarabel did not solve a quadratic program to its tolerances."""
+_GAP = 1e-3  # [-] a gap between the primal and the dual value, relative, left unpolished
+_GAP_FLOOR = 1e-9  # [-] the gap's scale where the value is near zero
 
 
 @dataclass(frozen=True)
@@ -56,75 +34,19 @@ class Quadratic:
         return float(taps @ self.gram @ taps - 2.0 * self.linear @ taps + self.constant)
 
 
-@dataclass(frozen=True)
-class _Cone:
-    """One cap as a second-order cone: (radius, R h - d)."""
-
-    factor: np.ndarray  # R, (rank, taps)
-    centre: np.ndarray  # d, (rank,)
-    radius: float  # sqrt(cap - c + |d|^2)
-
-
-def _cone(quadratic: Quadratic, cap: float) -> _Cone:
-    values, vectors = np.linalg.eigh(quadratic.gram)
-    keep = values > RANK_TOLERANCE * max(float(values[-1]), 0.0)
-    roots = np.sqrt(values[keep])
-    factor = roots[:, None] * vectors[:, keep].T
-    centre = (vectors[:, keep].T @ quadratic.linear) / roots
-    squared = cap - quadratic.constant + float(centre @ centre)
-    return _Cone(factor, centre, math.sqrt(max(squared, 0.0)))
-
-
-def _solve(objective: Quadratic, cones: list[_Cone]) -> tuple[np.ndarray, float]:
-    """(taps, dual objective) of min objective subject to ``cones``, by Clarabel.
-
-    Raises:
-        SolverError: Clarabel's status is not solved.
-    """
-    size = len(objective.linear)
-    hessian = sparse.csc_matrix(np.triu(2.0 * objective.gram))
-    gradient = -2.0 * objective.linear
-    rows = [np.zeros((1, size)) for _ in cones]
-    blocks = [block for cone, row in zip(cones, rows, strict=True) for block in (row, cone.factor)]
-    constraint = sparse.csc_matrix(np.vstack(blocks) if blocks else np.zeros((0, size)))
-    offsets = np.concatenate([np.r_[cone.radius, cone.centre] for cone in cones] or [np.zeros(0)])
-    settings = clarabel.DefaultSettings()
-    settings.verbose = False
-    solver = clarabel.DefaultSolver(
-        hessian,
-        gradient,
-        constraint,
-        offsets,
-        [clarabel.SecondOrderConeT(1 + len(cone.centre)) for cone in cones],
-        settings,
-    )
-    solution = solver.solve()
-    if str(solution.status) not in _SOLVED:
-        raise SolverError(
-            f"Clarabel did not solve the quadratic program ({len(cones)} caps, {size} taps): "
-            f"status {solution.status}"
-        )
-    return np.array(solution.x), float(solution.obj_val_dual) + objective.constant
-
-
 def constrained_minimum(
     objective: Quadratic, constraints: list[Quadratic], cap: float, feasible: np.ndarray
 ) -> tuple[np.ndarray, float, float]:
     """(taps, value, lower bound): min objective(h) subject to q_k(h) <= cap for every k.
 
-    Args:
-        objective: the quadratic to minimise.
-        constraints: the quadratics capped at ``cap``.
-        cap: the cap on each.
-        feasible: a point inside every cap.
-
-    Returns:
-        The taps (inside every cap), the objective there, and a lower bound of the minimum
-        (the module doc).
-
-    Raises:
-        ParameterError: ``feasible`` breaks a cap.
-        SolverError: Clarabel did not solve a step.
+    The dual function L(mu) = min_h objective + sum mu_k (q_k - cap), mu >= 0,
+    is concave and bounds the minimum from below; it is maximised by L-BFGS-B
+    (its gradient is q_k - cap at the inner minimiser). The inner minimiser is
+    moved towards ``feasible`` (a point inside every constraint) by bisection
+    until every constraint holds, which bounds the minimum from above. Where
+    that leaves a gap to the dual's value (an objective that does not fix
+    every tap, its constraints slack at the optimum), SLSQP polishes the
+    point and the better feasible one is kept.
     """
 
     def worst(point: np.ndarray) -> float:
@@ -134,25 +56,52 @@ def constrained_minimum(
         raise ParameterError(
             f"the feasible point given violates a constraint ({worst(feasible)!r} > {cap!r})"
         )
-    tolerance = VIOLATION * max(abs(cap), 1.0)
-    cones: dict[int, _Cone] = {}  # the working set, factorised as each cap joins it
-    taps, lower = _solve(objective, [])
-    while True:
-        excess = {k: q(taps) - cap for k, q in enumerate(constraints) if k not in cones}
-        broken = sorted((k for k in excess if excess[k] > tolerance), key=excess.__getitem__)
-        if not broken:
-            break
-        # the worst few: a cap that the others' solution keeps need never be factorised
-        cones.update((k, _cone(constraints[k], cap)) for k in broken[-JOINING:])
-        taps, lower = _solve(objective, list(cones.values()))
+    grams = np.array([q.gram for q in constraints])
+    linears = np.array([q.linear for q in constraints])
+    constants = np.array([q.constant for q in constraints]) - cap
+
+    def inner(mu: np.ndarray) -> tuple[np.ndarray, float]:
+        gram = objective.gram + np.tensordot(mu, grams, 1)
+        linear = objective.linear + mu @ linears
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", linalg.LinAlgWarning)
+                taps = linalg.solve(gram, linear, assume_a="pos")
+        except (linalg.LinAlgError, linalg.LinAlgWarning):  # the least-norm minimiser
+            taps = linalg.lstsq(gram, linear)[0]
+        return taps, float(objective.constant + mu @ constants - linear @ taps)
+
+    def negative(mu: np.ndarray) -> tuple[float, np.ndarray]:
+        taps, value = inner(mu)
+        slack = np.einsum("i,kij,j->k", taps, grams, taps) - 2.0 * linears @ taps + constants
+        return -value, -slack
+
+    start = np.full(len(constraints), 1e-3)
+    found = optimize.minimize(
+        negative,
+        start,
+        jac=True,
+        method="L-BFGS-B",
+        bounds=[(0.0, None)] * len(constraints),
+        options={"maxiter": 2000, "ftol": 1e-14, "gtol": 1e-10},
+    )
+    taps, lower = inner(found.x)
     taps = _towards(taps, feasible, worst, cap)
+    if objective(taps) - lower > _GAP * max(abs(lower), _GAP_FLOOR):
+        polished = _polished(objective, constraints, cap, taps)
+        polished = _towards(polished, feasible, worst, cap)
+        if objective(polished) < objective(taps):
+            taps = polished
     return taps, objective(taps), lower
 
 
 def _towards(
     taps: np.ndarray, feasible: np.ndarray, worst: Callable[[np.ndarray], float], cap: float
 ) -> np.ndarray:
-    """``taps`` if every cap holds there, else the nearest such point towards ``feasible``."""
+    """``taps`` if every constraint holds there, else the nearest such point towards ``feasible``.
+
+    Found by bisection.
+    """
     if worst(taps) <= cap:
         return taps
     low, high = 0.0, 1.0  # share of the way towards the feasible point
@@ -163,6 +112,36 @@ def _towards(
         else:
             high = middle
     return (1.0 - high) * taps + high * feasible
+
+
+def _polished(
+    objective: Quadratic, constraints: list[Quadratic], cap: float, start: np.ndarray
+) -> np.ndarray:
+    """SLSQP's minimum from ``start``, for where the dual leaves a gap.
+
+    A singular objective whose constraints are all slack at the optimum, whose dual maximum sits at
+    mu -> 0 where the inner minimiser is not unique.
+    """
+    found = optimize.minimize(
+        objective,
+        start,
+        jac=lambda taps: _gradient(objective, taps),
+        method="SLSQP",
+        constraints=[
+            {
+                "type": "ineq",
+                "fun": lambda taps, q=q: cap - q(taps),
+                "jac": lambda taps, q=q: -_gradient(q, taps),
+            }
+            for q in constraints
+        ],
+        options={"maxiter": 500, "ftol": 1e-14},
+    )
+    return found.x
+
+
+def _gradient(quadratic: Quadratic, taps: np.ndarray) -> np.ndarray:
+    return 2.0 * (quadratic.gram @ taps - quadratic.linear)
 
 
 def mean_quadratic(quadratics: list[Quadratic]) -> Quadratic:

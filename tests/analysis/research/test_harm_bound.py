@@ -8,7 +8,7 @@ from scipy import optimize
 from analysis.research.harm_bound import harm_bound
 from analysis.research.harm_held_out import KEYS, held_out_ratios, held_out_schedules
 from analysis.research.harm_system import HarmSystem
-from analysis.research.quadratic_program import Quadratic, SolverError, constrained_minimum
+from analysis.research.quadratic_program import Quadratic, constrained_minimum
 from sim.cli import main
 from wbr_dyn.exceptions import ParameterError
 
@@ -75,14 +75,6 @@ def test_with_many_caps_some_binding_the_minimum_is_scipys():
     assert max(q(taps) for q in constraints) <= cap
     assert value == pytest.approx(reference.fun, rel=1e-6)
     assert lower <= value + 1e-9 and lower == pytest.approx(value, rel=1e-6)
-
-
-def test_an_unbounded_objective_is_refused_by_the_solver():
-    """min -2 h_1 with no cap binding (the cap holds everywhere): no minimum, Clarabel says so."""
-    objective = Quadratic(np.zeros((2, 2)), np.array([1.0, 0.0]), 0.0)
-    everywhere = Quadratic(np.zeros((2, 2)), np.zeros(2), 0.0)
-    with pytest.raises(SolverError, match="did not solve"):
-        constrained_minimum(objective, [everywhere], 1.0, np.zeros(2))
 
 
 def test_a_singular_objective_with_slack_constraints_reaches_its_minimum_hand_derived():
