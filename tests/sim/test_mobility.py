@@ -13,7 +13,7 @@ import pytest
 from sim.runner import run
 from sim.scenario import ScenarioParameters
 from wbr_dyn.control.curb_push import REFUSALS
-from wbr_dyn.terrain.kinds import StepTerrain
+from wbr_dyn.terrain.kinds import SlopeTerrain, StepTerrain
 
 SLOW = {"scenario.speed": 0.2}
 
@@ -103,3 +103,27 @@ def test_upkie_holding_its_head_up_a_15_deg_ramp_keeps_its_hips_off_their_stops(
         leg = upkie.legs[side]
         q1 = leg.hip_sign * log["joint_positions"][:, upkie.columns(side)[0]] + leg.hip_offset
         assert q1.min() > lower + 0.5 * HIP_MARGIN and q1.max() < upper - 0.5 * HIP_MARGIN
+
+
+@pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
+def test_up_and_down_a_long_20_deg_ramp_at_1_m_s_the_push_holds_the_grade(simulator, robot):
+    """The LQR holds a grade only through its position error (about 10 N m/m at rest), and
+    falls behind up a 20 deg ramp: 2 m long, it climbs at 0.67 m/s of the 1 m/s asked and
+    the run ends short. Off pace, the push takes the torque the ground resists with, which
+    on the ramp is the robot's weight along it: W r sin(alpha), hand-derived, up the ramp
+    and (braking, ahead of its reference) by the end of the way down."""
+    angle = math.radians(20.0)
+    terrain = SlopeTerrain(angle=angle, ramp_length=2.0)
+    log = run(terrain, "baseline", {"scenario.speed": 1.0, "world.simulator": simulator})
+    assert log.status == "completed"
+    grade = robot.parameters.weight * robot.parameters.wheel_radius * math.sin(angle)
+    wheels = log["wheel_position"]
+    axle_x = 0.5 * (wheels[:, 0] + wheels[:, 3])
+    climbing = (axle_x > 2.2) & (axle_x < 2.8)  # the ramp rises from 1 to 3 m
+    # and falls from 4 to 6 m: the push brakes once the robot is lag_threshold ahead
+    descending = (axle_x > 5.65) & (axle_x < 5.95)
+    resistance, push = log["resistance_torque"], log["push_torque"]
+    assert resistance[climbing] == pytest.approx(grade, rel=0.03)
+    assert push[climbing] == pytest.approx(grade, rel=0.03)
+    assert resistance[descending] == pytest.approx(-grade, rel=0.05)
+    assert push[descending] == pytest.approx(-grade, rel=0.05)

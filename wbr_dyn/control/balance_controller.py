@@ -13,8 +13,10 @@ After DIABLO's own controller (the paper's reference [liu2024]):
   robot leans into a speed change instead of lagging until the position
   error builds it.
 - **Push** (wheels, common mode): where the wheels stop behind their
-  reference (a curb), integral action that climbs it or refuses it
-  (``curb_push``); on open ground the LQR alone.
+  reference (a curb, a ramp's foot), integral action that climbs it or
+  refuses it (``curb_push``); once free, it lets go down to the torque the
+  ground still resists with (a grade: ``estimation.ground_resistance``), not
+  below. On open ground the LQR alone.
 - **Body pitch** (hips, common mode): PD holding the body level, with the
   body's gravity torque as feedforward. The gains place the body's pitch mode
   (its inertia about the hip axis, from the model) at ``pitch_bandwidth``.
@@ -51,6 +53,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from ..estimation.ground_resistance import GroundResistance, GroundResistanceParameters
 from ..estimation.ground_speed import GroundSpeed, GroundSpeedParameters
 from ..model.carried_com import CarriedCom
 from ..model.orientation import Rotation
@@ -83,12 +86,14 @@ class BalanceParameters:
     roll_gain: float = 1.0  # [-]
     schedule_step: float = 0.01  # [m] leg-length grid of the LQR schedule
     push: PushParameters = field(default_factory=PushParameters)  # through obstacles
+    # what the ground still resists with once the push is free (a grade): ground_resistance
+    resistance: GroundResistanceParameters = field(default_factory=GroundResistanceParameters)
     # the speed the LQR and the push read: odometry, or the IMU's while the wheels slip
     ground_speed: GroundSpeedParameters = field(default_factory=GroundSpeedParameters)
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
-            if name not in ("push", "ground_speed"):
+            if name not in ("push", "resistance", "ground_speed"):
                 require_positive(name, value)
 
     @classmethod
@@ -105,6 +110,7 @@ class BalanceParameters:
             position_error_limit=0.3 * scale,
             push=PushParameters(
                 threshold=0.05 * scale,
+                lag_threshold=0.25 * scale,
                 stopped_speed=0.05 * math.sqrt(scale),
                 slip_speed=1.0 * math.sqrt(scale),
                 blocked_frequency=8.0 / math.sqrt(scale),
@@ -144,6 +150,7 @@ class BalanceOutput:
     speed: float  # [m/s] the axle's, as the LQR read it (odometry, the IMU's in a slip)
     lean_rate: float = 0.0  # [rad/s] thetad
     push_torque: float = 0.0  # [N m] tau_p of the push (curb_push), both wheels
+    resistance_torque: float = 0.0  # [N m] r D_hat (estimation.ground_resistance)
     refusal: float = 0.0  # the push's refusal (curb_push.REFUSALS), 0 while it has not
 
 
@@ -223,6 +230,11 @@ class BalanceController:
         self._wheel_radius = robot.parameters.wheel_radius
         self._half_track = robot.parameters.half_track
         self.push = CurbPush(params.push, robot.parameters.weight, self._wheel_radius)
+        rolling_mass = (
+            robot.parameters.total_mass
+            + 2.0 * robot.parameters.wheel_axial_inertia / self._wheel_radius**2
+        )
+        self.resistance = GroundResistance(params.resistance, rolling_mass, self._wheel_radius)
         nominal = pendulum_parameters(robot, robot.nominal_leg_length())
         inertia = (
             nominal.pendulum_mass * nominal.com_height**2 + nominal.pendulum_inertia
@@ -258,6 +270,7 @@ class BalanceController:
         self._catching_up = False  # ramping back to the operator's after a wait
         self._slip_distance = 0.0  # [m] the odometry's run ahead of the robot in slips
         self.push.reset()
+        self.resistance.reset()
         if not keep_speed:
             self.ground_speed.reset()
 
@@ -344,6 +357,7 @@ class BalanceController:
         direction = float((command > 0.0) - (command < 0.0))
         error = position - self._x_origin - self.position_reference
         held = push.held(error, speed, direction)
+        push.off_pace(error, speed, command)
         # Held back, the reference waits at the obstacle and the push climbs it; refused,
         # the robot stops. Either brings the command down to zero, and a release back up
         # to the operator's, at the push's stop_deceleration.
@@ -367,8 +381,11 @@ class BalanceController:
             acceleration *= max_lean / abs(lean_reference)
             lean_reference = math.copysign(max_lean, lean_reference)
         applied_torque = sum(self.last_output.wheel_torque)
+        needed = self.resistance.step(
+            applied_torque, speed, lean_rate, gravity_torque / self._gravity, dt
+        )
         push_torque, push_lean = push.step(
-            held, direction, gravity_torque, (applied_torque, lean), dt
+            held, direction, gravity_torque, (applied_torque, lean), needed, dt
         )
         lean_reference += push_lean
         k_x, k_lean, k_speed, k_rate = gains
@@ -420,6 +437,7 @@ class BalanceController:
             speed=speed,
             lean_rate=lean_rate,
             push_torque=push_torque,
+            resistance_torque=needed,
             refusal=REFUSALS.get(push.refused, 0.0),
         )
         return self.last_output

@@ -17,7 +17,20 @@ are held back, a torque tau_p on both wheels with the lean that holds it,
   (and back once free), and tau_p grows at ``rate``. Conditional
   integration: on open ground the error stays within the threshold and the
   balance is the LQR alone.
-- **Free**: tau_p decays with ``decay_time``.
+- **Off pace**: the wheels roll, but ``lag_threshold`` or more from their
+  reference and away from it (behind and slower than the command up a
+  ramp, ahead and faster down one). The LQR holds a grade only through its
+  position error: at rest its torque is S e, with S = k_x / (1 + k_theta /
+  (M g l)) (DIABLO: about 10 N m per metre, so 2.6 N m at 0.25 m, where a
+  10 deg ramp asks for 3.4 N m). tau_p moves towards the torque the ground
+  resists with (``estimation.ground_resistance``), only the way that brings
+  the wheels back: up at ``rate``, down with ``decay_time``.
+- **Free**: tau_p decays with ``decay_time`` towards that resistance, never
+  above tau_p: a push that got the wheels rolling up a ramp's foot stays for
+  the climb, and one that got them over a curb lets go. A refused push
+  decays to zero, and so does one facing a resistance within
+  ``AT_LIMIT_SHARE`` of its limit (a face too steep to hold on to: the
+  wheels roll back off it and the push starts again, or refuses, held).
 - **Anti-windup**: |tau_p| is clamped to the least of the motors' share
   ``max_torque``, the torque the lean ``max_lean`` holds, and the torque
   friction ``friction`` holds at the steepest contact it allows,
@@ -94,6 +107,9 @@ class PushParameters:
     enabled: bool = True  # [-] push through obstacles at all
     threshold: float = 0.05  # [m] position error past which the wheels are held back
     stopped_speed: float = 0.05  # [m/s] ... when they have all but stopped
+    # [m] position error past which rolling wheels are off pace (5/6 of the balance's
+    # position_error_limit: the LQR's position error all but spent on a grade)
+    lag_threshold: float = 0.25
     rate: float = 10.0  # [N m/s] the push's growth while the wheels are held back
     decay_time: float = 0.5  # [s] the push's decay once free
     max_torque: float = 16.0  # [N m] both wheels: the push's share of their motors
@@ -113,6 +129,7 @@ class PushParameters:
             raise ParameterError(f"enabled must be true or false, got {self.enabled!r}")
         for name in (
             "threshold",
+            "lag_threshold",
             "stopped_speed",
             "decay_time",
             "friction",
@@ -131,7 +148,7 @@ class PushParameters:
 
 
 class CurbPush:
-    """reset() and step(error, direction, dt) -> (tau_p [N m], theta_p [rad]).
+    """reset() and step(held, direction, ...) -> (tau_p [N m], theta_p [rad]).
 
     See the module doc.
     """
@@ -150,6 +167,7 @@ class CurbPush:
         self.refused = ""  # the limit that made the push refuse; "" while it has not
         self.holding = False  # the wheels are held back (hysteresis of :meth:`held`)
         self.rolling = False  # the wheels roll faster than stopped_speed (:meth:`held`)
+        self.pace = 0.0  # the torque's sign that brings wheels off pace back (:meth:`off_pace`)
         self._at_limit = 0.0  # [s]
         self._slipping = 0.0  # [s]
 
@@ -196,6 +214,20 @@ class CurbPush:
             self.holding = behind > params.threshold and direction * speed < params.stopped_speed
         return self.holding
 
+    def off_pace(self, error: float, speed: float, command: float) -> float:
+        """Which way the wheels fall off their reference's pace: +1, -1, or 0 if they do not.
+
+        They roll ``lag_threshold`` or more from their reference (``error`` [m], as :meth:`held`'s:
+        negative behind) and away from it: slower than the ``command`` [m/s] while behind (a ramp
+        up), faster while ahead (a ramp down). The sign is the torque's that brings them back.
+        Wheels already on their way back are on pace.
+        """
+        params = self.parameters
+        away = error * (speed - command) > 0.0
+        off = params.enabled and not self.refused and abs(error) > params.lag_threshold and away
+        self.pace = (-1.0 if error > 0.0 else 1.0) if off else 0.0
+        return self.pace
+
     @property
     def blocked(self) -> bool:
         """The balance holds the lean against the obstacle (:func:`blocked_torque`).
@@ -234,6 +266,7 @@ class CurbPush:
         direction: float,
         gravity_torque: float,
         applied: tuple[float, float],
+        resistance: float,
         dt: float,
     ) -> tuple[float, float]:
         """One period of ``dt`` [s]: the push (tau_p [N m], theta_p [rad]).
@@ -244,6 +277,10 @@ class CurbPush:
             gravity_torque: M g l [N m] of the carried mass at the present leg length.
             applied: (both wheels' torque [N m] the balance applied last period, the measured
                 lean [rad]): tau_p stops growing at :meth:`applied_limit` or ``max_lean``.
+            resistance: the torque [N m] the ground resists the wheels with (positive against
+                forward motion): a free push decays towards it, between 0 and tau_p, and one off
+                pace moves towards it; one within ``AT_LIMIT_SHARE`` of the clamp or past it is
+                more than the push holds for long, and counts as none.
             dt: the period [s].
         """
         params = self.parameters
@@ -254,12 +291,27 @@ class CurbPush:
         torque_share = abs(applied_torque) / applied_clamp if applied_clamp > 0.0 else math.inf
         lean_share = abs(lean) / params.max_lean
         room = torque_share < 1.0 and lean_share < 1.0
+        clamp, name = self.limit(gravity_torque)
+        if abs(resistance) >= AT_LIMIT_SHARE * clamp:
+            resistance = 0.0  # more than the push holds for long: nothing to hold on to
         if held and not self.refused:
             if room:
                 self.torque += direction * params.rate * dt
+        elif self.pace and not self.refused:  # off pace: towards the resistance, its way only
+            pace = self.pace
+            target = pace * max(pace * resistance, 0.0)
+            torque = self.torque
+            if pace * (target - torque) > 0.0:
+                self.torque = torque + pace * min(pace * (target - torque), params.rate * dt)
+            else:
+                self.torque = target + (torque - target) * max(1.0 - dt / params.decay_time, 0.0)
         else:
-            self.torque *= max(1.0 - dt / params.decay_time, 0.0)
-        clamp, name = self.limit(gravity_torque)
+            torque = self.torque
+            floor = 0.0
+            if not self.refused and torque != 0.0:
+                sign = 1.0 if torque > 0.0 else -1.0
+                floor = sign * min(max(sign * resistance, 0.0), sign * torque)
+            self.torque = floor + (torque - floor) * max(1.0 - dt / params.decay_time, 0.0)
         if abs(self.torque) >= clamp:
             self.torque = math.copysign(clamp, self.torque)
         # The nearest limit, as a share of it (the hold toggles as the wheels creep).

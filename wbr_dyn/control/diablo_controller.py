@@ -53,6 +53,7 @@ LOG_CHANNELS = {
     "stiff_blend": 1,  # [-] a suspension's blend towards stiff legs (travel_guard)
     "push_torque": 1,  # [N m] the balance's push through an obstacle (curb_push), both wheels
     "push_refusal": 1,  # why the push refused (curb_push.REFUSALS), 0 while it has not
+    "resistance_torque": 1,  # [N m] the ground's resistance to rolling (ground_resistance)
 }
 
 
@@ -274,5 +275,6 @@ class DiabloController:
                 height.stiff_blend,
                 balance.push_torque,
                 balance.refusal,
+                balance.resistance_torque,
             ),
         )

@@ -28,7 +28,7 @@ def _run(push, seconds, held=True, direction=1.0):
     # the model's robot: held still, the wheels apply tau_p at the lean theta_p
     out = (0.0, 0.0)
     for _ in range(round(seconds / DT)):
-        out = push.step(held, direction, GRAVITY_TORQUE, out, DT)
+        out = push.step(held, direction, GRAVITY_TORQUE, out, 0.0, DT)
     return out
 
 
@@ -38,7 +38,7 @@ def _run_heavier(push, seconds, gravity_torque, applied=(0.0, 0.0)):
     k, _ = blocked_gains(GRAVITY_TORQUE, 0.64, 8.0, 0.7)
     torque = push.torque
     for _ in range(round(seconds / DT)):
-        torque, lean_p = push.step(True, 1.0, GRAVITY_TORQUE, applied, DT)
+        torque, lean_p = push.step(True, 1.0, GRAVITY_TORQUE, applied, 0.0, DT)
         lean = lean_p
         for _ in range(50):  # Newton on M' g l sin(theta) - tau_p - k (theta - theta_p)
             residual = gravity_torque * math.sin(lean) - torque - k * (lean - lean_p)
@@ -131,6 +131,8 @@ def test_parameters_are_validated():
         PushParameters(enabled=1)
     with pytest.raises(ParameterError, match="threshold"):
         PushParameters(threshold=0.0)
+    with pytest.raises(ParameterError, match="lag_threshold"):
+        PushParameters(lag_threshold=-0.1)
 
 
 def test_blocked_gains_place_the_held_pendulums_mode():
@@ -192,15 +194,104 @@ def test_a_heavier_robot_at_the_applied_limit_refuses_after_give_up_time():
 
 def test_the_measured_lean_stops_the_push_at_max_lean():
     push = _push(rate=10.0, max_torque=100.0, friction=10.0, max_lean=0.3, give_up_time=0.5)
-    torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.31), DT)
+    torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.31), 0.0, DT)
     assert torque == 0.0  # leaning past max_lean: no growth
-    torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.29), DT)
+    torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.29), 0.0, DT)
     assert torque == pytest.approx(10.0 * DT)
     for _ in range(round(0.5 / DT)):
-        push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.28), DT)  # 93% of max_lean
+        push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.28), 0.0, DT)  # 93% of max_lean
     assert push.refused == "lean"
 
 
 def test_the_applied_torque_limit_is_the_least_of_motors_and_friction():
     assert _push(max_torque=4.0).applied_limit() == (4.0, "torque")
     assert _push(max_torque=16.0).applied_limit() == pytest.approx((6.0, "friction"))
+
+
+def _free(push, seconds, resistance, direction=1.0):
+    torque = push.torque
+    for _ in range(round(seconds / DT)):
+        torque, _ = push.step(False, direction, GRAVITY_TORQUE, (0.0, 0.0), resistance, DT)
+    return torque
+
+
+def test_off_pace_past_the_lag_threshold_and_moving_away_from_the_reference():
+    push = _push(lag_threshold=0.25)
+    assert push.off_pace(-0.26, 0.1, 0.5) == 1.0  # behind and slower: up a ramp
+    assert push.off_pace(-0.24, 0.1, 0.5) == 0.0  # within the threshold
+    assert push.off_pace(-0.26, 0.6, 0.5) == 0.0  # behind but catching up
+    assert push.off_pace(0.26, 0.6, 0.5) == -1.0  # ahead and faster: down a ramp
+    assert push.off_pace(0.26, 0.4, 0.5) == 0.0  # ahead, falling back
+    assert push.off_pace(0.26, -0.1, -0.5) == -1.0  # reversing, behind and slower
+    assert push.pace == -1.0
+    push.refused = "torque"
+    assert push.off_pace(-0.26, 0.1, 0.5) == 0.0  # refused: the robot stops
+    off = CurbPush(PushParameters(enabled=False, lag_threshold=0.25), 100.0, 0.1)
+    assert off.off_pace(-0.26, 0.1, 0.5) == 0.0
+
+
+def test_off_pace_the_push_rises_at_its_rate_to_the_resistance_and_no_further():
+    push = _push(rate=10.0, lag_threshold=0.25)
+    push.off_pace(-0.3, 0.1, 0.5)
+    assert _free(push, 0.2, resistance=3.0) == pytest.approx(2.0, rel=1e-9)  # 10 N m/s
+    assert _free(push, 0.5, resistance=3.0) == 3.0  # at the resistance, held there
+    # the resistance falls to 1 N m: down to it with decay_time (0.5 s)
+    assert _free(push, 0.4, resistance=1.0) == pytest.approx(
+        1.0 + 2.0 * (1.0 - DT / 0.5) ** 400, rel=1e-9
+    )
+
+
+def test_off_pace_a_resistance_the_wrong_way_is_not_followed():
+    """Behind on a ramp, a resistance that pulls forward (-2 N m) asks for nothing: the
+    push stays at zero; ahead down a ramp, the push follows a negative one."""
+    push = _push(rate=10.0, lag_threshold=0.25)
+    push.off_pace(-0.3, 0.1, 0.5)
+    assert _free(push, 0.5, resistance=-2.0) == 0.0
+    push.off_pace(0.3, 0.7, 0.5)
+    assert _free(push, 0.5, resistance=-2.0) == pytest.approx(-2.0)
+
+
+def test_a_free_push_decays_to_the_resistance_never_below_nor_above():
+    """Free (not held, on pace): tau_p -> floor + (tau_p - floor) (1 - dt / 0.5)^n with the
+    floor the resistance within [0, tau_p]."""
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.3)  # 3 N m
+    assert _free(push, 1.0, resistance=2.0) == pytest.approx(
+        2.0 + 1.0 * (1.0 - DT / 0.5) ** 1000, rel=1e-9
+    )
+    assert _free(push, 1.0, resistance=5.0) == pytest.approx(
+        2.0 + 1.0 * (1.0 - DT / 0.5) ** 1000, rel=1e-9
+    )  # more resistance than push: the free push does not grow
+
+
+def test_a_free_push_meeting_a_resistance_that_pulls_forward_decays_fully():
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.3)  # 3 N m
+    assert _free(push, 0.5, resistance=-2.0) == pytest.approx(
+        3.0 * (1.0 - DT / 0.5) ** 500, rel=1e-9
+    )
+
+
+def test_a_refused_push_decays_to_zero_whatever_the_resistance():
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.3)
+    push.refused = "torque"
+    assert _free(push, 0.5, resistance=2.0) == pytest.approx(
+        3.0 * (1.0 - DT / 0.5) ** 500, rel=1e-9
+    )
+
+
+def test_a_resistance_near_the_push_limit_is_not_held_on_to():
+    """The clamp is 6 N m (friction): a resistance of 5.5 N m is past 90% of it, a face too
+    steep to hold for long, and counts as none; 5.3 N m is held."""
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.6)  # 6 N m, at the clamp
+    assert _free(push, 0.5, resistance=5.5) == pytest.approx(
+        6.0 * (1.0 - DT / 0.5) ** 500, rel=1e-9
+    )
+    held_on = _push(rate=10.0, decay_time=0.5, lag_threshold=0.25)
+    held_on.off_pace(-0.3, 0.1, 0.5)
+    assert _free(held_on, 1.0, resistance=5.3) == pytest.approx(5.3)
+    assert _free(held_on, 1.0, resistance=5.5) == pytest.approx(
+        5.3 * (1.0 - DT / 0.5) ** 1000, rel=1e-9
+    )
