@@ -1,11 +1,15 @@
 """``make mutate``'s report (``benchmarks/mutation.py``) on a hand-made mutmut result: the
-counts by mutmut's own exit-code statuses, the score, and the survivors' verdicts."""
+counts by mutmut's own exit-code statuses, the score, and the survivors' verdicts; and its
+test selection in ``pyproject.toml``."""
 
 import json
+import tomllib
 
 import pytest
 
 from benchmarks import mutation
+
+ROOT = mutation.ROOT
 
 
 def test_counts_score_and_verdicts_of_a_hand_made_result(tmp_path, monkeypatch):
@@ -67,3 +71,14 @@ def test_every_committed_verdict_is_equivalent_or_gap_and_says_why():
         assert verdict["verdict"] in ("equivalent", "gap"), name
         assert len(verdict["why"]) > 10, name
         assert "__mutmut_" in name, name
+
+
+def test_make_mutate_runs_every_test_file_of_the_packages_it_mutates():
+    """mutmut runs only the test files ``[tool.mutmut]`` selects: a test file of a mutated
+    package left out of the selection kills nothing, and its module's survivors are wrong."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]
+    selected = set(config["pytest_add_cli_args_test_selection"])
+    packages = {pattern.removesuffix("/*") for pattern in config["only_mutate"] if "*" in pattern}
+    for package in sorted(packages):
+        for path in sorted((ROOT / "tests" / package).glob("test_*.py")):
+            assert str(path.relative_to(ROOT)) in selected
