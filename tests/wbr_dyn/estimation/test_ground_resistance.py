@@ -74,9 +74,9 @@ def test_reset_starts_again_at_rest_on_the_next_sample():
 
 
 def test_bad_parameters_are_refused_by_name():
-    with pytest.raises(ParameterError, match="time_constant"):
+    with pytest.raises(ParameterError, match=r"^time_constant must be > 0, got 0\.0$"):
         GroundResistanceParameters(time_constant=0.0)
-    with pytest.raises(ParameterError, match="rolling_mass"):
+    with pytest.raises(ParameterError, match=r"^rolling_mass must be > 0, got 0\.0$"):
         GroundResistance(GroundResistanceParameters(), 0.0, RADIUS)
-    with pytest.raises(ParameterError, match="wheel_radius"):
+    with pytest.raises(ParameterError, match=r"^wheel_radius must be > 0, got -0\.1$"):
         GroundResistance(GroundResistanceParameters(), ROLLING_MASS, -0.1)
