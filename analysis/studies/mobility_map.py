@@ -234,11 +234,21 @@ def read_cells(path: Path) -> list[MobilityCell]:
         ]
 
 
+def drawing_order(cells: list[MobilityCell]) -> list[MobilityCell]:
+    """``cells`` in the order the map draws them: the worse status last, on top.
+
+    Cells of one family can share a point (potholes of one depth and several widths at one
+    load): a fall drawn under a crossing would not show. Stable within a status.
+    """
+    rank = {status: index for index, status in enumerate(STATUS_COLOURS)}
+    return sorted(cells, key=lambda cell: rank.get(cell.status, len(rank)))
+
+
 def map_figure(cells: list[MobilityCell], limits: ObstacleLimits, path: Path, title: str) -> Path:
     """A panel per family.
 
-    Each run at its load (x) and speed (y, the controllers side by side), coloured by status; the
-    limit at load 1, the momentum bound dashed.
+    Each run at its load (x) and speed (y, the controllers side by side), coloured by status (the
+    worse on top: :func:`drawing_order`); the limit at load 1, the momentum bound dashed.
     """
     import matplotlib
 
@@ -249,7 +259,7 @@ def map_figure(cells: list[MobilityCell], limits: ObstacleLimits, path: Path, ti
     speeds = sorted({c.speed for c in cells})
     figure, axes = plt.subplots(1, len(FAMILIES), figsize=(15, 5), sharey=True)
     for axis, family in zip(axes, FAMILIES, strict=True):
-        mine = [c for c in cells if c.family == family]
+        mine = drawing_order([c for c in cells if c.family == family])
         for cell in mine:
             offset = (controllers.index(cell.controller) - 0.5 * (len(controllers) - 1)) * 0.09
             y = speeds.index(cell.speed) + offset

@@ -8,7 +8,13 @@ import pyarrow.parquet
 import pytest
 from click.testing import CliRunner
 
-from analysis.studies.mobility_map import mobility_cells, mobility_verdict, read_cells, write_cells
+from analysis.studies.mobility_map import (
+    drawing_order,
+    mobility_cells,
+    mobility_verdict,
+    read_cells,
+    write_cells,
+)
 from sim.cli import main
 from wbr_dyn.model.obstacle_limits import ObstacleLimits
 
@@ -50,6 +56,20 @@ def test_loads_of_curbs_potholes_and_ramps():
     assert cells["pothole"].load == pytest.approx(1.0)
     assert cells["pothole"].width == pytest.approx(0.12)
     assert cells["ramp"].load == pytest.approx(0.5)
+
+
+def test_the_map_draws_a_fall_over_the_crossings_at_its_point():
+    """Two potholes of one depth share a load; the map draws the fall last (on top), then
+    the stall, whatever the rows' order."""
+    rows = [
+        *_rows("step[step_height=-0.05,top_length=0.3]", "completed", controller="a"),
+        *_rows("step[step_height=-0.05,top_length=0.2]", "fell", controller="b"),
+        *_rows("step[step_height=-0.05,top_length=0.4]", "completed", controller="c"),
+        *_rows("step[step_height=-0.04,top_length=0.2]", "stalled", controller="d"),
+    ]
+    drawn = drawing_order(mobility_cells(rows, LIMITS))
+    assert [c.status for c in drawn] == ["completed", "completed", "stalled", "fell"]
+    assert [c.controller for c in drawn[:2]] == ["a", "c"]  # stable within a status
 
 
 def test_targets_count_stalled_runs_as_not_crossed_and_falls_up_to_twice_the_limit():
