@@ -19,7 +19,7 @@ from ..studies.robustness_envelope import (
     harm_rows,
     harmful_cells,
 )
-from ..studies.robustness_summary import FAMILY_HEADERS, family_rows
+from ..studies.robustness_summary import FAMILY_HEADERS, family_rows, stall_rows
 from ..studies.study_claims import HEADERS as CLAIM_HEADERS
 from ..studies.study_claims import claim_rows
 from ..studies.study_report import (
@@ -85,6 +85,13 @@ def _claims(sources: Sources, name: str) -> str:
 def _outcomes(sources: Sources, name: str) -> str:
     _, _, rows = _files(sources, name)
     return table(family_rows(rows), FAMILY_HEADERS)
+
+
+@block("studies.stalls", SOURCE)
+def _stalls(sources: Sources, name: str) -> str:
+    _, _, rows = _files(sources, name)
+    headers, found = stall_rows(rows)
+    return table(found, headers) if found else "No run stalled."
 
 
 @block("studies.cells", SOURCE)

@@ -9,7 +9,8 @@ stopped short (still driving when their time was up) or stalled (the wheels
 stopped short of the terrain's end; the runner's statuses), the worst
 pitch, and the first cell each controller fell in: the mildest along the family's severity axis
 (``SEVERITY``: the curb's or pothole's height, the ramp's angle, the bumps'
-height, the sine's amplitude), then the slowest.
+height, the sine's amplitude), then the slowest. And the cells where any run
+stalled, with each controller's share of stalled runs there.
 """
 
 import math
@@ -139,3 +140,28 @@ def _severity_and_speed(run: dict) -> tuple[float, float]:
     kind, fields = label_fields(run["terrain"])
     size = abs(float(fields.get(SEVERITY.get(kind, ""), "0")))
     return (size, run["speed"])
+
+
+def stall_rows(rows: list[dict]) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
+    """The cells (a terrain at a speed) where any run stalled: (headers, rows).
+
+    Per cell, its family, then for each controller (the table's order) how many
+    of its runs there stalled, of how many; the mildest cell first along the
+    family's severity axis (``SEVERITY``), then the slowest.
+    """
+    runs = list(runs_by_key(rows).values())
+    controllers = list(dict.fromkeys(run["controller"] for run in runs))
+    cells: dict[tuple[str, float], list[dict]] = {}
+    for run in runs:
+        cells.setdefault((run["terrain"], run["speed"]), []).append(run)
+    stalled = [cell for cell, mine in cells.items() if any(r["status"] == "stalled" for r in mine)]
+    stalled.sort(key=lambda cell: (terrain_family(cell[0]), *_severity_and_speed(cells[cell][0])))
+    table = []
+    for terrain, speed in stalled:
+        counts = []
+        for controller in controllers:
+            mine = [r for r in cells[(terrain, speed)] if r["controller"] == controller]
+            share = f"{sum(r['status'] == 'stalled' for r in mine)} of {len(mine)}"
+            counts.append(share if mine else "-")
+        table.append((terrain_family(terrain), f"{terrain} at {speed:g} m/s", *counts))
+    return ("family", "cell", *controllers), table

@@ -2,7 +2,12 @@
 
 import pytest
 
-from analysis.studies.robustness_summary import family_rows, label_fields, terrain_family
+from analysis.studies.robustness_summary import (
+    family_rows,
+    label_fields,
+    stall_rows,
+    terrain_family,
+)
 
 
 @pytest.mark.parametrize(
@@ -62,3 +67,25 @@ def test_outcomes_are_counted_and_the_mildest_fall_named():
     )
     assert found["pothole"][2:7] == ("2", "0", "0", "1", "1")
     assert found["pothole"][-1] == "-"
+
+
+def test_the_stalled_cells_are_listed_mildest_first_with_each_controllers_share():
+    """Two controllers, three cells: the 4 cm curb at 0.5 m/s stalls one run of two for
+    skyhook and none for the baseline, the 6 cm curb at 0.2 m/s both of each, the 2 cm
+    curb nothing (left out); the milder curb comes first."""
+    rows = (
+        _run("a", "step[step_height=0.06]", 0.2, "stalled", 0.01)
+        + _run("b", "step[step_height=0.06]", 0.2, "stalled", 0.01)
+        + _run("c", "step[step_height=0.06]", 0.2, "stalled", 0.01, "baseline")
+        + _run("d", "step[step_height=0.06]", 0.2, "stalled", 0.01, "baseline")
+        + _run("e", "step[step_height=0.04]", 0.5, "stalled", 0.01)
+        + _run("f", "step[step_height=0.04]", 0.5, "completed", 0.01)
+        + _run("g", "step[step_height=0.04]", 0.5, "completed", 0.01, "baseline")
+        + _run("h", "step[step_height=0.02]", 0.5, "completed", 0.01)
+    )
+    headers, found = stall_rows(rows)
+    assert headers == ("family", "cell", "skyhook", "baseline")
+    assert found == [
+        ("curb", "step[step_height=0.04] at 0.5 m/s", "1 of 2", "0 of 1"),
+        ("curb", "step[step_height=0.06] at 0.2 m/s", "2 of 2", "2 of 2"),
+    ]
