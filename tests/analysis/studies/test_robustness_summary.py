@@ -70,9 +70,10 @@ def test_outcomes_are_counted_and_the_mildest_fall_named():
 
 
 def test_the_stalled_cells_are_listed_mildest_first_with_each_controllers_share():
-    """Two controllers, three cells: the 4 cm curb at 0.5 m/s stalls one run of two for
+    """Three controllers, three cells: the 4 cm curb at 0.5 m/s stalls one run of two for
     skyhook and none for the baseline, the 6 cm curb at 0.2 m/s both of each, the 2 cm
-    curb nothing (left out); the milder curb comes first."""
+    curb nothing (left out); the milder curb comes first; a controller with no run in a
+    cell shows "-" there."""
     rows = (
         _run("a", "step[step_height=0.06]", 0.2, "stalled", 0.01)
         + _run("b", "step[step_height=0.06]", 0.2, "stalled", 0.01)
@@ -82,10 +83,11 @@ def test_the_stalled_cells_are_listed_mildest_first_with_each_controllers_share(
         + _run("f", "step[step_height=0.04]", 0.5, "completed", 0.01)
         + _run("g", "step[step_height=0.04]", 0.5, "completed", 0.01, "baseline")
         + _run("h", "step[step_height=0.02]", 0.5, "completed", 0.01)
+        + _run("i", "step[step_height=0.06]", 0.2, "completed", 0.01, "admittance")
     )
     headers, found = stall_rows(rows)
-    assert headers == ("family", "cell", "skyhook", "baseline")
+    assert headers == ("family", "cell", "skyhook", "baseline", "admittance")
     assert found == [
-        ("curb", "step[step_height=0.04] at 0.5 m/s", "1 of 2", "0 of 1"),
-        ("curb", "step[step_height=0.06] at 0.2 m/s", "2 of 2", "2 of 2"),
+        ("curb", "step[step_height=0.04] at 0.5 m/s", "1 of 2", "0 of 1", "-"),
+        ("curb", "step[step_height=0.06] at 0.2 m/s", "2 of 2", "2 of 2", "0 of 1"),
     ]
