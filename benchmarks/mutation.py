@@ -13,13 +13,16 @@ Each survivor is listed with its change, and with its verdict from
 ``tests/mutation_verdicts.toml`` where one is given (``equivalent``: no
 behaviour changes; ``gap``: a test is owed). Not part of CI: it takes hours on two
 cores, so it runs in parts (``patterns``): a run rewrites its modules' entries in the
-result file, each dated, and keeps the others' as an earlier run left them.
+result file, each dated, and keeps the others' as an earlier run left them. Each run
+is logged with its patterns, its wall time (mutmut's pass that maps tests to functions
+included) and how many mutants it checked.
 """
 
 import argparse
 import json
 import subprocess
 import sys
+import time
 import tomllib
 from collections import Counter
 from datetime import UTC, datetime
@@ -53,6 +56,15 @@ def _change(name: str) -> str:
     shown = _mutmut("show", name).stdout.splitlines()
     return "\n".join(
         line.strip() for line in shown if line[:1] in "+-" and not line.startswith(("+++", "---"))
+    )
+
+
+def checked() -> int:
+    """How many mutants ``mutants/`` holds a result for."""
+    return sum(
+        code is not None
+        for meta in MUTANTS.rglob("*.meta")
+        for code in json.loads(meta.read_text())["exit_code_by_key"].values()
     )
 
 
@@ -122,6 +134,7 @@ def merged(previous: dict[str, object], record: dict[str, object]) -> dict[str, 
         if any(_of(s["name"], module) for module in kept)
     ]
     return {
+        "runs": [*previous.get("runs", []), *record.get("runs", [])],  # type: ignore[misc]
         "modules": dict(sorted({**kept, **fresh}.items())),
         "survivors": sorted(
             survivors + record["survivors"],  # type: ignore[operator]
@@ -143,11 +156,22 @@ def main() -> None:
         "--report-only", action="store_true", help="report what mutants/ holds, run nothing"
     )
     args = parser.parse_args()
+    runs = []
     if not args.report_only:
+        before, start = checked(), time.monotonic()
         done = _mutmut("run", "--max-children", str(args.workers), *args.patterns)
         if done.returncode != 0:
             sys.exit(f"mutmut run failed ({done.returncode}):\n{done.stdout[-2000:]}{done.stderr}")
-    record = collect()
+        runs.append(
+            {
+                "date": datetime.now(UTC).isoformat(timespec="seconds"),
+                "patterns": args.patterns or ["*"],
+                "workers": args.workers,
+                "seconds": round(time.monotonic() - start, 1),  # the stats pass included
+                "checked": checked() - before,
+            }
+        )
+    record = {"runs": runs, **collect()}
     if args.out.is_file():
         record = merged(json.loads(args.out.read_text()), record)
     args.out.parent.mkdir(parents=True, exist_ok=True)

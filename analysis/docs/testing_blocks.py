@@ -49,6 +49,26 @@ def _scores(sources: Sources, _: str) -> str:
     return table(rows, headers)
 
 
+@block("testing.mutation_runs", MUTATION)
+def _runs(sources: Sources, _: str) -> str:
+    runs = _record(sources).get("runs", [])
+    if not runs:
+        return "No run is logged."
+    rows = [
+        (
+            run["date"][:16].replace("T", " "),
+            ", ".join(f"`{pattern}`" for pattern in run["patterns"]),
+            str(run["workers"]),
+            str(run["checked"]),
+            f"{run['seconds'] / 60:.1f}",
+            f"{run['checked'] / run['seconds'] * 60:.0f}" if run["seconds"] > 0 else "",
+        )
+        for run in runs
+    ]
+    headers = ("run (UTC)", "mutants", "workers", "checked", "minutes", "per minute")
+    return table(rows, headers)
+
+
 @block("testing.survivors", MUTATION)
 def _survivors(sources: Sources, _: str) -> str:
     survivors = _record(sources)["survivors"]

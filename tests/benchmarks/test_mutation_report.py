@@ -60,6 +60,16 @@ def test_a_partial_run_replaces_its_modules_keeps_the_others_and_drops_the_gone(
     assert [s["name"] for s in out["survivors"]] == [f"{y}.g__mutmut_2", f"{x}.f__mutmut_9"]
 
 
+def test_each_run_is_logged_after_the_earlier_ones():
+    """A run's log entry (its patterns, time and count) is appended, never replaces one."""
+    first = {"patterns": ["wbr_dyn.model.*"], "seconds": 60.0, "checked": 10}
+    second = {"patterns": ["sim.*"], "seconds": 30.0, "checked": 5}
+    previous = {"runs": [first], "modules": {}, "survivors": []}
+    out = mutation.merged(previous, {"runs": [second], "modules": {}, "survivors": []})
+    assert out["runs"] == [first, second]
+    assert mutation.merged({}, {"runs": [], "modules": {}, "survivors": []})["runs"] == []
+
+
 def test_every_committed_verdict_is_equivalent_or_gap_and_says_why():
     """The verdicts file parses (TOML refuses a mutant judged twice), and each verdict
     is one of the two, with its reason."""

@@ -21,6 +21,7 @@ def wbr(*args, env=None):
     return CliRunner().invoke(main, [str(arg) for arg in args], env=env)
 
 
+@pytest.mark.simulation
 def test_the_docs_example_is_listed_and_runs_with_its_parameter(tmp_path):
     listed = wbr("--plugin", EXAMPLE, "controllers")
     assert listed.exit_code == 0, listed.output
@@ -80,6 +81,7 @@ LIMP = """
 """
 
 
+@pytest.mark.simulation
 def test_a_controller_with_no_channels_of_its_own_runs_and_replays(tmp_path):
     plugin = _plugin(tmp_path, LIMP)
     out = tmp_path / "limp.npz"
@@ -119,6 +121,7 @@ def test_a_missing_plugin_file_is_refused(tmp_path):
     assert result.exit_code == 2 and "plugin file not found" in result.output
 
 
+@pytest.mark.simulation
 def test_leg_length_columns_are_measured_not_declared(tmp_path):
     """The runner's own truth channels are the same whatever the controller."""
     plugin = _plugin(tmp_path, LIMP)
@@ -133,6 +136,7 @@ def test_leg_length_columns_are_measured_not_declared(tmp_path):
     assert np.all(np.isfinite(log["leg_length"]))
 
 
+@pytest.mark.simulation
 def test_a_plugin_controller_runs_in_the_worker_processes_of_compare(tmp_path):
     """``compare`` runs its controllers in parallel processes: the plugin is loaded there
     too, and the report puts its column beside the baseline's and the admittance's."""

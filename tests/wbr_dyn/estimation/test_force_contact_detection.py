@@ -63,6 +63,7 @@ def _force_detector_never_lifts_off(terrain, controller):
     assert force["contact_estimated"].min() == 1.0  # the detector: never a lift-off
 
 
+@pytest.mark.simulation
 @pytest.mark.parametrize(("terrain", "controller"), SHORT)
 def test_force_detector_finds_no_lift_off_driving_the_paper_terrains(terrain, controller):
     _force_detector_never_lifts_off(terrain, controller)
