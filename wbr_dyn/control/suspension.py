@@ -86,10 +86,11 @@ class SuspensionSettings:
 
     @classmethod
     def for_robot(cls, robot: RobotModel) -> "SuspensionSettings":
-        """The integral clamped at a share of the carried weight (design_rules)."""
+        """The integral clamped at a share of the carried weight, and the guard scaled."""
         return cls(
             integral_force_limit=design_rules.INTEGRAL_FORCE_SHARE
-            * design_rules.carried_weight(robot)
+            * design_rules.carried_weight(robot),
+            guard=TravelGuardParameters.for_robot(robot),
         )
 
 

@@ -101,7 +101,8 @@ class TargetParameters:
     def for_robot(cls, robot: RobotModel, **fields: object) -> "TargetParameters":
         """The defaults for ``robot``.
 
-        The design's speeds scaled with sqrt(s) and the travel margin with s, s = r / r_DIABLO
+        The design's speeds scaled with sqrt(s), the travel margin with s and the travel
+        guard as :meth:`TravelGuardParameters.for_robot`, s = r / r_DIABLO
         (:mod:`~wbr_dyn.control.design_rules`).
         """
         scale = design_rules.length_scale(robot)
@@ -111,6 +112,7 @@ class TargetParameters:
         defaults: dict[str, object] = {
             "design": TargetDesign.balanced(spectrum),
             "travel_margin": scale * cls.travel_margin,
+            "guard": TravelGuardParameters.for_robot(robot),
         }
         defaults.update(fields)
         return cls(**defaults)  # type: ignore[arg-type]

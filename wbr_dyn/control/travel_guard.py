@@ -34,7 +34,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ..exceptions import ParameterError
+from ..model.robot_model import RobotModel
 from ..validation import require_nonnegative, require_positive
+from . import design_rules
 
 
 @dataclass(frozen=True)
@@ -75,6 +77,21 @@ class TravelGuardParameters:
         require_nonnegative("hold_time", self.hold_time)
         require_positive("engage_time", self.engage_time)
         require_positive("release_time", self.release_time)
+
+    @classmethod
+    def for_robot(cls, robot: RobotModel) -> "TravelGuardParameters":
+        """The defaults for ``robot``: the margins scaled by s, the look-ahead by sqrt(s).
+
+        s = r / r_DIABLO (:mod:`~wbr_dyn.control.design_rules`): a smaller robot's legs
+        travel less, and the same drop's landing is slower by sqrt(s), so a
+        margin of DIABLO's size would hold a small robot's legs stiff where they stand.
+        """
+        scale = design_rules.length_scale(robot)
+        return cls(
+            soft_margin=scale * cls.soft_margin,
+            hard_margin=scale * cls.hard_margin,
+            preview_time=math.sqrt(scale) * cls.preview_time,
+        )
 
 
 class TravelGuard:

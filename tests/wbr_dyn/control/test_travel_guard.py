@@ -10,6 +10,7 @@ from wbr_dyn.control.travel_guard import TravelGuard, TravelGuardParameters
 from wbr_dyn.estimation.head_velocity_filter import HeadVelocityFilter
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.standing_range import standing_leg_range
 
 RANGE = (0.06, 0.28)  # [m] shortest, longest leg
 LOAD = 75.0  # [N] a wheel's static load
@@ -131,3 +132,21 @@ def _planar_leg():
     from wbr_dyn.model.robot_model import load_robot_model
 
     return load_robot_model().planar_leg
+
+
+def test_a_robots_guard_scales_its_margins_with_the_wheel_and_its_look_ahead_with_its_root(
+    robot, upkie
+):
+    """DIABLO keeps the defaults exactly; Upkie (r = 0.05 m of DIABLO's 0.0935 m) gets
+    s = 0.535 of each margin and sqrt(s) of the look-ahead, by hand. Its standing range
+    leaves 23 mm below its nominal leg, inside DIABLO's 40 mm soft margin: unscaled, the
+    guard would stiffen its legs where they stand."""
+    assert TravelGuardParameters.for_robot(robot) == TravelGuardParameters()
+    scale = 0.05 / 0.0935
+    guard = TravelGuardParameters.for_robot(upkie)
+    assert guard.soft_margin == pytest.approx(0.04 * scale, rel=1e-9)
+    assert guard.hard_margin == pytest.approx(0.015 * scale, rel=1e-9)
+    assert guard.preview_time == pytest.approx(0.1 * scale**0.5, rel=1e-9)
+    standing = standing_leg_range(upkie)[0]
+    assert upkie.nominal_leg_length() - standing < TravelGuardParameters().soft_margin
+    assert upkie.nominal_leg_length() - standing > guard.soft_margin
