@@ -145,3 +145,21 @@ def test_the_threshold_is_the_share_of_the_distance_covered_in_a_window_of_any_l
     rising = np.clip(TIME - 1.0, 0.0, 2.0) / 2.0  # from 0 at 1 s to 1 at 3 s
     assert stalled(TIME, 0.08 * rising, 0.5)
     assert not stalled(TIME, 0.12 * rising, 0.5)
+
+
+def test_each_status_edge_is_strict_as_documented():
+    """The module says "past", "below" and "less than": a value exactly at an edge is on
+    the safe side of it (exact floats, chosen so that every comparison is exact)."""
+    terrain = StepTerrain(step_height=0.03, top_length=0.5)
+    assert not crossed(terrain.length, terrain)  # at the end is not past it
+    assert not pitched_over(0.8, 0.8) and not pitched_over(-0.8, 0.8)
+    # an advance of exactly 0.1 x 0.5 m/s x 1 s = 0.05 m is not less than the threshold
+    assert not stalled(np.array([0.0, 0.5, 1.0]), np.array([0.0, 0.0, 0.05]), 0.5)
+    assert stalled(np.array([0.0, 0.5, 1.0]), np.array([0.0, 0.0, 0.0499]), 0.5)
+    # a corner exactly on the ground is not below it, a tilt exactly at FALL_TILT not past it
+    level = np.zeros(4)
+    assert not body_down(level, level, wheel_ground=0.0, tilt=FALL_TILT + 0.1)
+    wall = np.array([0.5, 0.0, 0.5, 0.0])  # under the front corners, above the wheels' ground
+    assert not body_down(np.array([0.3, 0.3, 0.45, 0.45]), wall, wheel_ground=0.3, tilt=FALL_TILT)
+    # a corner below a wall, exactly at the wheels' ground: not below the ground they stand on
+    assert not body_down(np.array([0.3, 0.3, 0.45, 0.45]), wall, wheel_ground=0.3, tilt=0.0)
