@@ -223,3 +223,72 @@ def test_a_non_finite_sample_says_the_estimate_is_not_valid():
     est.step(-0.5, 1.2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
     est.step(-0.5, 1.2, math.nan, -10.0, 0.0, 0.0, 1.0, G)
     assert est.valid is False
+
+
+@pytest.mark.parametrize("pitch", [0.2, -0.15])
+@pytest.mark.parametrize("push", [0.0, 5.0])
+def test_the_links_weight_off_recovers_pinocchios_forces_on_a_pitched_body(any_robot, pitch, push):
+    """Pinocchio's static stance with the body pitched: the estimator that subtracts the
+    leg's links (leg_weight) recovers the wheel's support (its contact force less the
+    wheel's weight) and the world-horizontal force to rounding, through the body's tilted
+    axes; the paper's massless one misses the links' weight, which its
+    links_support_force_z takes off."""
+    import pinocchio as pin
+
+    from wbr_dyn.model.leg_weight import LegWeight
+
+    params = any_robot.parameters
+    stance = balanced_stance(
+        any_robot, any_robot.nominal_leg_length(), horizontal_push=push, pitch=pitch
+    )
+    rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
+    body = (rotation[2, 0], rotation[2, 2])  # the body's x and z axes' world z
+    for side, (tau_hip, tau_knee, tau_wheel) in stance.joint_torques.items():
+        q1, q2 = any_robot.leg_configuration(stance.q, side)
+        truth = stance.contact_forces[side]
+        through_leg = truth[2] - params.wheel_mass * params.gravity
+        weight = LegWeight(any_robot, side)
+        subtracting = LegForceEstimator(
+            any_robot.planar_leg, ForceEstimatorParameters(mass=1.0, leg_weight=True), weight
+        )
+        paper = LegForceEstimator(any_robot.planar_leg, ForceEstimatorParameters(mass=1.0), weight)
+        for est in (subtracting, paper):
+            est.step(q1, q2, tau_hip, tau_knee, tau_wheel, *body, params.gravity)
+        assert subtracting.support_force_z == pytest.approx(through_leg, abs=1e-8)
+        assert subtracting.links_support_force_z == pytest.approx(through_leg, abs=1e-8)
+        horizontal = (
+            rotation[0, 0] * subtracting.axle_force_x + rotation[0, 2] * subtracting.axle_force_z
+        )
+        assert horizontal == pytest.approx(-truth[0], abs=1e-8)
+        assert paper.links_support_force_z == pytest.approx(through_leg, abs=1e-8)
+        assert abs(paper.support_force_z - through_leg) > 1.0  # [N] the links' weight missed
+
+
+def test_reset_zeroes_the_support_with_the_links_weight_off_too(robot):
+    from wbr_dyn.model.leg_weight import LegWeight
+
+    est = LegForceEstimator(
+        robot.planar_leg,
+        ForceEstimatorParameters(mass=1.0, leg_weight=True),
+        LegWeight(robot, "left"),
+    )
+    est.step(-0.5, 1.2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
+    assert est.links_support_force_z != 0.0
+    est.reset()
+    assert est.links_support_force_z == 0.0
+
+
+def test_the_links_solve_keeps_the_estimators_own_singularity_threshold(robot):
+    """|sin q2| = 0.03: refused by the default 0.05, valid at a threshold of 0.01 for
+    the force and for the links' weight alike."""
+    from wbr_dyn.model.leg_weight import LegWeight
+
+    q2 = math.asin(0.03)
+    for threshold, valid in ((0.01, True), (0.05, False)):
+        est = LegForceEstimator(
+            robot.planar_leg,
+            ForceEstimatorParameters(mass=1.0, leg_weight=True, min_singularity_measure=threshold),
+            LegWeight(robot, "left"),
+        )
+        est.step(-0.5, q2, 3.0, -10.0, 0.0, 0.0, 1.0, G)
+        assert est.valid is valid

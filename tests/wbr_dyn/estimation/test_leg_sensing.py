@@ -223,6 +223,18 @@ def test_the_normal_force_adds_the_wheels_weight_and_meets_the_given_thresholds(
     assert not default.force_on_ground
 
 
+def test_asked_for_the_force_detector_returns_its_verdict_on_the_ground_too():
+    """The same still 2 kg wheel, 2 g = 19.62 N above an off threshold of 10 N: on the
+    ground by the force detector, which ``sense`` returns when asked for it."""
+    low = ForceContactParameters(
+        off_force=10.0, on_force=15.0, filter_cutoff=0.0, wheel_mass=2.0, off_confirm_time=0.0
+    )
+    sensing = _hand_sensing(low, use_force_detector=True)
+    for _ in range(100):
+        on_ground, _ = sensing.sense(_still(), ImuReading(G), DT)
+    assert on_ground is True
+
+
 def test_reset_forgets_the_normal_force_and_stands_on_the_ground():
     sensing = _hand_sensing(ForceContactParameters(filter_cutoff=0.0, wheel_mass=2.0))
     for _ in range(10):
