@@ -167,3 +167,56 @@ def test_published_figures_match_the_reference_file():
             assert any(math.isclose(abs(number), abs(w), rel_tol=1e-9) for w in written) or (
                 number == 0.0
             ), (name, number)
+
+
+def _box_corners(center, half):
+    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    return np.asarray(center) + signs * np.asarray(half)
+
+
+def _same_points(got, expected):
+    """The same set of points, to 1e-12 m (sorted on their values rounded to 1e-9 m)."""
+
+    def ordered(points):
+        points = np.asarray(points)
+        return points[np.lexsort(np.round(points, 9).T)]
+
+    np.testing.assert_allclose(ordered(got), ordered(expected), atol=1e-12)
+
+
+def test_the_body_corners_are_the_urdfs_collision_box_by_hand(robot):
+    """DIABLO's body box: origin (0.01, 0, 0.03) m, size 0.24 x 0.30 x 0.14 m."""
+    _same_points(robot.body_corners(), _box_corners((0.01, 0.0, 0.03), (0.12, 0.15, 0.07)))
+
+
+def test_the_body_corners_take_every_shape_fixed_to_the_body_and_no_other(modified_urdf):
+    """A cover fixed to the body (named to come after the legs in Pinocchio's order of
+    shapes), turned 90 deg about z at
+    (0.05, 0, 0.2) m: its box (0.10 x 0.04 x 0.02 m, so +-0.02 in x and +-0.05 in y once
+    turned), its cylinder (r 0.03 m, length 0.08 m) and its sphere (r 0.02 m) add their
+    bounding boxes' corners; the legs' boxes add none."""
+    from wbr_dyn.model.robot_model import load_robot_model
+
+    cover = """
+  <link name="z_cover">
+    <collision><geometry><box size="0.10 0.04 0.02"/></geometry></collision>
+    <collision><geometry><cylinder radius="0.03" length="0.08"/></geometry></collision>
+    <collision><geometry><sphere radius="0.02"/></geometry></collision>
+  </link>
+  <joint name="z_cover_joint" type="fixed">
+    <parent link="body"/>
+    <child link="z_cover"/>
+    <origin xyz="0.05 0 0.2" rpy="0 0 1.5707963267948966"/>
+  </joint>
+</robot>"""
+    robot = load_robot_model(modified_urdf(("</robot>", cover)))
+    center = (0.05, 0.0, 0.2)
+    expected = np.vstack(
+        [
+            _box_corners((0.01, 0.0, 0.03), (0.12, 0.15, 0.07)),
+            _box_corners(center, (0.02, 0.05, 0.01)),
+            _box_corners(center, (0.03, 0.03, 0.04)),
+            _box_corners(center, (0.02, 0.02, 0.02)),
+        ]
+    )
+    _same_points(robot.body_corners(), expected)

@@ -5,6 +5,7 @@ import pytest
 from point_mass import head_gain
 from scipy import signal
 
+from wbr_dyn import ParameterError
 from wbr_dyn.control.admittance import AdmittanceParameters
 from wbr_dyn.control.head_stabilizer import (
     HeadStabilizer,
@@ -90,3 +91,48 @@ def test_real_components_follow_the_wsdip_prediction_within_1_percent(robot, fre
         settle=4.0 if slow else 2.0,
     )  # fmt: skip
     assert gain == pytest.approx(predicted, rel=0.01)
+
+
+@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
+def test_the_baselines_state_space_is_the_spring_damper_in_scipy():
+    """Without the admittance the state space (z_h, zd_h) is m zdd_h = kp (z_g - z_h) +
+    kd (zd_g - zd_h): scipy's response of each input column, z_g and zd_g entering as
+    [1, s] Z_g, is (kd s + kp) / (m s^2 + kd s + kp) by hand."""
+    a, b, c, d = WsdipModel(15.4, 6000.0, 400.0).state_space()
+    assert b.shape == (2, 2) and c.shape == (1, 2) and d.shape == (1, 2)
+    w = 2 * np.pi * FREQUENCIES
+    _, height = signal.freqresp(signal.StateSpace(a, b[:, [0]], c, d[:, [0]]), w)
+    _, rate = signal.freqresp(signal.StateSpace(a, b[:, [1]], c, d[:, [1]]), w)
+    _, expected = signal.freqs([400.0, 6000.0], [15.4, 400.0, 6000.0], w)
+    np.testing.assert_allclose(height + 1j * w * rate, expected, rtol=1e-9)
+    assert not np.any(d)
+
+
+def test_an_overdamped_baseline_has_two_real_modes():
+    """kd^2 > 4 m kp: two real poles, each a mode of damping ratio 1, -(kd +- sqrt(kd^2 -
+    4 m kp)) / (2 m) by hand."""
+    m, kp, kd = 1.0, 4.0, 5.0  # poles -1 and -4
+    np.testing.assert_allclose(WsdipModel(m, kp, kd).modes(), [(1.0, 1.0), (4.0, 1.0)], rtol=1e-9)
+
+
+def test_an_improper_model_is_refused_at_zero_determinant():
+    """m M + c m_ff with m = 2 kg, M = 2 kg, c = k_ad (m - m_e) = -1 kg: m_ff = 3 kg
+    leaves 1 (proper), m_ff = 4 kg exactly 0 and 5 kg -1 (refused)."""
+    admittance = AdmittanceParameters(inertia=2.0, gain=1.0)
+
+    def model(feedforward_mass):
+        return WsdipModel(2.0, 6000.0, 400.0, feedforward_mass, admittance, estimator_mass=3.0)
+
+    assert model(3.0).acceleration_feedback == -1.0
+    assert model(3.0).state_space()[0].shape == (4, 4)
+    for feedforward_mass in (4.0, 5.0):
+        with pytest.raises(ValueError, match="must be > 0"):
+            model(feedforward_mass).state_space()
+
+
+@pytest.mark.parametrize(
+    ("name", "args"), [("mass", (0.0, 1.0, 1.0)), ("stiffness", (1.0, 0.0, 1.0))]
+)
+def test_a_mode_refuses_a_non_positive_mass_or_stiffness_by_its_name(name, args):
+    with pytest.raises(ParameterError, match=f"^{name} must be"):
+        second_order_mode(*args)
