@@ -17,7 +17,6 @@ from sim.cli import main
 from sim.runner import run
 from wbr_dyn.estimation.contact_force_estimator import ForceEstimatorParameters, LegForceEstimator
 from wbr_dyn.exceptions import ParameterError
-from wbr_dyn.model.leg_weight import LegWeight
 
 
 def _xml(path):
@@ -70,35 +69,6 @@ def test_validate_passes_on_upkie_and_prints_its_figures_read_off_the_urdf(upkie
             if line.startswith(side) and ("wheel position" in line or "Jacobian" in line)
         ]
         assert len(errors) == 2 and max(errors) < 1e-9
-
-
-def test_leg_weight_is_pinocchios_gravity_on_the_leg_links(any_robot):
-    """tau_g against Pinocchio's generalized gravity with the wheels made massless."""
-    robot = any_robot
-    model = robot.model.copy()
-    for leg in robot.legs.values():
-        model.inertias[leg.wheel_joint_id] = pin.Inertia.Zero()
-    data = model.createData()
-    weights = {side: LegWeight(robot, side) for side in robot.legs}
-    rng = np.random.default_rng(5)
-    low, high = robot.knee_range()
-    for _ in range(10):
-        q = pin.neutral(model)
-        pitch = rng.uniform(-0.5, 0.5)
-        q[3:7] = [0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)]
-        angles = {}
-        for side in robot.legs:
-            angles[side] = (rng.uniform(-1.0, 1.0), rng.uniform(low, high))
-            robot.set_leg_configuration(q, side, *angles[side])
-        gravity = pin.computeGeneralizedGravity(model, data, q)
-        rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
-        for side, leg in robot.legs.items():
-            expected = (
-                leg.hip_sign * gravity[leg.hip_v_index],
-                leg.knee_sign * gravity[leg.knee_v_index],
-            )
-            got = weights[side].torques(*angles[side], rotation[2, 0], rotation[2, 2])
-            np.testing.assert_allclose(got, expected, atol=1e-12)
 
 
 def test_an_estimator_asked_for_the_leg_weight_needs_the_leg(upkie):

@@ -84,3 +84,34 @@ def test_upkie_carried_com_is_the_pendulum_height_from_the_axle(upkie):
     assert np.hypot(x - axle[0], z - axle[1]) == pytest.approx(
         pendulum_parameters(upkie, length).com_height, abs=1e-9
     )
+
+
+def test_the_unrolled_form_from_the_jacobians_matches_pinocchio_and_finite_differences(
+    any_robot,
+):
+    """from_jacobians (the balance's per-step form) at fresh configurations, each leg
+    apart: the CoM against Pinocchio's, its rate against central differences of it."""
+    carried = CarriedCom(any_robot)
+    leg = any_robot.planar_leg
+    rng = np.random.default_rng(11)
+    step = 1e-6
+    for _ in range(10):
+        q, (q1l, q2l, q1r, q2r) = _random_configuration(any_robot, rng)
+        rates = rng.uniform(-2.0, 2.0, 4)
+        x, z, rate_x, rate_z = carried.from_jacobians(
+            leg.jacobian(q1l, q2l), leg.jacobian(q1r, q2r), *rates
+        )
+        np.testing.assert_allclose((x, z), _pinocchio_carried_com(any_robot, q), atol=1e-12)
+        moved = []
+        for sign in (1.0, -1.0):
+            ahead = q.copy()
+            for side, (q1, q2), (d1, d2) in (
+                ("left", (q1l, q2l), rates[:2]),
+                ("right", (q1r, q2r), rates[2:]),
+            ):
+                any_robot.set_leg_configuration(
+                    ahead, side, q1 + sign * step * d1, q2 + sign * step * d2
+                )
+            moved.append(_pinocchio_carried_com(any_robot, ahead))
+        expected = (moved[0] - moved[1]) / (2 * step)
+        np.testing.assert_allclose((rate_x, rate_z), expected, atol=1e-7)
