@@ -78,3 +78,18 @@ def test_projected_inertia_is_the_kinetic_energys(robot, chain):
             chain.model, data, chain.configuration(q), chain.velocity_map @ v
         )
         assert 0.5 * v @ mass_v == pytest.approx(energy, rel=1e-9)
+
+
+def test_the_velocity_map_is_the_configuration_maps_derivative(robot, chain):
+    """G v = d/dt configuration(q + t v) at t = 0, by central differences in each
+    model's tangent space (pin.integrate on the serial legs, pin.difference on the tree),
+    at random configurations and velocities."""
+    rng = np.random.default_rng(8)
+    step = 1e-6
+    for _ in range(10):
+        q = random_configuration(robot, rng)
+        v = rng.uniform(-1.0, 1.0, robot.model.nv)
+        ahead = chain.configuration(pin.integrate(robot.model, q, step * v))
+        behind = chain.configuration(pin.integrate(robot.model, q, -step * v))
+        expected = pin.difference(chain.model, behind, ahead) / (2 * step)
+        np.testing.assert_allclose(chain.velocity_map @ v, expected, atol=1e-7)
