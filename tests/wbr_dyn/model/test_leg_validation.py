@@ -100,3 +100,28 @@ def test_jacobian_helper_matches_finite_differences_of_pinocchio(robot):
         np.testing.assert_allclose(
             jacobian[:, column], (positions[0] - positions[1]) / (2 * h), atol=1e-7
         )
+
+
+def test_configurations_span_the_whole_sampled_ranges(robot):
+    """Over 2000 samples each sampled quantity reaches within 5% of both ends of its
+    range: the base within +-1 m, the legs' (q1, q2) within the joints' limits, the
+    wheels' angle within +-pi (a sampler that covered less would validate less)."""
+    rng = np.random.default_rng(0)
+    params = robot.parameters
+    samples = [random_configuration(robot, rng) for _ in range(2000)]
+    ranges = {"base": (-1.0, 1.0), "wheel": (-np.pi, np.pi)}
+    ranges |= {"q1": (params.hip_lower, params.hip_upper)}
+    ranges |= {"q2": (params.knee_lower, params.knee_upper)}
+    values = {name: [] for name in ranges}
+    for q in samples:
+        values["base"] += list(q[:3])
+        for side, leg in robot.legs.items():
+            q1, q2 = robot.leg_configuration(q, side)
+            values["q1"].append(q1)
+            values["q2"].append(q2)
+            cos, sin = q[leg.wheel_q_index : leg.wheel_q_index + 2]
+            values["wheel"].append(np.arctan2(sin, cos))
+    for name, (low, high) in ranges.items():
+        margin = 0.05 * (high - low)
+        assert low <= min(values[name]) < low + margin, name
+        assert high - margin < max(values[name]) <= high, name
