@@ -11,8 +11,11 @@ import pytest
 
 from sim.scenario import RunParameters
 from wbr_dyn import ParameterError
+from wbr_dyn.control.admittance import AdmittanceParameters
 from wbr_dyn.control.registry import controller_names, default_parameters
+from wbr_dyn.model.actuators import MotorLimits
 from wbr_dyn.model.leg_validation import LegValidationTolerances
+from wbr_dyn.model.wsdip import WsdipModel
 from wbr_dyn.terrain.files import load_terrain, terrain_names
 from wbr_dyn.validation import (
     require_finite,
@@ -73,6 +76,9 @@ def _trees(robot) -> Iterator[tuple[str, Any]]:
     yield "run", RunParameters.defaults(robot)
     yield "robot", robot.parameters
     yield "leg validation", LegValidationTolerances()
+    yield "planar leg", robot.planar_leg
+    yield "motor", MotorLimits(20.0, 8.0, 30.0)
+    yield "wsdip", WsdipModel(15.4, 6000.0, 400.0, 15.4, AdmittanceParameters(), 11.9)
     for name in controller_names():
         yield name, default_parameters(name, robot)
     for kind in terrain_names():
@@ -80,9 +86,9 @@ def _trees(robot) -> Iterator[tuple[str, Any]]:
 
 
 def test_every_float_parameter_set_to_nan_is_refused_by_its_own_name(robot):
-    """Every float field of the run's tree, the robot's parameters, every registered
-    controller's tree and every built-in terrain: NaN raises a ParameterError whose
-    message holds the field's name as a word."""
+    """Every float field of the run's tree, the robot's parameters and planar leg, a motor,
+    a W-SDIP model, every registered controller's tree and every built-in terrain: NaN
+    raises a ParameterError whose message holds the field's name as a word."""
     unnamed, accepted, count = [], [], 0
     for root, tree in _trees(robot):
         for obj, name, path in _float_fields(tree, root):
@@ -97,3 +103,9 @@ def test_every_float_parameter_set_to_nan_is_refused_by_its_own_name(robot):
     assert count > 500  # the walk reached the trees' leaves
     assert accepted == []
     assert unnamed == []
+
+
+def test_a_motor_refuses_a_no_load_speed_of_zero_and_takes_the_smallest_above_it():
+    with pytest.raises(ParameterError, match=r"^no_load_speed must be > 0"):
+        MotorLimits(20.0, 8.0, 0.0)
+    assert MotorLimits(20.0, 8.0, 5e-324).no_load_speed == 5e-324
