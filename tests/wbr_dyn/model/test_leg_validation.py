@@ -125,3 +125,27 @@ def test_configurations_span_the_whole_sampled_ranges(robot):
         margin = 0.05 * (high - low)
         assert low <= min(values[name]) < low + margin, name
         assert high - margin < max(values[name]) <= high, name
+
+
+def test_a_knee_mounted_at_an_angle_is_an_offset_the_model_reads_both_ways(modified_urdf):
+    """The left knee turned 0.2 rad and the hip 0.1 rad about y in their parents: the
+    offsets are read, the planar model still matches Pinocchio, and writing (q1, q2) into
+    a configuration reads back the same angles."""
+    path = modified_urdf(
+        (
+            '<child link="left_shank"/>\n    <origin xyz="0 0 -0.14" rpy="0 0 0"/>',
+            '<child link="left_shank"/>\n    <origin xyz="0 0 -0.14" rpy="0 0.2 0"/>',
+        ),
+        (
+            '<child link="left_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0 0"/>',
+            '<child link="left_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0.1 0"/>',
+        ),
+    )
+    robot = load_robot_model(path)
+    assert abs(robot.legs["left"].hip_offset) == pytest.approx(0.1, abs=1e-12)
+    assert abs(robot.legs["left"].knee_offset) == pytest.approx(0.2, abs=1e-12)
+    results = validate_planar_leg(robot, samples=50)
+    assert all(result.passed(TOLERANCES) for result in results)
+    q = pin.neutral(robot.model)
+    robot.set_leg_configuration(q, "left", 0.3, 1.1)
+    assert robot.leg_configuration(q, "left") == pytest.approx((0.3, 1.1), abs=1e-12)
