@@ -81,3 +81,58 @@ def test_pitched_body_still_balances(any_robot):
     rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
     assert math.atan2(-rotation[2, 0], rotation[2, 2]) == pytest.approx(0.1)
     assert stance.residual < 1e-9
+
+
+def test_the_static_comparison_reports_each_stance_as_the_estimator_reads_it(robot):
+    """Each row of compare_static_estimates against Pinocchio's stance solved afresh and
+    the estimator run on it by hand: the paper's massless legs with k analytic and with
+    k = 0, and the legs' weight subtracted, which is the statics exactly; by default
+    STANCE_COUNT leg lengths strictly inside the knees' range, with no push and
+    PUSH_SHARE of the weight."""
+    from wbr_dyn.estimation.contact_force_estimator import (
+        ForceEstimatorParameters,
+        LegForceEstimator,
+        analytic_wheel_coupling,
+    )
+    from wbr_dyn.model.leg_weight import LegWeight
+    from wbr_dyn.model.static_stance import PUSH_SHARE, STANCE_COUNT, compare_static_estimates
+
+    params = robot.parameters
+    rows = compare_static_estimates(robot)
+    shortest, longest = robot.leg_length_range()
+    assert len(rows) == 2 * STANCE_COUNT
+    assert all(shortest < row.leg_length < longest for row in rows)
+    assert {row.horizontal_push for row in rows} == {0.0, round(PUSH_SHARE * params.weight, 1)}
+    k1, k2 = analytic_wheel_coupling(robot)
+    for row in rows[:4]:
+        stance = balanced_stance(robot, row.leg_length, horizontal_push=row.horizontal_push)
+        rotation = pin.Quaternion(stance.q[3:7]).toRotationMatrix()
+        inputs = (
+            *robot.leg_configuration(stance.q, "left"),
+            *stance.joint_torques["left"],
+            rotation[2, 0],
+            rotation[2, 2],
+            params.gravity,
+        )
+        contact = stance.contact_forces["left"][2]
+        assert row.contact_force_z == pytest.approx(contact, rel=1e-12)
+        assert row.wheel_torque == pytest.approx(stance.joint_torques["left"][2], rel=1e-12)
+        estimates = {}
+        for name, coupling, subtract in (
+            ("analytic", (k1, k2), False),
+            ("uncoupled", (0.0, 0.0), False),
+            ("weight", (k1, k2), True),
+        ):
+            estimator = LegForceEstimator(
+                robot.planar_leg,
+                ForceEstimatorParameters(
+                    mass=params.head_mass, k1=coupling[0], k2=coupling[1], leg_weight=subtract
+                ),
+                LegWeight(robot, "left"),
+            )
+            estimator.step(*inputs)
+            estimates[name] = estimator.support_force_z
+        assert row.estimate_z == pytest.approx(estimates["analytic"], rel=1e-12)
+        assert row.estimate_uncoupled_z == pytest.approx(estimates["uncoupled"], rel=1e-12)
+        assert row.estimate_leg_weight_z == pytest.approx(row.through_leg_force_z, abs=1e-8)
+        assert row.passed
