@@ -295,3 +295,10 @@ def test_a_resistance_near_the_push_limit_is_not_held_on_to():
     assert _free(held_on, 1.0, resistance=5.5) == pytest.approx(
         5.3 * (1.0 - DT / 0.5) ** 1000, rel=1e-9
     )
+
+
+def test_the_blocked_torque_by_hand():
+    """tau = tau_p + k (theta - theta_p) + d thetad: 1 + 10 x (0.2 - 0.1) + 2 x 0.3 = 2.6 N m,
+    and each term's sign turned over on its own."""
+    assert blocked_torque(1.0, 0.1, 0.2, 0.3, (10.0, 2.0)) == pytest.approx(2.6, abs=1e-12)
+    assert blocked_torque(1.0, 0.1, 0.0, -0.3, (10.0, 2.0)) == pytest.approx(-0.6, abs=1e-12)

@@ -179,3 +179,29 @@ def test_lqr_refuses_weights_that_do_not_make_a_suspension(robot):
     params = dataclasses.replace(LqrSuspensionParameters(), weights=weights)
     with pytest.raises(ParameterError, match="LQR"):
         params.law(robot.parameters)
+
+
+def test_the_lqr_weights_scale_with_the_robot_as_the_design_rules_say(robot, upkie):
+    """DIABLO (s = 1) keeps the weights as written; Upkie (r = 0.05 of 0.0935 m) gets its
+    travel and tyre deflection scaled by s, the head velocity by sqrt(s), the travel's
+    integral by s^1.5 (a length over a time), the leg force LQR_FORCE_SHARE of its own
+    carried weight, by hand."""
+    from wbr_dyn.control import design_rules
+
+    diablo = LqrSuspensionParameters.for_robot(robot).weights
+    small = LqrSuspensionParameters.for_robot(upkie)
+    s = 0.05 / 0.0935
+    ratios = {
+        "travel": s,
+        "tyre_deflection": s,
+        "head_velocity": s**0.5,
+        "travel_integral": s**1.5,
+    }
+    for name, ratio in ratios.items():
+        assert getattr(small.weights, name) == pytest.approx(
+            getattr(diablo, name) * ratio, rel=1e-9
+        )
+    carried = design_rules.carried_weight(upkie)
+    assert small.weights.force == pytest.approx(design_rules.LQR_FORCE_SHARE * carried, rel=1e-12)
+    assert small.tyre_stiffness == design_rules.tyre_stiffness(upkie)
+    assert small.settings == SuspensionSettings.for_robot(upkie)

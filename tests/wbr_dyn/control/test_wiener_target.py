@@ -125,3 +125,17 @@ def test_a_grade_adds_an_n_to_the_minus_4_profile_by_hand():
     np.testing.assert_allclose(spectrum.velocity_spectrum(frequency), expected, rtol=1e-12)
     with pytest.raises(ParameterError, match="grade"):
         TerrainSpectrum(grade=-1.0)
+
+
+def test_the_designs_reference_and_washout_are_scipys_filters():
+    """R is a second-order Butterworth at f_c run forwards and backwards, |H|^2 (scipy);
+    E is two first-order washouts of time constant tau, (tau s / (tau s + 1))^2 (scipy)."""
+    design = TargetDesign.balanced(TerrainSpectrum())
+    frequency = np.logspace(-2, 1.5, 60)  # [Hz]
+    w = 2 * np.pi * frequency
+    cutoff = 2 * np.pi * design.reference_cutoff
+    _, butter = signal.freqs(*signal.butter(2, cutoff, analog=True), worN=w)
+    np.testing.assert_allclose(design.reference_response(frequency), np.abs(butter) ** 2, rtol=1e-9)
+    tau = design.washout_time
+    _, washout = signal.freqs([tau, 0.0], [tau, 1.0], worN=w)
+    np.testing.assert_allclose(design.washout_response(frequency), washout**2, rtol=1e-9)
