@@ -83,8 +83,9 @@ class TravelGuardParameters:
         """The defaults for ``robot``: the margins scaled by s, the look-ahead by sqrt(s).
 
         s = r / r_DIABLO (:mod:`~wbr_dyn.control.design_rules`): a smaller robot's legs
-        travel less, and the same drop's landing is slower by sqrt(s), so a
-        margin of DIABLO's size would hold a small robot's legs stiff where they stand.
+        travel less, and its motions take sqrt(s) of DIABLO's time (times scale as
+        sqrt(L / g)), so a margin of DIABLO's size would hold a small robot's legs stiff
+        where they stand.
         """
         scale = design_rules.length_scale(robot)
         return cls(
