@@ -3,6 +3,9 @@ counts by mutmut's own exit-code statuses, the score, and the survivors' verdict
 test selection in ``pyproject.toml``."""
 
 import json
+import os
+import subprocess
+import sys
 import tomllib
 
 import pytest
@@ -92,3 +95,27 @@ def test_make_mutate_runs_every_test_file_of_the_packages_it_mutates():
     for package in sorted(packages):
         for path in sorted((ROOT / "tests" / package).glob("test_*.py")):
             assert str(path.relative_to(ROOT)) in selected
+
+
+@pytest.mark.parametrize(("mutant", "per_test"), [("stats", True), ("", False)])
+def test_the_shared_robot_is_built_per_test_only_in_mutmuts_mapping_pass(mutant, per_test):
+    """mutmut credits what a fixture calls to the first test that builds it: in its pass
+    that maps tests to functions (``MUTANT_UNDER_TEST=stats``) each test builds the robot
+    (pytest's setup plan shows scope F, function), elsewhere they share one (S)."""
+    plan = ["-m", "pytest", "-q", "-p", "no:xdist", "--setup-plan"]
+    shown = subprocess.run(
+        [sys.executable, *plan, "tests/wbr_dyn/model/test_parallelogram.py"],
+        cwd=ROOT,
+        env={**os.environ, "MUTANT_UNDER_TEST": mutant},
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.splitlines()
+    built = [
+        line.split()[1]
+        for line in shown
+        if line.split()[:1] == ["SETUP"] and line.split()[2] == "robot"
+    ]
+    tests = sum("::test_" in line for line in shown)
+    assert tests >= 2
+    assert built == (["F"] * tests if per_test else ["S"])

@@ -6,7 +6,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from wbr_dyn import load_robot_model
 from wbr_dyn.control.head_stabilizer import HeadStabilizerObservation, HeadStabilizerParameters
 from wbr_dyn.control.target_stabilizer import TargetParameters, TargetStabilizer, head_response
 from wbr_dyn.control.travel_guard import TravelGuard
@@ -17,11 +16,6 @@ from wbr_dyn.exceptions import ParameterError
 
 DT = 0.001  # [s]
 NOMINAL = 0.2  # [m]
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot_model()
 
 
 def _stabilizer(robot, **fields) -> tuple[TargetStabilizer, TargetParameters]:

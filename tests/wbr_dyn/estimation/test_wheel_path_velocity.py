@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from wbr_dyn import load_robot_model
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 from wbr_dyn.estimation.wheel_path_velocity import WheelPathVelocity
 
@@ -15,9 +14,9 @@ TAU = 2.0  # [s]
 G = 9.81  # [m/s^2]
 
 
-@pytest.fixture(scope="module")
-def leg():
-    return load_robot_model().planar_leg
+@pytest.fixture
+def leg(robot):
+    return robot.planar_leg
 
 
 def _legs(leg, length: float, rate: float) -> tuple[LegSensors, LegSensors]:

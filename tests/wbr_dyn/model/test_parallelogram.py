@@ -8,7 +8,7 @@ from wbr_dyn.model.leg_validation import random_configuration
 from wbr_dyn.model.parallelogram import ClosedChain, ParallelogramParts
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def chain(robot):
     return ClosedChain(robot)
 
