@@ -1,7 +1,6 @@
 """Shared fixtures: the shipped robot, Upkie's published model, modified copies of
 the shipped URDF."""
 
-import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -11,20 +10,7 @@ from wbr_dyn import RobotModel, controller_names, default_urdf_path, load_robot_
 from wbr_dyn.control import registry
 
 
-def shared(fixture_name: str, config: pytest.Config) -> str:
-    """A built model's scope: one per test run, except in mutmut's pass that maps each
-    test to the functions it calls (``MUTANT_UNDER_TEST=stats``, ``make mutate``).
-
-    That pass credits the functions a fixture calls to the test that first builds it,
-    so a model shared by many tests would map the functions that build it to one test
-    only, and their mutants would be run against that test alone. Built per test
-    there, it maps them to every test that uses the model.
-    """
-    del fixture_name, config
-    return "function" if os.environ.get("MUTANT_UNDER_TEST") == "stats" else "session"
-
-
-@pytest.fixture(scope=shared)
+@pytest.fixture(scope="session")
 def robot() -> RobotModel:
     """The shipped DIABLO model."""
     return load_robot_model()
@@ -38,13 +24,13 @@ def upkie_urdf() -> Path:
     return Path(upkie_description.URDF_PATH)
 
 
-@pytest.fixture(scope=shared)
+@pytest.fixture(scope="session")
 def upkie(upkie_urdf: Path) -> RobotModel:
     """Upkie's published model, its roles found from its kinematic tree."""
     return load_robot_model(upkie_urdf)
 
 
-@pytest.fixture(scope=shared, params=["diablo", "upkie"])
+@pytest.fixture(scope="session", params=["diablo", "upkie"])
 def any_robot(request: pytest.FixtureRequest) -> RobotModel:
     """Each of the two robots the tests cover: the shipped DIABLO, then Upkie."""
     return request.getfixturevalue("robot" if request.param == "diablo" else "upkie")

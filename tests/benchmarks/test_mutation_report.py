@@ -98,13 +98,18 @@ def test_make_mutate_runs_every_test_file_of_the_packages_it_mutates():
 
 
 @pytest.mark.parametrize(("mutant", "per_test"), [("stats", True), ("", False)])
-def test_the_shared_robot_is_built_per_test_only_in_mutmuts_mapping_pass(mutant, per_test):
+def test_the_model_tests_build_their_robot_per_test_only_in_mutmuts_mapping_pass(mutant, per_test):
     """mutmut credits what a fixture calls to the first test that builds it: in its pass
-    that maps tests to functions (``MUTANT_UNDER_TEST=stats``) each test builds the robot
-    (pytest's setup plan shows scope F, function), elsewhere they share one (S)."""
-    plan = ["-m", "pytest", "-q", "-p", "no:xdist", "--setup-plan"]
+    that maps tests to functions (``MUTANT_UNDER_TEST=stats``) each model test builds the
+    robot (pytest's setup plan shows scope F, function), elsewhere they share one (S),
+    and the other packages' tests share one in both."""
+    plan = [sys.executable, "-m", "pytest", "-q", "-p", "no:xdist", "--setup-plan"]
+    model, control = (
+        "tests/wbr_dyn/model/test_parallelogram.py",
+        "tests/wbr_dyn/control/test_travel_guard.py",
+    )
     shown = subprocess.run(
-        [sys.executable, *plan, "tests/wbr_dyn/model/test_parallelogram.py"],
+        [*plan, model, control],
         cwd=ROOT,
         env={**os.environ, "MUTANT_UNDER_TEST": mutant},
         capture_output=True,
@@ -116,6 +121,6 @@ def test_the_shared_robot_is_built_per_test_only_in_mutmuts_mapping_pass(mutant,
         for line in shown
         if line.split()[:1] == ["SETUP"] and line.split()[2] == "robot"
     ]
-    tests = sum("::test_" in line for line in shown)
-    assert tests >= 2
-    assert built == (["F"] * tests if per_test else ["S"])
+    tests = sum("test_parallelogram.py::" in line for line in shown)
+    assert tests >= 2 and any("test_travel_guard.py::" in line for line in shown)
+    assert built == (["F"] * tests if per_test else ["S"]) + ["S"]  # the second: the others

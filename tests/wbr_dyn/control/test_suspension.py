@@ -34,14 +34,20 @@ from wbr_dyn.estimation.contact_force_estimator import wheel_reaction_along_leg
 
 
 def _simulated(robot, law, frequency):
-    """The real SuspensionStabilizer on the point-mass bench: head gain."""
+    """The real SuspensionStabilizer on the point-mass bench: head gain over the whole
+    periods that cover at least 2 s, after 4 s in which the start's transient decays.
+
+    The bench's one-step lags at 1 kHz and what is left of the transient keep it within
+    2% of the continuous response.
+    """
     wide = ContactDetectionParameters(head_acceleration_band=1e3, wheel_acceleration_band=1e3)
     stabilizer = SuspensionStabilizer(
         robot.planar_leg,
         law,
         HeadStabilizerParameters.for_robot(robot, contact=wide, start_delay=0.0),
     )
-    return head_gain(stabilizer, robot, frequency)
+    settle = max(1, round(2.0 * frequency)) / frequency  # [s]
+    return head_gain(stabilizer, robot, frequency, seconds=settle + 4.0, settle=settle)
 
 
 def _hand_skyhook(params, mass, frequency):
@@ -64,7 +70,7 @@ def _hand_skyhook(params, mass, frequency):
 def test_skyhook_on_the_point_mass_follows_the_hand_derived_response(robot, frequency, params):
     mass = robot.parameters.supported_mass
     simulated = _simulated(robot, params.law(mass), frequency)
-    assert simulated == pytest.approx(_hand_skyhook(params, mass, frequency), rel=0.05)
+    assert simulated == pytest.approx(_hand_skyhook(params, mass, frequency), rel=0.02)
     model = abs(suspension_response(params.law(mass), mass, [frequency])[0])
     assert model == pytest.approx(_hand_skyhook(params, mass, frequency), rel=1e-12)
 
@@ -74,7 +80,7 @@ def test_lqr_law_on_the_point_mass_follows_its_response(robot, frequency):
     law = LqrSuspensionParameters().law(robot.parameters)
     mass = robot.parameters.supported_mass
     simulated = _simulated(robot, law, frequency)
-    assert simulated == pytest.approx(abs(suspension_response(law, mass, [frequency])[0]), rel=0.05)
+    assert simulated == pytest.approx(abs(suspension_response(law, mass, [frequency])[0]), rel=0.02)
 
 
 def test_hybrid_gains_follow_most_of_the_terrain_with_little_lag(robot):

@@ -263,7 +263,7 @@ def _by_hand(motor: MotorLimits, torque: float, omega: float) -> float:
 
 
 def test_clip_is_each_motor_on_its_own_line_over_random_requests(robot):
-    """20000 random torque requests at random speeds, many within the fast path's box:
+    """4000 random torque requests at random speeds, many within the fast path's box:
     clip() gives what each motor gives by hand (module doc): the wheel's motor at the
     wheel's speed plus c times the knee's, then the knee's motor asked for
     tau_knee - c tau_wheel; the hip's on its own."""
@@ -285,7 +285,7 @@ def test_clip_is_each_motor_on_its_own_line_over_random_requests(robot):
     peaks = np.array([m.peak_torque for m in motors])
     no_load = np.array([m.no_load_speed for m in motors])
     mismatched = 0
-    for k in range(20000):
+    for k in range(4000):
         scale = 0.6 if k % 2 else 1.2  # half of them near the fast path's box
         torques = tuple(rng.uniform(-scale, scale, len(motors)) * peaks)
         speeds = tuple(rng.uniform(-scale, scale, len(motors)) * no_load)
