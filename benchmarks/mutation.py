@@ -20,6 +20,7 @@ included) and how many mutants it checked.
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import time
@@ -38,10 +39,22 @@ KILLED = ("killed", "timeout", "caught by type check")
 CHECKED = (*KILLED, "survived", "no tests")
 
 
+# One BLAS thread per mutant: each worker is a process of its own, and two workers whose
+# BLAS each spins two threads on two cores slow every small solve many times over.
+SINGLE_THREADED = {
+    name: "1" for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+}
+
+
 def _mutmut(*arguments: str) -> subprocess.CompletedProcess[str]:
     script = Path(sys.executable).with_name("mutmut")
     return subprocess.run(
-        [str(script), *arguments], cwd=ROOT, capture_output=True, text=True, check=False
+        [str(script), *arguments],
+        cwd=ROOT,
+        env={**os.environ, **SINGLE_THREADED},
+        capture_output=True,
+        text=True,
+        check=False,
     )
 
 

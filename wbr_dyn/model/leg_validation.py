@@ -95,7 +95,27 @@ def random_configuration(robot: RobotModel, rng: np.random.Generator) -> np.ndar
     return q
 
 
-def wheel_in_hip_frame(robot: RobotModel, data: pin.Data, leg: LegIndices) -> np.ndarray:
+def random_state(
+    robot: RobotModel, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A random configuration, velocity and acceleration (q, v, a) of the legs.
+
+    The configuration is :func:`random_configuration`'s; each leg's hip and knee rates
+    are uniform within their velocity limits and their accelerations within
+    ±100 rad/s^2, the base and the wheels at rest.
+    """
+    q = random_configuration(robot, rng)
+    v = np.zeros(robot.model.nv)
+    a = np.zeros(robot.model.nv)
+    params = robot.parameters
+    velocity_limits = np.array([params.hip_velocity_limit, params.knee_velocity_limit])
+    for side in LEG_SIDES:
+        robot.set_leg_velocity(v, side, *rng.uniform(-1.0, 1.0, 2) * velocity_limits)
+        robot.set_leg_velocity(a, side, *rng.uniform(-100.0, 100.0, 2))
+    return q, v, a
+
+
+def wheel_in_hip_frame(data: pin.Data, leg: LegIndices) -> np.ndarray:
     """Wheel-centre position in {O} [m] after ``pin.framesForwardKinematics``."""
     hip = data.oMf[leg.hip_frame_id]
     return hip.rotation.T @ (data.oMf[leg.wheel_center_frame_id].translation - hip.translation)
@@ -139,16 +159,10 @@ def validate_planar_leg(
     rng = np.random.default_rng(seed)
     step = tolerances.finite_difference_step
     errors = {side: np.zeros(5) for side in LEG_SIDES}
-    velocity_limits = np.array([params.hip_velocity_limit, params.knee_velocity_limit])
     outward = {"left": 1.0, "right": -1.0}  # sign of the wheel's y offset in {O}
 
     for _ in range(samples):
-        q = random_configuration(robot, rng)
-        v = np.zeros(model.nv)
-        a = np.zeros(model.nv)
-        for side in LEG_SIDES:
-            robot.set_leg_velocity(v, side, *rng.uniform(-1.0, 1.0, 2) * velocity_limits)
-            robot.set_leg_velocity(a, side, *rng.uniform(-100.0, 100.0, 2))
+        q, v, a = random_state(robot, rng)
         pin.forwardKinematics(model, data, q, v, a)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
@@ -157,7 +171,7 @@ def validate_planar_leg(
             q1, q2 = robot.leg_configuration(q, side)
             dq1, dq2 = robot.leg_velocity(v, side)
             ddq1, ddq2 = robot.leg_velocity(a, side)
-            position = wheel_in_hip_frame(robot, data, leg)
+            position = wheel_in_hip_frame(data, leg)
             hip_rotation = data.oMf[leg.hip_frame_id].rotation
             acceleration = (
                 hip_rotation.T

@@ -1,14 +1,18 @@
 """The planar model against Pinocchio, and the check's power to fail."""
 
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from wbr_dyn import default_urdf_path, load_robot_model
+from wbr_dyn import ParameterError, default_urdf_path, load_robot_model
 from wbr_dyn.model.leg_validation import (
+    LegValidationResult,
     LegValidationTolerances,
     planar_jacobian_from_pinocchio,
     random_configuration,
+    random_state,
     validate_planar_leg,
     wheel_in_hip_frame,
 )
@@ -96,7 +100,7 @@ def test_jacobian_helper_matches_finite_differences_of_pinocchio(robot):
         positions = []
         for shifted in (pin.integrate(model, q, dv), pin.integrate(model, q, -dv)):
             pin.framesForwardKinematics(model, data, shifted)
-            positions.append(wheel_in_hip_frame(robot, data, leg)[[0, 2]])
+            positions.append(wheel_in_hip_frame(data, leg)[[0, 2]])
         np.testing.assert_allclose(
             jacobian[:, column], (positions[0] - positions[1]) / (2 * h), atol=1e-7
         )
@@ -125,6 +129,73 @@ def test_configurations_span_the_whole_sampled_ranges(robot):
         margin = 0.05 * (high - low)
         assert low <= min(values[name]) < low + margin, name
         assert high - margin < max(values[name]) <= high, name
+    assert all(len(set(q[:3])) == 3 for q in samples)  # x, y and z drawn each on its own
+
+
+def test_states_span_the_velocity_limits_and_the_sampled_accelerations(robot):
+    """Over 2000 states each leg's hip and knee rates reach within 5% of both velocity
+    limits and their accelerations within 5% of +-100 rad/s^2, each joint drawn on its
+    own; the base and the wheels rest, and the configuration is random_configuration's
+    from the same draws."""
+    rng, again = np.random.default_rng(3), np.random.default_rng(3)
+    params = robot.parameters
+    limits = {"hip": params.hip_velocity_limit, "knee": params.knee_velocity_limit}
+    rates = {joint: [] for joint in limits}
+    accelerations = {joint: [] for joint in limits}
+    for _ in range(2000):
+        q, v, a = random_state(robot, rng)
+        np.testing.assert_array_equal(q, random_configuration(robot, again))
+        again.uniform(size=8)  # the draws random_state made after the configuration
+        for side in robot.legs:
+            for values, vector, scale in ((rates, v, limits), (accelerations, a, None)):
+                hip, knee = robot.leg_velocity(vector, side)
+                if scale:
+                    assert hip / scale["hip"] != knee / scale["knee"]  # each its own draw
+                else:
+                    assert hip != knee
+                values["hip"].append(hip)
+                values["knee"].append(knee)
+            moving = [robot.legs[s].hip_v_index for s in robot.legs]
+            moving += [robot.legs[s].knee_v_index for s in robot.legs]
+            assert not np.delete(v, moving).any() and not np.delete(a, moving).any()
+    for joint, limit in limits.items():
+        for values, bound in ((rates, limit), (accelerations, 100.0)):
+            assert -bound <= min(values[joint]) < -0.95 * bound, joint
+            assert 0.95 * bound < max(values[joint]) <= bound, joint
+
+
+def test_each_check_names_its_quantity_equation_and_si_unit():
+    """The rows ``wbr validate`` prints: quantity (with the paper's equation), unit,
+    error and the tolerance it is held to, in the order of the result's fields."""
+    result = LegValidationResult("left", 10, 1.0, 2.0, 3.0, 4.0, 5.0)
+    tolerances = LegValidationTolerances(1e-3, 2e-3, 3e-3, 4e-3)
+    assert result.checks(tolerances) == [
+        ("wheel position", "m", 1.0, 1e-3),
+        ("wheel lateral offset", "m", 2.0, 1e-3),
+        ("Jacobian (eq. 3)", "m/rad", 3.0, 2e-3),
+        ("Jd vs finite diff.", "m/(rad s)", 4.0, 3e-3),
+        ("acceleration (eq. 4)", "m/s^2", 5.0, 4e-3),
+    ]
+
+
+def test_an_error_exactly_at_its_tolerance_passes_and_a_nan_fails():
+    tolerances = LegValidationTolerances(1e-3, 2e-3, 3e-3, 4e-3)
+    at = LegValidationResult("left", 1, 1e-3, 1e-3, 2e-3, 3e-3, 4e-3)
+    assert at.passed(tolerances)
+    assert not dataclasses.replace(at, acceleration_error=4.0000001e-3).passed(tolerances)
+    assert not dataclasses.replace(at, lateral_offset_error=float("nan")).passed(tolerances)
+
+
+def test_the_result_records_its_samples_and_the_seed_fixes_them(robot):
+    """1000 samples from seed 0 by default (the documented defaults): the same as asked
+    for explicitly, and other than seed 1's; a count below 1 is refused by name."""
+    default = validate_planar_leg(robot)
+    assert [r.samples for r in default] == [1000, 1000]
+    assert default == validate_planar_leg(robot, samples=1000, seed=0)
+    assert default != validate_planar_leg(robot, samples=1000, seed=1)
+    assert [r.samples for r in validate_planar_leg(robot, samples=7)] == [7, 7]
+    with pytest.raises(ParameterError, match="samples"):
+        validate_planar_leg(robot, samples=0)
 
 
 def test_a_knee_mounted_at_an_angle_is_an_offset_the_model_reads_both_ways(modified_urdf):
