@@ -108,5 +108,6 @@ def hanging_torques(
         lean=last.lean,
         pitch=last.pitch,
         speed=last.speed,
+        position=last.position,
         lean_rate=last.lean_rate,
     )

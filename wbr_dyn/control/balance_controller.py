@@ -148,6 +148,7 @@ class BalanceOutput:
     lean: float  # [rad] theta, for logs
     pitch: float  # [rad] body pitch about +y
     speed: float  # [m/s] the axle's, as the LQR read it (odometry, the IMU's in a slip)
+    position: float = 0.0  # [m] the axle's travel: r times the wheels' ground angle, less slip
     lean_rate: float = 0.0  # [rad/s] thetad
     push_torque: float = 0.0  # [N m] tau_p of the push (curb_push), both wheels
     resistance_torque: float = 0.0  # [N m] r D_hat (estimation.ground_resistance)
@@ -435,6 +436,7 @@ class BalanceController:
             lean=lean,
             pitch=pitch,
             speed=speed,
+            position=position,
             lean_rate=lean_rate,
             push_torque=push_torque,
             resistance_torque=needed,

@@ -1,6 +1,7 @@
 """The WIP model and LQR against scipy, the gain schedule, and the balance's lean and hip
 feedforward against Pinocchio."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -292,3 +293,85 @@ def test_a_touchdown_reset_keeps_the_speed_estimate_and_a_full_reset_forgets_it(
     assert controller.step(spinning, 1e-3).speed == pytest.approx(0.0, abs=1e-9)
     controller.reset()
     assert controller.step(spinning, 1e-3).speed == pytest.approx(2.0, rel=1e-9)
+
+
+def _turn(rotation: np.ndarray, reference: np.ndarray) -> float:
+    """The angle [rad] about the world's y axis from ``reference`` to ``rotation``: the
+    base pitched only and every joint axis along y, R = R_y(phi) R_0 for a wheel's frame
+    whatever the URDF's R_0, so R R_ref^T = R_y(phi - phi_ref)."""
+    relative = rotation @ reference.T
+    return math.atan2(relative[0, 2], relative[2, 2])
+
+
+def test_the_position_is_the_wheels_rolled_distance_against_pinocchio(any_robot):
+    """Each wheel rolls r times its turn about the world's y axis: with the body pitched
+    and the legs and wheels at random angles, the position the LQR reads changes by r
+    times the mean of the wheels' turns that Pinocchio's forward kinematics give from
+    the first sample, each leg and wheel on its own."""
+    robot = any_robot
+    radius, data = robot.parameters.wheel_radius, robot.model.createData()
+    stance = balanced_stance(robot, robot.nominal_leg_length())
+    base = {side: robot.leg_configuration(stance.q, side) for side in robot.legs}
+    rng = np.random.default_rng(2)
+    turns, positions, references = [], [], []
+    for _ in range(12):
+        pitch = rng.uniform(-0.2, 0.2)
+        angles = {side: np.add(base[side], rng.uniform(-0.1, 0.1, 2)) for side in robot.legs}
+        wheels = dict(zip(robot.legs, rng.uniform(-0.5, 0.5, 2), strict=True))
+        q = stance.q.copy()
+        q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, pitch, 0.0)).coeffs()
+        for side, leg in robot.legs.items():
+            robot.set_leg_configuration(q, side, *angles[side])
+            urdf = leg.wheel_sign * wheels[side]
+            if robot.model.joints[leg.wheel_joint_id].nq == 2:  # continuous: (cos, sin)
+                q[leg.wheel_q_index : leg.wheel_q_index + 2] = (math.cos(urdf), math.sin(urdf))
+            else:
+                q[leg.wheel_q_index] = urdf
+        pin.framesForwardKinematics(robot.model, data, q)
+        frames = [data.oMf[leg.wheel_frame_id].rotation.copy() for leg in robot.legs.values()]
+        references = references or frames
+        turns.append(np.mean([_turn(r, r0) for r, r0 in zip(frames, references, strict=True)]))
+        rotation = pin.rpy.rpyToMatrix(0.0, pitch, 0.0)
+        sensed = BalanceInput(
+            hip_angles=(angles["left"][0], angles["right"][0]),
+            knee_angles=(angles["left"][1], angles["right"][1]),
+            hip_velocities=(0.0, 0.0),
+            knee_velocities=(0.0, 0.0),
+            wheel_angles=(wheels["left"], wheels["right"]),
+            wheel_velocities=(0.0, 0.0),
+            rotation=tuple(rotation.reshape(-1)),
+            angular_velocity=(0.0, 0.0, 0.0),
+            linear_acceleration=tuple(rotation.T @ [0.0, 0.0, robot.parameters.gravity]),
+        )
+        controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+        positions.append(controller.step(sensed, 1e-3).position)
+    expected = radius * np.array(turns)  # from the first sample's
+    np.testing.assert_allclose(np.array(positions) - positions[0], expected, atol=1e-12)
+    assert np.ptp(expected) > 0.5 * radius  # the samples turned the wheels
+
+
+def test_in_a_wheel_spin_the_position_advances_by_the_speed_read_not_the_wheels_turn(
+    any_robot,
+):
+    """Level with the accelerometer at rest, the robot crawls at 0.2 m/s for 50 ms, then
+    its wheels spin up to 2 m/s for 50 ms; the wheels turn by their rate times dt a step.
+    The position advances by the sum of the speeds the LQR read times dt (the slip taken
+    out), which is the crawl's 0.2 m/s throughout (20 mm), not the wheels' 110 mm."""
+    robot = any_robot
+    radius, dt = robot.parameters.wheel_radius, 1e-3
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    angle, read, start = 0.0, 0.0, None
+    for k in range(101):
+        spin = (0.2 if k <= 50 else 2.0) / radius
+        angle += spin * dt if k else 0.0
+        sensed = dataclasses.replace(
+            _moving_input(robot, 0.0, 0.0, (0.0, 0.0), spin), wheel_angles=(angle, angle)
+        )
+        output = controller.step(sensed, dt)
+        if start is None:
+            start = output.position
+        else:
+            read += output.speed * dt
+    assert output.position - start == pytest.approx(read, abs=1e-12)
+    assert read == pytest.approx(0.02, abs=1e-6)
+    assert radius * angle == pytest.approx(0.11, abs=1e-12)
