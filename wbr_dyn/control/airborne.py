@@ -109,5 +109,6 @@ def hanging_torques(
         pitch=last.pitch,
         speed=last.speed,
         position=last.position,
+        speed_command=last.speed_command,
         lean_rate=last.lean_rate,
     )

@@ -149,6 +149,7 @@ class BalanceOutput:
     pitch: float  # [rad] body pitch about +y
     speed: float  # [m/s] the axle's, as the LQR read it (odometry, the IMU's in a slip)
     position: float = 0.0  # [m] the axle's travel: r times the wheels' ground angle, less slip
+    speed_command: float = 0.0  # [m/s] the one the LQR follows (ramped down while held back)
     lean_rate: float = 0.0  # [rad/s] thetad
     push_torque: float = 0.0  # [N m] tau_p of the push (curb_push), both wheels
     resistance_torque: float = 0.0  # [N m] r D_hat (estimation.ground_resistance)
@@ -437,6 +438,7 @@ class BalanceController:
             pitch=pitch,
             speed=speed,
             position=position,
+            speed_command=speed_command,
             lean_rate=lean_rate,
             push_torque=push_torque,
             resistance_torque=needed,

@@ -375,3 +375,72 @@ def test_in_a_wheel_spin_the_position_advances_by_the_speed_read_not_the_wheels_
     assert output.position - start == pytest.approx(read, abs=1e-12)
     assert read == pytest.approx(0.02, abs=1e-6)
     assert radius * angle == pytest.approx(0.11, abs=1e-12)
+
+
+def test_the_yaw_rate_is_the_world_vertical_rate_on_a_tilted_body(any_robot):
+    """Rolled, pitched and yawed, the gyro reading body rates: the yaw damping acts on
+    the world-vertical rate (R omega)_z, by numpy, the first step's heading error 0: the
+    wheels' torques differ by -k_yaw_rate (R omega)_z, right less left."""
+    robot = any_robot
+    rotation = pin.rpy.rpyToMatrix(0.15, -0.1, 0.4)
+    omega = np.array([0.7, -0.4, 0.9])  # [rad/s] body frame
+    sensed = dataclasses.replace(
+        _standing_input(robot),
+        rotation=tuple(rotation.reshape(-1)),
+        angular_velocity=tuple(omega),
+        linear_acceleration=tuple(rotation.T @ [0.0, 0.0, robot.parameters.gravity]),
+    )
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    left, right = controller.step(sensed, 1e-3).wheel_torque
+    _, k_yaw_rate = controller.yaw_gains
+    assert right - left == pytest.approx(-k_yaw_rate * (rotation @ omega)[2], rel=1e-12)
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-3])
+def test_a_period_that_is_not_positive_is_refused_by_name(robot, dt):
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    with pytest.raises(ParameterError, match="dt"):
+        controller.step(_standing_input(robot), dt)
+
+
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_against_blocked_wheels_the_reference_runs_at_the_command_then_waits(robot, direction):
+    """Commanded 0.3 m/s either way, the wheels do not turn: the reference moves 0.3 m/s
+    times dt a period until it is the push's threshold (50 mm) ahead of them, the wheels
+    stopped; from the next period they are held back, the reference waits there and the
+    speed the LQR follows ramps down to 0 at the push's stop_deceleration."""
+    params = BalanceParameters.for_robot(robot)
+    controller = BalanceController(robot, params)
+    sensed = _standing_input(robot, speed_command=0.3 * direction)
+    dt, threshold = 1e-3, params.push.threshold
+    references, followed = [], []
+    for _ in range(250):
+        output = controller.step(sensed, dt)
+        references.append(controller.position_reference)
+        followed.append(output.speed_command)
+        assert output.refusal == 0.0
+    steps = np.diff([0.0, *references])
+    start = int(np.argmax(direction * np.array(references) > threshold)) + 1  # held from
+    np.testing.assert_allclose(steps[:start], 0.3 * direction * dt, rtol=1e-9)
+    np.testing.assert_array_equal(steps[start:], 0.0)
+    assert controller.push.holding
+    assert abs(references[start - 1]) == pytest.approx(threshold, abs=0.3 * dt)
+    ramp = 0.3 - params.push.stop_deceleration * dt * np.arange(1, len(followed) - start + 1)
+    expected = [0.3] * start + list(np.maximum(ramp, 0.0))
+    np.testing.assert_allclose(followed, direction * np.array(expected), atol=1e-12)
+
+
+@pytest.mark.parametrize("moved", [-0.08, 0.08])
+def test_standing_pushed_away_is_not_held(robot, moved):
+    """No command, the wheels 80 mm behind or ahead of where the robot stood (past the
+    push's threshold): the push holds nothing (it acts in a command's direction only),
+    the LQR reads the whole error and asks no push torque."""
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    sensed = _standing_input(robot)
+    origin = controller.step(sensed, 1e-3).position
+    angle = moved / robot.parameters.wheel_radius
+    for _ in range(5):
+        output = controller.step(dataclasses.replace(sensed, wheel_angles=(angle, angle)), 1e-3)
+        assert not controller.push.holding and output.push_torque == 0.0
+    error = output.position - origin - controller.position_reference
+    assert error == pytest.approx(moved, rel=1e-9)
