@@ -51,11 +51,13 @@ class LqrSuspensionParameters:
         tyres from the robot's weight.
         """
         scale = design_rules.length_scale(robot)
+        written = SuspensionWeights()
         weights = SuspensionWeights(
-            head_velocity=0.05 * math.sqrt(scale),
-            travel=0.02 * scale,
-            travel_integral=0.05 * scale * math.sqrt(scale),
-            tyre_deflection=0.002 * scale,
+            head_acceleration=written.head_acceleration,
+            head_velocity=written.head_velocity * math.sqrt(scale),
+            travel=written.travel * scale,
+            travel_integral=written.travel_integral * scale * math.sqrt(scale),
+            tyre_deflection=written.tyre_deflection * scale,
             force=design_rules.LQR_FORCE_SHARE * design_rules.carried_weight(robot),
         )
         return cls(

@@ -203,10 +203,13 @@ def test_the_lqr_weights_scale_with_the_robot_as_the_design_rules_say(robot, upk
         "head_velocity": s**0.5,
         "travel_integral": s**1.5,
     }
+    written = SuspensionWeights()
     for name, ratio in ratios.items():
+        assert getattr(diablo, name) == getattr(written, name)
         assert getattr(small.weights, name) == pytest.approx(
-            getattr(diablo, name) * ratio, rel=1e-9
+            getattr(written, name) * ratio, rel=1e-9
         )
+    assert small.weights.head_acceleration == diablo.head_acceleration == 1.0
     carried = design_rules.carried_weight(upkie)
     assert small.weights.force == pytest.approx(design_rules.LQR_FORCE_SHARE * carried, rel=1e-12)
     assert small.tyre_stiffness == design_rules.tyre_stiffness(upkie)
