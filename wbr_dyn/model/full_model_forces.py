@@ -41,11 +41,9 @@ class ContactForceSolver:
     """Solves the equations of motion for the wheel contact forces."""
 
     def __init__(self, robot: RobotModel) -> None:
-        self.robot = robot
         self.model = robot.model
         self.data = robot.model.createData()
         self._wheel_frames = [robot.legs[side].wheel_frame_id for side in LEG_SIDES]
-        self._actuated = slice(6, self.model.nv)
 
     def solve(
         self,
@@ -64,7 +62,7 @@ class ContactForceSolver:
         """
         model, data = self.model, self.data
         generalized = pin.rnea(model, data, q, v, a).copy()
-        generalized[self._actuated] -= joint_torques
+        generalized[6:] -= joint_torques  # the joints after the free flyer's 6 velocities
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         columns = []

@@ -48,8 +48,11 @@ def test_static_stance_forces_are_recovered(any_robot, share):
     assert solution.residual < 1e-8
 
 
-def test_forces_behind_a_forward_dynamics_step_are_recovered(any_robot):
-    """Apply known contact forces through Pinocchio's ABA; the solver gets them back."""
+@pytest.mark.parametrize("on_the_rim", [False, True])
+def test_forces_behind_a_forward_dynamics_step_are_recovered(any_robot, on_the_rim):
+    """Apply known contact forces through Pinocchio's ABA; the solver gets them back,
+    under the axle or (a curb's corner) on the rim 0.6 rad ahead and 10 mm to the side,
+    where the lever to the contact has all three components."""
     robot = any_robot
     model, data = robot.model, robot.model.createData()
     rng = np.random.default_rng(0)
@@ -58,6 +61,9 @@ def test_forces_behind_a_forward_dynamics_step_are_recovered(any_robot):
     v = rng.normal(0.0, 0.5, model.nv)
     tau = np.concatenate([np.zeros(6), rng.normal(0.0, 5.0, model.nv - 6)])
     points = _contact_points(robot, q)
+    if on_the_rim:
+        radius = robot.parameters.wheel_radius
+        points += [radius * np.sin(0.6), 0.01, radius * (1.0 - np.cos(0.6))]
     forces = np.array([[12.0, 3.0, 110.0], [-8.0, 3.0, 95.0]])  # no squeeze across y
     pin.framesForwardKinematics(model, data, q)
     external = pin.StdVec_Force()
@@ -72,6 +78,16 @@ def test_forces_behind_a_forward_dynamics_step_are_recovered(any_robot):
     a = pin.aba(model, data, q, v, tau, external)
     solution = ContactForceSolver(robot).solve(q, v, a, tau[6:], points)
     np.testing.assert_allclose(solution.forces, forces, atol=1e-6)
+
+
+@pytest.mark.parametrize("count", [1, 3])
+def test_a_contact_point_per_wheel_is_required(robot, count):
+    """Two wheels, two contact points: one or three is an error, not a truncation."""
+    stance = balanced_stance(robot, robot.nominal_leg_length())
+    zeros = np.zeros(robot.model.nv)
+    points = np.resize(_contact_points(robot, stance.q), (count, 3))
+    with pytest.raises(ValueError):
+        ContactForceSolver(robot).solve(stance.q, zeros, zeros, zeros[6:], points)
 
 
 def test_estimate_terms_match_the_estimator(any_robot):
