@@ -42,20 +42,20 @@ def _random_configuration(robot, rng):
     return q, tuple(angles)
 
 
-def test_carried_com_matches_pinocchio_at_fresh_configurations(any_robot):
+def test_carried_com_matches_pinocchio_at_fresh_configurations(robot_layout):
     """Configurations the fit never saw, the body anywhere and turned any way."""
-    carried = CarriedCom(any_robot)
+    carried = CarriedCom(robot_layout)
     rng = np.random.default_rng(7)
     for _ in range(20):
-        q, angles = _random_configuration(any_robot, rng)
+        q, angles = _random_configuration(robot_layout, rng)
         x, z, _, _ = carried.at(*angles, *(0.0,) * 4)
-        np.testing.assert_allclose((x, z), _pinocchio_carried_com(any_robot, q), atol=1e-12)
+        np.testing.assert_allclose((x, z), _pinocchio_carried_com(robot_layout, q), atol=1e-12)
 
 
-def test_carried_com_rate_matches_finite_differences(any_robot):
-    carried = CarriedCom(any_robot)
+def test_carried_com_rate_matches_finite_differences(robot_layout):
+    carried = CarriedCom(robot_layout)
     rng = np.random.default_rng(3)
-    _, angles = _random_configuration(any_robot, rng)
+    _, angles = _random_configuration(robot_layout, rng)
     rates = tuple(rng.uniform(-2.0, 2.0, 4))
     step = 1e-6
     ahead = carried.at(*(a + step * r for a, r in zip(angles, rates, strict=True)), *rates)
@@ -87,21 +87,21 @@ def test_upkie_carried_com_is_the_pendulum_height_from_the_axle(upkie):
 
 
 def test_the_unrolled_form_from_the_jacobians_matches_pinocchio_and_finite_differences(
-    any_robot,
+    robot_layout,
 ):
     """from_jacobians (the balance's per-step form) at fresh configurations, each leg
     apart: the CoM against Pinocchio's, its rate against central differences of it."""
-    carried = CarriedCom(any_robot)
-    leg = any_robot.planar_leg
+    carried = CarriedCom(robot_layout)
+    leg = robot_layout.planar_leg
     rng = np.random.default_rng(11)
     step = 1e-6
     for _ in range(10):
-        q, (q1l, q2l, q1r, q2r) = _random_configuration(any_robot, rng)
+        q, (q1l, q2l, q1r, q2r) = _random_configuration(robot_layout, rng)
         rates = rng.uniform(-2.0, 2.0, 4)
         x, z, rate_x, rate_z = carried.from_jacobians(
             leg.jacobian(q1l, q2l), leg.jacobian(q1r, q2r), *rates
         )
-        np.testing.assert_allclose((x, z), _pinocchio_carried_com(any_robot, q), atol=1e-12)
+        np.testing.assert_allclose((x, z), _pinocchio_carried_com(robot_layout, q), atol=1e-12)
         moved = []
         for sign in (1.0, -1.0):
             ahead = q.copy()
@@ -109,9 +109,9 @@ def test_the_unrolled_form_from_the_jacobians_matches_pinocchio_and_finite_diffe
                 ("left", (q1l, q2l), rates[:2]),
                 ("right", (q1r, q2r), rates[2:]),
             ):
-                any_robot.set_leg_configuration(
+                robot_layout.set_leg_configuration(
                     ahead, side, q1 + sign * step * d1, q2 + sign * step * d2
                 )
-            moved.append(_pinocchio_carried_com(any_robot, ahead))
+            moved.append(_pinocchio_carried_com(robot_layout, ahead))
         expected = (moved[0] - moved[1]) / (2 * step)
         np.testing.assert_allclose((rate_x, rate_z), expected, atol=1e-7)

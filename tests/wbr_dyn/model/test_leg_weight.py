@@ -8,9 +8,9 @@ import pinocchio as pin
 from wbr_dyn.model.leg_weight import LegWeight
 
 
-def test_leg_weight_is_pinocchios_gravity_on_the_leg_links(any_robot):
+def test_leg_weight_is_pinocchios_gravity_on_the_leg_links(robot_layout):
     """tau_g against Pinocchio's generalized gravity with the wheels made massless."""
-    robot = any_robot
+    robot = robot_layout
     model = robot.model.copy()
     for leg in robot.legs.values():
         model.inertias[leg.wheel_joint_id] = pin.Inertia.Zero()
