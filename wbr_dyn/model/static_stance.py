@@ -207,8 +207,8 @@ def compare_static_estimates(
     what it misses beyond that is the leg links' own weight, which is the
     tolerance; with that weight subtracted (``leg_weight``) it is exact.
     Defaults: ``STANCE_COUNT`` leg lengths evenly inside the knees'
-    working range (its ends left out), no push and a push of ``PUSH_SHARE``
-    of the weight.
+    working range (its ends left out), to the millimetre, no push and a push
+    of ``PUSH_SHARE`` of the weight, to 0.1 N.
     """
     params = robot.parameters
     if leg_lengths is None:

@@ -220,3 +220,13 @@ def test_the_body_corners_take_every_shape_fixed_to_the_body_and_no_other(modifi
         ]
     )
     _same_points(robot.body_corners(), expected)
+
+
+def test_each_legs_columns_are_its_joints_in_the_actuated_order(any_robot):
+    """The columns of the logs' joint channels: each names the joint its role says."""
+    robot = any_robot
+    names = robot.joint_names()
+    for side, roles in robot.description.legs.items():
+        assert [names[c] for c in robot.columns(side)] == [roles.hip, roles.knee, roles.wheel]
+    wheels = [robot.description.legs[side].wheel for side in ("left", "right")]
+    assert [names[c] for c in robot.wheel_columns()] == wheels

@@ -102,6 +102,8 @@ def test_the_static_comparison_reports_each_stance_as_the_estimator_reads_it(rob
     shortest, longest = robot.leg_length_range()
     assert len(rows) == 2 * STANCE_COUNT
     assert all(shortest < row.leg_length < longest for row in rows)
+    inside = np.linspace(shortest, longest, STANCE_COUNT + 2)[1:-1]
+    assert sorted({row.leg_length for row in rows}) == pytest.approx(np.round(inside, 3), abs=0)
     assert {row.horizontal_push for row in rows} == {0.0, round(PUSH_SHARE * params.weight, 1)}
     k1, k2 = analytic_wheel_coupling(robot)
     for row in rows[:4]:
