@@ -71,6 +71,11 @@ class MotorLimits:
     def __post_init__(self) -> None:
         require_positive("peak_torque", self.peak_torque)
         require_positive("continuous_torque", self.continuous_torque)
+        if self.continuous_torque > self.peak_torque:
+            raise ParameterError(
+                f"continuous_torque must be at most the peak torque, {self.peak_torque!r} N m, "
+                f"got {self.continuous_torque!r} N m"
+            )
         if not (isinstance(self.no_load_speed, int | float) and self.no_load_speed > 0.0):
             raise ParameterError(
                 f"no_load_speed must be > 0 rad/s (inf: no torque-speed line), "

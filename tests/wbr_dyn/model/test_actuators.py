@@ -218,6 +218,9 @@ def test_actuator_parameters_are_checked():
         ActuatorParameters(leg_continuous_torque=-1.0)
     with pytest.raises(ParameterError, match="continuous_torque must be > 0"):
         MotorLimits(90.0, 0.0)
+    with pytest.raises(ParameterError, match=r"at most the peak torque, 20\.0 N m, got 25\.0 N m"):
+        MotorLimits(20.0, 25.0)
+    assert MotorLimits(20.0, 20.0).bounds(0.0) == (-20.0, 20.0)  # a cap at the peak is one
 
 
 @pytest.mark.parametrize(
