@@ -26,6 +26,8 @@ def test_transfer_function_matches_the_state_space_in_scipy():
     """The closed-form Z_h / Z_g against scipy's response of the state space, one
     input column at a time: z_g and zd_g enter as [1, s] Z_g."""
     a, b, c, d = MODEL.state_space()
+    assert (a.shape, b.shape, c.shape, d.shape) == ((4, 4), (4, 2), (1, 4), (1, 2))
+    assert not np.any(d)  # no direct feedthrough: a strictly proper response
     w = 2 * np.pi * FREQUENCIES
     _, height = signal.freqresp(signal.StateSpace(a, b[:, [0]], c, d[:, [0]]), w)
     _, rate = signal.freqresp(signal.StateSpace(a, b[:, [1]], c, d[:, [1]]), w)
