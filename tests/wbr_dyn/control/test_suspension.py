@@ -87,6 +87,13 @@ def test_hybrid_gains_follow_most_of_the_terrain_with_little_lag(robot):
     """The figures of ``skyhook``'s doc, from the hand-derived response."""
     params, mass = SkyhookParameters.hybrid(), robot.parameters.supported_mass
     law = params.law(mass)
+    assert law.passive_damping == 650.0  # [N s/m]
+    assert law.sky_damping == pytest.approx(406.0, abs=0.5)  # zeta_sky 1.5 of 15.4 kg
+    assert law.spring == pytest.approx(mass * (2 * math.pi * 1.4) ** 2, rel=1e-12)
+    assert law.spring / law.integral == pytest.approx(12.0, rel=1e-12)  # [s]
+    assert params.settings == SuspensionSettings()
+    settings = SuspensionSettings.for_robot(robot)
+    assert SkyhookParameters.hybrid(settings).settings is settings
     assert law.passive_damping / (law.passive_damping + law.sky_damping) == pytest.approx(
         0.62, abs=0.01
     )
@@ -214,3 +221,22 @@ def test_the_lqr_weights_scale_with_the_robot_as_the_design_rules_say(robot, upk
     assert small.weights.force == pytest.approx(design_rules.LQR_FORCE_SHARE * carried, rel=1e-12)
     assert small.tyre_stiffness == design_rules.tyre_stiffness(upkie)
     assert small.settings == SuspensionSettings.for_robot(upkie)
+
+
+def test_the_settings_for_a_robot_clamp_the_integral_at_its_carried_weights_share(any_robot):
+    """0.8 of the weight the legs carry (m_supported g, by hand) and the travel guard
+    scaled to the robot; the other settings as written."""
+    from wbr_dyn.control.travel_guard import TravelGuardParameters
+
+    robot = any_robot
+    settings = SuspensionSettings.for_robot(robot)
+    weight = robot.parameters.supported_mass * robot.parameters.gravity
+    assert settings.integral_force_limit == pytest.approx(0.8 * weight, rel=1e-12)
+    assert settings.guard == TravelGuardParameters.for_robot(robot)
+    written = SuspensionSettings()
+    assert (
+        dataclasses.replace(
+            settings, integral_force_limit=written.integral_force_limit, guard=written.guard
+        )
+        == written
+    )
