@@ -48,7 +48,7 @@ from the planar leg model.
 """
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
@@ -103,21 +103,24 @@ class BalanceParameters:
         The largest wheel torque its wheels' effort limit, position and speed errors scaled.
         """
         scale = design_rules.length_scale(robot)
+        root = math.sqrt(scale)  # a speed's scale: a length over sqrt(scale) of the time
+        written, push, ground = cls(), PushParameters(), GroundSpeedParameters()
         return cls(
-            max_position_error=0.2 * scale,
-            max_speed_error=0.3 * math.sqrt(scale),
+            max_position_error=written.max_position_error * scale,
+            max_speed_error=written.max_speed_error * root,
             max_wheel_torque=robot.parameters.wheel_effort_limit,
-            position_error_limit=0.3 * scale,
-            push=PushParameters(
-                threshold=0.05 * scale,
-                lag_threshold=0.25 * scale,
-                stopped_speed=0.05 * math.sqrt(scale),
-                slip_speed=1.0 * math.sqrt(scale),
-                blocked_frequency=8.0 / math.sqrt(scale),
+            position_error_limit=written.position_error_limit * scale,
+            push=replace(
+                push,
+                threshold=push.threshold * scale,
+                lag_threshold=push.lag_threshold * scale,
+                stopped_speed=push.stopped_speed * root,
+                slip_speed=push.slip_speed * root,
+                blocked_frequency=push.blocked_frequency / root,
                 rate=design_rules.push_rate(robot),
                 max_torque=design_rules.PUSH_TORQUE_SHARE * design_rules.wheel_torque(robot),
             ),
-            ground_speed=GroundSpeedParameters(slip_speed=0.5 * math.sqrt(scale)),
+            ground_speed=replace(ground, slip_speed=ground.slip_speed * root),
         )
 
 

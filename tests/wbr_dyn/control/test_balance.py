@@ -71,6 +71,86 @@ def test_schedule_interpolates_between_grid_points(robot):
     )
     below, _, _ = schedule.at(0.0)
     np.testing.assert_allclose(below, schedule.gains[0])
+    above, _, gravity = schedule.at(10.0)
+    np.testing.assert_allclose(above, schedule.gains[-1])
+    assert gravity == schedule.gravity_torques[-1]
+    last = 0.5 * (lengths[-2] + lengths[-1])
+    gains, _, gravity = schedule.at(last)
+    np.testing.assert_allclose(gains, 0.5 * (schedule.gains[-2] + schedule.gains[-1]), rtol=1e-12)
+    expected = 0.5 * (schedule.gravity_torques[-2] + schedule.gravity_torques[-1])
+    assert gravity == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_schedule_is_scipys_lqr_with_brysons_weights_on_the_fewest_grid(any_robot):
+    """At the grid's ends and middle: K = R^-1 B^T P, P from scipy's Riccati solver, with
+    Q = diag(x_max^-2, theta_max^-2, v_max^-2, thetad_max^-2) and R = tau_max^-2, and the
+    gravity torque M g l of the pendulum; the grid spans the leg-length range with the
+    fewest points no farther apart than schedule_step."""
+    from scipy import linalg
+
+    robot = any_robot
+    params = BalanceParameters.for_robot(robot)
+    schedule = GainSchedule(robot, params)
+    shortest, longest = robot.leg_length_range()
+    lengths = schedule.lengths
+    assert (lengths[0], lengths[-1]) == (shortest, longest)
+    assert np.diff(lengths).max() <= params.schedule_step * (1 + 1e-12)
+    assert (longest - shortest) / (len(lengths) - 2) > params.schedule_step
+    bryson = [params.max_position_error, params.max_lean]
+    bryson += [params.max_speed_error, params.max_lean_rate]
+    q = np.diag(np.array(bryson) ** -2.0)
+    r = np.array([[params.max_wheel_torque**-2.0]])
+    for index in (0, len(lengths) // 2, len(lengths) - 1):
+        pendulum = pendulum_parameters(robot, float(lengths[index]))
+        a, b = pendulum.linear_model()
+        expected = np.linalg.solve(r, b.T @ linalg.solve_continuous_are(a, b, q, r))[0]
+        np.testing.assert_allclose(schedule.gains[index], expected, rtol=1e-6)
+        mgl = pendulum.pendulum_mass * pendulum.gravity * pendulum.com_height
+        assert schedule.gravity_torques[index] == pytest.approx(mgl, rel=1e-12)
+
+
+def test_the_parameters_for_a_robot_scale_the_written_ones(robot, upkie):
+    """DIABLO (s = 1) keeps the written defaults but for what its own figures give (the
+    push's rate and largest torque, the wheels' effort); Upkie (r = 0.05 of 0.0935 m)
+    gets lengths times s, speeds times sqrt(s) and the push's blocked frequency over
+    sqrt(s), by hand."""
+    from wbr_dyn.control import design_rules
+
+    written = BalanceParameters()
+    diablo = BalanceParameters.for_robot(robot)
+    robot_own = {
+        "rate": design_rules.push_rate(robot),
+        "max_torque": design_rules.PUSH_TORQUE_SHARE * design_rules.wheel_torque(robot),
+    }
+    assert diablo == dataclasses.replace(
+        written,
+        push=dataclasses.replace(written.push, **robot_own),
+        max_wheel_torque=robot.parameters.wheel_effort_limit,
+    )
+    small = BalanceParameters.for_robot(upkie)
+    s = 0.05 / 0.0935
+    ratios = {"max_position_error": s, "position_error_limit": s, "max_speed_error": s**0.5}
+    for name, ratio in ratios.items():
+        assert getattr(small, name) == pytest.approx(getattr(written, name) * ratio, rel=1e-9)
+    ratios = {"threshold": s, "lag_threshold": s, "stopped_speed": s**0.5}
+    ratios |= {"slip_speed": s**0.5, "blocked_frequency": s**-0.5}
+    for name, ratio in ratios.items():
+        expected = getattr(written.push, name) * ratio
+        assert getattr(small.push, name) == pytest.approx(expected, rel=1e-9), name
+    expected = written.ground_speed.slip_speed * s**0.5
+    assert small.ground_speed.slip_speed == pytest.approx(expected, rel=1e-9)
+    assert small.max_wheel_torque == upkie.parameters.wheel_effort_limit
+    assert small.push.rate == design_rules.push_rate(upkie)
+
+
+def test_a_bad_first_sample_holds_zero_torques(robot):
+    """Nothing was commanded before: a NaN in the first sample gives zeros throughout."""
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    sensed = dataclasses.replace(_standing_input(robot), wheel_velocities=(math.nan, 0.0))
+    output = controller.step(sensed, 1e-3)
+    assert (output.hip_torque, output.wheel_torque) == ((0.0, 0.0), (0.0, 0.0))
+    assert output.leg_length_offset == (0.0, 0.0)
+    assert (output.lean, output.pitch, output.speed, output.position) == (0.0,) * 4
 
 
 def test_yaw_gains_place_the_yaw_mode_of_the_model(robot):
@@ -305,15 +385,26 @@ def _turn(rotation: np.ndarray, reference: np.ndarray) -> float:
 
 def test_the_position_is_the_wheels_rolled_distance_against_pinocchio(any_robot):
     """Each wheel rolls r times its turn about the world's y axis: with the body pitched
-    and the legs and wheels at random angles, the position the LQR reads changes by r
+    and the legs and wheels at random angles, the position the LQR reads is r
     times the mean of the wheels' turns that Pinocchio's forward kinematics give from
-    the first sample, each leg and wheel on its own."""
+    the paper's zero (level, legs and wheels at 0), each leg and wheel on its own; the
+    first step reads no slip."""
     robot = any_robot
     radius, data = robot.parameters.wheel_radius, robot.model.createData()
     stance = balanced_stance(robot, robot.nominal_leg_length())
     base = {side: robot.leg_configuration(stance.q, side) for side in robot.legs}
     rng = np.random.default_rng(2)
-    turns, positions, references = [], [], []
+    q = stance.q.copy()
+    q[3:7] = (0.0, 0.0, 0.0, 1.0)  # level
+    for side, leg in robot.legs.items():  # the paper's zero: legs and wheels at 0
+        robot.set_leg_configuration(q, side, 0.0, 0.0)
+        if robot.model.joints[leg.wheel_joint_id].nq == 2:
+            q[leg.wheel_q_index : leg.wheel_q_index + 2] = (1.0, 0.0)
+        else:
+            q[leg.wheel_q_index] = 0.0
+    pin.framesForwardKinematics(robot.model, data, q)
+    references = [data.oMf[leg.wheel_frame_id].rotation.copy() for leg in robot.legs.values()]
+    turns, positions = [], []
     for _ in range(12):
         pitch = rng.uniform(-0.2, 0.2)
         angles = {side: np.add(base[side], rng.uniform(-0.1, 0.1, 2)) for side in robot.legs}
@@ -329,7 +420,6 @@ def test_the_position_is_the_wheels_rolled_distance_against_pinocchio(any_robot)
                 q[leg.wheel_q_index] = urdf
         pin.framesForwardKinematics(robot.model, data, q)
         frames = [data.oMf[leg.wheel_frame_id].rotation.copy() for leg in robot.legs.values()]
-        references = references or frames
         turns.append(np.mean([_turn(r, r0) for r, r0 in zip(frames, references, strict=True)]))
         rotation = pin.rpy.rpyToMatrix(0.0, pitch, 0.0)
         sensed = BalanceInput(
@@ -345,8 +435,8 @@ def test_the_position_is_the_wheels_rolled_distance_against_pinocchio(any_robot)
         )
         controller = BalanceController(robot, BalanceParameters.for_robot(robot))
         positions.append(controller.step(sensed, 1e-3).position)
-    expected = radius * np.array(turns)  # from the first sample's
-    np.testing.assert_allclose(np.array(positions) - positions[0], expected, atol=1e-12)
+    expected = radius * np.array(turns)
+    np.testing.assert_allclose(positions, expected, atol=1e-12)
     assert np.ptp(expected) > 0.5 * radius  # the samples turned the wheels
 
 
