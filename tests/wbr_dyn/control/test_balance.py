@@ -534,3 +534,33 @@ def test_standing_pushed_away_is_not_held(robot, moved):
         assert not controller.push.holding and output.push_torque == 0.0
     error = output.position - origin - controller.position_reference
     assert error == pytest.approx(moved, rel=1e-9)
+
+
+def test_the_hips_place_the_body_pitch_and_the_leg_split_modes_on_pinocchios_inertias(
+    any_robot,
+):
+    """Both hips hold the body: I_b s^2 + 2 k_d s + 2 k_p has the pitch bandwidth and
+    damping ratio, I_b the body's pitch inertia about the hips' axis (Pinocchio's
+    spatial inertia moved there); the split q1_l - q1_r: I_l s^2 + 2 d_s s + 2 k_s has
+    the split's, I_l a leg's inertia about its hip at mid leg length (the hip's diagonal
+    of Pinocchio's joint-space inertia matrix)."""
+    robot = any_robot
+    params = BalanceParameters.for_robot(robot)
+    controller = BalanceController(robot, params)
+    body = robot.model.inertias[1]
+    at_hips = pin.Inertia(body.mass, body.lever - robot.hips_in_body(), body.inertia)
+    inertia = at_hips.matrix()[4, 4]  # the rotational block's yy, about the hips
+    kp, kd = controller.pitch_gains
+    omega = math.sqrt(2.0 * kp / inertia)
+    assert omega == pytest.approx(params.pitch_bandwidth, rel=1e-9)
+    assert 2.0 * kd / (2.0 * inertia * omega) == pytest.approx(params.pitch_damping_ratio)
+    lengths = controller.schedule.lengths
+    q = pin.neutral(robot.model)
+    middle = 0.5 * (lengths[0] + lengths[-1])
+    robot.set_leg_configuration(q, "left", *robot.planar_leg.inverse_kinematics(middle, 0.0))
+    hip = robot.legs["left"].hip_v_index
+    leg_inertia = pin.crba(robot.model, robot.model.createData(), q)[hip, hip]
+    ks, ds = controller.split_gains
+    omega = math.sqrt(2.0 * ks / leg_inertia)
+    assert omega == pytest.approx(params.split_bandwidth, rel=1e-9)
+    assert 2.0 * ds / (2.0 * leg_inertia * omega) == pytest.approx(params.split_damping_ratio)
