@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from wbr_dyn import load_robot_model
 from wbr_dyn.control.balance_controller import (
     BalanceController,
     BalanceInput,
@@ -310,6 +311,9 @@ def _moving_input(robot, pitch, pitch_rate, dq, spin):
     )
 
 
+IMU_AT_ORIGIN = '<child link="imu"/>\n    <origin xyz="0 0 0"'
+
+
 def test_odometry_moved_to_the_imu_by_the_legs_kinematics_against_finite_differences(
     any_robot,
 ):
@@ -318,7 +322,16 @@ def test_odometry_moved_to_the_imu_by_the_legs_kinematics_against_finite_differe
     here by central differences of the planar leg's positions. The estimator reads no
     disagreement from rest on, so the lever and the legs' rates move odometry to the
     IMU exactly."""
-    robot = any_robot
+    _check_odometry_at_the_imu(any_robot)
+
+
+def test_odometry_moved_to_an_imu_ahead_of_and_above_the_hips(modified_urdf):
+    """The same with DIABLO's IMU 60 mm ahead of and 40 mm above the hips' axis."""
+    path = modified_urdf((IMU_AT_ORIGIN, IMU_AT_ORIGIN.replace("0 0 0", "0.06 0 0.04")))
+    _check_odometry_at_the_imu(load_robot_model(path))
+
+
+def _check_odometry_at_the_imu(robot) -> None:
     stance = balanced_stance(robot, robot.nominal_leg_length())
     q1, q2 = robot.leg_configuration(stance.q, "left")
     pitch, pitch_rate, dq = 0.05, 0.3, (1.0, 0.5)
@@ -564,3 +577,27 @@ def test_the_hips_place_the_body_pitch_and_the_leg_split_modes_on_pinocchios_ine
     omega = math.sqrt(2.0 * ks / leg_inertia)
     assert omega == pytest.approx(params.split_bandwidth, rel=1e-9)
     assert 2.0 * ds / (2.0 * leg_inertia * omega) == pytest.approx(params.split_damping_ratio)
+
+
+@pytest.mark.parametrize("yaw", [0.7, 2.5, -2.0])
+def test_in_a_wheel_spin_the_speed_is_the_imus_horizontal_acceleration_integrated(robot, yaw):
+    """Rolled, pitched and yawed, the wheels spinning at 2 m/s from rest while the robot
+    accelerates at 1 m/s^2 along its heading (the accelerometer reads R^T (a h + g z)):
+    the LQR reads a k dt after k periods, whichever way the robot faces."""
+    rotation = pin.rpy.rpyToMatrix(0.05, 0.1, yaw)
+    heading = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    gravity = np.array([0.0, 0.0, robot.parameters.gravity])
+    level = _moving_input(robot, 0.0, 0.0, (0.0, 0.0), 0.0)
+    rest = dataclasses.replace(
+        level, rotation=tuple(rotation.reshape(-1)), linear_acceleration=tuple(rotation.T @ gravity)
+    )
+    spinning = dataclasses.replace(
+        rest,
+        wheel_velocities=(2.0 / robot.parameters.wheel_radius,) * 2,
+        linear_acceleration=tuple(rotation.T @ (1.0 * heading + gravity)),
+    )
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    controller.step(rest, 1e-3)
+    for k in range(1, 101):
+        output = controller.step(spinning, 1e-3)
+        assert output.speed == pytest.approx(1.0 * k * 1e-3, rel=1e-9)
