@@ -601,3 +601,39 @@ def test_in_a_wheel_spin_the_speed_is_the_imus_horizontal_acceleration_integrate
     for k in range(1, 101):
         output = controller.step(spinning, 1e-3)
         assert output.speed == pytest.approx(1.0 * k * 1e-3, rel=1e-9)
+
+
+def test_a_yaw_rate_command_turns_the_heading_reference_and_wraps_through_pi(robot):
+    """Still, commanded 0.5 rad/s: the heading reference turns 0.5 dt a period, so the
+    wheels' torques differ (right less left) by k_yaw k 0.5 dt + k_yaw_rate 0.5 after k
+    periods; the heading error is taken the short way round through +-pi."""
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    k_yaw, k_yaw_rate = controller.yaw_gains
+    still = dataclasses.replace(_standing_input(robot), yaw_rate_command=0.5)
+    for k in range(1, 21):
+        left, right = controller.step(still, 1e-3).wheel_torque
+        expected = k_yaw * k * 0.5e-3 + k_yaw_rate * 0.5
+        assert right - left == pytest.approx(expected, rel=1e-9)
+
+    def facing(yaw: float) -> BalanceInput:
+        rotation = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
+        return dataclasses.replace(_standing_input(robot), rotation=tuple(rotation.reshape(-1)))
+
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    controller.step(facing(-3.1), 1e-3)  # the reference: -3.1 rad
+    left, right = controller.step(facing(3.1), 1e-3).wheel_torque  # 2 pi - 6.2 rad past
+    assert right - left == pytest.approx(k_yaw * (2.0 * math.pi - 6.2), rel=1e-9)
+
+
+def test_the_wheels_torque_is_the_lqr_law_on_the_state_read(robot):
+    """Standing, the body leaning forward at 0.2 rad/s: the wheels' total torque is
+    -K x with x = (x - x_ref, theta - theta_ref, xd - v_ref, thetad) as the output reads
+    them (no reference motion, no push), K the schedule's at the leg length."""
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    sensed = dataclasses.replace(_standing_input(robot), angular_velocity=(0.0, 0.2, 0.0))
+    output = controller.step(sensed, 1e-3)
+    assert output.lean_rate != 0.0 and output.push_torque == 0.0
+    gains, _, _ = controller.schedule.at(robot.nominal_leg_length())
+    _, k_lean, k_speed, k_rate = gains  # the position error is 0 at the first period
+    law = -(k_lean * output.lean + k_speed * output.speed + k_rate * output.lean_rate)
+    assert sum(output.wheel_torque) == pytest.approx(law, rel=1e-6)
