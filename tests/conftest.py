@@ -1,13 +1,33 @@
 """Shared fixtures: the shipped robot, Upkie's published model, modified copies of
 the shipped URDF."""
 
+import json
+import os
 from collections.abc import Callable
+from functools import cache
 from pathlib import Path
 
 import pytest
 
 from wbr_dyn import RobotModel, controller_names, default_urdf_path, load_robot_model
 from wbr_dyn.control import registry
+
+
+@cache
+def _mapped_durations(stats: Path) -> dict[str, float]:
+    """[s] each test's time in mutmut's mapping pass (``mutmut-stats.json``)."""
+    return json.loads(stats.read_text())["duration_by_test"]
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Under ``make mutate``, a mutant's tests run fastest first, by mutmut's own timing of
+    each: mutmut stops at the first failure, so a killed mutant is killed soonest. The
+    verdict does not depend on the order; a survivor runs them all."""
+    stats = config.rootpath / "mutmut-stats.json"
+    if os.environ.get("MUTANT_UNDER_TEST", "") in ("", "stats") or not stats.is_file():
+        return
+    durations = _mapped_durations(stats)
+    items.sort(key=lambda item: durations.get(item.nodeid, 0.0))
 
 
 @pytest.fixture(scope="session")

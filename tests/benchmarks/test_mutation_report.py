@@ -124,3 +124,41 @@ def test_the_model_tests_build_their_robot_per_test_only_in_mutmuts_mapping_pass
     tests = sum("test_parallelogram.py::" in line for line in shown)
     assert tests >= 2 and any("test_travel_guard.py::" in line for line in shown)
     assert built == (["F"] * tests if per_test else ["S"]) + ["S"]  # the second: the others
+
+
+def test_under_a_mutant_the_tests_run_fastest_first_by_mutmuts_timing(tmp_path):
+    """With mutmut's stats beside the run's config (its mutants/ folder) and a mutant
+    under test, the collected tests are sorted by their mapped time; without a mutant
+    (or in the mapping pass) they keep their order."""
+    (tmp_path / "pyproject.toml").write_text("[tool.pytest.ini_options]\n")
+    files = [str(ROOT / "tests/wbr_dyn/model/test_planar_leg.py")]
+
+    config = ["--rootdir", str(tmp_path), "-c", str(tmp_path / "pyproject.toml")]
+
+    def collected(mutant: str) -> list[str]:
+        shown = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "pytest",
+                "--collect-only",
+                "-q",
+                "-p",
+                "no:xdist",
+                *config,
+                *files,
+            ],
+            env={**os.environ, "MUTANT_UNDER_TEST": mutant},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        return [line for line in shown.splitlines() if "::" in line]
+
+    order = collected("")
+    assert len(order) >= 3
+    durations = {nodeid: float(len(order) - k) for k, nodeid in enumerate(order)}
+    stats = {"duration_by_test": durations}
+    (tmp_path / "mutmut-stats.json").write_text(json.dumps(stats))
+    assert collected("wbr_dyn.model.orientation.x_f__mutmut_1") == order[::-1]
+    assert collected("stats") == collected("") == order
