@@ -49,3 +49,42 @@ def test_both_hips_on_one_side_are_refused_naming_the_urdf(modified_urdf):
         load_robot_model(path)
     assert f"URDF {path}:" in str(info.value)
     assert str(path.with_suffix(".toml")) in str(info.value)  # where to name them instead
+
+
+LEGS = (
+    '[left]\nhip = "left_hip_joint"\nknee = "left_knee_joint"\nwheel = "left_wheel_joint"\n'
+    '[right]\nhip = "right_hip_joint"\nknee = "right_knee_joint"\nwheel = "right_wheel_joint"\n'
+)
+
+
+def test_a_description_files_defaults_and_settings(modified_urdf):
+    """Without a name the URDF's stem names the robot, the body is the tree's root, the
+    knee branch 0 and the wheel radius 0 (the URDF's cylinder); each setting given is
+    read as written, both actuator torques among them."""
+    path = modified_urdf()
+    path.with_suffix(".toml").write_text(LEGS)
+    bare = load_robot_model(path).description
+    assert (bare.name, bare.body, bare.imu) == ("modified", "body", "imu")
+    assert (bare.knee_branch, bare.wheel_radius) == (0, 0.0)
+    assert bare.source == str(path.with_suffix(".toml"))
+    path.with_suffix(".toml").write_text(
+        'name = "mine"\nknee_branch = -1\nwheel_radius = 0.1\n'
+        + LEGS
+        + '[actuators]\nwheel_stator = "shank"\nleg_continuous_torque = 0.5\n'
+        + "wheel_continuous_torque = 3\n"
+    )
+    given = load_robot_model(path).description
+    assert (given.name, given.knee_branch, given.wheel_radius) == ("mine", -1, 0.1)
+    assert (given.wheel_stator, given.leg_continuous_torque) == ("shank", 0.5)
+    assert given.wheel_continuous_torque == 3.0
+
+
+def test_an_explicit_description_is_read_instead_of_the_one_beside_the_urdf(
+    modified_urdf, tmp_path
+):
+    path = modified_urdf()
+    path.with_suffix(".toml").write_text('name = "beside"\n' + LEGS)
+    elsewhere = tmp_path / "elsewhere.toml"
+    elsewhere.write_text('name = "elsewhere"\n' + LEGS)
+    assert load_robot_model(path).description.name == "beside"
+    assert load_robot_model(path, elsewhere).description.name == "elsewhere"

@@ -42,6 +42,8 @@ LEGS = (
     '[right]\nhip = "right_hip_joint"\nknee = "right_knee_joint"\nwheel = "right_wheel_joint"\n'
 )
 
+ACTUATORS = LEGS + "[actuators]\n"
+
 
 def test_a_leg_missing_from_the_tree_names_the_roles_and_what_was_found(modified_urdf):
     """Without its right wheel, the tree has a chain of two joints: not a wheeled biped."""
@@ -89,6 +91,15 @@ def test_a_described_imu_the_urdf_lacks(modified_urdf):
         ("wheel_radius = -1\n" + LEGS, "wheel_radius must be >= 0 m, got -1"),
         ("knee_branch = 2\n" + LEGS, "knee_branch must be -1, 0 or 1, got 2"),
         ('name = "x\n', "malformed robot description"),
+        (LEGS.replace("[right]", 'foot = "x"\n[right]'), r"missing \[\], unknown \['foot'\]"),
+        ("wheel_radius = true\n" + LEGS, "wheel_radius must be >= 0 m, got True"),
+        ('wheel_radius = "5"\n' + LEGS, "wheel_radius must be >= 0 m, got '5'"),
+        ("knee_branch = -2\n" + LEGS, "knee_branch must be -1, 0 or 1, got -2"),
+        ("knee_branch = true\n" + LEGS, "knee_branch must be -1, 0 or 1, got True"),
+        (ACTUATORS + 'wheel_stator = "hub"\n', "must be 'shank' or 'thigh', got 'hub'"),
+        (ACTUATORS + "wheel_continuous_torque = 0.0\n", "wheel_continuous_torque must be > 0"),
+        (ACTUATORS + "leg_continuous_torque = true\n", "torque must be > 0 N m, got True"),
+        (ACTUATORS + 'leg_continuous_torque = "5"\n', "torque must be > 0 N m, got '5'"),
     ],
 )
 def test_a_malformed_description(modified_urdf, text, message):
