@@ -100,7 +100,7 @@ class ClosedChain:
             self._ends.append(
                 tuple(
                     model.addFrame(
-                        pin.Frame(f"{side}_E{k}", joint, 0, _down(d), pin.FrameType.OP_FRAME)
+                        pin.Frame(f"{side}_E{k}", joint, _down(d), pin.FrameType.OP_FRAME)
                     )
                     for k, joint, d in ((2, j2, parts.crank), (3, j5, length))
                 )

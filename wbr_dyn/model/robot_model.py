@@ -249,7 +249,7 @@ def load_robot_model(
         structure, model, Path(description_path) if description_path else None
     )
     body_frame = model.addFrame(
-        pin.Frame("wbr_body", 1, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME)
+        pin.Frame("wbr_body", 1, pin.SE3.Identity(), pin.FrameType.OP_FRAME)
     )
     data = model.createData()
     pin.forwardKinematics(model, data, pin.neutral(model))
@@ -297,17 +297,16 @@ def _leg(
     wheel_point = data.oMi[wheel].translation
     hip_frame = model.addFrame(
         pin.Frame(
-            f"wbr_{side}_hip", 1, 0, pin.SE3(np.eye(3), hip_point.copy()), pin.FrameType.OP_FRAME
+            f"wbr_{side}_hip", 1, pin.SE3(np.eye(3), hip_point.copy()), pin.FrameType.OP_FRAME
         )
     )
     wheel_frame = model.addFrame(
-        pin.Frame(f"wbr_{side}_wheel", wheel, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME)
+        pin.Frame(f"wbr_{side}_wheel", wheel, pin.SE3.Identity(), pin.FrameType.OP_FRAME)
     )
     centre_frame = model.addFrame(
         pin.Frame(
             f"wbr_{side}_wheel_center",
             knee,
-            0,
             model.jointPlacements[wheel],
             pin.FrameType.OP_FRAME,
         )

@@ -9,6 +9,7 @@ import pinocchio as pin
 import published_figures as pub
 import pytest
 
+from wbr_dyn import load_robot_model
 from wbr_dyn.model.urdf_structure import LEG_SIDES
 
 
@@ -230,3 +231,18 @@ def test_each_legs_columns_are_its_joints_in_the_actuated_order(any_robot):
         assert [names[c] for c in robot.columns(side)] == [roles.hip, roles.knee, roles.wheel]
     wheels = [robot.description.legs[side].wheel for side in ("left", "right")]
     assert [names[c] for c in robot.wheel_columns()] == wheels
+
+
+def test_a_knee_that_bends_the_other_way_takes_the_other_branch(modified_urdf):
+    """Both knees' limits mirrored (-2.7 to -0.3 rad): the planar leg takes the negative
+    branch (the knee range's sign, no description needed), still matches Pinocchio, and
+    its inverse kinematics land inside that range."""
+    from wbr_dyn.model.leg_validation import LegValidationTolerances, validate_planar_leg
+
+    limits = '<limit lower="0.3" upper="2.7"'
+    robot = load_robot_model(modified_urdf((limits, '<limit lower="-2.7" upper="-0.3"')))
+    assert robot.planar_leg.knee_sign == -1
+    assert all(r.passed(LegValidationTolerances()) for r in validate_planar_leg(robot, 100))
+    _, q2 = robot.planar_leg.inverse_kinematics(robot.nominal_leg_length(), 0.0)
+    assert -2.7 < q2 < -0.3
+    assert robot.planar_leg.leg_length(q2) == pytest.approx(robot.nominal_leg_length())
