@@ -151,12 +151,12 @@ class BalanceOutput:
     lean: float  # [rad] theta, for logs
     pitch: float  # [rad] body pitch about +y
     speed: float  # [m/s] the axle's, as the LQR read it (odometry, the IMU's in a slip)
-    position: float = 0.0  # [m] the axle's travel: r times the wheels' ground angle, less slip
-    speed_command: float = 0.0  # [m/s] the one the LQR follows (ramped down while held back)
     lean_rate: float = 0.0  # [rad/s] thetad
     push_torque: float = 0.0  # [N m] tau_p of the push (curb_push), both wheels
     resistance_torque: float = 0.0  # [N m] r D_hat (estimation.ground_resistance)
     refusal: float = 0.0  # the push's refusal (curb_push.REFUSALS), 0 while it has not
+    position: float = 0.0  # [m] the axle's travel: r times the wheels' ground angle, less slip
+    speed_command: float = 0.0  # [m/s] the one the LQR follows (ramped down while held back)
 
 
 class GainSchedule:
