@@ -264,6 +264,23 @@ def test_a_free_push_decays_to_the_resistance_never_below_nor_above():
     )  # more resistance than push: the free push does not grow
 
 
+def test_a_free_push_backwards_decays_to_the_resistance_the_same_way():
+    """Driving backwards the push and the ground's resistance are negative: a -3 N m
+    push decays to a -2 N m resistance, and one pulling the other way (+2 N m) lets it
+    decay fully, as forwards."""
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.3, direction=-1.0)  # -3 N m
+    assert push.torque == pytest.approx(-3.0, rel=1e-9)
+    assert _free(push, 1.0, resistance=-2.0, direction=-1.0) == pytest.approx(
+        -2.0 - 1.0 * (1.0 - DT / 0.5) ** 1000, rel=1e-9
+    )
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.3, direction=-1.0)
+    assert _free(push, 0.5, resistance=2.0, direction=-1.0) == pytest.approx(
+        -3.0 * (1.0 - DT / 0.5) ** 500, rel=1e-9
+    )
+
+
 def test_a_free_push_meeting_a_resistance_that_pulls_forward_decays_fully():
     push = _push(rate=10.0, decay_time=0.5)
     _run(push, 0.3)  # 3 N m

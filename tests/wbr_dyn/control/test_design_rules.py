@@ -10,6 +10,7 @@ import math
 
 import pytest
 
+from wbr_dyn import default_urdf_path, load_robot_model
 from wbr_dyn.control import design_rules
 
 # DIABLO's hand-chosen values, with the rule that now gives each.
@@ -49,3 +50,26 @@ def test_upkie_height_gains_by_hand(upkie):
     kp, kd = design_rules.height_gains(upkie)
     assert kp == pytest.approx(mass * omega**2, rel=1e-12)
     assert kd == pytest.approx(2.0 * design_rules.VERTICAL_DAMPING_RATIO * mass * omega, rel=1e-12)
+
+
+def test_the_wheels_torque_is_both_motors_continuous_else_their_effort(robot, upkie, tmp_path):
+    """DIABLO: 2 x 10 N m (its description's continuous torque, below the 20 N m effort);
+    Upkie, no description: 2 x its URDF effort; a description with none gives DIABLO
+    2 x 20 N m."""
+    from wbr_dyn.control.design_rules import wheel_torque
+
+    assert wheel_torque(robot) == 20.0
+    assert wheel_torque(upkie) == 2.0 * upkie.parameters.wheel_effort_limit
+    text = default_urdf_path().with_suffix(".toml").read_text()
+    bare = tmp_path / "bare.toml"
+    bare.write_text(text.replace("wheel_continuous_torque = 10.0 #", "#"))
+    assert wheel_torque(load_robot_model(default_urdf_path(), bare)) == 40.0
+
+
+def test_the_push_grows_at_half_the_weight_times_the_wheel_radius_a_second(robot):
+    """W r / 2 a second: 208.8 N x 0.0935 m / 2 = 9.76 N m/s for DIABLO, by hand."""
+    from wbr_dyn.control.design_rules import push_rate
+
+    weight = robot.parameters.weight
+    assert push_rate(robot) == pytest.approx(0.5 * weight * 0.0935, rel=1e-9)
+    assert push_rate(robot) == pytest.approx(9.76, abs=0.01)
