@@ -123,11 +123,11 @@ def test_skyhook_attenuates_fast_terrain_more_than_the_spring_alone(robot):
 
 def test_lqr_gain_solves_scipys_riccati_equation():
     model = QuarterCarModel(15.0, 6.0, 6.0e4)
-    weights = SuspensionWeights()
+    weights = SuspensionWeights(head_acceleration=2.0)  # not 1: a product and a ratio differ
     a, b, _ = model.state_space()
     q = np.diag([weights.travel_integral**-2, weights.travel**-2, weights.head_velocity**-2])
     q = linalg.block_diag(q, np.diag([weights.tyre_deflection**-2, 0.0]))
-    r = np.array([[weights.force**-2 + (15.0 * weights.head_acceleration) ** -2]])
+    r = np.array([[weights.force**-2 + (15.0 * 2.0) ** -2]])
     expected = np.linalg.solve(r, b.T @ linalg.solve_continuous_are(a, b, q, r))
     np.testing.assert_allclose(suspension_gain(model, weights), expected, rtol=1e-8)
 
@@ -183,6 +183,10 @@ def test_bad_parameters(robot):
         LqrSuspensionParameters(tyre_stiffness=0.0)
     with pytest.raises(ParameterError, match="unsprung_mass must be a finite number, got nan"):
         QuarterCarModel(15.0, float("nan"), 6e4)
+    with pytest.raises(ParameterError, match=re.escape("sprung_mass must be > 0, got 0.0")):
+        QuarterCarModel(0.0, 6.0, 6e4)
+    with pytest.raises(ParameterError, match=re.escape("tyre_stiffness must be > 0, got -1.0")):
+        QuarterCarModel(15.0, 6.0, -1.0)
 
 
 def test_lqr_refuses_weights_that_do_not_make_a_suspension(robot):

@@ -123,11 +123,11 @@ def test_hold_follows_its_model_response_over_a_sine(robot, frequency):
     """Steady state over a sinusoidal wheel path with rigid legs: w + Delta L over w is
     head_response's Z / W without the servo (1 + j omega E G), from the stabilizer's own
     time series (a short hold time, so that the washouts settle within the run)."""
-    stabilizer, parameters = _stabilizer(robot, intent="hold", hold_time=1.0)
-    time = np.arange(0.0, 20.0, DT)
+    stabilizer, parameters = _stabilizer(robot, intent="hold", hold_time=1.5)  # not 1 s
+    time = np.arange(0.0, 21.0, DT)
     wheel = 0.01 * np.sin(2.0 * math.pi * frequency * np.maximum(time - 1.0, 0.0))
     found = _adjustments(stabilizer, _observations(robot, wheel))
-    settled = time > 10.0  # whole periods, nine hold times after the sine starts
+    settled = time > 11.0  # whole periods, 6.7 hold times after the sine starts
     phasor = np.exp(-2j * math.pi * frequency * time[settled])
     ratio = np.mean((wheel + found)[settled] * phasor) / np.mean(wheel[settled] * phasor)
     paper = HeadStabilizerParameters.for_robot(robot)

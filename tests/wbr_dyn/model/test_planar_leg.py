@@ -188,3 +188,9 @@ def test_jacobian_transpose_solve_recovers_force(state, leg):
 def test_bad_thigh_length_is_rejected(length):
     with pytest.raises(ParameterError, match="thigh_length"):
         PlanarLeg(length)
+
+
+def test_a_shank_of_zero_length_means_equal_links_and_any_other_is_kept():
+    assert PlanarLeg(0.2).shank_length == 0.2
+    assert PlanarLeg(0.2, 1.0).shank_length == 1.0
+    assert PlanarLeg(0.2, 0.3).shank_length == 0.3
