@@ -1,5 +1,9 @@
 """The roles read from the kinematic tree, against the ones a description file names."""
 
+import os
+import subprocess
+import sys
+
 import pytest
 
 from wbr_dyn import UrdfError, load_robot_model
@@ -88,3 +92,28 @@ def test_an_explicit_description_is_read_instead_of_the_one_beside_the_urdf(
     elsewhere.write_text('name = "elsewhere"\n' + LEGS)
     assert load_robot_model(path).description.name == "beside"
     assert load_robot_model(path, elsewhere).description.name == "elsewhere"
+
+
+def test_files_with_non_ascii_text_load_under_an_ascii_locale(modified_urdf):
+    """A URDF and a description whose comments are not ASCII are read as UTF-8 whatever
+    the locale: in-process, and in a process whose locale is plain ASCII (C, neither
+    coerced nor in UTF-8 mode), where the platform's default encoding would fail."""
+    path = modified_urdf(("DIABLO-class", "DIABLO-class (Direct Drive Tech., Zhōngguó)"))
+    path.with_suffix(".toml").write_text("# rôles\n" + LEGS, encoding="utf-8")
+    robot = load_robot_model(path)
+    assert robot.body_corners().shape[1] == 3
+    script = (
+        "import sys; from wbr_dyn import load_robot_model; "
+        "robot = load_robot_model(sys.argv[1]); robot.body_corners(); "
+        "print(robot.description.source)"
+    )
+    ascii_locale = {"LC_ALL": "C", "PYTHONUTF8": "0", "PYTHONCOERCECLOCALE": "0"}
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(path)],
+        env={**os.environ, **ascii_locale},
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == str(path.with_suffix(".toml"))
