@@ -30,7 +30,6 @@ integral state removes the static sag a feedforward error would leave.
 """
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -120,17 +119,10 @@ def head_response(
     The head's height z_s = d + e + z_g (deviations), the disturbance
     w = s Z_g: Z_s / Z_g = 1 + s G(s), G = (C_d + C_e) (sI - A_cl)^-1 E.
     """
-    from scipy import signal  # a second to import: not on a run's way to its first step
-
     a_cl, e = closed_loop(model, gain)
-    pick = np.zeros((1, 5))
-    pick[0, 1] = pick[0, 3] = 1.0
+    pick = np.zeros(5)
+    pick[1] = pick[3] = 1.0  # d + e
     omega = 2.0 * math.pi * np.atleast_1d(np.asarray(frequencies, dtype=float))
-    system = signal.StateSpace(a_cl, e, pick, np.zeros((1, 1)))
-    with warnings.catch_warnings():
-        # scipy goes through a transfer function whose leading numerator
-        # coefficient is round-off (~1e-16) and warns; the response agrees with
-        # a direct (sI - A)^-1 solve to 1e-9 up to 100 Hz (tested).
-        warnings.simplefilter("ignore", signal.BadCoefficients)
-        _, response = signal.freqresp(system, omega)
+    identity = np.eye(len(pick))
+    response = np.array([pick @ np.linalg.solve(1j * w * identity - a_cl, e[:, 0]) for w in omega])
     return 1.0 + 1j * omega * response

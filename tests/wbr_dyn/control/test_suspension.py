@@ -10,7 +10,7 @@ import re
 import numpy as np
 import pytest
 from point_mass import head_gain
-from scipy import linalg
+from scipy import linalg, signal
 
 from wbr_dyn import ParameterError
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
@@ -132,18 +132,18 @@ def test_lqr_gain_solves_scipys_riccati_equation():
     np.testing.assert_allclose(suspension_gain(model, weights), expected, rtol=1e-8)
 
 
-def test_quarter_car_response_matches_a_direct_solve_and_the_suspension_law():
+@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
+def test_quarter_car_response_matches_scipys_and_the_suspension_law():
     model = QuarterCarModel(15.0, 6.0, 6.0e4)
     gain = suspension_gain(model, SuspensionWeights())
     gain[0, 3] = 0.0  # no tyre term, as implemented
     a_cl, e = closed_loop(model, gain)
-    c = np.array([0.0, 1.0, 0.0, 1.0, 0.0])  # z_s - z_g = d + e
+    c = np.array([[0.0, 1.0, 0.0, 1.0, 0.0]])  # z_s - z_g = d + e
     frequencies = np.array([0.1, 0.5, 2.0, 8.0, 30.0, 100.0])
-    # Terrain height in: w = s z_g, so z_s / z_g = 1 + s c (sI - A)^-1 E.
-    expected = [
-        1.0 + s * c @ np.linalg.solve(s * np.eye(5) - a_cl, e[:, 0])
-        for s in 2j * np.pi * frequencies
-    ]
+    # Terrain height in: w = s z_g, so z_s / z_g = 1 + s c (sI - A)^-1 E, by scipy.
+    omega = 2 * np.pi * frequencies
+    _, g = signal.freqresp(signal.StateSpace(a_cl, e, c, np.zeros((1, 1))), omega)
+    expected = 1.0 + 1j * omega * g
     np.testing.assert_allclose(head_response(model, gain, frequencies), expected, rtol=1e-9)
     frequencies, expected = frequencies[:4], expected[:4]
     k_i, k_d, k_vs, _, k_vu = gain[0]
