@@ -53,7 +53,6 @@ class LqrSuspensionParameters:
         scale = design_rules.length_scale(robot)
         written = SuspensionWeights()
         weights = SuspensionWeights(
-            head_acceleration=written.head_acceleration,
             head_velocity=written.head_velocity * math.sqrt(scale),
             travel=written.travel * scale,
             travel_integral=written.travel_integral * scale * math.sqrt(scale),

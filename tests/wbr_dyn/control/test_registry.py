@@ -72,9 +72,11 @@ def test_a_registered_controller_keeps_its_name_description_and_defaults(robot):
 
 
 def test_a_controller_is_built_with_the_parameters_given_else_its_defaults(robot):
-    register_controller("tuned", Recorder, lambda robot: Gains(2.0))
+    """The defaults are the robot's (here its wheel radius as the gain)."""
+    register_controller("tuned", Recorder, lambda robot: Gains(robot.parameters.wheel_radius))
     built = make_controller("tuned", robot)
-    assert built.robot is robot and built.parameters == Gains(2.0)
+    assert built.robot is robot
+    assert built.parameters == Gains(robot.parameters.wheel_radius)
     assert make_controller("tuned", robot, Gains(5.0)).parameters == Gains(5.0)
 
 
@@ -82,7 +84,9 @@ def test_defaults_that_are_not_a_dataclass_and_a_build_that_is_no_controller_are
     robot,
 ):
     register_controller("loose", Recorder, lambda robot: {"gain": 1.0})
-    with pytest.raises(ParameterError, match="'loose': default_parameters must return a"):
+    with pytest.raises(
+        ParameterError, match="'loose': default_parameters must return a dataclass, got dict"
+    ):
         default_parameters("loose", robot)
     register_controller("odd", lambda robot, parameters: object())
     with pytest.raises(ParameterError, match="'odd' built a object, which lacks"):
@@ -126,6 +130,11 @@ def test_a_plugin_that_fails_or_exits_while_loading_is_refused_by_name(tmp_path,
     with pytest.raises(ParameterError, match=message):
         load_plugin(str(plugin))
     assert str(plugin) not in registry.loaded_plugins()
+
+
+def test_a_module_by_its_dotted_name_is_imported_and_remembered():
+    load_plugin("json")
+    assert loaded_plugins()[-1] == "json"
 
 
 def test_a_missing_module_is_refused_by_name():

@@ -194,8 +194,25 @@ def test_lqr_refuses_weights_that_do_not_make_a_suspension(robot):
     # exceeds its head damping, so c_sky = K_vs + K_vu < 0; the law says so.
     weights = SuspensionWeights(head_velocity=1e3, tyre_deflection=1e-4)
     params = dataclasses.replace(LqrSuspensionParameters(), weights=weights)
-    with pytest.raises(ParameterError, match="LQR"):
+    gain = np.round(params.gain(robot.parameters)[0][[0, 1, 2, 4]], 1)
+    with pytest.raises(ParameterError, match=re.escape(f"LQR gain K = {gain} that is not")):
         params.law(robot.parameters)
+
+
+def test_the_lqr_law_is_its_gain_without_the_tyre_term_on_the_robots_quarter_car(robot):
+    """The quarter car carries the legs' supported mass on both wheels (2 m_w) on the
+    written tyres; the law's spring, integral and dampings are K's own terms, by hand,
+    with the parameters' settings."""
+    params = LqrSuspensionParameters.for_robot(robot)
+    masses = robot.parameters
+    assert params.model(masses) == QuarterCarModel(
+        masses.supported_mass, 2.0 * masses.wheel_mass, params.tyre_stiffness
+    )
+    k_i, k_d, k_vs, _, k_vu = params.gain(masses)[0]
+    law = params.law(masses)
+    assert (law.spring, law.integral) == (k_d, k_i)
+    assert (law.passive_damping, law.sky_damping) == (-k_vu, k_vs + k_vu)
+    assert law.settings is params.settings
 
 
 def test_the_lqr_weights_scale_with_the_robot_as_the_design_rules_say(robot, upkie):

@@ -1,5 +1,6 @@
 """The wheel's normal force estimate (leg + wheel inertia) and the airborne mode."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -126,6 +127,7 @@ def test_airborne_parameters_refuse_a_negative_value_by_its_name(name):
 
 def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips(robot):
     last = BalanceOutput((1.0, 1.0), (5.0, 5.0), (0.01, -0.01), 0.1, 0.2, 0.3, 0.4)
+    last = dataclasses.replace(last, position=0.5, speed_command=0.6)
     under = LegSensors(-0.7, 1.4, 0.0, 0.0, 0.0, 0.0, 0.0)  # q1 = -q2 / 2: straight below
     forward = LegSensors(-0.6, 1.4, 0.5, 0.0, 0.0, 0.0, 0.0)  # and swinging at 0.5 rad/s
     out = hanging_torques(AirborneParameters(wheel_damping=0.5), robot.planar_leg,
@@ -136,6 +138,7 @@ def test_hanging_torques_brake_the_wheels_and_hold_the_legs_under_the_hips(robot
     assert out.leg_length_offset == (0.0, 0.0)
     # the balance's own figures pass through for its log
     assert (out.lean, out.pitch, out.speed, out.lean_rate) == (0.1, 0.2, 0.3, 0.4)
+    assert (out.position, out.speed_command) == (0.5, 0.6)
 
 
 @pytest.mark.simulation
