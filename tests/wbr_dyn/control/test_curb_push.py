@@ -319,3 +319,20 @@ def test_the_blocked_torque_by_hand():
     and each term's sign turned over on its own."""
     assert blocked_torque(1.0, 0.1, 0.2, 0.3, (10.0, 2.0)) == pytest.approx(2.6, abs=1e-12)
     assert blocked_torque(1.0, 0.1, 0.0, -0.3, (10.0, 2.0)) == pytest.approx(-0.6, abs=1e-12)
+
+
+def test_a_light_robots_push_below_1_n_m_grows_and_holds_without_refusing():
+    """W r mu / sqrt(1 + mu^2) = 5 x 0.05 x 0.6 = 0.15 N m of friction: the push grows at
+    its rate to that clamp (reached after 1.5 s at 0.1 N m/s), and 2 s in, within
+    AT_LIMIT_SHARE of it for less than give_up_time, has not refused."""
+    params = PushParameters(friction=0.75, rate=0.1, give_up_time=1.5)
+    push = CurbPush(params, weight=5.0, wheel_radius=0.05)
+    assert push.applied_limit() == (pytest.approx(0.15), "friction")
+    torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.0), 0.0, DT)
+    assert torque == pytest.approx(0.1 * DT, rel=1e-12)
+    for _ in range(1400):
+        torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (torque, 0.0), 0.0, DT)
+    assert torque == pytest.approx(0.1 * 1.401, rel=1e-9)
+    for _ in range(600):
+        torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.0), 0.0, DT)
+    assert torque == pytest.approx(0.15, rel=1e-9) and not push.refused
