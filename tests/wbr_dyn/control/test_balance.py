@@ -90,7 +90,7 @@ def test_the_schedule_is_scipys_lqr_with_brysons_weights_on_the_fewest_grid(any_
     from scipy import linalg
 
     robot = any_robot
-    params = BalanceParameters.for_robot(robot)
+    params = dataclasses.replace(BalanceParameters.for_robot(robot), max_lean_rate=2.0)
     schedule = GainSchedule(robot, params)
     shortest, longest = robot.leg_length_range()
     lengths = schedule.lengths
@@ -637,3 +637,135 @@ def test_the_wheels_torque_is_the_lqr_law_on_the_state_read(robot):
     _, k_lean, k_speed, k_rate = gains  # the position error is 0 at the first period
     law = -(k_lean * output.lean + k_speed * output.speed + k_rate * output.lean_rate)
     assert sum(output.wheel_torque) == pytest.approx(law, rel=1e-6)
+
+
+def test_the_hips_hold_the_pitched_body_with_its_weight_and_a_pd_on_pitch(any_robot):
+    """Pitched by p and pitching at pd: each hip gives half the body's weight moment about
+    the hips' axis, -m_b g (c_x cos p + c_z sin p) / 2 with c the body's CoM from the
+    hips (Pinocchio's), less k_p p + k_d pd; the legs held together (no split)."""
+    robot = any_robot
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    body = robot.model.inertias[1]
+    c_x, _, c_z = body.lever - robot.hips_in_body()
+    pitch, rate = 0.12, -0.4
+    rotation = pin.rpy.rpyToMatrix(0.0, pitch, 0.0)
+    sensed = dataclasses.replace(
+        _standing_input(robot),
+        rotation=tuple(rotation.reshape(-1)),
+        angular_velocity=(0.0, rate, 0.0),
+        linear_acceleration=tuple(rotation.T @ [0.0, 0.0, robot.parameters.gravity]),
+    )
+    output = controller.step(sensed, 1e-3)
+    kp, kd = controller.pitch_gains
+    weight = -0.5 * body.mass * robot.parameters.gravity
+    expected = weight * (c_x * math.cos(pitch) + c_z * math.sin(pitch)) - kp * pitch - kd * rate
+    assert output.hip_torque == pytest.approx((expected, expected), rel=1e-9)
+    assert output.pitch == pytest.approx(pitch, rel=1e-12)
+
+
+def test_the_hips_pull_split_legs_together_and_the_legs_level_a_rolled_body(robot):
+    """Hips 0.1 rad apart and parting at 0.5 rad/s: the hips' torques' half-difference
+    (left less right) is -(k_s split + d_s split rate); rolled by 0.1 rad, the legs'
+    offsets are -+ roll_gain (track / 2) sin(0.1), by hand."""
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    standing = _standing_input(robot)
+    (left, right), (d_left, d_right) = standing.hip_angles, (0.3, -0.2)
+    split = dataclasses.replace(
+        standing, hip_angles=(left + 0.05, right - 0.05), hip_velocities=(d_left, d_right)
+    )
+    output = controller.step(split, 1e-3)
+    ks, ds = controller.split_gains
+    half = 0.5 * (output.hip_torque[0] - output.hip_torque[1])
+    assert half == pytest.approx(-ks * 0.1 - ds * (d_left - d_right), rel=1e-9)
+    rotation = pin.rpy.rpyToMatrix(0.1, 0.0, 0.0) @ np.array(standing.rotation).reshape(3, 3)
+    rolled = dataclasses.replace(
+        standing,
+        rotation=tuple(rotation.reshape(-1)),
+        linear_acceleration=tuple(rotation.T @ [0.0, 0.0, robot.parameters.gravity]),
+    )
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    output = controller.step(rolled, 1e-3)
+    params = BalanceParameters.for_robot(robot)
+    offset = params.roll_gain * robot.parameters.half_track * math.sin(0.1)
+    assert output.leg_length_offset == pytest.approx((-offset, offset), rel=1e-9)
+    assert output.resistance_torque == 0.0 and output.refusal == 0.0
+
+
+def test_a_speed_ramp_keeps_asking_for_the_feedforward_torque(upkie):
+    """Three periods into a ramp of a = 0.2 m/s^2 (v_k = a k dt, the reference x_k =
+    a dt^2 k (k + 1) / 2 after its update): from the first period the total torque has
+    changed by the feedforward tau_ref a + k_theta theta_ref a, k_v times the speed
+    command and k_x times the reference, by hand; from the second to the third by
+    k_v a dt + 3 k_x a dt^2 (the acceleration read is the command's change over dt)."""
+    controller = BalanceController(upkie, BalanceParameters.for_robot(upkie))
+    a, dt = 0.2, 1e-3
+    outputs = [
+        controller.step(_standing_input(upkie, speed_command=a * k * dt), dt) for k in range(4)
+    ]
+    gains, (lean_per, torque_per), _ = controller.schedule.at(upkie.nominal_leg_length())
+    k_x, k_lean, k_speed, _ = gains
+    change = sum(outputs[3].wheel_torque) - sum(outputs[2].wheel_torque)
+    assert change == pytest.approx(a * (k_speed * dt + 3 * k_x * dt * dt), rel=1e-9)
+    total = sum(outputs[3].wheel_torque) - sum(outputs[0].wheel_torque)
+    feedforward = a * (torque_per + k_lean * lean_per)
+    assert total == pytest.approx(feedforward + a * (3 * k_speed * dt + 6 * k_x * dt * dt))
+
+
+def test_the_resistance_estimator_rolls_the_whole_mass_and_the_wheels_inertia(robot):
+    """Its rolling mass M + 2 I_w / r^2: Pinocchio's total mass and each wheel's inertia
+    about its axle (the URDF's)."""
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    model = robot.model
+    wheel = model.inertias[robot.legs["left"].wheel_joint_id]
+    axis = np.abs(model.jointPlacements[robot.legs["left"].wheel_joint_id].rotation.T @ [0, 1, 0])
+    inertia = float(axis @ wheel.inertia @ axis)
+    radius = robot.parameters.wheel_radius
+    expected = pin.computeTotalMass(model) + 2.0 * inertia / radius**2
+    assert controller.resistance._rolling_mass == pytest.approx(expected, rel=1e-9)
+
+
+def test_held_back_the_push_grows_at_its_rate_and_after_a_refusal_the_robot_stays_stopped(
+    robot,
+):
+    """Against blocked wheels, commanded 0.3 m/s: held, the push grows by its rate times
+    dt a period; at its limit for give_up_time it refuses (the output names why), and the
+    speed the LQR follows stays at 0 from then on."""
+    from wbr_dyn.control.curb_push import REFUSALS
+
+    params = BalanceParameters.for_robot(robot)
+    controller = BalanceController(robot, params)
+    sensed = _standing_input(robot, speed_command=0.3)
+    outputs = [controller.step(sensed, 1e-3) for _ in range(2700)]
+    pushes = np.array([o.push_torque for o in outputs])
+    start = next(k for k, o in enumerate(outputs) if o.push_torque > 0.0)
+    np.testing.assert_allclose(np.diff(pushes[start : start + 300]), params.push.rate * 1e-3)
+    refused = next(k for k, o in enumerate(outputs) if o.refusal)
+    assert controller.push.refused
+    assert outputs[refused].refusal == REFUSALS[controller.push.refused]
+    assert all(o.speed_command == 0.0 for o in outputs[refused:])
+
+
+def test_released_the_followed_speed_ramps_back_up_to_the_command(robot):
+    """Held back 0.4 s, then the wheels roll on with the reference (the obstacle gone):
+    the speed the LQR follows climbs back at stop_deceleration a period to the
+    operator's 0.3 m/s, and stays there."""
+    params = BalanceParameters.for_robot(robot)
+    controller = BalanceController(robot, params)
+    sensed = _standing_input(robot, speed_command=0.3)
+    radius = robot.parameters.wheel_radius
+    origin = controller.step(sensed, 1e-3).position
+    for _ in range(400):
+        held = controller.step(sensed, 1e-3)
+    assert controller.push.holding
+    stance = held.position - origin  # [m] where the still wheels put the axle
+    followed = [held.speed_command]
+    for _ in range(800):  # each period the wheels where the reference is, at its speed
+        angle = (controller.position_reference - stance) / radius
+        rolling = dataclasses.replace(
+            sensed, wheel_angles=(angle, angle), wheel_velocities=(followed[-1] / radius,) * 2
+        )
+        followed.append(controller.step(rolling, 1e-3).speed_command)
+        assert not controller.push.holding
+    step = params.push.stop_deceleration * 1e-3
+    expected = np.minimum(held.speed_command + step * np.arange(1, 801), 0.3)
+    np.testing.assert_allclose(followed[1:], expected, atol=1e-12)
