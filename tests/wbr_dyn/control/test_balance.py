@@ -331,7 +331,9 @@ def test_odometry_moved_to_an_imu_ahead_of_and_above_the_hips(modified_urdf):
     _check_odometry_at_the_imu(load_robot_model(path))
 
 
-def _check_odometry_at_the_imu(robot) -> None:
+def _check_odometry_at_the_imu(robot, spinning: bool = False) -> None:
+    """``spinning``: the wheels turn 2 m/s faster than the legs' motion rolls them, so the
+    LQR reads the IMU's speed (0) plus the axle's relative to it, not the wheels'."""
     stance = balanced_stance(robot, robot.nominal_leg_length())
     q1, q2 = robot.leg_configuration(stance.q, "left")
     pitch, pitch_rate, dq = 0.05, 0.3, (1.0, 0.5)
@@ -346,14 +348,22 @@ def _check_odometry_at_the_imu(robot) -> None:
     h = 1e-5
     axle_speed = (relative_x(h) - relative_x(-h)) / (2 * h)  # [m/s] the IMU at rest
     radius = robot.parameters.wheel_radius
-    spin = axle_speed / radius - pitch_rate + dq[0] + dq[1]
+    spin = axle_speed / radius - pitch_rate + dq[0] + dq[1] + (2.0 / radius if spinning else 0.0)
     controller = BalanceController(robot, BalanceParameters.for_robot(robot))
     controller.step(_moving_input(robot, pitch, 0.0, (0.0, 0.0), 0.0), 1e-3)  # at rest
     for _ in range(2):  # then moving, the IMU still at rest: v_hat stays 0
         output = controller.step(_moving_input(robot, pitch, pitch_rate, dq, spin), 1e-3)
     assert abs(axle_speed) > 0.05
-    assert controller.ground_speed.slip == pytest.approx(0.0, abs=1e-7)
+    if not spinning:
+        assert controller.ground_speed.slip == pytest.approx(0.0, abs=1e-7)
     assert output.speed == pytest.approx(axle_speed, rel=1e-9)
+
+
+def test_in_a_wheel_spin_the_speed_is_the_imus_plus_the_axles_relative_to_it(any_robot):
+    """The IMU at rest, the body pitching and the legs swinging, the wheels 2 m/s faster:
+    the LQR reads the axle's speed relative to the IMU (finite differences), not the
+    wheels' odometry."""
+    _check_odometry_at_the_imu(any_robot, spinning=True)
 
 
 def test_a_wheel_spin_reads_the_imus_speed_not_the_wheels(any_robot):
