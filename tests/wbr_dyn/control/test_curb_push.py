@@ -124,9 +124,14 @@ def test_slip_refuses_only_while_pushing_past_the_slip_speed_for_the_slip_time()
     assert push.refused == "friction"
 
 
+@pytest.mark.parametrize("lean", [0.0, 0.5 * math.pi, 2.0])
+def test_a_max_lean_outside_its_open_interval_is_refused(lean):
+    with pytest.raises(ParameterError, match=r"max_lean must be in \(0, pi/2\) rad"):
+        PushParameters(max_lean=lean)
+    assert PushParameters(max_lean=0.5 * math.pi - 1e-9).max_lean < 0.5 * math.pi
+
+
 def test_parameters_are_validated():
-    with pytest.raises(ParameterError, match="max_lean"):
-        PushParameters(max_lean=2.0)
     with pytest.raises(ParameterError, match="enabled"):
         PushParameters(enabled=1)
     with pytest.raises(ParameterError, match="threshold"):
@@ -213,6 +218,15 @@ def _free(push, seconds, resistance, direction=1.0):
     for _ in range(round(seconds / DT)):
         torque, _ = push.step(False, direction, GRAVITY_TORQUE, (0.0, 0.0), resistance, DT)
     return torque
+
+
+def test_standing_still_far_from_the_reference_is_on_pace():
+    """0.3 m from its reference (past lag_threshold) at the speed commanded, 0: not
+    moving away from it, so on pace, either side."""
+    push = _push(lag_threshold=0.25)
+    assert push.off_pace(0.3, 0.0, 0.0) == 0.0
+    assert push.off_pace(-0.3, 0.0, 0.0) == 0.0
+    assert push.off_pace(-0.3, 0.2, 0.2) == 0.0  # at the command's pace
 
 
 def test_off_pace_past_the_lag_threshold_and_moving_away_from_the_reference():
