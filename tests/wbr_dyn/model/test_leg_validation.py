@@ -194,7 +194,7 @@ def test_the_result_records_its_samples_and_the_seed_fixes_them(robot):
     assert default == validate_planar_leg(robot, samples=1000, seed=0)
     assert default != validate_planar_leg(robot, samples=1000, seed=1)
     assert [r.samples for r in validate_planar_leg(robot, samples=7)] == [7, 7]
-    with pytest.raises(ParameterError, match="samples"):
+    with pytest.raises(ParameterError, match=r"^samples must be > 0, got 0$"):
         validate_planar_leg(robot, samples=0)
 
 

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from wbr_dyn import ParameterError
 from wbr_dyn.model.wheeled_inverted_pendulum import PendulumParameters, pendulum_parameters
 
 G = 9.81
@@ -38,3 +39,17 @@ def test_the_robots_pendulum_has_both_wheels(robot):
     assert pendulum.leg_length == length
     assert pendulum.wheel_mass == pytest.approx(2.0 * params.wheel_mass, rel=1e-12)
     assert pendulum.wheel_inertia == pytest.approx(2.0 * params.wheel_axial_inertia, rel=1e-12)
+
+
+def test_a_smaller_wheel_weighs_its_inertia_by_one_over_r_squared_by_hand():
+    """r = 0.25 m: M = [[m_w + I_w / r^2 + m, m l], [m l, m l^2 + I_p]] = [[6, 0.5],
+    [0.5, 0.5]] and the wheel torque's forces (1 / r, -1) = (4, -1): the accelerations
+    per N m are M^-1 (4, -1) = (10, -32) / 11."""
+    small = PendulumParameters(0.3, 1.0, 0.5, 0.25, 1.0, 0.25, 0.25, G)
+    _, b = small.linear_model()
+    np.testing.assert_allclose(b[:, 0], [0.0, 0.0, 10.0 / 11.0, -32.0 / 11.0], atol=1e-12)
+
+
+def test_a_bad_parameter_is_refused_by_name():
+    with pytest.raises(ParameterError, match=r"^pendulum_mass must be > 0"):
+        PendulumParameters(0.3, 0.0, 0.5, 0.25, 1.0, 0.25, 0.5, G)
