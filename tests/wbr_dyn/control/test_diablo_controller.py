@@ -7,7 +7,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from wbr_dyn import ParameterError, load_robot_model
+from wbr_dyn import ParameterError, default_urdf_path, load_robot_model
 from wbr_dyn.control.airborne import AirborneParameters
 from wbr_dyn.control.balance_controller import BalanceController, BalanceInput, BalanceParameters
 from wbr_dyn.control.controller import Observation
@@ -125,7 +125,7 @@ def _asymmetric(robot, rng):
         positions[leg.hip_v_index - 6] = q[leg.hip_q_index]
         positions[leg.knee_v_index - 6] = q[leg.knee_q_index]
         positions[leg.wheel_v_index - 6] = rng.uniform(-3.0, 3.0)
-    rotation = pin.rpy.rpyToMatrix(0.04, 0.0, 0.3) @ pin.Quaternion(stance.q[3:7]).matrix()
+    rotation = pin.rpy.rpyToMatrix(0.04, 0.02, 0.3) @ pin.Quaternion(stance.q[3:7]).matrix()
     acceleration = rotation.T @ [0.4, -0.2, robot.parameters.gravity + 0.8]
     return Observation(
         tuple(positions),
@@ -142,26 +142,32 @@ def _asymmetric(robot, rng):
 
 @pytest.fixture(params=["diablo", "upkie", "offset_joints"])
 def wired_robot(request, modified_urdf):
-    """The two robots, and DIABLO with its left hip and knee mounted at 0.1 and 0.2 rad
+    """The two robots, and DIABLO with its hips and knees mounted at 0.1 and 0.2 rad
     (nonzero offsets between the URDF's angles and the paper's)."""
     if request.param != "offset_joints":
         return request.getfixturevalue("robot" if request.param == "diablo" else "upkie")
-    return load_robot_model(
-        modified_urdf(
+    mounted = []
+    for side in ("left", "right"):
+        mounted.append(
             (
-                '<child link="left_shank"/>\n    <origin xyz="0 0 -0.14" rpy="0 0 0"/>',
-                '<child link="left_shank"/>\n    <origin xyz="0 0 -0.14" rpy="0 0.2 0"/>',
-            ),
-            (
-                '<child link="left_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0 0"/>',
-                '<child link="left_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0.1 0"/>',
-            ),
+                f'<child link="{side}_shank"/>\n    <origin xyz="0 0 -0.14" rpy="0 0 0"/>',
+                f'<child link="{side}_shank"/>\n    <origin xyz="0 0 -0.14" rpy="0 0.2 0"/>',
+            )
         )
-    )
+        mounted.append(
+            (
+                f'<child link="{side}_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0 0"/>',
+                f'<child link="{side}_thigh"/>\n    <origin xyz="0 0 0" rpy="0 0.1 0"/>',
+            )
+        )
+    return load_robot_model(modified_urdf(*mounted))
 
 
+@pytest.mark.parametrize("leg_weight", [False, True])
 @pytest.mark.parametrize("steps", [1, 3])
-def test_the_command_is_its_balance_and_height_channel_on_the_same_sensors(wired_robot, steps):
+def test_the_command_is_its_balance_and_height_channel_on_the_same_sensors(
+    wired_robot, steps, leg_weight
+):
     """With each leg on its own: the joint torques are the balance's and the paper's
     height channel's, run by hand on the sensors in the paper's convention (each joint's
     sign and offset; the IMU's world-vertical specific force (R a)_z by numpy), put back
@@ -170,7 +176,11 @@ def test_the_command_is_its_balance_and_height_channel_on_the_same_sensors(wired
     rng = np.random.default_rng(4)
     observation, rotation = _asymmetric(robot, rng)
     params = DiabloControllerParameters.for_robot(robot)
+    estimator = dataclasses.replace(params.stabilizer.estimator, leg_weight=leg_weight)
+    stabilizer = dataclasses.replace(params.stabilizer, estimator=estimator)
+    params = dataclasses.replace(params, stabilizer=stabilizer)
     controller = DiabloController(robot, params)
+    assert controller.parameters is params
     balance = BalanceController(robot, params.balance)
     carried = balance.carried_com
     weights = (LegWeight(robot, "left", carried), LegWeight(robot, "right", carried))
@@ -238,3 +248,25 @@ def test_the_command_is_its_balance_and_height_channel_on_the_same_sensors(wired
     log += [0.0, lower.stiff_blend, upper.push_torque, upper.refusal, upper.resistance_torque]
     np.testing.assert_allclose(command.log, log, rtol=1e-12, atol=1e-12)
     assert offsets[0] != offsets[1] and lower.knee_torque[0] != lower.knee_torque[1]
+
+
+def test_a_joint_that_is_no_legs_gets_no_torque(modified_urdf):
+    """DIABLO with a head that pans on the body (its roles named in a description file):
+    the controller commands nothing on the head's joint."""
+    head = (
+        '  <link name="head"><inertial><mass value="0.1"/>'
+        '<inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>'
+        "</link>\n"
+        '  <joint name="head_pan" type="revolute"><parent link="body"/><child link="head"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n'
+    )
+    anchor = "  <!-- ===================== left leg"
+    path = modified_urdf((anchor, head + anchor))
+    path.with_suffix(".toml").write_text(default_urdf_path().with_suffix(".toml").read_text())
+    robot = load_robot_model(path)
+    observation, _ = _asymmetric(robot, np.random.default_rng(1))
+    command = DiabloController(robot, DiabloControllerParameters.for_robot(robot)).step(
+        observation, 1e-3
+    )
+    assert command.joint_torques[robot.joint_names().index("head_pan")] == 0.0
+    assert sum(t != 0.0 for t in command.joint_torques) == 6  # the legs' six joints
