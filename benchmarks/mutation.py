@@ -27,6 +27,7 @@ import time
 import tomllib
 from collections import Counter
 from datetime import UTC, datetime
+from fnmatch import fnmatch
 from importlib import metadata
 from pathlib import Path
 
@@ -81,8 +82,13 @@ def checked() -> int:
     )
 
 
-def collect() -> dict[str, object]:
-    """Each module's counts and score, and each survivor with its change and verdict."""
+def collect(patterns: tuple[str, ...] = ()) -> dict[str, object]:
+    """Each module's counts and score, and each survivor with its change and verdict.
+
+    ``patterns``: only the modules with a mutant they name (a partial run's own; mutmut
+    forgets the results its changed tests reach everywhere, and the other modules keep
+    their entries from the run that checked them whole).
+    """
     verdicts = tomllib.loads(VERDICTS.read_text()) if VERDICTS.is_file() else {}
     modules: dict[str, dict[str, object]] = {}
     survivors = []
@@ -90,6 +96,8 @@ def collect() -> dict[str, object]:
         codes = json.loads(meta.read_text())["exit_code_by_key"]
         if not any(code is not None for code in codes.values()):
             continue  # not run
+        if patterns and not any(fnmatch(n, p) for n in codes for p in patterns):
+            continue  # not this run's
         statuses = {name: status_by_exit_code[code] for name, code in codes.items()}
         counts = Counter(statuses.values())
         checked = sum(counts[status] for status in CHECKED)
@@ -184,7 +192,7 @@ def main() -> None:
                 "checked": checked() - before,
             }
         )
-    record = {"runs": runs, **collect()}
+    record = {"runs": runs, **collect(tuple(args.patterns))}
     if args.out.is_file():
         record = merged(json.loads(args.out.read_text()), record)
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -39,6 +39,19 @@ def test_counts_score_and_verdicts_of_a_hand_made_result(tmp_path, monkeypatch):
     assert survivors["m8"]["status"] == "no tests"
 
 
+def test_a_partial_run_reports_only_the_modules_its_patterns_name(tmp_path, monkeypatch):
+    mutants = tmp_path / "mutants" / "wbr_dyn" / "model"
+    mutants.mkdir(parents=True)
+    for name in ("planar_leg", "wsdip"):
+        codes = {f"wbr_dyn.model.{name}.x_f__mutmut_{k}": 1 for k in range(3)}
+        (mutants / f"{name}.py.meta").write_text(json.dumps({"exit_code_by_key": codes}))
+    monkeypatch.setattr(mutation, "MUTANTS", tmp_path / "mutants")
+    monkeypatch.setattr(mutation, "VERDICTS", tmp_path / "none.toml")
+    assert set(mutation.collect()["modules"]) == {"wbr_dyn.model.planar_leg", "wbr_dyn.model.wsdip"}
+    only = mutation.collect(("wbr_dyn.model.wsdip*",))["modules"]
+    assert set(only) == {"wbr_dyn.model.wsdip"}
+
+
 def test_a_partial_run_replaces_its_modules_keeps_the_others_and_drops_the_gone():
     x, y, gone = "wbr_dyn.estimation.ground_speed", "sim.run_status", "analysis.metrics"
     previous = {
