@@ -13,7 +13,11 @@ from point_mass import head_gain
 from scipy import linalg, signal
 
 from wbr_dyn import ParameterError
-from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
+from wbr_dyn.control.head_stabilizer import (
+    HeadStabilizer,
+    HeadStabilizerObservation,
+    HeadStabilizerParameters,
+)
 from wbr_dyn.control.lqr_suspension import LqrSuspensionParameters
 from wbr_dyn.control.quarter_car import (
     QuarterCarModel,
@@ -31,6 +35,7 @@ from wbr_dyn.control.suspension import (
 )
 from wbr_dyn.estimation.contact_detection import ContactDetectionParameters
 from wbr_dyn.estimation.contact_force_estimator import wheel_reaction_along_leg
+from wbr_dyn.estimation.readings import ImuReading, LegSensors
 
 
 def _simulated(robot, law, frequency):
@@ -261,3 +266,39 @@ def test_the_settings_for_a_robot_clamp_the_integral_at_its_carried_weights_shar
         )
         == written
     )
+
+
+def _varied(robot, k: int, airborne: bool = False):
+    """Period k of legs each moving on its own, the IMU's specific force varying, a roll
+    offset between the legs."""
+    legs = []
+    for i in range(2):
+        q1, q2 = robot.planar_leg.inverse_kinematics(0.2 + 0.01 * math.sin(0.02 * k + i), 0.05 * i)
+        legs.append(LegSensors(q1, q2, 0.1 * i, 0.3 * math.cos(0.03 * k + i), 0.0, 0.0, 0.0))
+    imu = ImuReading(robot.parameters.gravity + 0.1 * math.sin(0.05 * k))
+    return HeadStabilizerObservation(
+        (legs[0], legs[1]), imu, 0.2, leg_length_offset=(0.004, -0.004), airborne=airborne
+    )
+
+
+@pytest.mark.parametrize("params", [SkyhookParameters(), SkyhookParameters.hybrid()])
+def test_settling_and_in_the_air_the_legs_are_the_baselines_and_their_own_after(robot, params):
+    """For its 0.5 s start delay, and in the air after it, the suspension's legs give the
+    baseline's torques (the stiff height controller, admittance off) to rounding, each
+    leg on its own; on the ground after the delay the soft law's differ."""
+    paper = HeadStabilizerParameters.for_robot(robot, admittance_enabled=False, start_delay=0.5)
+    suspension = SuspensionStabilizer(
+        robot.planar_leg, params.law(robot.parameters.supported_mass), paper
+    )
+    baseline = HeadStabilizer(robot.planar_leg, paper)
+
+    def torques(command):
+        return np.array([*command.hip_torque, *command.knee_torque])
+
+    for k in range(700):
+        observation = _varied(robot, k, airborne=k >= 600)
+        soft, stiff = suspension.step(observation, 1e-3), baseline.step(observation, 1e-3)
+        if k < 499 or k >= 600:
+            np.testing.assert_allclose(torques(soft), torques(stiff), atol=1e-9)
+        elif k > 520:
+            assert np.abs(torques(soft) - torques(stiff)).max() > 1e-3
