@@ -6,7 +6,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from wbr_dyn.control.head_stabilizer import HeadStabilizerObservation, HeadStabilizerParameters
+from wbr_dyn.control.head_stabilizer import (
+    HeadStabilizer,
+    HeadStabilizerObservation,
+    HeadStabilizerParameters,
+)
 from wbr_dyn.control.target_stabilizer import TargetParameters, TargetStabilizer, head_response
 from wbr_dyn.control.travel_guard import TravelGuard
 from wbr_dyn.control.wiener_target import design_taps
@@ -172,3 +176,26 @@ def test_follow_rejoins_its_filter_bumplessly_after_the_travel_guard(robot):
     assert steps.max() <= np.abs(np.diff(unguarded)).max() + np.abs(unguarded).max() * rate
     after = time > time[np.argmin(share)] + 5 * parameters.return_time
     assert np.abs(found - unguarded)[after].max() < 0.01 * np.abs(unguarded).max()
+
+
+@pytest.mark.parametrize("intent", ["follow", "hold"])
+def test_the_legs_track_the_nominal_length_plus_the_adjustment_at_its_rate(robot, intent):
+    """Each period the torques are the baseline's (the stiff height controller,
+    admittance off) tracking L_d + Delta L at L_d's rate plus Delta L's change over dt,
+    Delta L the stabilizer's own output, fed the same sensors."""
+    stabilizer, _ = _stabilizer(robot, intent=intent)
+    paper = HeadStabilizerParameters.for_robot(robot, admittance_enabled=False)
+    baseline = HeadStabilizer(robot.planar_leg, paper)
+    time = np.arange(0.0, 2.0, DT)
+    wheel = 0.02 * np.sin(2.0 * math.pi * 0.8 * np.maximum(time - 0.6, 0.0)) ** 2
+    previous, moved = 0.0, False
+    for observation in _observations(robot, wheel):
+        command = stabilizer.step(observation, DT)
+        adjustment = command.length_adjustment
+        rate = (adjustment - previous) / DT
+        expected = baseline.track(observation, DT, NOMINAL + adjustment, rate)
+        np.testing.assert_allclose(command.knee_torque, expected.knee_torque, atol=1e-9)
+        np.testing.assert_allclose(command.hip_torque, expected.hip_torque, atol=1e-9)
+        moved |= abs(adjustment) > 1e-3 and abs(rate) > 1e-3
+        previous = adjustment
+    assert moved
