@@ -199,3 +199,18 @@ def test_the_legs_track_the_nominal_length_plus_the_adjustment_at_its_rate(robot
         moved |= abs(adjustment) > 1e-3 and abs(rate) > 1e-3
         previous = adjustment
     assert moved
+
+
+def test_the_design_for_a_robot_scales_the_terrains_speeds_by_sqrt_s(robot, upkie):
+    """DIABLO (s = 1): the balanced design of the written spectrum; Upkie (r = 0.05 of
+    0.0935 m): of the spectrum with each speed times sqrt(s), by hand, and the travel
+    margin times s."""
+    from wbr_dyn.control.wiener_target import TargetDesign, TerrainSpectrum
+
+    written = TerrainSpectrum()
+    assert TargetParameters.for_robot(robot).design == TargetDesign.balanced(written)
+    s = 0.05 / 0.0935
+    speeds = tuple(math.sqrt(s) * u for u in written.speeds)
+    small = TargetParameters.for_robot(upkie)
+    assert small.design == TargetDesign.balanced(replace(written, speeds=speeds))
+    assert small.travel_margin == pytest.approx(s * TargetParameters.travel_margin, rel=1e-12)
