@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from wbr_dyn import ParameterError
 from wbr_dyn.model.static_stance import balanced_stance
 
 
@@ -138,3 +139,15 @@ def test_the_static_comparison_reports_each_stance_as_the_estimator_reads_it(rob
         assert row.estimate_uncoupled_z == pytest.approx(estimates["uncoupled"], rel=1e-12)
         assert row.estimate_leg_weight_z == pytest.approx(row.through_leg_force_z, abs=1e-8)
         assert row.passed
+
+
+def test_a_stance_records_its_leg_length_and_refuses_a_bad_input_by_name(robot):
+    stance = balanced_stance(robot, 0.21, horizontal_push=3.0)
+    assert stance.leg_length == 0.21
+    for name, fields in (
+        ("leg_length", {"leg_length": math.nan}),
+        ("horizontal_push", {"leg_length": 0.2, "horizontal_push": math.inf}),
+        ("pitch", {"leg_length": 0.2, "pitch": math.nan}),
+    ):
+        with pytest.raises(ParameterError, match=f"^{name} must be a finite number"):
+            balanced_stance(robot, **fields)
