@@ -312,7 +312,7 @@ def test_a_law_refuses_a_bad_gain_by_its_name(name, bad):
     gains = {"spring": 100.0, "integral": 1.0, "passive_damping": 10.0, "sky_damping": 10.0}
     with pytest.raises(ParameterError, match=f"^{name} must be"):
         SuspensionLaw(**{**gains, name: bad})
-    with pytest.raises(ParameterError, match="^carried_mass must be > 0"):
+    with pytest.raises(ParameterError, match=r"^carried_mass must be > 0"):
         SkyhookParameters().law(0.0)
     settings = SuspensionSettings(integral_force_limit=50.0)
     assert SkyhookParameters(settings=settings).law(15.0).settings is settings
