@@ -164,6 +164,15 @@ def merged(previous: dict[str, object], record: dict[str, object]) -> dict[str, 
     }
 
 
+def with_verdicts(record: dict[str, object]) -> None:
+    """Each survivor's verdict and reason as ``tests/mutation_verdicts.toml`` gives them now,
+    those a partial run kept from an earlier one included."""
+    verdicts = tomllib.loads(VERDICTS.read_text()) if VERDICTS.is_file() else {}
+    for survivor in record["survivors"]:  # type: ignore[attr-defined]
+        verdict = verdicts.get(survivor["name"], {})
+        survivor["verdict"], survivor["why"] = verdict.get("verdict", ""), verdict.get("why", "")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument(
@@ -195,6 +204,7 @@ def main() -> None:
     record = {"runs": runs, **collect(tuple(args.patterns))}
     if args.out.is_file():
         record = merged(json.loads(args.out.read_text()), record)
+    with_verdicts(record)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     temporary = args.out.with_suffix(".tmp")
     temporary.write_text(json.dumps(record, indent=1) + "\n")

@@ -175,3 +175,13 @@ def test_under_a_mutant_the_tests_run_fastest_first_by_mutmuts_timing(tmp_path):
     (tmp_path / "mutmut-stats.json").write_text(json.dumps(stats))
     assert collected("wbr_dyn.model.orientation.x_f__mutmut_1") == order[::-1]
     assert collected("stats") == collected("") == order
+
+
+def test_kept_survivors_take_the_verdicts_as_the_file_gives_them_now(tmp_path, monkeypatch):
+    verdicts = tmp_path / "verdicts.toml"
+    verdicts.write_text('["a.b.x_f__mutmut_1"]\nverdict = "gap"\nwhy = "owed"\n')
+    monkeypatch.setattr(mutation, "VERDICTS", verdicts)
+    record = {"survivors": [{"name": "a.b.x_f__mutmut_1", "verdict": "", "why": ""}]}
+    record["survivors"].append({"name": "a.b.x_f__mutmut_2", "verdict": "gap", "why": "old"})
+    mutation.with_verdicts(record)
+    assert [(s["verdict"], s["why"]) for s in record["survivors"]] == [("gap", "owed"), ("", "")]

@@ -179,3 +179,36 @@ def test_after_an_airborne_spell_the_admittance_waits_the_touchdown_hold(robot):
     references = [stabilizer.step(obs, DT).leg_length_reference[0] for _ in range(400)]
     assert references[:299] == [NOMINAL] * 299  # held nominal for 0.3 s on the ground
     assert references[-1] != NOMINAL
+
+
+def test_the_defaults_for_a_robot_are_the_design_rules_on_its_figures(any_robot):
+    """Each field the rules set: the height PD and the admittance from the design rules,
+    the admittance's leg range the standing range, the force detector's thresholds and
+    the wheel's mass, the knee's continuous torque, the robot's gravity (both robots)."""
+    from wbr_dyn.control import design_rules
+    from wbr_dyn.model.standing_range import standing_leg_range
+
+    robot = any_robot
+    params = HeadStabilizerParameters.for_robot(robot)
+    kp, kd = design_rules.height_gains(robot)
+    height = params.height
+    assert (height.stiffness, height.damping, height.gravity) == (kp, kd, robot.parameters.gravity)
+    assert height.feedforward_mass == height.gravity_compensation_mass
+    k, b, m = design_rules.admittance_gains(robot)
+    admittance = params.admittance
+    assert (admittance.stiffness, admittance.damping, admittance.inertia) == (k, b, m)
+    shortest, longest = standing_leg_range(robot)
+    assert (admittance.min_leg_length, admittance.max_leg_length) == (shortest, longest)
+    off, on = design_rules.contact_thresholds(robot)
+    force = params.force_contact
+    assert (force.off_force, force.on_force) == (off, on)
+    assert force.wheel_mass == robot.parameters.wheel_mass
+    assert params.contact.gravity == robot.parameters.gravity
+
+
+def test_each_leg_tracks_the_command_plus_its_own_offset(robot):
+    """Baseline (admittance off): each leg's reference is L_d plus its offset."""
+    baseline = make(robot, admittance_enabled=False)
+    obs = dataclasses.replace(observation(robot), leg_length_offset=(0.01, -0.02))
+    command = baseline.step(obs, DT)
+    assert command.leg_length_reference == pytest.approx((NOMINAL + 0.01, NOMINAL - 0.02))

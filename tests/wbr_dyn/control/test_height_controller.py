@@ -81,3 +81,24 @@ def test_non_finite_input_holds_the_last_torques(bad):
 def test_bad_parameters_are_rejected(kwargs, message):
     with pytest.raises(ParameterError, match=message):
         controller(**kwargs)
+
+
+def test_a_first_non_finite_input_gives_no_torque_and_no_force():
+    ctrl = controller()
+    assert ctrl.step(math.nan, 1.0, 0.0, 0.0, 0.2) == (0.0, 0.0)
+    assert ctrl.leg_force == 0.0
+
+
+@pytest.mark.parametrize("q1", [-0.9, -0.3, 0.4])
+def test_the_damping_reads_the_legs_length_rate_whatever_its_angle(q1):
+    """Damping alone (kp tiny, no feedforward, no weight): the force along the leg is
+    -kd times d|OC|/dt, the planar leg's length rate at the knee's rate, however the
+    leg leans (the hip's rate turns it without changing its length)."""
+    params = HeightControllerParameters(
+        feedforward_mass=0.0, gravity_compensation_mass=0.0, stiffness=1e-9, damping=50.0
+    )
+    ctrl = HeightController(LEG, params)
+    q2, dq1, dq2 = 1.4, 0.7, -0.9
+    length = LEG.leg_length(q2)
+    ctrl.step(q1, q2, dq1, dq2, length)
+    assert ctrl.leg_force == pytest.approx(-50.0 * LEG.leg_length_rate(q2, dq2), rel=1e-9)
