@@ -139,3 +139,30 @@ def test_the_designs_reference_and_washout_are_scipys_filters():
     tau = design.washout_time
     _, washout = signal.freqs([tau, 0.0], [tau, 1.0], worN=w)
     np.testing.assert_allclose(design.washout_response(frequency), washout**2, rtol=1e-9)
+
+
+def test_the_balanced_weight_is_the_ratio_of_the_rigid_robots_errors_by_scipy():
+    """lambda^2 = int |1 - R|^2 S_V / omega^2 df / int |1 - R|^2 S_V df from 1e-3 f_c to
+    1e3 f_c, R the fourth-order reference: the same by scipy's adaptive quadrature
+    (in log frequency, split at the band's edges), on the written spectrum and on one
+    at 2 m/s alone."""
+    from scipy import integrate
+
+    from wbr_dyn.control.wiener_target import TerrainSpectrum, balanced_velocity_weight
+
+    for spectrum in (TerrainSpectrum(), TerrainSpectrum(speeds=(2.0,))):
+        cutoff = 1.5  # [Hz]
+
+        def error(log_f: float, weighed: bool, spectrum=spectrum, cutoff=cutoff) -> float:
+            f = math.exp(log_f)
+            rigid = (1.0 - 1.0 / (1.0 + (f / cutoff) ** 4)) ** 2
+            value = rigid * float(spectrum.velocity_spectrum(np.array([f]))[0]) * f
+            return value / (2.0 * math.pi * f) ** 2 if weighed else value
+
+        bounds = (math.log(1e-3 * cutoff), math.log(1e3 * cutoff))
+        edges = [n * u for n in (spectrum.lowest, spectrum.highest) for u in spectrum.speeds]
+        kinks = [math.log(f) for f in edges if bounds[0] < math.log(f) < bounds[1]]
+        height = integrate.quad(error, *bounds, args=(True,), points=kinks, limit=500)[0]
+        velocity = integrate.quad(error, *bounds, args=(False,), points=kinks, limit=500)[0]
+        expected = math.sqrt(height / velocity)
+        assert balanced_velocity_weight(spectrum, cutoff) == pytest.approx(expected, rel=1e-4)
