@@ -73,12 +73,12 @@ def _change(name: str) -> str:
     )
 
 
-def checked() -> int:
-    """How many mutants ``mutants/`` holds a result for."""
+def checked(patterns: tuple[str, ...] = ()) -> int:
+    """How many mutants ``mutants/`` holds a result for (of those ``patterns`` name)."""
     return sum(
-        code is not None
+        code is not None and (not patterns or any(fnmatch(name, p) for p in patterns))
         for meta in MUTANTS.rglob("*.meta")
-        for code in json.loads(meta.read_text())["exit_code_by_key"].values()
+        for name, code in json.loads(meta.read_text())["exit_code_by_key"].items()
     )
 
 
@@ -188,7 +188,7 @@ def main() -> None:
     args = parser.parse_args()
     runs = []
     if not args.report_only:
-        before, start = checked(), time.monotonic()
+        start = time.monotonic()
         done = _mutmut("run", "--max-children", str(args.workers), *args.patterns)
         if done.returncode != 0:
             sys.exit(f"mutmut run failed ({done.returncode}):\n{done.stdout[-2000:]}{done.stderr}")
@@ -198,7 +198,9 @@ def main() -> None:
                 "patterns": args.patterns or ["*"],
                 "workers": args.workers,
                 "seconds": round(time.monotonic() - start, 1),  # the stats pass included
-                "checked": checked() - before,
+                # its mutants with a result after it (mutmut forgets, before it runs, the
+                # results its changed tests reach, so a difference could go negative)
+                "checked": checked(tuple(args.patterns)),
             }
         )
     record = {"runs": runs, **collect(tuple(args.patterns))}
