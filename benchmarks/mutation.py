@@ -15,7 +15,7 @@ behaviour changes; ``gap``: a test is owed). Not part of CI: it takes hours on t
 cores, so it runs in parts (``patterns``): a run rewrites its modules' entries in the
 result file, each dated, and keeps the others' as an earlier run left them. Each run
 is logged with its patterns, its wall time (mutmut's pass that maps tests to functions
-included) and how many mutants it checked.
+included) and how many of its mutants hold a result after it.
 """
 
 import argparse

@@ -76,6 +76,21 @@ def modified_urdf(tmp_path: Path) -> Callable[..., Path]:
     return make
 
 
+@pytest.fixture
+def head_pan_urdf(modified_urdf: Callable[..., Path]) -> Path:
+    """The shipped URDF with a head that pans about z on the body, its joint the tree's
+    first movable one (ahead of the legs): a movable joint that is no leg's."""
+    head = (
+        '  <link name="head"><inertial><mass value="0.1"/>'
+        '<inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>'
+        "</link>\n"
+        '  <joint name="head_pan" type="revolute"><parent link="body"/><child link="head"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n'
+    )
+    anchor = "  <!-- ===================== left leg"
+    return modified_urdf((anchor, head + anchor))
+
+
 @pytest.fixture(autouse=True)
 def registered_controllers():
     """Each test starts with the shipped controllers only: plugins a test loads are

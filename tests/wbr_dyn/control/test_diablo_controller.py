@@ -250,18 +250,10 @@ def test_the_command_is_its_balance_and_height_channel_on_the_same_sensors(
     assert offsets[0] != offsets[1] and lower.knee_torque[0] != lower.knee_torque[1]
 
 
-def test_a_joint_that_is_no_legs_gets_no_torque(modified_urdf):
+def test_a_joint_that_is_no_legs_gets_no_torque(head_pan_urdf):
     """DIABLO with a head that pans on the body (its roles named in a description file):
     the controller commands nothing on the head's joint."""
-    head = (
-        '  <link name="head"><inertial><mass value="0.1"/>'
-        '<inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>'
-        "</link>\n"
-        '  <joint name="head_pan" type="revolute"><parent link="body"/><child link="head"/>'
-        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n'
-    )
-    anchor = "  <!-- ===================== left leg"
-    path = modified_urdf((anchor, head + anchor))
+    path = head_pan_urdf
     path.with_suffix(".toml").write_text(default_urdf_path().with_suffix(".toml").read_text())
     robot = load_robot_model(path)
     observation, _ = _asymmetric(robot, np.random.default_rng(1))

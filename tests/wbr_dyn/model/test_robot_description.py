@@ -119,17 +119,10 @@ def test_files_with_non_ascii_text_load_under_an_ascii_locale(modified_urdf):
     assert done.stdout.strip() == str(path.with_suffix(".toml"))
 
 
-def test_a_movable_joint_that_is_no_leg_is_refused_wherever_the_tree_puts_it(modified_urdf):
+def test_a_movable_joint_that_is_no_leg_is_refused_wherever_the_tree_puts_it(head_pan_urdf):
     """A head that pans on the body, its joint the tree's first: three chains from the
     body, one of them a single joint, so not a serial-leg biped (the roles are named in a
     description file instead)."""
-    head = (
-        '  <link name="head"><inertial><mass value="0.1"/>'
-        '<inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>'
-        "</link>\n"
-        '  <joint name="head_pan" type="revolute"><parent link="body"/><child link="head"/>'
-        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n'
-    )
-    path = modified_urdf((IMU, IMU + head))
+    path = head_pan_urdf
     with pytest.raises(UrdfError, match=r"not a serial-leg wheeled biped.*\['head_pan'\]"):
         load_robot_model(path)
