@@ -73,7 +73,8 @@ def test_ctrl_c_while_importing_exits_130_in_one_line(tmp_path):
             caught.append(time.monotonic())
         return bool(caught) and time.monotonic() > caught[0] + 1.0
 
-    code, lines = _interrupt(["run", "--out", str(tmp_path / "run.npz")], importing, ROOT, pids)
+    args = ["run", "--set", "scenario.duration=60", "--out", str(tmp_path / "run.npz")]
+    code, lines = _interrupt(args, importing, ROOT, pids)  # a run far longer than 1 s
     assert code == INTERRUPTED
     assert len(lines) <= 1 and not any("Traceback" in line for line in lines)
     log = tmp_path / "run.npz"
