@@ -211,7 +211,9 @@ class SuspensionStabilizer:
             else TravelGuard(
                 law.settings.guard,
                 leg_length_range,
-                0.5 * height.gravity_compensation_mass * height.gravity,
+                # [N] a wheel's static load: what its leg carries, and itself
+                (height.gravity_compensation_mass + paper.force_contact.wheel_mass)
+                * height.gravity,
             )
         )
         self._coupling = (

@@ -32,6 +32,7 @@ from wbr_dyn.control.suspension import (
     SuspensionSettings,
     SuspensionStabilizer,
     suspension_response,
+    suspension_transfer_function,
 )
 from wbr_dyn.estimation.contact_detection import ContactDetectionParameters
 from wbr_dyn.estimation.contact_force_estimator import wheel_reaction_along_leg
@@ -316,3 +317,215 @@ def test_a_law_refuses_a_bad_gain_by_its_name(name, bad):
         SkyhookParameters().law(0.0)
     settings = SuspensionSettings(integral_force_limit=50.0)
     assert SkyhookParameters(settings=settings).law(15.0).settings is settings
+
+
+def _asymmetric(robot, k: int):
+    """Period k of legs apart: the left 30 mm from its longest (inside the travel guard's
+    margins), the right 60 mm, each moving on its own; wheel torques and sensed knee
+    torques of their own (the sensed torques ramp, so that the wheels' estimated normal
+    forces sweep through an impact threshold at their own times)."""
+    longest = robot.leg_length_range()[1]
+    legs = []
+    for i, margin in enumerate((0.03, 0.06)):
+        length = longest - margin + 0.004 * math.sin(0.03 * k + i)
+        q1, q2 = robot.planar_leg.inverse_kinematics(length, 0.02 * i)
+        knee_torque = -(30.0 * k / 400.0 - 3.0 + 1.5 * i) * (1.0 - 0.5 * i)
+        legs.append(
+            LegSensors(
+                q1, q2, 0.05 * i, 0.4 * math.cos(0.05 * k + 2 * i), 0.0, knee_torque, 1.0 - 1.4 * i
+            )
+        )
+    imu = ImuReading(robot.parameters.gravity + 0.3 * math.sin(0.04 * k))
+    return HeadStabilizerObservation(
+        (legs[0], legs[1]), imu, longest - 0.05, leg_length_offset=(0.004, -0.004)
+    )
+
+
+@pytest.mark.parametrize("compensation", [True, False])
+def test_on_the_ground_each_knee_pushes_the_module_docs_law_in_modal_form(robot, compensation):
+    """After the start delay, each knee's torque is F_i dL/dq2 (virtual work; dL/dq2 by
+    central differences), F_i the module doc's law written by hand in modes:
+
+        F_i = m_g g + (1 - b_s)(k/2 e_c + I) + b_s kp e_c
+              + (1 - b_d)(-c_p/2 r_c - c_sky/2 v) - b_d kd r_c
+              + kp (e_i - e_c) - kd (r_i - r_c) - R,
+
+    e_i = L_d + offset_i - L_i, r_i = dL_i/dt, (e_c, r_c) their means,
+    I = clip(sum of k_i/2 e_c dt, +/- limit/2) (the run reaches the clip), R the mean of
+    the wheels' reactions along the legs (0 with the compensation off), v the head velocity
+    filter's estimate, (b_s, b_d) a travel guard fed the legs in order, with the impact
+    damper on at a wheel's static load (m_g + m_w) g, which the wheels' estimated normal
+    forces cross. For 5 ms the left knee's encoder gives NaN: that leg holds its torque
+    and counts at its reference, at rest."""
+    from wbr_dyn.control.travel_guard import TravelGuard, TravelGuardParameters
+
+    guard = TravelGuardParameters(impact_damping=True, impact_share=1.0, hold_time=0.05)
+    settings = SuspensionSettings(
+        integral_force_limit=6.0, guard=guard, wheel_reaction_compensation=compensation
+    )
+    law = SuspensionLaw(
+        spring=900.0, integral=4000.0, passive_damping=120.0, sky_damping=300.0, settings=settings
+    )
+    paper = HeadStabilizerParameters.for_robot(robot, start_delay=0.0)
+    height, leg = paper.height, robot.planar_leg
+    suspension = SuspensionStabilizer(leg, law, paper, leg_length_range=robot.leg_length_range())
+    static_load = (height.gravity_compensation_mass + paper.force_contact.wheel_mass) * 9.81
+    reference_guard = TravelGuard(guard, robot.leg_length_range(), static_load)
+    kp, kd, k, c_p = height.stiffness, height.damping, law.spring, law.passive_damping
+    integral, limit, dt = 0.0, 0.5 * settings.integral_force_limit, 1e-3
+    seen = {"clipped": 0, "impact": 0, "quiet": 0, "blend": 0}
+    previous = (0.0, 0.0)
+    for step in range(400):
+        observation = _asymmetric(robot, step)
+        broken = 200 <= step < 205  # the left knee's encoder gives NaN
+        if broken:
+            observation.legs[0].knee_angle = math.nan
+        command = suspension.step(observation, dt)
+        legs = observation.legs
+        references = [observation.leg_length_command + o for o in observation.leg_length_offset]
+        # a non-finite leg counts at its reference, at rest
+        lengths = [references[0] if broken else leg.leg_length(legs[0].knee_angle)]
+        lengths.append(leg.leg_length(legs[1].knee_angle))
+        rates = [0.0 if broken else leg.leg_length_rate(legs[0].knee_angle, legs[0].knee_velocity)]
+        rates.append(leg.leg_length_rate(legs[1].knee_angle, legs[1].knee_velocity))
+        errors = [reference - length for reference, length in zip(references, lengths, strict=True)]
+        e_c, r_c = np.mean(errors), np.mean(rates)
+        integral = min(max(integral + 0.5 * law.integral * e_c * dt, -limit), limit)
+        b_s, b_d = reference_guard.update(lengths, rates, command.normal_force_z, dt)
+        reaction = compensation * np.mean(
+            [
+                wheel_reaction_along_leg(leg, s.hip_angle, s.knee_angle, s.wheel_torque, 1.0, 1.0)
+                for s in legs
+            ]
+        )
+        v = suspension.head_velocity
+        for i, s in enumerate(legs):
+            if broken and i == 0:
+                assert command.knee_torque[0] == previous[0]  # held
+                continue
+            force = (
+                height.gravity_compensation_mass * 9.81
+                + (1 - b_s) * (0.5 * k * e_c + integral)
+                + b_s * kp * e_c
+                + (1 - b_d) * (-0.5 * c_p * r_c - 0.5 * law.sky_damping * v)
+                - b_d * kd * r_c
+                + kp * (errors[i] - e_c)
+                - kd * (rates[i] - r_c)
+                - reaction
+            )
+            h = 1e-6
+            lever = (leg.leg_length(s.knee_angle + h) - leg.leg_length(s.knee_angle - h)) / (2 * h)
+            assert abs(force * lever) < height.knee_effort_limit  # no saturation to hide it
+            assert command.knee_torque[i] == pytest.approx(force * lever, rel=1e-6, abs=1e-9)
+            assert abs(command.hip_torque[i]) < 1e-9
+        assert command.stiff_blend == b_s
+        previous = command.knee_torque
+        seen["clipped"] += abs(integral) == limit
+        seen["impact"] += b_d == 1.0 and b_s < 1.0
+        seen["quiet"] += b_d < 1.0
+        seen["blend"] += 0.0 < b_s < 1.0
+    assert min(seen.values()) > 20, seen  # each part of the law acted for a while
+
+
+def test_the_suspension_logs_the_paper_stabilizers_sensing_leg_by_leg(robot):
+    """The module doc's claim: the paper's estimator and detectors still run, so each leg's
+    sensing channels are those of the paper's stabilizer on the same readings (its
+    estimator subtracting each leg's own links, its contact from the force detector), and
+    the legs' channels differ, so that a channel read from the wrong leg shows."""
+    from wbr_dyn.model.leg_weight import LegWeight
+
+    paper = HeadStabilizerParameters.for_robot(robot, start_delay=0.0, contact_method="force")
+    paper = dataclasses.replace(
+        paper, estimator=dataclasses.replace(paper.estimator, leg_weight=True)
+    )
+    weights = (LegWeight(robot, "left"), LegWeight(robot, "right"))
+    law = SkyhookParameters.hybrid().law(robot.parameters.supported_mass)
+    suspension = SuspensionStabilizer(robot.planar_leg, law, paper, leg_weights=weights)
+    baseline = HeadStabilizer(robot.planar_leg, paper, leg_weights=weights)
+    channels = (
+        "contact_force_z",
+        "support_force_z",
+        "on_ground",
+        "estimate_valid",
+        "wheel_acceleration_z",
+        "force_on_ground",
+        "normal_force_z",
+    )
+    apart = dict.fromkeys(channels, 0)
+    for step in range(400):
+        observation = _asymmetric(robot, step)
+        soft, paper_command = suspension.step(observation, 1e-3), baseline.step(observation, 1e-3)
+        for name in channels:
+            assert getattr(soft, name) == getattr(paper_command, name), (step, name)
+            left, right = getattr(soft, name)
+            apart[name] += left != right
+        assert soft.leg_length_reference == pytest.approx(
+            (observation.leg_length_command + 0.004, observation.leg_length_command - 0.004),
+            abs=1e-15,
+        )
+        assert soft.length_adjustment == 0.0
+    assert min(apart.values()) > 0, apart
+
+
+def test_a_massless_wheel_on_a_tyre_by_hand(robot):
+    """The default unsprung mass is none: with P = k + k_i / s + c_p s, Q = c_sky s and
+    LP = 1 / (tau s + 1), the wheel's balance 0 = P (Z_s - Z_u) + Q (Z_s - LP Z_u)
+    + k_t (Z_g - Z_u) and the head's m_s s^2 Z_s = -P (Z_s - Z_u) - Q (Z_s - LP Z_u) give
+    Z_s / Z_g = k_t (P + Q LP) / ((m_s s^2 + P + Q)(P + Q LP + k_t) - (P + Q LP)(P + Q))."""
+    law = SkyhookParameters.hybrid().law(robot.parameters.supported_mass)
+    mass, tyre = robot.parameters.supported_mass, 2.0e4  # [kg], [N/m]
+    frequencies = np.array([0.5, 2.0, 8.0])
+    s = 2j * np.pi * frequencies
+    p = law.spring + law.integral / s + law.passive_damping * s
+    q, low = law.sky_damping * s, 1.0 / (law.settings.velocity_time_constant * s + 1.0)
+    coupled = p + q * low
+    expected = tyre * coupled / ((mass * s**2 + p + q) * (coupled + tyre) - coupled * (p + q))
+    got = suspension_response(law, mass, frequencies, tyre_stiffness=tyre)
+    np.testing.assert_allclose(got, expected, rtol=1e-9)
+    system = suspension_transfer_function(law, mass, tyre_stiffness=tyre)
+    np.testing.assert_allclose(signal.freqs(*system, worN=2 * np.pi * frequencies)[1], expected)
+    stiff = suspension_response(law, mass, frequencies)
+    assert np.abs(got - stiff).max() > 1e-3  # the tyre matters at these frequencies
+
+
+def test_the_suspensions_legs_take_the_papers_gravity_knee_limit_and_delay(robot):
+    """On another planet's gravity (3.71 m/s^2) and a 2 N m knee limit, settling, the legs
+    are the baseline's, both saturated at +/- 2 N m; a first step as long as the start
+    delay still settles (t <= delay); a period that is not positive is refused by name."""
+    paper = HeadStabilizerParameters.for_robot(robot, admittance_enabled=False, start_delay=1e-3)
+    height = dataclasses.replace(paper.height, gravity=3.71, knee_effort_limit=2.0)
+    paper = dataclasses.replace(paper, height=height)
+    law = SkyhookParameters.hybrid().law(robot.parameters.supported_mass)
+    suspension = SuspensionStabilizer(robot.planar_leg, law, paper)
+    baseline = HeadStabilizer(robot.planar_leg, paper)
+    observation = _varied(robot, 3)
+    soft, stiff = suspension.step(observation, 1e-3), baseline.step(observation, 1e-3)
+    assert soft.knee_torque == pytest.approx(stiff.knee_torque, abs=1e-12)
+    assert max(abs(t) for t in soft.knee_torque) == 2.0
+    paper = dataclasses.replace(paper, height=dataclasses.replace(height, knee_effort_limit=90.0))
+    suspension = SuspensionStabilizer(robot.planar_leg, law, paper)
+    baseline = HeadStabilizer(robot.planar_leg, paper)
+    soft, stiff = suspension.step(observation, 1e-3), baseline.step(observation, 1e-3)
+    assert soft.knee_torque == pytest.approx(stiff.knee_torque, abs=1e-9)
+    assert max(abs(t) for t in soft.knee_torque) < 90.0
+    with pytest.raises(ParameterError, match=r"^dt must be > 0"):
+        suspension.step(observation, 0.0)
+
+
+def test_in_the_air_the_head_velocity_filter_is_told_so(robot):
+    """The suspension's head velocity estimate is the filter's fed the observation's
+    airborne verdict, which changes it (the filter's leak stops in the air)."""
+    from wbr_dyn.estimation.head_velocity_filter import HeadVelocityFilter
+
+    law = SkyhookParameters.hybrid().law(robot.parameters.supported_mass)
+    paper = HeadStabilizerParameters.for_robot(robot, start_delay=0.0)
+    suspension = SuspensionStabilizer(robot.planar_leg, law, paper)
+    tau = law.settings.velocity_time_constant
+    told, untold = (HeadVelocityFilter(robot.planar_leg, tau, 9.81) for _ in range(2))
+    for step in range(300):
+        observation = _varied(robot, step, airborne=step >= 100)
+        suspension.step(observation, 1e-3)
+        told.update(observation.legs, observation.imu, 1e-3, observation.airborne)
+        untold.update(observation.legs, observation.imu, 1e-3, False)
+        assert suspension.head_velocity == told.velocity
+    assert abs(told.velocity - untold.velocity) > 1e-6
