@@ -140,3 +140,41 @@ def test_a_module_by_its_dotted_name_is_imported_and_remembered():
 def test_a_missing_module_is_refused_by_name():
     with pytest.raises(ParameterError, match="plugin 'no_such_module_here' failed to load"):
         load_plugin("no_such_module_here")
+
+
+def test_discovery_registers_the_shipped_controllers_then_the_installed_plugins(monkeypatch):
+    """In a fresh registry (as a new process has it) the first lookup registers each
+    shipped controller with its build, defaults and description, in their order, then
+    loads the entry points of the group ``wbr_dyn.controllers``, whose plugin registers
+    itself; a second lookup discovers nothing again."""
+    from wbr_dyn.control.shipped_controllers import SHIPPED
+
+    asked, loaded = [], []
+
+    class EntryPoint:
+        name, value = "recorder", "tests:Recorder"
+
+        def load(self):
+            loaded.append(self.name)
+            register_controller("recorder", Recorder, description="from an entry point")
+
+    def entry_points(group):
+        asked.append(group)
+        return [EntryPoint()] if group == "wbr_dyn.controllers" else []
+
+    monkeypatch.setattr(registry, "_REGISTRY", {})
+    monkeypatch.setattr(registry, "_discovered", False)
+    monkeypatch.setattr(registry.metadata, "entry_points", entry_points)
+    names = controller_names()
+    assert names == (*(entry[0] for entry in SHIPPED), "recorder")
+    for name, build, defaults, description in SHIPPED:
+        spec = controller_spec(name)
+        assert (spec.name, spec.build, spec.default_parameters, spec.description) == (
+            name,
+            build,
+            defaults,
+            description,
+        )
+    assert controller_spec("recorder").description == "from an entry point"
+    assert controller_names() == names
+    assert asked == ["wbr_dyn.controllers"] and loaded == ["recorder"]
