@@ -158,7 +158,17 @@ class TargetStabilizer:
         The baseline's parameters (height gains, sensing, ``start_delay``); ``leg_length_range``:
         (shortest, longest) leg [m] between the knee's end stops; ``wheel_load``: a wheel's static
         load [N], for the impacts.
+
+        Raises:
+            ParameterError: the design's sampling time is not the admittance's, at which the
+                baseline's legs run.
         """
+        design_period = parameters.design.sampling_time
+        if design_period != paper.admittance.sampling_time:
+            raise ParameterError(
+                f"the target design's sampling_time must be the admittance's "
+                f"({paper.admittance.sampling_time!r} s), got {design_period!r} s"
+            )
         self.parameters = parameters
         self.start_delay = paper.start_delay
         self._baseline = HeadStabilizer(leg, replace(paper, admittance_enabled=False), leg_weights)

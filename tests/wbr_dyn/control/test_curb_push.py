@@ -350,3 +350,27 @@ def test_a_light_robots_push_below_1_n_m_grows_and_holds_without_refusing():
     for _ in range(600):
         torque, _ = push.step(True, 1.0, GRAVITY_TORQUE, (0.0, 0.0), 0.0, DT)
     assert torque == pytest.approx(0.15, rel=1e-9) and not push.refused
+
+
+def test_a_push_reset_mid_slip_has_forgotten_the_slip():
+    """15 ms of a 20 ms slip time, then reset: a new push's slip starts its time again
+    (refused 25 ms into it, not at once)."""
+    push = _push(slip_speed=1.0, slip_time=0.02)
+    _run(push, 0.1)
+    assert not push.slipped(1.1, 1.0, 0.015)
+    push.reset()
+    assert (push.torque, push.refused, push.holding, push.pace) == (0.0, "", False, 0.0)
+    _run(push, 0.1)
+    assert not push.slipped(1.1, 1.0, 0.015)
+    assert push.slipped(1.1, 1.0, 0.01)
+
+
+def test_a_free_push_below_1_n_m_decays_to_the_resistance():
+    """A 0.6 N m push, free, meets a 0.4 N m resistance: it decays to it as a larger one
+    does, 0.4 + 0.2 (1 - dt / 0.5)^n."""
+    push = _push(rate=10.0, decay_time=0.5)
+    _run(push, 0.06)
+    assert push.torque == pytest.approx(0.6, rel=1e-9)
+    assert _free(push, 1.0, resistance=0.4) == pytest.approx(
+        0.4 + 0.2 * (1.0 - DT / 0.5) ** 1000, rel=1e-9
+    )

@@ -101,6 +101,17 @@ def test_the_adjustment_stops_at_the_travel_margin(robot):
     assert found.min() == pytest.approx(shortest + parameters.travel_margin - NOMINAL)
 
 
+def test_the_adjustment_stops_at_the_travel_margin_below_too(robot):
+    """A 300 mm drop: Delta L stops at the longest leg less the margin, less the nominal
+    length."""
+    stabilizer, parameters = _stabilizer(robot, intent="hold")
+    time = np.arange(0.0, 3.0, DT)
+    ramp = np.clip((time - 1.0) / 1.0, 0.0, 1.0)
+    found = _adjustments(stabilizer, _observations(robot, -0.3 * (3 * ramp**2 - 2 * ramp**3)))
+    longest = robot.leg_length_range()[1]
+    assert found.max() == pytest.approx(longest - parameters.travel_margin - NOMINAL)
+
+
 def test_standing_calibrates_and_holds_the_legs(robot):
     """While the robot stands, nothing moves the legs and the bias is learnt."""
     stabilizer, _ = _stabilizer(robot)
@@ -114,12 +125,25 @@ def test_standing_calibrates_and_holds_the_legs(robot):
     assert stabilizer._wheels.bias == pytest.approx(0.2, abs=1e-9)
 
 
-def test_wrong_period_and_intent_are_refused(robot):
+def test_wrong_period_and_intent_are_refused_and_reset_restarts_the_clock(robot):
     stabilizer, _ = _stabilizer(robot)
+    observation = _observations(robot, np.zeros(3))[0]
     with pytest.raises(ParameterError, match="sampling time"):
-        stabilizer.step(_observations(robot, np.zeros(3))[0], 0.002)
+        stabilizer.step(observation, 0.002)
+    with pytest.raises(ParameterError, match="sampling time"):
+        stabilizer.step(observation, 1.02 * DT)  # allowed within 1%
+    assert stabilizer.time == 0.0  # a refused period changes nothing
+    stabilizer.step(observation, 0.995 * DT)
+    stabilizer.reset()
+    stabilizer.step(observation, DT)
+    assert stabilizer.time == DT  # the clock restarts at the reset
     with pytest.raises(ParameterError, match="intent must be one of follow, hold"):
         TargetParameters(intent="float")
+    parameters = TargetParameters.for_robot(robot)
+    parameters = replace(parameters, design=replace(parameters.design, sampling_time=0.002))
+    paper = HeadStabilizerParameters.for_robot(robot)
+    with pytest.raises(ParameterError, match=r"sampling_time must be the admittance's \(0.001 s\)"):
+        TargetStabilizer(robot.planar_leg, parameters, paper, robot.leg_length_range(), 50.0)
 
 
 @pytest.mark.parametrize("frequency", [0.1, 1.0])
@@ -214,3 +238,22 @@ def test_the_design_for_a_robot_scales_the_terrains_speeds_by_sqrt_s(robot, upki
     small = TargetParameters.for_robot(upkie)
     assert small.design == TargetDesign.balanced(replace(written, speeds=speeds))
     assert small.travel_margin == pytest.approx(s * TargetParameters.travel_margin, rel=1e-12)
+
+
+def test_the_follow_intents_head_response_is_the_wiener_targets(robot):
+    """``follow``: T (1 + j omega E G) of ``wiener_target.target_response`` with the taps
+    its design gives; ``hold``'s differs."""
+    from wbr_dyn.control.wiener_target import target_response
+
+    paper = HeadStabilizerParameters.for_robot(robot)
+    frequency = np.array([0.2, 1.0, 3.0])
+    for intent in ("follow", "hold"):
+        parameters = TargetParameters.for_robot(robot, intent=intent)
+        servo = parameters.servo(paper)
+        taps = design_taps(parameters.design, servo)
+        found = head_response(parameters, paper, frequency)
+        expected = target_response(parameters.design, servo, taps, frequency)
+        if intent == "follow":
+            np.testing.assert_allclose(found, expected, rtol=1e-12)
+        else:
+            assert np.abs(found - expected).max() > 1e-3
