@@ -779,3 +779,31 @@ def test_released_the_followed_speed_ramps_back_up_to_the_command(robot):
     step = params.push.stop_deceleration * 1e-3
     expected = np.minimum(held.speed_command + step * np.arange(1, 801), 0.3)
     np.testing.assert_allclose(followed[1:], expected, atol=1e-12)
+
+
+def test_hips_mounted_off_the_base_origin_place_the_pitch_mode_on_pinocchios_inertia(
+    modified_urdf,
+):
+    """DIABLO with both hips 30 mm forward of and 10 mm above the base frame's origin:
+    the body's pitch inertia is Pinocchio's about the hips' axis, not the origin's, and
+    the odometry reads the IMU's lever from the hips."""
+    path = modified_urdf(
+        (
+            '<origin xyz="0 0.18755 0" rpy="0 0 0"/>',
+            '<origin xyz="0.03 0.18755 0.01" rpy="0 0 0"/>',
+        ),
+        (
+            '<origin xyz="0 -0.18755 0" rpy="0 0 0"/>',
+            '<origin xyz="0.03 -0.18755 0.01" rpy="0 0 0"/>',
+        ),
+    )
+    robot = load_robot_model(path)
+    assert robot.hips_in_body() == pytest.approx([0.03, 0.0, 0.01])
+    params = BalanceParameters.for_robot(robot)
+    controller = BalanceController(robot, params)
+    body = robot.model.inertias[1]
+    at_hips = pin.SE3(np.eye(3), robot.hips_in_body()).actInv(body)
+    kp, _ = controller.pitch_gains
+    omega = math.sqrt(2.0 * kp / at_hips.matrix()[4, 4])
+    assert omega == pytest.approx(params.pitch_bandwidth, rel=1e-9)
+    _check_odometry_at_the_imu(robot)
