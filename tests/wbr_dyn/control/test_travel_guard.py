@@ -109,6 +109,19 @@ def test_bad_guard_parameters():
         TravelGuardParameters(engage_time=0.0)
     with pytest.raises(ParameterError, match="leg_length_range must be"):
         TravelGuard(TravelGuardParameters(), (0.3, 0.1), LOAD)
+    with pytest.raises(ParameterError, match="hard_margin must be < soft_margin"):
+        TravelGuardParameters(hard_margin=0.04)  # equal margins: no blend between
+    with pytest.raises(ParameterError, match="leg_length_range must be"):
+        TravelGuard(TravelGuardParameters(), (0.2, 0.2), LOAD)  # no travel
+    with pytest.raises(ParameterError, match=r"^static_load must be > 0"):
+        TravelGuard(TravelGuardParameters(), RANGE, 0.0)
+
+
+def test_a_disabled_guard_keeps_the_legs_soft_and_says_so():
+    """Off, the blends are 0 whatever the legs do, and the guard's state says so."""
+    guard = _guard(enabled=False)
+    assert guard.update((RANGE[0], RANGE[0]), (-1.0, -1.0), (1e4, 1e4), 0.01) == (0.0, 0.0)
+    assert (guard.blend, guard.damping_blend) == (0.0, 0.0)
 
 
 def test_head_velocity_filter_keeps_the_free_fall_through_an_airborne_spell():
