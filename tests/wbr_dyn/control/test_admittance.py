@@ -150,11 +150,18 @@ def test_rate_and_acceleration_are_the_backward_differences():
     )
 
 
-def test_reset_forgets_the_past():
+def test_reset_forgets_the_past_and_starts_at_rest():
     admittance = DiscreteAdmittance(AdmittanceParameters(**WIDE))
     fresh = [admittance.step(f, NOMINAL) for f in (10.0, -5.0, 3.0)]
     admittance.reset()
+    state = (admittance.delta, admittance.delta_previous, admittance.rate)
+    assert (*state, admittance.acceleration) == (0.0, 0.0, 0.0, 0.0)
     assert [admittance.step(f, NOMINAL) for f in (10.0, -5.0, 3.0)] == fresh
+    admittance.reset()
+    admittance.step(10.0, NOMINAL)  # eqs. (11)-(12) from Delta L = 0 at rest
+    period = admittance.parameters.sampling_time
+    assert admittance.rate == pytest.approx(admittance.delta / period, rel=1e-12)
+    assert admittance.acceleration == pytest.approx(admittance.delta / period**2, rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -170,6 +177,7 @@ def test_reset_forgets_the_past():
             r"min_leg_length must be below max_leg_length, got \[0.3, 0.2\]",
         ),
         ({"min_leg_length": -0.1}, "min_leg_length must be > 0, got -0.1"),
+        ({"min_leg_length": 0.0}, "min_leg_length must be > 0, got 0.0"),
     ],
 )
 def test_bad_parameters_are_rejected(kwargs, message):
