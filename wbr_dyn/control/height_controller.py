@@ -19,6 +19,9 @@ Per leg, with L the leg length |OC| of the planar model:
   it and it has none.
 - A NaN or infinite input holds the last finite torques (zero before the
   first), so a bad sample never reaches the motors.
+- A leg folded to within ``FOLDED_LENGTH`` of its hip (equal links, q2 near
+  pi) has no direction to push along (u is rounding noise there): no torque,
+  and no length rate.
 
 L_d, Ld_d, Ldd_d come from the caller: the nominal reference for the
 baseline, the admittance's adjusted reference for the proposed method.
@@ -29,6 +32,8 @@ from dataclasses import dataclass
 
 from ..model.planar_leg import PlanarLeg
 from ..validation import require_nonnegative, require_positive
+
+FOLDED_LENGTH = 1e-6  # [m] |OC| below which the leg's direction u is not defined
 
 
 @dataclass(frozen=True)
@@ -99,7 +104,7 @@ class HeightController:
         j11, j12, j21, j22 = self._leg.jacobian(q1, q2)
         x, z = j21, -j11
         length = math.hypot(x, z)
-        rate = (x * j12 + z * j22) * dq2 / length if length > 0.0 else 0.0
+        rate = (x * j12 + z * j22) * dq2 / length if length > FOLDED_LENGTH else 0.0
         force = (
             params.feedforward_mass * acceleration_desired
             + params.stiffness * (length_desired - length)
@@ -108,7 +113,7 @@ class HeightController:
             + extra_force
         )
         self.leg_force = force  # [N] dF + m_g g, along u
-        scale = force / length if length > 0.0 else 0.0
+        scale = force / length if length > FOLDED_LENGTH else 0.0
         f_x, f_z = x * scale, z * scale
         knee_limit = params.knee_effort_limit
         tau_knee = j12 * f_x + j22 * f_z

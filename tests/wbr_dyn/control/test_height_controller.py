@@ -102,3 +102,18 @@ def test_the_damping_reads_the_legs_length_rate_whatever_its_angle(q1):
     length = LEG.leg_length(q2)
     ctrl.step(q1, q2, dq1, dq2, length)
     assert ctrl.leg_force == pytest.approx(-50.0 * LEG.leg_length_rate(q2, dq2), rel=1e-9)
+
+
+@pytest.mark.parametrize("q2", [math.pi, math.pi - 1e-9])
+def test_a_folded_leg_of_equal_links_pushes_nothing_and_reads_no_rate(q2):
+    """Folded (q2 = pi, equal links) the wheel sits on the hip: |OC| = 0 (to rounding, whose
+    noise would otherwise give the push a direction and saturate the knee), no direction
+    to push along, so no torque; the force is the PD on L = 0 at rest plus the weight, by
+    hand kp L_d + kd Ld_d + m_g g, whatever the knee's rate."""
+    ctrl = controller()
+    params = ctrl.parameters
+    torques = ctrl.step(0.3, q2, 0.2, 1.5, 0.2, 0.1)
+    assert LEG.leg_length(q2) < 1e-9
+    assert torques == pytest.approx((0.0, 0.0), abs=1e-12)
+    expected = params.stiffness * 0.2 + params.damping * 0.1 + 7.5 * G
+    assert ctrl.leg_force == pytest.approx(expected, rel=1e-9)
