@@ -142,6 +142,8 @@ def test_the_parameters_for_a_robot_scale_the_written_ones(robot, upkie):
     assert small.ground_speed.slip_speed == pytest.approx(expected, rel=1e-9)
     assert small.max_wheel_torque == upkie.parameters.wheel_effort_limit
     assert small.push.rate == design_rules.push_rate(upkie)
+    upkie_torque = design_rules.PUSH_TORQUE_SHARE * design_rules.wheel_torque(upkie)
+    assert small.push.max_torque == upkie_torque != written.push.max_torque
 
 
 def test_a_bad_first_sample_holds_zero_torques(robot):
@@ -512,7 +514,7 @@ def test_the_yaw_rate_is_the_world_vertical_rate_on_a_tilted_body(any_robot):
 @pytest.mark.parametrize("dt", [0.0, -1e-3])
 def test_a_period_that_is_not_positive_is_refused_by_name(robot, dt):
     controller = BalanceController(robot, BalanceParameters.for_robot(robot))
-    with pytest.raises(ParameterError, match="dt"):
+    with pytest.raises(ParameterError, match=r"^dt must be > 0"):
         controller.step(_standing_input(robot), dt)
 
 
