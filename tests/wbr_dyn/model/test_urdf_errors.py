@@ -1,5 +1,7 @@
 """Bad robot descriptions fail with one clear UrdfError naming what is wrong."""
 
+import re
+
 import pytest
 
 from wbr_dyn import UrdfError, default_urdf_path, load_robot_model
@@ -142,6 +144,13 @@ def test_non_pitch_axis(modified_urdf):
 def test_bad_mass(modified_urdf, mass):
     path = modified_urdf(('<mass value="2.9494"/>', f'<mass value="{mass}"/>'))
     with pytest.raises(UrdfError, match=f"left_wheel .* mass '{mass}'"):
+        load_robot_model(path)
+
+
+def test_a_mass_without_a_value_is_refused_naming_the_link_and_the_file(modified_urdf):
+    path = modified_urdf(('<mass value="2.9494"/>', "<mass/>"))
+    message = f"link left_wheel in {path} has mass ''; allowed: a finite value >= 0"
+    with pytest.raises(UrdfError, match=f"^{re.escape(message)}$"):
         load_robot_model(path)
 
 
