@@ -107,6 +107,14 @@ def test_taps_are_cached_and_read_only():
         (lambda: TargetDesign(memory=0.001), "memory must cover at least two samples"),
         (lambda: TargetDesign(velocity_noise=0.0), "velocity_noise must be > 0"),
         (lambda: LegServo(0.0, 1.0, 1.0), "servo mass must be > 0"),
+        (lambda: LegServo(1.0, 0.0, 1.0), r"^servo stiffness must be > 0, got 0.0$"),
+        (lambda: LegServo(1.0, 1.0, -1.0), r"^servo damping must be >= 0, got -1.0$"),
+        (lambda: TerrainSpectrum(lowest=0.5, highest=0.5), "highest spatial frequency"),
+        (lambda: TerrainSpectrum(speeds=()), r"^speeds must name at least one speed \[m/s\]$"),
+        (
+            lambda: TargetDesign(memory=0.0015),
+            r"^memory must cover at least two samples \(0.002 s\)",
+        ),
         (lambda: dataclasses.replace(TargetDesign(), washout_time=-1.0), "washout_time"),
     ],
 )
@@ -166,3 +174,23 @@ def test_the_balanced_weight_is_the_ratio_of_the_rigid_robots_errors_by_scipy():
         velocity = integrate.quad(error, *bounds, args=(False,), points=kinks, limit=500)[0]
         expected = math.sqrt(height / velocity)
         assert balanced_velocity_weight(spectrum, cutoff) == pytest.approx(expected, rel=1e-4)
+
+
+def test_two_samples_of_memory_are_enough_and_speeds_are_averaged():
+    """A memory of exactly two samples is a design; the spectrum over two speeds is the
+    mean of each speed's alone."""
+    assert TargetDesign(memory=0.002).taps == 2
+    frequency = np.array([0.1, 0.5, 1.0, 3.0])  # [Hz]
+    both = TerrainSpectrum(speeds=(0.5, 1.0)).velocity_spectrum(frequency)
+    alone = [TerrainSpectrum(speeds=(v,)).velocity_spectrum(frequency) for v in (0.5, 1.0)]
+    np.testing.assert_allclose(both, 0.5 * (alone[0] + alone[1]), rtol=1e-12)
+
+
+def test_a_balanced_design_weighs_at_its_own_reference_cutoff():
+    """The lambda of a balanced design with its own cutoff is the balanced weight at that
+    cutoff, and the design keeps the spectrum and the fields given."""
+    spectrum = TerrainSpectrum(roughness=256e-6, speeds=(0.5,))
+    design = TargetDesign.balanced(spectrum, reference_cutoff=2.0, memory=1.0)
+    assert design.velocity_weight == pytest.approx(balanced_velocity_weight(spectrum, 2.0))
+    assert design.velocity_weight != pytest.approx(balanced_velocity_weight(spectrum))
+    assert (design.spectrum, design.reference_cutoff, design.memory) == (spectrum, 2.0, 1.0)
