@@ -212,3 +212,42 @@ def test_each_leg_tracks_the_command_plus_its_own_offset(robot):
     obs = dataclasses.replace(observation(robot), leg_length_offset=(0.01, -0.02))
     command = baseline.step(obs, DT)
     assert command.leg_length_reference == pytest.approx((NOMINAL + 0.01, NOMINAL - 0.02))
+
+
+@pytest.mark.parametrize("airborne", [False, True])
+def test_each_leg_pushes_its_height_controllers_force_with_the_commands_rate(robot, airborne):
+    """Baseline (admittance off), the command moving at 0.1 m/s and 0.5 m/s^2, the legs
+    apart: each knee's torque is a height controller's at that leg's sensors, its
+    reference the command plus its offset, the command's rate and acceleration, and in the
+    air the hanging force -(m_g + m_w) g along the leg, with neither wheel on the ground."""
+    params = HeadStabilizerParameters.for_robot(robot, admittance_enabled=False)
+    stabilizer = HeadStabilizer(robot.planar_leg, params)
+    base = observation(robot)
+    q1, q2 = robot.planar_leg.inverse_kinematics(0.21, -0.03)
+    right = LegSensors(q1, q2, 0.2, -0.4, 0.0, -6.0, 0.1)
+    obs = dataclasses.replace(
+        base,
+        legs=(base.legs[0], right),
+        leg_length_command_rate=0.1,
+        leg_length_command_acceleration=0.5,
+        leg_length_offset=(0.01, -0.02),
+        airborne=airborne,
+    )
+    command = stabilizer.step(obs, DT)
+    hanging = -(params.height.gravity_compensation_mass + params.force_contact.wheel_mass) * 9.81
+    for i, (sensors, offset) in enumerate(zip(obs.legs, obs.leg_length_offset, strict=True)):
+        height = HeightController(robot.planar_leg, params.height)
+        expected = height.step(
+            sensors.hip_angle,
+            sensors.knee_angle,
+            sensors.hip_velocity,
+            sensors.knee_velocity,
+            NOMINAL + offset,
+            0.1,
+            0.5,
+            hanging if airborne else 0.0,
+        )
+        assert command.knee_torque[i] == pytest.approx(expected[1], rel=1e-12)
+        assert command.leg_length_reference[i] == pytest.approx(NOMINAL + offset, abs=1e-15)
+    if airborne:
+        assert command.on_ground == command.estimate_valid == (False, False)
