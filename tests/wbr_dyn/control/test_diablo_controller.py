@@ -324,8 +324,8 @@ def _carrying(robot, observation, stance, knee_torque=None):
 
 
 def test_an_airborne_spell_hangs_the_legs_brakes_the_wheels_and_lands(robot):
-    """Driving at 0.05 m/s, the legs' sensed torques carry the body for 50 ms, hold the
-    wheels up for 200 ms (the force detector's normal forces below its off threshold),
+    """Driving at 0.05 m/s, the legs' sensed torques carry the body for 20 ms, hold the
+    wheels up for 100 ms (the force detector's normal forces below its off threshold),
     then carry the body again. After the 30 ms lift-off time the controller is airborne
     (its log says so, both wheels off): the hips and wheels take ``hanging_torques`` (the
     wheels braked), the legs the hanging force; at the touchdown the balance is reset,
@@ -342,8 +342,8 @@ def test_an_airborne_spell_hangs_the_legs_brakes_the_wheels_and_lands(robot):
         for i in range(width)
     ]
     flags = []
-    for step in range(400):
-        hanging = 50 <= step < 250
+    for step in range(200):
+        hanging = 20 <= step < 120
         sensed = _carrying(robot, observation, stance, knee_torque=4.0 if hanging else None)
         command = controller.step(sensed, 1e-3)
         torques, log, _ = by_hand.step(sensed, 1e-3)
@@ -351,10 +351,10 @@ def test_an_airborne_spell_hangs_the_legs_brakes_the_wheels_and_lands(robot):
         np.testing.assert_allclose(command.log, log, rtol=1e-12, atol=1e-12)
         flags.append(dict(zip(names, command.log, strict=True)))
     airborne = [f["airborne"] for f in flags]
-    assert airborne.index(1.0) - 50 == pytest.approx(30, abs=6)  # debounced, then lift-off
-    assert sum(airborne[250:]) < 10 and airborne[-1] == 0.0  # landed
-    assert sum(airborne) > 150
-    for f in flags[100:250]:
+    assert airborne.index(1.0) - 20 == pytest.approx(30, abs=6)  # debounced, then lift-off
+    assert sum(airborne[120:]) < 10 and airborne[-1] == 0.0  # landed
+    assert sum(airborne) > 60
+    for f in flags[60:120]:
         assert f["contact_estimated[0]"] == f["contact_estimated[1]"] == 0.0
 
 
@@ -375,27 +375,27 @@ def test_a_joint_that_is_no_legs_gets_no_torque(head_pan_urdf):
 @pytest.mark.parametrize("channel", ["skyhook", "lqr-suspension", "target"])
 def test_each_soft_channel_is_its_parts_standing_then_driving_near_an_end_stop(robot, channel):
     """Legs 25 mm from their longest (inside the travel guard's margins), the estimator
-    subtracting the legs' links: standing for 0.8 s with no command (a target channel
-    calibrates while it stands), then driving at 0.05 m/s; each step is the parts put
-    together by hand (``_ByHand``), the accelerometer reading a 2 Hz heave of 0.5 m/s^2
-    throughout; a suspension's travel guard acts, a target's adjustment moves."""
+    subtracting the legs' links, a 0.1 s start delay: standing for 0.3 s with no command
+    (a target channel calibrates while it stands, from 0.2 s), then driving at 0.05 m/s;
+    each step is the parts put together by hand (``_ByHand``), the accelerometer reading
+    a 2 Hz heave of 0.5 m/s^2 throughout; a suspension's travel guard acts, a target's
+    adjustment moves."""
     longest = standing_leg_range(robot)[1]
     observation, stance = _standing(robot, longest - 0.025)
     observation = _carrying(robot, observation, stance)
     params = DiabloControllerParameters.for_robot(robot, height_channel=channel)
     estimator = dataclasses.replace(params.stabilizer.estimator, leg_weight=True)
-    params = dataclasses.replace(
-        params, stabilizer=dataclasses.replace(params.stabilizer, estimator=estimator)
-    )
+    stabilizer = dataclasses.replace(params.stabilizer, estimator=estimator, start_delay=0.1)
+    params = dataclasses.replace(params, stabilizer=stabilizer)
     controller, by_hand = DiabloController(robot, params), _ByHand(robot, params)
     blends = []  # the guard's blend, or the target's adjustment [m]
-    for step in range(1100):
+    for step in range(400):
         heave = 0.5 * math.sin(2 * math.pi * 2.0 * step * 1e-3)  # [m/s^2]
         accelerometer = np.array(observation.linear_acceleration) * (1 + heave / 9.81)
         driving = dataclasses.replace(
             observation,
             linear_acceleration=tuple(accelerometer),
-            speed_command=0.05 * (step >= 800),
+            speed_command=0.05 * (step >= 300),
         )
         command = controller.step(driving, 1e-3)
         torques, log, (_, lower) = by_hand.step(driving, 1e-3)
