@@ -214,7 +214,6 @@ class HeadStabilizer:
         leg_weights: tuple[LegWeight, LegWeight] | None = None,
     ) -> None:
         """``leg_weights``: (left, right) links, for an estimator that subtracts them."""
-        self.leg = leg
         self.parameters = parameters
         left, right = leg_weights or (None, None)
         self._sensing = (parameters.leg_sensing(leg, left), parameters.leg_sensing(leg, right))

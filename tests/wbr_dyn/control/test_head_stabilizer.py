@@ -251,3 +251,97 @@ def test_each_leg_pushes_its_height_controllers_force_with_the_commands_rate(rob
         assert command.leg_length_reference[i] == pytest.approx(NOMINAL + offset, abs=1e-15)
     if airborne:
         assert command.on_ground == command.estimate_valid == (False, False)
+
+
+def _one_leg_lifting(robot, step):
+    """Readings of a standing robot whose right wheel unloads for steps 100 to 199 (its
+    knee pushing it up), the legs' joints moving apart so that each leg's channels differ."""
+    base = observation(robot)
+    left, right = base.legs
+    phase = 0.02 * step
+    moved_left = dataclasses.replace(left, knee_velocity=0.3 * math.sin(phase))
+    moved_right = dataclasses.replace(
+        right,
+        hip_velocity=-0.2 * math.cos(phase),
+        knee_torque=4.0 if 100 <= step < 200 else -9.0,
+        wheel_torque=-0.4,
+    )
+    return dataclasses.replace(base, legs=(moved_left, moved_right))
+
+
+def test_each_leg_senses_its_own_readings_with_its_own_links_and_the_force_detector(robot):
+    """With the force detector chosen and the estimator subtracting the links, each leg's
+    channels are those of a LegSensing of its own (that leg's LegWeight, the force
+    detector's verdict) fed that leg's readings alone; the right wheel lifts for 0.1 s,
+    and while it is off the ground the admittance holds Delta L = 0, moving again once both
+    wheels are down."""
+    from wbr_dyn.estimation.leg_sensing import LegSensing
+    from wbr_dyn.model.leg_weight import LegWeight
+
+    params = HeadStabilizerParameters.for_robot(robot, start_delay=0.0, contact_method="force")
+    params = dataclasses.replace(
+        params, estimator=dataclasses.replace(params.estimator, leg_weight=True)
+    )
+    weights = (LegWeight(robot, "left"), LegWeight(robot, "right"))
+    stabilizer = HeadStabilizer(robot.planar_leg, params, leg_weights=weights)
+    references = [
+        LegSensing(
+            robot.planar_leg,
+            params.estimator,
+            params.contact,
+            params.force_contact,
+            use_force_detector=True,
+            leg_weight=weight,
+        )
+        for weight in weights
+    ]
+    seen = {"one leg off": 0, "both on, moving": 0}
+    for step in range(300):
+        obs = _one_leg_lifting(robot, step)
+        command = stabilizer.step(obs, DT)
+        for i, (reference, sensors) in enumerate(zip(references, obs.legs, strict=True)):
+            on_ground, a_z = reference.sense(sensors, obs.imu, DT)
+            assert command.on_ground[i] is on_ground, (step, i)
+            assert command.wheel_acceleration_z[i] == a_z, (step, i)
+            assert command.contact_force_z[i] == reference.estimator.contact_force_z
+            assert command.support_force_z[i] == reference.estimator.support_force_z
+            assert command.normal_force_z[i] == reference.normal_force_z
+            assert command.force_on_ground[i] is reference.force_on_ground
+        if command.on_ground == (True, False):
+            seen["one leg off"] += 1
+            assert command.length_adjustment == 0.0
+            assert command.leg_length_reference == (NOMINAL, NOMINAL)
+        elif all(command.on_ground) and command.length_adjustment != 0.0:
+            seen["both on, moving"] += 1
+    assert min(seen.values()) > 50, seen
+
+
+def test_the_admittance_starts_strictly_after_its_delay_and_its_touchdown_hold(robot):
+    """At t = start_delay exactly (two 1 ms steps, exact in binary) the admittance still
+    waits, and it moves at the third step; the same for the touchdown hold after an
+    airborne step."""
+    two_steps = DT + DT
+    stabilizer = make(robot, start_delay=two_steps, touchdown_hold=two_steps)
+    obs = observation(robot)
+    references = [stabilizer.step(obs, DT).leg_length_reference[0] for _ in range(3)]
+    assert references[:2] == [NOMINAL, NOMINAL]
+    assert references[2] != NOMINAL
+    stabilizer.step(dataclasses.replace(obs, airborne=True), DT)
+    landed = [stabilizer.step(obs, DT).leg_length_reference[0] for _ in range(3)]
+    assert landed[:2] == [NOMINAL, NOMINAL]
+    assert landed[2] != NOMINAL
+
+
+def test_a_period_exactly_one_percent_off_is_allowed_and_one_ulp_more_is_refused(robot):
+    """The tolerance |dt - T| <= 1% T is inclusive: at T = 25 / 2^16 s, dt = 1.01 T has
+    |dt - T| = 0.01 T exactly in floating point."""
+    period = 25 * 2.0**-16  # [s]
+    admittance = dataclasses.replace(
+        HeadStabilizerParameters.for_robot(robot).admittance, sampling_time=period
+    )
+    stabilizer = make(robot, admittance=admittance)
+    edge = period + 0.01 * period
+    assert abs(edge - period) == 0.01 * period  # the edge itself, exactly
+    stabilizer.step(observation(robot), edge)
+    with pytest.raises(ParameterError, match="sampling time"):
+        stabilizer.step(observation(robot), math.nextafter(edge, 1.0))

@@ -116,6 +116,10 @@ def test_taps_are_cached_and_read_only():
             r"^memory must cover at least two samples \(0.002 s\)",
         ),
         (lambda: dataclasses.replace(TargetDesign(), washout_time=-1.0), "washout_time"),
+        (
+            lambda: balanced_velocity_weight(TerrainSpectrum(), 0.0),
+            r"^reference_cutoff must be > 0, got 0.0$",
+        ),
     ],
 )
 def test_bad_design_parameters_say_what_is_allowed(make, message):
@@ -153,13 +157,14 @@ def test_the_balanced_weight_is_the_ratio_of_the_rigid_robots_errors_by_scipy():
     """lambda^2 = int |1 - R|^2 S_V / omega^2 df / int |1 - R|^2 S_V df from 1e-3 f_c to
     1e3 f_c, R the fourth-order reference: the same by scipy's adaptive quadrature
     (in log frequency, split at the band's edges), on the written spectrum and on one
-    at 2 m/s alone."""
+    at 2 m/s alone at f_c = 1.5 Hz, and on the written one at f_c = 0.01 Hz."""
     from scipy import integrate
 
     from wbr_dyn.control.wiener_target import TerrainSpectrum, balanced_velocity_weight
 
-    for spectrum in (TerrainSpectrum(), TerrainSpectrum(speeds=(2.0,))):
-        cutoff = 1.5  # [Hz]
+    cases = [(TerrainSpectrum(), 1.5), (TerrainSpectrum(speeds=(2.0,)), 1.5)]
+    cases.append((TerrainSpectrum(), 0.01))  # [Hz] where 1e3 f_c is inside the terrain's band
+    for spectrum, cutoff in cases:
 
         def error(log_f: float, weighed: bool, spectrum=spectrum, cutoff=cutoff) -> float:
             f = math.exp(log_f)
