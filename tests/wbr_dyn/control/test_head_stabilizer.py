@@ -345,3 +345,16 @@ def test_a_period_exactly_one_percent_off_is_allowed_and_one_ulp_more_is_refused
     stabilizer.step(observation(robot), edge)
     with pytest.raises(ParameterError, match="sampling time"):
         stabilizer.step(observation(robot), math.nextafter(edge, 1.0))
+
+
+def test_on_mars_every_gravity_the_channel_uses_is_the_robots(robot):
+    """The robot's own g (Mars, 3.71 m/s^2, not the defaults' 9.81) reaches the height
+    controller's weight compensation, the contact rules and the hanging force
+    -(m_g + m_w) g."""
+    mars = dataclasses.replace(
+        robot, parameters=dataclasses.replace(robot.parameters, gravity=3.71)
+    )
+    params = HeadStabilizerParameters.for_robot(mars)
+    assert params.height.gravity == params.contact.gravity == 3.71
+    per_leg = params.height.gravity_compensation_mass
+    assert params.hanging_force == pytest.approx(-(per_leg + robot.parameters.wheel_mass) * 3.71)

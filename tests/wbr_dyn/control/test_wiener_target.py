@@ -157,7 +157,8 @@ def test_the_balanced_weight_is_the_ratio_of_the_rigid_robots_errors_by_scipy():
     """lambda^2 = int |1 - R|^2 S_V / omega^2 df / int |1 - R|^2 S_V df from 1e-3 f_c to
     1e3 f_c, R the fourth-order reference: the same by scipy's adaptive quadrature
     (in log frequency, split at the band's edges), on the written spectrum and on one
-    at 2 m/s alone at f_c = 1.5 Hz, and on the written one at f_c = 0.01 Hz."""
+    at 2 m/s alone at f_c = 1.5 Hz, and on the written one at f_c = 0.01 Hz, within 1e-6
+    (the trapezoid on 20001 log-spaced points agrees with the quadrature to 3e-8)."""
     from scipy import integrate
 
     from wbr_dyn.control.wiener_target import TerrainSpectrum, balanced_velocity_weight
@@ -178,7 +179,7 @@ def test_the_balanced_weight_is_the_ratio_of_the_rigid_robots_errors_by_scipy():
         height = integrate.quad(error, *bounds, args=(True,), points=kinks, limit=500)[0]
         velocity = integrate.quad(error, *bounds, args=(False,), points=kinks, limit=500)[0]
         expected = math.sqrt(height / velocity)
-        assert balanced_velocity_weight(spectrum, cutoff) == pytest.approx(expected, rel=1e-4)
+        assert balanced_velocity_weight(spectrum, cutoff) == pytest.approx(expected, rel=1e-6)
 
 
 def test_two_samples_of_memory_are_enough_and_speeds_are_averaged():
@@ -199,3 +200,14 @@ def test_a_balanced_design_weighs_at_its_own_reference_cutoff():
     assert design.velocity_weight == pytest.approx(balanced_velocity_weight(spectrum, 2.0))
     assert design.velocity_weight != pytest.approx(balanced_velocity_weight(spectrum))
     assert (design.spectrum, design.reference_cutoff, design.memory) == (spectrum, 2.0, 1.0)
+
+
+def test_the_servo_response_is_its_transfer_function_by_scipy():
+    """T(j omega) = (k_d s + k_p) / (m s^2 + k_d s + k_p) at s = j 2 pi f, by scipy's freqs
+    on the servo's own numerator and denominator, and on the figures written out."""
+    servo = LegServo(mass=7.7, stiffness=2994.0, damping=200.0)
+    frequency = np.logspace(-2, 2, 50)  # [Hz]
+    omega = 2.0 * math.pi * frequency
+    _, expected = signal.freqs([200.0, 2994.0], [7.7, 200.0, 2994.0], worN=omega)
+    np.testing.assert_allclose(servo.response(frequency), expected, rtol=1e-12)
+    assert servo.transfer_function() == ([200.0, 2994.0], [7.7, 200.0, 2994.0])
