@@ -73,3 +73,15 @@ def test_the_push_grows_at_half_the_weight_times_the_wheel_radius_a_second(robot
     weight = robot.parameters.weight
     assert push_rate(robot) == pytest.approx(0.5 * weight * 0.0935, rel=1e-9)
     assert push_rate(robot) == pytest.approx(9.76, abs=0.01)
+
+
+def test_a_wheel_motors_continuous_torque_under_1_n_m_is_kept(robot):
+    """A description's 0.6 N m continuous wheel torque gives 2 x 0.6 N m: only 0 means none."""
+    import dataclasses
+
+    from wbr_dyn.control.design_rules import wheel_torque
+
+    small = dataclasses.replace(
+        robot, description=dataclasses.replace(robot.description, wheel_continuous_torque=0.6)
+    )
+    assert wheel_torque(small) == pytest.approx(1.2)

@@ -240,7 +240,8 @@ def test_a_bad_actuators_table_is_refused(modified_urdf, tmp_path, table, messag
         for side, leg in shipped.legs.items()
     )
     urdf.with_suffix(".toml").write_text(f"imu = 'imu'\n{table}{roles}")
-    with pytest.raises(UrdfError, match=re.escape(message)):
+    where = f"robot description {urdf.with_suffix('.toml')}: "
+    with pytest.raises(UrdfError, match="^" + re.escape(where) + ".*" + re.escape(message)):
         load_robot_model(urdf)
 
 
@@ -300,3 +301,16 @@ def test_clip_is_each_motor_on_its_own_line_over_random_requests(robot):
             expected[wheel], expected[knee] = wheel_torque, motor + c * wheel_torque
         mismatched += not np.allclose(model.clip(torques, speeds), expected, rtol=0, atol=1e-9)
     assert mismatched == 0
+
+
+def test_a_small_robots_continuous_torques_under_1_n_m_are_kept(robot):
+    """Continuous torques of 0.5 N m (legs) and 0.8 N m (wheels), a small robot's, are
+    each motor's continuous torque; only 0 means 'the URDF's effort'."""
+    import dataclasses
+
+    small = dataclasses.replace(
+        ActuatorParameters.of(robot), leg_continuous_torque=0.5, wheel_continuous_torque=0.8
+    )
+    wheels = {"left_wheel_joint", "right_wheel_joint"}
+    for name, motor in zip(robot.joint_names(), motor_limits(robot, small), strict=True):
+        assert motor.continuous_torque == (0.8 if name in wheels else 0.5)

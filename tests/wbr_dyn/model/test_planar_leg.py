@@ -194,3 +194,36 @@ def test_a_shank_of_zero_length_means_equal_links_and_any_other_is_kept():
     assert PlanarLeg(0.2).shank_length == 0.2
     assert PlanarLeg(0.2, 1.0).shank_length == 1.0
     assert PlanarLeg(0.2, 0.3).shank_length == 0.3
+
+
+@pytest.mark.parametrize(
+    ("name", "arguments"), [("leg_length", (math.nan, 0.1)), ("leg_angle", (0.2, math.inf))]
+)
+def test_a_non_finite_leg_length_or_angle_is_refused_by_its_name(name, arguments):
+    with pytest.raises(ParameterError, match=rf"^{name} must be a finite number, got (nan|inf)$"):
+        LEG.inverse_kinematics(*arguments)
+
+
+def test_the_straight_leg_at_exactly_its_reach_is_found_where_rounding_passes_one():
+    """Unequal links (0.14, 0.16) m at |OC| = L1 + L2: straight, q2 = 0 and q1 the leg's
+    angle, though the law of cosines rounds cos q2 to 1 + 2e-16 there."""
+    leg = PlanarLeg(0.14, 0.16)
+    cosine = (leg.reach**2 - 0.14**2 - 0.16**2) / (2.0 * 0.14 * 0.16)
+    assert cosine > 1.0  # the rounding the clip answers
+    assert leg.inverse_kinematics(leg.reach, 0.1) == (pytest.approx(0.1, abs=1e-12), 0.0)
+
+
+def test_just_past_the_fold_the_knee_is_folded_where_rounding_passes_minus_one():
+    """Links (0.2, 0.3) m one float past the shortest |OC| = |L1 - L2|: the knee folded,
+    q2 = pi (the shank back along the thigh), though cos q2 rounds to -1 - 2e-16."""
+    leg = PlanarLeg(0.2, 0.3)
+    length = math.nextafter(abs(0.2 - 0.3), 1.0)
+    cosine = (length**2 - 0.2**2 - 0.3**2) / (2.0 * 0.2 * 0.3)
+    assert cosine < -1.0  # the rounding the clip answers
+    assert leg.inverse_kinematics(length, 0.1)[1] == math.pi
+
+
+def test_the_folded_leg_of_equal_links_has_no_length_and_no_rate():
+    """q2 = pi with equal links: the wheel on the hip, |OC| = 0, and the rate 0 whatever
+    the knee's speed (the rate's formula divides by |OC|)."""
+    assert LEG.leg_length_and_rate(math.pi, 2.0) == (0.0, 0.0)

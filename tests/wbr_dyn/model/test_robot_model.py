@@ -9,7 +9,7 @@ import pinocchio as pin
 import published_figures as pub
 import pytest
 
-from wbr_dyn import load_robot_model
+from wbr_dyn import ParameterError, load_robot_model
 from wbr_dyn.model.urdf_structure import LEG_SIDES
 
 
@@ -246,3 +246,30 @@ def test_a_knee_that_bends_the_other_way_takes_the_other_branch(modified_urdf):
     _, q2 = robot.planar_leg.inverse_kinematics(robot.nominal_leg_length(), 0.0)
     assert -2.7 < q2 < -0.3
     assert robot.planar_leg.leg_length(q2) == pytest.approx(robot.nominal_leg_length())
+
+
+def _with_knee(robot, lower, upper, knee_sign=1):
+    """The robot with its knee's joint range [lower, upper] rad on the given branch."""
+    import dataclasses
+
+    params = dataclasses.replace(robot.parameters, knee_lower=lower, knee_upper=upper)
+    leg = dataclasses.replace(robot.planar_leg, knee_sign=knee_sign)
+    return dataclasses.replace(robot, parameters=params, planar_leg=leg)
+
+
+def test_a_knee_range_reaching_both_singularities_is_held_0_3_rad_from_each():
+    """A joint range past the straight and the folded leg on either branch: the working
+    range is (0.3, pi - 0.3) rad on the + branch and (0.3 - pi, -0.3) rad on the - one."""
+    robot = load_robot_model()
+    margin = 0.3  # [rad] KNEE_MARGIN
+    assert _with_knee(robot, -4.0, 4.0).knee_range() == (margin, math.pi - margin)
+    assert _with_knee(robot, -4.0, 4.0, -1).knee_range() == (margin - math.pi, -margin)
+
+
+@pytest.mark.parametrize(("knee_sign", "lower", "upper"), [(1, 0.1, 0.3), (-1, -0.3, -0.1)])
+def test_a_knee_range_meeting_the_working_range_at_one_angle_is_refused(knee_sign, lower, upper):
+    """A joint range whose end is the 0.3 rad margin from the straight leg leaves a working
+    range of zero width, [0.3, 0.3] (or [-0.3, -0.3]) rad: nothing to stand on."""
+    robot = load_robot_model()
+    with pytest.raises(ParameterError, match="leaves no working range"):
+        _with_knee(robot, lower, upper, knee_sign).knee_range()

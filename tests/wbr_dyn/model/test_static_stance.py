@@ -151,3 +151,12 @@ def test_a_stance_records_its_leg_length_and_refuses_a_bad_input_by_name(robot):
     ):
         with pytest.raises(ParameterError, match=f"^{name} must be a finite number"):
             balanced_stance(robot, **fields)
+
+
+def test_the_skew_matrix_is_the_cross_product():
+    """[v]x w = v x w (numpy's cross) for random vectors: the lever's moment of a force."""
+    from wbr_dyn.model.static_stance import _skew
+
+    rng = np.random.default_rng(3)
+    for v, w in rng.normal(size=(10, 2, 3)):
+        np.testing.assert_allclose(_skew(v) @ w, np.cross(v, w), atol=1e-15)

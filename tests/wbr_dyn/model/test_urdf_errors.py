@@ -74,7 +74,10 @@ def test_renamed_joints_are_found_from_the_tree(modified_urdf):
 
 def test_a_described_joint_the_urdf_lacks(modified_urdf):
     path = _description(modified_urdf(), LEGS.replace('knee = "right_knee_joint"', 'knee = "x"'))
-    with pytest.raises(UrdfError, match=r"lacks the right knee joint 'x'; found joints \["):
+    where = re.escape(f"URDF {path} (roles from {path.with_suffix('.toml')}) ")
+    with pytest.raises(
+        UrdfError, match="^" + where + r"lacks the right knee joint 'x'; found joints \["
+    ):
         load_robot_model(path)
 
 
@@ -166,7 +169,7 @@ def test_unequal_links_are_a_planar_leg_too(modified_urdf):
 
 def test_asymmetric_legs(modified_urdf):
     path = modified_urdf(('<origin xyz="0 -0.0537 -0.14"', '<origin xyz="0 -0.0600 -0.14"'))
-    with pytest.raises(UrdfError, match="left and right legs differ"):
+    with pytest.raises(UrdfError, match="^" + re.escape(f"{path}: left and right legs differ")):
         load_robot_model(path)
 
 
@@ -186,3 +189,12 @@ def test_a_stated_wheel_radius_needs_no_cylinder(modified_urdf):
     )
     robot = load_robot_model(_description(path, "wheel_radius = 0.09\n" + LEGS))
     assert robot.parameters.wheel_radius == 0.09
+
+
+def test_a_tilted_hip_axis_is_printed_to_six_digits(modified_urdf):
+    """An axis (1, 2, 0) / sqrt(5) in the body frame is printed rounded to 6 digits."""
+    path = modified_urdf(('<axis xyz="0 -1 0"/>', '<axis xyz="1 2 0"/>'), count=1)
+    with pytest.raises(
+        UrdfError, match=re.escape("has axis [0.447214, 0.894427, 0.0] in the body")
+    ):
+        load_robot_model(path)
