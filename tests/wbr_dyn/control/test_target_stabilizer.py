@@ -257,3 +257,80 @@ def test_the_follow_intents_head_response_is_the_wiener_targets(robot):
             np.testing.assert_allclose(found, expected, rtol=1e-12)
         else:
             assert np.abs(found - expected).max() > 1e-3
+
+
+def test_follow_holds_its_filter_in_the_air_and_tells_its_estimator_of_flight(robot):
+    """Airborne for the first 50 ms after the start delay and for 0.2 s later on: the
+    estimator is told of each airborne sample, the filter's history advances on the
+    ground samples alone (numpy's convolution of their V_hat), and in the air Delta L
+    holds the last ground sample's output, 0 before the first."""
+    stabilizer, parameters = _stabilizer(robot)
+    time = np.arange(0.0, 3.0, DT)
+    wheel = 0.02 * np.sin(2.0 * math.pi * 0.8 * np.maximum(time - 0.6, 0.0)) ** 2
+    observations = _observations(robot, wheel)
+    clock = np.cumsum(np.full(len(time), DT))  # the stabilizer's, a sum of dt
+    start = int(np.argmax(clock > stabilizer.start_delay))  # the first sample past the delay
+    air = np.zeros(len(time), dtype=bool)
+    air[start : start + 50] = True
+    air[(time >= 1.5) & (time < 1.7)] = True
+    observations = [replace(o, airborne=bool(a)) for o, a in zip(observations, air, strict=True)]
+    found = _adjustments(stabilizer, observations)
+    estimator = WheelPathVelocity(
+        robot.planar_leg, parameters.design.washout_time, robot.parameters.gravity
+    )
+    velocity = np.array(
+        [estimator.update(o.legs, o.imu, DT, o.airborne) for o in observations[start:]]
+    )
+    paper = HeadStabilizerParameters.for_robot(robot)
+    taps = design_taps(parameters.design, parameters.servo(paper))
+    ground = ~air[start:]
+    filtered = np.convolve(velocity[ground], taps)[: ground.sum()]
+    last = np.cumsum(ground) - 1  # the last ground sample so far, -1 before the first
+    expected = np.where(last >= 0, filtered[np.maximum(last, 0)], 0.0)
+    assert np.all(found[:start] == 0.0)
+    np.testing.assert_allclose(found[start:], expected, atol=1e-9)
+    assert np.ptp(found[(time >= 1.5) & (time < 1.7)]) == 0.0  # held through the spell
+
+
+def test_an_impact_lets_delta_l_down_for_the_impact_time_then_it_follows_again(robot):
+    """One sample's knee torque loads a wheel past 6 static loads: for the 0.5 s that
+    follow, Delta L decays as Delta L (1 - dt / T_r) each period, by hand, the filter
+    emptied; after them it follows the wheels again (and no longer decays so)."""
+    stabilizer, parameters = _stabilizer(robot)
+    time = np.arange(0.0, 3.0, DT)
+    wheel = 0.02 * np.sin(2.0 * math.pi * 0.8 * np.maximum(time - 0.6, 0.0)) ** 2
+    observations = _observations(robot, wheel)
+    hit = round(1.5 / DT)
+    left, right = observations[hit].legs
+    observations[hit] = replace(observations[hit], legs=(replace(left, knee_torque=-80.0), right))
+    found = _adjustments(stabilizer, observations)
+    assert (
+        stabilizer.step(observations[hit], DT).normal_force_z[0]
+        > 6.0 * 0.5 * robot.parameters.weight
+    )
+    assert abs(found[hit]) > 1e-4
+    decay = 1.0 - DT / parameters.return_time
+    window = round(parameters.impact_time / DT)
+    np.testing.assert_allclose(
+        found[hit + 1 : hit + window], found[hit] * decay ** np.arange(1, window), rtol=1e-9
+    )
+    after = found[hit + window + 50 : hit + window + 300]
+    assert np.max(np.abs(after - found[hit] * decay ** np.arange(window + 50, window + 300))) > 1e-4
+
+
+@pytest.mark.parametrize(("share", "off"), [(0.0, True), (1e-3, False)])
+def test_impact_share_0_turns_impacts_off_and_a_threshold_under_1_n_acts(robot, share, off):
+    """impact_share 0: no impact ever, Delta L the designed filter's (as without one);
+    a threshold of 1e-3 static loads (under 1 N): every sample is an impact (each wheel
+    carries its 29 N), and Delta L never leaves 0."""
+    stabilizer, _ = _stabilizer(robot, impact_share=share)
+    reference, _ = _stabilizer(robot, impact_share=1e6)  # no wheel load reaches it
+    time = np.arange(0.0, 2.0, DT)
+    wheel = 0.02 * np.sin(2.0 * math.pi * 0.8 * np.maximum(time - 0.6, 0.0)) ** 2
+    observations = _observations(robot, wheel)
+    found = _adjustments(stabilizer, observations)
+    if off:
+        np.testing.assert_array_equal(found, _adjustments(reference, observations))
+        assert np.max(np.abs(found)) > 1e-3
+    else:
+        assert np.all(found == 0.0)

@@ -43,13 +43,16 @@ def _random_configuration(robot, rng):
 
 
 def test_carried_com_matches_pinocchio_at_fresh_configurations(robot_layout):
-    """Configurations the fit never saw, the body anywhere and turned any way."""
+    """Configurations the fit never saw, the body anywhere and turned any way, within
+    1e-12 m; the fit's own residual on the configurations it sampled is as small (a
+    planar chain's CoM is exactly linear in the Jacobians' entries)."""
     carried = CarriedCom(robot_layout)
     rng = np.random.default_rng(7)
     for _ in range(20):
         q, angles = _random_configuration(robot_layout, rng)
         x, z, _, _ = carried.at(*angles, *(0.0,) * 4)
         np.testing.assert_allclose((x, z), _pinocchio_carried_com(robot_layout, q), atol=1e-12)
+    assert 0.0 <= carried.residual < 1e-12
 
 
 def test_carried_com_rate_matches_finite_differences(robot_layout):

@@ -138,3 +138,17 @@ def test_an_improper_model_is_refused_at_zero_determinant():
 def test_a_mode_refuses_a_non_positive_mass_or_stiffness_by_its_name(name, args):
     with pytest.raises(ParameterError, match=f"^{name} must be"):
         second_order_mode(*args)
+
+
+def test_the_baseline_stabilizers_model_is_both_legs_spring_damper_by_hand(robot):
+    """Admittance off (DIABLO's baseline): the W-SDIP of for_stabilizer is the carried mass
+    on both legs' PD, Z_h / Z_g = (2 kd s + 2 kp) / (m s^2 + 2 kd s + 2 kp), no
+    feedforward acting (the leg length command is constant)."""
+    params = HeadStabilizerParameters.for_robot(robot, admittance_enabled=False)
+    mass = robot.parameters.supported_mass
+    model = WsdipModel.for_stabilizer(params, mass)
+    assert model.admittance is None
+    kp, kd = 2.0 * params.height.stiffness, 2.0 * params.height.damping
+    w = 2 * np.pi * FREQUENCIES
+    _, expected = signal.freqs([kd, kp], [mass, kd, kp], w)
+    np.testing.assert_allclose(model.frequency_response(FREQUENCIES), expected, rtol=1e-9)
