@@ -809,3 +809,24 @@ def test_hips_mounted_off_the_base_origin_place_the_pitch_mode_on_pinocchios_ine
     omega = math.sqrt(2.0 * kp / at_hips.matrix()[4, 4])
     assert omega == pytest.approx(params.pitch_bandwidth, rel=1e-9)
     _check_odometry_at_the_imu(robot)
+
+
+def test_a_grid_step_longer_than_the_leg_range_keeps_its_two_ends(robot):
+    """schedule_step 1 m over DIABLO's few-centimetre range: two grid points, the
+    shortest and the longest leg, and the gains between them interpolated linearly."""
+    schedule = GainSchedule(robot, BalanceParameters(schedule_step=1.0))
+    np.testing.assert_array_equal(schedule.lengths, robot.leg_length_range())
+    middle = 0.5 * sum(robot.leg_length_range())
+    np.testing.assert_allclose(schedule.at(middle)[0], schedule.gains.mean(axis=0), rtol=1e-12)
+
+
+def test_the_ground_speed_estimator_runs_with_the_balances_parameters(upkie):
+    """Upkie's scaled slip speed (not the default 0.5 m/s) and a time constant of 0.05 s
+    given to the balance are those its ground-speed estimator runs with."""
+    from wbr_dyn.estimation.ground_speed import GroundSpeedParameters
+
+    params = BalanceParameters.for_robot(upkie)
+    ground = dataclasses.replace(params.ground_speed, time_constant=0.05)
+    assert ground != GroundSpeedParameters()
+    controller = BalanceController(upkie, dataclasses.replace(params, ground_speed=ground))
+    assert controller.ground_speed.parameters == ground

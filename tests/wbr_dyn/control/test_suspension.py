@@ -319,14 +319,15 @@ def test_a_law_refuses_a_bad_gain_by_its_name(name, bad):
     assert SkyhookParameters(settings=settings).law(15.0).settings is settings
 
 
-def _asymmetric(robot, k: int):
+def _asymmetric(robot, k: int, margins: tuple[float, float] = (0.03, 0.06)):
     """Period k of legs apart: the left 30 mm from its longest (inside the travel guard's
-    margins), the right 60 mm, each moving on its own; wheel torques and sensed knee
+    margins), the right 60 mm (or the given ``margins``), each moving on its own; wheel
+    torques and sensed knee
     torques of their own (the sensed torques ramp, so that the wheels' estimated normal
     forces sweep through an impact threshold at their own times)."""
     longest = robot.leg_length_range()[1]
     legs = []
-    for i, margin in enumerate((0.03, 0.06)):
+    for i, margin in enumerate(margins):
         length = longest - margin + 0.004 * math.sin(0.03 * k + i)
         q1, q2 = robot.planar_leg.inverse_kinematics(length, 0.02 * i)
         knee_torque = -(30.0 * k / 400.0 - 3.0 + 1.5 * i) * (1.0 - 0.5 * i)
@@ -341,8 +342,12 @@ def _asymmetric(robot, k: int):
     )
 
 
-@pytest.mark.parametrize("compensation", [True, False])
-def test_on_the_ground_each_knee_pushes_the_module_docs_law_in_modal_form(robot, compensation):
+@pytest.mark.parametrize(
+    ("compensation", "margins"), [(True, (0.03, 0.06)), (False, (0.03, 0.06)), (True, (0.06, 0.03))]
+)
+def test_on_the_ground_each_knee_pushes_the_module_docs_law_in_modal_form(
+    robot, compensation, margins
+):
     """After the start delay, each knee's torque is F_i dL/dq2 (virtual work; dL/dq2 by
     central differences), F_i the module doc's law written by hand in modes:
 
@@ -356,7 +361,8 @@ def test_on_the_ground_each_knee_pushes_the_module_docs_law_in_modal_form(robot,
     filter's estimate, (b_s, b_d) a travel guard fed the legs in order, with the impact
     damper on at a wheel's static load (m_g + m_w) g, which the wheels' estimated normal
     forces cross. For 5 ms the left knee's encoder gives NaN: that leg holds its torque
-    and counts at its reference, at rest."""
+    and counts at its reference, at rest. Either leg the nearer to its end stop (the
+    guard reads that leg's length and rate)."""
     from wbr_dyn.control.travel_guard import TravelGuard, TravelGuardParameters
 
     guard = TravelGuardParameters(impact_damping=True, impact_share=1.0, hold_time=0.05)
@@ -376,7 +382,7 @@ def test_on_the_ground_each_knee_pushes_the_module_docs_law_in_modal_form(robot,
     seen = {"clipped": 0, "impact": 0, "quiet": 0, "blend": 0}
     previous = (0.0, 0.0)
     for step in range(400):
-        observation = _asymmetric(robot, step)
+        observation = _asymmetric(robot, step, margins)
         broken = 200 <= step < 205  # the left knee's encoder gives NaN
         if broken:
             observation.legs[0].knee_angle = math.nan
