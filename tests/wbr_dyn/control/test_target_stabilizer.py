@@ -334,3 +334,42 @@ def test_impact_share_0_turns_impacts_off_and_a_threshold_under_1_n_acts(robot, 
         assert np.max(np.abs(found)) > 1e-3
     else:
         assert np.all(found == 0.0)
+
+
+@pytest.mark.parametrize("impact_damping", [False, True])
+def test_hold_lets_delta_l_down_at_the_guards_blend_near_an_end_stop(robot, impact_damping):
+    """Hold takes up a 20 mm rise; then both legs read 20 mm from their longest: each
+    period the travel guard blends (a TravelGuard fed the same lengths and rates, no
+    normal forces), Delta L falls by beta dt / T_r of itself, by hand. The target gives
+    its guard no normal forces, so its impact damper, if on, never acts."""
+    guard_parameters = replace(
+        TargetParameters.for_robot(robot).guard, impact_damping=impact_damping
+    )
+    stabilizer, parameters = _stabilizer(robot, intent="hold", guard=guard_parameters)
+    time = np.arange(0.0, 3.0, DT)
+    wheel = 0.02 * np.clip((time - 0.6) / 0.4, 0.0, 1.0)
+    observations = _observations(robot, wheel)
+    longest = robot.leg_length_range()[1]
+    q1, q2 = robot.planar_leg.inverse_kinematics(longest - 0.02, 0.0)
+    near = LegSensors(q1, q2, 0.0, 0.0, 0.0, 0.0, 0.0)
+    late = time >= 2.0
+    observations = [
+        replace(o, legs=(near, near)) if is_late else o
+        for o, is_late in zip(observations, late, strict=True)
+    ]
+    found = _adjustments(stabilizer, observations)
+    guard = TravelGuard(parameters.guard, robot.leg_length_range(), 0.5 * robot.parameters.weight)
+    clock = np.cumsum(np.full(len(time), DT))
+    blended = 0
+    for k in np.flatnonzero(clock > stabilizer.start_delay):
+        sensors = observations[k].legs[0]
+        length, rate = robot.planar_leg.leg_length_and_rate(
+            sensors.knee_angle, sensors.knee_velocity
+        )
+        blend, _ = guard.update([length, length], [rate, rate], (), DT)
+        if blend > 0.0:
+            assert late[k]
+            expected = found[k - 1] * (1.0 - blend * DT / parameters.return_time)
+            assert found[k] == pytest.approx(expected, rel=1e-12)
+            blended += 1
+    assert blended > 500 and abs(found[round(2.0 / DT) - 1]) > 5e-3

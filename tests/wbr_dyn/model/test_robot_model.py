@@ -273,3 +273,27 @@ def test_a_knee_range_meeting_the_working_range_at_one_angle_is_refused(knee_sig
     robot = load_robot_model()
     with pytest.raises(ParameterError, match="leaves no working range"):
         _with_knee(robot, lower, upper, knee_sign).knee_range()
+
+
+def test_hips_moved_off_the_base_origin_leave_the_legs_angles_and_links(modified_urdf):
+    """Both hips 30 mm forward of and 10 mm above the base frame's origin: each leg's
+    angle offsets and sign conventions, and the planar leg's links, are the shipped
+    robot's (the thigh is measured from its own hip)."""
+    path = modified_urdf(
+        (
+            '<origin xyz="0 0.18755 0" rpy="0 0 0"/>',
+            '<origin xyz="0.03 0.18755 0.01" rpy="0 0 0"/>',
+        ),
+        (
+            '<origin xyz="0 -0.18755 0" rpy="0 0 0"/>',
+            '<origin xyz="0.03 -0.18755 0.01" rpy="0 0 0"/>',
+        ),
+    )
+    moved, shipped = load_robot_model(path), load_robot_model()
+    for side in LEG_SIDES:
+        a, b = moved.legs[side], shipped.legs[side]
+        assert (a.hip_offset, a.knee_offset) == pytest.approx(
+            (b.hip_offset, b.knee_offset), abs=1e-12
+        )
+        assert (a.hip_sign, a.knee_sign, a.wheel_sign) == (b.hip_sign, b.knee_sign, b.wheel_sign)
+    assert moved.planar_leg == shipped.planar_leg
