@@ -830,3 +830,15 @@ def test_the_ground_speed_estimator_runs_with_the_balances_parameters(upkie):
     assert ground != GroundSpeedParameters()
     controller = BalanceController(upkie, dataclasses.replace(params, ground_speed=ground))
     assert controller.ground_speed.parameters == ground
+
+
+def test_the_resistance_torque_channel_is_the_ground_resistance_estimate(robot):
+    """Commanded at 0.5 m/s with wheels that do not turn (held): the ground-resistance
+    estimator finds the torque that moves nothing, and the output's resistance_torque
+    channel is its estimate r D_hat at every period."""
+    controller = BalanceController(robot, BalanceParameters.for_robot(robot))
+    sensed = _standing_input(robot, speed_command=0.5)
+    for _ in range(300):
+        output = controller.step(sensed, 1e-3)
+        assert output.resistance_torque == controller.resistance.torque
+    assert abs(output.resistance_torque) > 0.1
