@@ -222,3 +222,23 @@ def _scaling(sources: Sources, _: str) -> str:
         f"Overhead per run on one worker: {100 * overhead:.1f}% of its simulation (target "
         f"at most {100 * bound:g}%: {'met' if overhead <= bound else 'NOT met'})."
     )
+
+
+PROVENANCE_HEADERS = ("study", "commit", "code version", "runs", "ran", "found done")
+
+
+@block("studies.provenance", f"`{STUDIES}/*/study.json`, `wbr study studies/<study>.toml`")
+def _provenance(sources: Sources, _: str) -> str:
+    """Each committed study's commit and code version (the run code's hash), by name.
+
+    A study whose code version is not the newest ran on other code: its numbers hold for that
+    commit until ``make studies`` runs it again.
+    """
+    rows = []
+    for meta_path in sorted(sources.path(STUDIES).glob("*/study.json")):
+        meta, _, _ = _files(sources, meta_path.parent.name)
+        commit = str(meta.get("git_revision", ""))[:7] or "-"
+        rows.append(
+            (meta["name"], commit, meta["code_version"], meta["runs"], meta["ran"], meta["cached"])
+        )
+    return table(rows, PROVENANCE_HEADERS)
