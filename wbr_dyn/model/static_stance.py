@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from scipy import optimize
 
 from ..estimation.contact_force_estimator import (
     ForceEstimatorParameters,
@@ -33,6 +34,7 @@ from .urdf_structure import LEG_SIDES
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _BALANCE_TOLERANCE = 1e-10  # [N m] pitch moment left at the balanced leg angle
+_BELOW_HIPS = 1e-3  # [rad] the legs at least this far below horizontal in a balanced stance
 
 
 @dataclass(frozen=True)
@@ -84,7 +86,13 @@ def balanced_stance(
 
     ``horizontal_push`` [N] acts forward on the body frame's origin;
     ``pitch`` [rad] is the body's pitch about the world y axis. The leg angle
-    that balances the pitch moment is found by the secant method.
+    that balances the pitch moment is found by the secant method from upright
+    legs; where that ends elsewhere than with the legs below the hips (it can
+    wander to a root with the legs up), by scipy's brentq over those angles.
+
+    Raises:
+        ParameterError: an input is not finite, or no leg angle with the legs below the
+            hips balances the pitch moment (a push the legs cannot lean into).
     """
     for name, value in (
         ("leg_length", leg_length),
@@ -103,11 +111,16 @@ def balanced_stance(
             break
         a, b, fa = b, b - fb * (b - a) / (fb - fa), fb
         fb = moment(b)
-    if not abs(fb) < 1e-6:
-        raise ParameterError(
-            f"no balanced stance found for leg_length {leg_length} m, push {horizontal_push} N "
-            f"(pitch moment left {fb:.3g} N m)"
-        )
+    # The legs below the hips: the secant can wander to a root with the legs up.
+    lowest, highest = -0.5 * math.pi + pitch + _BELOW_HIPS, 0.5 * math.pi + pitch - _BELOW_HIPS
+    if not (abs(fb) < 1e-6 and lowest < b < highest):
+        if not moment(lowest) * moment(highest) < 0.0:
+            raise ParameterError(
+                f"no balanced stance with the legs below the hips for leg_length {leg_length} m, "
+                f"push {horizontal_push} N, pitch {pitch} rad: the pitch moment keeps its sign "
+                "over every leg angle from horizontal back to horizontal forward"
+            )
+        b = optimize.brentq(moment, lowest, highest, xtol=1e-12)
     q = _pose(robot, leg_length, b, pitch)
     return _solve_forces(robot, q, leg_length, b, horizontal_push)
 

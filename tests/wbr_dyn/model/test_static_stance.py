@@ -160,3 +160,28 @@ def test_the_skew_matrix_is_the_cross_product():
     rng = np.random.default_rng(3)
     for v, w in rng.normal(size=(10, 2, 3)):
         np.testing.assert_allclose(_skew(v) @ w, np.cross(v, w), atol=1e-15)
+
+
+@pytest.mark.parametrize(("pitch", "push"), [(0.0, 200.0), (0.3, 100.0), (0.3, 200.0)])
+def test_a_pushed_stance_balances_the_pitch_moment_with_the_legs_below_the_hips(robot, pitch, push):
+    """About the wheels' contact line, gravity at Pinocchio's CoM and the push at the body
+    frame's origin cancel, M g (x_com - x_c) + F z_body = 0, with the legs below the hips
+    (|leg angle - pitch| < pi / 2), on a level and a pitched body (where the secant alone
+    wanders off)."""
+    stance = balanced_stance(robot, robot.nominal_leg_length(), horizontal_push=push, pitch=pitch)
+    assert abs(stance.leg_angle - pitch) < 0.5 * math.pi
+    model, data = robot.model, robot.model.createData()
+    pin.framesForwardKinematics(model, data, stance.q)
+    com = pin.centerOfMass(model, data, stance.q)
+    contact_x = data.oMf[robot.legs["left"].wheel_center_frame_id].translation[0]
+    body_z = data.oMf[robot.body_frame_id].translation[2]
+    weight = robot.parameters.total_mass * robot.parameters.gravity
+    assert weight * (com[0] - contact_x) + push * body_z == pytest.approx(0.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("push", [300.0, 1e9, -1e9])
+def test_a_push_the_legs_cannot_lean_into_is_refused(robot, push):
+    """Past about 285 N on DIABLO no leg angle with the legs below the hips balances the
+    push (its lever shrinks as the legs lean): refused, not balanced with the legs up."""
+    with pytest.raises(ParameterError, match="no balanced stance with the legs below the hips"):
+        balanced_stance(robot, robot.nominal_leg_length(), horizontal_push=push)
