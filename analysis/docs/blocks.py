@@ -11,6 +11,7 @@ import math
 from collections.abc import Callable
 from functools import cached_property
 from pathlib import Path
+from typing import TypeVar
 
 from wbr_dyn.exceptions import ParameterError
 
@@ -63,6 +64,7 @@ from ..reproduction.reproduction_report import (
 from ..reproduction.reproduction_results import Reproduction
 
 RESULTS = Path("docs") / "results"
+T = TypeVar("T")
 BENCHMARKS = Path("benchmarks") / "results.json"
 REPRODUCTION = "`wbr reproduce` (`make results`)"
 
@@ -78,6 +80,13 @@ class Sources:
         self.root = Path(root)
         self.results = Path(results)
         self._robots: dict[str, Sources] = {}
+        self._read: dict[tuple[str, ...], object] = {}
+
+    def once(self, key: tuple[str, ...], read: Callable[[], T]) -> T:
+        """``read()`` the first time ``key`` is asked for, its result after."""
+        if key not in self._read:
+            self._read[key] = read()
+        return self._read[key]  # type: ignore[return-value]
 
     def robot(self, name: str) -> "Sources":
         """The result files of robot ``name`` (``make results`` writes them)."""

@@ -4,7 +4,9 @@ Each shipped study's results, the engine's scaling, and the hybrid suspension's 
 search that chose them.
 """
 
+import json
 import math
+from functools import partial
 
 from wbr_dyn.control.shipped_controllers import RECOMMENDED
 from wbr_dyn.control.skyhook import SkyhookParameters
@@ -38,7 +40,10 @@ SOURCE = f"`{STUDIES}/<study>/`, `wbr study studies/<study>.toml` (`make results
 
 
 def _files(sources: Sources, name: str) -> tuple[dict, list[dict], list[dict]]:
-    return load_study_files(sources.path(f"{STUDIES}/{name}"))
+    """(study.json, trials, table rows) of study ``name``, read once per build."""
+    return sources.once(
+        ("study", name), partial(load_study_files, sources.path(f"{STUDIES}/{name}"))
+    )
 
 
 @block("studies.summary", SOURCE)
@@ -104,7 +109,7 @@ def _cells(sources: Sources, name: str) -> str:
 def _all_cells(sources: Sources, name: str) -> list:
     """Every cell, the objective's reference runs (a baseline) among them."""
     _, _, rows = _files(sources, name)
-    return study_cells(rows)
+    return sources.once(("cells", name), partial(study_cells, rows))
 
 
 @block("studies.envelope", SOURCE)
@@ -236,7 +241,7 @@ def _provenance(sources: Sources, _: str) -> str:
     """
     rows = []
     for meta_path in sorted(sources.path(STUDIES).glob("*/study.json")):
-        meta, _, _ = _files(sources, meta_path.parent.name)
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
         commit = str(meta.get("git_revision", ""))[:7] or "-"
         rows.append(
             (meta["name"], commit, meta["code_version"], meta["runs"], meta["ran"], meta["cached"])
