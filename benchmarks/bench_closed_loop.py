@@ -16,8 +16,19 @@ rest (the runner's glue: the IMU's kinematics, the scenario, the log row).
 ``bare_ratio`` is the best closed-loop ratio any Python stack could reach
 on this terrain: both engines' physics and API calls alone, what a control
 step costing nothing would leave.
+
+Each engine's entry is the Python path's (``world.compiled`` false); beside it,
+``compiled`` holds the same figures with the controller's step compiled
+(``sim.compiled``), its passes interleaved with the Python path's, and
+``compiled_over_python`` the ratio of their closed-loop steps per second.
+``compile`` times the kernels' first compile (a fresh numba cache, in a
+process of its own) and their load from the cache in a second process.
 """
 
+import os
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable
 
@@ -41,8 +52,8 @@ def _timed(function: Callable, totals: dict[str, float], key: str) -> Callable:
     return wrapper
 
 
-def _simulation(name: str, simulator: str) -> tuple[Simulation, int]:
-    overrides = {"world.simulator": simulator}
+def _simulation(name: str, simulator: str, compiled: bool = False) -> tuple[Simulation, int]:
+    overrides: dict[str, object] = {"world.simulator": simulator, "world.compiled": compiled}
     if name == "flat":
         overrides["scenario.duration"] = 8.0
     robot, terrain, params = prepare_run(name, CONTROLLER, overrides)
@@ -50,9 +61,9 @@ def _simulation(name: str, simulator: str) -> tuple[Simulation, int]:
     return Simulation(robot, terrain, params, CONTROLLER), steps
 
 
-def _breakdown(name: str, simulator: str) -> dict[str, float]:
+def _breakdown(name: str, simulator: str, compiled: bool = False) -> dict[str, float]:
     """[us per step] of the physics, the API calls, controller, sensors and the rest."""
-    simulation, steps = _simulation(name, simulator)
+    simulation, steps = _simulation(name, simulator, compiled)
     totals = dict.fromkeys(("controller", "sensors", "api"), 0.0)
     simulation.controller.step = _timed(simulation.controller.step, totals, "controller")
     simulation.sensors.read = _timed(simulation.sensors.read, totals, "sensors")
@@ -79,9 +90,9 @@ def _breakdown(name: str, simulator: str) -> dict[str, float]:
     }
 
 
-def _timed_pass(name: str, simulator: str) -> dict[str, object]:
+def _timed_pass(name: str, simulator: str, compiled: bool = False) -> dict[str, object]:
     """One full run, timed around its steps, with the physics inside it."""
-    simulation, steps = _simulation(name, simulator)
+    simulation, steps = _simulation(name, simulator, compiled)
     start = time.perf_counter()
     for _ in range(steps):
         simulation.step()
@@ -121,16 +132,22 @@ def run() -> dict[str, object]:
     The machine's speed drifts (runs an hour apart differ by 40%): the passes of the
     two engines alternate, so a drift reaches both.
     """
-    results: dict[str, object] = {}
+    results: dict[str, object] = {"compile": _compile_times()}
     for name in TERRAINS:
-        passes: dict[str, list] = {simulator: [] for simulator in SIMULATORS}
+        paths = [(simulator, compiled) for simulator in SIMULATORS for compiled in (False, True)]
+        passes: dict[tuple[str, bool], list] = {path: [] for path in paths}
         for _ in range(PASSES):
-            for simulator in SIMULATORS:
-                passes[simulator].append(_timed_pass(name, simulator))
-        entry: dict[str, object] = {
-            simulator: _summary(passes[simulator], _breakdown(name, simulator))
-            for simulator in SIMULATORS
-        }
+            for simulator, compiled in paths:
+                passes[simulator, compiled].append(_timed_pass(name, simulator, compiled))
+        entry: dict[str, object] = {}
+        for simulator in SIMULATORS:
+            python = _summary(passes[simulator, False], _breakdown(name, simulator))
+            compiled = _summary(passes[simulator, True], _breakdown(name, simulator, True))
+            python["compiled"] = compiled
+            python["compiled_over_python"] = (
+                compiled["closed_loop_steps_per_second"] / python["closed_loop_steps_per_second"]
+            )
+            entry[simulator] = python
         pybullet, mujoco = entry["pybullet"], entry["mujoco"]
         entry["mujoco_over_pybullet"] = (
             mujoco["closed_loop_steps_per_second"] / pybullet["closed_loop_steps_per_second"]
@@ -142,5 +159,43 @@ def run() -> dict[str, object]:
         "mujoco_over_pybullet": 2.0,
         "api_share": 0.2,
         "real_time_factor": 10.0,
+        # issue 34: the compiled closed loop, the full shipped stack
+        "compiled_real_time_factor": {"mujoco": 50.0, "pybullet": 25.0},
     }
     return results
+
+
+# The kernels' first step, timed in a process of its own.
+_FIRST_STEP = """
+import time
+from wbr_dyn.control.controller import Observation
+from wbr_dyn.control.registry import make_controller
+from wbr_dyn.model.robot_model import load_robot_model
+controller = make_controller("admittance", load_robot_model())
+start = time.perf_counter()
+from sim.compiled.compiled_controller import CompiledController
+compiled = CompiledController(controller)
+zeros = (0.0,) * 6
+standing = Observation(zeros, zeros, zeros, (0.0, 0.0, 0.0, 1.0), zeros[:3], (0.0, 0.0, 9.81))
+compiled.step(standing, 1e-3)
+print(time.perf_counter() - start)
+"""
+
+
+def _compile_times() -> dict[str, float]:
+    """[s] numba's import and the kernels' first step: compiled afresh, then from the cache."""
+    with tempfile.TemporaryDirectory() as cache:
+        environment = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        times = [
+            float(
+                subprocess.run(
+                    [sys.executable, "-c", _FIRST_STEP],
+                    env=environment,
+                    capture_output=True,
+                    text=True,
+                    check=True,
+                ).stdout
+            )
+            for _ in range(2)
+        ]
+    return {"first_compile_s": times[0], "cached_s": times[1]}

@@ -31,6 +31,7 @@ from typing import cast
 import numpy as np
 import pinocchio as pin
 
+from wbr_dyn.control.controller import Controller
 from wbr_dyn.control.registry import make_controller
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.actuators import actuator_model
@@ -145,7 +146,15 @@ class Simulation:
         self.terrain = terrain
         self.parameters = params
         self.controller_name = controller
-        self.controller = make_controller(controller, robot, params.controller)
+        self.controller: Controller = make_controller(controller, robot, params.controller)
+        # "" when the step runs compiled, else why it runs on the Python path
+        self.python_path_reason = "world.compiled is false"
+        if params.world.compiled:  # numba's import and the kernels' load only when asked
+            from .compiled.compiled_controller import CompiledController, unsupported
+
+            self.python_path_reason = unsupported(self.controller)
+            if not self.python_path_reason:
+                self.controller = CompiledController(self.controller)
         declared = dict(self.controller.log_channels)
         self.widths = log_widths(len(robot.joint_names()), declared)
         self.row_width = sum(self.widths.values())
@@ -432,6 +441,11 @@ def run(
             "version": simulation.backend.version,
             "ground": simulation.backend.ground_kind,
             "time_step": params.world.time_step,
+        },
+        # which path ran the controller's step: "compiled", or "python" and why
+        "step": {
+            "path": "python" if simulation.python_path_reason else "compiled",
+            "python_path_reason": simulation.python_path_reason,
         },
         "versions": {"python": platform.python_version(), **package_versions(LOGGED_PACKAGES)},
         "git_revision": git_revision(),

@@ -96,6 +96,10 @@ class WorldParameters:
     # [-] a payload unknown to the controllers, as a share of the body link's mass
     # (negative: lighter); see sim.backends.simulation_urdf
     payload_share: float = 0.0
+    # run a shipped controller's step as one compiled call (sim.compiled): the same
+    # equations as the Python classes, within 1e-9 of them; other controllers, and the
+    # height channels not compiled yet, run on the Python path, as the log records
+    compiled: bool = False
     pybullet: PyBulletParameters = field(default_factory=PyBulletParameters)
     mujoco: MujocoParameters = field(default_factory=MujocoParameters)
 
@@ -111,6 +115,8 @@ class WorldParameters:
         require_nonnegative("box_tolerance", self.box_tolerance)
         require_positive("heightfield_width", self.heightfield_width)
         _require_count("max_ground_samples", self.max_ground_samples)
+        if not isinstance(self.compiled, bool):
+            raise ParameterError(f"compiled must be true or false, got {self.compiled!r}")
         if not -0.9 <= self.payload_share <= 10.0:
             raise ParameterError(
                 f"payload_share must be in [-0.9, 10] (of the body's mass), "

@@ -571,6 +571,59 @@ def _closed_loop(sources: Sources, _: str) -> str:
     return table(rows, headers)
 
 
+@block("performance.compiled", BENCH)
+def _compiled(sources: Sources, _: str) -> str:
+    loop = sources.benchmarks["closed_loop"]
+    if "compile" not in loop:
+        return "`make bench` has not measured the compiled step yet."
+    targets = loop["targets"]["compiled_real_time_factor"]
+    rows = []
+    for name, entry in loop.items():
+        if not isinstance(entry, dict) or "pybullet" not in entry:
+            continue
+        for engine in ("pybullet", "mujoco"):
+            python, compiled = entry[engine], entry[engine]["compiled"]
+            split = compiled["instrumented_pass"]
+            factor = compiled["real_time_factor"]
+            rows.append(
+                (
+                    name,
+                    engine,
+                    f"{python['real_time_factor']:.1f}x",
+                    f"{factor:.1f}x ({compiled['median_real_time_factor']:.1f}x)",
+                    f"{entry[engine]['compiled_over_python']:.2f}",
+                    f"{split['step_us']:.0f}",
+                    f"{split['physics_us']:.0f}",
+                    f"{split['api_us']:.0f}",
+                    f"{split['controller_us']:.0f}",
+                    f"{split['sensors_us']:.0f}",
+                    f"{split['rest_us']:.0f}",
+                    f"{targets[engine]:g}x: " + ("met" if factor >= targets[engine] else "NOT met"),
+                )
+            )
+    headers = (
+        "terrain",
+        "engine",
+        "Python path",
+        "compiled, best (median)",
+        "compiled / Python",
+        "step [us]",
+        "physics [us]",
+        "API calls [us]",
+        "controller [us]",
+        "sensors [us]",
+        "rest [us]",
+        "target",
+    )
+    times = loop["compile"]
+    return (
+        table(rows, headers)
+        + f"\n\nThe kernels' first compile took {times['first_compile_s']:.1f} s (numba's import "
+        f"included, a fresh cache); a second process loads them from the cache in "
+        f"{times['cached_s']:.1f} s."
+    )
+
+
 @block("performance.engines", BENCH)
 def _engines(sources: Sources, _: str) -> str:
     loop = sources.benchmarks["closed_loop"]

@@ -1,0 +1,145 @@
+"""The compiled step against the Python controllers it mirrors (the reference).
+
+Closed loops run both ways (``world.compiled``) and compared channel by channel, every
+engine and paper terrain; the branches a paper terrain does not reach (the push's
+refusal, the airborne mode) on runs that reach them; the kernel's pieces against the
+Python functions they copy, on random inputs (the motors' clip beyond their bounds).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from sim.compiled.compiled_controller import CompiledController, _parameters, unsupported
+from sim.compiled.controller_kernel import motors_clip
+from sim.compiled.numerics import remainder
+from sim.fault_scenarios import fault_scenarios
+from sim.runner import run
+from wbr_dyn.control.controller import Observation
+from wbr_dyn.control.curb_push import REFUSALS
+from wbr_dyn.control.registry import make_controller
+from wbr_dyn.exceptions import ParameterError
+from wbr_dyn.model.actuators import ActuatorModel, MotorLimits
+from wbr_dyn.terrain.kinds import StepTerrain
+
+pytestmark = pytest.mark.simulation
+
+TOLERANCE = 1e-9  # the issue's: equal channel by channel within 1e-9
+
+
+def _both(terrain, controller, overrides):
+    python = run(terrain, controller, {**overrides, "world.compiled": False})
+    compiled = run(terrain, controller, {**overrides, "world.compiled": True})
+    return python, compiled
+
+
+def _assert_equal_channels(python, compiled):
+    assert python.status == compiled.status
+    assert python.channels.keys() == compiled.channels.keys()
+    for name, values in python.channels.items():
+        assert values.shape == compiled.channels[name].shape, name
+        difference = np.max(np.abs(values - compiled.channels[name]), initial=0.0)
+        assert difference <= TOLERANCE, (name, difference)
+
+
+@pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
+@pytest.mark.parametrize("terrain", ["slope", "rugged", "sine"])
+@pytest.mark.parametrize("controller", ["baseline", "admittance"])
+def test_compiled_and_python_logs_agree_within_1e_9_over_2_s(controller, terrain, simulator):
+    python, compiled = _both(
+        terrain, controller, {"world.simulator": simulator, "scenario.duration": 2.0}
+    )
+    assert round(python.time[-1], 9) == 2.0
+    _assert_equal_channels(python, compiled)
+    assert python.metadata["step"] == {
+        "path": "python",
+        "python_path_reason": "world.compiled is false",
+    }
+    assert compiled.metadata["step"] == {"path": "compiled", "python_path_reason": ""}
+
+
+def test_a_refused_push_agrees():
+    """A 5 cm curb at 0.2 m/s, past DIABLO's limit: the push grows, refuses and lets go."""
+    curb = StepTerrain(step_height=0.05, top_length=0.5)
+    python, compiled = _both(curb, "baseline", {"scenario.speed": 0.2, "world.simulator": "mujoco"})
+    assert python["push_refusal"].max() in REFUSALS.values()
+    assert python["push_torque"].max() > 1.0
+    _assert_equal_channels(python, compiled)
+
+
+def test_a_drop_agrees_through_the_airborne_mode_and_the_touchdown():
+    """The fault scenario ``dropped``: airborne, then a touchdown that resets the balance."""
+    fault = fault_scenarios()["dropped"]
+    python, compiled = _both(fault.terrain, "admittance", {**fault.overrides})
+    assert python["airborne"].max() == 1.0
+    assert python["airborne"][-1] == 0.0
+    _assert_equal_channels(python, compiled)
+
+
+def test_the_motors_clip_as_the_python_model_over_random_torques_and_speeds(robot):
+    """Coupled wheel motors (c = 0.7 and -0.4) and bounds the samples cross on every side."""
+    controller = make_controller("baseline", robot)
+    motors = tuple(MotorLimits(10.0 + j, 4.0 + j, 20.0 + 5.0 * j) for j in range(6))
+    left, right = controller._slots
+    model = ActuatorModel(motors, ((left[1], left[2], 0.7), (right[1], right[2], -0.4)))
+    controller._motors = model
+    parameters, indices = _parameters(controller)
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        torques = rng.normal(scale=8.0, size=6)
+        speeds = rng.normal(scale=15.0, size=6)
+        expected = model.clip(tuple(torques.tolist()), tuple(speeds.tolist()))
+        clipped = torques.copy()
+        motors_clip(parameters, indices, clipped, speeds)
+        assert clipped.tolist() == list(expected)
+
+
+def test_remainder_is_pythons_to_the_bit_and_at_its_ties():
+    rng = np.random.default_rng(0)
+    samples = [*rng.normal(scale=20.0, size=5000), *(k * math.pi for k in range(-9, 10))]
+    for x in samples:  # k pi: the half-way ties of x mod 2 pi, to the even multiple
+        assert remainder(x, math.tau) == math.remainder(x, math.tau)
+    assert math.copysign(1.0, remainder(-0.0, math.tau)) == -1.0
+
+
+def test_other_height_channels_and_plugins_run_on_the_python_path_as_the_log_says():
+    log = run("flat", "skyhook", {"world.compiled": True, "scenario.duration": 0.05})
+    assert log.metadata["step"] == {
+        "path": "python",
+        "python_path_reason": "the 'skyhook' height channel is not compiled yet",
+    }
+    assert unsupported(object()) == "object is not a shipped controller"
+    with pytest.raises(ParameterError, match=r"^no compiled step: object is not a shipped"):
+        CompiledController(object())  # type: ignore[arg-type]
+
+
+def test_a_bad_period_and_a_leg_length_command_that_is_not_finite_are_refused_as_in_python(
+    robot,
+):
+    compiled = CompiledController(make_controller("admittance", robot))
+    python = make_controller("admittance", robot)
+    observation = _standing_observation()
+    for controller in (python, compiled):
+        with pytest.raises(ParameterError) as error:
+            controller.step(observation, 0.002)
+        assert str(error.value) == (
+            "dt = 0.002 s differs from the admittance sampling time T = 0.001 s; allowed within 1%"
+        )
+    observation.leg_length_command = math.nan
+    messages = []
+    for controller in (python, compiled):
+        with pytest.raises(ParameterError) as error:
+            controller.step(observation, 0.001)
+        messages.append(str(error.value))
+    assert (
+        messages[0]
+        == messages[1]
+        == ("leg length command must be finite, got nan m, 0.0 m/s, 0.0 m/s^2")
+    )
+
+
+def _standing_observation():
+    return Observation(
+        (0.0,) * 6, (0.0,) * 6, (0.0,) * 6, (0.0, 0.0, 0.0, 1.0), (0.0,) * 3, (0.0, 0.0, 9.81)
+    )
