@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from .balance_kernel import balance_reset, balance_step
-from .height_kernel import admittance_reset, admittance_step, height_step, leg_reset, sense
+from .height_kernel import admittance_reset, leg_reset, paper_step
 from .layout import (
     I_COUPLED,
     I_COUPLINGS,
@@ -27,34 +27,23 @@ from .layout import (
     L_FORCE_ON_GROUND,
     L_NORMAL_FORCE,
     LEG_WIDTH,
-    LINKS_WIDTH,
     P_AIR_ENABLED,
     P_AIR_LIFT_OFF_TIME,
     P_AIR_WHEEL_DAMPING,
-    P_HC_GRAVITY,
-    P_HS_ADMITTANCE_ENABLED,
-    P_HS_GROUND_SOURCE,
-    P_HS_HANGING_FORCE,
-    P_HS_HEAD_MASS,
-    P_HS_START_DELAY,
-    P_HS_TOUCHDOWN_HOLD,
-    P_HS_WHEEL_MASS,
+    P_CHANNEL,
     P_LEG_SIGNS,
-    P_LINKS,
     P_SHANK,
     P_SPLIT_GAINS,
     P_THIGH,
-    S_AD_ACCELERATION,
-    S_AD_RATE,
     S_AIRBORNE,
     S_HS_SINCE_TOUCHDOWN,
-    S_HS_TIME,
     S_LAST,
     S_LEGS,
     S_OFF_TIME,
     S_WIDTH,
 )
 from .numerics import kernel, largest, smallest
+from .suspension_kernel import suspension_reset, suspension_step
 
 BAD_COMMAND = 1  # controller_step's code for a leg length command that is not finite
 
@@ -67,6 +56,7 @@ def controller_reset(state: np.ndarray) -> None:
     for side in range(2):
         leg_reset(state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH])
     admittance_reset(state)
+    suspension_reset(state)
     state[S_HS_SINCE_TOUCHDOWN] = math.inf
 
 
@@ -226,55 +216,20 @@ def controller_step(
         balance[10] = balance[11] = balance[12] = 0.0
     r20, r21, r22 = rotation[6], rotation[7], rotation[8]
     specific = r20 * accelerometer[0] + r21 * accelerometer[1] + r22 * accelerometer[2]
-    # -- the head stabilizer (HeadStabilizer.track, the observation's command) --
-    left_offset, right_offset = balance[4], balance[5]
-    if not math.isfinite(nominal + (0.0 + left_offset + right_offset) + 0.0 + 0.0):
-        return BAD_COMMAND
-    state[S_HS_TIME] += dt
-    if airborne:
-        state[S_HS_SINCE_TOUCHDOWN] = 0.0
+    # -- the height channel: out holds per leg (hip, knee, on the ground, reference), beta_s
+    out = np.empty(9)
+    offsets = (balance[4], balance[5])
+    if params[P_CHANNEL] == 0.0:
+        if paper_step(
+            params, state, sensors, specific, r20, r22, nominal, offsets, airborne, dt, out
+        ):
+            return BAD_COMMAND
     else:
-        state[S_HS_SINCE_TOUCHDOWN] += dt
-    active = (
-        state[S_HS_TIME] > params[P_HS_START_DELAY]
-        and state[S_HS_SINCE_TOUCHDOWN] > params[P_HS_TOUCHDOWN_HOLD]
-    )
-    wheel_mass = params[P_HS_WHEEL_MASS]
-    on = np.empty(2, dtype=np.bool_)
-    for side in range(2):
-        block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
-        links = params[P_LINKS + side * LINKS_WIDTH : P_LINKS + (side + 1) * LINKS_WIDTH]
-        on[side] = sense(params, block, links, sensors[side], specific, r20, r22, wheel_mass, dt)[0]
-    if airborne:
-        on[0] = on[1] = False
+        suspension_step(
+            params, state, sensors, specific, r20, r22, nominal, offsets, airborne, dt, out
+        )
     left_leg = state[S_LEGS : S_LEGS + LEG_WIDTH]
     right_leg = state[S_LEGS + LEG_WIDTH : S_LEGS + 2 * LEG_WIDTH]
-    if on[0] and on[1] and active and params[P_HS_ADMITTANCE_ENABLED] != 0.0:
-        if params[P_HS_GROUND_SOURCE] == 0.0:
-            total_force = left_leg[L_FE_CONTACT] + right_leg[L_FE_CONTACT]
-        else:  # HeadStabilizer._ground_force
-            wheel_weight = wheel_mass * params[P_HC_GRAVITY]
-            head = 0.5 * params[P_HS_HEAD_MASS] * specific
-            total_force = (
-                0.0
-                + (wheel_weight - left_leg[L_NORMAL_FORCE] + head)
-                + (wheel_weight - right_leg[L_NORMAL_FORCE] + head)
-            )
-        delta = admittance_step(params, state, total_force, nominal) - nominal
-        rate, acceleration = state[S_AD_RATE], state[S_AD_ACCELERATION]
-    else:
-        admittance_reset(state)
-        delta = rate = acceleration = 0.0
-    rate += 0.0
-    acceleration += 0.0
-    hanging = params[P_HS_HANGING_FORCE] if airborne else 0.0
-    references = (nominal + left_offset + delta, nominal + right_offset + delta)
-    height = np.empty((2, 2))
-    for side in range(2):
-        block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
-        height[side, 0], height[side, 1] = height_step(
-            params, block, sensors[side], references[side], rate, acceleration, hanging
-        )
     force_left = left_leg[L_FORCE_ON_GROUND] != 0.0
     force_right = right_leg[L_FORCE_ON_GROUND] != 0.0
     if _airborne_update(params, state, force_left, force_right, dt):
@@ -285,18 +240,18 @@ def controller_step(
         first = I_LEFT if side == 0 else I_RIGHT
         hip, knee, wheel = indices[first], indices[first + 1], indices[first + 2]
         signs = P_LEG_SIGNS + 5 * side
-        torques[hip] = params[signs] * (height[side, 0] + balance[side])
-        torques[knee] = params[signs + 1] * height[side, 1]
+        torques[hip] = params[signs] * (out[4 * side] + balance[side])
+        torques[knee] = params[signs + 1] * out[4 * side + 1]
         torques[wheel] = params[signs + 4] * balance[2 + side]
     motors_clip(params, indices, torques[:n], velocities)
     log[0], log[1] = balance[6], balance[8]
-    log[2], log[3] = nominal + left_offset, nominal + right_offset
-    log[4], log[5] = references[0], references[1]
+    log[2], log[3] = nominal + offsets[0], nominal + offsets[1]
+    log[4], log[5] = out[3], out[7]
     log[6], log[7] = left_leg[L_FE_CONTACT], right_leg[L_FE_CONTACT]
     log[8], log[9] = left_leg[L_FE_SUPPORT], right_leg[L_FE_SUPPORT]
-    log[10], log[11] = 1.0 if on[0] else 0.0, 1.0 if on[1] else 0.0
+    log[10], log[11] = out[2], out[6]
     log[12], log[13] = left_leg[L_NORMAL_FORCE], right_leg[L_NORMAL_FORCE]
     log[14] = 1.0 if airborne else 0.0
-    log[15] = 0.0  # the paper's channel has no stiff blend
+    log[15] = out[8]
     log[16], log[17], log[18] = balance[10], balance[12], balance[11]
     return 0

@@ -35,6 +35,8 @@ from .layout import (
     L_PREVIOUS_DQ1,
     L_PREVIOUS_DQ2,
     L_PREVIOUS_SET,
+    LEG_WIDTH,
+    LINKS_WIDTH,
     P_AD_A0,
     P_AD_A1,
     P_AD_A2,
@@ -65,12 +67,23 @@ from .layout import (
     P_HC_GRAVITY_MASS,
     P_HC_KNEE_LIMIT,
     P_HC_STIFFNESS,
+    P_HS_ADMITTANCE_ENABLED,
+    P_HS_GROUND_SOURCE,
+    P_HS_HANGING_FORCE,
+    P_HS_HEAD_MASS,
     P_HS_PERIOD,
+    P_HS_START_DELAY,
+    P_HS_TOUCHDOWN_HOLD,
+    P_HS_WHEEL_MASS,
+    P_LINKS,
     P_LS_USE_FORCE,
     S_AD_ACCELERATION,
     S_AD_DELTA,
     S_AD_DELTA_PREVIOUS,
     S_AD_RATE,
+    S_HS_SINCE_TOUCHDOWN,
+    S_HS_TIME,
+    S_LEGS,
 )
 from .numerics import clip, kernel
 
@@ -335,3 +348,84 @@ def admittance_step(
     state[S_AD_DELTA_PREVIOUS] = state[S_AD_DELTA]
     state[S_AD_DELTA] = delta
     return nominal + delta
+
+
+@kernel
+def paper_step(
+    params: np.ndarray,
+    state: np.ndarray,
+    sensors: np.ndarray,
+    specific: float,
+    body_x_axis_z: float,
+    body_z_axis_z: float,
+    nominal: float,
+    offsets: tuple[float, float],
+    airborne: bool,
+    dt: float,
+    out: np.ndarray,
+) -> int:
+    """``HeadStabilizer.track`` with the observation's command: 0, or 1 if it is not finite.
+
+    ``out``: per leg (hip torque, knee torque, on the ground, reference), then beta_s (0).
+    """
+    left_offset, right_offset = offsets[0], offsets[1]
+    if not math.isfinite(nominal + (0.0 + left_offset + right_offset) + 0.0 + 0.0):
+        return 1
+    state[S_HS_TIME] += dt
+    if airborne:
+        state[S_HS_SINCE_TOUCHDOWN] = 0.0
+    else:
+        state[S_HS_SINCE_TOUCHDOWN] += dt
+    active = (
+        state[S_HS_TIME] > params[P_HS_START_DELAY]
+        and state[S_HS_SINCE_TOUCHDOWN] > params[P_HS_TOUCHDOWN_HOLD]
+    )
+    wheel_mass = params[P_HS_WHEEL_MASS]
+    on = np.empty(2, dtype=np.bool_)
+    for side in range(2):
+        block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
+        links = params[P_LINKS + side * LINKS_WIDTH : P_LINKS + (side + 1) * LINKS_WIDTH]
+        on[side] = sense(
+            params,
+            block,
+            links,
+            sensors[side],
+            specific,
+            body_x_axis_z,
+            body_z_axis_z,
+            wheel_mass,
+            dt,
+        )[0]
+    if airborne:
+        on[0] = on[1] = False
+    left_leg = state[S_LEGS : S_LEGS + LEG_WIDTH]
+    right_leg = state[S_LEGS + LEG_WIDTH : S_LEGS + 2 * LEG_WIDTH]
+    if on[0] and on[1] and active and params[P_HS_ADMITTANCE_ENABLED] != 0.0:
+        if params[P_HS_GROUND_SOURCE] == 0.0:
+            total_force = left_leg[L_FE_CONTACT] + right_leg[L_FE_CONTACT]
+        else:  # HeadStabilizer._ground_force
+            wheel_weight = wheel_mass * params[P_HC_GRAVITY]
+            head = 0.5 * params[P_HS_HEAD_MASS] * specific
+            total_force = (
+                0.0
+                + (wheel_weight - left_leg[L_NORMAL_FORCE] + head)
+                + (wheel_weight - right_leg[L_NORMAL_FORCE] + head)
+            )
+        delta = admittance_step(params, state, total_force, nominal) - nominal
+        rate, acceleration = state[S_AD_RATE], state[S_AD_ACCELERATION]
+    else:
+        admittance_reset(state)
+        delta = rate = acceleration = 0.0
+    rate += 0.0
+    acceleration += 0.0
+    hanging = params[P_HS_HANGING_FORCE] if airborne else 0.0
+    references = (nominal + left_offset + delta, nominal + right_offset + delta)
+    for side in range(2):
+        block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
+        out[4 * side], out[4 * side + 1] = height_step(
+            params, block, sensors[side], references[side], rate, acceleration, hanging
+        )
+        out[4 * side + 2] = 1.0 if on[side] else 0.0
+        out[4 * side + 3] = references[side]
+    out[8] = 0.0  # the paper's legs have no stiff blend
+    return 0

@@ -102,7 +102,7 @@ P_AD_A2 = _at("P")
 P_AD_INPUT_GAIN = _at("P")  # k_ad T^2
 P_AD_MIN_LENGTH = _at("P")  # [m]
 P_AD_MAX_LENGTH = _at("P")  # [m]
-# height controller
+# the height controller of both legs: the paper's, or a suspension's soft one
 P_HC_FEEDFORWARD_MASS = _at("P")  # [kg]
 P_HC_STIFFNESS = _at("P")  # [N/m]
 P_HC_DAMPING = _at("P")  # [N s/m]
@@ -131,6 +131,33 @@ P_FE_SUBTRACT_LINKS = _at("P")  # 1: the paper's F_z has the links' weight off
 P_FE_HAS_LINKS = _at("P")  # 1: the legs' links are given (links_support_force_z)
 LINKS_WIDTH = 9  # per leg: p11x, p11z, p12x, p12z, p21x, p21z, p22x, p22z, M g
 P_LINKS = _at("P", 2 * LINKS_WIDTH)
+# the height channel: 0 the paper's (head_stabilizer), 1 a suspension (suspension)
+P_CHANNEL = _at("P")
+# suspension (the law both legs together, the settings)
+P_SU_SKY_DAMPING = _at("P")  # [N s/m] c_sky
+P_SU_INTEGRAL = _at("P")  # [N/(m s)] k_i
+P_SU_INTEGRAL_LIMIT = _at("P")  # [N] both legs
+P_SU_STIFFNESS_DIFFERENCE = _at("P")  # [N/m] per leg, DIABLO's legs' over the spring's
+P_SU_DAMPING_DIFFERENCE = _at("P")  # [N s/m] per leg
+P_SU_COMPENSATE = _at("P")  # 1: the wheels' reaction along the legs is taken out
+P_SU_K1 = _at("P")  # [-] the estimator's, for the reaction
+P_SU_K2 = _at("P")
+P_SU_MIN_MEASURE = _at("P")  # [-] |sin q2| below which a leg feels no reaction
+P_VF_TIME_CONSTANT = _at("P")  # [s] the head velocity filter's tau
+P_VF_GRAVITY = _at("P")  # [m/s^2]
+# the travel guard
+P_TG_PRESENT = _at("P")  # 1: the channel has one
+P_TG_ENABLED = _at("P")
+P_TG_SOFT_MARGIN = _at("P")  # [m]
+P_TG_HARD_MARGIN = _at("P")  # [m]
+P_TG_PREVIEW = _at("P")  # [s]
+P_TG_IMPACT_DAMPING = _at("P")
+P_TG_IMPACT_FORCE = _at("P")  # [N] impact_share times a wheel's static load
+P_TG_HOLD = _at("P")  # [s]
+P_TG_ENGAGE = _at("P")  # [s]
+P_TG_RELEASE = _at("P")  # [s]
+P_TG_SHORTEST = _at("P")  # [m] the leg between its end stops
+P_TG_LONGEST = _at("P")  # [m]
 P_FIXED = _cursor["P"]  # the variable-length blocks (schedule, motors) follow
 
 # -- S: state -------------------------------------------------------------------------------
@@ -177,6 +204,14 @@ S_AD_DELTA = _at("S")  # [m]
 S_AD_DELTA_PREVIOUS = _at("S")  # [m]
 S_AD_RATE = _at("S")  # [m/s]
 S_AD_ACCELERATION = _at("S")  # [m/s^2]
+# suspension
+S_SU_TIME = _at("S")  # [s] since reset
+S_SU_INTEGRAL = _at("S")  # [N] per leg
+S_VF_HIGH = _at("S")  # [m/s] the velocity filter's leaky integral of s_z - g
+S_VF_LOW = _at("S")  # [m/s] its low-passed leg rate
+S_TG_BLEND = _at("S")  # [-] beta_s
+S_TG_DAMPING_BLEND = _at("S")  # [-] beta_d
+S_TG_SINCE_IMPACT = _at("S")  # [s]
 # per leg
 LEG_WIDTH = 24
 S_LEGS = _at("S", 2 * LEG_WIDTH)

@@ -11,9 +11,10 @@ import math
 import numpy as np
 import pytest
 
-from sim.compiled.compiled_controller import CompiledController, _parameters, unsupported
+from sim.compiled.compiled_controller import CompiledController, unsupported
 from sim.compiled.controller_kernel import motors_clip
 from sim.compiled.numerics import remainder
+from sim.compiled.packing import kernel_arrays
 from sim.fault_scenarios import fault_scenarios
 from sim.runner import run
 from wbr_dyn.control.controller import Observation
@@ -26,6 +27,7 @@ from wbr_dyn.terrain.kinds import StepTerrain
 pytestmark = pytest.mark.simulation
 
 TOLERANCE = 1e-9  # the issue's: equal channel by channel within 1e-9
+COMPILED = ["baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension"]
 
 
 def _both(terrain, controller, overrides):
@@ -45,7 +47,7 @@ def _assert_equal_channels(python, compiled):
 
 @pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
 @pytest.mark.parametrize("terrain", ["slope", "rugged", "sine"])
-@pytest.mark.parametrize("controller", ["baseline", "admittance"])
+@pytest.mark.parametrize("controller", COMPILED)
 def test_compiled_and_python_logs_agree_within_1e_9_over_2_s(controller, terrain, simulator):
     python, compiled = _both(
         terrain, controller, {"world.simulator": simulator, "scenario.duration": 2.0}
@@ -68,12 +70,19 @@ def test_a_refused_push_agrees():
     _assert_equal_channels(python, compiled)
 
 
-def test_a_drop_agrees_through_the_airborne_mode_and_the_touchdown():
-    """The fault scenario ``dropped``: airborne, then a touchdown that resets the balance."""
+@pytest.mark.parametrize("controller", ["admittance", "skyhook"])
+def test_a_drop_agrees_through_the_airborne_mode_and_the_touchdown(controller):
+    """The fault scenario ``dropped``: airborne, then a touchdown that resets the balance;
+    the skyhook with its travel guard's impact damper on, the guard acting."""
     fault = fault_scenarios()["dropped"]
-    python, compiled = _both(fault.terrain, "admittance", {**fault.overrides})
+    overrides = {**fault.overrides, "controller.skyhook.settings.guard.impact_damping": True}
+    if controller != "skyhook":
+        del overrides["controller.skyhook.settings.guard.impact_damping"]
+    python, compiled = _both(fault.terrain, controller, overrides)
     assert python["airborne"].max() == 1.0
     assert python["airborne"][-1] == 0.0
+    if controller == "skyhook":
+        assert python["stiff_blend"].max() > 0.0
     _assert_equal_channels(python, compiled)
 
 
@@ -84,7 +93,7 @@ def test_the_motors_clip_as_the_python_model_over_random_torques_and_speeds(robo
     left, right = controller._slots
     model = ActuatorModel(motors, ((left[1], left[2], 0.7), (right[1], right[2], -0.4)))
     controller._motors = model
-    parameters, indices = _parameters(controller)
+    parameters, indices = kernel_arrays(controller)
     rng = np.random.default_rng(3)
     for _ in range(2000):
         torques = rng.normal(scale=8.0, size=6)
@@ -104,10 +113,10 @@ def test_remainder_is_pythons_to_the_bit_and_at_its_ties():
 
 
 def test_other_height_channels_and_plugins_run_on_the_python_path_as_the_log_says():
-    log = run("flat", "skyhook", {"world.compiled": True, "scenario.duration": 0.05})
+    log = run("flat", "wiener-target", {"world.compiled": True, "scenario.duration": 0.05})
     assert log.metadata["step"] == {
         "path": "python",
-        "python_path_reason": "the 'skyhook' height channel is not compiled yet",
+        "python_path_reason": "the 'target' height channel is not compiled yet",
     }
     assert unsupported(object()) == "object is not a shipped controller"
     with pytest.raises(ParameterError, match=r"^no compiled step: object is not a shipped"):
