@@ -97,8 +97,8 @@ class WorldParameters:
     # (negative: lighter); see sim.backends.simulation_urdf
     payload_share: float = 0.0
     # run a shipped controller's step as one compiled call (sim.compiled): the same
-    # equations as the Python classes (tests/sim/compiled); plugins and the height
-    # channels not compiled yet run on the Python path, as the log's "step" records
+    # equations as the Python classes (tests/sim/compiled); a plugin runs on the Python
+    # path, as the log's "step" records
     compiled: bool = False
     pybullet: PyBulletParameters = field(default_factory=PyBulletParameters)
     mujoco: MujocoParameters = field(default_factory=MujocoParameters)

@@ -9,9 +9,10 @@ objects into the kernel's arrays, so both paths compute from the same values. It
 keeps the :class:`~wbr_dyn.control.controller.Controller` protocol (``log_channels``,
 ``reset()``, ``step(observation, dt) -> Command``), so the runner uses it as it uses
 the Python controller. The height channels compiled so far are the paper's (the
-``baseline`` and ``admittance`` controllers) and the suspensions' (``skyhook``,
-``lqr-suspension``, ``hybrid-suspension``); :func:`unsupported` says why another
-controller runs on the Python path.
+``baseline`` and ``admittance`` controllers), the suspensions' (``skyhook``,
+``lqr-suspension``, ``hybrid-suspension``) and the target stabilizer's
+(``wiener-target``, ``wiener-hold``): every shipped controller. :func:`unsupported`
+says why another controller (a plugin) runs on the Python path.
 """
 
 import math
@@ -21,6 +22,7 @@ import numpy as np
 from wbr_dyn.control.controller import Command, Controller, Observation
 from wbr_dyn.control.diablo_controller import LOG_CHANNELS, DiabloController
 from wbr_dyn.control.head_stabilizer import SAMPLING_TIME_TOLERANCE, HeadStabilizer
+from wbr_dyn.control.target_stabilizer import TargetStabilizer
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.validation import require_positive
 
@@ -54,13 +56,20 @@ class CompiledController:
         self._parameters, self._indices = kernel_arrays(controller)
         n = len(controller._motors.motors)
         self._joints = n
-        self._state = np.zeros(layout.S_WIDTH)
+        self._state = np.zeros(layout.S_WIDTH + 2 * self._indices[layout.I_TAP_COUNT])
         self._observation = np.empty(3 * n + 13)
         self._torques = np.empty(n)
         self._log = np.empty(layout.LOG_WIDTH)
-        # the paper's admittance runs at its sampling time T; a suspension at any period
-        paper = isinstance(controller.stabilizer, HeadStabilizer)
-        self._period = controller.parameters.stabilizer.admittance.sampling_time if paper else 0.0
+        # the paper's admittance runs at its sampling time T, the target's filter at its
+        # design's (the same); a suspension at any period
+        stabilizer = controller.stabilizer
+        self._period, self._periodic = 0.0, ""
+        if isinstance(stabilizer, HeadStabilizer):
+            self._period = controller.parameters.stabilizer.admittance.sampling_time
+            self._periodic = "the admittance sampling time T = {period} s"
+        elif isinstance(stabilizer, TargetStabilizer):
+            self._period = stabilizer._sampling_time
+            self._periodic = "the target design's sampling time {period} s"
         self._checked_dt = math.nan  # the last dt found valid
         self.reset()
 
@@ -74,7 +83,7 @@ class CompiledController:
         period = self._period
         if period and not abs(dt - period) <= SAMPLING_TIME_TOLERANCE * period:
             raise ParameterError(
-                f"dt = {dt!r} s differs from the admittance sampling time T = {period} s; "
+                f"dt = {dt!r} s differs from {self._periodic.format(period=period)}; "
                 f"allowed within {SAMPLING_TIME_TOLERANCE:.0%}"
             )
         self._checked_dt = dt

@@ -40,10 +40,11 @@ from .layout import (
     S_LAST,
     S_LEGS,
     S_OFF_TIME,
-    S_WIDTH,
+    S_STANDING,
 )
 from .numerics import kernel, largest, smallest
 from .suspension_kernel import suspension_reset, suspension_step
+from .target_kernel import target_reset, target_step
 
 BAD_COMMAND = 1  # controller_step's code for a leg length command that is not finite
 
@@ -51,13 +52,15 @@ BAD_COMMAND = 1  # controller_step's code for a leg length command that is not f
 @kernel
 def controller_reset(state: np.ndarray) -> None:
     """``DiabloController.reset``: the balance, the height channel and the airborne mode."""
-    state[:S_WIDTH] = 0.0
+    state[:] = 0.0  # the target's history, past S_WIDTH, too
     balance_reset(state, False)
     for side in range(2):
         leg_reset(state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH])
     admittance_reset(state)
     suspension_reset(state)
+    target_reset(state)
     state[S_HS_SINCE_TOUCHDOWN] = math.inf
+    state[S_STANDING] = 1.0
 
 
 @kernel
@@ -216,12 +219,20 @@ def controller_step(
         balance[10] = balance[11] = balance[12] = 0.0
     r20, r21, r22 = rotation[6], rotation[7], rotation[8]
     specific = r20 * accelerometer[0] + r21 * accelerometer[1] + r22 * accelerometer[2]
+    if speed_command != 0.0 or yaw_rate_command != 0.0:
+        state[S_STANDING] = 0.0
     # -- the height channel: out holds per leg (hip, knee, on the ground, reference), beta_s
     out = np.empty(9)
     offsets = (balance[4], balance[5])
-    if params[P_CHANNEL] == 0.0:
+    channel = params[P_CHANNEL]
+    if channel == 0.0:
         if paper_step(
-            params, state, sensors, specific, r20, r22, nominal, offsets, airborne, dt, out
+            params, state, sensors, specific, r20, r22, nominal, 0.0, offsets, airborne, dt, out
+        ):
+            return BAD_COMMAND
+    elif channel == 2.0:
+        if target_step(
+            params, indices, state, sensors, specific, r20, r22, nominal, offsets, airborne, dt, out
         ):
             return BAD_COMMAND
     else:

@@ -358,18 +358,22 @@ def paper_step(
     specific: float,
     body_x_axis_z: float,
     body_z_axis_z: float,
-    nominal: float,
+    command_length: float,
+    command_rate: float,
     offsets: tuple[float, float],
     airborne: bool,
     dt: float,
     out: np.ndarray,
 ) -> int:
-    """``HeadStabilizer.track`` with the observation's command: 0, or 1 if it is not finite.
+    """``HeadStabilizer.track``: 0, or 1 if the command is not finite.
+
+    ``command_length`` [m] and ``command_rate`` [m/s]: L_d and its rate (the observation's,
+    or a target's on top).
 
     ``out``: per leg (hip torque, knee torque, on the ground, reference), then beta_s (0).
     """
     left_offset, right_offset = offsets[0], offsets[1]
-    if not math.isfinite(nominal + (0.0 + left_offset + right_offset) + 0.0 + 0.0):
+    if not math.isfinite(command_length + (0.0 + left_offset + right_offset) + command_rate + 0.0):
         return 1
     state[S_HS_TIME] += dt
     if airborne:
@@ -411,15 +415,15 @@ def paper_step(
                 + (wheel_weight - left_leg[L_NORMAL_FORCE] + head)
                 + (wheel_weight - right_leg[L_NORMAL_FORCE] + head)
             )
-        delta = admittance_step(params, state, total_force, nominal) - nominal
+        delta = admittance_step(params, state, total_force, command_length) - command_length
         rate, acceleration = state[S_AD_RATE], state[S_AD_ACCELERATION]
     else:
         admittance_reset(state)
         delta = rate = acceleration = 0.0
-    rate += 0.0
+    rate += command_rate
     acceleration += 0.0
     hanging = params[P_HS_HANGING_FORCE] if airborne else 0.0
-    references = (nominal + left_offset + delta, nominal + right_offset + delta)
+    references = (command_length + left_offset + delta, command_length + right_offset + delta)
     for side in range(2):
         block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
         out[4 * side], out[4 * side + 1] = height_step(

@@ -34,6 +34,9 @@ I_SCHEDULE_LAST = _at("I")  # the schedule's last interval's index (rows - 2)
 I_MOTORS = _at("I")  # where the motors' (peak, cap, 1 / no-load speed) start in P
 I_COUPLED = _at("I")  # how many legs have a coupled wheel motor
 I_COUPLINGS = _at("I")  # where their (knee, wheel, coupling) start in P
+I_TAPS = _at("I")  # where the target's filter taps start in params
+I_TAP_COUNT = _at("I")  # how many
+I_HISTORY = _at("I")  # where the target's history (twice the taps) starts in state
 I_WIDTH = _cursor["I"]
 
 # -- P: the controller ----------------------------------------------------------------------
@@ -131,8 +134,21 @@ P_FE_SUBTRACT_LINKS = _at("P")  # 1: the paper's F_z has the links' weight off
 P_FE_HAS_LINKS = _at("P")  # 1: the legs' links are given (links_support_force_z)
 LINKS_WIDTH = 9  # per leg: p11x, p11z, p12x, p12z, p21x, p21z, p22x, p22z, M g
 P_LINKS = _at("P", 2 * LINKS_WIDTH)
-# the height channel: 0 the paper's (head_stabilizer), 1 a suspension (suspension)
+# the height channel: 0 the paper's (head_stabilizer), 1 a suspension (suspension),
+# 2 the target stabilizer (target_stabilizer, on the paper's channel without admittance)
 P_CHANNEL = _at("P")
+# the target stabilizer
+P_TA_FOLLOW = _at("P")  # 1: intent "follow", 0: "hold"
+P_TA_HOLD_TIME = _at("P")  # [s] T_h
+P_TA_CALIBRATION_START = _at("P")  # [s]
+P_TA_IMPACT_TIME = _at("P")  # [s]
+P_TA_IMPACT_FORCE = _at("P")  # [N] impact_share times a wheel's static load
+P_TA_RETURN_TIME = _at("P")  # [s]
+P_TA_LOWEST = _at("P")  # [m] the shortest leg plus the travel margin
+P_TA_HIGHEST = _at("P")  # [m] the longest leg less the travel margin
+P_TA_START_DELAY = _at("P")  # [s]
+P_WP_TIME_CONSTANT = _at("P")  # [s] the wheel path velocity's washout
+P_WP_GRAVITY = _at("P")  # [m/s^2]
 # suspension (the law both legs together, the settings)
 P_SU_SKY_DAMPING = _at("P")  # [N s/m] c_sky
 P_SU_INTEGRAL = _at("P")  # [N/(m s)] k_i
@@ -204,6 +220,23 @@ S_AD_DELTA = _at("S")  # [m]
 S_AD_DELTA_PREVIOUS = _at("S")  # [m]
 S_AD_RATE = _at("S")  # [m/s]
 S_AD_ACCELERATION = _at("S")  # [m/s^2]
+S_STANDING = _at("S")  # the robot stands as it has since reset
+# the target stabilizer
+S_TA_TIME = _at("S")  # [s] since reset
+S_TA_ADJUSTMENT = _at("S")  # [m] Delta L
+S_TA_OUTPUT = _at("S")  # [m] the follow filter's G V_hat
+S_TA_SHARE = _at("S")  # [-] kappa
+S_TA_INDEX = _at("S")  # the history's last index
+S_TA_STARTED = _at("S")
+S_TA_SINCE_IMPACT = _at("S")  # [s]
+S_WP_HIGH = _at("S")  # [m/s] the wheel path velocity's leaky integral
+S_WP_LOW = _at("S")  # [m/s]
+S_WP_PREVIOUS = _at("S")  # [m/s]
+S_WP_VELOCITY = _at("S")  # [m/s] V_hat
+S_WP_INTEGRAL = _at("S")  # [m/s] of s_z - g over the calibration
+S_WP_CLOCK = _at("S")  # [s]
+S_WP_SUMS = _at("S", 5)  # n, sum t, sum t^2, sum y, sum t y
+S_WP_BIAS = _at("S")  # [m/s^2]
 # suspension
 S_SU_TIME = _at("S")  # [s] since reset
 S_SU_INTEGRAL = _at("S")  # [N] per leg
@@ -240,7 +273,7 @@ L_FE_SUPPORT = 20  # [N]
 L_FE_LINKS_SUPPORT = 21  # [N]
 L_FE_CONTACT = 22  # [N] F_z
 L_FE_VALID = 23
-S_WIDTH = _cursor["S"]
+S_WIDTH = _cursor["S"]  # the target's history follows
 
 # -- the log the kernel writes (DiabloController.LOG_CHANNELS' order) ---------------------
 LOG_WIDTH = 19

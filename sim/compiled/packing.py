@@ -12,6 +12,7 @@ from wbr_dyn.control.diablo_controller import DiabloController
 from wbr_dyn.control.head_stabilizer import HeadStabilizer
 from wbr_dyn.control.height_controller import HeightControllerParameters
 from wbr_dyn.control.suspension import SuspensionStabilizer
+from wbr_dyn.control.target_stabilizer import TargetStabilizer
 from wbr_dyn.control.travel_guard import TravelGuard
 from wbr_dyn.estimation.leg_sensing import LegSensing
 from wbr_dyn.model.planar_leg import DEFAULT_MIN_SINGULARITY_MEASURE
@@ -19,7 +20,7 @@ from wbr_dyn.model.planar_leg import DEFAULT_MIN_SINGULARITY_MEASURE
 from . import layout
 
 # The height channels the kernel has, by DiabloControllerParameters.height_channel.
-COMPILED_CHANNELS = ("paper", "skyhook", "lqr-suspension")
+COMPILED_CHANNELS = ("paper", "skyhook", "lqr-suspension", "target")
 
 
 def kernel_arrays(controller: DiabloController) -> tuple[np.ndarray, np.ndarray]:
@@ -31,13 +32,17 @@ def kernel_arrays(controller: DiabloController) -> tuple[np.ndarray, np.ndarray]
     indices = [0] * layout.I_WIDTH
     _balance(values, indices, controller)
     stabilizer = controller.stabilizer
+    taps: tuple[float, ...] = ()
     if isinstance(stabilizer, HeadStabilizer):
         _paper(values, stabilizer)
+        _sensing(values, stabilizer._sensing)
     elif isinstance(stabilizer, SuspensionStabilizer):
         _suspension(values, stabilizer)
+        _sensing(values, stabilizer._sensing)
     else:
-        raise TypeError(f"no compiled height channel for {type(stabilizer).__name__}")
-    _sensing(values, stabilizer._sensing)
+        _target(values, stabilizer)
+        _sensing(values, stabilizer._baseline._sensing)
+        taps = tuple(map(float, stabilizer._taps))
     balance, motors = controller.balance, controller._motors
     indices[layout.I_SCHEDULE] = len(values)
     for row in balance.schedule._rows:
@@ -50,6 +55,9 @@ def kernel_arrays(controller: DiabloController) -> tuple[np.ndarray, np.ndarray]
     indices[layout.I_COUPLINGS], indices[layout.I_COUPLED] = len(values), len(motors._legs)
     for knee, wheel, coupling in motors._legs:
         values.extend((float(knee), float(wheel), coupling))
+    indices[layout.I_TAPS], indices[layout.I_TAP_COUNT] = len(values), len(taps)
+    values.extend(taps)
+    indices[layout.I_HISTORY] = layout.S_WIDTH
     return np.array(values, dtype=np.float64), np.array(indices, dtype=np.int64)
 
 
@@ -257,3 +265,30 @@ def _guard(values: list[float], guard: TravelGuard) -> None:
         (layout.P_TG_LONGEST, guard._longest),
     ):
         values[at] = value
+
+
+def _target(values: list[float], stabilizer: TargetStabilizer) -> None:
+    """The target stabilizer: intent, margins, impacts, wheel path velocity and guard.
+
+    On the paper's channel without admittance (its baseline).
+    """
+    _paper(values, stabilizer._baseline)
+    params = stabilizer.parameters
+    shortest, longest = stabilizer._range
+    wheels = stabilizer._wheels
+    values[layout.P_CHANNEL] = 2.0
+    for at, value in (
+        (layout.P_TA_FOLLOW, float(params.intent == "follow")),
+        (layout.P_TA_HOLD_TIME, params.hold_time),
+        (layout.P_TA_CALIBRATION_START, params.calibration_start),
+        (layout.P_TA_IMPACT_TIME, params.impact_time),
+        (layout.P_TA_IMPACT_FORCE, stabilizer._impact_force),
+        (layout.P_TA_RETURN_TIME, params.return_time),
+        (layout.P_TA_LOWEST, shortest + params.travel_margin),
+        (layout.P_TA_HIGHEST, longest - params.travel_margin),
+        (layout.P_TA_START_DELAY, stabilizer.start_delay),
+        (layout.P_WP_TIME_CONSTANT, wheels._tau),
+        (layout.P_WP_GRAVITY, wheels._gravity),
+    ):
+        values[at] = value
+    _guard(values, stabilizer._guard)

@@ -67,7 +67,7 @@ def suspension_reset(state: np.ndarray) -> None:
 
 
 @kernel
-def _leg_length_and_rate(params: np.ndarray, q2: float, dq2: float) -> tuple[float, float]:
+def leg_length_and_rate(params: np.ndarray, q2: float, dq2: float) -> tuple[float, float]:
     """``PlanarLeg.leg_length_and_rate``: (|OC| [m], its rate [m/s])."""
     thigh, shank = params[P_THIGH], params[P_SHANK]
     length = math.sqrt(
@@ -140,7 +140,7 @@ def guard_update(
         state[S_TG_SINCE_IMPACT] += dt
     nearest = math.inf  # TravelGuard.target
     soft, hard = params[P_TG_SOFT_MARGIN], params[P_TG_HARD_MARGIN]
-    for side in range(2):
+    for side in range(len(lengths)):
         length, rate = lengths[side], rates[side]
         if math.isfinite(length + rate):
             ahead = length + rate * params[P_TG_PREVIEW]
@@ -218,7 +218,7 @@ def suspension_step(
         q1, q2, dq1, dq2 = sensors[side, 0], sensors[side, 1], sensors[side, 2], sensors[side, 3]
         reference = nominal + offsets[side]
         if math.isfinite(q1 + q2 + dq1 + dq2):
-            length, rate = _leg_length_and_rate(params, q2, dq2)
+            length, rate = leg_length_and_rate(params, q2, dq2)
         else:
             length, rate = reference, 0.0
         errors[side], rates[side], lengths[side] = reference - length, rate, length

@@ -7,10 +7,13 @@ Python functions they copy, on random inputs (the motors' clip beyond their boun
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+from click.testing import CliRunner
 
+from sim.cli import main
 from sim.compiled.compiled_controller import CompiledController, unsupported
 from sim.compiled.controller_kernel import motors_clip
 from sim.compiled.numerics import remainder
@@ -20,14 +23,17 @@ from sim.runner import run
 from wbr_dyn.control.controller import Observation
 from wbr_dyn.control.curb_push import REFUSALS
 from wbr_dyn.control.registry import make_controller
+from wbr_dyn.control.shipped_controllers import SHIPPED as SHIPPED_CONTROLLERS
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.actuators import ActuatorModel, MotorLimits
+from wbr_dyn.run_log import RunLog
 from wbr_dyn.terrain.kinds import StepTerrain
 
 pytestmark = pytest.mark.simulation
 
 TOLERANCE = 1e-9  # the issue's: equal channel by channel within 1e-9
-COMPILED = ["baseline", "admittance", "skyhook", "lqr-suspension", "hybrid-suspension"]
+SHIPPED = [name for name, *_ in SHIPPED_CONTROLLERS]
+EXAMPLE = Path(__file__).resolve().parents[3] / "examples" / "crouching_baseline.py"
 
 
 def _both(terrain, controller, overrides):
@@ -46,8 +52,15 @@ def _assert_equal_channels(python, compiled):
 
 
 @pytest.mark.parametrize("simulator", ["pybullet", "mujoco"])
-@pytest.mark.parametrize("terrain", ["slope", "rugged", "sine"])
-@pytest.mark.parametrize("controller", COMPILED)
+@pytest.mark.parametrize(
+    "terrain",  # CI's short form: rugged; make test-slow: all three
+    [
+        pytest.param("slope", marks=pytest.mark.slow),
+        "rugged",
+        pytest.param("sine", marks=pytest.mark.slow),
+    ],
+)
+@pytest.mark.parametrize("controller", SHIPPED)
 def test_compiled_and_python_logs_agree_within_1e_9_over_2_s(controller, terrain, simulator):
     python, compiled = _both(
         terrain, controller, {"world.simulator": simulator, "scenario.duration": 2.0}
@@ -70,10 +83,11 @@ def test_a_refused_push_agrees():
     _assert_equal_channels(python, compiled)
 
 
-@pytest.mark.parametrize("controller", ["admittance", "skyhook"])
+@pytest.mark.parametrize("controller", ["admittance", "skyhook", "wiener-hold"])
 def test_a_drop_agrees_through_the_airborne_mode_and_the_touchdown(controller):
     """The fault scenario ``dropped``: airborne, then a touchdown that resets the balance;
-    the skyhook with its travel guard's impact damper on, the guard acting."""
+    the skyhook with its travel guard's impact damper on, the guard acting; the target
+    stabilizer through its calibration standing and the landing's impact."""
     fault = fault_scenarios()["dropped"]
     overrides = {**fault.overrides, "controller.skyhook.settings.guard.impact_damping": True}
     if controller != "skyhook":
@@ -112,40 +126,50 @@ def test_remainder_is_pythons_to_the_bit_and_at_its_ties():
     assert math.copysign(1.0, remainder(-0.0, math.tau)) == -1.0
 
 
-def test_other_height_channels_and_plugins_run_on_the_python_path_as_the_log_says():
-    log = run("flat", "wiener-target", {"world.compiled": True, "scenario.duration": 0.05})
-    assert log.metadata["step"] == {
+def test_a_plugin_runs_unchanged_on_the_python_path_as_the_log_says(tmp_path):
+    out = tmp_path / "crouch.npz"
+    result = CliRunner().invoke(
+        main,
+        [
+            "--plugin", str(EXAMPLE), "run", "--controller", "crouching-baseline",
+            "--duration", "0.2", "--set", "world.compiled=true", "--out", str(out),
+        ],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert RunLog.load(out).metadata["step"] == {
         "path": "python",
-        "python_path_reason": "the 'target' height channel is not compiled yet",
+        "python_path_reason": "CrouchingBaseline is not a shipped controller",
     }
     assert unsupported(object()) == "object is not a shipped controller"
     with pytest.raises(ParameterError, match=r"^no compiled step: object is not a shipped"):
         CompiledController(object())  # type: ignore[arg-type]
 
 
+@pytest.mark.parametrize(
+    ("controller", "period"),
+    [
+        ("admittance", "the admittance sampling time T = 0.001 s"),
+        ("wiener-target", "the target design's sampling time 0.001 s"),
+    ],
+)
 def test_a_bad_period_and_a_leg_length_command_that_is_not_finite_are_refused_as_in_python(
-    robot,
+    robot, controller, period
 ):
-    compiled = CompiledController(make_controller("admittance", robot))
-    python = make_controller("admittance", robot)
+    compiled = CompiledController(make_controller(controller, robot))
+    python = make_controller(controller, robot)
     observation = _standing_observation()
-    for controller in (python, compiled):
+    for built in (python, compiled):
         with pytest.raises(ParameterError) as error:
-            controller.step(observation, 0.002)
-        assert str(error.value) == (
-            "dt = 0.002 s differs from the admittance sampling time T = 0.001 s; allowed within 1%"
-        )
+            built.step(observation, 0.002)
+        assert str(error.value) == f"dt = 0.002 s differs from {period}; allowed within 1%"
     observation.leg_length_command = math.nan
     messages = []
-    for controller in (python, compiled):
+    for built in (python, compiled):
         with pytest.raises(ParameterError) as error:
-            controller.step(observation, 0.001)
+            built.step(observation, 0.001)
         messages.append(str(error.value))
-    assert (
-        messages[0]
-        == messages[1]
-        == ("leg length command must be finite, got nan m, 0.0 m/s, 0.0 m/s^2")
-    )
+    assert messages[0] == messages[1]
+    assert messages[0].startswith("leg length command must be finite, got nan m")
 
 
 def _standing_observation():
