@@ -18,8 +18,9 @@ on this terrain: both engines' physics and API calls alone, what a control
 step costing nothing would leave.
 
 Each engine's entry is the Python path's (``world.compiled`` false); beside it,
-``compiled`` holds the same figures with the controller's step compiled
-(``sim.compiled``), its passes interleaved with the Python path's, and
+``compiled`` holds the same figures with the sensor model and the controller's step
+compiled as one call (``sim.compiled``; its ``controller_us`` holds both, its
+``sensors_us`` is 0), its passes interleaved with the Python path's, and
 ``compiled_over_python`` the ratio of their closed-loop steps per second.
 ``compile`` times the kernels' first compile (a fresh numba cache, in a
 process of its own) and their load from the cache in a second process.
@@ -65,8 +66,12 @@ def _breakdown(name: str, simulator: str, compiled: bool = False) -> dict[str, f
     """[us per step] of the physics, the API calls, controller, sensors and the rest."""
     simulation, steps = _simulation(name, simulator, compiled)
     totals = dict.fromkeys(("controller", "sensors", "api"), 0.0)
-    simulation.controller.step = _timed(simulation.controller.step, totals, "controller")
-    simulation.sensors.read = _timed(simulation.sensors.read, totals, "sensors")
+    compiled = simulation._compiled
+    if compiled is None:
+        simulation.controller.step = _timed(simulation.controller.step, totals, "controller")
+        simulation.sensors.read = _timed(simulation.sensors.read, totals, "sensors")
+    else:  # one call: the sensor model's share is in the controller's
+        compiled.sense_and_step = _timed(compiled.sense_and_step, totals, "controller")
     backend = simulation.backend
     for call in API_CALLS:
         setattr(backend, call, _timed(getattr(backend, call), totals, "api"))

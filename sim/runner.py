@@ -26,7 +26,7 @@ import platform
 from array import array
 from collections.abc import Callable
 from pathlib import Path
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import pinocchio as pin
@@ -48,6 +48,9 @@ from .provenance import LOGGED_PACKAGES, git_revision, package_versions
 from .run_status import body_down, drive_status, pitched_over
 from .scenario import RunParameters, ScenarioParameters, prepare_run
 from .sensors import Sensors
+
+if TYPE_CHECKING:  # numba's import only when a run asks for the compiled step
+    from .compiled.compiled_controller import CompiledController
 
 # The body box is checked against the terrain every this many steps [-].
 FALL_CHECK_PERIOD = 10
@@ -149,12 +152,14 @@ class Simulation:
         self.controller: Controller = make_controller(controller, robot, params.controller)
         # "" when the step runs compiled, else why it runs on the Python path
         self.python_path_reason = "world.compiled is false"
+        self._compiled: CompiledController | None = None
         if params.world.compiled:  # numba's import and the kernels' load only when asked
-            from .compiled.compiled_controller import CompiledController, unsupported
+            from .compiled import compiled_controller
 
-            self.python_path_reason = unsupported(self.controller)
+            self.python_path_reason = compiled_controller.unsupported(self.controller)
             if not self.python_path_reason:
-                self.controller = CompiledController(self.controller)
+                compiled = compiled_controller.CompiledController(self.controller)
+                self.controller = self._compiled = compiled
         declared = dict(self.controller.log_channels)
         self.widths = log_widths(len(robot.joint_names()), declared)
         self.row_width = sum(self.widths.values())
@@ -249,17 +254,33 @@ class Simulation:
             r[2] * wx + r[5] * wy + r[8] * wz,
         )
         speed_command = scenario.speed_command(self.time)
-        observation = self.sensors.read(
-            positions,
-            velocities,
-            self._applied,
-            head_orientation,
-            gyro,
-            specific_force,
-            speed_command,
-            scenario.leg_length,
-        )
-        command = self.controller.step(observation, dt)
+        if self._compiled is None:
+            observation = self.sensors.read(
+                positions,
+                velocities,
+                self._applied,
+                head_orientation,
+                gyro,
+                specific_force,
+                speed_command,
+                scenario.leg_length,
+            )
+            command = self.controller.step(observation, dt)
+        else:  # the sensor model and the controller in one compiled call
+            command = self._compiled.sense_and_step(
+                self.sensors,
+                (
+                    *positions,
+                    *velocities,
+                    *self._applied,
+                    *head_orientation,
+                    *gyro,
+                    *specific_force,
+                ),
+                speed_command,
+                scenario.leg_length,
+                dt,
+            )
         torques, log = command.joint_torques, command.log
         if len(log) != self._controller_width or len(torques) != len(positions):
             raise ParameterError(

@@ -70,7 +70,7 @@ class Sensors:
         self.parameters = params
         self._rng = np.random.default_rng(seed)
         self._queue: deque[Observation] = deque()
-        self._rows: list[list[float]] = []
+        self._rows: list[list[float]] | None = None  # the block's rows, as Python floats
         self._next = 0
         self._joints = joints
         # Per step: encoders, joint velocities and torques, gyro, accelerometer,
@@ -91,15 +91,28 @@ class Sensors:
             + [0.0] * 3
         )
         self._width = len(self._scale)
+        self.block = np.empty((0, self._width))  # rows of noise, drawn by advance()
+
+    def advance(self) -> int:
+        """The index in :attr:`block` of this step's row of noise, drawing a block when spent.
+
+        Each row is bias + sigma * n per channel: joint positions, velocities and torques, the
+        gyro, the accelerometer, then the orientation's small rotation.
+        """
+        if self._next == len(self.block):
+            normals = self._rng.standard_normal((self._BLOCK, self._width))
+            self.block = self._bias + self._scale * normals
+            self._rows = None
+            self._next = 0
+        index = self._next
+        self._next += 1
+        return index
 
     def _noise(self) -> list[float]:
-        if self._next == len(self._rows):
-            normals = self._rng.standard_normal((self._BLOCK, self._width))
-            self._rows = (self._bias + self._scale * normals).tolist()
-            self._next = 0
-        row = self._rows[self._next]
-        self._next += 1
-        return row
+        index = self.advance()
+        if self._rows is None:
+            self._rows = self.block.tolist()
+        return self._rows[index]
 
     def read(
         self,

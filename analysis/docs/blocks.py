@@ -595,8 +595,7 @@ def _compiled(sources: Sources, _: str) -> str:
                     f"{split['step_us']:.0f}",
                     f"{split['physics_us']:.0f}",
                     f"{split['api_us']:.0f}",
-                    f"{split['controller_us']:.0f}",
-                    f"{split['sensors_us']:.0f}",
+                    f"{split['controller_us'] + split['sensors_us']:.0f}",
                     f"{split['rest_us']:.0f}",
                     f"{targets[engine]:g}x: " + ("met" if factor >= targets[engine] else "NOT met"),
                 )
@@ -610,8 +609,7 @@ def _compiled(sources: Sources, _: str) -> str:
         "step [us]",
         "physics [us]",
         "API calls [us]",
-        "controller [us]",
-        "sensors [us]",
+        "sensors and controller [us]",
         "rest [us]",
         "target",
     )

@@ -26,8 +26,9 @@ from wbr_dyn.control.target_stabilizer import TargetStabilizer
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.validation import require_positive
 
+from ..sensors import Sensors
 from . import layout
-from .controller_kernel import BAD_COMMAND, controller_reset, controller_step
+from .controller_kernel import BAD_COMMAND, controller_reset, controller_step, sensed_step
 from .packing import COMPILED_CHANNELS, kernel_arrays
 
 
@@ -59,6 +60,10 @@ class CompiledController:
         self._state = np.zeros(layout.S_WIDTH + 2 * self._indices[layout.I_TAP_COUNT])
         self._observation = np.empty(3 * n + 13)
         self._torques = np.empty(n)
+        self._true = np.empty(3 * n + 10)  # sense_and_step's readings
+        self._sensors: Sensors | None = None  # whose delay the ring keeps
+        self._ring: np.ndarray | None = None
+        self._ring_state = np.zeros(2, dtype=np.int64)
         self._log = np.empty(layout.LOG_WIDTH)
         # the paper's admittance runs at its sampling time T, the target's filter at its
         # design's (the same); a suspension at any period
@@ -115,6 +120,50 @@ class CompiledController:
         if code == BAD_COMMAND:
             raise ParameterError(
                 f"leg length command must be finite, got {observation.leg_length_command!r} m, "
+                "0.0 m/s, 0.0 m/s^2"
+            )
+        return Command(tuple(self._torques.tolist()), tuple(self._log.tolist()))
+
+    def sense_and_step(
+        self,
+        sensors: Sensors,
+        true: tuple[float, ...],
+        speed_command: float,
+        leg_length_command: float,
+        dt: float,
+    ) -> Command:
+        """``sensors.read`` and :meth:`step` in one compiled call.
+
+        ``true``: the joints' positions, velocities and applied torques, the IMU's orientation
+        (x, y, z, w), gyro and accelerometer, as the simulator gives them; ``sensors``' generator
+        draws the noise, the kernel keeps the delay.
+        """
+        if dt != self._checked_dt:
+            self._check(dt)
+        if self._ring is None or self._sensors is not sensors:
+            self._sensors = sensors
+            self._ring = np.zeros((sensors.parameters.delay_steps + 1, 3 * self._joints + 10))
+            self._ring_state = np.zeros(2, dtype=np.int64)
+        index = sensors.advance()
+        self._true[:] = true
+        code = sensed_step(
+            self._parameters,
+            self._indices,
+            self._state,
+            self._ring,
+            self._ring_state,
+            sensors.block[index],
+            self._true,
+            speed_command,
+            leg_length_command,
+            dt,
+            self._observation,
+            self._torques,
+            self._log,
+        )
+        if code == BAD_COMMAND:
+            raise ParameterError(
+                f"leg length command must be finite, got {leg_length_command!r} m, "
                 "0.0 m/s, 0.0 m/s^2"
             )
         return Command(tuple(self._torques.tolist()), tuple(self._log.tolist()))

@@ -43,6 +43,7 @@ from .layout import (
     S_STANDING,
 )
 from .numerics import kernel, largest, smallest
+from .sensors_kernel import sensors_read
 from .suspension_kernel import suspension_reset, suspension_step
 from .target_kernel import target_reset, target_step
 
@@ -266,3 +267,32 @@ def controller_step(
     log[15] = out[8]
     log[16], log[17], log[18] = balance[10], balance[12], balance[11]
     return 0
+
+
+@kernel
+def sensed_step(
+    params: np.ndarray,
+    indices: np.ndarray,
+    state: np.ndarray,
+    ring: np.ndarray,
+    ring_state: np.ndarray,
+    noise: np.ndarray,
+    true: np.ndarray,
+    speed_command: float,
+    leg_length_command: float,
+    dt: float,
+    observation: np.ndarray,
+    torques: np.ndarray,
+    log: np.ndarray,
+) -> int:
+    """The sensor model (:func:`.sensors_kernel.sensors_read`) then :func:`controller_step`.
+
+    ``true``: the readings as the simulator gives them (``sensors_read``'s); the operator's
+    commands are this period's, the yaw rate's zero (the runner's).
+    """
+    n = indices[I_JOINTS]
+    sensors_read(ring, ring_state, noise, true, observation[: 3 * n + 10])
+    observation[3 * n + 10] = speed_command
+    observation[3 * n + 11] = 0.0
+    observation[3 * n + 12] = leg_length_command
+    return controller_step(params, indices, state, observation, dt, torques, log)

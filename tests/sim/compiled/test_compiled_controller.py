@@ -1,4 +1,4 @@
-"""The compiled step against the Python controllers it mirrors (the reference).
+"""The compiled step against the Python classes it mirrors (the reference).
 
 Closed loops run both ways (``world.compiled``) and compared channel by channel, every
 engine and paper terrain; the branches a paper terrain does not reach (the push's
@@ -7,6 +7,7 @@ Python functions they copy, on random inputs (the motors' clip beyond their boun
 """
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -18,8 +19,11 @@ from sim.compiled.compiled_controller import CompiledController, unsupported
 from sim.compiled.controller_kernel import motors_clip
 from sim.compiled.numerics import remainder
 from sim.compiled.packing import kernel_arrays
+from sim.compiled.sensors_kernel import sensors_read
 from sim.fault_scenarios import fault_scenarios
-from sim.runner import run
+from sim.runner import Simulation, run
+from sim.scenario import prepare_run
+from sim.sensors import SensorParameters, Sensors
 from wbr_dyn.control.controller import Observation
 from wbr_dyn.control.curb_push import REFUSALS
 from wbr_dyn.control.registry import make_controller
@@ -116,6 +120,53 @@ def test_the_motors_clip_as_the_python_model_over_random_torques_and_speeds(robo
         clipped = torques.copy()
         motors_clip(parameters, indices, clipped, speeds)
         assert clipped.tolist() == list(expected)
+
+
+@pytest.mark.parametrize("delay", [0, 1, 3])
+def test_the_sensor_model_reads_as_the_python_one_to_the_bit(delay):
+    """The same seed's noise, the orientation's small rotation and the delay's ring, on
+    random readings (6 joints), against ``Sensors.read``."""
+    parameters = replace(SensorParameters(), delay_steps=delay, gyro_bias=(0.01, -0.02, 0.03))
+    python, compiled = Sensors(parameters, seed=4), Sensors(parameters, seed=4)
+    ring = np.zeros((delay + 1, 28))
+    ring_state = np.zeros(2, dtype=np.int64)
+    out = np.empty(28)
+    rng = np.random.default_rng(5)
+    for _ in range(1500):  # past a block of 1024 rows
+        true = rng.normal(size=28)
+        true[18:22] /= np.linalg.norm(true[18:22])  # a unit quaternion
+        values = true.tolist()
+        expected = python.read(
+            tuple(values[0:6]), tuple(values[6:12]), tuple(values[12:18]),
+            tuple(values[18:22]), tuple(values[22:25]), tuple(values[25:28]),
+        )  # fmt: skip
+        index = compiled.advance()  # first: it may draw a new block
+        sensors_read(ring, ring_state, compiled.block[index], true, out)
+        assert out.tolist() == [
+            *expected.joint_positions, *expected.joint_velocities, *expected.joint_torques,
+            *expected.orientation, *expected.angular_velocity, *expected.linear_acceleration,
+        ]  # fmt: skip
+
+
+def test_mujocos_wheel_contacts_read_as_the_python_method_to_the_bit():
+    """Both wheels on the rugged terrain, step by step, the kernel against the method."""
+    robot, terrain, parameters = prepare_run(
+        "rugged", "baseline", {"world.simulator": "mujoco", "world.compiled": True}
+    )
+    simulation = Simulation(robot, terrain, parameters, "baseline")
+    backend = simulation.backend
+    kernel = backend._compiled_contacts
+    assert kernel is not None
+    touched = 0
+    for _ in range(1500):
+        simulation.step()
+        compiled = backend._read_contacts()
+        backend._compiled_contacts = None
+        python = backend._read_contacts()
+        backend._compiled_contacts = kernel
+        assert compiled == python
+        touched += python.touch == [1.0, 1.0]
+    assert touched == 1500
 
 
 def test_remainder_is_pythons_to_the_bit_and_at_its_ties():
