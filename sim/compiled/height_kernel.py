@@ -288,6 +288,53 @@ def sense(
 
 
 @kernel
+def sense_leg(
+    params: np.ndarray,
+    state: np.ndarray,
+    side: int,
+    sensors: np.ndarray,
+    specific: float,
+    body_x_axis_z: float,
+    body_z_axis_z: float,
+    dt: float,
+) -> bool:
+    """:func:`sense` of leg ``side`` (0 left, 1 right) on its blocks: on the ground."""
+    block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
+    links = params[P_LINKS + side * LINKS_WIDTH : P_LINKS + (side + 1) * LINKS_WIDTH]
+    on_ground, _ = sense(
+        params,
+        block,
+        links,
+        sensors[side],
+        specific,
+        body_x_axis_z,
+        body_z_axis_z,
+        params[P_HS_WHEEL_MASS],
+        dt,
+    )
+    return on_ground
+
+
+@kernel
+def relative_vertical_velocity(
+    params: np.ndarray, sensors: np.ndarray, body_x_axis_z: float, body_z_axis_z: float
+) -> float:
+    """``head_velocity_filter.relative_vertical_velocity`` [m/s].
+
+    The head's vertical velocity relative to the axles, both legs' mean; a leg with a
+    non-finite sample adds nothing.
+    """
+    relative = 0.0
+    for side in range(2):
+        q1, q2, dq1, dq2 = sensors[side, 0], sensors[side, 1], sensors[side, 2], sensors[side, 3]
+        if math.isfinite(q1 + q2 + dq1 + dq2):
+            j11, j12, j21, j22 = jacobian(params, q1, q2)
+            v_x, v_z = j11 * dq1 + j12 * dq2, j21 * dq1 + j22 * dq2
+            relative -= 0.5 * (body_x_axis_z * v_x + body_z_axis_z * v_z)
+    return relative
+
+
+@kernel
 def height_step(
     params: np.ndarray,
     leg: np.ndarray,
@@ -384,22 +431,11 @@ def paper_step(
         state[S_HS_TIME] > params[P_HS_START_DELAY]
         and state[S_HS_SINCE_TOUCHDOWN] > params[P_HS_TOUCHDOWN_HOLD]
     )
-    wheel_mass = params[P_HS_WHEEL_MASS]
     on = np.empty(2, dtype=np.bool_)
     for side in range(2):
-        block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
-        links = params[P_LINKS + side * LINKS_WIDTH : P_LINKS + (side + 1) * LINKS_WIDTH]
-        on[side] = sense(
-            params,
-            block,
-            links,
-            sensors[side],
-            specific,
-            body_x_axis_z,
-            body_z_axis_z,
-            wheel_mass,
-            dt,
-        )[0]
+        on[side] = sense_leg(
+            params, state, side, sensors, specific, body_x_axis_z, body_z_axis_z, dt
+        )
     if airborne:
         on[0] = on[1] = False
     left_leg = state[S_LEGS : S_LEGS + LEG_WIDTH]
@@ -408,7 +444,7 @@ def paper_step(
         if params[P_HS_GROUND_SOURCE] == 0.0:
             total_force = left_leg[L_FE_CONTACT] + right_leg[L_FE_CONTACT]
         else:  # HeadStabilizer._ground_force
-            wheel_weight = wheel_mass * params[P_HC_GRAVITY]
+            wheel_weight = params[P_HS_WHEEL_MASS] * params[P_HC_GRAVITY]
             head = 0.5 * params[P_HS_HEAD_MASS] * specific
             total_force = (
                 0.0

@@ -1,18 +1,54 @@
 """The compiler's settings, and the few functions of Python's math that numba lacks.
 
-Every kernel is compiled with :data:`kernel`: numba's ``njit`` in nopython mode, its
-machine code cached on disk beside the source (``cache=True``), so a second process
-loads it instead of compiling. No fast-math: the kernels' float operations are IEEE's,
-in the order the Python classes write them, so both paths agree to the last bit but
-where libm and CPython differ (``math.hypot``, by at most an ulp).
+Every kernel is compiled with :func:`kernel`: numba's ``njit`` in nopython mode, its
+machine code cached on disk (``cache=True``), so a second process loads it instead of
+compiling. No fast-math: the kernels' float operations are IEEE's, in the order the
+Python classes write them, so both paths agree to the last bit but where libm and
+CPython differ (``math.hypot``, by at most an ulp).
+
+The cache is kept per version of the kernels' sources: numba checks only a function's
+own file, so a caller's cached code would keep an edited callee's old body (its
+machine code has the callee's inside). Each version's cache is a folder named after a
+hash of every module of this package, under ``NUMBA_CACHE_DIR`` when it is set, else
+beside the sources in ``__pycache__/numba``.
 """
 
+import hashlib
 import math
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import TypeVar, cast
 
+import numba
 import numpy as np
-from numba import njit
 
-kernel = njit(cache=True)
+
+def fingerprint(folder: Path) -> str:
+    """A hash of every module in ``folder`` (names and sources): the kernels' version."""
+    digest = hashlib.sha256()
+    for path in sorted(folder.glob("*.py")):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+_HERE = Path(__file__).resolve().parent
+CACHE = Path(os.environ.get("NUMBA_CACHE_DIR") or _HERE / "__pycache__" / "numba") / fingerprint(
+    _HERE
+)
+
+F = TypeVar("F", bound=Callable)
+
+
+def kernel(function: F) -> F:
+    """``function`` compiled (nopython) and cached in :data:`CACHE`."""
+    config = numba.config  # its settings are set at run time: the type checker sees none
+    previous = config.CACHE_DIR  # type: ignore[attr-defined]  # read as the decorator runs
+    config.CACHE_DIR = str(CACHE)  # type: ignore[attr-defined]
+    try:
+        return cast(F, numba.njit(cache=True)(function))
+    finally:
+        config.CACHE_DIR = previous  # type: ignore[attr-defined]
 
 
 @kernel

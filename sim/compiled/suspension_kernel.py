@@ -13,15 +13,12 @@ import math
 import numpy as np
 
 from .balance_kernel import jacobian
-from .height_kernel import height_step, sense
+from .height_kernel import height_step, relative_vertical_velocity, sense_leg
 from .layout import (
     L_NORMAL_FORCE,
     LEG_WIDTH,
-    LINKS_WIDTH,
     P_HS_HANGING_FORCE,
     P_HS_START_DELAY,
-    P_HS_WHEEL_MASS,
-    P_LINKS,
     P_SHANK,
     P_SU_COMPENSATE,
     P_SU_DAMPING_DIFFERENCE,
@@ -96,13 +93,7 @@ def _velocity_update(
         state[S_VF_HIGH] += dt * ((specific - params[P_VF_GRAVITY]) - leak)
     if airborne:
         return state[S_VF_HIGH] + state[S_VF_LOW]
-    relative = 0.0  # head_velocity_filter.relative_vertical_velocity
-    for side in range(2):
-        q1, q2, dq1, dq2 = sensors[side, 0], sensors[side, 1], sensors[side, 2], sensors[side, 3]
-        if math.isfinite(q1 + q2 + dq1 + dq2):
-            j11, j12, j21, j22 = jacobian(params, q1, q2)
-            v_x, v_z = j11 * dq1 + j12 * dq2, j21 * dq1 + j22 * dq2
-            relative -= 0.5 * (body_x_axis_z * v_x + body_z_axis_z * v_z)
+    relative = relative_vertical_velocity(params, sensors, body_x_axis_z, body_z_axis_z)
     if math.isfinite(relative):
         state[S_VF_LOW] += dt / tau * (relative - state[S_VF_LOW])
     return state[S_VF_HIGH] + state[S_VF_LOW]
@@ -197,23 +188,11 @@ def suspension_step(
             params, state, sensors, specific, body_x_axis_z, body_z_axis_z, airborne, dt
         )
     )
-    wheel_mass = params[P_HS_WHEEL_MASS]
     errors, rates, lengths, references = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
     forces = np.empty(2)
     for side in range(2):
         block = state[S_LEGS + side * LEG_WIDTH : S_LEGS + (side + 1) * LEG_WIDTH]
-        links = params[P_LINKS + side * LINKS_WIDTH : P_LINKS + (side + 1) * LINKS_WIDTH]
-        on = sense(
-            params,
-            block,
-            links,
-            sensors[side],
-            specific,
-            body_x_axis_z,
-            body_z_axis_z,
-            wheel_mass,
-            dt,
-        )[0]
+        on = sense_leg(params, state, side, sensors, specific, body_x_axis_z, body_z_axis_z, dt)
         out[4 * side + 2] = 1.0 if on else 0.0
         q1, q2, dq1, dq2 = sensors[side, 0], sensors[side, 1], sensors[side, 2], sensors[side, 3]
         reference = nominal + offsets[side]

@@ -12,8 +12,7 @@ import math
 
 import numpy as np
 
-from .balance_kernel import jacobian
-from .height_kernel import paper_step
+from .height_kernel import paper_step, relative_vertical_velocity
 from .layout import (
     I_HISTORY,
     I_TAP_COUNT,
@@ -79,21 +78,6 @@ def _legs_finite(sensors: np.ndarray) -> bool:
 
 
 @kernel
-def _relative(
-    params: np.ndarray, sensors: np.ndarray, body_x_axis_z: float, body_z_axis_z: float
-) -> float:
-    """``head_velocity_filter.relative_vertical_velocity`` [m/s]."""
-    relative = 0.0
-    for side in range(2):
-        q1, q2, dq1, dq2 = sensors[side, 0], sensors[side, 1], sensors[side, 2], sensors[side, 3]
-        if math.isfinite(q1 + q2 + dq1 + dq2):
-            j11, j12, j21, j22 = jacobian(params, q1, q2)
-            v_x, v_z = j11 * dq1 + j12 * dq2, j21 * dq1 + j22 * dq2
-            relative -= 0.5 * (body_x_axis_z * v_x + body_z_axis_z * v_z)
-    return relative
-
-
-@kernel
 def _calibrate(
     params: np.ndarray,
     state: np.ndarray,
@@ -106,7 +90,7 @@ def _calibrate(
     """``WheelPathVelocity.calibrate``: the accelerometer's bias, a least-squares slope."""
     if not (math.isfinite(specific) and _legs_finite(sensors)):
         return
-    relative = _relative(params, sensors, body_x_axis_z, body_z_axis_z)
+    relative = relative_vertical_velocity(params, sensors, body_x_axis_z, body_z_axis_z)
     state[S_WP_INTEGRAL] += (specific - params[P_WP_GRAVITY]) * dt
     state[S_WP_CLOCK] += dt
     y, t = state[S_WP_INTEGRAL] - relative, state[S_WP_CLOCK]
@@ -139,7 +123,7 @@ def _wheels_update(
         leak = 0.0 if airborne else state[S_WP_HIGH] / tau
         state[S_WP_HIGH] += dt * ((specific - params[P_WP_GRAVITY] - state[S_WP_BIAS]) - leak)
     if _legs_finite(sensors):
-        relative = _relative(params, sensors, body_x_axis_z, body_z_axis_z)
+        relative = relative_vertical_velocity(params, sensors, body_x_axis_z, body_z_axis_z)
         state[S_WP_LOW] += dt / tau * (relative - state[S_WP_LOW])
         first = state[S_WP_HIGH] + state[S_WP_LOW] - relative
         state[S_WP_VELOCITY] += (first - state[S_WP_PREVIOUS]) - dt / tau * state[S_WP_VELOCITY]

@@ -7,6 +7,7 @@ Python functions they copy, on random inputs (the motors' clip beyond their boun
 """
 
 import math
+import shutil
 from dataclasses import replace
 from pathlib import Path
 
@@ -15,6 +16,7 @@ import pytest
 from click.testing import CliRunner
 
 from sim.cli import main
+from sim.compiled import numerics
 from sim.compiled.compiled_controller import CompiledController, unsupported
 from sim.compiled.controller_kernel import motors_clip
 from sim.compiled.numerics import remainder
@@ -167,6 +169,20 @@ def test_mujocos_wheel_contacts_read_as_the_python_method_to_the_bit():
         assert compiled == python
         touched += python.touch == [1.0, 1.0]
     assert touched == 1500
+
+
+def test_the_kernels_cache_is_kept_per_version_of_their_sources(tmp_path):
+    """numba checks only a function's own file: an edit to any kernel module must move
+    the cache, or a caller would keep a callee's old machine code."""
+    package = Path(numerics.__file__).parent
+    assert numerics.CACHE.name == numerics.fingerprint(package)
+    copy = tmp_path / "compiled"
+    shutil.copytree(package, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    before = numerics.fingerprint(copy)
+    assert before == numerics.fingerprint(package)
+    callee = copy / "height_kernel.py"
+    callee.write_text(callee.read_text().replace("FOLDED_LENGTH = 1e-6", "FOLDED_LENGTH = 2e-6"))
+    assert numerics.fingerprint(copy) != before
 
 
 def test_remainder_is_pythons_to_the_bit_and_at_its_ties():
