@@ -46,9 +46,11 @@ def main() -> None:
         "numpy": np.__version__,
         "pinocchio": pin.__version__,
     }
+    dates = results.setdefault("dates", {})  # each part's, as --only re-runs some
     for name in args.only or sorted(BENCHMARKS):
         print(f"running {name} ...", flush=True)
         results[name] = BENCHMARKS[name]()
+        dates[name] = results["machine"]["date"][:10]
         print(json.dumps(results[name], indent=2))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     temporary = args.out.with_suffix(".tmp")

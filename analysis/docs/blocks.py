@@ -523,10 +523,13 @@ BENCH = "`benchmarks/results.json`, `make bench`"
 
 @block("performance.machine", BENCH)
 def _machine(sources: Sources, _: str) -> str:
-    machine = sources.benchmarks["machine"]
+    bench = sources.benchmarks
+    machine = bench["machine"]
+    dates = bench.get("dates", {})
+    parts = ", ".join(f"{name.replace('_', ' ')} {dates[name]}" for name in sorted(dates))
     return (
-        f"Measured on {machine['date'][:10]}: {machine['cpu_count']} cores, Python "
-        f"{machine['python']}, numpy {machine['numpy']}, Pinocchio {machine['pinocchio']}."
+        f"{machine['cpu_count']} cores, Python {machine['python']}, numpy {machine['numpy']}, "
+        f"Pinocchio {machine['pinocchio']}. Measured: {parts or machine['date'][:10]}."
     )
 
 
