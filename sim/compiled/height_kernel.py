@@ -17,8 +17,6 @@ from .layout import (
     L_CD_HEAD_SET,
     L_CD_ON_GROUND,
     L_CD_PENDING,
-    L_CD_RAW,
-    L_CD_VALID,
     L_CD_WHEEL_SET,
     L_FD_ON_GROUND,
     L_FD_PENDING,
@@ -30,7 +28,6 @@ from .layout import (
     L_FORCE_ON_GROUND,
     L_HC_HIP,
     L_HC_KNEE,
-    L_HC_LEG_FORCE,
     L_NORMAL_FORCE,
     L_PREVIOUS_DQ1,
     L_PREVIOUS_DQ2,
@@ -94,7 +91,7 @@ FOLDED_LENGTH = 1e-6  # [m] height_controller.FOLDED_LENGTH
 def leg_reset(leg: np.ndarray) -> None:
     """``LegSensing.reset`` and ``HeightController.reset`` of one leg."""
     leg[:] = 0.0
-    leg[L_FORCE_ON_GROUND] = leg[L_CD_ON_GROUND] = leg[L_CD_RAW] = leg[L_CD_VALID] = 1.0
+    leg[L_FORCE_ON_GROUND] = leg[L_CD_ON_GROUND] = 1.0
     leg[L_FD_ON_GROUND] = 1.0
 
 
@@ -125,9 +122,7 @@ def _contact_step(
     """``ContactDetector.step``: Table indices, filtered and debounced."""
     on_ground = leg[L_CD_ON_GROUND] != 0.0
     if not (math.isfinite(head) and math.isfinite(wheel)):
-        leg[L_CD_VALID] = 0.0
         return on_ground
-    leg[L_CD_VALID] = 1.0
     time_constant = params[P_CD_TIME_CONSTANT]
     zdd = _low_pass(leg, L_CD_HEAD_SET, time_constant, head, dt)
     a_z = _low_pass(leg, L_CD_WHEEL_SET, time_constant, wheel, dt)
@@ -138,7 +133,6 @@ def _contact_step(
         or (head_class == -1 and wheel_class == 1)
         or (head_class == 0 and wheel_class == 0)
     )
-    leg[L_CD_RAW] = 1.0 if raw else 0.0
     if raw == on_ground:
         leg[L_CD_PENDING] = 0.0
         return on_ground
@@ -361,7 +355,6 @@ def height_step(
         + params[P_HC_GRAVITY_MASS] * params[P_HC_GRAVITY]
         + extra_force
     )
-    leg[L_HC_LEG_FORCE] = force
     scale = force / length if length > FOLDED_LENGTH else 0.0
     f_x, f_z = x * scale, z * scale
     knee_limit = params[P_HC_KNEE_LIMIT]

@@ -246,33 +246,31 @@ S_TG_BLEND = _at("S")  # [-] beta_s
 S_TG_DAMPING_BLEND = _at("S")  # [-] beta_d
 S_TG_SINCE_IMPACT = _at("S")  # [s]
 # per leg
-LEG_WIDTH = 24
+LEG_WIDTH = 21
 S_LEGS = _at("S", 2 * LEG_WIDTH)
-# offsets inside a leg's block
-L_HC_LEG_FORCE = 0  # [N]
-L_HC_HIP = 1  # [N m] the height controller's last torques
-L_HC_KNEE = 2
-L_PREVIOUS_SET = 3
-L_PREVIOUS_DQ1 = 4  # [rad/s]
-L_PREVIOUS_DQ2 = 5
-L_NORMAL_FORCE = 6  # [N]
-L_FORCE_ON_GROUND = 7
-L_CD_HEAD_SET = 8
-L_CD_HEAD = 9  # [m/s^2] filtered
-L_CD_WHEEL_SET = 10
-L_CD_WHEEL = 11
-L_CD_PENDING = 12  # [s]
-L_CD_ON_GROUND = 13
-L_CD_RAW = 14
-L_CD_VALID = 15
-L_FD_SET = 16
-L_FD_FORCE = 17  # [N] filtered
-L_FD_PENDING = 18  # [s]
-L_FD_ON_GROUND = 19
-L_FE_SUPPORT = 20  # [N]
-L_FE_LINKS_SUPPORT = 21  # [N]
-L_FE_CONTACT = 22  # [N] F_z
-L_FE_VALID = 23
+# offsets inside a leg's block (what the Python classes keep and read back; their
+# records nothing reads, a leg's force and Table I's raw verdict, are not kept)
+L_HC_HIP = 0  # [N m] the height controller's last torques
+L_HC_KNEE = 1
+L_PREVIOUS_SET = 2
+L_PREVIOUS_DQ1 = 3  # [rad/s]
+L_PREVIOUS_DQ2 = 4
+L_NORMAL_FORCE = 5  # [N]
+L_FORCE_ON_GROUND = 6
+L_CD_HEAD_SET = 7
+L_CD_HEAD = 8  # [m/s^2] filtered
+L_CD_WHEEL_SET = 9
+L_CD_WHEEL = 10
+L_CD_PENDING = 11  # [s]
+L_CD_ON_GROUND = 12
+L_FD_SET = 13
+L_FD_FORCE = 14  # [N] filtered
+L_FD_PENDING = 15  # [s]
+L_FD_ON_GROUND = 16
+L_FE_SUPPORT = 17  # [N]
+L_FE_LINKS_SUPPORT = 18  # [N]
+L_FE_CONTACT = 19  # [N] F_z
+L_FE_VALID = 20
 S_WIDTH = _cursor["S"]  # the target's history follows
 
 # -- the log the kernel writes (DiabloController.LOG_CHANNELS' order) ---------------------
