@@ -1,4 +1,4 @@
-"""A shipped controller's step as one compiled call: ``compiled(controller)``.
+"""A shipped controller's step as one compiled call: ``CompiledController(controller)``.
 
 :class:`CompiledController` takes a built
 :class:`~wbr_dyn.control.diablo_controller.DiabloController` and runs its step in the
@@ -53,7 +53,6 @@ class CompiledController:
         if reason:
             raise ParameterError(f"no compiled step: {reason}")
         assert isinstance(controller, DiabloController)  # unsupported() said so
-        self.controller = controller
         self._parameters, self._indices = kernel_arrays(controller)
         n = len(controller._motors.motors)
         self._joints = n
