@@ -51,6 +51,7 @@ from .sensors import Sensors
 
 if TYPE_CHECKING:  # numba's import only when a run asks for the compiled step
     from .compiled.compiled_controller import CompiledController
+    from .compiled.mujoco_loop import MujocoLoop
 
 # The body box is checked against the terrain every this many steps [-].
 FALL_CHECK_PERIOD = 10
@@ -184,6 +185,15 @@ class Simulation:
         # [m] the axle's x that ends the run on arrival (scenario.extra_time), or inf
         self._arrival_x = scenario.arrival_x(terrain) if scenario.ends_on_arrival() else math.inf
         self.arrived = False
+        # "" when the steps run in the compiled loop, else why they run one by one from Python
+        self.python_loop_reason = self.python_path_reason or "world.compiled is false"
+        self._loop: MujocoLoop | None = None
+        if self._compiled is not None:
+            from .compiled import mujoco_loop
+
+            self.python_loop_reason = mujoco_loop.unsupported(self)
+            if not self.python_loop_reason:
+                self._loop = mujoco_loop.MujocoLoop(self)
 
     @property
     def physics_seconds(self) -> float:
@@ -327,6 +337,30 @@ class Simulation:
             *log,
         )
 
+    def run_steps(
+        self, steps: int, progress: Callable[[int, int], None] | None = None
+    ) -> np.ndarray:
+        """Up to ``steps`` steps, until the run ends; the recorded rows (one per step).
+
+        In the compiled loop when there is one (``python_loop_reason`` is ""), else
+        :meth:`step` by step. Ctrl-C ends the run with status ``interrupted``, its rows kept.
+        """
+        if self._loop is not None:
+            return self._loop.run(steps, progress)
+        rows = array("d")
+        try:
+            for k in range(steps):
+                row = self.step()
+                if row is not None:
+                    rows.extend(row)
+                if self.status != "completed" or self.arrived:
+                    break
+                if progress is not None and k % 100 == 0:
+                    progress(k, steps)
+        except KeyboardInterrupt:  # Ctrl-C: keep what was run, say so in the status
+            self.status = "interrupted"
+        return np.frombuffer(rows, dtype=np.float64).reshape(-1, self.row_width)
+
     def _disturb(self, scenario: ScenarioParameters) -> None:
         """Set the scenario's push and the lifting hand for the coming step."""
         push = scenario.push_at(self.time)
@@ -417,23 +451,11 @@ def run(
     robot, terrain, params = prepare_run(terrain, controller, overrides, robot)
     steps = round(params.scenario.duration_for(terrain) / params.world.time_step)
     simulation = Simulation(robot, terrain, params, controller, gui=gui)
-    width = simulation.row_width
-    rows = array("d")
     try:
-        check_log_size(params, terrain, width)
-        for k in range(steps):
-            row = simulation.step()
-            if row is not None:
-                rows.extend(row)
-            if simulation.status != "completed" or simulation.arrived:
-                break
-            if progress is not None and k % 100 == 0:
-                progress(k, steps)
-    except KeyboardInterrupt:  # Ctrl-C: keep what was run, say so in the status
-        simulation.status = "interrupted"
+        check_log_size(params, terrain, simulation.row_width)
+        recorded = simulation.run_steps(steps, progress)
     finally:
         simulation.close()
-    recorded = np.frombuffer(rows, dtype=np.float64).reshape(-1, width)
     channels = _channels(robot, terrain, recorded, simulation.widths)
     status = simulation.status
     if status == "completed":
@@ -467,6 +489,9 @@ def run(
         "step": {
             "path": "python" if simulation.python_path_reason else "compiled",
             "python_path_reason": simulation.python_path_reason,
+            # and the loop around it: "compiled" (one call per chunk of steps), or "python"
+            "loop": "python" if simulation.python_loop_reason else "compiled",
+            "python_loop_reason": simulation.python_loop_reason,
         },
         "versions": {"python": platform.python_version(), **package_versions(LOGGED_PACKAGES)},
         "git_revision": git_revision(),

@@ -100,19 +100,36 @@ class Sensors:
         gyro, the accelerometer, then the orientation's small rotation.
         """
         if self._next == len(self.block):
-            normals = self._rng.standard_normal((self._BLOCK, self._width))
-            self.block = self._bias + self._scale * normals
-            self._rows = None
-            self._next = 0
+            self._draw()
         index = self._next
         self._next += 1
         return index
+
+    def _draw(self) -> None:
+        """The next block of noise rows."""
+        normals = self._rng.standard_normal((self._BLOCK, self._width))
+        self.block = self._bias + self._scale * normals
+        self._rows = None
+        self._next = 0
 
     def _noise(self) -> list[float]:
         index = self.advance()
         if self._rows is None:
             self._rows = self.block.tolist()
         return self._rows[index]
+
+    def rows(self, count: int) -> np.ndarray:
+        """The next ``count`` steps' noise rows, as ``count`` calls of :meth:`advance` give."""
+        out = np.empty((count, self._width))
+        filled = 0
+        while filled < count:
+            if self._next == len(self.block):
+                self._draw()
+            take = min(count - filled, len(self.block) - self._next)
+            out[filled : filled + take] = self.block[self._next : self._next + take]
+            self._next += take
+            filled += take
+        return out
 
     def read(
         self,

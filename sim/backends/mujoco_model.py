@@ -121,6 +121,28 @@ def _add_ground(spec: mujoco.MjSpec, ground: Ground, params: WorldParameters) ->
     return names
 
 
+# Each wheel's contact sensor (MuJoCo's fixed-size copy of its contacts, for a compiled
+# loop that cannot read the contact list): per slot found (the matched contacts' count),
+# the force in the contact frame, the position, the normal and the first tangent.
+CONTACT_SLOTS = 8
+CONTACT_SLOT_WIDTH = 13
+_CONTACT_DATA = sum(
+    1 << int(field)
+    for field in (
+        mujoco.mjtConDataField.mjCONDATA_FOUND,
+        mujoco.mjtConDataField.mjCONDATA_FORCE,
+        mujoco.mjtConDataField.mjCONDATA_POS,
+        mujoco.mjtConDataField.mjCONDATA_NORMAL,
+        mujoco.mjtConDataField.mjCONDATA_TANGENT,
+    )
+)
+
+
+def contact_sensor(side: str) -> str:
+    """The name of the ``side`` wheel's contact sensor."""
+    return f"wbr_contacts_{side}"
+
+
 def wheel_geom_prefix(side: str) -> str:
     """How the names of the ``side`` wheel's collision geoms begin."""
     return f"wbr_wheel_{side}_"
@@ -169,6 +191,15 @@ def build_model(
             gainprm=[1.0] + [0.0] * 9,
             ctrlrange=[-limit, limit],
             ctrllimited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        )
+    wheel_bodies = {joint.name: body.name for body in spec.bodies for joint in body.joints}
+    for side in ("left", "right"):  # every contact of the wheel's subtree (only wheels touch)
+        spec.add_sensor(
+            name=contact_sensor(side),
+            type=mujoco.mjtSensor.mjSENS_CONTACT,
+            objtype=mujoco.mjtObj.mjOBJ_XBODY,
+            objname=wheel_bodies[robot.description.legs[side].wheel],
+            intprm=[_CONTACT_DATA, 0, CONTACT_SLOTS],
         )
     grounds = _add_ground(spec, ground, params)
     hand = spec.worldbody.add_body(name=HAND, mocap=True)

@@ -32,6 +32,13 @@ from .controller_kernel import BAD_COMMAND, controller_reset, controller_step, s
 from .packing import COMPILED_CHANNELS, kernel_arrays
 
 
+def bad_command(leg_length_command: float) -> ParameterError:
+    """The Python classes' error for a leg length command [m] that is not finite."""
+    return ParameterError(
+        f"leg length command must be finite, got {leg_length_command!r} m, 0.0 m/s, 0.0 m/s^2"
+    )
+
+
 def unsupported(controller: object) -> str:
     """Why ``controller`` has no compiled step ("" when it has one)."""
     if type(controller) is not DiabloController:
@@ -117,11 +124,31 @@ class CompiledController:
             self._log,
         )
         if code == BAD_COMMAND:
-            raise ParameterError(
-                f"leg length command must be finite, got {observation.leg_length_command!r} m, "
-                "0.0 m/s, 0.0 m/s^2"
-            )
+            raise bad_command(observation.leg_length_command)
         return Command(tuple(self._torques.tolist()), tuple(self._log.tolist()))
+
+    def _ring_of(self, sensors: Sensors, dt: float) -> np.ndarray:
+        """The delay's ring of ``sensors`` (a new one for new sensors), ``dt`` [s] checked."""
+        if dt != self._checked_dt:
+            self._check(dt)
+        if self._ring is None or self._sensors is not sensors:
+            self._sensors = sensors
+            self._ring = np.zeros((sensors.parameters.delay_steps + 1, 3 * self._joints + 10))
+            self._ring_state = np.zeros(2, dtype=np.int64)
+        return self._ring
+
+    def loop_arrays(self, sensors: Sensors, dt: float) -> tuple[np.ndarray, ...]:
+        """What a compiled loop passes to ``sensed_step``, ``dt`` [s] checked.
+
+        Returns:
+            (params, indices, state, the delay's ring and its state, the true readings',
+            the observation's, the torques' and the log's buffers).
+        """
+        ring = self._ring_of(sensors, dt)
+        return (
+            self._parameters, self._indices, self._state, ring, self._ring_state, self._true,
+            self._observation, self._torques, self._log,
+        )  # fmt: skip
 
     def sense_and_step(
         self,
@@ -137,19 +164,14 @@ class CompiledController:
         (x, y, z, w), gyro and accelerometer, as the simulator gives them; ``sensors``' generator
         draws the noise, the kernel keeps the delay.
         """
-        if dt != self._checked_dt:
-            self._check(dt)
-        if self._ring is None or self._sensors is not sensors:
-            self._sensors = sensors
-            self._ring = np.zeros((sensors.parameters.delay_steps + 1, 3 * self._joints + 10))
-            self._ring_state = np.zeros(2, dtype=np.int64)
+        ring = self._ring_of(sensors, dt)
         index = sensors.advance()
         self._true[:] = true
         code = sensed_step(
             self._parameters,
             self._indices,
             self._state,
-            self._ring,
+            ring,
             self._ring_state,
             sensors.block[index],
             self._true,
@@ -161,8 +183,5 @@ class CompiledController:
             self._log,
         )
         if code == BAD_COMMAND:
-            raise ParameterError(
-                f"leg length command must be finite, got {leg_length_command!r} m, "
-                "0.0 m/s, 0.0 m/s^2"
-            )
+            raise bad_command(leg_length_command)
         return Command(tuple(self._torques.tolist()), tuple(self._log.tolist()))

@@ -42,7 +42,7 @@ from .layout import (
     S_OFF_TIME,
     S_STANDING,
 )
-from .numerics import kernel, largest, smallest
+from .numerics import kernel, largest, rotation_from_quaternion, smallest
 from .sensors_kernel import sensors_read
 from .suspension_kernel import suspension_reset, suspension_step
 from .target_kernel import target_reset, target_step
@@ -183,16 +183,8 @@ def controller_step(
         legs[6 * side : 6 * side + 4] = leg[0:4]
         legs[6 * side + 4] = wheel_sign * positions[wheel]
         legs[6 * side + 5] = wheel_velocities[side]
-    rotation = np.empty(9)  # orientation.rotation_from_quaternion
-    rotation[0] = 1.0 - 2.0 * (y * y + z * z)
-    rotation[1] = 2.0 * (x * y - z * w)
-    rotation[2] = 2.0 * (x * z + y * w)
-    rotation[3] = 2.0 * (x * y + z * w)
-    rotation[4] = 1.0 - 2.0 * (x * x + z * z)
-    rotation[5] = 2.0 * (y * z - x * w)
-    rotation[6] = 2.0 * (x * z - y * w)
-    rotation[7] = 2.0 * (y * z + x * w)
-    rotation[8] = 1.0 - 2.0 * (x * x + y * y)
+    rotation = np.empty(9)
+    rotation_from_quaternion(x, y, z, w, rotation)
     balance_step(
         params,
         indices,

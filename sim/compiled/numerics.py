@@ -86,3 +86,17 @@ def smallest(a: float, b: float) -> float:
 def clip(value: float, low: float, high: float) -> float:
     """``min(max(value, low), high)`` with Python's semantics (NaN passes through max)."""
     return smallest(largest(value, low), high)
+
+
+@kernel
+def rotation_from_quaternion(x: float, y: float, z: float, w: float, out: np.ndarray) -> None:
+    """``orientation.rotation_from_quaternion`` into ``out``: row-major R of (x, y, z, w)."""
+    out[0] = 1.0 - 2.0 * (y * y + z * z)
+    out[1] = 2.0 * (x * y - z * w)
+    out[2] = 2.0 * (x * z + y * w)
+    out[3] = 2.0 * (x * y + z * w)
+    out[4] = 1.0 - 2.0 * (x * x + z * z)
+    out[5] = 2.0 * (y * z - x * w)
+    out[6] = 2.0 * (x * z - y * w)
+    out[7] = 2.0 * (y * z + x * w)
+    out[8] = 1.0 - 2.0 * (x * x + y * y)

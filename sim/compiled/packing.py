@@ -15,6 +15,7 @@ from wbr_dyn.control.suspension import SuspensionStabilizer
 from wbr_dyn.control.target_stabilizer import TargetStabilizer
 from wbr_dyn.control.travel_guard import TravelGuard
 from wbr_dyn.estimation.leg_sensing import LegSensing
+from wbr_dyn.model.actuators import ActuatorModel
 from wbr_dyn.model.planar_leg import DEFAULT_MIN_SINGULARITY_MEASURE
 
 from . import layout
@@ -47,6 +48,24 @@ def kernel_arrays(controller: DiabloController) -> tuple[np.ndarray, np.ndarray]
     indices[layout.I_SCHEDULE] = len(values)
     for row in balance.schedule._rows:
         values.extend(row)
+    _motors(values, indices, motors)
+    indices[layout.I_TAPS], indices[layout.I_TAP_COUNT] = len(values), len(taps)
+    values.extend(taps)
+    indices[layout.I_HISTORY] = layout.S_WIDTH
+    return np.array(values, dtype=np.float64), np.array(indices, dtype=np.int64)
+
+
+def motor_arrays(motors: ActuatorModel) -> tuple[np.ndarray, np.ndarray]:
+    """``params`` and ``indices`` of ``motors`` alone, for ``controller_kernel.motors_clip``."""
+    values: list[float] = []
+    indices = [0] * layout.I_WIDTH
+    indices[layout.I_JOINTS] = len(motors.motors)
+    _motors(values, indices, motors)
+    return np.array(values, dtype=np.float64), np.array(indices, dtype=np.int64)
+
+
+def _motors(values: list[float], indices: list[int], motors: ActuatorModel) -> None:
+    """The motors' bounds: (peak, cap, 1 / no-load speed) each, the safe bounds, couplings."""
     indices[layout.I_MOTORS] = len(values)
     for limits in motors._limits:
         values.extend(limits)
@@ -55,10 +74,6 @@ def kernel_arrays(controller: DiabloController) -> tuple[np.ndarray, np.ndarray]
     indices[layout.I_COUPLINGS], indices[layout.I_COUPLED] = len(values), len(motors._legs)
     for knee, wheel, coupling in motors._legs:
         values.extend((float(knee), float(wheel), coupling))
-    indices[layout.I_TAPS], indices[layout.I_TAP_COUNT] = len(values), len(taps)
-    values.extend(taps)
-    indices[layout.I_HISTORY] = layout.S_WIDTH
-    return np.array(values, dtype=np.float64), np.array(indices, dtype=np.int64)
 
 
 def _balance(values: list[float], indices: list[int], controller: DiabloController) -> None:

@@ -106,3 +106,16 @@ def test_the_same_seed_gives_the_same_noise_and_another_seed_other_noise():
     assert draws(3) == draws(3)
     assert draws(3) != draws(4)
     assert all(math.isfinite(v) for row in draws(3) for v in row)
+
+
+def test_rows_are_the_noise_rows_advance_gives_across_blocks():
+    """A loop that takes a chunk of rows at once reads what step-by-step reads would."""
+    params = SensorParameters(encoder_noise=0.01, gyro_bias=(0.1, 0.0, -0.2))
+    one, chunked = Sensors(params, seed=4), Sensors(params, seed=4)
+    expected = []
+    for _ in range(3000):
+        index = one.advance()  # draws a block into one.block when the last is spent
+        expected.append(one.block[index])
+    taken = [chunked.rows(count) for count in (1000, 30, 1, 1969)]
+    np.testing.assert_array_equal(np.vstack(taken), expected)
+    assert chunked.advance() == one.advance()

@@ -76,8 +76,16 @@ def test_compiled_and_python_logs_agree_within_1e_9_over_2_s(controller, terrain
     assert python.metadata["step"] == {
         "path": "python",
         "python_path_reason": "world.compiled is false",
+        "loop": "python",
+        "python_loop_reason": "world.compiled is false",
     }
-    assert compiled.metadata["step"] == {"path": "compiled", "python_path_reason": ""}
+    loop = {"mujoco": "", "pybullet": "pybullet is called from Python every step"}[simulator]
+    assert compiled.metadata["step"] == {
+        "path": "compiled",
+        "python_path_reason": "",
+        "loop": "python" if loop else "compiled",
+        "python_loop_reason": loop,
+    }
 
 
 def test_a_refused_push_agrees():
@@ -206,6 +214,8 @@ def test_a_plugin_runs_unchanged_on_the_python_path_as_the_log_says(tmp_path):
     assert RunLog.load(out).metadata["step"] == {
         "path": "python",
         "python_path_reason": "CrouchingBaseline is not a shipped controller",
+        "loop": "python",
+        "python_loop_reason": "CrouchingBaseline is not a shipped controller",
     }
     assert unsupported(object()) == "object is not a shipped controller"
     with pytest.raises(ParameterError, match=r"^no compiled step: object is not a shipped"):
