@@ -22,8 +22,12 @@ Each engine's entry is the Python path's (``world.compiled`` false); beside it,
 compiled as one call (``sim.compiled``; its ``controller_us`` holds both, its
 ``sensors_us`` is 0), its passes interleaved with the Python path's, and
 ``compiled_over_python`` the ratio of their closed-loop steps per second.
-``compile`` times the kernels' first compile (a fresh numba cache, in a
-process of its own) and their load from the cache in a second process.
+In MuJoCo the compiled path runs whole chunks of steps in one kernel
+(``sim.compiled.mujoco_loop``), with no Python per step to time: its split is the
+loop's run against the physics alone, the same run's torques replayed on a fresh
+world (``_loop_breakdown``); ``loop`` says which loop a pass ran. ``compile`` times a
+MuJoCo run's start to the end of its first step, each in a process of its own: compiled
+with a fresh numba cache, compiled again from that cache, and on the Python path.
 """
 
 import os
@@ -33,6 +37,10 @@ import tempfile
 import time
 from collections.abc import Callable
 
+import mujoco
+import numpy as np
+
+from sim.backends.mujoco_backend import MujocoBackend
 from sim.runner import Simulation
 from sim.scenario import prepare_run
 from sim.world_parameters import SIMULATORS
@@ -63,8 +71,14 @@ def _simulation(name: str, simulator: str, compiled: bool = False) -> tuple[Simu
 
 
 def _breakdown(name: str, simulator: str, compiled: bool = False) -> dict[str, float]:
-    """[us per step] of the physics, the API calls, controller, sensors and the rest."""
+    """[us per step] of the physics, the API calls, controller, sensors and the rest.
+
+    A run in the compiled loop (``sim.compiled.mujoco_loop``) has no Python per step to
+    time: :func:`_loop_breakdown` splits it.
+    """
     simulation, steps = _simulation(name, simulator, compiled)
+    if simulation._loop is not None:
+        return _loop_breakdown(simulation, steps, name, simulator)
     totals = dict.fromkeys(("controller", "sensors", "api"), 0.0)
     compiled = simulation._compiled
     if compiled is None:
@@ -95,12 +109,52 @@ def _breakdown(name: str, simulator: str, compiled: bool = False) -> dict[str, f
     }
 
 
+def _loop_breakdown(
+    simulation: Simulation, steps: int, name: str, simulator: str
+) -> dict[str, float]:
+    """The compiled loop's step against the physics alone.
+
+    The loop's run, timed whole; then the same run's torques replayed on a fresh world
+    (the same start, no controller: the same trajectory, bit for bit), each
+    ``mj_step2`` and ``mj_step1`` timed as the backend times them. The rest is the
+    kernels' (the state, the IMU, the sensors, the controller, the contacts, the row) and
+    the loop's Python per chunk.
+    """
+    start = time.perf_counter()
+    rows = simulation.run_steps(steps)
+    wall = time.perf_counter() - start
+    torques = rows[:, simulation.columns("joint_torques")]
+    replay, _ = _simulation(name, simulator, True)
+    backend = replay.backend
+    assert isinstance(backend, MujocoBackend)
+    model, data = backend.model, backend.data
+    physics = 0.0
+    for row in torques:
+        data.ctrl[:] = row
+        begin = time.perf_counter()
+        mujoco.mj_step2(model, data)
+        middle = time.perf_counter()
+        mujoco.mj_step1(model, data)
+        physics += middle - begin + time.perf_counter() - middle
+    if not np.array_equal(data.qpos, simulation.backend.data.qpos):  # type: ignore[attr-defined]
+        raise AssertionError(f"the replay of {name} in {simulator} left the loop's trajectory")
+    per_step = 1e6 / len(rows)
+    return {
+        "step_us": wall * per_step,
+        "physics_us": physics * per_step,
+        "api_us": 0.0,
+        "controller_us": (wall - physics) * per_step,
+        "sensors_us": 0.0,
+        "rest_us": 0.0,
+        "api_share": 0.0,
+    }
+
+
 def _timed_pass(name: str, simulator: str, compiled: bool = False) -> dict[str, object]:
     """One full run, timed around its steps, with the physics inside it."""
     simulation, steps = _simulation(name, simulator, compiled)
     start = time.perf_counter()
-    for _ in range(steps):
-        simulation.step()
+    simulation.run_steps(steps)
     wall = time.perf_counter() - start
     entry = {
         "ground_shape": simulation.backend.ground_kind,
@@ -108,6 +162,7 @@ def _timed_pass(name: str, simulator: str, compiled: bool = False) -> dict[str, 
         "wall": wall,
         "physics": simulation.physics_seconds,
         "time_step": simulation.parameters.world.time_step,
+        "loop": "python" if simulation.python_loop_reason else "compiled",
     }
     simulation.close()
     return entry
@@ -120,6 +175,7 @@ def _summary(passes: list[dict[str, object]], split: dict[str, float]) -> dict[s
     closed = steps / wall
     return {
         "ground_shape": best["ground_shape"],
+        "loop": best["loop"],
         "steps": steps,
         "passes": len(passes),
         "closed_loop_steps_per_second": closed,
@@ -170,37 +226,30 @@ def run() -> dict[str, object]:
     return results
 
 
-# The kernels' first step, timed in a process of its own.
+# A run's start to the end of its first step, in a process of its own (the robot loaded):
+# the world's build, numba's import and the kernels' compile or load when compiled.
 _FIRST_STEP = """
-import time
-from wbr_dyn.control.controller import Observation
-from wbr_dyn.control.registry import make_controller
-from wbr_dyn.model.robot_model import load_robot_model
-controller = make_controller("admittance", load_robot_model())
+import sys, time
+from sim.runner import Simulation
+from sim.scenario import prepare_run
+overrides = {"world.simulator": "mujoco", "world.compiled": sys.argv[1] == "1"}
+robot, terrain, params = prepare_run("flat", "admittance", overrides)
 start = time.perf_counter()
-from sim.compiled.compiled_controller import CompiledController
-compiled = CompiledController(controller)
-zeros = (0.0,) * 6
-standing = Observation(zeros, zeros, zeros, (0.0, 0.0, 0.0, 1.0), zeros[:3], (0.0, 0.0, 9.81))
-compiled.step(standing, 1e-3)
+Simulation(robot, terrain, params, "admittance").run_steps(1)
 print(time.perf_counter() - start)
 """
 
 
 def _compile_times() -> dict[str, float]:
-    """[s] numba's import and the kernels' first step: compiled afresh, then from the cache."""
+    """[s] a MuJoCo run's start to its first step: compiled afresh, from the cache, Python."""
+
+    def first_step(compiled: bool, environment: dict[str, str]) -> float:
+        command = [sys.executable, "-c", _FIRST_STEP, "1" if compiled else "0"]
+        done = subprocess.run(command, env=environment, capture_output=True, text=True, check=True)
+        return float(done.stdout)
+
     with tempfile.TemporaryDirectory() as cache:
         environment = {**os.environ, "NUMBA_CACHE_DIR": cache}
-        times = [
-            float(
-                subprocess.run(
-                    [sys.executable, "-c", _FIRST_STEP],
-                    env=environment,
-                    capture_output=True,
-                    text=True,
-                    check=True,
-                ).stdout
-            )
-            for _ in range(2)
-        ]
-    return {"first_compile_s": times[0], "cached_s": times[1]}
+        fresh, cached = first_step(True, environment), first_step(True, environment)
+        python = first_step(False, environment)
+    return {"first_compile_s": fresh, "cached_s": cached, "python_s": python}

@@ -588,6 +588,7 @@ def _compiled(sources: Sources, _: str) -> str:
             python, compiled = entry[engine], entry[engine]["compiled"]
             split = compiled["instrumented_pass"]
             factor = compiled["real_time_factor"]
+            stepped = compiled.get("loop", "python") == "python"
             rows.append(
                 (
                     name,
@@ -595,11 +596,12 @@ def _compiled(sources: Sources, _: str) -> str:
                     f"{python['real_time_factor']:.1f}x",
                     f"{factor:.1f}x ({compiled['median_real_time_factor']:.1f}x)",
                     f"{entry[engine]['compiled_over_python']:.2f}",
-                    f"{split['step_us']:.0f}",
-                    f"{split['physics_us']:.0f}",
-                    f"{split['api_us']:.0f}",
-                    f"{split['controller_us'] + split['sensors_us']:.0f}",
-                    f"{split['rest_us']:.0f}",
+                    "per step" if stepped else "compiled",
+                    f"{split['step_us']:.1f}",
+                    f"{split['physics_us']:.1f}",
+                    f"{split['api_us']:.1f}" if stepped else "-",
+                    f"{split['controller_us'] + split['sensors_us']:.1f}",
+                    f"{split['rest_us']:.1f}" if stepped else "-",
                     f"{targets[engine]:g}x: " + ("met" if factor >= targets[engine] else "NOT met"),
                 )
             )
@@ -609,20 +611,24 @@ def _compiled(sources: Sources, _: str) -> str:
         "Python path",
         "compiled, best (median)",
         "compiled / Python",
+        "loop",
         "step [us]",
         "physics [us]",
         "API calls [us]",
-        "sensors and controller [us]",
-        "rest [us]",
+        "kernels [us]",
+        "Python glue [us]",
         "target",
     )
     times = loop["compile"]
-    return (
-        table(rows, headers)
-        + f"\n\nThe kernels' first compile took {times['first_compile_s']:.1f} s (numba's import "
-        f"included, a fresh cache); a second process loads them from the cache in "
-        f"{times['cached_s']:.1f} s."
+    start = (
+        "\n\nA MuJoCo run's start to the end of its first step took "
+        f"{times['first_compile_s']:.1f} s compiled with a fresh cache (numba's import and "
+        "the kernels' compile included), "
+        f"{times['cached_s']:.1f} s compiled from the cache"
     )
+    if "python_s" in times:
+        start += f", and {times['python_s']:.1f} s on the Python path"
+    return table(rows, headers) + start + "."
 
 
 @block("performance.engines", BENCH)
