@@ -2,11 +2,12 @@
 
 :func:`run_loop` runs steps of a run without coming back to Python: per step it reads
 the true state off MuJoCo's arrays, turns it into the IMU's readings (the runner's
-kinematics), runs the sensor model and the controller (:func:`.controller_kernel.
-sensed_step`), clips the torques to the run's motors, writes them to MuJoCo's controls,
-calls ``mj_step2``, reads the wheels' contacts off their contact sensors, calls
-``mj_step1``, and writes the log's row and checks the run's end as the runner does. The
-same equations in the same order as :meth:`~sim.runner.Simulation.step` and
+kinematics), runs the sensor model and the controller
+(:func:`.controller_kernel.sensed_step`), clips the torques to the run's motors, writes
+them to MuJoCo's controls, sets the scenario's push and lifting hand, calls
+``mj_step2``, reads the wheels' contacts off their contact sensors, calls ``mj_step1``,
+and writes the log's row and checks the run's end as the runner does. The same
+equations in the same order as :meth:`~sim.runner.Simulation.step` and
 ``MujocoBackend``; their docs give the conventions.
 
 It stops and returns a code where Python must act: a chunk of steps done (the noise
@@ -30,11 +31,19 @@ CHUNK_DONE, OVERFLOW, GROUND_CHECK, FELL, ARRIVED, DIVERGED, BAD = range(7)
 # the loop's state (float64): the run's time [s], the steps run, the recorded rows, the
 # next step, the phase (0: the step's start, 1: mj_step2 run, its contacts read), whether
 # the last step arrived, whether a velocity was seen, that velocity (world) [m/s], the
-# step's rotation (row-major), then the torques applied last [N m] (one per joint)
+# step's rotation (row-major), whether the hand holds the body, where it took hold
+# (world) [m], then the torques applied last [N m] (one per joint)
 G_TIME, G_STEPS, G_RECORDED, G_NEXT, G_PHASE, G_ARRIVED, G_SEEN = range(7)
 G_VELOCITY = 7
 G_ROTATION = 10
-G_APPLIED = 19
+G_HOLDING = 19
+G_HAND = 20
+G_APPLIED = 23
+
+# a step's disturbances (float64, per step of a chunk): a push (1 when one acts, then
+# the force (world) [N]) and the hand (1 when it holds, then forward and up [m] from
+# where it took hold): the scenario's push_at and lift_at
+PUSH_WIDTH, LIFT_WIDTH = 4, 3
 
 # the world's numbers (float64): dt [s], gravity [m/s^2], the leg length command [m],
 # max pitch [rad], the highest ground [m], the arrival x [m] (inf: none), the fall
@@ -44,10 +53,12 @@ W_FALL_PERIOD, W_CORNER_COUNT = 6, 7
 W_CORNERS = 8
 
 # the links (int64): joints n, the base body, the wheels' bodies, their contact
-# sensors' addresses in sensordata, the slots per sensor, then n qpos and n qvel indices
+# sensors' addresses in sensordata, the slots per sensor, the hand's mocap index, the
+# hand's weld's index, whether the scenario pushes or lifts (1) or not (0), then n qpos
+# and n qvel indices
 L_JOINTS, L_BASE, L_LEFT_WHEEL, L_RIGHT_WHEEL, L_LEFT_SENSOR, L_RIGHT_SENSOR = range(6)
-L_SLOTS = 6
-L_QPOS = 7
+L_SLOTS, L_HAND, L_WELD, L_DISTURBED = 6, 7, 8, 9
+L_QPOS = 10
 
 # a contact sensor's slot: found, the force in the contact frame, position, normal,
 # first tangent
@@ -181,6 +192,41 @@ def _before(
 
 
 @kernel
+def _disturb(
+    links: np.ndarray,
+    glue: np.ndarray,
+    push: np.ndarray,
+    lift: np.ndarray,
+    xpos: np.ndarray,
+    xquat: np.ndarray,
+    xfrc_applied: np.ndarray,
+    mocap_pos: np.ndarray,
+    mocap_quat: np.ndarray,
+    eq_active: np.ndarray,
+) -> None:
+    """The runner's ``_disturb`` and ``MujocoBackend``'s push, hold and release."""
+    base, hand = links[L_BASE], links[L_HAND]
+    if push[0] == 1.0:
+        xfrc_applied[base, 0], xfrc_applied[base, 1] = push[1], push[2]
+        xfrc_applied[base, 2] = push[3]
+    if lift[0] == 0.0:
+        if glue[G_HOLDING] == 1.0:
+            eq_active[links[L_WELD]] = 0
+            glue[G_HOLDING] = 0.0
+        return
+    if glue[G_HOLDING] == 0.0:
+        for c in range(3):
+            glue[G_HAND + c] = xpos[base, c]
+        for c in range(4):
+            mocap_quat[hand, c] = xquat[base, c]
+        eq_active[links[L_WELD]] = 1
+        glue[G_HOLDING] = 1.0
+    mocap_pos[hand, 0] = glue[G_HAND] + lift[1]
+    mocap_pos[hand, 1] = glue[G_HAND + 1] + 0.0
+    mocap_pos[hand, 2] = glue[G_HAND + 2] + lift[2]
+
+
+@kernel
 def _after(
     xpos: np.ndarray,
     links: np.ndarray,
@@ -236,6 +282,11 @@ def run_loop(
     xpos: np.ndarray,
     ctrl: np.ndarray,
     sensordata: np.ndarray,
+    xquat: np.ndarray,
+    xfrc_applied: np.ndarray,
+    mocap_pos: np.ndarray,
+    mocap_quat: np.ndarray,
+    eq_active: np.ndarray,
     links: np.ndarray,
     world: np.ndarray,
     glue: np.ndarray,
@@ -246,6 +297,8 @@ def run_loop(
     ring_state: np.ndarray,
     noise: np.ndarray,
     speeds: np.ndarray,
+    pushes: np.ndarray,
+    lifts: np.ndarray,
     first: int,
     motor_params: np.ndarray,
     motor_indices: np.ndarray,
@@ -259,10 +312,10 @@ def run_loop(
 ) -> int:
     """Steps from ``glue[G_NEXT]`` up to ``end``, or to the first code Python must act on.
 
-    ``noise`` and ``speeds``: the sensor noise rows and the operator's speed commands
-    [m/s] of steps ``first``, ``first + 1``, ...; ``rows``: the run's log rows, step k's
-    at k. On :data:`OVERFLOW` Python fills ``contacts`` and calls again; the loop
-    resumes with ``mj_step1``.
+    ``noise``, ``speeds``, ``pushes`` and ``lifts``: the sensor noise rows, the operator's
+    speed commands [m/s] and the disturbances of steps ``first``, ``first + 1``, ...;
+    ``rows``: the run's log rows, step k's at k. On :data:`OVERFLOW` Python fills
+    ``contacts`` and calls again; the loop resumes with ``mj_step1``.
     """
     while int(glue[G_NEXT]) < end:
         k = int(glue[G_NEXT])
@@ -275,7 +328,17 @@ def run_loop(
             )  # fmt: skip
             if code != CHUNK_DONE:
                 return code
+            pushed = False
+            if links[L_DISTURBED]:
+                push = pushes[k - first]
+                pushed = push[0] == 1.0
+                _disturb(
+                    links, glue, push, lifts[k - first], xpos, xquat, xfrc_applied, mocap_pos,
+                    mocap_quat, eq_active,
+                )  # fmt: skip
             call(calls[STEP2], calls[MODEL], calls[DATA])
+            if pushed:
+                xfrc_applied[links[L_BASE]] = 0.0
             glue[G_PHASE] = 1.0
             if not sensed_contacts(sensordata, links, contacts):
                 return OVERFLOW

@@ -1,14 +1,14 @@
 """A run's steps in MuJoCo as compiled chunks: ``MujocoLoop(simulation).run(steps)``.
 
 The runner's per-step work (:meth:`~sim.runner.Simulation.step`: the state, the IMU,
-the sensor model, the controller, the motors, the physics, the contacts, the log row
-and the run's end) runs in :func:`.loop_kernel.run_loop`, which calls MuJoCo's
-``mj_step2`` and ``mj_step1`` itself: one Python call per chunk of
+the sensor model, the controller, the motors, the disturbances, the physics, the
+contacts, the log row and the run's end) runs in :func:`.loop_kernel.run_loop`, which
+calls MuJoCo's ``mj_step2`` and ``mj_step1`` itself: one Python call per chunk of
 :data:`CHUNK` steps instead of a dozen per step. Python keeps what it alone can do:
-the noise rows and the speed commands of each chunk (from the same generator and the
-same scenario as the per-step path), a wheel's contacts when they overflow its
-contact sensor, the terrain's verdict when the body gets low, the progress and Ctrl-C.
-:func:`unsupported` says why a run keeps the per-step loop.
+each chunk's noise rows, speed commands and disturbances (the push, the lifting hand),
+from the same generator and the same scenario as the per-step path; a wheel's contacts
+when they overflow its contact sensor; the terrain's verdict when the body gets low;
+the progress and Ctrl-C. :func:`unsupported` says why a run keeps the per-step loop.
 """
 
 from collections.abc import Callable
@@ -34,9 +34,6 @@ def unsupported(simulation: Simulation) -> str:
         return "the controller's step is not compiled"
     if not isinstance(simulation.backend, MujocoBackend):
         return f"{simulation.backend.engine} is called from Python every step"
-    scenario = simulation.parameters.scenario
-    if scenario.push_duration > 0.0 or scenario.lift_height > 0.0:
-        return "the scenario's push and lift are set from Python every step"
     if step_addresses() is None:
         return "MuJoCo's library was not found beside its Python bindings"
     return ""
@@ -60,12 +57,16 @@ class MujocoLoop:
         self._calls = np.array([*addresses, model._address, data._address], dtype=np.int64)
         # MuJoCo's arrays: views that live as long as the data
         self._views = (data.qpos, data.qvel, data.xmat, data.xpos, data.ctrl, data.sensordata)
+        self._disturbances = (
+            data.xquat, data.xfrc_applied, data.mocap_pos, data.mocap_quat, data.eq_active,
+        )  # fmt: skip
         n = len(simulation.robot.joint_names())
         sensors = [model.sensor(contact_sensor(side)).id for side in ("left", "right")]
         slots = int(model.sensor_dim[sensors[0]]) // lk.SLOT_WIDTH
         self._links = np.array(
             [n, backend._base, *backend._wheel_bodies, *model.sensor_adr[sensors], slots,
-             *backend._qpos_joints, *backend._qvel_joints],
+             backend._hand_mocap, 0, int(simulation._disturbed), *backend._qpos_joints,
+             *backend._qvel_joints],
             dtype=np.int64,
         )  # fmt: skip
         params = simulation.parameters
@@ -120,16 +121,26 @@ class MujocoLoop:
         scenario, dt = simulation.parameters.scenario, simulation.parameters.world.time_step
         time = float(glue[lk.G_TIME])
         speeds = np.empty(end - first)
+        pushes = np.zeros((end - first, lk.PUSH_WIDTH))
+        lifts = np.zeros((end - first, lk.LIFT_WIDTH))
         for index in range(end - first):
             speeds[index] = scenario.speed_command(time)
+            if simulation._disturbed:
+                push, held = scenario.push_at(time), scenario.lift_at(time)
+                if push is not None:
+                    pushes[index] = (1.0, *push)
+                if held is not None:
+                    lifts[index] = (1.0, *held)
             time += dt
         qpos, qvel, xmat, xpos, ctrl, sensordata = self._views
+        xquat, xfrc_applied, mocap_pos, mocap_quat, eq_active = self._disturbances
         motor_params, motor_indices = self._motors
         while True:
             code = lk.run_loop(
-                self._calls, qpos, qvel, xmat, xpos, ctrl, sensordata, self._links, self._world,
-                glue, self._params, self._indices, self._state, self._ring, self._ring_state,
-                noise, speeds, first, motor_params, motor_indices, self._true, self._observation,
+                self._calls, qpos, qvel, xmat, xpos, ctrl, sensordata, xquat, xfrc_applied,
+                mocap_pos, mocap_quat, eq_active, self._links, self._world, glue, self._params,
+                self._indices, self._state, self._ring, self._ring_state, noise, speeds, pushes,
+                lifts, first, motor_params, motor_indices, self._true, self._observation,
                 self._torques, self._log, self._contacts, rows, end,
             )  # fmt: skip
             if code == lk.OVERFLOW:

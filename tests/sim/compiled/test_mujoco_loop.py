@@ -119,7 +119,8 @@ def test_a_fall_ends_the_loop_on_the_per_step_loop_s_step(drop_height, max_pitch
     _assert_same_run(stepped_rows, looped_rows, stepped, looped)
 
 
-def test_a_state_not_finite_ends_the_run_as_diverged_with_no_row():
+def test_a_state_not_finite_ends_the_run_as_diverged_with_no_row(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo's warning of the bad state goes to MUJOCO_LOG.TXT
     stepped, steps = _simulation("flat", "baseline", {"scenario.duration": 1.0})
     looped, _ = _simulation("flat", "baseline", {"scenario.duration": 1.0})
     stepped._loop = None
@@ -144,12 +145,28 @@ def test_ctrl_c_ends_the_loop_as_interrupted_and_keeps_the_chunks_run():
     np.testing.assert_array_equal(rows, stepped.run_steps(steps)[: 2 * CHUNK])
 
 
-def test_runs_the_loop_cannot_take_keep_the_per_step_loop_and_say_why():
-    pushed, _ = _simulation(
-        "flat", "baseline", {"scenario.push_force": "0,20,0", "scenario.push_duration": 0.1}
+@pytest.mark.parametrize(
+    "disturbance",
+    [
+        {"scenario.push_force": "30,-40,10", "scenario.push_start": 0.5,
+         "scenario.push_duration": 0.2},
+        {"scenario.lift_height": 0.05, "scenario.lift_start": 0.3, "scenario.lift_rise_time": 0.3,
+         "scenario.lift_hold_time": 0.2},
+    ],
+    ids=["push", "lift"],
+)  # fmt: skip
+def test_a_push_and_the_lifting_hand_act_in_the_loop_as_in_the_per_step_loop(disturbance):
+    """A shove across a chunk's end; the hand takes hold, lifts, sets down and lets go."""
+    stepped_rows, looped_rows, stepped, looped = _both(
+        "rugged", "admittance", {"scenario.duration": 1.5, **disturbance}
     )
-    reason = "the scenario's push and lift are set from Python every step"
-    assert pushed.python_loop_reason == reason
+    assert looped.python_loop_reason == ""
+    velocity = looped_rows[:, looped.columns("head_velocity")]
+    assert np.abs(velocity[:, 1]).max() > 0.01 or np.abs(velocity[:, 2]).max() > 0.05
+    _assert_same_run(stepped_rows, looped_rows, stepped, looped)
+
+
+def test_runs_the_loop_cannot_take_keep_the_per_step_loop_and_say_why():
     bullet, _ = _simulation("flat", "baseline", {"world.simulator": "pybullet"})
     assert bullet.python_loop_reason == "pybullet is called from Python every step"
     python, _ = _simulation("flat", "baseline", {"world.compiled": False})
