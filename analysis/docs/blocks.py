@@ -717,14 +717,24 @@ def _cli(sources: Sources, _: str) -> str:
     cli = sources.benchmarks.get("cli")
     if not cli:
         raise ParameterError("benchmarks/results.json has no 'cli' entry; `make bench` writes it")
+    named = {
+        "help": "`wbr --help`",
+        "run_help": "`wbr run --help`",
+        "run_compiled": "`wbr run --terrain rugged --simulator mujoco --set world.compiled=true`",
+        "run_python": "`wbr run --terrain rugged --simulator mujoco`",
+        "imports": "the libraries' imports alone (numpy, pinocchio, mujoco, scipy.optimize, numba)",
+    }
     rows = [
         (
-            f"`{command}`",
-            f"{entry['median_seconds']:.2f} s",
-            f"{entry['best_seconds']:.2f} s",
-            f"{entry['target_seconds']:g} s: {'met' if entry['met'] else 'NOT met'}",
+            name,
+            f"{cli[key]['median_seconds']:.2f} s",
+            f"{cli[key]['best_seconds']:.2f} s",
+            f"{cli[key]['target_seconds']:g} s: {'met' if cli[key]['met'] else 'NOT met'}"
+            if "target_seconds" in cli[key]
+            else "-",
         )
-        for command, entry in (("wbr --help", cli["help"]), ("wbr run --help", cli["run_help"]))
+        for key, name in named.items()
+        if key in cli
     ]
     return table(rows, ("command", "median", "best", "target"))
 
