@@ -14,8 +14,15 @@ this process, on a Dask LocalCluster of 1 worker, and of 2.
   times) / that sum, with wall from the first run to the last, on 1 Dask
   worker (target: at most 5%). The report's writing, once per study, is
   reported beside it (``report_seconds``).
+
+The stress matrix's speed (issue 34's target: its compiled path at least 3 times its
+Python path on the same machine) is timed on a sample of it
+(``benchmarks/stress_bench.toml``: one setting of each terrain family for each of its
+controllers, 35 runs), serially, each engine on both paths one after the other
+(``stress``): the same study but for ``world.simulator`` and ``world.compiled``.
 """
 
+import dataclasses
 import json
 import tempfile
 import time
@@ -26,6 +33,37 @@ from sim.study.study_file import load_study
 from sim.study.study_runner import run_study
 
 STUDY = Path(__file__).with_name("study_bench.toml")
+STRESS = Path(__file__).with_name("stress_bench.toml")
+STRESS_TARGET = 3.0  # compiled / Python, runs per second
+
+
+def _stress() -> dict[str, object]:
+    """Runs per second of the stress sample per engine, Python and compiled, and the ratio."""
+    study = load_study(STRESS)
+    results: dict[str, object] = {
+        "study": STRESS.name,
+        "target_compiled_over_python": STRESS_TARGET,
+    }
+    for simulator in ("pybullet", "mujoco"):
+        entry: dict[str, object] = {}
+        for compiled in (False, True):
+            fixed = dict(study.fixed) | {"world.simulator": simulator, "world.compiled": compiled}
+            variant = dataclasses.replace(study, fixed=tuple(sorted(fixed.items())))
+            with tempfile.TemporaryDirectory() as folder:
+                start = time.perf_counter()
+                _, meta = run_study(
+                    variant, Path(folder), show_progress=False, executor=SerialExecutor()
+                )
+                wall = time.perf_counter() - start
+            if meta["ran"] != meta["runs"]:
+                raise AssertionError(f"the stress sample ran {meta['ran']} of {meta['runs']} runs")
+            entry["compiled_seconds" if compiled else "python_seconds"] = wall
+            entry["runs"] = meta["runs"]
+        python, compiled_wall = entry["python_seconds"], entry["compiled_seconds"]
+        assert isinstance(python, float) and isinstance(compiled_wall, float)
+        entry["compiled_over_python"] = python / compiled_wall
+        results[simulator] = entry
+    return results
 
 
 def _measure(make: object, workers: int) -> dict[str, float]:
@@ -65,4 +103,5 @@ def run() -> dict[str, object]:
         "target_scaling": 0.8,
         "overhead_share_1_worker": one["overhead_share"],
         "target_overhead_share": 0.05,
+        "stress": _stress(),
     }

@@ -709,7 +709,44 @@ def _reproduce(sources: Sources, _: str) -> str:
             f"{entry['no_sweep_2_workers_seconds']:.1f} s on two, {scaling:.2f} of linear "
             f"scaling (target {target:g}: {'met' if scaling >= target else 'NOT met'})."
         )
+    compiled = entry.get("compiled")
+    if compiled:
+        target = compiled["target_seconds"]
+        verdicts = [
+            "met" if compiled[key] <= target else "NOT met"
+            for key in ("default_engine_seconds", "mujoco_seconds")
+        ]
+        text += (
+            f"\n\nOn the compiled path (`--set world.compiled=true`): "
+            f"{compiled['default_engine_seconds']:.1f} s in PyBullet (target {target:g} s: "
+            f"{verdicts[0]}), {compiled['mujoco_seconds']:.1f} s in MuJoCo ({verdicts[1]}), "
+            f"where the Python path takes {compiled['mujoco_python_path_seconds']:.1f} s."
+        )
     return text
+
+
+@block("performance.stress", BENCH)
+def _stress(sources: Sources, _: str) -> str:
+    stress = sources.benchmarks.get("study", {}).get("stress")
+    if not stress:
+        return "`make bench` has not timed the stress matrix's sample yet."
+    target = stress["target_compiled_over_python"]
+
+    def verdict(engine: str) -> str:
+        return "met" if stress[engine]["compiled_over_python"] >= target else "NOT met"
+
+    rows = [
+        (
+            engine,
+            str(stress[engine]["runs"]),
+            f"{stress[engine]['python_seconds']:.1f} s",
+            f"{stress[engine]['compiled_seconds']:.1f} s",
+            f"{stress[engine]['compiled_over_python']:.2f}",
+            f"{target:g}: {verdict(engine)}",
+        )
+        for engine in ("pybullet", "mujoco")
+    ]
+    return table(rows, ("engine", "runs", "Python path", "compiled", "compiled / Python", "target"))
 
 
 @block("performance.cli", BENCH)
