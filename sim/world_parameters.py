@@ -96,9 +96,10 @@ class WorldParameters:
     # [-] a payload unknown to the controllers, as a share of the body link's mass
     # (negative: lighter); see sim.backends.simulation_urdf
     payload_share: float = 0.0
-    # run a shipped controller's step as one compiled call (sim.compiled): the same
-    # equations as the Python classes (tests/sim/compiled); a plugin runs on the Python
-    # path, as the log's "step" records
+    # run a shipped controller's step as one compiled call (sim.compiled), and in MuJoCo
+    # the whole loop in chunks of steps (sim.compiled.mujoco_loop): the same equations as
+    # the Python classes (tests/sim/compiled); a plugin runs on the Python path, as the
+    # log's "step" records
     compiled: bool = False
     pybullet: PyBulletParameters = field(default_factory=PyBulletParameters)
     mujoco: MujocoParameters = field(default_factory=MujocoParameters)

@@ -628,7 +628,28 @@ def _compiled(sources: Sources, _: str) -> str:
     )
     if "python_s" in times:
         start += f", and {times['python_s']:.1f} s on the Python path"
-    return table(rows, headers) + start + "."
+    return table(rows, headers) + _engine_caps(loop) + start + "."
+
+
+def _engine_caps(loop: dict) -> str:
+    """The real-time factor the engine's own share of a compiled step allows, per engine."""
+    caps: dict[str, list[float]] = {"pybullet": [], "mujoco": []}
+    for entry in loop.values():
+        if not isinstance(entry, dict) or "pybullet" not in entry:
+            continue
+        for engine, factors in caps.items():
+            compiled = entry[engine]["compiled"]
+            split = compiled["instrumented_pass"]
+            dt = compiled["real_time_factor"] / compiled["closed_loop_steps_per_second"]  # [s]
+            factors.append(1e6 * dt / (split["physics_us"] + split["api_us"]))
+    if not caps["mujoco"]:
+        return ""
+    spans = {engine: f"{min(f):.0f}-{max(f):.0f}x" for engine, f in caps.items()}
+    return (
+        "\n\nThe engine's own share of a step (its physics and, per step, its API calls) "
+        f"alone would allow PyBullet {spans['pybullet']} and MuJoCo {spans['mujoco']} on "
+        "these terrains, whatever the controller and the loop cost."
+    )
 
 
 @block("performance.engines", BENCH)
