@@ -191,9 +191,22 @@ class Simulation:
         if self._compiled is not None:
             from .compiled import mujoco_loop
 
-            self.python_loop_reason = mujoco_loop.unsupported(self)
+            self.python_loop_reason = mujoco_loop.unsupported(self.controller, self.backend)
             if not self.python_loop_reason:
-                self._loop = mujoco_loop.MujocoLoop(self)
+                run = mujoco_loop.LoopRun(
+                    params=params,
+                    motors=self._motors,
+                    corners=tuple(cast(tuple[float, float, float], c) for c in self._corner_list),
+                    ground_top=self._ground_top,
+                    arrival_x=self._arrival_x,
+                    fall_check_period=FALL_CHECK_PERIOD,
+                    disturbed=self._disturbed,
+                    row_width=self.row_width,
+                    columns=self.columns,
+                    body_down=self._body_below_ground,
+                )
+                loop = mujoco_loop.MujocoLoop(self.controller, self.backend, self.sensors, run)
+                self._loop = loop
 
     @property
     def physics_seconds(self) -> float:
@@ -346,7 +359,11 @@ class Simulation:
         :meth:`step` by step. Ctrl-C ends the run with status ``interrupted``, its rows kept.
         """
         if self._loop is not None:
-            return self._loop.run(steps, progress)
+            recorded, end = self._loop.run(steps, progress)
+            self.status, self.arrived, self.time, self.steps = (
+                end.status, end.arrived, end.time, end.steps,
+            )  # fmt: skip
+            return recorded
         rows = array("d")
         try:
             for k in range(steps):

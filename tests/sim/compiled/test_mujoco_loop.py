@@ -171,9 +171,9 @@ def test_runs_the_loop_cannot_take_keep_the_per_step_loop_and_say_why():
     assert bullet.python_loop_reason == "pybullet is called from Python every step"
     python, _ = _simulation("flat", "baseline", {"world.compiled": False})
     assert python.python_loop_reason == "world.compiled is false"
-    assert unsupported(python) == "the controller's step is not compiled"
+    assert unsupported(python.controller, python.backend) == "the controller's step is not compiled"
     with pytest.raises(ParameterError, match=r"^no compiled loop: the controller's step is not"):
-        MujocoLoop(python)
+        MujocoLoop(python.controller, python.backend, python.sensors, None)  # type: ignore[arg-type]
 
 
 def test_the_contact_sensor_s_slots_are_the_loop_kernel_s():
