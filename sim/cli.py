@@ -29,6 +29,7 @@ from analysis.cli_options import (
     set_option,
     workers_option,
 )
+from analysis.logs.import_command import import_command
 from analysis.output.output_paths import check_output
 from analysis.research.research_cli import research
 from wbr_dyn.exceptions import WbrDynError
@@ -64,6 +65,7 @@ SECTIONS = {
         "closed-chain",
         "engines",
     ),
+    "Real robots": ("import",),
     "Research": ("research",),
 }
 
@@ -123,6 +125,7 @@ main.add_command(replay)
 main.add_command(closed_chain)
 main.add_command(research)
 main.add_command(study_command)
+main.add_command(import_command)
 
 
 def _has_display() -> bool:

@@ -3,6 +3,7 @@
 import runpy
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -21,6 +22,7 @@ def test_every_example_has_a_test():
         "run_a_study.py",
         "replay_a_run.py",
         "compare_engines.py",
+        "write_robot_logs.py",
     }
     assert {path.name for path in EXAMPLES.glob("*.py")} == tested
 
@@ -81,3 +83,22 @@ def test_compare_engines_short_form(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "pybullet" in out and "mujoco" in out and "head z RMSE" in out
     assert out.count("completed") == 2, out
+
+
+def test_write_robot_logs_writes_the_committed_logs(tmp_path, robot, upkie):
+    """The script's logs import as the committed ones do, reading for reading."""
+    from analysis.logs.log_mapping import load_mapping
+    from analysis.logs.measured_log import import_log
+
+    _main("write_robot_logs.py")(["--out", str(tmp_path)])
+    committed = EXAMPLES / "logs"
+    for name, mapping, model in (
+        ("diablo_sdk_50hz", "diablo-sdk", robot),
+        ("diablo_table_100hz.csv", "table", robot),
+        ("upkie_spine_1khz.mpack", "upkie", upkie),
+    ):
+        written = import_log(tmp_path / name, load_mapping(mapping), model)
+        kept = import_log(committed / name, load_mapping(mapping), model)
+        assert written.channels.keys() == kept.channels.keys()
+        for channel, values in kept.channels.items():
+            np.testing.assert_allclose(written[channel], values, atol=1e-9, err_msg=channel)

@@ -36,6 +36,8 @@ LIBRARY_FORBIDDEN = ("sim", "analysis", "pybullet", "mujoco", "matplotlib", "mes
         ("wbr_dyn.estimation.head_velocity_filter", (*LIBRARY_FORBIDDEN, "wbr_dyn.control")),
         ("analysis.reproduction.reproduction_report", ("pybullet", "mujoco", "sim")),
         ("analysis.cli", ("pybullet", "mujoco", "sim")),
+        ("analysis.logs.measured_log", ("pybullet", "mujoco", "sim")),
+        ("analysis.logs.simulated_records", ("pybullet", "mujoco", "sim")),
     ],
 )
 def test_imports_point_one_way(module, forbidden):

@@ -25,8 +25,10 @@ SCHEMA_VERSION = 1
 # stopped-short: it drove, was still moving, but never got past the terrain's end
 # in its time; stalled: it drove and its wheels stopped short of the end (terrain
 # they cannot climb); fell, diverged: ended early; interrupted: stopped by the user
-# (Ctrl-C).
-STATUSES = ("completed", "stopped-short", "stalled", "fell", "diverged", "interrupted")
+# (Ctrl-C); measured: a real robot's log, imported (its sensors, no simulator truth).
+STATUSES = (
+    "completed", "stopped-short", "stalled", "fell", "diverged", "interrupted", "measured",
+)  # fmt: skip
 _METADATA_KEY = "__metadata__"
 ENGINE_NAMES = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}  # the log's name -> the written one
 
