@@ -29,6 +29,7 @@ from analysis.cli_options import (
     set_option,
     workers_option,
 )
+from analysis.logs.estimate_command import estimate_command
 from analysis.logs.import_command import import_command
 from analysis.output.output_paths import check_output
 from analysis.research.research_cli import research
@@ -65,7 +66,7 @@ SECTIONS = {
         "closed-chain",
         "engines",
     ),
-    "Real robots": ("import",),
+    "Real robots": ("import", "estimate"),
     "Research": ("research",),
 }
 
@@ -126,6 +127,7 @@ main.add_command(closed_chain)
 main.add_command(research)
 main.add_command(study_command)
 main.add_command(import_command)
+main.add_command(estimate_command)
 
 
 def _has_display() -> bool:
