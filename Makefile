@@ -48,6 +48,11 @@ results: $(STAMP)
 	$(BIN)/wbr reproduce --research --out $(RESULTS)/reproduce
 	$(BIN)/wbr reproduce --research --simulator mujoco --out $(RESULTS)/mujoco/reproduce
 	$(BIN)/wbr engines --out $(RESULTS)/engines
+	for terrain in slope rugged sine; do \
+		$(BIN)/wbr run --terrain $$terrain --simulator mujoco --out $(RESULTS)/estimate/$$terrain.npz || exit 1; \
+		$(BIN)/wbr estimate $(RESULTS)/estimate/$$terrain.npz --out $(RESULTS)/estimate/$${terrain}_1khz.json || exit 1; \
+		$(BIN)/wbr estimate $(RESULTS)/estimate/$$terrain.npz --stride 20 --out $(RESULTS)/estimate/$${terrain}_50hz.json || exit 1; \
+	done
 	$(BIN)/wbr closed-chain $(CHAIN_LOGS) --out $(RESULTS)/closed_chain.json
 	$(BIN)/wbr research hold-bound $(foreach t,slope rugged sine,$(RESULTS)/reproduce/logs/$(t)__baseline.npz) --out $(RESULTS)/hold_bound.csv
 	$(BIN)/wbr transmissibility --out $(RESULTS)/transmissibility

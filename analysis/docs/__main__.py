@@ -40,6 +40,11 @@ COLLECTED = {
     "harm_bound/bound.json": "harm_bound/bound.json",
     **{f"mujoco/reproduce/{name}": f"mujoco/reproduction/{name}" for name in FILES},
     **{
+        f"estimate/{terrain}_{rate}.json": f"estimate/{terrain}_{rate}.json"
+        for terrain in ("slope", "rugged", "sine")
+        for rate in ("1khz", "50hz")
+    },
+    **{
         f"studies/{study}/{name}": f"studies/{study}/{name}"
         for study in (
             "smoke",

@@ -4,6 +4,7 @@ from pathlib import Path
 
 from . import (  # noqa: F401  (register)
     engine_blocks,
+    estimate_blocks,
     harm_blocks,
     mobility_blocks,
     robot_blocks,
