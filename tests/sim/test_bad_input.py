@@ -119,6 +119,26 @@ CASES = {
 }
 CASES.update(
     {
+        "import: missing log": (
+            ["import", "{tmp}/absent", "--out", "{tmp}/x.npz"],
+            "log not found",
+        ),
+        "import: a folder that is no bag": (
+            ["import", "{tmp}", "--out", "{tmp}/x.npz"],
+            "cannot read the ROS 2 bag",
+        ),
+        "import: unknown mapping": (
+            ["import", "{tmp}", "--mapping", "diablo", "--out", "{tmp}/x.npz"],
+            "no shipped log mapping 'diablo'",
+        ),
+        "import: a table without the schema's columns": (
+            ["import", "{header_csv}", "--mapping", "table", "--out", "{tmp}/x.npz"],
+            "has no column 'time'; it has x, z",
+        ),
+        "estimate: missing log": (["estimate", "{tmp}/absent.npz"], "run log not found"),
+        "estimate: corrupt log": (["estimate", "{corrupt}"], "corrupt"),
+        "estimate: k1 without k2": (["estimate", "{corrupt}", "--k1", "1"], "give both --k1"),
+        "estimate: stride 0": (["estimate", "{corrupt}", "--stride", "0"], "0 is not in the range"),
         "hold-bound on a missing log": (
             ["research", "hold-bound", "{tmp}/nothere.npz"],
             "no such run log",
