@@ -11,24 +11,12 @@ that what an import reads can be checked against the run it came from.
 
 import numpy as np
 
+from wbr_dyn.model.orientation import rotations_from_quaternions
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.run_log import RunLog
 
 from .log_writers import SensorRecords
 from .measured_log import role_joints
-
-
-def _rotations(quaternions: np.ndarray) -> np.ndarray:
-    """(N, 3, 3) body-to-world rotations of (x, y, z, w) unit quaternions."""
-    x, y, z, w = quaternions.T
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
 
 
 def run_records(
@@ -41,7 +29,7 @@ def run_records(
     acceleration = np.vstack([np.zeros((1, 3)), np.diff(velocity, axis=0) / dt])
     acceleration[0] = 0.0
     acceleration[:, 2] += gravity
-    rotations = _rotations(log["head_orientation"])
+    rotations = rotations_from_quaternions(log["head_orientation"])
     specific_force = np.einsum("nji,nj->ni", rotations, acceleration)  # R^T a
     gyro = np.einsum("nji,nj->ni", rotations, log["head_angular_velocity"])
     columns = {name: index for index, name in enumerate(robot.joint_names())}

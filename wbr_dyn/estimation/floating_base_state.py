@@ -28,6 +28,7 @@ import pinocchio as pin
 from scipy import signal
 
 from ..exceptions import ParameterError
+from ..model.orientation import rotations_from_quaternions
 from ..model.robot_model import RobotModel
 from ..model.urdf_structure import LEG_SIDES
 from ..validation import require_positive
@@ -66,19 +67,6 @@ class MeasuredStates:
 def _skew(vector: np.ndarray) -> np.ndarray:
     x, y, z = vector
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-
-
-def _rotations(quaternions: np.ndarray) -> np.ndarray:
-    """(N, 3, 3) body-to-world of (x, y, z, w) unit quaternions."""
-    x, y, z, w = np.asarray(quaternions).T
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
 
 
 def window_samples(rate: float, params: FloatingBaseStateParameters) -> int:
@@ -150,7 +138,7 @@ def measured_states(
         v[:, 3:], span, params.polynomial_order, deriv=1, delta=dt, axis=0
     )
     a[:, 3:] = derivative
-    rotations = _rotations(orientation)
+    rotations = rotations_from_quaternions(orientation)
     gravity_body = np.einsum("nji,j->ni", rotations, np.array([0.0, 0.0, -params.gravity]))
     a[:, :3] = specific_force + gravity_body - np.cross(v[:, 3:6], v[:, :3])
     return MeasuredStates(q, v, a, points, span)

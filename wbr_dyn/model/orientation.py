@@ -1,4 +1,6 @@
-"""Body-to-world rotation from the IMU's quaternion, in plain floats for the 1 kHz step."""
+"""Body-to-world rotations of the IMU's quaternions: plain floats for the 1 kHz step, or numpy."""
+
+import numpy as np
 
 Rotation = tuple[float, float, float, float, float, float, float, float, float]
 
@@ -19,4 +21,20 @@ def rotation_from_quaternion(quaternion: tuple[float, float, float, float]) -> R
         2.0 * (x * z - y * w),
         2.0 * (y * z + x * w),
         1.0 - 2.0 * (x * x + y * y),
+    )
+
+
+def rotations_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) body-to-world rotations of (N, 4) unit quaternions (x, y, z, w).
+
+    :func:`rotation_from_quaternion` for many at once.
+    """
+    x, y, z, w = np.asarray(quaternions, dtype=float).T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
     )

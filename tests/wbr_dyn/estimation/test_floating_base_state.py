@@ -16,6 +16,7 @@ from wbr_dyn.estimation.floating_base_state import (
 )
 from wbr_dyn.exceptions import ParameterError
 from wbr_dyn.model.full_model_forces import ContactForceSolver
+from wbr_dyn.model.orientation import rotations_from_quaternions
 from wbr_dyn.model.static_stance import balanced_stance
 
 
@@ -96,15 +97,7 @@ def test_on_a_drive_leg_odometry_and_the_accelerometer_give_the_truth_s_state(ro
         records.angular_velocity,
         records.specific_force,
     )
-    x, y, z, w = drive["head_orientation"][keep].T
-    rotations = np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
+    rotations = rotations_from_quaternions(drive["head_orientation"][keep])
     truth = np.einsum("nji,nj->ni", rotations, drive["head_velocity"][keep])
     assert np.sqrt(np.mean((states.v[:, :3] - truth) ** 2)) < 1e-3
     solver = ContactForceSolver(robot)
