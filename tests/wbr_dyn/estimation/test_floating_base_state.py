@@ -79,6 +79,7 @@ def drive(robot):
     return run("flat", "baseline", settings, robot)
 
 
+@pytest.mark.simulation
 @pytest.mark.parametrize("stride", [1, 20], ids=["1-kHz", "50-Hz"])
 def test_on_a_drive_leg_odometry_and_the_accelerometer_give_the_truth_s_state(robot, drive, stride):
     """The sensors as the sensor model reads them, without noise, every stride-th step:
