@@ -80,19 +80,6 @@ class MujocoBackend(SimulatorBackend):
         self._normal_only = params.mujoco.condim == 1
         self._direct_forces = params.mujoco.cone == "elliptic"
         self._buffer = np.zeros(6)
-        # The contacts compiled (world.compiled) where the constraint forces are the contact
-        # forces: geom -> side (-1: not a wheel's) and geom -> ground, as arrays
-        self._compiled_contacts = None
-        if params.compiled and (self._normal_only or self._direct_forces):
-            from ..compiled.contacts_kernel import wheel_contacts
-
-            self._compiled_contacts = wheel_contacts
-            self._side_of = np.full(model.ngeom, -1, dtype=np.int64)
-            for geom, side in self._side.items():
-                self._side_of[geom] = side
-            self._ground = np.zeros(model.ngeom, dtype=np.bool_)
-            self._ground[list(self._grounds)] = True
-            self._contact_out = np.zeros(16)
 
     @override
     def place(
@@ -156,21 +143,6 @@ class MujocoBackend(SimulatorBackend):
         if data.ncon == 0:
             return WheelContacts(normal, touch, force, point)
         contact = data.contact
-        if self._compiled_contacts is not None:
-            out = self._contact_out
-            self._compiled_contacts(
-                contact.geom,
-                contact.frame,
-                contact.pos,
-                contact.efc_address,
-                data.efc_force,
-                self._side_of,
-                self._ground,
-                self._normal_only,
-                out,
-            )
-            values = out.tolist()
-            return WheelContacts(values[0:2], values[2:4], values[4:10], values[10:16])
         efc = data.efc_force.tolist()
         side_of, grounds, direct = self._side, self._grounds, self._direct_forces
         for index, ((geom1, geom2), frame, position, address) in enumerate(

@@ -23,8 +23,7 @@ from sim.compiled.numerics import remainder
 from sim.compiled.packing import kernel_arrays
 from sim.compiled.sensors_kernel import sensors_read
 from sim.fault_scenarios import fault_scenarios
-from sim.runner import Simulation, run
-from sim.scenario import prepare_run
+from sim.runner import run
 from sim.sensors import SensorParameters, Sensors
 from wbr_dyn.control.controller import Observation
 from wbr_dyn.control.curb_push import REFUSALS
@@ -156,27 +155,6 @@ def test_the_sensor_model_reads_as_the_python_one_to_the_bit(delay):
             *expected.joint_positions, *expected.joint_velocities, *expected.joint_torques,
             *expected.orientation, *expected.angular_velocity, *expected.linear_acceleration,
         ]  # fmt: skip
-
-
-def test_mujocos_wheel_contacts_read_as_the_python_method_to_the_bit():
-    """Both wheels on the rugged terrain, step by step, the kernel against the method."""
-    robot, terrain, parameters = prepare_run(
-        "rugged", "baseline", {"world.simulator": "mujoco", "world.compiled": True}
-    )
-    simulation = Simulation(robot, terrain, parameters, "baseline")
-    backend = simulation.backend
-    kernel = backend._compiled_contacts
-    assert kernel is not None
-    touched = 0
-    for _ in range(1500):
-        simulation.step()
-        compiled = backend._read_contacts()
-        backend._compiled_contacts = None
-        python = backend._read_contacts()
-        backend._compiled_contacts = kernel
-        assert compiled == python
-        touched += python.touch == [1.0, 1.0]
-    assert touched == 1500
 
 
 def test_the_kernels_cache_is_kept_per_version_of_their_sources(tmp_path):

@@ -176,6 +176,27 @@ def test_runs_the_loop_cannot_take_keep_the_per_step_loop_and_say_why():
         MujocoLoop(python.controller, python.backend, python.sensors, None)  # type: ignore[arg-type]
 
 
+def test_the_contact_sensors_read_as_mujoco_s_contact_list_to_the_bit():
+    """5 s of rugged ground, step by step: each wheel's contact sensor, summed by the
+    loop's kernel, against MujocoBackend's sums over MuJoCo's contact list and constraint
+    forces (the per-step loop's), through one and two contacts a wheel."""
+    simulation, steps = _simulation("rugged", "admittance", {"scenario.duration": 5.0})
+    loop, simulation._loop = simulation._loop, None
+    sensed = np.zeros(loop_kernel.CONTACTS_WIDTH)
+    data = simulation.backend.data
+    sensor = simulation.backend.model.sensor_adr[
+        simulation.backend.model.sensor(mujoco_model.contact_sensor("left")).id
+    ]
+    most = 0
+    for _ in range(steps):
+        simulation.step()
+        assert loop_kernel.sensed_contacts(data.sensordata, loop._links, sensed)
+        normal, touch, force, point = simulation.backend.contacts()
+        assert sensed.tolist() == [*normal, *touch, *force, *point]
+        most = max(most, int(data.sensordata[sensor]))
+    assert most == 2
+
+
 def test_the_contact_sensor_s_slots_are_the_loop_kernel_s():
     simulation, _ = _simulation("flat", "baseline", {})
     model = simulation.backend.model
