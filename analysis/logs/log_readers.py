@@ -14,6 +14,7 @@ fields by path, in the order the log holds them (:mod:`.stamps` puts them in ord
   (``imu.orientation[0]`` names a column).
 """
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -99,6 +100,7 @@ def _ros2(path: Path, mapping: LogMapping) -> Records:
             for connection, received, raw in reader.messages(connections=connections):
                 message = reader.deserialize(raw, connection.msgtype)
                 stamps, records = found[by_topic[_topic(connection.topic)]]
+                records.append(message)
                 if mapping.time == "received":
                     nanoseconds = int(received)
                 elif mapping.time == "header.stamp":
@@ -106,10 +108,12 @@ def _ros2(path: Path, mapping: LogMapping) -> Records:
                     nanoseconds = int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
                 else:
                     value = field_value(message, parse_path(mapping.time))
-                    nanoseconds = round(value * 1e9) if value == value else 0
+                    if not math.isfinite(value):  # kept, for clean_stamps to refuse
+                        stamps.append(math.nan)
+                        continue
+                    nanoseconds = round(value * 1e9)
                 origin = nanoseconds if origin is None else origin
                 stamps.append((nanoseconds - origin) * 1e-9)
-                records.append(message)
     except RunLogError:
         raise
     except Exception as exc:  # rosbags' own errors: a damaged or foreign bag

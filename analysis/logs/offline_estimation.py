@@ -18,15 +18,21 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from wbr_dyn.control.head_stabilizer import HeadStabilizerParameters
-from wbr_dyn.estimation.floating_base_state import FloatingBaseStateParameters, measured_states
+from wbr_dyn.estimation.floating_base_state import (
+    FloatingBaseStateParameters,
+    measured_states,
+    velocity_columns,
+)
 from wbr_dyn.estimation.readings import ImuReading, LegSensors
 from wbr_dyn.exceptions import RunLogError
 from wbr_dyn.model.full_model_forces import ContactForceSolver
 from wbr_dyn.model.leg_weight import LegWeight
+from wbr_dyn.model.orientation import rotations_from_quaternions
 from wbr_dyn.model.robot_model import RobotModel
 from wbr_dyn.model.urdf_structure import LEG_SIDES
 from wbr_dyn.run_log import RunLog
 
+from ..model_checks.full_model_comparison import lowpass
 from .simulated_records import run_records
 
 TRUTH_CUTOFF = 20.0  # [Hz] the engine's contact force through a zero-phase low-pass
@@ -86,9 +92,9 @@ def offline_estimate(
     paper, normal = np.zeros((count, 2)), np.zeros((count, 2))
     table_i, detector = np.zeros((count, 2), bool), np.zeros((count, 2), bool)
     steps = np.diff(time, prepend=time[0] - float(np.median(np.diff(time))))
-    x, y, z, w = orientation.T
-    r20, r21, r22 = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
-    vertical = r20 * force[:, 0] + r21 * force[:, 1] + r22 * force[:, 2]
+    world_z = rotations_from_quaternions(orientation)[:, 2, :]  # the body axes' world z
+    r20, r22 = world_z[:, 0], world_z[:, 2]
+    vertical = np.einsum("ni,ni->n", world_z, force)
     slots = {}
     for side in LEG_SIDES:
         leg = robot.legs[side]
@@ -113,10 +119,8 @@ def offline_estimate(
             normal[k_index, index] = sensing[index].normal_force_z
     states = measured_states(robot, time, positions, velocities, orientation, gyro, force, state)
     solver = ContactForceSolver(robot)
-    model = robot.model
-    joint_torques = np.zeros((count, model.nv - 6))
-    for column, name in enumerate(robot.joint_names()):
-        joint_torques[:, model.joints[model.getJointId(name)].idx_v - 6] = torques[:, column]
+    joint_torques = np.zeros((count, robot.model.nv - 6))
+    joint_torques[:, velocity_columns(robot) - 6] = torques
     reference = np.array(
         [
             solver.solve(
@@ -127,8 +131,6 @@ def offline_estimate(
     )
     truth = None
     if log.status != "measured":
-        from analysis.model_checks.full_model_comparison import lowpass
-
         engine = log["contact_force_vector_true"].reshape(-1, 2, 3)[:, :, 2]
         rate = 1.0 / float(np.median(np.diff(log.time)))
         truth = lowpass(engine, TRUTH_CUTOFF, rate)[::stride]

@@ -69,6 +69,12 @@ def _skew(vector: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
+def velocity_columns(robot: RobotModel) -> np.ndarray:
+    """Each joint's column of Pinocchio's v, in the robot's joint order (after the base's 6)."""
+    model = robot.model
+    return np.array([model.joints[model.getJointId(name)].idx_v for name in robot.joint_names()])
+
+
 def window_samples(rate: float, params: FloatingBaseStateParameters) -> int:
     """The derivative's span in samples at ``rate`` [Hz]: odd, at least 5."""
     count = max(5, round(params.window * rate))

@@ -181,3 +181,11 @@ def test_wbr_import_writes_the_measured_log_and_says_what_the_stamps_held(tmp_pa
     wrong = CliRunner().invoke(main, ["import", str(bag), "--mapping", "upkie", "--out", str(out)])
     assert wrong.exit_code == 2
     assert len(wrong.output.strip().splitlines()) == 1
+
+
+def test_a_bag_s_stamp_field_that_is_not_a_number_is_refused_not_read_as_0(tmp_path, robot):
+    """A mapping whose time field is the header's frame_id (a text): no stamp at all."""
+    bag = write_diablo_bag(_records(), tmp_path / "bag", dict.fromkeys(ROLES, 1.0))
+    mapping = dataclasses.replace(load_mapping("diablo-sdk"), time="header.frame_id")
+    with pytest.raises(RunLogError, match=r"120 stamps that are not finite numbers"):
+        import_log(bag, mapping, robot)

@@ -12,6 +12,7 @@ from sim.runner import run
 from wbr_dyn.estimation.floating_base_state import (
     FloatingBaseStateParameters,
     measured_states,
+    velocity_columns,
     window_samples,
 )
 from wbr_dyn.exceptions import ParameterError
@@ -22,10 +23,8 @@ from wbr_dyn.model.static_stance import balanced_stance
 
 def _v_order(robot, joint_values):
     """(N, n) values in the robot's joint order as Pinocchio's v order after the base."""
-    model = robot.model
-    out = np.zeros((len(joint_values), model.nv - 6))
-    for column, name in enumerate(robot.joint_names()):
-        out[:, model.joints[model.getJointId(name)].idx_v - 6] = joint_values[:, column]
+    out = np.zeros((len(joint_values), robot.model.nv - 6))
+    out[:, velocity_columns(robot) - 6] = joint_values
     return out
 
 
