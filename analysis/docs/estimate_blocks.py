@@ -1,5 +1,7 @@
 """The generated block of ``docs/robot_logs.md``: the estimator at DIABLO's SDK rate."""
 
+import json
+
 from ..output.tables import table
 from .blocks import Sources, block
 
@@ -16,7 +18,8 @@ def _rates(sources: Sources, _: str) -> str:
     for terrain in TERRAINS:
         errors = {}
         for name, label in RATES:
-            result = sources._json(f"estimate/{terrain}_{name}.json")
+            path = sources.path(sources.results / "estimate" / f"{terrain}_{name}.json")
+            result = json.loads(path.read_text(encoding="utf-8"))
             errors[name] = max(result["estimate_vs_truth"]["rms"])
             rows.append(
                 (

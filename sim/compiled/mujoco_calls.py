@@ -10,6 +10,7 @@ and stays cacheable.
 """
 
 import ctypes
+import functools
 from collections.abc import Callable
 from pathlib import Path
 from typing import cast
@@ -60,8 +61,9 @@ def library() -> ctypes.CDLL | None:
     return None
 
 
+@functools.cache
 def step_addresses() -> tuple[int, int] | None:
-    """The addresses of ``mj_step1`` and ``mj_step2``, or None without the library."""
+    """The addresses of ``mj_step1`` and ``mj_step2`` (looked up once), or None: no library."""
     found = library()
     if found is None:
         return None
